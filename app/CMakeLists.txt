@@ -1,0 +1,24 @@
+find_package(CLI11 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+
+# Command implementations live in a library so tests can call them in-process.
+add_library(parallax_app_commands STATIC
+  app_context.cpp
+  cmd_fly.cpp
+  cmd_make_scenes.cpp
+  cmd_render.cpp
+  image_io.cpp
+  trajectory_io.cpp
+)
+target_include_directories(parallax_app_commands PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(parallax_app_commands SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+target_compile_definitions(parallax_app_commands PRIVATE
+  PARALLAX_SOURCE_RESOURCE_DIR="${PARALLAX_SOURCE_RESOURCE_DIR}")
+target_link_libraries(parallax_app_commands
+  PUBLIC CLI11::CLI11 parallax::common parallax::mission parallax::sim ${OpenCV_LIBS}
+  PRIVATE parallax::warnings)
+
+add_executable(parallax main.cpp)
+target_link_libraries(parallax PRIVATE parallax_app_commands parallax::warnings)
+install(TARGETS parallax RUNTIME DESTINATION bin)
+install(DIRECTORY ${PARALLAX_SOURCE_RESOURCE_DIR}/ DESTINATION share/parallax/resources)

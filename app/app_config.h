@@ -1,0 +1,23 @@
+#pragma once
+// The whole configuration of a `parallax` run, as one strict parameter tree. Grows with the
+// modules: each adds its group here.
+
+#include "core/common/params.h"
+#include "drivers/sim/sim_world.h"
+
+namespace parallax::app {
+
+struct AppConfig {
+  sim::SimParams sim;
+
+  void visit(ParamVisitor& v) { visitGroup(v, "sim", sim); }
+  void validate() const {
+    try {
+      sim.validate();
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string("sim.") + e.what());
+    }
+  }
+};
+
+}  // namespace parallax::app

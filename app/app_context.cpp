@@ -1,0 +1,71 @@
+#include "app/app_context.h"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <sstream>
+
+#include "core/common/errors.h"
+
+#ifndef PARALLAX_SOURCE_RESOURCE_DIR
+#error "PARALLAX_SOURCE_RESOURCE_DIR must be defined by the build"
+#endif
+
+namespace parallax::app {
+
+std::filesystem::path resourceDir() {
+  if (const char* env = std::getenv("PARALLAX_RESOURCE_DIR"); env && *env) return env;
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const auto installed = exe.parent_path().parent_path() / "share" / "parallax" / "resources";
+    if (std::filesystem::exists(installed / "scenes")) return installed;
+  }
+  return PARALLAX_SOURCE_RESOURCE_DIR;
+}
+
+void ConfigOptions::addTo(CLI::App& cmd) {
+  cmd.add_option("--config", config_file, "YAML file overriding the default configuration")
+      ->check(CLI::ExistingFile);
+  cmd.add_option("--set", overrides, "Override one key, e.g. --set sim.drone.body_radius_m=0.25")
+      ->take_all();
+  seed_option = cmd.add_option("--seed", seed, "Random seed (sim.seed); the same seed gives the same run");
+}
+
+ParamDocument ConfigOptions::load() const {
+  const auto default_file = resourceDir() / "config" / "default.yaml";
+  ParamDocument doc = config_file.empty() ? ParamDocument::fromFile(default_file)
+                                          : ParamDocument::fromFile(config_file);
+  if (seed_option != nullptr && seed_option->count() > 0) doc.set("sim.seed=" + std::to_string(seed));
+  for (const auto& o : overrides) doc.set(o);
+  return doc;
+}
+
+std::pair<Vec3, double> parsePose(const std::string& text, const std::string& option) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      values.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw InputError(option + " '" + text + "': '" + item + "' is not a number");
+    }
+  }
+  if (values.size() != 4) {
+    throw InputError(option + " '" + text + "': expected four numbers X,Y,Z,YAW");
+  }
+  return {Vec3(values[0], values[1], values[2]), values[3]};
+}
+
+void makeOutputDir(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) {
+    throw FileError(dir.string() + ": cannot create output folder: " + ec.message());
+  }
+}
+
+}  // namespace parallax::app

@@ -1,0 +1,41 @@
+#pragma once
+// Shared pieces of the `parallax` subcommands: resource lookup, parameter loading with
+// --config/--set, and output folders.
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/common/pose.h"
+#include "core/common/yaml_params.h"
+
+namespace parallax::app {
+
+/// Where resources/ lives: $PARALLAX_RESOURCE_DIR, next to an installed binary
+/// (../share/parallax/resources), or the source tree this binary was built from.
+std::filesystem::path resourceDir();
+
+/// Options every mission-like command takes.
+struct ConfigOptions {
+  std::string config_file;
+  std::vector<std::string> overrides;
+  std::uint64_t seed = 1;
+  CLI::Option* seed_option = nullptr;
+  void addTo(CLI::App& cmd);
+  /// The default config (resources/config/default.yaml), then --config, then --seed and --set.
+  ParamDocument load() const;
+};
+
+/// Parses "x,y,z,yaw". Throws InputError naming the option.
+std::pair<Vec3, double> parsePose(const std::string& text, const std::string& option);
+
+/// Creates the output folder (and parents). Throws FileError.
+void makeOutputDir(const std::filesystem::path& dir);
+
+void addRenderCommand(CLI::App& app);
+void addFlyCommand(CLI::App& app);
+void addMakeScenesCommand(CLI::App& app);
+
+}  // namespace parallax::app

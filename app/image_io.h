@@ -1,0 +1,17 @@
+#pragma once
+// Image files written by the app (OpenCV codecs). Each throws FileError on failure.
+
+#include <filesystem>
+
+#include "core/common/image.h"
+
+namespace parallax::app {
+
+void writeRgbPng(const RgbImage& rgb, const std::filesystem::path& path);
+/// 16-bit PNG in millimetres; 0 = no surface (values above 65.535 m saturate).
+void writeDepthPngMillimetres(const DepthImage& depth, const std::filesystem::path& path);
+/// 32-bit float TIFF in metres.
+void writeDepthFloat(const DepthImage& depth, const std::filesystem::path& path);
+DepthImage readDepthFloat(const std::filesystem::path& path);
+
+}  // namespace parallax::app

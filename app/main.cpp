@@ -1,0 +1,41 @@
+// parallax: ground control station for perception-aware exploration with consumer drones.
+// With no subcommand it opens the desktop app (when built with the GUI); the subcommands run
+// headless and never create a widget.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "app/app_context.h"
+#include "core/common/errors.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Parallax: perception-aware exploration for consumer-grade UAVs"};
+  app.require_subcommand(0, 1);
+  app.fallthrough(false);
+  parallax::app::addRenderCommand(app);
+  parallax::app::addFlyCommand(app);
+  parallax::app::addMakeScenesCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;  // usage errors: wrong option, missing value
+  } catch (const parallax::InputError& e) {
+    std::fprintf(stderr, "parallax: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "parallax: internal error: %s\n", e.what());
+    return 1;
+  }
+  if (app.get_subcommands().empty()) {
+    std::fprintf(stderr, "%s", app.help().c_str());
+    return 0;
+  }
+  return 0;
+}

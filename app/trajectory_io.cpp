@@ -1,0 +1,62 @@
+#include "app/trajectory_io.h"
+
+#include <cstdio>
+#include <memory>
+#include <numbers>
+
+#include "core/common/errors.h"
+
+namespace parallax::app {
+namespace {
+struct FileCloser {
+  void operator()(std::FILE* f) const { std::fclose(f); }
+};
+using File = std::unique_ptr<std::FILE, FileCloser>;
+
+File openForWrite(const std::filesystem::path& path) {
+  File f(std::fopen(path.c_str(), "w"));
+  if (!f) throw FileError(path.string() + ": cannot write file");
+  return f;
+}
+
+const char* modeName(FlightMode m) {
+  switch (m) {
+    case FlightMode::kLanded: return "landed";
+    case FlightMode::kTakingOff: return "taking_off";
+    case FlightMode::kFlying: return "flying";
+    case FlightMode::kLanding: return "landing";
+    case FlightMode::kCrashed: return "crashed";
+  }
+  return "?";
+}
+}  // namespace
+
+void writeGroundTruthTum(const std::vector<sim::GroundTruthSample>& samples,
+                         const std::filesystem::path& path) {
+  File f = openForWrite(path);
+  std::fprintf(f.get(), "# ground truth body pose T_W_B, world frame z up; t x y z qx qy qz qw\n");
+  for (const auto& s : samples) {
+    const Quat q(s.T_W_B.linear());
+    const Vec3& p = s.T_W_B.translation();
+    std::fprintf(f.get(), "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", toSeconds(s.stamp), p.x(),
+                 p.y(), p.z(), q.x(), q.y(), q.z(), q.w());
+  }
+  if (std::ferror(f.get())) throw FileError(path.string() + ": write failed");
+}
+
+void writeTelemetryCsv(const std::vector<Telemetry>& samples, const std::filesystem::path& path) {
+  File f = openForWrite(path);
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  std::fprintf(f.get(),
+               "t_s,vx_mps,vy_mps,vz_mps,roll_deg,pitch_deg,yaw_deg,height_m,battery_pct,"
+               "gimbal_pitch_down_deg,mode\n");
+  for (const auto& t : samples) {
+    std::fprintf(f.get(), "%.3f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.1f,%.0f,%.1f,%s\n", toSeconds(t.stamp),
+                 t.velocity_W_mps.x(), t.velocity_W_mps.y(), t.velocity_W_mps.z(), t.roll_rad * kDeg,
+                 t.pitch_rad * kDeg, t.yaw_rad * kDeg, t.height_m, t.battery_percent,
+                 t.gimbal_pitch_down_rad * kDeg, modeName(t.mode));
+  }
+  if (std::ferror(f.get())) throw FileError(path.string() + ": write failed");
+}
+
+}  // namespace parallax::app

@@ -1,0 +1,4 @@
+# Modules in dependency order: each may use only the ones above it.
+add_subdirectory(common)
+add_subdirectory(geometry)
+add_subdirectory(mission)

@@ -1,0 +1,109 @@
+#pragma once
+// Parameter structs and the one visitor that drives loading, saving and display.
+//
+// A parameter struct is a plain aggregate with default member initialisers, a
+// `void visit(ParamVisitor& v)` that names every field once, and a `void validate() const`
+// that throws ConfigError naming the field. Example:
+//
+//   struct PairParams {
+//     double max_view_distance_m = 3.5;  // paper: d_max
+//     void visit(ParamVisitor& v) { v.value("max_view_distance_m", max_view_distance_m); }
+//     void validate() const { checkPositive("max_view_distance_m", max_view_distance_m); }
+//   };
+//
+// Loading is strict (yaml_params.h): an unknown key is an error with its full path, a
+// missing key keeps its default, and validate() runs after every load.
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <initializer_list>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "core/common/errors.h"
+
+namespace parallax {
+
+class ParamVisitor {
+ public:
+  virtual ~ParamVisitor() = default;
+  virtual void value(std::string_view key, double& v) = 0;
+  virtual void value(std::string_view key, int& v) = 0;
+  virtual void value(std::string_view key, std::uint64_t& v) = 0;
+  virtual void value(std::string_view key, bool& v) = 0;
+  virtual void value(std::string_view key, std::string& v) = 0;
+  virtual void value(std::string_view key, std::vector<double>& v) = 0;
+  virtual void value(std::string_view key, std::vector<std::vector<double>>& v) = 0;
+  /// A nested map: `fn` visits its fields with a visitor scoped to `key`.
+  virtual void group(std::string_view key, const std::function<void(ParamVisitor&)>& fn) = 0;
+  /// A list of maps. Readers set `count` from the document; writers use it as given.
+  /// `fn(i, v)` visits element i.
+  virtual void list(std::string_view key, std::size_t& count,
+                    const std::function<void(std::size_t, ParamVisitor&)>& fn) = 0;
+  /// Full dotted path of `key` under this visitor, for error messages.
+  virtual std::string path(std::string_view key) const = 0;
+};
+
+template <class T>
+concept ParamStruct = requires(T t, const T ct, ParamVisitor& v) {
+  t.visit(v);
+  ct.validate();
+};
+
+template <ParamStruct T>
+void visitGroup(ParamVisitor& v, std::string_view key, T& sub) {
+  v.group(key, [&sub](ParamVisitor& sv) { sub.visit(sv); });
+}
+
+template <ParamStruct T>
+void visitList(ParamVisitor& v, std::string_view key, std::vector<T>& items) {
+  std::size_t count = items.size();
+  v.list(key, count, [&items](std::size_t i, ParamVisitor& sv) {
+    if (items.size() <= i) items.resize(i + 1);
+    items[i].visit(sv);
+  });
+  items.resize(count);
+}
+
+/// Enumerations are stored by name; an unknown name lists the accepted ones.
+template <class E>
+void visitEnum(ParamVisitor& v, std::string_view key, E& e,
+               std::initializer_list<std::pair<std::string_view, E>> names) {
+  std::string name;
+  for (const auto& [n, value] : names) {
+    if (value == e) name = n;
+  }
+  v.value(key, name);
+  for (const auto& [n, value] : names) {
+    if (n == name) {
+      e = value;
+      return;
+    }
+  }
+  std::ostringstream msg;
+  msg << v.path(key) << " = '" << name << "': expected one of";
+  for (const auto& [n, value] : names) msg << " '" << n << "'";
+  throw ConfigError(msg.str());
+}
+
+/// Name of an enum value from the same table used by visitEnum.
+template <class E>
+std::string_view enumName(E e, std::initializer_list<std::pair<std::string_view, E>> names) {
+  for (const auto& [n, value] : names) {
+    if (value == e) return n;
+  }
+  return "?";
+}
+
+// Validation helpers: each throws ConfigError("<key> = <value>: <reason>").
+void checkPositive(std::string_view key, double value);
+void checkNonNegative(std::string_view key, double value);
+void checkRange(std::string_view key, double value, double min, double max);
+void checkSize(std::string_view key, std::size_t size, std::size_t expected);
+void checkThat(bool condition, std::string_view key, std::string_view reason);
+
+}  // namespace parallax

@@ -1,0 +1,15 @@
+find_package(embree 3 REQUIRED)
+find_package(assimp REQUIRED)
+
+parallax_add_module(NAME sim SOURCES
+  drone_model.cpp
+  mesh_builder.cpp
+  procedural_scenes.cpp
+  renderer.cpp
+  scene.cpp
+  sensor_model.cpp
+  sim_world.cpp
+  texture.cpp
+)
+target_link_libraries(parallax_sim PUBLIC parallax::common parallax::geometry
+                      PRIVATE embree assimp::assimp)

@@ -1,0 +1,242 @@
+#include "drivers/sim/renderer.h"
+
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <thread>
+
+#include "core/common/random.h"
+#include "drivers/sim/texture.h"
+
+namespace parallax::sim {
+
+void RenderParams::visit(ParamVisitor& v) {
+  v.value("threads", threads);
+  v.value("image_noise_std_dn", image_noise_std_dn);
+  v.value("ambient", ambient);
+  v.value("diffuse", diffuse);
+  v.value("sun_direction", sun_direction);
+}
+
+void RenderParams::validate() const {
+  checkRange("threads", threads, 1, 64);
+  checkRange("image_noise_std_dn", image_noise_std_dn, 0.0, 50.0);
+  checkRange("ambient", ambient, 0.0, 1.0);
+  checkRange("diffuse", diffuse, 0.0, 1.0);
+  checkSize("sun_direction", sun_direction.size(), 3);
+  checkThat(Vec3(sun_direction[0], sun_direction[1], sun_direction[2]).norm() > 1e-6,
+            "sun_direction", "must not be zero");
+}
+
+namespace {
+
+// Closest point on triangle abc to p (Ericson, Real-Time Collision Detection, 5.1.5).
+Eigen::Vector3f closestPointOnTriangle(const Eigen::Vector3f& p, const Eigen::Vector3f& a,
+                                       const Eigen::Vector3f& b, const Eigen::Vector3f& c) {
+  const Eigen::Vector3f ab = b - a, ac = c - a, ap = p - a;
+  const float d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3f bp = p - b;
+  const float d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
+  const Eigen::Vector3f cp = p - c;
+  const float d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
+  }
+  const float denom = 1.0f / (va + vb + vc);
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+}  // namespace
+
+struct EmbreeRenderer::Impl {
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  std::vector<TriangleMesh> meshes;         // own copy, by Embree geometry id
+  std::vector<SurfaceMaterial> materials;   // by Embree geometry id
+  RenderParams params;
+  Eigen::Vector3f sun;
+
+  ~Impl() {
+    if (scene) rtcReleaseScene(scene);
+    if (device) rtcReleaseDevice(device);
+  }
+
+  static bool closestPointCallback(RTCPointQueryFunctionArguments* args) {
+    const auto* self = static_cast<const Impl*>(args->userPtr);
+    const TriangleMesh& m = self->meshes[args->geomID];
+    const Eigen::Vector3i& t = m.triangles[args->primID];
+    const Eigen::Vector3f p(args->query->x, args->query->y, args->query->z);
+    const Eigen::Vector3f q = closestPointOnTriangle(p, m.vertices[t.x()], m.vertices[t.y()],
+                                                     m.vertices[t.z()]);
+    const float d = (q - p).norm();
+    if (d < args->query->radius) {
+      args->query->radius = d;
+      return true;  // shrinks the query sphere
+    }
+    return false;
+  }
+};
+
+EmbreeRenderer::EmbreeRenderer(const Scene& scene, const RenderParams& params)
+    : impl_(std::make_unique<Impl>()) {
+  params.validate();
+  impl_->params = params;
+  impl_->sun = Eigen::Vector3f(float(params.sun_direction[0]), float(params.sun_direction[1]),
+                               float(params.sun_direction[2]))
+                   .normalized();
+  const std::string config = "threads=" + std::to_string(params.threads);
+  impl_->device = rtcNewDevice(config.c_str());
+  if (!impl_->device) throw std::runtime_error("Embree: cannot create device");
+  impl_->scene = rtcNewScene(impl_->device);
+  rtcSetSceneBuildQuality(impl_->scene, RTC_BUILD_QUALITY_HIGH);
+  for (std::size_t i = 0; i < scene.meshes.size(); ++i) {
+    const TriangleMesh& mesh = scene.meshes[i];
+    RTCGeometry geom = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+        geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertices.size()));
+    for (std::size_t k = 0; k < mesh.vertices.size(); ++k) {
+      v[3 * k] = mesh.vertices[k].x();
+      v[3 * k + 1] = mesh.vertices[k].y();
+      v[3 * k + 2] = mesh.vertices[k].z();
+    }
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+    for (std::size_t k = 0; k < mesh.triangles.size(); ++k) {
+      idx[3 * k] = unsigned(mesh.triangles[k].x());
+      idx[3 * k + 1] = unsigned(mesh.triangles[k].y());
+      idx[3 * k + 2] = unsigned(mesh.triangles[k].z());
+    }
+    rtcCommitGeometry(geom);
+    const unsigned id = rtcAttachGeometry(impl_->scene, geom);
+    rtcReleaseGeometry(geom);
+    // Geometry ids are assigned in attach order, so they index our per-mesh arrays.
+    if (id != i) throw std::runtime_error("Embree: unexpected geometry id");
+    impl_->meshes.push_back(mesh);
+    impl_->materials.push_back(
+        SurfaceMaterial{mesh.texture, mesh.color, static_cast<std::uint32_t>(mix64(i))});
+  }
+  rtcCommitScene(impl_->scene);
+  if (rtcGetDeviceError(impl_->device) != RTC_ERROR_NONE) {
+    throw std::runtime_error("Embree: scene build failed");
+  }
+}
+
+EmbreeRenderer::~EmbreeRenderer() = default;
+
+void EmbreeRenderer::render(const Pose& T_W_C, const geometry::CameraIntrinsics& K, RgbImage* rgb,
+                            DepthImage* depth, std::uint64_t noise_seed) const {
+  if (rgb) *rgb = RgbImage(K.width, K.height, 3);
+  if (depth) *depth = DepthImage(K.width, K.height, 1, 0.0f);
+  const Eigen::Matrix3f R = T_W_C.linear().cast<float>();
+  const Eigen::Vector3f origin = T_W_C.translation().cast<float>();
+  const float noise_std = static_cast<float>(impl_->params.image_noise_std_dn);
+  const float ambient = static_cast<float>(impl_->params.ambient);
+  const float diffuse = static_cast<float>(impl_->params.diffuse);
+
+  auto renderRows = [&](int first_row, int row_step) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    for (int y = first_row; y < K.height; y += row_step) {
+      for (int x = 0; x < K.width; ++x) {
+        // Direction with optical z = 1, so the hit distance tfar is the z-depth.
+        const Eigen::Vector3f d_C(float((x - K.cx) / K.fx), float((y - K.cy) / K.fy), 1.0f);
+        const Eigen::Vector3f d_W = R * d_C;
+        RTCRayHit rh;
+        rh.ray.org_x = origin.x();
+        rh.ray.org_y = origin.y();
+        rh.ray.org_z = origin.z();
+        rh.ray.dir_x = d_W.x();
+        rh.ray.dir_y = d_W.y();
+        rh.ray.dir_z = d_W.z();
+        rh.ray.tnear = 0.0f;
+        rh.ray.tfar = std::numeric_limits<float>::infinity();
+        rh.ray.mask = 0xFFFFFFFFu;
+        rh.ray.flags = 0;
+        rh.ray.time = 0.0f;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(impl_->scene, &context, &rh);
+        const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        if (depth && hit) depth->at(x, y) = rh.ray.tfar;
+        if (!rgb) continue;
+        Eigen::Vector3f color;
+        if (hit) {
+          const Eigen::Vector3f p = origin + rh.ray.tfar * d_W;
+          const Eigen::Vector3f n = Eigen::Vector3f(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
+          const float shade = ambient + diffuse * std::abs(n.dot(impl_->sun));
+          color = surfaceAlbedo(impl_->materials[rh.hit.geomID], p) * shade;
+        } else {
+          // Sky: a smooth gradient with elevation (textureless, as a real sky).
+          const float e = std::clamp(d_W.normalized().z(), -1.0f, 1.0f);
+          color = Eigen::Vector3f(0.62f, 0.74f, 0.9f) + e * Eigen::Vector3f(-0.15f, -0.1f, 0.05f);
+        }
+        const std::uint64_t pixel_hash =
+            mix64(noise_seed ^ (static_cast<std::uint64_t>(y) * 100003u + static_cast<std::uint64_t>(x)));
+        std::uint8_t* px = &rgb->at(x, y, 0);
+        for (int c = 0; c < 3; ++c) {
+          float value = color[c] * 255.0f;
+          if (noise_std > 0.0f) value += noise_std * float(hashToGaussian(pixel_hash + std::uint64_t(c)));
+          px[c] = static_cast<std::uint8_t>(std::clamp(value + 0.5f, 0.0f, 255.0f));
+        }
+      }
+    }
+  };
+
+  const int threads = std::max(1, impl_->params.threads);
+  if (threads == 1) {
+    renderRows(0, 1);
+    return;
+  }
+  std::vector<std::jthread> workers;
+  for (int t = 1; t < threads; ++t) workers.emplace_back(renderRows, t, threads);
+  renderRows(0, threads);
+}
+
+double EmbreeRenderer::distanceToSurface(const Vec3& p, double max_distance) const {
+  RTCPointQuery query;
+  query.x = float(p.x());
+  query.y = float(p.y());
+  query.z = float(p.z());
+  query.time = 0.0f;
+  query.radius = float(max_distance);
+  RTCPointQueryContext context;
+  rtcInitPointQueryContext(&context);
+  rtcPointQuery(impl_->scene, &query, &context, &Impl::closestPointCallback, impl_.get());
+  return std::min<double>(query.radius, max_distance);
+}
+
+std::optional<double> EmbreeRenderer::castRay(const Vec3& origin, const Vec3& direction,
+                                              double max_range) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rh;
+  rh.ray.org_x = float(origin.x());
+  rh.ray.org_y = float(origin.y());
+  rh.ray.org_z = float(origin.z());
+  rh.ray.dir_x = float(direction.x());
+  rh.ray.dir_y = float(direction.y());
+  rh.ray.dir_z = float(direction.z());
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = float(max_range);
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.flags = 0;
+  rh.ray.time = 0.0f;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(impl_->scene, &context, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return double(rh.ray.tfar);
+}
+
+}  // namespace parallax::sim
