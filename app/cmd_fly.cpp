@@ -1,6 +1,9 @@
 // parallax fly: a scripted flight with velocity commands in lockstep, writing the ground truth
 // (TUM) and the telemetry the drone reported (CSV).
 
+#include <unistd.h>
+
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -41,8 +44,11 @@ std::vector<Leg> scriptedPath(const std::string& name, double side_m, double spe
   } else if (name == "line") {
     straight(Vec3::UnitX());
   } else if (name == "circle") {
-    // Constant speed with a matching yaw rate: flies a circle of radius side/2, looking ahead.
+    // Forward by one radius, then a counter-clockwise circle of radius side/2 at constant
+    // speed with a matching yaw rate, always looking ahead. It stays in the square
+    // [x0, x0 + side] x [y0, y0 + side] ahead-left of the start, like the square path.
     const double r = side_m / 2;
+    legs.push_back({Vec3::UnitX() * speed_mps, 0.0, r / speed_mps});
     const double omega = speed_mps / r;
     const int steps = 72;
     for (int i = 0; i < steps; ++i) {
@@ -168,20 +174,21 @@ void addFlyCommand(CLI::App& app) {
     executor.add(pilot, fromSeconds(0.1));  // commands at 10 Hz
 
     const auto wall_start = std::chrono::steady_clock::now();
+    const bool tty = isatty(fileno(stdout));
     double next_report = 0.0;
     executor.runUntil([&] {
       const double t = toSeconds(clock.now());
       if (t >= next_report) {
         const auto& s = world.droneState(0);
-        std::printf("\r  t = %6.1f s  pos (%5.2f, %5.2f, %4.2f)  yaw %+5.2f", t, s.position_W.x(),
-                    s.position_W.y(), s.position_W.z(), s.yaw_rad);
+        std::printf("%s  t = %6.1f s  pos (%5.2f, %5.2f, %4.2f)  yaw %+5.2f%s", tty ? "\r" : "", t,
+                    s.position_W.x(), s.position_W.y(), s.position_W.z(), s.yaw_rad, tty ? "" : "\n");
         std::fflush(stdout);
-        next_report += 1.0;
+        next_report += tty ? 1.0 : 10.0;
       }
       return pilot.done();
     }, timeFromSeconds(opts->max_sim_time_s));
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    std::printf("\n");
+    if (tty) std::printf("\n");
 
     writeGroundTruthTum(world.groundTruth(0), out / "groundtruth.tum");
     writeTelemetryCsv(pilot.telemetry, out / "telemetry.csv");

@@ -1,2 +1,47 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+# One test binary per module, mirroring the source tree.
+function(parallax_add_tests NAME)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${NAME} ${T_SOURCES})
+  target_link_libraries(${NAME} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main parallax::warnings)
+  target_include_directories(${NAME} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${NAME} PRIVATE
+    PARALLAX_TEST_RESOURCE_DIR="${PARALLAX_SOURCE_RESOURCE_DIR}")
+  gtest_discover_tests(${NAME} PROPERTIES LABELS unit TIMEOUT 60 DISCOVERY_TIMEOUT 30)
+endfunction()
+
+parallax_add_tests(parallax_common_tests
+  SOURCES core/common/params_test.cpp core/common/clock_test.cpp
+  LIBS parallax::common)
+parallax_add_tests(parallax_geometry_tests
+  SOURCES core/geometry/camera_model_test.cpp
+  LIBS parallax::geometry)
+parallax_add_tests(parallax_mission_tests
+  SOURCES core/mission/executor_test.cpp
+  LIBS parallax::mission)
+parallax_add_tests(parallax_sim_tests
+  SOURCES drivers/sim/scene_test.cpp drivers/sim/renderer_test.cpp
+          drivers/sim/drone_model_test.cpp drivers/sim/sim_world_test.cpp
+  LIBS parallax::sim)
+parallax_add_tests(parallax_app_tests
+  SOURCES app/config_files_test.cpp
+  LIBS parallax_app_commands)
+
+# The command-line contract, through the real executable.
+add_test(NAME cli.help COMMAND parallax --help)
+add_test(NAME cli.unknown_option_exits_2 COMMAND parallax fly --bogus)
+set_tests_properties(cli.unknown_option_exits_2 PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli.exit_codes COMMAND ${CMAKE_COMMAND} -DPARALLAX=$<TARGET_FILE:parallax>
+         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_out -P ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.cmake)
+set_tests_properties(cli.help cli.unknown_option_exits_2 cli.exit_codes PROPERTIES LABELS integration TIMEOUT 120)
+
+# Architecture rules: core/ has no Qt, and nobody includes another module's internal/ headers.
+add_test(NAME architecture.layering COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture_test.cmake)
+set_tests_properties(architecture.layering PROPERTIES LABELS unit)
+
+if(PARALLAX_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

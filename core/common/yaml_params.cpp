@@ -234,12 +234,13 @@ void ParamDocument::set(std::string_view assignment) {
     path.push_back(part);
   }
   for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+    // yaml-cpp Node assignment copies values into the referenced node; reset() rebinds.
     const YAML::Node& current = node;
-    YAML::Node next = current[path[i]];
-    if (!next.IsDefined() || next.IsNull()) {
+    if (!current[path[i]].IsDefined() || current[path[i]].IsNull()) {
       node[path[i]] = YAML::Node(YAML::NodeType::Map);
-      next = node[path[i]];
     }
+    YAML::Node next;
+    next.reset(node[path[i]]);
     if (!next.IsMap()) throw ConfigError("--set " + key + ": " + path[i] + " is not a map");
     node.reset(next);
   }

@@ -216,6 +216,37 @@ double EmbreeRenderer::distanceToSurface(const Vec3& p, double max_distance) con
   return std::min<double>(query.radius, max_distance);
 }
 
+bool EmbreeRenderer::insideGeometry(const Vec3& p) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  for (int axis = 0; axis < 6; ++axis) {
+    Vec3 dir = Vec3::Zero();
+    dir[axis / 2] = axis % 2 ? -1.0 : 1.0;
+    RTCRayHit rh;
+    rh.ray.org_x = float(p.x());
+    rh.ray.org_y = float(p.y());
+    rh.ray.org_z = float(p.z());
+    rh.ray.dir_x = float(dir.x());
+    rh.ray.dir_y = float(dir.y());
+    rh.ray.dir_z = float(dir.z());
+    rh.ray.tnear = 0.0f;
+    rh.ray.tfar = std::numeric_limits<float>::infinity();
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.ray.flags = 0;
+    rh.ray.time = 0.0f;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(impl_->scene, &context, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+    // Right-handed normal of the triangle as stored (outward for our closed meshes).
+    const TriangleMesh& m = impl_->meshes[rh.hit.geomID];
+    const Eigen::Vector3i& t = m.triangles[rh.hit.primID];
+    const Eigen::Vector3f n = (m.vertices[t.y()] - m.vertices[t.x()]).cross(m.vertices[t.z()] - m.vertices[t.x()]);
+    if (n.cast<double>().dot(dir) <= 0.0) return false;  // hit a front face: p is outside
+  }
+  return true;
+}
+
 std::optional<double> EmbreeRenderer::castRay(const Vec3& origin, const Vec3& direction,
                                               double max_range) const {
   RTCIntersectContext context;

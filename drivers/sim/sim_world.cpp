@@ -48,7 +48,8 @@ SimWorld::SimWorld(Scene scene, const SimParams& params, int num_drones)
   const double radius = params_.drone.body_radius_m;
   for (int i = 0; i < num_drones; ++i) {
     const StartPose& start = scene_.starts[i];
-    if (renderer_->distanceToSurface(start.position, radius) < radius) {
+    if (renderer_->distanceToSurface(start.position, radius) < radius ||
+        renderer_->insideGeometry(start.position)) {
       throw ConfigError("scene '" + scene_.name + "': start " + std::to_string(i) +
                         " is inside an obstacle");
     }

@@ -1,0 +1,6 @@
+find_package(benchmark REQUIRED)
+
+add_executable(parallax_sim_bench sim_bench.cpp)
+target_link_libraries(parallax_sim_bench PRIVATE parallax::sim parallax::mission benchmark::benchmark parallax::warnings)
+target_include_directories(parallax_sim_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(parallax_sim_bench PRIVATE PARALLAX_BENCH_RESOURCE_DIR="${PARALLAX_SOURCE_RESOURCE_DIR}")

@@ -1,0 +1,40 @@
+#pragma once
+// Analytic scenes built in memory for tests: known geometry, no files.
+
+#include "drivers/sim/mesh_builder.h"
+#include "drivers/sim/scene.h"
+
+namespace parallax::test {
+
+/// A wall: the plane x = wall_x facing -x, spanning y, z in [-20, 20], plus a ground plane at
+/// z = 0 far below nothing else. Box [-5, wall_x] x [-5, 5] x [0, 3].
+inline sim::Scene wallScene(double wall_x = 5.0) {
+  sim::Scene s;
+  s.name = "wall";
+  sim::MeshBuilder wall;
+  wall.box(Vec3(wall_x, -20, -20), Vec3(wall_x + 0.5, 20, 20));
+  s.meshes.push_back(wall.build("wall"));
+  sim::MeshBuilder ground;
+  ground.groundQuad(-20, -20, wall_x, 20, 0.0);
+  s.meshes.push_back(ground.build("ground"));
+  s.box = sim::AxisAlignedBox{Vec3(-5, -5, 0), Vec3(wall_x, 5, 3)};
+  s.starts = {{Vec3(0, 0, 1), 0.0}, {Vec3(0, 2, 1), 0.0}, {Vec3(0, -2, 1), 0.0}};
+  return s;
+}
+
+/// An open field: a ground plane only, with a single box obstacle at `box_min`-`box_max`.
+inline sim::Scene boxScene(const Vec3& box_min, const Vec3& box_max) {
+  sim::Scene s;
+  s.name = "box";
+  sim::MeshBuilder obstacle;
+  obstacle.box(box_min, box_max);
+  s.meshes.push_back(obstacle.build("box"));
+  sim::MeshBuilder ground;
+  ground.groundQuad(-50, -50, 50, 50, 0.0);
+  s.meshes.push_back(ground.build("ground"));
+  s.box = sim::AxisAlignedBox{Vec3(-10, -10, 0), Vec3(10, 10, 3)};
+  s.starts = {{Vec3(0, 0, 1), 0.0}, {Vec3(0, 2, 1), 0.0}, {Vec3(2, 0, 1), 0.0}};
+  return s;
+}
+
+}  // namespace parallax::test
