@@ -38,4 +38,13 @@ using Rng = std::mt19937_64;
 /// Standard normal sample from two hashes (Box–Muller), order-independent.
 double hashToGaussian(std::uint64_t h);
 
+/// Cheap approximately normal sample (Irwin–Hall: four 16-bit uniforms of one hash, scaled to
+/// unit variance; support +-3.46). For image noise, where millions are drawn per second.
+inline float hashToApproxGaussian(std::uint64_t h) {
+  h = mix64(h);
+  const float sum = float(h & 0xffff) + float((h >> 16) & 0xffff) + float((h >> 32) & 0xffff) +
+                    float(h >> 48);
+  return (sum * (1.0f / 65536.0f) - 2.0f) * 1.7320508f;
+}
+
 }  // namespace parallax

@@ -13,3 +13,5 @@ parallax_add_module(NAME sim SOURCES
 )
 target_link_libraries(parallax_sim PUBLIC parallax::common parallax::geometry
                       PRIVATE embree assimp::assimp)
+# The per-pixel shading loop is the simulator's hot path (docs/benchmarks.md).
+set_source_files_properties(renderer.cpp texture.cpp PROPERTIES COMPILE_OPTIONS "-O3")

@@ -186,7 +186,7 @@ void EmbreeRenderer::render(const Pose& T_W_C, const geometry::CameraIntrinsics&
         std::uint8_t* px = &rgb->at(x, y, 0);
         for (int c = 0; c < 3; ++c) {
           float value = color[c] * 255.0f;
-          if (noise_std > 0.0f) value += noise_std * float(hashToGaussian(pixel_hash + std::uint64_t(c)));
+          if (noise_std > 0.0f) value += noise_std * hashToApproxGaussian(pixel_hash + std::uint64_t(c));
           px[c] = static_cast<std::uint8_t>(std::clamp(value + 0.5f, 0.0f, 255.0f));
         }
       }

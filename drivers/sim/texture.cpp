@@ -9,11 +9,11 @@ inline std::uint32_t hash3(std::int32_t x, std::int32_t y, std::int32_t z, std::
   std::uint32_t h = static_cast<std::uint32_t>(x) * 0x8da6b343u ^
                     static_cast<std::uint32_t>(y) * 0xd8163841u ^
                     static_cast<std::uint32_t>(z) * 0xcb1ab31fu ^ seed;
-  h ^= h >> 16;
-  h *= 0x7feb352du;
+  // One multiply-xorshift round: enough decorrelation for a texture, and cheap (this runs
+  // 48 times per rendered pixel).
   h ^= h >> 15;
-  h *= 0x846ca68bu;
-  h ^= h >> 16;
+  h *= 0x2c1b3c6du;
+  h ^= h >> 12;
   return h;
 }
 
