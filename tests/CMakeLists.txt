@@ -45,3 +45,10 @@ set_tests_properties(architecture.layering PROPERTIES LABELS unit)
 if(PARALLAX_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+parallax_add_tests(parallax_map_tests
+  SOURCES core/map/map_test.cpp
+  LIBS parallax::map parallax::sim)
+parallax_add_tests(parallax_exploration_tests
+  SOURCES core/exploration/reconstructability_test.cpp core/exploration/frontier_structure_test.cpp
+  LIBS parallax::exploration parallax::sim)

@@ -1,0 +1,9 @@
+find_package(octomap REQUIRED)
+
+parallax_add_module(NAME map SOURCES
+  esdf.cpp
+  hgrid.cpp
+  occupancy_map.cpp
+)
+target_link_libraries(parallax_map PUBLIC parallax::geometry PRIVATE ${OCTOMAP_LIBRARIES})
+target_include_directories(parallax_map SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})

@@ -1,0 +1,286 @@
+#include "core/map/occupancy_map.h"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "core/common/errors.h"
+
+namespace parallax::map {
+namespace {
+
+float logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
+constexpr float kUnobserved = std::numeric_limits<float>::quiet_NaN();
+
+// Clips the segment [a, b] to the axis-aligned box [lo, hi]. Returns false when it misses.
+bool clipSegment(const Vec3& lo, const Vec3& hi, Vec3& a, Vec3& b) {
+  double t0 = 0.0, t1 = 1.0;
+  const Vec3 d = b - a;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(d[i]) < 1e-12) {
+      if (a[i] < lo[i] || a[i] > hi[i]) return false;
+      continue;
+    }
+    double ta = (lo[i] - a[i]) / d[i], tb = (hi[i] - a[i]) / d[i];
+    if (ta > tb) std::swap(ta, tb);
+    t0 = std::max(t0, ta);
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return false;
+  }
+  const Vec3 a0 = a;
+  a = a0 + t0 * d;
+  b = a0 + t1 * d;
+  return true;
+}
+
+}  // namespace
+
+void OccupancyMapParams::visit(ParamVisitor& v) {
+  v.value("resolution_m", resolution_m);
+  v.value("max_ray_length_m", max_ray_length_m);
+  v.value("min_depth_m", min_depth_m);
+  v.value("prob_hit", prob_hit);
+  v.value("prob_miss", prob_miss);
+  v.value("clamp_min", clamp_min);
+  v.value("clamp_max", clamp_max);
+  v.value("prob_occupied", prob_occupied);
+  v.value("pixel_step", pixel_step);
+}
+
+void OccupancyMapParams::validate() const {
+  checkRange("resolution_m", resolution_m, 0.01, 1.0);
+  checkRange("max_ray_length_m", max_ray_length_m, 0.1, 100.0);
+  checkRange("min_depth_m", min_depth_m, 0.0, max_ray_length_m);
+  checkRange("prob_hit", prob_hit, 0.5001, 0.9999);
+  checkRange("prob_miss", prob_miss, 0.0001, 0.4999);
+  checkRange("clamp_min", clamp_min, 0.0001, 0.4999);
+  checkRange("clamp_max", clamp_max, 0.5001, 0.9999);
+  checkRange("prob_occupied", prob_occupied, 0.5, clamp_max);
+  checkRange("pixel_step", pixel_step, 1, 32);
+}
+
+VoxelBox MapChanges::changedBox() const {
+  return touched;  // every state change lies inside the touched box
+}
+
+void MapChanges::merge(const MapChanges& other) {
+  changed.insert(changed.end(), other.changed.begin(), other.changed.end());
+  touched.extend(other.touched);
+}
+
+void MapChanges::clear() {
+  changed.clear();
+  touched = VoxelBox{};
+}
+
+struct OccupancyMap::Tree {
+  explicit Tree(double res) : octree(res) {}
+  octomap::OcTree octree;
+};
+
+OccupancyMap::OccupancyMap(const Vec3& box_min, const Vec3& box_max, const OccupancyMapParams& params)
+    : params_(params), grid_(box_min, box_max, params.resolution_m) {
+  params_.validate();
+  const auto n = static_cast<std::size_t>(grid_.size());
+  log_odds_.assign(n, kUnobserved);
+  state_.assign(n, VoxelState::kUnknown);
+  frame_stamp_.assign(n, 0);
+  hit_stamp_.assign(n, 0);
+  counts_[0] = grid_.size();
+  l_hit_ = logit(params_.prob_hit);
+  l_miss_ = logit(params_.prob_miss);
+  l_min_ = logit(params_.clamp_min);
+  l_max_ = logit(params_.clamp_max);
+  l_occ_ = logit(params_.prob_occupied);
+  tree_ = std::make_unique<Tree>(params_.resolution_m);
+  auto& t = tree_->octree;
+  t.setProbHit(params_.prob_hit);
+  t.setProbMiss(params_.prob_miss);
+  t.setClampingThresMin(params_.clamp_min);
+  t.setClampingThresMax(params_.clamp_max);
+  t.setOccupancyThres(params_.prob_occupied);
+}
+
+OccupancyMap::~OccupancyMap() = default;
+OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
+OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
+
+double OccupancyMap::probability(const VoxelIndex& v) const {
+  if (!grid_.contains(v)) return 0.5;
+  const float l = log_odds_[grid_.address(v)];
+  return std::isnan(l) ? 0.5 : 1.0 / (1.0 + std::exp(-double(l)));
+}
+
+double OccupancyMap::knownVolume() const {
+  const double r = grid_.resolution();
+  return double(counts_[1] + counts_[2]) * r * r * r;
+}
+
+MapChanges OccupancyMap::insertDepth(const DepthImage& depth, const Pose& T_W_C,
+                                     const geometry::CameraIntrinsics& K) {
+  const int step = params_.pixel_step;
+  const Mat3 R = T_W_C.linear();
+  const Vec3 origin = T_W_C.translation();
+  std::vector<Ray> rays;
+  rays.reserve(static_cast<std::size_t>(depth.width() / step + 1) * (depth.height() / step + 1));
+  const double max_len = params_.max_ray_length_m;
+  for (int v = 0; v < depth.height(); v += step) {
+    for (int u = 0; u < depth.width(); u += step) {
+      const float d = depth.at(u, v);
+      if (!(d > 0.0f) || d < params_.min_depth_m) continue;  // no information (0, NaN, too near)
+      const Vec3 dir_C((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
+      const Vec3 p_C = dir_C * (std::isinf(d) ? 1e6 : double(d));
+      const double len = p_C.norm();
+      if (len > max_len) {
+        rays.push_back(Ray{origin + R * (p_C * (max_len / len)), false});  // shortened: a miss
+      } else {
+        rays.push_back(Ray{origin + R * p_C, true});
+      }
+    }
+  }
+  return integrate(origin, rays);
+}
+
+MapChanges OccupancyMap::insertPointCloud(std::span<const Vec3> points_W, const Vec3& origin_W) {
+  std::vector<Ray> rays;
+  rays.reserve(points_W.size());
+  for (const Vec3& p : points_W) {
+    const Vec3 d = p - origin_W;
+    const double len = d.norm();
+    if (!std::isfinite(len) || len < params_.min_depth_m) continue;
+    if (len > params_.max_ray_length_m) rays.push_back(Ray{origin_W + d * (params_.max_ray_length_m / len), false});
+    else rays.push_back(Ray{p, true});
+  }
+  return integrate(origin_W, rays);
+}
+
+void OccupancyMap::castRay(const Vec3& origin, const Vec3& end, bool hit, std::vector<std::int64_t>& touched) {
+  Vec3 a = origin, b = end;
+  // The upper bound stays strictly inside the last voxel layer.
+  const Vec3 hi = grid_.maxCorner() - Vec3::Constant(1e-6);
+  if (!clipSegment(grid_.origin(), hi, a, b)) return;
+  if ((b - end).squaredNorm() > 1e-12) hit = false;  // the end left the box: a miss (FUEL)
+
+  VoxelIndex cur = grid_.indexOf(a).cwiseMax(VoxelIndex::Zero()).cwiseMin(grid_.dims() - VoxelIndex::Ones());
+  const VoxelIndex last = grid_.indexOf(b).cwiseMax(VoxelIndex::Zero()).cwiseMin(grid_.dims() - VoxelIndex::Ones());
+  const Vec3 d = b - a;
+  const double res = grid_.resolution();
+  int step[3];
+  double t_max[3], t_delta[3];
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] > 0) {
+      step[i] = 1;
+      t_max[i] = (grid_.origin()[i] + (cur[i] + 1) * res - a[i]) / d[i];
+      t_delta[i] = res / d[i];
+    } else if (d[i] < 0) {
+      step[i] = -1;
+      t_max[i] = (grid_.origin()[i] + cur[i] * res - a[i]) / d[i];
+      t_delta[i] = -res / d[i];
+    } else {
+      step[i] = 0;
+      t_max[i] = std::numeric_limits<double>::infinity();
+      t_delta[i] = std::numeric_limits<double>::infinity();
+    }
+  }
+  const int max_steps = grid_.dims().sum() + 3;
+  for (int n = 0; n < max_steps && cur != last; ++n) {
+    const std::int64_t addr = grid_.address(cur);
+    if (frame_stamp_[addr] != frame_) {
+      frame_stamp_[addr] = frame_;
+      touched.push_back(addr);
+    }
+    const int axis = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    cur[axis] += step[axis];
+    t_max[axis] += t_delta[axis];
+    if (!grid_.contains(cur)) return;
+  }
+  const std::int64_t addr = grid_.address(last);
+  if (frame_stamp_[addr] != frame_) {
+    frame_stamp_[addr] = frame_;
+    touched.push_back(addr);
+  }
+  if (hit) hit_stamp_[addr] = frame_;  // any hit in this frame wins
+}
+
+MapChanges OccupancyMap::integrate(const Vec3& origin, std::span<const Ray> rays) {
+  ++frame_;
+  if (frame_ == 0) {  // stamp wrap-around: clear and restart
+    std::fill(frame_stamp_.begin(), frame_stamp_.end(), 0);
+    std::fill(hit_stamp_.begin(), hit_stamp_.end(), 0);
+    frame_ = 1;
+  }
+  std::vector<std::int64_t> touched;
+  touched.reserve(rays.size() * 8);
+  for (const Ray& r : rays) castRay(origin, r.end, r.hit, touched);
+
+  MapChanges changes;
+  auto& octree = tree_->octree;
+  for (const std::int64_t addr : touched) {
+    const bool hit = hit_stamp_[addr] == frame_;
+    float l = log_odds_[addr];
+    if (std::isnan(l)) l = l_occ_;  // first observation starts from p_occupied (FUEL)
+    const float updated = std::clamp(l + (hit ? l_hit_ : l_miss_), l_min_, l_max_);
+    const VoxelIndex v = grid_.fromAddress(addr);
+    changes.touched.extend(v);
+    if (updated == log_odds_[addr]) continue;  // saturated: nothing to write
+    log_odds_[addr] = updated;
+    const Vec3 c = grid_.center(v);
+    octree.setNodeValue(octomap::point3d(float(c.x()), float(c.y()), float(c.z())), updated, true);
+    const VoxelState before = state_[addr];
+    const VoxelState after = updated > l_occ_ ? VoxelState::kOccupied : VoxelState::kFree;
+    if (after != before) {
+      state_[addr] = after;
+      --counts_[static_cast<int>(before)];
+      ++counts_[static_cast<int>(after)];
+      changes.changed.push_back(MapChanges::Change{addr, before, after});
+    }
+  }
+  return changes;
+}
+
+void OccupancyMap::saveBinary(const std::filesystem::path& path) const {
+  tree_->octree.updateInnerOccupancy();
+  if (!tree_->octree.writeBinaryConst(path.string())) throw FileError(path.string() + ": cannot write OctoMap");
+}
+
+std::vector<Vec3> OccupancyMap::occupiedCenters() const {
+  std::vector<Vec3> out;
+  out.reserve(static_cast<std::size_t>(counts_[2]));
+  for (std::int64_t a = 0; a < grid_.size(); ++a) {
+    if (state_[a] == VoxelState::kOccupied) out.push_back(grid_.center(grid_.fromAddress(a)));
+  }
+  return out;
+}
+
+void OccupancyMap::saveOccupiedPly(const std::filesystem::path& path) const {
+  const auto points = occupiedCenters();
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw FileError(path.string() + ": cannot write file");
+  std::fprintf(f, "ply\nformat ascii 1.0\ncomment occupied voxel centres, resolution %.3f m\n"
+                  "element vertex %zu\nproperty float x\nproperty float y\nproperty float z\n"
+                  "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n",
+               grid_.resolution(), points.size());
+  const double z0 = grid_.origin().z(), z1 = grid_.maxCorner().z();
+  for (const Vec3& p : points) {
+    const double t = std::clamp((p.z() - z0) / std::max(1e-6, z1 - z0), 0.0, 1.0);
+    // Height colour ramp: blue (low) to red (high).
+    const int r = int(255 * t), g = int(255 * (1 - std::abs(2 * t - 1))), b = int(255 * (1 - t));
+    std::fprintf(f, "%.3f %.3f %.3f %d %d %d\n", p.x(), p.y(), p.z(), r, g, b);
+  }
+  const bool ok = std::ferror(f) == 0;
+  std::fclose(f);
+  if (!ok) throw FileError(path.string() + ": write failed");
+}
+
+std::size_t OccupancyMap::treeLeafCount() const { return tree_->octree.getNumLeafNodes(); }
+
+double OccupancyMap::treeLogOdds(const VoxelIndex& v) const {
+  const Vec3 c = grid_.center(v);
+  const auto* node = tree_->octree.search(octomap::point3d(float(c.x()), float(c.y()), float(c.z())));
+  return node ? node->getLogOdds() : std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace parallax::map

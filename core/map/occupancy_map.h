@@ -1,0 +1,123 @@
+#pragma once
+// Probabilistic occupancy map of the exploration box, on OctoMap.
+//
+// The OctoMap tree holds the log-odds and is what gets saved (.bt). Because exploration
+// queries voxels millions of times per planning step, the map also keeps a dense mirror of
+// the log-odds and of the three-valued state for the box; both are updated together and the
+// tree is only written where a value changes. Insertion follows FUEL's rules: per frame every
+// voxel is updated once (any hit wins), rays beyond the maximum length are shortened and end
+// in a miss, and a voxel's first observation starts from logit(p_occupied) so that one
+// observation decides between free and occupied.
+//
+// Thread contract: thread-compatible. Readers on other threads use snapshots.
+
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "core/common/image.h"
+#include "core/common/params.h"
+#include "core/common/pose.h"
+#include "core/geometry/camera_model.h"
+#include "core/map/voxel_grid.h"
+
+namespace parallax::map {
+
+enum class VoxelState : std::uint8_t { kUnknown = 0, kFree = 1, kOccupied = 2 };
+
+struct OccupancyMapParams {
+  double resolution_m = 0.1;       // FUEL sdf_map/resolution
+  double max_ray_length_m = 4.5;   // FUEL max_ray_length
+  double min_depth_m = 0.2;        // FUEL depth_filter_mindist: nearer depths are dropped
+  double prob_hit = 0.65;          // FUEL p_hit
+  double prob_miss = 0.35;         // FUEL p_miss
+  double clamp_min = 0.12;         // FUEL p_min
+  double clamp_max = 0.90;         // FUEL p_max
+  double prob_occupied = 0.80;     // FUEL p_occ: occupied above this
+  int pixel_step = 2;              // FUEL skip_pixel: every 2nd pixel in u and v
+
+  void visit(ParamVisitor& v);
+  void validate() const;
+};
+
+/// What an insertion changed: voxels whose state changed (with the old state) and the box
+/// around every voxel that was updated at all.
+struct MapChanges {
+  struct Change {
+    std::int64_t address;
+    VoxelState before;
+    VoxelState after;
+  };
+  std::vector<Change> changed;
+  VoxelBox touched;
+  VoxelBox changedBox() const;
+  void merge(const MapChanges& other);
+  void clear();
+};
+
+class OccupancyMap {
+ public:
+  /// The map covers the box [box_min, box_max] (snapped outwards to the resolution).
+  OccupancyMap(const Vec3& box_min, const Vec3& box_max, const OccupancyMapParams& params);
+  ~OccupancyMap();
+  OccupancyMap(OccupancyMap&&) noexcept;
+  OccupancyMap& operator=(OccupancyMap&&) noexcept;
+
+  /// Inserts a z-depth image seen from the optical frame T_W_C. Depth 0 or NaN means "no
+  /// information"; +infinity means "nothing within range" (a free ray of maximum length).
+  MapChanges insertDepth(const DepthImage& depth, const Pose& T_W_C,
+                         const geometry::CameraIntrinsics& intrinsics);
+  /// Inserts world points measured from `origin_W` (each a hit unless beyond the max range).
+  MapChanges insertPointCloud(std::span<const Vec3> points_W, const Vec3& origin_W);
+
+  VoxelState state(const VoxelIndex& v) const {
+    return grid_.contains(v) ? state_[grid_.address(v)] : VoxelState::kUnknown;
+  }
+  VoxelState stateAt(const Vec3& p) const { return state(grid_.indexOf(p)); }
+  VoxelState stateAtAddress(std::int64_t a) const { return state_[a]; }
+  bool isFree(const Vec3& p) const { return stateAt(p) == VoxelState::kFree; }
+  bool isOccupied(const Vec3& p) const { return stateAt(p) == VoxelState::kOccupied; }
+  bool isUnknown(const Vec3& p) const { return stateAt(p) == VoxelState::kUnknown; }
+  /// Occupancy probability, 0.5 for unknown voxels.
+  double probability(const VoxelIndex& v) const;
+
+  const VoxelGrid& grid() const { return grid_; }
+  const OccupancyMapParams& params() const { return params_; }
+  std::int64_t count(VoxelState s) const { return counts_[static_cast<int>(s)]; }
+  /// Known (free or occupied) volume in cubic metres.
+  double knownVolume() const;
+
+  /// Writes the OctoMap as .bt (maximum-likelihood occupied/free). Throws FileError.
+  void saveBinary(const std::filesystem::path& path) const;
+  /// Writes the centres of occupied voxels as an ASCII PLY coloured by height. Throws FileError.
+  void saveOccupiedPly(const std::filesystem::path& path) const;
+  /// Centres of all occupied voxels.
+  std::vector<Vec3> occupiedCenters() const;
+  /// The OctoMap tree's number of leaf nodes (for tests and statistics).
+  std::size_t treeLeafCount() const;
+  /// Log-odds stored in the OctoMap tree at v (NaN when absent): tests check the mirror.
+  double treeLogOdds(const VoxelIndex& v) const;
+
+ private:
+  struct Ray {
+    Vec3 end;
+    bool hit;
+  };
+  MapChanges integrate(const Vec3& origin, std::span<const Ray> rays);
+  void castRay(const Vec3& origin, const Vec3& end, bool hit, std::vector<std::int64_t>& touched);
+
+  struct Tree;
+  OccupancyMapParams params_;
+  VoxelGrid grid_;
+  std::vector<float> log_odds_;        // NaN = never observed
+  std::vector<VoxelState> state_;
+  std::vector<std::uint32_t> frame_stamp_;  // per-frame de-duplication
+  std::vector<std::uint32_t> hit_stamp_;
+  std::uint32_t frame_ = 0;
+  std::int64_t counts_[3] = {0, 0, 0};
+  float l_hit_, l_miss_, l_min_, l_max_, l_occ_;
+  std::unique_ptr<Tree> tree_;
+};
+
+}  // namespace parallax::map

@@ -1,0 +1,191 @@
+#include <gtest/gtest.h>
+
+#include <numbers>
+#include <set>
+
+#include "core/exploration/frontier_structure.h"
+#include "drivers/sim/renderer.h"
+#include "tests/support/test_scenes.h"
+
+namespace parallax::exploration {
+namespace {
+
+using map::VoxelState;
+
+// Free rays of maximum length in every direction from `origin`: a known ball of 4.5 m.
+map::MapChanges carveBall(map::OccupancyMap& m, const Vec3& origin) {
+  std::vector<Vec3> far;
+  const int n_theta = 150, n_phi = 300;
+  for (int i = 0; i < n_theta; ++i) {
+    const double theta = std::numbers::pi * (i + 0.5) / n_theta;
+    for (int j = 0; j < n_phi; ++j) {
+      const double phi = 2 * std::numbers::pi * j / n_phi;
+      far.push_back(origin + 10.0 * Vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)));
+    }
+  }
+  return m.insertPointCloud(far, origin);
+}
+
+struct World {
+  map::OccupancyMap map{Vec3(0, 0, 0), Vec3(14, 10, 3), map::OccupancyMapParams{}};
+  map::Esdf esdf{map, map::EsdfParams{}};
+  PairSampler sampler{map, esdf, geometry::CameraParams{}.intrinsics(), 0.0, PairSamplerParams{}};
+  FrontierStructure frontiers{map, sampler, FrontierParams{}};
+  FrontierUpdateStats insert(const map::MapChanges& c) {
+    esdf.update(c);
+    return frontiers.update(c);
+  }
+};
+
+std::set<std::int64_t> allCells(const FrontierStructure& fs) {
+  std::set<std::int64_t> out;
+  for (const auto& [id, f] : fs.frontiers()) out.insert(f.cells.begin(), f.cells.end());
+  return out;
+}
+
+TEST(FrontierStructureTest, TheBoundaryOfAKnownBallIsFrontierSplitIntoSmallClusters) {
+  World w;
+  const Vec3 origin(5, 5, 1.5);
+  w.insert(carveBall(w.map, origin));
+  ASSERT_FALSE(w.frontiers.frontiers().empty());
+  for (const auto& [id, f] : w.frontiers.frontiers()) {
+    for (const std::int64_t a : f.cells) {
+      const map::VoxelIndex v = w.map.grid().fromAddress(a);
+      ASSERT_TRUE(w.frontiers.isFrontierCell(v));
+      const double r = (w.map.grid().center(v) - origin).norm();
+      EXPECT_NEAR(r, 4.45, 0.2);  // the last free shell before unknown
+    }
+    if (f.cells.size() >= 100) {
+      for (const Vec3& c : f.downsampled) EXPECT_LE((c - f.mean).head<2>().norm(), 2.0 + 0.3) << "not split";
+      // The PCA normal points outwards, into unknown space.
+      EXPECT_GT(f.normal.dot((f.mean - origin).normalized()), 0.5) << id;
+    }
+  }
+  EXPECT_GE(w.frontiers.frontiers().size(), 8u);
+}
+
+TEST(FrontierStructureTest, IncrementalDetectionEqualsDetectionFromScratch) {
+  World w;
+  w.insert(carveBall(w.map, Vec3(4, 5, 1.5)));
+  const auto stats = w.insert(carveBall(w.map, Vec3(8, 5, 1.5)));
+  EXPECT_GT(stats.removed, 0) << "frontiers swallowed by the second ball must go";
+  const std::set<std::int64_t> incremental = allCells(w.frontiers);
+  FrontierStructure fresh(w.map, w.sampler, FrontierParams{});
+  fresh.rebuild();
+  EXPECT_EQ(incremental, allCells(fresh));
+  // Every voxel of every frontier is still a frontier voxel.
+  for (const std::int64_t a : incremental) EXPECT_TRUE(w.frontiers.isFrontierCell(w.map.grid().fromAddress(a)));
+}
+
+TEST(FrontierStructureTest, FrontierIsRemovedWhenItsCellsBecomeKnown) {
+  World w;
+  w.insert(carveBall(w.map, Vec3(4, 5, 1.5)));
+  const std::size_t before = w.frontiers.frontiers().size();
+  ASSERT_GT(before, 0u);
+  // Make everything known: a wall of free rays covering the whole box.
+  for (const Vec3& o : {Vec3(1, 1, 1.5), Vec3(1, 9, 1.5), Vec3(13, 1, 1.5), Vec3(13, 9, 1.5), Vec3(7, 5, 1.5), Vec3(10, 5, 1.5), Vec3(7, 1, 1.5), Vec3(7, 9, 1.5)}) {
+    w.insert(carveBall(w.map, o));
+  }
+  EXPECT_LT(w.map.count(VoxelState::kUnknown), w.map.grid().size() / 50);
+  for (const auto& [id, f] : w.frontiers.frontiers()) {
+    for (const std::int64_t a : f.cells) EXPECT_TRUE(w.frontiers.isFrontierCell(w.map.grid().fromAddress(a)));
+  }
+}
+
+TEST(FrontierStructureTest, FrontiersGetReconstructablePairsAndUnobservableOnesAreDormant) {
+  World w;
+  w.insert(carveBall(w.map, Vec3(5, 5, 1.5)));
+  const auto active = w.frontiers.active();
+  ASSERT_FALSE(active.empty());
+  for (const Frontier* f : active) {
+    ASSERT_FALSE(f->pairs.empty());
+    EXPECT_GE(f->pairs.front().score.h, PairSamplerParams{}.min_score);
+    for (std::size_t i = 1; i < f->pairs.size(); ++i) EXPECT_GE(f->pairs[i - 1].score.h, f->pairs[i].score.h);
+  }
+  for (const Frontier* f : w.frontiers.dormant()) EXPECT_TRUE(f->pairs.empty());
+}
+
+// ---- sampling invariants ----
+
+struct WallWorld {
+  // Half-known room: the wall scene seen once from x = 1.3.
+  map::OccupancyMap map{Vec3(-2, -3, 0), Vec3(6, 3, 3), map::OccupancyMapParams{}};
+  map::Esdf esdf{map, map::EsdfParams{}};
+  WallWorld() {
+    sim::Scene scene = test::wallScene(5.0);
+    sim::EmbreeRenderer r(scene, sim::RenderParams{});
+    const auto K = geometry::CameraParams{}.intrinsics();
+    for (double yaw : {0.0, 0.5, -0.5}) {
+      const Pose T = cameraPoseFromBody(Vec3(1.3, 0, 1.4), yaw, 0.0);
+      DepthImage depth;
+      r.render(T, K, nullptr, &depth, 0);
+      esdf.update(map.insertDepth(depth, T, K));
+    }
+  }
+};
+
+void checkInvariants(SamplingMode mode) {
+  WallWorld w;
+  PairSamplerParams params;
+  params.mode = mode;
+  // Keep every line pair: the invariants must hold for all, not only for the best-scoring.
+  if (mode == SamplingMode::kLine) params.min_score = 0.0;
+  const auto K = geometry::CameraParams{}.intrinsics();
+  PairSampler sampler(w.map, w.esdf, K, 0.0, params);
+  FrontierStructure fs(w.map, sampler, FrontierParams{});
+  fs.rebuild();
+  const double half_fov = 0.5 * geometry::PinholeCamera(K).horizontalFov();
+  int pairs = 0, line_pairs = 0;
+  for (const Frontier* f : fs.active()) {
+    for (const ViewpointPair& p : f->pairs) {
+      ++pairs;
+      for (const Viewpoint* v : {&p.first, &p.second}) {
+        EXPECT_TRUE(sampler.validPosition(v->position));
+        EXPECT_GE(w.esdf.distance(v->position), params.clearance_m);
+        EXPECT_TRUE(w.map.grid().containsPoint(v->position));
+        EXPECT_GE(double(v->visible.size()), params.min_visible_fraction * double(f->downsampled.size()));
+        EXPECT_EQ(sampler.visibleCells(f->geometry(), v->position, v->yaw_rad), v->visible);
+      }
+      if (p.sampled_by == SamplingMode::kLine) {
+        ++line_pairs;
+        const Vec3 travel = p.second.position - p.first.position;
+        const double travel_yaw = std::atan2(travel.y(), travel.x());
+        for (const Viewpoint* v : {&p.first, &p.second}) {
+          const Vec3 to = f->mean - v->position;
+          EXPECT_LE(std::abs(angleDiff(v->yaw_rad, travel_yaw)), half_fov) << "flight direction out of view";
+          EXPECT_LE(std::abs(angleDiff(v->yaw_rad, std::atan2(to.y(), to.x()))), half_fov) << "frontier out of view";
+        }
+      }
+      if (mode == SamplingMode::kUniform) {
+        EXPECT_EQ(p.sampled_by, SamplingMode::kUniform);
+      }
+    }
+  }
+  EXPECT_GT(pairs, 0);
+  if (mode == SamplingMode::kLine) {
+    EXPECT_EQ(line_pairs, pairs);
+  }
+}
+
+TEST(PairSamplerTest, UniformCandidatesAreValidAndCoverTheFrontier) { checkInvariants(SamplingMode::kUniform); }
+TEST(PairSamplerTest, LinePairsKeepBothFlightDirectionAndFrontierInView) { checkInvariants(SamplingMode::kLine); }
+TEST(PairSamplerTest, CombinedModeSatisfiesBoth) { checkInvariants(SamplingMode::kCombined); }
+
+TEST(PairSamplerTest, NoneModeGivesSingleViewpoints) {
+  WallWorld w;
+  PairSamplerParams params;
+  params.evaluation = PairEvaluation::kNone;
+  PairSampler sampler(w.map, w.esdf, geometry::CameraParams{}.intrinsics(), 0.0, params);
+  FrontierStructure fs(w.map, sampler, FrontierParams{});
+  fs.rebuild();
+  ASSERT_FALSE(fs.active().empty());
+  for (const Frontier* f : fs.active()) {
+    for (const ViewpointPair& p : f->pairs) {
+      EXPECT_TRUE(p.single);
+      EXPECT_EQ(p.first.position, p.second.position);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace parallax::exploration

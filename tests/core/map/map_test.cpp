@@ -1,0 +1,242 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "core/map/esdf.h"
+#include "core/map/hgrid.h"
+#include "core/map/occupancy_map.h"
+#include "drivers/sim/renderer.h"
+#include "tests/support/test_scenes.h"
+
+namespace parallax::map {
+namespace {
+
+geometry::CameraIntrinsics camera() { return geometry::CameraParams{}.intrinsics(); }
+
+// The map of the wall scene (wall face at x = 5) seen from x = 1.3, 1.5 m high, looking at +x.
+struct WallFixture {
+  OccupancyMap map{Vec3(-2, -3, 0), Vec3(6, 3, 3), OccupancyMapParams{}};
+  sim::Scene scene = test::wallScene(5.03);  // the surface inside voxel [5.0, 5.1)
+  sim::EmbreeRenderer renderer{scene, sim::RenderParams{}};
+  Pose T_W_C = cameraPoseFromBody(Vec3(1.3, 0.0, 1.5), 0.0, 0.0);
+  MapChanges changes;
+  WallFixture() {
+    DepthImage depth;
+    renderer.render(T_W_C, camera(), nullptr, &depth, 0);
+    changes = map.insertDepth(depth, T_W_C, camera());
+  }
+};
+
+TEST(OccupancyMapTest, RenderedWallIsOccupiedTheSpaceBeforeItFreeAndBehindItUnknown) {
+  WallFixture f;
+  EXPECT_EQ(f.map.stateAt(Vec3(5.05, 0.0, 1.5)), VoxelState::kOccupied);
+  EXPECT_EQ(f.map.stateAt(Vec3(5.05, 0.5, 1.8)), VoxelState::kOccupied);
+  for (double x = 1.5; x < 4.95; x += 0.1) EXPECT_EQ(f.map.stateAt(Vec3(x, 0.03, 1.52)), VoxelState::kFree) << x;
+  EXPECT_EQ(f.map.stateAt(Vec3(5.25, 0.0, 1.5)), VoxelState::kUnknown);  // behind the wall
+  EXPECT_EQ(f.map.stateAt(Vec3(0.5, 0.0, 1.5)), VoxelState::kUnknown);   // behind the camera
+  EXPECT_EQ(f.map.stateAt(Vec3(3.0, 2.9, 1.5)), VoxelState::kUnknown);   // outside the FoV (half-width at 3 m: 1.2 m... and beyond)
+  EXPECT_GT(f.map.count(VoxelState::kOccupied), 500);
+  EXPECT_EQ(f.map.count(VoxelState::kUnknown) + f.map.count(VoxelState::kFree) + f.map.count(VoxelState::kOccupied),
+            f.map.grid().size());
+}
+
+TEST(OccupancyMapTest, GroundPixelsBeyondTheRangeAreFreeRaysWithoutHits) {
+  OccupancyMap map(Vec3(-2, -3, 0), Vec3(12, 3, 3), OccupancyMapParams{});
+  sim::Scene scene = test::wallScene(11.0);
+  sim::EmbreeRenderer r(scene, sim::RenderParams{});
+  const Pose T_W_C = cameraPoseFromBody(Vec3(0, 0, 1.5), 0.0, 0.0);
+  DepthImage depth;
+  r.render(T_W_C, camera(), nullptr, &depth, 0);
+  map.insertDepth(depth, T_W_C, camera());
+  EXPECT_EQ(map.count(VoxelState::kOccupied) > 0, true);  // the ground near the camera
+  // The wall at 11 m is beyond 4.5 m: no occupied voxel there, but rays reach 4.5 m free.
+  EXPECT_EQ(map.stateAt(Vec3(11.05, 0, 1.5)), VoxelState::kUnknown);
+  EXPECT_EQ(map.stateAt(Vec3(4.2, 0, 1.5)), VoxelState::kFree);
+  EXPECT_EQ(map.stateAt(Vec3(4.8, 0, 1.5)), VoxelState::kUnknown);
+}
+
+TEST(OccupancyMapTest, ZeroDepthIsNoInformationAndInfinityIsAFreeRay) {
+  OccupancyMap map(Vec3(-1, -3, 0), Vec3(6, 3, 3), OccupancyMapParams{});
+  DepthImage depth(camera().width, camera().height, 1, 0.0f);
+  const Pose T_W_C = cameraPoseFromBody(Vec3(0, 0, 1.5), 0.0, 0.0);
+  EXPECT_TRUE(map.insertDepth(depth, T_W_C, camera()).changed.empty());
+  for (int y = 0; y < depth.height(); ++y)
+    for (int x = 0; x < depth.width(); ++x) depth.at(x, y) = std::numeric_limits<float>::infinity();
+  map.insertDepth(depth, T_W_C, camera());
+  EXPECT_EQ(map.count(VoxelState::kOccupied), 0);
+  EXPECT_EQ(map.stateAt(Vec3(4.0, 0, 1.5)), VoxelState::kFree);
+}
+
+TEST(OccupancyMapTest, OneObservationDecidesAndTheTreeMirrorsTheGrid) {
+  WallFixture f;
+  const VoxelIndex wall = f.map.grid().indexOf(Vec3(5.05, 0, 1.5));
+  const VoxelIndex free = f.map.grid().indexOf(Vec3(3.0, 0, 1.5));
+  // FUEL: first observation starts at logit(0.8) = 1.386; +0.619 for a hit, -0.619 for a miss.
+  EXPECT_NEAR(f.map.probability(wall), 1.0 / (1.0 + std::exp(-(1.386 + 0.619))), 0.01);
+  EXPECT_NEAR(f.map.treeLogOdds(wall), 1.386 + 0.619, 0.01);
+  EXPECT_NEAR(f.map.treeLogOdds(free), 1.386 - 0.619, 0.01);
+  EXPECT_TRUE(std::isnan(f.map.treeLogOdds(f.map.grid().indexOf(Vec3(5.25, 0, 1.5)))));
+}
+
+TEST(OccupancyMapTest, RepeatedMissesSaturateAndFreeAnOccupiedVoxel) {
+  OccupancyMapParams p;
+  OccupancyMap map(Vec3(0, 0, 0), Vec3(4, 1, 1), p);
+  const std::vector<Vec3> hit = {Vec3(2.05, 0.55, 0.55)};
+  map.insertPointCloud(hit, Vec3(0.05, 0.55, 0.55));
+  ASSERT_EQ(map.stateAt(hit[0]), VoxelState::kOccupied);
+  const std::vector<Vec3> through = {Vec3(3.55, 0.55, 0.55)};
+  for (int i = 0; i < 6; ++i) map.insertPointCloud(through, Vec3(0.05, 0.55, 0.55));
+  EXPECT_EQ(map.stateAt(hit[0]), VoxelState::kFree);
+  EXPECT_NEAR(map.probability(map.grid().indexOf(Vec3(1.0, 0.55, 0.55))), 0.12, 1e-3);  // clamp_min
+}
+
+TEST(OccupancyMapTest, ChangesListEveryStateTransitionInsideTheTouchedBox) {
+  WallFixture f;
+  EXPECT_EQ(static_cast<std::int64_t>(f.changes.changed.size()),
+            f.map.count(VoxelState::kFree) + f.map.count(VoxelState::kOccupied));
+  for (const auto& c : f.changes.changed) {
+    EXPECT_EQ(c.before, VoxelState::kUnknown);
+    EXPECT_TRUE(f.changes.touched.contains(f.map.grid().fromAddress(c.address)));
+  }
+}
+
+TEST(OccupancyMapTest, SavesBtAndPly) {
+  WallFixture f;
+  const auto dir = std::filesystem::temp_directory_path() / ("parallax_map_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  f.map.saveBinary(dir / "map.bt");
+  f.map.saveOccupiedPly(dir / "map.ply");
+  EXPECT_GT(std::filesystem::file_size(dir / "map.bt"), 100u);
+  std::ifstream ply(dir / "map.ply");
+  std::string first;
+  std::getline(ply, first);
+  EXPECT_EQ(first, "ply");
+  EXPECT_THROW(f.map.saveBinary("/nonexistent/dir/map.bt"), FileError);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(OccupancyMapTest, InvalidParamsAreRejected) {
+  OccupancyMapParams p;
+  p.prob_hit = 0.4;
+  EXPECT_THROW(p.validate(), ConfigError);
+}
+
+// ---- ESDF ----
+
+double bruteForceDistance(const OccupancyMap& map, const VoxelIndex& v, double max_d) {
+  double best = max_d;
+  for (std::int64_t a = 0; a < map.grid().size(); ++a) {
+    if (map.stateAtAddress(a) != VoxelState::kOccupied) continue;
+    best = std::min(best, (map.grid().center(map.grid().fromAddress(a)) - map.grid().center(v)).norm());
+  }
+  return best;
+}
+
+TEST(EsdfTest, MatchesBruteForceDistancesInFreeSpace) {
+  WallFixture f;
+  Esdf esdf(f.map, EsdfParams{});
+  std::mt19937 rng(3);
+  int checked = 0;
+  for (int i = 0; i < 3000 && checked < 150; ++i) {
+    const VoxelIndex v(rng() % f.map.grid().dims().x(), rng() % f.map.grid().dims().y(), rng() % f.map.grid().dims().z());
+    if (f.map.state(v) != VoxelState::kFree) continue;
+    EXPECT_NEAR(esdf.voxelDistance(v), bruteForceDistance(f.map, v, 2.0), 1e-4);
+    ++checked;
+  }
+  EXPECT_GE(checked, 100);
+}
+
+TEST(EsdfTest, IncrementalUpdateEqualsFullRecompute) {
+  OccupancyMap map(Vec3(-6, -8, 0), Vec3(12, 8, 3), OccupancyMapParams{});
+  Esdf incremental(map, EsdfParams{});
+  sim::Scene scene = test::boxScene(Vec3(3, -0.5, 0), Vec3(3.6, 0.5, 1.8));
+  sim::EmbreeRenderer r(scene, sim::RenderParams{});
+  for (double yaw : {0.0, 0.6, -0.6}) {
+    const Pose T = cameraPoseFromBody(Vec3(0.5, 0, 1.2), yaw, 0.1);
+    DepthImage depth;
+    r.render(T, camera(), nullptr, &depth, 0);
+    incremental.update(map.insertDepth(depth, T, camera()));
+  }
+  Esdf full(map, EsdfParams{});
+  for (std::int64_t a = 0; a < map.grid().size(); a += 7) {
+    const VoxelIndex v = map.grid().fromAddress(a);
+    ASSERT_NEAR(incremental.voxelDistance(v), full.voxelDistance(v), 1e-5) << v.transpose();
+  }
+  EXPECT_LT(incremental.lastUpdateVolume(), map.grid().size());
+}
+
+TEST(EsdfTest, IsNegativeInsideObstaclesAndUnknownCanCountAsObstacle) {
+  WallFixture f;
+  Esdf optimistic(f.map, EsdfParams{});
+  Esdf safe(f.map, EsdfParams{.max_distance_m = 2.0, .unknown_is_occupied = true});
+  const Vec3 in_free(3.0, 0.0, 1.5);
+  EXPECT_GT(optimistic.distance(in_free), 1.5);
+  // Unknown space behind the camera (x < 1.3) and beside the frustum is near.
+  EXPECT_LT(safe.distance(Vec3(1.6, 0.0, 1.5)), optimistic.distance(Vec3(1.6, 0.0, 1.5)));
+  EXPECT_LE(optimistic.voxelDistance(f.map.grid().indexOf(Vec3(5.05, 0, 1.5))), 1e-6);  // surface voxel
+}
+
+TEST(EsdfTest, GradientMatchesFiniteDifferences) {
+  WallFixture f;
+  Esdf esdf(f.map, EsdfParams{});
+  for (const Vec3& p : {Vec3(4.0, 0.1, 1.3), Vec3(3.53, -0.37, 1.71)}) {
+    Vec3 g;
+    esdf.distanceAndGradient(p, g);
+    for (int i = 0; i < 3; ++i) {
+      Vec3 dp = Vec3::Zero();
+      dp[i] = 1e-4;
+      const double numeric = (esdf.distance(p + dp) - esdf.distance(p - dp)) / 2e-4;
+      EXPECT_NEAR(g[i], numeric, 1e-3) << i;
+    }
+    EXPECT_LT(g.x(), -0.5);  // distance falls towards the wall
+  }
+}
+
+// ---- HGrid ----
+
+TEST(HGridTest, CountsFollowTheMapIncrementally) {
+  OccupancyMap map(Vec3(0, 0, 0), Vec3(15, 15, 3), OccupancyMapParams{});
+  HGrid grid(map, HGridParams{});
+  EXPECT_EQ(grid.activeCells().size(), 9u);  // 3 x 3 level-1 cells of 5 m
+  sim::Scene scene = test::boxScene(Vec3(6, 6, 0), Vec3(7, 7, 2));
+  sim::EmbreeRenderer r(scene, sim::RenderParams{});
+  const Pose T = cameraPoseFromBody(Vec3(2, 2, 1.2), 0.7, 0.2);
+  DepthImage depth;
+  r.render(T, camera(), nullptr, &depth, 0);
+  grid.update(map.insertDepth(depth, T, camera()));
+  std::int64_t unknown = 0, free = 0, occupied = 0;
+  for (int id = 0; id < 9; ++id) {
+    const HGridCell& c = grid.cell(id);
+    unknown += c.unknown;
+    free += c.free;
+    occupied += c.occupied;
+    std::int64_t child_unknown = 0;
+    for (int ch : c.children) child_unknown += grid.cell(ch).unknown;
+    EXPECT_EQ(child_unknown, c.unknown);
+  }
+  EXPECT_EQ(unknown, map.count(VoxelState::kUnknown));
+  EXPECT_EQ(free, map.count(VoxelState::kFree));
+  EXPECT_EQ(occupied, map.count(VoxelState::kOccupied));
+  // The cell around the camera has opened up beyond 3 m^3 of free space: it split.
+  EXPECT_FALSE(grid.cell(0).active);
+  EXPECT_TRUE(grid.cell(grid.cell(0).children[0]).active);
+  EXPECT_EQ(grid.activeCellAt(Vec3(1, 1, 1)), grid.cell(0).children[0]);
+  const HGridCell& far = grid.cell(8);
+  EXPECT_TRUE(far.active);
+  EXPECT_TRUE(grid.relevant(8));
+  EXPECT_NEAR(far.unknownCentroid().x(), 12.5, 0.1);
+}
+
+TEST(HGridTest, FrontiersMakeACellRelevant) {
+  OccupancyMap map(Vec3(0, 0, 0), Vec3(10, 5, 3), OccupancyMapParams{});
+  HGrid grid(map, HGridParams{.cell_size_m = 5.0, .split_free_volume_m3 = 3.0, .min_unknown_volume_m3 = 1e9});
+  EXPECT_TRUE(grid.relevantCells().empty());
+  grid.assignFrontiers({{7, Vec3(7.5, 2.5, 1.0)}});
+  ASSERT_EQ(grid.relevantCells().size(), 1u);
+  EXPECT_EQ(grid.cell(grid.relevantCells()[0]).frontier_ids, std::vector<int>{7});
+}
+
+}  // namespace
+}  // namespace parallax::map
