@@ -1,12 +1,16 @@
 find_package(CLI11 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(nlohmann_json REQUIRED)
 
 # Command implementations live in a library so tests can call them in-process.
 add_library(parallax_app_commands STATIC
   app_context.cpp
   cmd_fly.cpp
+  cmd_frontiers.cpp
+  scripted_flight.cpp
   cmd_make_scenes.cpp
   cmd_render.cpp
+  frontier_report.cpp
   image_io.cpp
   trajectory_io.cpp
 )
@@ -15,7 +19,8 @@ target_include_directories(parallax_app_commands SYSTEM PUBLIC ${OpenCV_INCLUDE_
 target_compile_definitions(parallax_app_commands PRIVATE
   PARALLAX_SOURCE_RESOURCE_DIR="${PARALLAX_SOURCE_RESOURCE_DIR}")
 target_link_libraries(parallax_app_commands
-  PUBLIC CLI11::CLI11 parallax::common parallax::mission parallax::sim ${OpenCV_LIBS}
+  PUBLIC CLI11::CLI11 parallax::common parallax::mission parallax::sim parallax::exploration ${OpenCV_LIBS}
+         nlohmann_json::nlohmann_json
   PRIVATE parallax::warnings)
 
 add_executable(parallax main.cpp)

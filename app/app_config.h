@@ -3,19 +3,29 @@
 // modules: each adds its group here.
 
 #include "core/common/params.h"
+#include "core/exploration/exploration_map.h"
 #include "drivers/sim/sim_world.h"
 
 namespace parallax::app {
 
 struct AppConfig {
   sim::SimParams sim;
+  exploration::ExplorationMapParams exploration;
 
-  void visit(ParamVisitor& v) { visitGroup(v, "sim", sim); }
+  void visit(ParamVisitor& v) {
+    visitGroup(v, "sim", sim);
+    visitGroup(v, "exploration", exploration);
+  }
   void validate() const {
     try {
       sim.validate();
     } catch (const ConfigError& e) {
       throw ConfigError(std::string("sim.") + e.what());
+    }
+    try {
+      exploration.validate();
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string("exploration.") + e.what());
     }
   }
 };

@@ -37,5 +37,6 @@ void makeOutputDir(const std::filesystem::path& dir);
 void addRenderCommand(CLI::App& app);
 void addFlyCommand(CLI::App& app);
 void addMakeScenesCommand(CLI::App& app);
+void addFrontiersCommand(CLI::App& app);
 
 }  // namespace parallax::app

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   app.fallthrough(false);
   parallax::app::addRenderCommand(app);
   parallax::app::addFlyCommand(app);
+  parallax::app::addFrontiersCommand(app);
   parallax::app::addMakeScenesCommand(app);
   try {
     app.parse(argc, argv);

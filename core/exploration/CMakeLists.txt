@@ -1,2 +1,7 @@
-parallax_add_module(NAME exploration SOURCES frontier_structure.cpp reconstructability.cpp pair_sampler.cpp)
+parallax_add_module(NAME exploration SOURCES
+  exploration_map.cpp
+  frontier_structure.cpp
+  pair_sampler.cpp
+  reconstructability.cpp
+)
 target_link_libraries(parallax_exploration PUBLIC parallax::map)

@@ -33,3 +33,59 @@ sim:
   render:
     threads: 2
     image_noise_std_dn: 1.5
+exploration:
+  map:
+    resolution_m: 0.1
+    max_ray_length_m: 4.5        # FUEL max_ray_length
+    min_depth_m: 0.2
+    prob_hit: 0.65               # FUEL log-odds parameters
+    prob_miss: 0.35
+    clamp_min: 0.12
+    clamp_max: 0.90
+    prob_occupied: 0.80
+    pixel_step: 2                # FUEL skip_pixel
+  esdf:
+    max_distance_m: 2.0
+    unknown_is_occupied: false   # optimistic, as FUEL's optimiser
+  hgrid:
+    cell_size_m: 5.0             # RACER grid_size
+    split_free_volume_m3: 3.0
+    min_unknown_volume_m3: 4.0
+  frontier:
+    min_cluster_cells: 100       # FUEL cluster_min
+    max_extent_xy_m: 2.0         # FUEL cluster_size_xy
+    downsample_m: 0.3
+    scan_margin_m: [1.0, 1.0, 0.5]
+    min_height_m: 0.2
+    covered_fraction: 0.2
+  pairs:
+    mode: combined               # uniform | line | combined (paper: combined)
+    evaluation: heuristic        # heuristic | overlap | none
+    reconstructability:          # the paper's parameters
+      k1: 32
+      k3: 8
+      alpha_min_rad: 0.39269908169872414   # pi / 8
+      alpha_max_rad: 1.0471975511965976    # pi / 3
+      d_max_m: 3.5
+    ring_min_radius_m: 1.0
+    ring_max_radius_m: 2.5
+    ring_count: 4
+    ring_step_deg: 15
+    height_offsets_m: [0.0, 0.4]
+    yaw_offsets_deg: [-15, 0, 15]
+    line_offsets_m: [1.0, 1.5, 2.0, 2.5]
+    line_step_m: 0.3
+    line_extension_m: 2.5
+    min_baseline_m: 0.3
+    max_baseline_m: 2.5
+    clearance_m: 0.45
+    unknown_clearance_m: 0.21
+    min_height_m: 0.5
+    ceiling_margin_m: 0.3
+    max_range_m: 4.5
+    fov_margin_deg: 5
+    min_visible_fraction: 0.25
+    min_visible_cells: 4
+    min_score: 0.02
+    max_candidates: 60
+    pairs_kept: 5

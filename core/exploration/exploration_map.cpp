@@ -1,0 +1,69 @@
+#include "core/exploration/exploration_map.h"
+
+#include <chrono>
+
+namespace parallax::exploration {
+
+void ExplorationMapParams::visit(ParamVisitor& v) {
+  visitGroup(v, "map", map);
+  visitGroup(v, "esdf", esdf);
+  visitGroup(v, "hgrid", hgrid);
+  visitGroup(v, "frontier", frontier);
+  visitGroup(v, "pairs", pairs);
+}
+
+void ExplorationMapParams::validate() const {
+  auto prefixed = [](const char* group, auto&& fn) {
+    try {
+      fn();
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string(group) + "." + e.what());
+    }
+  };
+  prefixed("map", [&] { map.validate(); });
+  prefixed("esdf", [&] { esdf.validate(); });
+  prefixed("hgrid", [&] { hgrid.validate(); });
+  prefixed("frontier", [&] { frontier.validate(); });
+  prefixed("pairs", [&] { pairs.validate(); });
+}
+
+ExplorationMap::ExplorationMap(const Vec3& box_min, const Vec3& box_max, const geometry::CameraIntrinsics& camera,
+                               double gimbal_pitch_down_rad, const ExplorationMapParams& params)
+    : params_(params) {
+  params_.validate();
+  map_ = std::make_unique<map::OccupancyMap>(box_min, box_max, params_.map);
+  esdf_ = std::make_unique<map::Esdf>(*map_, params_.esdf);
+  hgrid_ = std::make_unique<map::HGrid>(*map_, params_.hgrid);
+  sampler_ = std::make_unique<PairSampler>(*map_, *esdf_, camera, gimbal_pitch_down_rad, params_.pairs);
+  frontiers_ = std::make_unique<FrontierStructure>(*map_, *sampler_, params_.frontier);
+}
+
+IntegrationTiming ExplorationMap::integrateDepth(const DepthImage& depth, const Pose& T_W_C,
+                                                 const geometry::CameraIntrinsics& intrinsics) {
+  using Clock = std::chrono::steady_clock;
+  auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+  IntegrationTiming t;
+  const auto t0 = Clock::now();
+  const map::MapChanges changes = map_->insertDepth(depth, T_W_C, intrinsics);
+  const auto t1 = Clock::now();
+  esdf_->update(changes);
+  const auto t2 = Clock::now();
+  hgrid_->update(changes);
+  const auto t3 = Clock::now();
+  t.frontiers = frontiers_->update(changes);
+  std::vector<std::pair<int, Vec3>> means;
+  for (const auto& [id, f] : frontiers_->frontiers()) {
+    if (!f.dormant) means.emplace_back(id, f.mean);
+  }
+  hgrid_->assignFrontiers(means);
+  const auto t4 = Clock::now();
+  t.insert_ms = ms(t0, t1);
+  t.esdf_ms = ms(t1, t2);
+  t.hgrid_ms = ms(t2, t3);
+  t.frontier_ms = ms(t3, t4);
+  t.sample_ms = t.frontiers.sample_ms;
+  t.changed_voxels = changes.changed.size();
+  return t;
+}
+
+}  // namespace parallax::exploration

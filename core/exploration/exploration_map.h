@@ -1,0 +1,66 @@
+#pragma once
+// Everything the planner knows about the world, updated together from depth observations:
+// the occupancy map, its ESDF, the hgrid and the frontier structure with viewpoint pairs.
+// One instance lives in the base node (core/fleet) and serves every drone.
+//
+// Thread contract: thread-compatible.
+
+#include <memory>
+
+#include "core/common/params.h"
+#include "core/exploration/frontier_structure.h"
+#include "core/exploration/pair_sampler.h"
+#include "core/map/esdf.h"
+#include "core/map/hgrid.h"
+#include "core/map/occupancy_map.h"
+
+namespace parallax::exploration {
+
+struct ExplorationMapParams {
+  map::OccupancyMapParams map;
+  map::EsdfParams esdf;
+  map::HGridParams hgrid;
+  FrontierParams frontier;
+  PairSamplerParams pairs;
+
+  void visit(ParamVisitor& v);
+  void validate() const;
+};
+
+/// Wall time of each stage of one integration, for the timing report and benchmarks.
+struct IntegrationTiming {
+  double insert_ms = 0.0;
+  double esdf_ms = 0.0;
+  double hgrid_ms = 0.0;
+  double frontier_ms = 0.0;  // detection + pair sampling and scoring
+  double sample_ms = 0.0;    // of which pair sampling and scoring
+  std::size_t changed_voxels = 0;
+  FrontierUpdateStats frontiers;
+};
+
+class ExplorationMap {
+ public:
+  ExplorationMap(const Vec3& box_min, const Vec3& box_max, const geometry::CameraIntrinsics& camera,
+                 double gimbal_pitch_down_rad, const ExplorationMapParams& params);
+
+  IntegrationTiming integrateDepth(const DepthImage& depth, const Pose& T_W_C,
+                                   const geometry::CameraIntrinsics& intrinsics);
+
+  const map::OccupancyMap& map() const { return *map_; }
+  const map::Esdf& esdf() const { return *esdf_; }
+  const map::HGrid& hgrid() const { return *hgrid_; }
+  const FrontierStructure& frontiers() const { return *frontiers_; }
+  FrontierStructure& frontiers() { return *frontiers_; }
+  const PairSampler& sampler() const { return *sampler_; }
+  const ExplorationMapParams& params() const { return params_; }
+
+ private:
+  ExplorationMapParams params_;
+  std::unique_ptr<map::OccupancyMap> map_;
+  std::unique_ptr<map::Esdf> esdf_;
+  std::unique_ptr<map::HGrid> hgrid_;
+  std::unique_ptr<PairSampler> sampler_;
+  std::unique_ptr<FrontierStructure> frontiers_;
+};
+
+}  // namespace parallax::exploration

@@ -1,0 +1,91 @@
+// Mapping benchmarks on the industrial scene along a fixed flight (the square of
+// `parallax frontiers`): depth insertion, ESDF update (windowed against full recompute), and
+// frontier update with pair sampling and scoring. Inputs are fixed: do not modify or the
+// figures stop being comparable.
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+
+#include "core/exploration/exploration_map.h"
+#include "drivers/sim/renderer.h"
+
+namespace parallax {
+namespace {
+
+struct Flight {
+  sim::Scene scene = sim::loadScene(sim::resolveScenePath("industrial", PARALLAX_BENCH_RESOURCE_DIR));
+  geometry::CameraIntrinsics K = geometry::CameraParams{}.intrinsics();
+  std::vector<Pose> poses;
+  std::vector<DepthImage> depths;
+  Flight() {
+    const sim::EmbreeRenderer renderer(scene, sim::RenderParams{});
+    // 48 views: along the square (1,1)-(4.5,1)-(4.5,4.5)-(1,4.5) at 1 m, looking ahead.
+    const Vec3 corners[] = {{1, 1, 1}, {4.5, 1, 1}, {4.5, 4.5, 1}, {1, 4.5, 1}};
+    for (int side = 0; side < 4; ++side) {
+      const Vec3 a = corners[side], b = corners[(side + 1) % 4];
+      const double yaw = std::atan2((b - a).y(), (b - a).x());
+      for (int k = 0; k < 12; ++k) {
+        poses.push_back(cameraPoseFromBody(a + (b - a) * (k / 12.0), yaw, 0.0));
+        DepthImage d;
+        renderer.render(poses.back(), K, nullptr, &d, 0);
+        depths.push_back(std::move(d));
+      }
+    }
+  }
+};
+
+const Flight& flight() {
+  static const Flight f;
+  return f;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+void BM_MappingPipelinePerImage(benchmark::State& state) {
+  const Flight& f = flight();
+  std::vector<double> insert, esdf, frontier, sample;
+  for (auto _ : state) {
+    exploration::ExplorationMap world(f.scene.box.min, f.scene.box.max, f.K, 0.0, exploration::ExplorationMapParams{});
+    for (std::size_t i = 0; i < f.poses.size(); ++i) {
+      const auto t = world.integrateDepth(f.depths[i], f.poses[i], f.K);
+      insert.push_back(t.insert_ms);
+      esdf.push_back(t.esdf_ms);
+      frontier.push_back(t.frontier_ms);
+      sample.push_back(t.sample_ms);
+    }
+  }
+  state.counters["insert_median_ms"] = median(insert);
+  state.counters["esdf_median_ms"] = median(esdf);
+  state.counters["frontier_median_ms"] = median(frontier);
+  state.counters["of_which_pairs_median_ms"] = median(sample);
+}
+BENCHMARK(BM_MappingPipelinePerImage)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_DepthInsertion(benchmark::State& state) {
+  const Flight& f = flight();
+  map::OccupancyMap m(f.scene.box.min, f.scene.box.max, map::OccupancyMapParams{});
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(m.insertDepth(f.depths[i % f.depths.size()], f.poses[i % f.poses.size()], f.K));
+    ++i;
+  }
+}
+BENCHMARK(BM_DepthInsertion)->Unit(benchmark::kMillisecond);
+
+void BM_EsdfFullRecompute(benchmark::State& state) {
+  const Flight& f = flight();
+  map::OccupancyMap m(f.scene.box.min, f.scene.box.max, map::OccupancyMapParams{});
+  for (std::size_t i = 0; i < f.poses.size(); ++i) m.insertDepth(f.depths[i], f.poses[i], f.K);
+  map::Esdf esdf(m, map::EsdfParams{});
+  for (auto _ : state) esdf.recomputeAll();
+}
+BENCHMARK(BM_EsdfFullRecompute)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace parallax
+
+BENCHMARK_MAIN();
