@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <memory>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -16,6 +18,7 @@
 #include "app/trajectory_io.h"
 #include "core/common/errors.h"
 #include "core/mission/lockstep_executor.h"
+#include "core/mission/threaded_executor.h"
 #include "drivers/sim/sim_world.h"
 
 namespace parallax::app {
@@ -28,6 +31,7 @@ void addFlyCommand(CLI::App& app) {
     double speed_mps = 0.5;
     double max_sim_time_s = 600.0;
     bool save_frames = false;
+    double realtime_speed = 0.0;
     std::string out;
     ConfigOptions config;
   };
@@ -40,6 +44,9 @@ void addFlyCommand(CLI::App& app) {
   cmd->add_option("--speed", opts->speed_mps, "Flight speed (m/s)")->capture_default_str()->check(CLI::Range(0.05, 5.0));
   cmd->add_option("--max-sim-time", opts->max_sim_time_s, "Stop after this much simulated time (s)")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--realtime", opts->realtime_speed,
+                  "Run against the wall clock at this speed (1 = real time) on a worker thread instead of lockstep")
+      ->check(CLI::Range(0.1, 100.0));
   cmd->add_flag("--save-frames", opts->save_frames, "Render the camera frames and write them as PNG");
   cmd->add_option("--out", opts->out, "Output folder")->required();
   opts->config.addTo(*cmd);
@@ -63,6 +70,21 @@ void addFlyCommand(CLI::App& app) {
     const auto wall_start = std::chrono::steady_clock::now();
     const bool tty = isatty(fileno(stdout));
     double next_report = 0.0;
+    std::unique_ptr<WallClock> wall_clock;
+    if (opts->realtime_speed > 0.0) {
+      // The same components against the wall clock: the simulator and the pilot share one worker
+      // thread (they talk through the SimLink, which is thread-compatible, not thread-safe).
+      wall_clock = std::make_unique<WallClock>(opts->realtime_speed);
+      mission::ThreadedExecutor threaded(*wall_clock);
+      threaded.add(world, fromSeconds(1.0 / config.sim.physics_rate_hz), "sim");
+      threaded.add(pilot, fromSeconds(0.1), "sim");
+      threaded.start();
+      while (!pilot.done() && toSeconds(wall_clock->now()) < opts->max_sim_time_s) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+      threaded.stop();
+      clock.advanceTo(wall_clock->now());
+    } else {
     executor.runUntil([&] {
       const double t = toSeconds(clock.now());
       if (t >= next_report) {
@@ -74,6 +96,7 @@ void addFlyCommand(CLI::App& app) {
       }
       return pilot.done();
     }, timeFromSeconds(opts->max_sim_time_s));
+    }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     if (tty) std::printf("\n");
 

@@ -2,6 +2,7 @@
 // Scripted flights for `parallax fly` and `parallax frontiers`: open-loop velocity legs sent at
 // 10 Hz through a VehicleLink, with take-off and landing.
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -41,7 +42,7 @@ class ScriptPilot final : public Component {
   std::vector<Leg> legs_;
   bool rotate_;
   LinkInbox inbox_;
-  Phase phase_ = Phase::kTakeOff;
+  std::atomic<Phase> phase_ = Phase::kTakeOff;  // read by a waiting thread in real-time runs
   bool sent_takeoff_ = false;
   std::size_t leg_ = 0;
   TimePoint leg_start_{};

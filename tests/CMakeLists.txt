@@ -51,4 +51,5 @@ parallax_add_tests(parallax_map_tests
   LIBS parallax::map parallax::sim)
 parallax_add_tests(parallax_exploration_tests
   SOURCES core/exploration/reconstructability_test.cpp core/exploration/frontier_structure_test.cpp
+          core/exploration/global_tour_test.cpp
   LIBS parallax::exploration parallax::sim)

@@ -1,6 +1,7 @@
 parallax_add_module(NAME exploration SOURCES
   exploration_map.cpp
   frontier_structure.cpp
+  global_tour.cpp
   pair_sampler.cpp
   reconstructability.cpp
 )
