@@ -2,6 +2,7 @@ parallax_add_module(NAME exploration SOURCES
   exploration_map.cpp
   frontier_structure.cpp
   global_tour.cpp
+  local_refinement.cpp
   pair_sampler.cpp
   reconstructability.cpp
 )

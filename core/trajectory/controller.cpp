@@ -1,0 +1,66 @@
+#include "core/trajectory/controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace parallax::trajectory {
+
+void ControllerParams::visit(ParamVisitor& v) {
+  v.value("rate_hz", rate_hz);
+  v.value("position_gain", position_gain);
+  v.value("velocity_integral_gain", velocity_integral_gain);
+  v.value("integral_limit_mps", integral_limit_mps);
+  v.value("yaw_gain", yaw_gain);
+  v.value("max_horizontal_speed_mps", max_horizontal_speed_mps);
+  v.value("max_vertical_speed_mps", max_vertical_speed_mps);
+  v.value("max_yaw_rate_radps", max_yaw_rate_radps);
+  v.value("velocity_resolution_mps", velocity_resolution_mps);
+  v.value("yaw_rate_resolution_degps", yaw_rate_resolution_degps);
+}
+
+void ControllerParams::validate() const {
+  checkRange("rate_hz", rate_hz, 10.0, 20.0);
+  checkNonNegative("position_gain", position_gain);
+  checkNonNegative("velocity_integral_gain", velocity_integral_gain);
+  checkNonNegative("integral_limit_mps", integral_limit_mps);
+  checkNonNegative("yaw_gain", yaw_gain);
+  checkPositive("max_horizontal_speed_mps", max_horizontal_speed_mps);
+  checkPositive("max_vertical_speed_mps", max_vertical_speed_mps);
+  checkPositive("max_yaw_rate_radps", max_yaw_rate_radps);
+  checkNonNegative("velocity_resolution_mps", velocity_resolution_mps);
+  checkNonNegative("yaw_rate_resolution_degps", yaw_rate_resolution_degps);
+}
+
+namespace {
+double roundTo(double value, double resolution) {
+  return resolution > 0.0 ? std::round(value / resolution) * resolution : value;
+}
+}  // namespace
+
+TrajectoryController::TrajectoryController(const ControllerParams& params) : params_(params) { params_.validate(); }
+
+void TrajectoryController::reset() { integral_.setZero(); }
+
+VelocityCommand TrajectoryController::update(TimePoint now, const TrackingReference& ref, const Vec3& p_est,
+                                             double yaw_est, const Vec3& v_meas, double dt) {
+  const Vec3 v_des = ref.velocity + params_.position_gain * (ref.position - p_est);
+  // Sent vs executed: the drone's readings lag and under-run commands; integrate the shortfall.
+  integral_ += params_.velocity_integral_gain * (v_des - v_meas) * dt;
+  integral_ = integral_.cwiseMax(-params_.integral_limit_mps).cwiseMin(params_.integral_limit_mps);
+  Vec3 v = v_des + integral_;
+  const double h = v.head<2>().norm();
+  if (h > params_.max_horizontal_speed_mps) v.head<2>() *= params_.max_horizontal_speed_mps / h;
+  v.z() = std::clamp(v.z(), -params_.max_vertical_speed_mps, params_.max_vertical_speed_mps);
+  double rate = ref.yaw_rate_radps + params_.yaw_gain * angleDiff(ref.yaw_rad, yaw_est);
+  rate = std::clamp(rate, -params_.max_yaw_rate_radps, params_.max_yaw_rate_radps);
+
+  VelocityCommand cmd;
+  cmd.stamp = now;
+  for (int i = 0; i < 3; ++i) cmd.velocity_W_mps[i] = roundTo(v[i], params_.velocity_resolution_mps);
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  cmd.yaw_rate_radps = roundTo(rate / kDeg, params_.yaw_rate_resolution_degps) * kDeg;
+  return cmd;
+}
+
+}  // namespace parallax::trajectory

@@ -1,0 +1,161 @@
+#include "core/trajectory/yaw_aware_astar.h"
+
+#include <cmath>
+#include <numbers>
+#include <queue>
+#include <unordered_map>
+
+namespace parallax::trajectory {
+
+void YawAwareAStarParams::visit(ParamVisitor& v) {
+  v.value("resolution_m", resolution_m);
+  v.value("yaw_bins", yaw_bins);
+  v.value("half_fov_rad", half_fov_rad);
+  v.value("fov_margin_rad", fov_margin_rad);
+  v.value("clearance_m", clearance_m);
+  v.value("yaw_weight_m_per_rad", yaw_weight_m_per_rad);
+  v.value("goal_yaw_tolerance_rad", goal_yaw_tolerance_rad);
+  v.value("max_expansions", max_expansions);
+  v.value("max_climb_ratio", max_climb_ratio);
+}
+
+void YawAwareAStarParams::validate() const {
+  checkRange("resolution_m", resolution_m, 0.02, 2.0);
+  checkRange("yaw_bins", yaw_bins, 4, 360);
+  checkRange("half_fov_rad", half_fov_rad, 0.05, std::numbers::pi);
+  checkRange("fov_margin_rad", fov_margin_rad, 0.0, half_fov_rad);
+  checkNonNegative("clearance_m", clearance_m);
+  checkNonNegative("yaw_weight_m_per_rad", yaw_weight_m_per_rad);
+  checkPositive("goal_yaw_tolerance_rad", goal_yaw_tolerance_rad);
+  checkRange("max_expansions", max_expansions, 1, 100000000);
+  checkNonNegative("max_climb_ratio", max_climb_ratio);
+}
+
+YawAwareAStar::YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf, const YawAwareAStarParams& params)
+    : map_(map), esdf_(esdf), params_(params) {
+  params_.validate();
+}
+
+bool YawAwareAStar::traversable(const Vec3& p) const {
+  return map_.grid().containsPoint(p) && map_.stateAt(p) == map::VoxelState::kFree &&
+         esdf_.distance(p) >= params_.clearance_m;
+}
+
+bool YawAwareAStar::segmentFree(const Vec3& a, const Vec3& b) const {
+  const double step = 0.5 * map_.grid().resolution();
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
+  for (int i = 1; i <= n; ++i) {
+    if (!traversable(a + (b - a) * (double(i) / n))) return false;
+  }
+  return true;
+}
+
+namespace {
+struct Node {
+  int x, y, z, yaw;
+  bool operator==(const Node&) const = default;
+};
+struct NodeHash {
+  std::size_t operator()(const Node& n) const {
+    return (std::size_t(n.x) * 73856093u) ^ (std::size_t(n.y) * 19349663u) ^ (std::size_t(n.z) * 83492791u) ^
+           (std::size_t(n.yaw) * 2654435761u);
+  }
+};
+}  // namespace
+
+YawPath YawAwareAStar::search(const PoseWaypoint& start, const PoseWaypoint& goal) const {
+  YawPath out;
+  if (!traversable(start.position)) {
+    out.status = SearchStatus::kStartInCollision;
+    return out;
+  }
+  if (!traversable(goal.position)) {
+    out.status = SearchStatus::kGoalInCollision;
+    return out;
+  }
+  const double res = params_.resolution_m;
+  const double bin = 2.0 * std::numbers::pi / params_.yaw_bins;
+  const Vec3 origin = start.position;  // lattice anchored at the start
+  auto yawBin = [&](double yaw) {
+    return ((static_cast<int>(std::lround(wrapAngle(yaw) / bin)) % params_.yaw_bins) + params_.yaw_bins) % params_.yaw_bins;
+  };
+  // Explicit Vec3: returning the Eigen expression would dangle on the temporary.
+  auto position = [&](const Node& n) -> Vec3 { return origin + Vec3(n.x, n.y, n.z) * res; };
+  auto yawOf = [&](int b) { return wrapAngle(b * bin); };
+  const Vec3 goal_rel = (goal.position - origin) / res;
+  const Node goal_node{int(std::lround(goal_rel.x())), int(std::lround(goal_rel.y())), int(std::lround(goal_rel.z())),
+                       yawBin(goal.yaw_rad)};
+  const double fov = params_.half_fov_rad - params_.fov_margin_rad;
+
+  struct Entry {
+    double f;
+    double g;
+    Node node;
+    bool operator>(const Entry& o) const { return f > o.f; }
+  };
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
+  std::unordered_map<Node, double, NodeHash> best_g;
+  std::unordered_map<Node, Node, NodeHash> parent;
+  const Node s{0, 0, 0, yawBin(start.yaw_rad)};
+  auto heuristic = [&](const Node& n) {
+    const double dist = (position(n) - position(goal_node)).norm();
+    const double dyaw = std::max(0.0, std::abs(angleDiff(yawOf(n.yaw), goal.yaw_rad)) - params_.goal_yaw_tolerance_rad);
+    return dist + params_.yaw_weight_m_per_rad * dyaw;
+  };
+  open.push({heuristic(s), 0.0, s});
+  best_g[s] = 0.0;
+  while (!open.empty()) {
+    const Entry e = open.top();
+    open.pop();
+    if (e.g > best_g[e.node] + 1e-12) continue;  // stale entry
+    const Node& n = e.node;
+    if (++out.expansions > params_.max_expansions) {
+      out.status = SearchStatus::kExpansionLimit;
+      return out;
+    }
+    const bool at_goal = n.x == goal_node.x && n.y == goal_node.y && n.z == goal_node.z &&
+                         std::abs(angleDiff(yawOf(n.yaw), goal.yaw_rad)) <= params_.goal_yaw_tolerance_rad + 0.5 * bin;
+    if (at_goal) {
+      std::vector<Node> chain{n};
+      while (!(chain.back() == s)) chain.push_back(parent.at(chain.back()));
+      for (auto it = chain.rbegin(); it != chain.rend(); ++it) out.waypoints.push_back({position(*it), yawOf(it->yaw)});
+      out.waypoints.front() = start;
+      out.waypoints.back() = {goal.position, out.waypoints.back().yaw_rad};
+      for (std::size_t i = 1; i < out.waypoints.size(); ++i) {
+        out.length_m += (out.waypoints[i].position - out.waypoints[i - 1].position).norm();
+      }
+      out.status = SearchStatus::kFound;
+      return out;
+    }
+    const Vec3 p = position(n);
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0) continue;  // constraint 1: no rotation on the spot, no pure climbs
+          const double horizontal = std::hypot(double(dx), double(dy));
+          if (std::abs(dz) > params_.max_climb_ratio * horizontal) continue;
+          const double heading = std::atan2(double(dy), double(dx));
+          for (int dyaw = -1; dyaw <= 1; ++dyaw) {
+            const int yb = (n.yaw + dyaw + params_.yaw_bins) % params_.yaw_bins;
+            // Constraint 2: the step's velocity direction inside the FoV at both ends.
+            if (std::abs(angleDiff(heading, yawOf(n.yaw))) > fov || std::abs(angleDiff(heading, yawOf(yb))) > fov) continue;
+            const Node m{n.x + dx, n.y + dy, n.z + dz, yb};
+            const Vec3 q = position(m);
+            const double step = (q - p).norm();
+            const double g = e.g + step + params_.yaw_weight_m_per_rad * std::abs(dyaw) * bin;
+            const auto it = best_g.find(m);
+            if (it != best_g.end() && it->second <= g) continue;
+            if (!segmentFree(p, q)) continue;
+            best_g[m] = g;
+            parent[m] = n;
+            open.push({g + heuristic(m), g, m});
+          }
+        }
+      }
+    }
+  }
+  out.status = SearchStatus::kNoPath;
+  return out;
+}
+
+}  // namespace parallax::trajectory
