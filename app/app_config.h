@@ -17,16 +17,8 @@ struct AppConfig {
     visitGroup(v, "exploration", exploration);
   }
   void validate() const {
-    try {
-      sim.validate();
-    } catch (const ConfigError& e) {
-      throw ConfigError(std::string("sim.") + e.what());
-    }
-    try {
-      exploration.validate();
-    } catch (const ConfigError& e) {
-      throw ConfigError(std::string("exploration.") + e.what());
-    }
+    validateGroup("sim", sim);
+    validateGroup("exploration", exploration);
   }
 };
 

@@ -25,10 +25,7 @@ namespace parallax::app {
 
 void addFlyCommand(CLI::App& app) {
   struct Options {
-    std::string scene = "industrial";
-    std::string path = "square";
-    double side_m = 2.5;
-    double speed_mps = 0.5;
+    FlightOptions flight;
     double max_sim_time_s = 600.0;
     bool save_frames = false;
     double realtime_speed = 0.0;
@@ -37,11 +34,7 @@ void addFlyCommand(CLI::App& app) {
   };
   auto opts = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("fly", "Fly a scripted path in the simulator (lockstep)");
-  cmd->add_option("--scene", opts->scene, "Built-in scene name or scene YAML path")->capture_default_str();
-  cmd->add_option("--path", opts->path, "square, line or circle")->capture_default_str();
-  cmd->add_option("--side", opts->side_m, "Side of the square / length of the line / diameter (m)")
-      ->capture_default_str()->check(CLI::Range(0.1, 100.0));
-  cmd->add_option("--speed", opts->speed_mps, "Flight speed (m/s)")->capture_default_str()->check(CLI::Range(0.05, 5.0));
+  opts->flight.addTo(*cmd);
   cmd->add_option("--max-sim-time", opts->max_sim_time_s, "Stop after this much simulated time (s)")
       ->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--realtime", opts->realtime_speed,
@@ -53,14 +46,14 @@ void addFlyCommand(CLI::App& app) {
   cmd->callback([opts] {
     AppConfig config = readParams<AppConfig>(opts->config.load());
     config.sim.sensors.stream_images = opts->save_frames;
-    const auto legs = scriptedPath(opts->path, opts->side_m, opts->speed_mps);
-    sim::Scene scene = sim::loadScene(sim::resolveScenePath(opts->scene, resourceDir()));
+    const auto legs = scriptedPath(opts->flight.path, opts->flight.side_m, opts->flight.speed_mps);
+    sim::Scene scene = sim::loadScene(sim::resolveScenePath(opts->flight.scene, resourceDir()));
     const std::filesystem::path out(opts->out);
     makeOutputDir(out);
 
     sim::SimWorld world(std::move(scene), config.sim, 1);
     sim::SimLink link(world, 0);
-    ScriptPilot pilot(link, legs, opts->path == "circle");
+    ScriptPilot pilot(link, legs, opts->flight.path == "circle");
     pilot.setStartYaw(world.droneState(0).yaw_rad);
     SimClock clock;
     mission::LockstepExecutor executor(clock, fromSeconds(1.0 / config.sim.physics_rate_hz));
@@ -113,7 +106,7 @@ void addFlyCommand(CLI::App& app) {
     const double sim_s = toSeconds(clock.now());
     std::printf("flew '%s' in %s: %.1f s simulated in %.2f s wall (x%.0f), %zu telemetry samples, "
                 "%d collision(s) -> %s\n",
-                opts->path.c_str(), world.scene().name.c_str(), sim_s, wall, sim_s / std::max(wall, 1e-9),
+                opts->flight.path.c_str(), world.scene().name.c_str(), sim_s, wall, sim_s / std::max(wall, 1e-9),
                 pilot.telemetry.size(), pilot.collisions, out.string().c_str());
     if (!pilot.done()) throw InputError("flight did not finish within --max-sim-time");
     if (pilot.collisions > 0) throw InputError("the drone collided with the scene");

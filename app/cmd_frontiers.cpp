@@ -44,28 +44,23 @@ double median(std::vector<double> v) {
 
 void addFrontiersCommand(CLI::App& app) {
   struct Options {
-    std::string scene = "industrial";
-    std::string path = "square";
-    double side_m = 3.5;
-    double speed_mps = 0.5;
+    FlightOptions flight;
     double rate_hz = 5.0;
     std::string out;
     ConfigOptions config;
   };
   auto opts = std::make_shared<Options>();
+  opts->flight.side_m = 3.5;  // a square that stays clear of the industrial crates
   CLI::App* cmd = app.add_subcommand("frontiers", "Map a scripted flight with rendered depth and write the frontiers and pairs");
-  cmd->add_option("--scene", opts->scene, "Built-in scene name or scene YAML path")->capture_default_str();
-  cmd->add_option("--path", opts->path, "square, line or circle")->capture_default_str();
-  cmd->add_option("--side", opts->side_m, "Size of the path (m)")->capture_default_str()->check(CLI::Range(0.1, 100.0));
-  cmd->add_option("--speed", opts->speed_mps, "Flight speed (m/s)")->capture_default_str()->check(CLI::Range(0.05, 5.0));
+  opts->flight.addTo(*cmd);
   cmd->add_option("--depth-rate", opts->rate_hz, "Depth images integrated per second")->capture_default_str()->check(CLI::Range(0.5, 30.0));
   cmd->add_option("--out", opts->out, "Output folder")->required();
   opts->config.addTo(*cmd);
   cmd->callback([opts] {
     AppConfig config = readParams<AppConfig>(opts->config.load());
     config.sim.sensors.stream_images = false;
-    const auto legs = scriptedPath(opts->path, opts->side_m, opts->speed_mps);
-    sim::Scene scene = sim::loadScene(sim::resolveScenePath(opts->scene, resourceDir()));
+    const auto legs = scriptedPath(opts->flight.path, opts->flight.side_m, opts->flight.speed_mps);
+    sim::Scene scene = sim::loadScene(sim::resolveScenePath(opts->flight.scene, resourceDir()));
     const std::filesystem::path out(opts->out);
     makeOutputDir(out);
     const Vec3 box_min = scene.box.min, box_max = scene.box.max;
@@ -73,7 +68,7 @@ void addFrontiersCommand(CLI::App& app) {
     exploration::ExplorationMap map(box_min, box_max, world.cameraIntrinsics(), world.gimbalPitchDownRad(),
                                     config.exploration);
     sim::SimLink link(world, 0);
-    ScriptPilot pilot(link, legs, opts->path == "circle");
+    ScriptPilot pilot(link, legs, opts->flight.path == "circle");
     pilot.setStartYaw(world.droneState(0).yaw_rad);
     OracleMapping mapping(world, map);
     SimClock clock;

@@ -8,6 +8,15 @@
 
 namespace parallax::app {
 
+void FlightOptions::addTo(CLI::App& cmd) {
+  cmd.add_option("--scene", scene, "Built-in scene name or scene YAML path")->capture_default_str();
+  cmd.add_option("--path", path, "square, line or circle")->capture_default_str();
+  cmd.add_option("--side", side_m, "Side of the square / length of the line / diameter of the circle (m)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 100.0));
+  cmd.add_option("--speed", speed_mps, "Flight speed (m/s)")->capture_default_str()->check(CLI::Range(0.05, 5.0));
+}
+
 std::vector<Leg> scriptedPath(const std::string& name, double side_m, double speed_mps) {
   const double turn_rate = 0.5;  // rad/s, rotate in place at the corners
   const double turn_s = (std::numbers::pi / 2) / turn_rate;

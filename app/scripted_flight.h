@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <CLI/CLI.hpp>
+
 #include "core/common/component.h"
 #include "core/common/vehicle_link.h"
 
@@ -16,6 +18,15 @@ struct Leg {
   Vec3 velocity;
   double yaw_rate;
   double duration_s;
+};
+
+/// The --scene/--path/--side/--speed options shared by the scripted-flight commands.
+struct FlightOptions {
+  std::string scene = "industrial";
+  std::string path = "square";
+  double side_m = 2.5;
+  double speed_mps = 0.5;
+  void addTo(CLI::App& cmd);
 };
 
 /// Legs of a named path (square, line, circle) of the given size; throws InputError.

@@ -106,4 +106,14 @@ void checkRange(std::string_view key, double value, double min, double max);
 void checkSize(std::string_view key, std::size_t size, std::size_t expected);
 void checkThat(bool condition, std::string_view key, std::string_view reason);
 
+/// Validates a nested group, prefixing its errors with the group's key ("drone.max_...").
+template <ParamStruct T>
+void validateGroup(std::string_view key, const T& group) {
+  try {
+    group.validate();
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string(key) + "." + e.what());
+  }
+}
+
 }  // namespace parallax

@@ -13,18 +13,11 @@ void ExplorationMapParams::visit(ParamVisitor& v) {
 }
 
 void ExplorationMapParams::validate() const {
-  auto prefixed = [](const char* group, auto&& fn) {
-    try {
-      fn();
-    } catch (const ConfigError& e) {
-      throw ConfigError(std::string(group) + "." + e.what());
-    }
-  };
-  prefixed("map", [&] { map.validate(); });
-  prefixed("esdf", [&] { esdf.validate(); });
-  prefixed("hgrid", [&] { hgrid.validate(); });
-  prefixed("frontier", [&] { frontier.validate(); });
-  prefixed("pairs", [&] { pairs.validate(); });
+  validateGroup("map", map);
+  validateGroup("esdf", esdf);
+  validateGroup("hgrid", hgrid);
+  validateGroup("frontier", frontier);
+  validateGroup("pairs", pairs);
 }
 
 ExplorationMap::ExplorationMap(const Vec3& box_min, const Vec3& box_max, const geometry::CameraIntrinsics& camera,

@@ -40,7 +40,7 @@ void PairSamplerParams::visit(ParamVisitor& v) {
 }
 
 void PairSamplerParams::validate() const {
-  reconstructability.validate();
+  validateGroup("reconstructability", reconstructability);
   checkPositive("ring_min_radius_m", ring_min_radius_m);
   checkRange("ring_max_radius_m", ring_max_radius_m, ring_min_radius_m, 20.0);
   checkRange("ring_count", ring_count, 1, 20);

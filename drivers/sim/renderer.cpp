@@ -57,6 +57,25 @@ Eigen::Vector3f closestPointOnTriangle(const Eigen::Vector3f& p, const Eigen::Ve
   return a + ab * (vb * denom) + ac * (vc * denom);
 }
 
+// A ray from origin along dir (not necessarily unit: tfar is in units of |dir|), no hit yet.
+RTCRayHit makeRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, float tfar) {
+  RTCRayHit rh;
+  rh.ray.org_x = origin.x();
+  rh.ray.org_y = origin.y();
+  rh.ray.org_z = origin.z();
+  rh.ray.dir_x = dir.x();
+  rh.ray.dir_y = dir.y();
+  rh.ray.dir_z = dir.z();
+  rh.ray.tnear = 0.0f;
+  rh.ray.tfar = tfar;
+  rh.ray.mask = 0xFFFFFFFFu;
+  rh.ray.flags = 0;
+  rh.ray.time = 0.0f;
+  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rh;
+}
+
 }  // namespace
 
 struct EmbreeRenderer::Impl {
@@ -152,20 +171,7 @@ void EmbreeRenderer::render(const Pose& T_W_C, const geometry::CameraIntrinsics&
         // Direction with optical z = 1, so the hit distance tfar is the z-depth.
         const Eigen::Vector3f d_C(float((x - K.cx) / K.fx), float((y - K.cy) / K.fy), 1.0f);
         const Eigen::Vector3f d_W = R * d_C;
-        RTCRayHit rh;
-        rh.ray.org_x = origin.x();
-        rh.ray.org_y = origin.y();
-        rh.ray.org_z = origin.z();
-        rh.ray.dir_x = d_W.x();
-        rh.ray.dir_y = d_W.y();
-        rh.ray.dir_z = d_W.z();
-        rh.ray.tnear = 0.0f;
-        rh.ray.tfar = std::numeric_limits<float>::infinity();
-        rh.ray.mask = 0xFFFFFFFFu;
-        rh.ray.flags = 0;
-        rh.ray.time = 0.0f;
-        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        RTCRayHit rh = makeRay(origin, d_W, std::numeric_limits<float>::infinity());
         rtcIntersect1(impl_->scene, &context, &rh);
         const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
         if (depth && hit) depth->at(x, y) = rh.ray.tfar;
@@ -222,20 +228,7 @@ bool EmbreeRenderer::insideGeometry(const Vec3& p) const {
   for (int axis = 0; axis < 6; ++axis) {
     Vec3 dir = Vec3::Zero();
     dir[axis / 2] = axis % 2 ? -1.0 : 1.0;
-    RTCRayHit rh;
-    rh.ray.org_x = float(p.x());
-    rh.ray.org_y = float(p.y());
-    rh.ray.org_z = float(p.z());
-    rh.ray.dir_x = float(dir.x());
-    rh.ray.dir_y = float(dir.y());
-    rh.ray.dir_z = float(dir.z());
-    rh.ray.tnear = 0.0f;
-    rh.ray.tfar = std::numeric_limits<float>::infinity();
-    rh.ray.mask = 0xFFFFFFFFu;
-    rh.ray.flags = 0;
-    rh.ray.time = 0.0f;
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    RTCRayHit rh = makeRay(p.cast<float>(), dir.cast<float>(), std::numeric_limits<float>::infinity());
     rtcIntersect1(impl_->scene, &context, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
     // Right-handed normal of the triangle as stored (outward for our closed meshes).
@@ -251,20 +244,7 @@ std::optional<double> EmbreeRenderer::castRay(const Vec3& origin, const Vec3& di
                                               double max_range) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh;
-  rh.ray.org_x = float(origin.x());
-  rh.ray.org_y = float(origin.y());
-  rh.ray.org_z = float(origin.z());
-  rh.ray.dir_x = float(direction.x());
-  rh.ray.dir_y = float(direction.y());
-  rh.ray.dir_z = float(direction.z());
-  rh.ray.tnear = 0.0f;
-  rh.ray.tfar = float(max_range);
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.ray.flags = 0;
-  rh.ray.time = 0.0f;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = makeRay(origin.cast<float>(), direction.cast<float>(), float(max_range));
   rtcIntersect1(impl_->scene, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   return double(rh.ray.tfar);

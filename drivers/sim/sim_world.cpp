@@ -23,17 +23,10 @@ void SimParams::visit(ParamVisitor& v) {
 void SimParams::validate() const {
   checkRange("physics_rate_hz", physics_rate_hz, 50.0, 2000.0);
   checkRange("groundtruth_rate_hz", groundtruth_rate_hz, 1.0, physics_rate_hz);
-  auto prefixed = [](const char* group, auto&& fn) {
-    try {
-      fn();
-    } catch (const ConfigError& e) {
-      throw ConfigError(std::string(group) + "." + e.what());
-    }
-  };
-  prefixed("drone", [&] { drone.validate(); });
-  prefixed("sensors", [&] { sensors.validate(); });
-  prefixed("camera", [&] { camera.validate(); });
-  prefixed("render", [&] { render.validate(); });
+  validateGroup("drone", drone);
+  validateGroup("sensors", sensors);
+  validateGroup("camera", camera);
+  validateGroup("render", render);
 }
 
 SimWorld::SimWorld(Scene scene, const SimParams& params, int num_drones)
