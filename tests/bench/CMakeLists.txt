@@ -6,7 +6,7 @@ target_include_directories(parallax_sim_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(parallax_sim_bench PRIVATE PARALLAX_BENCH_RESOURCE_DIR="${PARALLAX_SOURCE_RESOURCE_DIR}")
 
 add_executable(parallax_map_bench map_bench.cpp)
-target_link_libraries(parallax_map_bench PRIVATE parallax::exploration parallax::sim benchmark::benchmark parallax::warnings)
+target_link_libraries(parallax_map_bench PRIVATE parallax::exploration parallax::trajectory parallax::sim benchmark::benchmark parallax::warnings)
 target_include_directories(parallax_map_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(parallax_map_bench PRIVATE PARALLAX_BENCH_RESOURCE_DIR="${PARALLAX_SOURCE_RESOURCE_DIR}")
 

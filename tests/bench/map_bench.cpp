@@ -8,6 +8,7 @@
 #include <algorithm>
 
 #include "core/exploration/exploration_map.h"
+#include "core/trajectory/yaw_aware_astar.h"
 #include "drivers/sim/renderer.h"
 
 namespace parallax {
@@ -84,6 +85,25 @@ void BM_EsdfFullRecompute(benchmark::State& state) {
   for (auto _ : state) esdf.recomputeAll();
 }
 BENCHMARK(BM_EsdfFullRecompute)->Unit(benchmark::kMillisecond);
+
+// Yaw-aware A* across the mapped square: from the start corner, facing +x, to the opposite
+// corner facing +y (a 90 deg turn that must be flown, not spun).
+void BM_YawAwareAStar(benchmark::State& state) {
+  const Flight& f = flight();
+  map::OccupancyMap m(f.scene.box.min, f.scene.box.max, map::OccupancyMapParams{});
+  for (std::size_t i = 0; i < f.poses.size(); ++i) m.insertDepth(f.depths[i], f.poses[i], f.K);
+  const map::Esdf esdf(m, map::EsdfParams{});
+  const trajectory::YawAwareAStar astar(m, esdf, trajectory::YawAwareAStarParams{});
+  trajectory::YawPath path;
+  for (auto _ : state) {
+    path = astar.search({Vec3(1.5, 1.2, 1.0), 0.0}, {Vec3(4.3, 4.0, 1.0), 1.5708});
+    benchmark::DoNotOptimize(path.waypoints.data());
+  }
+  state.counters["found"] = path.status == trajectory::SearchStatus::kFound;
+  state.counters["expansions"] = path.expansions;
+  state.counters["length_m"] = path.length_m;
+}
+BENCHMARK(BM_YawAwareAStar)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace parallax
