@@ -62,10 +62,6 @@ void OccupancyMapParams::validate() const {
   checkRange("pixel_step", pixel_step, 1, 32);
 }
 
-VoxelBox MapChanges::changedBox() const {
-  return touched;  // every state change lies inside the touched box
-}
-
 void MapChanges::merge(const MapChanges& other) {
   changed.insert(changed.end(), other.changed.begin(), other.changed.end());
   touched.extend(other.touched);

@@ -51,7 +51,6 @@ struct MapChanges {
   };
   std::vector<Change> changed;
   VoxelBox touched;
-  VoxelBox changedBox() const;
   void merge(const MapChanges& other);
   void clear();
 };
