@@ -223,21 +223,30 @@ double EmbreeRenderer::distanceToSurface(const Vec3& p, double max_distance) con
 }
 
 bool EmbreeRenderer::insideGeometry(const Vec3& p) const {
+  // Votes over 14 directions (axes and diagonals): coplanar surfaces, such as a crate's bottom
+  // on the ground, can make a single ray report the wrong face.
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  for (int axis = 0; axis < 6; ++axis) {
-    Vec3 dir = Vec3::Zero();
-    dir[axis / 2] = axis % 2 ? -1.0 : 1.0;
-    RTCRayHit rh = makeRay(p.cast<float>(), dir.cast<float>(), std::numeric_limits<float>::infinity());
-    rtcIntersect1(impl_->scene, &context, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-    // Right-handed normal of the triangle as stored (outward for our closed meshes).
-    const TriangleMesh& m = impl_->meshes[rh.hit.geomID];
-    const Eigen::Vector3i& t = m.triangles[rh.hit.primID];
-    const Eigen::Vector3f n = (m.vertices[t.y()] - m.vertices[t.x()]).cross(m.vertices[t.z()] - m.vertices[t.x()]);
-    if (n.cast<double>().dot(dir) <= 0.0) return false;  // hit a front face: p is outside
+  int back_faces = 0, rays = 0;
+  for (int dx = -1; dx <= 1; ++dx) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int nonzero = (dx != 0) + (dy != 0) + (dz != 0);
+        if (nonzero != 1 && nonzero != 3) continue;
+        const Vec3 dir = Vec3(dx, dy, dz).normalized();
+        ++rays;
+        RTCRayHit rh = makeRay(p.cast<float>(), dir.cast<float>(), std::numeric_limits<float>::infinity());
+        rtcIntersect1(impl_->scene, &context, &rh);
+        if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;  // escapes: votes outside
+        // Right-handed normal of the triangle as stored (outward for our closed meshes).
+        const TriangleMesh& m = impl_->meshes[rh.hit.geomID];
+        const Eigen::Vector3i& t = m.triangles[rh.hit.primID];
+        const Eigen::Vector3f n = (m.vertices[t.y()] - m.vertices[t.x()]).cross(m.vertices[t.z()] - m.vertices[t.x()]);
+        if (n.cast<double>().dot(dir) > 0.0) ++back_faces;
+      }
+    }
   }
-  return true;
+  return back_faces * 4 > rays * 3;  // more than three quarters see the inside of a surface
 }
 
 std::optional<double> EmbreeRenderer::castRay(const Vec3& origin, const Vec3& direction,

@@ -43,8 +43,8 @@ class EmbreeRenderer {
   /// Distance from p to the nearest surface, or `max_distance` if none is closer.
   double distanceToSurface(const Vec3& p, double max_distance) const;
 
-  /// True when p is enclosed by closed, outward-facing geometry: rays along all six axes hit
-  /// the back of a surface. Used to reject start poses inside obstacles.
+  /// True when p is enclosed by closed, outward-facing geometry: most of 14 rays (axes and
+  /// diagonals) hit the back of a surface. Used to reject start poses inside obstacles.
   bool insideGeometry(const Vec3& p) const;
 
   /// Distance along a unit direction to the first surface, if any within max_range.

@@ -145,6 +145,13 @@ TEST(SimWorldTest, TooManyDronesOrAStartInsideAnObstacleIsAnError) {
   EXPECT_THROW(SimWorld(test::wallScene(5.0), airborne(), 4), ConfigError);
   Scene blocked = test::boxScene(Vec3(-1, -1, 0), Vec3(1, 1, 2));  // covers the first start
   EXPECT_THROW(SimWorld(blocked, airborne(), 1), ConfigError);
+  // The same with the drone starting landed, and a box standing on the ground (coplanar faces).
+  SimParams landed = airborne();
+  landed.start_airborne = false;
+  EXPECT_THROW(SimWorld(blocked, landed, 1), ConfigError);
+  Scene industrial = loadScene(resolveScenePath("industrial", PARALLAX_TEST_RESOURCE_DIR));
+  industrial.starts[0].position = Vec3(6.0, 12.5, 0.9);  // inside the shipping container
+  EXPECT_THROW(SimWorld(industrial, landed, 1), ConfigError);
 }
 
 TEST(SimWorldTest, GroundTruthIsSampledAtItsRate) {
