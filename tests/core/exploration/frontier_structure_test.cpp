@@ -3,6 +3,7 @@
 #include <numbers>
 #include <set>
 
+#include "core/exploration/exploration_map.h"
 #include "core/exploration/frontier_structure.h"
 #include "drivers/sim/renderer.h"
 #include "tests/support/test_scenes.h"
@@ -185,6 +186,35 @@ TEST(PairSamplerTest, NoneModeGivesSingleViewpoints) {
       EXPECT_EQ(p.first.position, p.second.position);
     }
   }
+}
+
+}  // namespace
+}  // namespace parallax::exploration
+
+namespace parallax::exploration {
+namespace {
+
+TEST(FrontierStructureTest, TheInsideOfTheIndustrialPipeIsDormant) {
+  const sim::Scene scene = sim::loadScene(sim::resolveScenePath("industrial", PARALLAX_TEST_RESOURCE_DIR));
+  const sim::EmbreeRenderer renderer(scene, sim::RenderParams{});
+  const auto K = geometry::CameraParams{}.intrinsics();
+  ExplorationMap world(scene.box.min, scene.box.max, K, 0.0, ExplorationMapParams{});
+  // Views past the pipe's open end at x = 8.5, looking into it and along it.
+  for (double x : {7.0, 7.3, 7.6, 7.9}) {
+    const Pose T = cameraPoseFromBody(Vec3(x, 11.0, 0.65), 0.55, 0.0);
+    DepthImage depth;
+    renderer.render(T, K, nullptr, &depth, 0);
+    world.integrateDepth(depth, T, K);
+  }
+  int inside = 0;
+  for (const auto& [id, f] : world.frontiers().frontiers()) {
+    const bool in_pipe = f.mean.x() > 8.5 && f.mean.x() < 14.0 && std::hypot(f.mean.y() - 12.5, f.mean.z() - 0.65) < 0.5;
+    if (!in_pipe) continue;
+    ++inside;
+    EXPECT_TRUE(f.dormant) << "frontier " << id << " inside the pipe must not be planned for";
+  }
+  EXPECT_GT(inside, 0) << "the views must reveal part of the pipe's inside";
+  EXPECT_FALSE(world.frontiers().active().empty());
 }
 
 }  // namespace
