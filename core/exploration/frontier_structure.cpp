@@ -250,10 +250,14 @@ void FrontierStructure::addFrontier(Frontier f, FrontierUpdateStats& stats) {
 }
 
 FrontierUpdateStats FrontierStructure::update(const map::MapChanges& changes) {
-  FrontierUpdateStats stats;
-  const auto t0 = std::chrono::steady_clock::now();
   VoxelBox changed;
   for (const auto& c : changes.changed) changed.extend(map_.grid().fromAddress(c.address));
+  return refresh(changed);
+}
+
+FrontierUpdateStats FrontierStructure::refresh(const VoxelBox& changed) {
+  FrontierUpdateStats stats;
+  const auto t0 = std::chrono::steady_clock::now();
   if (!changed.empty()) {
     removeInvalid(changed, stats);
     const double r = map_.grid().resolution();
@@ -267,10 +271,7 @@ FrontierUpdateStats FrontierStructure::update(const map::MapChanges& changes) {
         addFrontier(std::move(f), stats);
         continue;
       }
-      for (Frontier& part : split(std::move(f))) {
-        if (part.downsampled.empty()) computeStatistics(part);
-        addFrontier(std::move(part), stats);
-      }
+      for (Frontier& part : split(std::move(f))) addFrontier(std::move(part), stats);
     }
     stats.detect_ms = detect_ms;
   }
@@ -281,10 +282,10 @@ FrontierUpdateStats FrontierStructure::update(const map::MapChanges& changes) {
 FrontierUpdateStats FrontierStructure::rebuild() {
   frontiers_.clear();
   std::fill(owner_.begin(), owner_.end(), -1);
-  map::MapChanges all;
-  all.changed.push_back({0, VoxelState::kUnknown, map_.stateAtAddress(0)});
-  all.changed.push_back({map_.grid().size() - 1, VoxelState::kUnknown, map_.stateAtAddress(map_.grid().size() - 1)});
-  return update(all);
+  VoxelBox all;
+  all.extend(VoxelIndex::Zero());
+  all.extend(map_.grid().dims() - VoxelIndex::Ones());
+  return refresh(all);
 }
 
 }  // namespace parallax::exploration

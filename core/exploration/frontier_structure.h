@@ -78,6 +78,8 @@ class FrontierStructure {
   void makeDormant(int id);
 
  private:
+  /// Removes invalidated frontiers overlapping `changed` and detects new ones around it.
+  FrontierUpdateStats refresh(const map::VoxelBox& changed);
   void removeInvalid(const map::VoxelBox& box, FrontierUpdateStats& stats);
   void detectIn(const map::VoxelBox& scan, std::vector<Frontier>& out);
   std::vector<Frontier> split(Frontier f) const;

@@ -248,6 +248,7 @@ TourResult solveOpenTourHeuristic(const Eigen::MatrixXd& cost, const TourSolverP
   // Iterated local search: a double-bridge kick of the best tour, then local search again.
   std::mt19937_64 rng(params.seed);
   std::vector<int> current = best;
+  double current_cost = best_cost;
   for (int it = 0; it < params.max_iterations && n >= 5; ++it) {
     const double elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (elapsed_ms > params.time_budget_ms) break;
@@ -264,7 +265,13 @@ TourResult solveOpenTourHeuristic(const Eigen::MatrixXd& cost, const TourSolverP
       best_cost = c;
       best = kicked;
     }
-    current = c <= openTourCost(cost, current) ? kicked : best;
+    if (c <= current_cost) {
+      current = std::move(kicked);
+      current_cost = c;
+    } else {
+      current = best;
+      current_cost = best_cost;
+    }
   }
   return {best, best_cost, false};
 }

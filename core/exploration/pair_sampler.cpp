@@ -216,9 +216,7 @@ std::vector<ViewpointPair> PairSampler::sampleLine(const FrontierGeometry& f) co
           const double baseline = std::abs(line[j].first - line[i].first);
           if (baseline < params_.min_baseline_m || baseline > params_.max_baseline_m) continue;
           ViewpointPair pair{line[i].second, line[j].second, {}, SamplingMode::kLine, false};
-          pair.score = scorePair(pair.first, pair.second, f.mean, f.normal,
-                                 params_.evaluation == PairEvaluation::kNone ? PairEvaluation::kHeuristic : params_.evaluation,
-                                 params_.reconstructability);
+          pair.score = scorePair(pair.first, pair.second, f.mean, f.normal, params_.evaluation, params_.reconstructability);
           if (pair.score.h > 0.0) pairs.push_back(std::move(pair));
         }
       }

@@ -53,8 +53,7 @@ Esdf::Esdf(const OccupancyMap& map, const EsdfParams& params) : map_(map), param
   recomputeAll();
 }
 
-bool Esdf::isObstacle(std::int64_t a) const {
-  const VoxelState s = map_.stateAtAddress(a);
+bool Esdf::isObstacle(VoxelState s) const {
   return s == VoxelState::kOccupied || (params_.unknown_is_occupied && s == VoxelState::kUnknown);
 }
 
@@ -68,9 +67,7 @@ void Esdf::recomputeAll() {
 void Esdf::update(const MapChanges& changes) {
   VoxelBox changed;
   for (const auto& c : changes.changed) {
-    const bool was = c.before == VoxelState::kOccupied || (params_.unknown_is_occupied && c.before == VoxelState::kUnknown);
-    const bool is = c.after == VoxelState::kOccupied || (params_.unknown_is_occupied && c.after == VoxelState::kUnknown);
-    if (was != is) changed.extend(map_.grid().fromAddress(c.address));
+    if (isObstacle(c.before) != isObstacle(c.after)) changed.extend(map_.grid().fromAddress(c.address));
   }
   last_volume_ = 0;
   if (changed.empty()) return;
@@ -95,7 +92,7 @@ void Esdf::recompute(const VoxelBox& box, const VoxelBox& write) {
   for (int z = 0; z < size.z(); ++z) {
     for (int y = 0; y < size.y(); ++y) {
       for (int x = 0; x < size.x(); ++x) {
-        const bool obstacle = isObstacle(g.address(box.min + VoxelIndex(x, y, z)));
+        const bool obstacle = isObstacle(map_.stateAtAddress(g.address(box.min + VoxelIndex(x, y, z))));
         pos_[local(x, y, z)] = obstacle ? 0.0f : kInf;  // distance to obstacles
         neg_[local(x, y, z)] = obstacle ? kInf : 0.0f;  // distance to free space
       }

@@ -50,7 +50,7 @@ class Esdf {
 
  private:
   void recompute(const VoxelBox& compute, const VoxelBox& write);
-  bool isObstacle(std::int64_t address) const;
+  bool isObstacle(map::VoxelState s) const;
 
   const OccupancyMap& map_;
   EsdfParams params_;

@@ -122,19 +122,12 @@ MapChanges OccupancyMap::insertDepth(const DepthImage& depth, const Pose& T_W_C,
   const Vec3 origin = T_W_C.translation();
   std::vector<Ray> rays;
   rays.reserve(static_cast<std::size_t>(depth.width() / step + 1) * (depth.height() / step + 1));
-  const double max_len = params_.max_ray_length_m;
   for (int v = 0; v < depth.height(); v += step) {
     for (int u = 0; u < depth.width(); u += step) {
       const float d = depth.at(u, v);
       if (!(d > 0.0f) || d < params_.min_depth_m) continue;  // no information (0, NaN, too near)
       const Vec3 dir_C((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
-      const Vec3 p_C = dir_C * (std::isinf(d) ? 1e6 : double(d));
-      const double len = p_C.norm();
-      if (len > max_len) {
-        rays.push_back(Ray{origin + R * (p_C * (max_len / len)), false});  // shortened: a miss
-      } else {
-        rays.push_back(Ray{origin + R * p_C, true});
-      }
+      rays.push_back(rayTo(origin, origin + R * (dir_C * (std::isinf(d) ? 1e6 : double(d)))));
     }
   }
   return integrate(origin, rays);
@@ -144,13 +137,18 @@ MapChanges OccupancyMap::insertPointCloud(std::span<const Vec3> points_W, const 
   std::vector<Ray> rays;
   rays.reserve(points_W.size());
   for (const Vec3& p : points_W) {
-    const Vec3 d = p - origin_W;
-    const double len = d.norm();
+    const double len = (p - origin_W).norm();
     if (!std::isfinite(len) || len < params_.min_depth_m) continue;
-    if (len > params_.max_ray_length_m) rays.push_back(Ray{origin_W + d * (params_.max_ray_length_m / len), false});
-    else rays.push_back(Ray{p, true});
+    rays.push_back(rayTo(origin_W, p));
   }
   return integrate(origin_W, rays);
+}
+
+OccupancyMap::Ray OccupancyMap::rayTo(const Vec3& origin, const Vec3& end) const {
+  const Vec3 d = end - origin;
+  const double len = d.norm();
+  if (len > params_.max_ray_length_m) return Ray{origin + d * (params_.max_ray_length_m / len), false};
+  return Ray{end, true};
 }
 
 void OccupancyMap::castRay(const Vec3& origin, const Vec3& end, bool hit, std::vector<std::int64_t>& touched) {

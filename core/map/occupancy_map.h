@@ -103,6 +103,9 @@ class OccupancyMap {
     Vec3 end;
     bool hit;
   };
+  /// The ray from origin to a measured point: a hit, or shortened to the maximum length and
+  /// then a miss (FUEL).
+  Ray rayTo(const Vec3& origin, const Vec3& end) const;
   MapChanges integrate(const Vec3& origin, std::span<const Ray> rays);
   void castRay(const Vec3& origin, const Vec3& end, bool hit, std::vector<std::int64_t>& touched);
 
