@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <memory>
 #include <thread>
 #include <cmath>
 #include <cstdio>
@@ -63,32 +62,31 @@ void addFlyCommand(CLI::App& app) {
     const auto wall_start = std::chrono::steady_clock::now();
     const bool tty = isatty(fileno(stdout));
     double next_report = 0.0;
-    std::unique_ptr<WallClock> wall_clock;
     if (opts->realtime_speed > 0.0) {
       // The same components against the wall clock: the simulator and the pilot share one worker
       // thread (they talk through the SimLink, which is thread-compatible, not thread-safe).
-      wall_clock = std::make_unique<WallClock>(opts->realtime_speed);
-      mission::ThreadedExecutor threaded(*wall_clock);
+      WallClock wall_clock(opts->realtime_speed);
+      mission::ThreadedExecutor threaded(wall_clock);
       threaded.add(world, fromSeconds(1.0 / config.sim.physics_rate_hz), "sim");
       threaded.add(pilot, fromSeconds(0.1), "sim");
       threaded.start();
-      while (!pilot.done() && toSeconds(wall_clock->now()) < opts->max_sim_time_s) {
+      while (!pilot.done() && toSeconds(wall_clock.now()) < opts->max_sim_time_s) {
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
       }
       threaded.stop();
-      clock.advanceTo(wall_clock->now());
+      clock.advanceTo(wall_clock.now());
     } else {
-    executor.runUntil([&] {
-      const double t = toSeconds(clock.now());
-      if (t >= next_report) {
-        const auto& s = world.droneState(0);
-        std::printf("%s  t = %6.1f s  pos (%5.2f, %5.2f, %4.2f)  yaw %+5.2f%s", tty ? "\r" : "", t,
-                    s.position_W.x(), s.position_W.y(), s.position_W.z(), s.yaw_rad, tty ? "" : "\n");
-        std::fflush(stdout);
-        next_report += tty ? 1.0 : 10.0;
-      }
-      return pilot.done();
-    }, timeFromSeconds(opts->max_sim_time_s));
+      executor.runUntil([&] {
+        const double t = toSeconds(clock.now());
+        if (t >= next_report) {
+          const auto& s = world.droneState(0);
+          std::printf("%s  t = %6.1f s  pos (%5.2f, %5.2f, %4.2f)  yaw %+5.2f%s", tty ? "\r" : "", t,
+                      s.position_W.x(), s.position_W.y(), s.position_W.z(), s.yaw_rad, tty ? "" : "\n");
+          std::fflush(stdout);
+          next_report += tty ? 1.0 : 10.0;
+        }
+        return pilot.done();
+      }, timeFromSeconds(opts->max_sim_time_s));
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     if (tty) std::printf("\n");
