@@ -20,6 +20,7 @@ set(PARALLAX_SOURCE_RESOURCE_DIR "${CMAKE_SOURCE_DIR}/resources")
 include(cmake/ParallaxWarnings.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(NLopt REQUIRED)
 
 add_subdirectory(core)
 add_subdirectory(drivers)

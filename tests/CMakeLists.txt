@@ -55,4 +55,5 @@ parallax_add_tests(parallax_exploration_tests
   LIBS parallax::exploration parallax::sim)
 parallax_add_tests(parallax_trajectory_tests
   SOURCES core/trajectory/yaw_aware_astar_test.cpp core/trajectory/controller_test.cpp
+          core/trajectory/trajectory_optimizer_test.cpp
   LIBS parallax::trajectory)

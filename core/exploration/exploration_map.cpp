@@ -31,32 +31,50 @@ ExplorationMap::ExplorationMap(const Vec3& box_min, const Vec3& box_max, const g
   frontiers_ = std::make_unique<FrontierStructure>(*map_, *sampler_, params_.frontier);
 }
 
+namespace {
+using SteadyClock = std::chrono::steady_clock;
+double msBetween(SteadyClock::time_point a, SteadyClock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+}  // namespace
+
 IntegrationTiming ExplorationMap::integrateDepth(const DepthImage& depth, const Pose& T_W_C,
                                                  const geometry::CameraIntrinsics& intrinsics) {
-  using Clock = std::chrono::steady_clock;
-  auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
   IntegrationTiming t;
-  const auto t0 = Clock::now();
+  const auto t0 = SteadyClock::now();
   const map::MapChanges changes = map_->insertDepth(depth, T_W_C, intrinsics);
-  const auto t1 = Clock::now();
+  t.insert_ms = msBetween(t0, SteadyClock::now());
+  propagate(changes, t);
+  return t;
+}
+
+IntegrationTiming ExplorationMap::integrateTraversed(const Vec3& bottom, const Vec3& top, double radius) {
+  IntegrationTiming t;
+  const auto t0 = SteadyClock::now();
+  const map::MapChanges changes = map_->markTraversed(bottom, top, radius);
+  t.insert_ms = msBetween(t0, SteadyClock::now());
+  propagate(changes, t);
+  return t;
+}
+
+void ExplorationMap::propagate(const map::MapChanges& changes, IntegrationTiming& t) {
+  const auto t1 = SteadyClock::now();
   esdf_->update(changes);
-  const auto t2 = Clock::now();
+  const auto t2 = SteadyClock::now();
   hgrid_->update(changes);
-  const auto t3 = Clock::now();
+  const auto t3 = SteadyClock::now();
   t.frontiers = frontiers_->update(changes);
   std::vector<std::pair<int, Vec3>> means;
   for (const auto& [id, f] : frontiers_->frontiers()) {
     if (!f.dormant) means.emplace_back(id, f.mean);
   }
   hgrid_->assignFrontiers(means);
-  const auto t4 = Clock::now();
-  t.insert_ms = ms(t0, t1);
-  t.esdf_ms = ms(t1, t2);
-  t.hgrid_ms = ms(t2, t3);
-  t.frontier_ms = ms(t3, t4);
+  const auto t4 = SteadyClock::now();
+  t.esdf_ms = msBetween(t1, t2);
+  t.hgrid_ms = msBetween(t2, t3);
+  t.frontier_ms = msBetween(t3, t4);
   t.sample_ms = t.frontiers.sample_ms;
   t.changed_voxels = changes.changed.size();
-  return t;
 }
 
 }  // namespace parallax::exploration

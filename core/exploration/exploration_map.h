@@ -45,6 +45,8 @@ class ExplorationMap {
 
   IntegrationTiming integrateDepth(const DepthImage& depth, const Pose& T_W_C,
                                    const geometry::CameraIntrinsics& intrinsics);
+  /// Space the drone's body flew through, seen by no camera (OccupancyMap::markTraversed).
+  IntegrationTiming integrateTraversed(const Vec3& bottom, const Vec3& top, double radius);
 
   const map::OccupancyMap& map() const { return *map_; }
   const map::Esdf& esdf() const { return *esdf_; }
@@ -55,6 +57,8 @@ class ExplorationMap {
   const ExplorationMapParams& params() const { return params_; }
 
  private:
+  // ESDF, hgrid and frontiers after a map change; fills the timing of those stages.
+  void propagate(const map::MapChanges& changes, IntegrationTiming& timing);
   ExplorationMapParams params_;
   std::unique_ptr<map::OccupancyMap> map_;
   std::unique_ptr<map::Esdf> esdf_;

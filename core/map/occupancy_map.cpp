@@ -235,6 +235,35 @@ MapChanges OccupancyMap::integrate(const Vec3& origin, std::span<const Ray> rays
   return changes;
 }
 
+MapChanges OccupancyMap::markTraversed(const Vec3& bottom, const Vec3& top, double radius) {
+  MapChanges changes;
+  const Vec3 r = Vec3::Constant(radius);
+  const VoxelIndex lo = grid_.indexOf(bottom.cwiseMin(top) - r).cwiseMax(VoxelIndex::Zero());
+  const VoxelIndex hi = grid_.indexOf(bottom.cwiseMax(top) + r).cwiseMin(grid_.dims() - VoxelIndex::Ones());
+  const Vec3 axis = top - bottom;
+  const double len2 = std::max(axis.squaredNorm(), 1e-12);
+  auto& octree = tree_->octree;
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const VoxelIndex v(x, y, z);
+        const Vec3 c = grid_.center(v);
+        const double s = std::clamp((c - bottom).dot(axis) / len2, 0.0, 1.0);
+        if ((c - (bottom + s * axis)).norm() > radius) continue;
+        const std::int64_t addr = grid_.address(v);
+        if (state_[addr] != VoxelState::kUnknown) continue;
+        const float l = l_occ_ + l_miss_;  // one free observation from the FUEL prior
+        log_odds_[addr] = l;
+        octree.setNodeValue(octomap::point3d(float(c.x()), float(c.y()), float(c.z())), l, true);
+        state_[addr] = VoxelState::kFree;
+        --counts_[static_cast<int>(VoxelState::kUnknown)];
+        ++counts_[static_cast<int>(VoxelState::kFree)];
+        changes.changed.push_back(MapChanges::Change{addr, VoxelState::kUnknown, VoxelState::kFree});
+        changes.touched.extend(v);
+      }
+  return changes;
+}
+
 void OccupancyMap::saveBinary(const std::filesystem::path& path) const {
   tree_->octree.updateInnerOccupancy();
   if (!tree_->octree.writeBinaryConst(path.string())) throw FileError(path.string() + ": cannot write OctoMap");

@@ -69,6 +69,10 @@ class OccupancyMap {
                          const geometry::CameraIntrinsics& intrinsics);
   /// Inserts world points measured from `origin_W` (each a hit unless beyond the max range).
   MapChanges insertPointCloud(std::span<const Vec3> points_W, const Vec3& origin_W);
+  /// Marks the unknown voxels whose centres lie inside the vertical capsule from `bottom` to
+  /// `top` with `radius` as free, as if seen free once: the drone's body has been there (the
+  /// take-off column, which no camera sees). Known voxels keep their state.
+  MapChanges markTraversed(const Vec3& bottom, const Vec3& top, double radius);
 
   VoxelState state(const VoxelIndex& v) const {
     return grid_.contains(v) ? state_[grid_.address(v)] : VoxelState::kUnknown;

@@ -1,5 +1,9 @@
 parallax_add_module(NAME trajectory SOURCES
+  bspline.cpp
   controller.cpp
+  trajectory.cpp
+  trajectory_check.cpp
+  trajectory_optimizer.cpp
   yaw_aware_astar.cpp
 )
-target_link_libraries(parallax_trajectory PUBLIC parallax::map)
+target_link_libraries(parallax_trajectory PUBLIC parallax::map PRIVATE NLopt::nlopt)

@@ -64,6 +64,17 @@ struct NodeHash {
 }  // namespace
 
 YawPath YawAwareAStar::search(const PoseWaypoint& start, const PoseWaypoint& goal) const {
+  return searchImpl(start, goal, true);
+}
+
+YawPath YawAwareAStar::searchPosition(const PoseWaypoint& start, const PoseWaypoint& goal) const {
+  YawPath path = searchImpl(start, goal, false);
+  for (std::size_t i = 1; i + 1 < path.waypoints.size(); ++i) path.waypoints[i].yaw_rad = start.yaw_rad;
+  if (!path.waypoints.empty()) path.waypoints.back().yaw_rad = goal.yaw_rad;
+  return path;
+}
+
+YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware) const {
   YawPath out;
   if (!traversable(start.position)) {
     out.status = SearchStatus::kStartInCollision;
@@ -99,6 +110,7 @@ YawPath YawAwareAStar::search(const PoseWaypoint& start, const PoseWaypoint& goa
   const Node s{0, 0, 0, yawBin(start.yaw_rad)};
   auto heuristic = [&](const Node& n) {
     const double dist = (position(n) - position(goal_node)).norm();
+    if (!yaw_aware) return dist;
     const double dyaw = std::max(0.0, std::abs(angleDiff(yawOf(n.yaw), goal.yaw_rad)) - params_.goal_yaw_tolerance_rad);
     return dist + params_.yaw_weight_m_per_rad * dyaw;
   };
@@ -114,7 +126,7 @@ YawPath YawAwareAStar::search(const PoseWaypoint& start, const PoseWaypoint& goa
       return out;
     }
     const bool at_goal = n.x == goal_node.x && n.y == goal_node.y && n.z == goal_node.z &&
-                         std::abs(angleDiff(yawOf(n.yaw), goal.yaw_rad)) <= params_.goal_yaw_tolerance_rad + 0.5 * bin;
+                         (!yaw_aware || std::abs(angleDiff(yawOf(n.yaw), goal.yaw_rad)) <= params_.goal_yaw_tolerance_rad + 0.5 * bin);
     if (at_goal) {
       std::vector<Node> chain{n};
       while (!(chain.back() == s)) chain.push_back(parent.at(chain.back()));
@@ -131,14 +143,14 @@ YawPath YawAwareAStar::search(const PoseWaypoint& start, const PoseWaypoint& goa
     for (int dz = -1; dz <= 1; ++dz) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
-          if (dx == 0 && dy == 0) continue;  // constraint 1: no rotation on the spot, no pure climbs
+          if (dx == 0 && dy == 0 && (yaw_aware || dz == 0)) continue;  // constraint 1: no rotation on the spot, no pure climbs
           const double horizontal = std::hypot(double(dx), double(dy));
-          if (std::abs(dz) > params_.max_climb_ratio * horizontal) continue;
+          if (yaw_aware && std::abs(dz) > params_.max_climb_ratio * horizontal) continue;
           const double heading = std::atan2(double(dy), double(dx));
-          for (int dyaw = -1; dyaw <= 1; ++dyaw) {
+          for (int dyaw = yaw_aware ? -1 : 0; dyaw <= (yaw_aware ? 1 : 0); ++dyaw) {
             const int yb = (n.yaw + dyaw + params_.yaw_bins) % params_.yaw_bins;
             // Constraint 2: the step's velocity direction inside the FoV at both ends.
-            if (std::abs(angleDiff(heading, yawOf(n.yaw))) > fov || std::abs(angleDiff(heading, yawOf(yb))) > fov) continue;
+            if (yaw_aware && (std::abs(angleDiff(heading, yawOf(n.yaw))) > fov || std::abs(angleDiff(heading, yawOf(yb))) > fov)) continue;
             const Node m{n.x + dx, n.y + dy, n.z + dz, yb};
             const Vec3 q = position(m);
             const double step = (q - p).norm();

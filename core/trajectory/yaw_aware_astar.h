@@ -54,10 +54,15 @@ class YawAwareAStar {
  public:
   YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf, const YawAwareAStarParams& params);
   YawPath search(const PoseWaypoint& start, const PoseWaypoint& goal) const;
+  /// FUEL's geometric search for the baseline: the same lattice and clearance without the yaw
+  /// dimension and its two constraints (26-connected, vertical steps allowed); the waypoints
+  /// keep the start yaw and end at the goal yaw.
+  YawPath searchPosition(const PoseWaypoint& start, const PoseWaypoint& goal) const;
   bool traversable(const Vec3& p) const;
   const YawAwareAStarParams& params() const { return params_; }
 
  private:
+  YawPath searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware) const;
   bool segmentFree(const Vec3& a, const Vec3& b) const;
   const map::OccupancyMap& map_;
   const map::Esdf& esdf_;

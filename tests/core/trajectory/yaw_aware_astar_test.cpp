@@ -3,33 +3,12 @@
 #include <numbers>
 
 #include "core/trajectory/yaw_aware_astar.h"
+#include "tests/support/test_maps.h"
 
 namespace parallax::trajectory {
 namespace {
 
-// A known-free room of 10 x 6 x 3 m, optionally with a wall segment: built from point clouds
-// (free rays to far points, and hits on the wall).
-struct Room {
-  map::OccupancyMap map{Vec3(0, 0, 0), Vec3(10, 6, 3), map::OccupancyMapParams{.max_ray_length_m = 20.0}};
-  std::unique_ptr<map::Esdf> esdf;
-  explicit Room(bool wall) {
-    // Make everything known free: rays along +x through every (y, z) voxel row.
-    std::vector<Vec3> ends;
-    for (double y = 0.05; y < 6; y += 0.1)
-      for (double z = 0.05; z < 3; z += 0.1) {
-        map.insertPointCloud(std::vector<Vec3>{Vec3(30, y, z)}, Vec3(0.01, y, z));
-      }
-    if (wall) {
-      // A wall at x = 5 from y = 0 to 4.5 (a gap at y > 4.5), full height.
-      std::vector<Vec3> hits;
-      for (double y = 0.05; y < 4.5; y += 0.1)
-        for (double z = 0.05; z < 3; z += 0.1) hits.push_back(Vec3(5.05, y, z));
-      // Known-free voxels need two hits to pass p_occupied.
-      for (int k = 0; k < 2; ++k) map.insertPointCloud(hits, Vec3(4.0, 3.0, 1.5));
-    }
-    esdf = std::make_unique<map::Esdf>(map, map::EsdfParams{});
-  }
-};
+using Room = test::KnownRoom;
 
 void checkConstraints(const YawPath& path, const YawAwareAStarParams& p) {
   for (std::size_t i = 1; i < path.waypoints.size(); ++i) {

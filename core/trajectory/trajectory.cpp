@@ -1,0 +1,36 @@
+#include "core/trajectory/trajectory.h"
+
+#include <stdexcept>
+
+namespace parallax::trajectory {
+
+Trajectory::Trajectory(TimePoint start, UniformBspline spline) : start_(start), spline_(std::move(spline)) {
+  if (spline_.dimension() != 4) throw std::invalid_argument("a trajectory is a 4-D (x, y, z, yaw) B-spline");
+}
+
+TrajectoryState Trajectory::at(double t) const {
+  TrajectoryState s;
+  if (empty()) return s;
+  const Eigen::VectorXd p = spline_.evaluate(t, 0), v = spline_.evaluate(t, 1);
+  const Eigen::VectorXd a = spline_.evaluate(t, 2), j = spline_.evaluate(t, 3);
+  s.position = p.head<3>();
+  s.velocity = v.head<3>();
+  s.acceleration = a.head<3>();
+  s.jerk = j.head<3>();
+  s.yaw_rad = wrapAngle(p(3));
+  s.yaw_rate_radps = v(3);
+  if (t >= duration()) {  // holding the end: at rest
+    s.velocity.setZero();
+    s.acceleration.setZero();
+    s.jerk.setZero();
+    s.yaw_rate_radps = 0.0;
+  }
+  return s;
+}
+
+TrackingReference Trajectory::reference(TimePoint t) const {
+  const TrajectoryState s = at(t);
+  return TrackingReference{s.position, s.velocity, s.yaw_rad, s.yaw_rate_radps};
+}
+
+}  // namespace parallax::trajectory

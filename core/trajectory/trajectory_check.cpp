@@ -1,0 +1,85 @@
+#include "core/trajectory/trajectory_check.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace parallax::trajectory {
+
+void TrajectoryCheckParams::visit(ParamVisitor& v) {
+  v.value("min_clearance_m", min_clearance_m);
+  v.value("sample_period_s", sample_period_s);
+  v.value("limit_tolerance", limit_tolerance);
+  v.value("fov_min_speed_mps", fov_min_speed_mps);
+  v.value("half_fov_rad", half_fov_rad);
+}
+
+void TrajectoryCheckParams::validate() const {
+  checkNonNegative("min_clearance_m", min_clearance_m);
+  checkRange("sample_period_s", sample_period_s, 1e-3, 1.0);
+  checkRange("limit_tolerance", limit_tolerance, 1.0, 2.0);
+  checkNonNegative("fov_min_speed_mps", fov_min_speed_mps);
+  checkRange("half_fov_rad", half_fov_rad, 0.05, 3.2);
+}
+
+namespace {
+std::string describe(const char* what, double value, double t) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%s %.2f at t = %.2f s", what, value, t);
+  return buf;
+}
+}  // namespace
+
+TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::OccupancyMap& map, const map::Esdf& esdf,
+                                const DynamicLimits& limits, const TrajectoryCheckParams& params, const CheckScope& scope) {
+  TrajectoryCheck out;
+  if (trajectory.empty()) {
+    out.ok = false;
+    out.reason = "empty trajectory";
+    out.first_failure_s = 0.0;
+    return out;
+  }
+  auto fail = [&](std::string reason, double t) {
+    if (!out.ok) return;
+    out.ok = false;
+    out.reason = std::move(reason);
+    out.first_failure_s = t;
+  };
+  const double t0 = std::max(0.0, scope.from_s);
+  const double t1 = std::min(trajectory.duration(), scope.to_s);
+  const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) / params.sample_period_s)));
+  const double dt = (t1 - t0) / n;
+  const double tol = params.limit_tolerance;
+  for (int k = 0; k <= n; ++k) {
+    const double t = t0 + k * dt;
+    const TrajectoryState s = trajectory.at(t);
+    if (!map.grid().containsPoint(s.position)) {
+      fail(describe("outside the map box", 0.0, t), t);
+      continue;
+    }
+    const map::VoxelState state = map.stateAt(s.position);
+    if (state != map::VoxelState::kFree) fail(describe(state == map::VoxelState::kUnknown ? "unknown space" : "occupied space", 0.0, t), t);
+    const double d = esdf.distance(s.position);
+    out.min_clearance_m = std::min(out.min_clearance_m, d);
+    if (d < params.min_clearance_m) fail(describe("clearance (m)", d, t), t);
+    const double speed = s.velocity.head<2>().norm();
+    out.max_speed_mps = std::max(out.max_speed_mps, speed);
+    out.max_yaw_rate_radps = std::max(out.max_yaw_rate_radps, std::abs(s.yaw_rate_radps));
+    if (scope.limits) {
+      if (speed > tol * limits.max_velocity_mps) fail(describe("horizontal speed (m/s)", speed, t), t);
+      if (std::abs(s.velocity.z()) > tol * limits.max_vertical_velocity_mps) fail(describe("vertical speed (m/s)", s.velocity.z(), t), t);
+      if (s.acceleration.norm() > tol * limits.max_acceleration_mps2) fail(describe("acceleration (m/s^2)", s.acceleration.norm(), t), t);
+      if (std::abs(s.yaw_rate_radps) > tol * limits.max_yaw_rate_radps) fail(describe("yaw rate (rad/s)", s.yaw_rate_radps, t), t);
+    }
+    if (speed >= params.fov_min_speed_mps) {
+      const double off = std::abs(angleDiff(std::atan2(s.velocity.y(), s.velocity.x()), s.yaw_rad));
+      if (off > params.half_fov_rad) {
+        out.fov_violation_s += (k == 0 || k == n) ? 0.5 * dt : dt;
+        if (scope.field_of_view) fail(describe("flight direction outside the field of view (rad)", off, t), t);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace parallax::trajectory

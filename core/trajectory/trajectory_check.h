@@ -1,0 +1,49 @@
+#pragma once
+// Checks a trajectory before it is flown, and the rest of the flown trajectory while the map
+// grows (the safety monitor). FUEL and RACER fly their optimiser's output unchecked (RACER
+// issue 47) and rely on replanning; here an invalid trajectory is never executed.
+
+#include <limits>
+#include <string>
+
+#include "core/common/params.h"
+#include "core/map/esdf.h"
+#include "core/map/occupancy_map.h"
+#include "core/trajectory/trajectory.h"
+#include "core/trajectory/trajectory_optimizer.h"
+
+namespace parallax::trajectory {
+
+struct TrajectoryCheckParams {
+  double min_clearance_m = 0.3;      // ESDF distance: body radius 0.2 m + margin
+  double sample_period_s = 0.05;
+  double limit_tolerance = 1.05;     // soft optimisation constraints may overshoot by this factor
+  double fov_min_speed_mps = 0.15;   // below, the flight direction is undefined (readings: 0.1 m/s)
+  double half_fov_rad = 0.608;       // horizontal half field of view of the camera
+
+  void visit(ParamVisitor& v);
+  void validate() const;
+};
+
+struct TrajectoryCheck {
+  bool ok = true;
+  std::string reason;              // empty when ok
+  double first_failure_s = std::numeric_limits<double>::infinity();  // since the trajectory's start
+  double min_clearance_m = std::numeric_limits<double>::infinity();
+  double max_speed_mps = 0.0;
+  double max_yaw_rate_radps = 0.0;
+  double fov_violation_s = 0.0;    // time with the horizontal velocity outside the field of view
+};
+
+/// What to check: the safety monitor checks only the geometry (clearance and known space).
+struct CheckScope {
+  bool limits = true;
+  bool field_of_view = true;
+  double from_s = 0.0;
+  double to_s = std::numeric_limits<double>::infinity();
+};
+
+TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::OccupancyMap& map, const map::Esdf& esdf,
+                                const DynamicLimits& limits, const TrajectoryCheckParams& params, const CheckScope& scope);
+
+}  // namespace parallax::trajectory

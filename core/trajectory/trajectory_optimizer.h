@@ -1,0 +1,130 @@
+#pragma once
+// Trajectory generation for the three modes of the paper's comparison (section "Trajectory
+// Planning"), all on the same 4-D uniform cubic B-spline:
+//
+//   kBaseline    FUEL: geometric A* path -> position B-spline optimised for smoothness,
+//                clearance and feasibility; then a separate yaw B-spline that follows FUEL's
+//                look-forward yaw waypoints (heading 2 s ahead) and turns to the goal yaw in
+//                the last second. Nothing keeps the flight direction in view.
+//   kConstrained joint optimisation of (x, y, z, ξ) with the rotational constraints, initialised
+//                with a straight line from start to goal.
+//   kAStar       the same joint optimisation initialised by the yaw-aware A* path (the paper's
+//                method, default).
+//
+// Joint cost over the control points q_i = (p_i, ξ_i) (NLopt L-BFGS, soft constraints):
+//   J = w_sp Σ‖Δ³p_i / d̄‖² + w_sξ Σ(Δ³ξ_i / δξ)²                      smoothness (third differences)
+//     + λ_c Σ (d_0 - d(p_i))²₊                                          ESDF clearance
+//     + λ_d Σ [(‖v_i,xy‖ - v_max)²₊ + (|v_i,z| - v_z,max)²₊ + (|ξ̇_i| - ξ̇_max)²₊ + (‖a_i,xy‖ - a_max)²₊]
+//     + λ_fov Σ g(‖v_i,xy‖) · wrap(ξ̄_i - atan2(v_i,y, v_i,x))²         limited-FoV constraint
+// with v_i, a_i the control-point differences (bspline.h), ξ̄_i the yaw between the two control
+// points of v_i, and g(s) = s² / (s² + s_0²) fading the FoV term out near hover, where the
+// heading is undefined (after Liu et al. 2018: penalise the angle between yaw and velocity).
+// The first three control points carry the start state (p, v, ξ, ξ̇; zero acceleration) and the
+// last three the goal at rest, so the boundary conditions hold exactly.
+// After optimisation the knot span is stretched if a limit is still exceeded (time scaling
+// keeps the geometry, so clearance and FoV are unchanged).
+//
+// Thread contract: thread-compatible; the optimiser reads the ESDF only.
+
+#include <string>
+#include <vector>
+
+#include "core/common/params.h"
+#include "core/map/esdf.h"
+#include "core/trajectory/trajectory.h"
+#include "core/trajectory/yaw_aware_astar.h"
+
+namespace parallax::trajectory {
+
+enum class TrajectoryMode : std::uint8_t { kBaseline, kConstrained, kAStar };
+
+struct DynamicLimits {
+  double max_velocity_mps = 1.0;           // horizontal; FUEL's planner limit for indoor flight
+  double max_vertical_velocity_mps = 0.5;
+  double max_acceleration_mps2 = 0.8;      // RACER real-world max_acc
+  double max_yaw_rate_radps = 0.9;         // FUEL paper
+  void visit(ParamVisitor& v);
+  void validate() const;
+};
+
+struct TrajectoryOptimizerParams {
+  TrajectoryMode mode = TrajectoryMode::kAStar;
+  DynamicLimits limits;
+  double control_point_spacing_m = 0.35;   // FUEL manager/control_points_distance
+  double planning_speed_fraction = 0.7;    // initial time allocation at this share of the limits
+  double smoothness_position_weight = 5.0; // paper w_s,p
+  double smoothness_yaw_weight = 2.5;      // paper w_s,ξ
+  double clearance_weight = 10.0;          // paper λ_c
+  double clearance_m = 0.6;                // d_0: clearance below which the ESDF term acts (FUEL dist0 0.7)
+  double feasibility_weight = 2.0;         // paper λ_d
+  double fov_weight = 10.0;                // λ_fov (paper: 10)
+  double fov_speed_scale_mps = 0.2;        // s_0 of g(s)
+  double yaw_waypoint_weight = 0.3;        // baseline: FUEL ld_waypt
+  double look_ahead_s = 2.0;               // baseline: FUEL look-forward time
+  double relax_time_s = 1.0;               // baseline: no look-forward waypoint in the last second
+  int max_iterations = 300;
+  double max_time_ms = 15.0;               // RACER real-world optimisation budget
+  YawAwareAStarParams astar;
+
+  void visit(ParamVisitor& v);
+  void validate() const;
+};
+
+/// Where the trajectory starts: the current reference (continuity) or the estimated state.
+struct StartState {
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();
+  double yaw_rad = 0.0;
+  double yaw_rate_radps = 0.0;
+};
+
+enum class PlanStatus : std::uint8_t { kOk, kNoPath, kStartBlocked, kGoalBlocked };
+
+struct PlanTiming {
+  double search_ms = 0.0;
+  double optimise_ms = 0.0;
+};
+
+struct TrajectoryPlan {
+  PlanStatus status = PlanStatus::kNoPath;
+  Trajectory trajectory;
+  std::vector<PoseWaypoint> initial_path;  // the path the optimisation started from
+  int iterations = 0;
+  double cost = 0.0;
+  PlanTiming timing;
+  std::string detail;
+};
+
+class TrajectoryOptimizer {
+ public:
+  TrajectoryOptimizer(const map::OccupancyMap& map, const map::Esdf& esdf, const TrajectoryOptimizerParams& params);
+
+  /// Plans from `start` (at time `t0`) to the goal pose in the configured mode.
+  TrajectoryPlan plan(TimePoint t0, const StartState& start, const PoseWaypoint& goal) const;
+
+  /// The B-spline control points sampled along `path` (initial time allocation, boundary
+  /// control points from `start` and the goal at rest). Exposed for tests.
+  UniformBspline initialise(const StartState& start, const std::vector<PoseWaypoint>& path) const;
+
+  /// Optimises the inner control points; `joint` optimises yaw and position together with the
+  /// FoV term, otherwise the position only. Returns the number of cost evaluations.
+  int optimise(Eigen::MatrixXd& q, double dt, bool joint) const;
+  /// Baseline: the yaw control points after the position is fixed (look-forward waypoints).
+  int optimiseYawSeparately(Eigen::MatrixXd& q, double dt) const;
+  /// The joint cost and its gradient over all control points (tests check it against
+  /// finite differences). `dims` selects the terms: position, yaw, or both.
+  double cost(const Eigen::MatrixXd& q, double dt, bool position, bool yaw, bool fov, Eigen::MatrixXd* gradient) const;
+  /// Stretches the knot span until every limit holds.
+  double feasibleKnotSpan(const Eigen::MatrixXd& q, double dt) const;
+
+  const TrajectoryOptimizerParams& params() const { return params_; }
+
+ private:
+  double yawWaypointCost(const Eigen::MatrixXd& q, double dt, const std::vector<double>& targets, Eigen::MatrixXd* g) const;
+  const map::OccupancyMap& map_;
+  const map::Esdf& esdf_;
+  TrajectoryOptimizerParams params_;
+  YawAwareAStar astar_;
+};
+
+}  // namespace parallax::trajectory

@@ -1,0 +1,130 @@
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "core/trajectory/trajectory_check.h"
+#include "core/trajectory/trajectory_optimizer.h"
+#include "tests/support/test_maps.h"
+
+namespace parallax::trajectory {
+namespace {
+
+TrajectoryOptimizerParams paramsFor(TrajectoryMode mode) {
+  TrajectoryOptimizerParams p;
+  p.mode = mode;
+  p.max_time_ms = 1000.0;  // deterministic: iteration-limited, not time-limited, in tests
+  return p;
+}
+
+TEST(UniformBsplineTest, DerivativesMatchFiniteDifferences) {
+  Eigen::MatrixXd q(6, 2);
+  q << 0, 0, 1, 2, 3, 1, 4, 4, 6, 2, 7, 7;
+  const UniformBspline s(q, 0.5);
+  EXPECT_DOUBLE_EQ(s.duration(), 1.5);
+  for (double t : {0.1, 0.6, 1.2}) {
+    const double h = 1e-5;
+    for (int d = 0; d < 3; ++d) {
+      const Eigen::VectorXd fd = (s.evaluate(t + h, d) - s.evaluate(t - h, d)) / (2 * h);
+      EXPECT_LT((fd - s.evaluate(t, d + 1)).norm(), 1e-4) << "derivative " << d + 1 << " at " << t;
+    }
+  }
+  EXPECT_THROW(UniformBspline(Eigen::MatrixXd::Zero(3, 2), 0.1), std::invalid_argument);
+}
+
+TEST(TrajectoryOptimizerTest, InitialisationHoldsTheBoundaryConditions) {
+  test::KnownRoom room(false);
+  const TrajectoryOptimizer opt(room.map, *room.esdf, paramsFor(TrajectoryMode::kAStar));
+  StartState start{Vec3(1, 3, 1.5), Vec3(0.4, -0.2, 0.1), 0.3, 0.2};
+  const UniformBspline s = opt.initialise(start, {{start.position, 0.3}, {Vec3(3, 3, 1.5), 0.0}, {Vec3(4, 2, 1.2), -2.9}});
+  const Trajectory t(TimePoint{}, s);
+  EXPECT_LT((t.at(0.0).position - start.position).norm(), 1e-9);
+  EXPECT_LT((t.at(0.0).velocity - start.velocity).norm(), 1e-9);
+  EXPECT_NEAR(t.at(0.0).yaw_rad, 0.3, 1e-9);
+  EXPECT_NEAR(t.at(0.0).yaw_rate_radps, 0.2, 1e-9);
+  const TrajectoryState end = t.at(t.duration());
+  EXPECT_LT((end.position - Vec3(4, 2, 1.2)).norm(), 1e-9);
+  EXPECT_NEAR(angleDiff(end.yaw_rad, -2.9), 0.0, 1e-9);
+  // Unwrapped: 0.0 -> -2.9 turns clockwise by 2.9 rad, not counter-clockwise through +pi.
+  EXPECT_LT(s.controlPoints()(s.size() - 1, 3), 0.0);
+}
+
+TEST(TrajectoryOptimizerTest, CostGradientMatchesFiniteDifferences) {
+  test::KnownRoom room(true);
+  const TrajectoryOptimizer opt(room.map, *room.esdf, paramsFor(TrajectoryMode::kAStar));
+  const UniformBspline s = opt.initialise({Vec3(4.2, 2, 1.5), Vec3(0.5, 0.5, 0), 0.0, 0.0},
+                                          {{Vec3(4.2, 2, 1.5), 0.0}, {Vec3(4.4, 5.0, 1.0), 2.0}});
+  Eigen::MatrixXd q = s.controlPoints();
+  q(4, 3) += 0.7;  // yaw off the heading: the FoV term is active
+  q(5, 0) += 0.4;  // towards the wall: the clearance term is active
+  Eigen::MatrixXd grad = Eigen::MatrixXd::Zero(q.rows(), q.cols());
+  opt.cost(q, s.knotSpan(), true, true, true, &grad);
+  const double h = 1e-6;
+  for (int i = 3; i < q.rows() - 3; ++i)
+    for (int d = 0; d < 4; ++d) {
+      Eigen::MatrixXd a = q, b = q;
+      a(i, d) += h;
+      b(i, d) -= h;
+      const double fd = (opt.cost(a, s.knotSpan(), true, true, true, nullptr) - opt.cost(b, s.knotSpan(), true, true, true, nullptr)) / (2 * h);
+      EXPECT_NEAR(grad(i, d), fd, 1e-3 * std::max(1.0, std::abs(fd))) << "control point " << i << " dim " << d;
+    }
+}
+
+struct ModeCase {
+  TrajectoryMode mode;
+};
+
+// Through the gap of the wall, arriving with a yaw across the flight direction.
+TrajectoryPlan planThroughGap(const test::KnownRoom& room, TrajectoryMode mode) {
+  const TrajectoryOptimizer opt(room.map, *room.esdf, paramsFor(mode));
+  return opt.plan(TimePoint{}, StartState{Vec3(2, 2, 1.5), Vec3::Zero(), 0.0, 0.0}, {Vec3(8, 2, 1.5), -std::numbers::pi / 2});
+}
+
+TEST(TrajectoryOptimizerTest, AStarModeKeepsClearanceLimitsAndTheFieldOfView) {
+  test::KnownRoom room(true);
+  const TrajectoryPlan plan = planThroughGap(room, TrajectoryMode::kAStar);
+  ASSERT_EQ(plan.status, PlanStatus::kOk) << plan.detail;
+  const TrajectoryOptimizerParams p = paramsFor(TrajectoryMode::kAStar);
+  const TrajectoryCheck check = checkTrajectory(plan.trajectory, room.map, *room.esdf, p.limits, TrajectoryCheckParams{}, CheckScope{});
+  EXPECT_TRUE(check.ok) << check.reason;
+  EXPECT_GE(check.min_clearance_m, 0.3);
+  EXPECT_LE(check.max_speed_mps, 1.05 * p.limits.max_velocity_mps);
+  EXPECT_LE(check.max_yaw_rate_radps, 1.05 * p.limits.max_yaw_rate_radps);
+  EXPECT_EQ(check.fov_violation_s, 0.0);
+  EXPECT_LT((plan.trajectory.at(plan.trajectory.duration()).position - Vec3(8, 2, 1.5)).norm(), 1e-6);
+}
+
+TEST(TrajectoryOptimizerTest, BaselineYawIsPlannedSeparatelyAndLeavesTheFieldOfView) {
+  test::KnownRoom room(true);
+  const TrajectoryPlan plan = planThroughGap(room, TrajectoryMode::kBaseline);
+  ASSERT_EQ(plan.status, PlanStatus::kOk) << plan.detail;
+  const TrajectoryOptimizerParams p = paramsFor(TrajectoryMode::kBaseline);
+  CheckScope scope;
+  scope.field_of_view = false;  // the baseline does not promise it
+  const TrajectoryCheck check = checkTrajectory(plan.trajectory, room.map, *room.esdf, p.limits, TrajectoryCheckParams{}, scope);
+  EXPECT_TRUE(check.ok) << check.reason;
+  // The detour through the gap and the sideways goal yaw: FUEL's yaw cuts across the flight direction.
+  EXPECT_GT(check.fov_violation_s, 0.5);
+}
+
+TEST(TrajectoryOptimizerTest, ConstrainedModeFromAStraightLineCannotPassTheWall) {
+  test::KnownRoom room(true);
+  const TrajectoryPlan plan = planThroughGap(room, TrajectoryMode::kConstrained);
+  ASSERT_EQ(plan.status, PlanStatus::kOk);
+  const TrajectoryCheck check = checkTrajectory(plan.trajectory, room.map, *room.esdf, DynamicLimits{}, TrajectoryCheckParams{}, CheckScope{});
+  // A local optimiser started through the wall stays stuck in it: the check must reject it.
+  EXPECT_FALSE(check.ok);
+}
+
+TEST(TrajectoryCheckTest, RejectsUnknownSpaceAndReportsWhere) {
+  test::KnownRoom room(false);
+  const TrajectoryOptimizer opt(room.map, *room.esdf, paramsFor(TrajectoryMode::kConstrained));
+  // The room is known only inside the box; the map ends at z = 3: leave through the ceiling.
+  const UniformBspline s = opt.initialise({Vec3(2, 3, 2.0), Vec3::Zero(), 0.0, 0.0}, {{Vec3(2, 3, 2.0), 0.0}, {Vec3(3, 3, 3.4), 0.0}});
+  const TrajectoryCheck check = checkTrajectory(Trajectory(TimePoint{}, s), room.map, *room.esdf, DynamicLimits{}, TrajectoryCheckParams{}, CheckScope{});
+  EXPECT_FALSE(check.ok);
+  EXPECT_GT(check.first_failure_s, 0.0);
+  EXPECT_FALSE(check.reason.empty());
+}
+
+}  // namespace
+}  // namespace parallax::trajectory
