@@ -10,6 +10,8 @@ add_library(parallax_app_commands STATIC
   scripted_flight.cpp
   cmd_make_scenes.cpp
   cmd_render.cpp
+  cmd_run.cpp
+  sim_mission.cpp
   frontier_report.cpp
   image_io.cpp
   trajectory_io.cpp

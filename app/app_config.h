@@ -4,21 +4,63 @@
 
 #include "core/common/params.h"
 #include "core/exploration/exploration_map.h"
+#include "core/mission/exploration_agent.h"
+#include "drivers/sim/oracle_perception.h"
 #include "drivers/sim/sim_world.h"
 
 namespace parallax::app {
 
+/// The oracle estimators' noise (drivers/sim/oracle_perception.h).
+struct OracleParams {
+  sim::OracleDepthParams depth;
+  sim::OracleOdometryParams odometry;
+  void visit(ParamVisitor& v) {
+    visitGroup(v, "depth", depth);
+    visitGroup(v, "odometry", odometry);
+  }
+  void validate() const {
+    validateGroup("depth", depth);
+    validateGroup("odometry", odometry);
+  }
+};
+
+/// How a mission is scored against the scene (docs/metrics.md).
+struct EvaluationParams {
+  double surface_points_per_m2 = 400.0;  // >= 1 per (tau/2)^2 at tau = 0.1 m
+  double fov_min_speed_mps = 0.15;       // slower: no flight direction to keep in view
+  double explored_curve_period_s = 5.0;
+  void visit(ParamVisitor& v) {
+    v.value("surface_points_per_m2", surface_points_per_m2);
+    v.value("fov_min_speed_mps", fov_min_speed_mps);
+    v.value("explored_curve_period_s", explored_curve_period_s);
+  }
+  void validate() const {
+    checkRange("surface_points_per_m2", surface_points_per_m2, 1.0, 1e5);
+    checkNonNegative("fov_min_speed_mps", fov_min_speed_mps);
+    checkPositive("explored_curve_period_s", explored_curve_period_s);
+  }
+};
+
 struct AppConfig {
   sim::SimParams sim;
   exploration::ExplorationMapParams exploration;
+  mission::AgentParams agent;
+  OracleParams oracle;
+  EvaluationParams evaluation;
 
   void visit(ParamVisitor& v) {
     visitGroup(v, "sim", sim);
     visitGroup(v, "exploration", exploration);
+    visitGroup(v, "agent", agent);
+    visitGroup(v, "oracle", oracle);
+    visitGroup(v, "evaluation", evaluation);
   }
   void validate() const {
     validateGroup("sim", sim);
     validateGroup("exploration", exploration);
+    validateGroup("agent", agent);
+    validateGroup("oracle", oracle);
+    validateGroup("evaluation", evaluation);
   }
 };
 

@@ -38,5 +38,6 @@ void addRenderCommand(CLI::App& app);
 void addFlyCommand(CLI::App& app);
 void addMakeScenesCommand(CLI::App& app);
 void addFrontiersCommand(CLI::App& app);
+void addRunCommand(CLI::App& app);
 
 }  // namespace parallax::app

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   parallax::app::addRenderCommand(app);
   parallax::app::addFlyCommand(app);
   parallax::app::addFrontiersCommand(app);
+  parallax::app::addRunCommand(app);
   parallax::app::addMakeScenesCommand(app);
   try {
     app.parse(argc, argv);

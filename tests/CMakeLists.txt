@@ -26,7 +26,7 @@ parallax_add_tests(parallax_sim_tests
           drivers/sim/drone_model_test.cpp drivers/sim/sim_world_test.cpp
   LIBS parallax::sim)
 parallax_add_tests(parallax_app_tests
-  SOURCES app/config_files_test.cpp
+  SOURCES app/config_files_test.cpp app/sim_mission_test.cpp
   LIBS parallax_app_commands)
 
 # The command-line contract, through the real executable.

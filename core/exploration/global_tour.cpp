@@ -28,6 +28,7 @@ void TourSolverParams::visit(ParamVisitor& v) {
   v.value("exact_max_nodes", exact_max_nodes);
   v.value("time_budget_ms", time_budget_ms);
   v.value("max_iterations", max_iterations);
+  v.value("work_budget", work_budget);
   v.value("seed", seed);
 }
 
@@ -35,6 +36,7 @@ void TourSolverParams::validate() const {
   checkRange("exact_max_nodes", exact_max_nodes, 1, 16);  // 2^15 x 16 states at most
   checkPositive("time_budget_ms", time_budget_ms);
   checkRange("max_iterations", max_iterations, 0, 1000000);
+  checkRange("work_budget", work_budget, 1, 1000000000);
 }
 
 double connectionCost(const Vec3& p_i, double yaw_i, const Vec3& p_j, double yaw_j, double path_length_m,
@@ -249,7 +251,10 @@ TourResult solveOpenTourHeuristic(const Eigen::MatrixXd& cost, const TourSolverP
   std::mt19937_64 rng(params.seed);
   std::vector<int> current = best;
   double current_cost = best_cost;
-  for (int it = 0; it < params.max_iterations && n >= 5; ++it) {
+  // A deterministic work cap: the local search costs ~n^2 per perturbation, so large
+  // instances get fewer perturbations and every run gives the same tour.
+  const int iterations = std::min(params.max_iterations, std::max(10, params.work_budget / std::max(1, int(n) * int(n))));
+  for (int it = 0; it < iterations && n >= 5; ++it) {
     const double elapsed_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (elapsed_ms > params.time_budget_ms) break;
     std::vector<int> cut = {1 + int(rng() % (n - 1)), 1 + int(rng() % (n - 1)), 1 + int(rng() % (n - 1))};

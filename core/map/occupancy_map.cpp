@@ -235,6 +235,18 @@ MapChanges OccupancyMap::integrate(const Vec3& origin, std::span<const Ray> rays
   return changes;
 }
 
+double OccupancyMap::boundaryDistance(const Vec3& p, Vec3* gradient) const {
+  const Vec3 lo = grid_.origin(), hi = grid_.maxCorner();
+  const double faces[5] = {p.x() - lo.x(), hi.x() - p.x(), p.y() - lo.y(), hi.y() - p.y(), hi.z() - p.z()};
+  static const Vec3 kNormals[5] = {Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY(), -Vec3::UnitZ()};
+  int best = 0;
+  for (int k = 1; k < 5; ++k) {
+    if (faces[k] < faces[best]) best = k;
+  }
+  if (gradient) *gradient = kNormals[best];
+  return faces[best];
+}
+
 MapChanges OccupancyMap::markTraversed(const Vec3& bottom, const Vec3& top, double radius) {
   MapChanges changes;
   const Vec3 r = Vec3::Constant(radius);

@@ -86,6 +86,10 @@ class OccupancyMap {
   double probability(const VoxelIndex& v) const;
 
   const VoxelGrid& grid() const { return grid_; }
+  /// Distance from p to the box's side walls and ceiling (the floor is mapped ground). The box
+  /// is the exploration boundary: beyond it nothing is mapped, so planners keep clear of it as
+  /// of an obstacle. Negative outside. `gradient` (optional) points away from the nearest face.
+  double boundaryDistance(const Vec3& p, Vec3* gradient = nullptr) const;
   const OccupancyMapParams& params() const { return params_; }
   std::int64_t count(VoxelState s) const { return counts_[static_cast<int>(s)]; }
   /// Known (free or occupied) volume in cubic metres.

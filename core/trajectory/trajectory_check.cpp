@@ -59,7 +59,7 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
     }
     const map::VoxelState state = map.stateAt(s.position);
     if (state != map::VoxelState::kFree) fail(describe(state == map::VoxelState::kUnknown ? "unknown space" : "occupied space", 0.0, t), t);
-    const double d = esdf.distance(s.position);
+    const double d = std::min(esdf.distance(s.position), map.boundaryDistance(s.position));
     out.min_clearance_m = std::min(out.min_clearance_m, d);
     if (d < params.min_clearance_m) fail(describe("clearance (m)", d, t), t);
     const double speed = s.velocity.head<2>().norm();

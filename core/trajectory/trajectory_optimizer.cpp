@@ -209,8 +209,15 @@ double TrajectoryOptimizer::cost(const Eigen::MatrixXd& q, double dt, bool posit
   // ESDF clearance on the free control points.
   if (position) {
     for (int i = kFixed; i < N - kFixed; ++i) {
-      Vec3 grad;
-      const double d = esdf_.distanceAndGradient(q.row(i).head<3>().transpose(), grad);
+      // The nearer of the ESDF obstacles and the exploration box's walls.
+      Vec3 grad, boundary_grad;
+      const Vec3 p = q.row(i).head<3>().transpose();
+      double d = esdf_.distanceAndGradient(p, grad);
+      const double b = map_.boundaryDistance(p, &boundary_grad);
+      if (b < d) {
+        d = b;
+        grad = boundary_grad;
+      }
       if (d >= P.clearance_m) continue;
       const double e = P.clearance_m - d;
       c += P.clearance_weight * e * e;
@@ -339,13 +346,18 @@ double TrajectoryOptimizer::feasibleKnotSpan(const Eigen::MatrixXd& q, double dt
   return dt * ratio;
 }
 
-TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, const PoseWaypoint& goal) const {
+TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, const PoseWaypoint& goal,
+                                         const PlanOptions& options) const {
   TrajectoryPlan out;
   const auto t_search = Clock::now();
   const PoseWaypoint from{start.position, start.yaw_rad};
   YawPath path;
-  switch (params_.mode) {
-    case TrajectoryMode::kAStar: path = astar_.search(from, goal); break;
+  const TrajectoryMode search_mode =
+      options.relax_heading && params_.mode == TrajectoryMode::kAStar ? TrajectoryMode::kBaseline : params_.mode;
+  switch (search_mode) {
+    case TrajectoryMode::kAStar:
+      path = astar_.search(from, goal, options.free_goal_yaw ? std::numbers::pi : -1.0);
+      break;
     case TrajectoryMode::kBaseline: path = astar_.searchPosition(from, goal); break;
     case TrajectoryMode::kConstrained:
       path.status = SearchStatus::kFound;
@@ -359,6 +371,10 @@ TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, 
     case SearchStatus::kGoalInCollision: out.status = PlanStatus::kGoalBlocked; out.detail = "goal not traversable"; return out;
     case SearchStatus::kNoPath: out.status = PlanStatus::kNoPath; out.detail = "no path"; return out;
     case SearchStatus::kExpansionLimit: out.status = PlanStatus::kNoPath; out.detail = "search expansion limit"; return out;
+  }
+  if (options.free_goal_yaw && search_mode != TrajectoryMode::kAStar && path.waypoints.size() >= 2) {
+    const Vec3 d = path.waypoints.back().position - path.waypoints[path.waypoints.size() - 2].position;
+    if (d.head<2>().norm() > 1e-6) path.waypoints.back().yaw_rad = std::atan2(d.y(), d.x());
   }
   out.initial_path = path.waypoints;
   const auto t_opt = Clock::now();

@@ -63,7 +63,7 @@ struct TrajectoryOptimizerParams {
   double look_ahead_s = 2.0;               // baseline: FUEL look-forward time
   double relax_time_s = 1.0;               // baseline: no look-forward waypoint in the last second
   int max_iterations = 300;
-  double max_time_ms = 15.0;               // RACER real-world optimisation budget
+  double max_time_ms = 100.0;              // guard only: the evaluation cap binds (reproducible runs)
   YawAwareAStarParams astar;
 
   void visit(ParamVisitor& v);
@@ -76,6 +76,12 @@ struct StartState {
   Vec3 velocity = Vec3::Zero();
   double yaw_rad = 0.0;
   double yaw_rate_radps = 0.0;
+};
+
+/// Per-request relaxations of the configured mode.
+struct PlanOptions {
+  bool free_goal_yaw = false;   // any arrival yaw (the way home): the search picks it
+  bool relax_heading = false;   // position search without the in-view rule, still jointly optimised
 };
 
 enum class PlanStatus : std::uint8_t { kOk, kNoPath, kStartBlocked, kGoalBlocked };
@@ -100,7 +106,7 @@ class TrajectoryOptimizer {
   TrajectoryOptimizer(const map::OccupancyMap& map, const map::Esdf& esdf, const TrajectoryOptimizerParams& params);
 
   /// Plans from `start` (at time `t0`) to the goal pose in the configured mode.
-  TrajectoryPlan plan(TimePoint t0, const StartState& start, const PoseWaypoint& goal) const;
+  TrajectoryPlan plan(TimePoint t0, const StartState& start, const PoseWaypoint& goal, const PlanOptions& options = {}) const;
 
   /// The B-spline control points sampled along `path` (initial time allocation, boundary
   /// control points from `start` and the goal at rest). Exposed for tests.

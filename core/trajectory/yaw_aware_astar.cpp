@@ -10,24 +10,32 @@ namespace parallax::trajectory {
 void YawAwareAStarParams::visit(ParamVisitor& v) {
   v.value("resolution_m", resolution_m);
   v.value("yaw_bins", yaw_bins);
+  v.value("max_yaw_bins_per_step", max_yaw_bins_per_step);
   v.value("half_fov_rad", half_fov_rad);
   v.value("fov_margin_rad", fov_margin_rad);
   v.value("clearance_m", clearance_m);
+  v.value("start_clearance_m", start_clearance_m);
+  v.value("start_relief_radius_m", start_relief_radius_m);
   v.value("yaw_weight_m_per_rad", yaw_weight_m_per_rad);
   v.value("goal_yaw_tolerance_rad", goal_yaw_tolerance_rad);
   v.value("max_expansions", max_expansions);
+  v.value("heuristic_weight", heuristic_weight);
   v.value("max_climb_ratio", max_climb_ratio);
 }
 
 void YawAwareAStarParams::validate() const {
   checkRange("resolution_m", resolution_m, 0.02, 2.0);
   checkRange("yaw_bins", yaw_bins, 4, 360);
+  checkRange("max_yaw_bins_per_step", max_yaw_bins_per_step, 1, yaw_bins / 4);
   checkRange("half_fov_rad", half_fov_rad, 0.05, std::numbers::pi);
   checkRange("fov_margin_rad", fov_margin_rad, 0.0, half_fov_rad);
   checkNonNegative("clearance_m", clearance_m);
+  checkRange("start_clearance_m", start_clearance_m, 0.0, clearance_m);
+  checkNonNegative("start_relief_radius_m", start_relief_radius_m);
   checkNonNegative("yaw_weight_m_per_rad", yaw_weight_m_per_rad);
   checkPositive("goal_yaw_tolerance_rad", goal_yaw_tolerance_rad);
   checkRange("max_expansions", max_expansions, 1, 100000000);
+  checkRange("heuristic_weight", heuristic_weight, 1.0, 100.0);
   checkNonNegative("max_climb_ratio", max_climb_ratio);
 }
 
@@ -38,14 +46,20 @@ YawAwareAStar::YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf
 
 bool YawAwareAStar::traversable(const Vec3& p) const {
   return map_.grid().containsPoint(p) && map_.stateAt(p) == map::VoxelState::kFree &&
-         esdf_.distance(p) >= params_.clearance_m;
+         std::min(esdf_.distance(p), map_.boundaryDistance(p)) >= params_.clearance_m;
 }
 
-bool YawAwareAStar::segmentFree(const Vec3& a, const Vec3& b) const {
+bool YawAwareAStar::traversableFrom(const Vec3& p, const Vec3& start) const {
+  if ((p - start).norm() > params_.start_relief_radius_m) return traversable(p);
+  return map_.grid().containsPoint(p) && map_.stateAt(p) == map::VoxelState::kFree &&
+         std::min(esdf_.distance(p), map_.boundaryDistance(p)) >= params_.start_clearance_m;
+}
+
+bool YawAwareAStar::segmentFree(const Vec3& a, const Vec3& b, const Vec3& start) const {
   const double step = 0.5 * map_.grid().resolution();
   const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
   for (int i = 1; i <= n; ++i) {
-    if (!traversable(a + (b - a) * (double(i) / n))) return false;
+    if (!traversableFrom(a + (b - a) * (double(i) / n), start)) return false;
   }
   return true;
 }
@@ -63,20 +77,24 @@ struct NodeHash {
 };
 }  // namespace
 
-YawPath YawAwareAStar::search(const PoseWaypoint& start, const PoseWaypoint& goal) const {
-  return searchImpl(start, goal, true);
+YawPath YawAwareAStar::search(const PoseWaypoint& start, const PoseWaypoint& goal, double goal_yaw_tolerance_rad) const {
+  YawPath path = searchImpl(start, goal, true, goal_yaw_tolerance_rad < 0.0 ? params_.goal_yaw_tolerance_rad : goal_yaw_tolerance_rad);
+  if (goal_yaw_tolerance_rad >= std::numbers::pi && path.waypoints.size() >= 2) {
+    path.waypoints.back().yaw_rad = path.waypoints[path.waypoints.size() - 2].yaw_rad;  // arrive as it flew
+  }
+  return path;
 }
 
 YawPath YawAwareAStar::searchPosition(const PoseWaypoint& start, const PoseWaypoint& goal) const {
-  YawPath path = searchImpl(start, goal, false);
+  YawPath path = searchImpl(start, goal, false, params_.goal_yaw_tolerance_rad);
   for (std::size_t i = 1; i + 1 < path.waypoints.size(); ++i) path.waypoints[i].yaw_rad = start.yaw_rad;
   if (!path.waypoints.empty()) path.waypoints.back().yaw_rad = goal.yaw_rad;
   return path;
 }
 
-YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware) const {
+YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware, double yaw_tolerance) const {
   YawPath out;
-  if (!traversable(start.position)) {
+  if (!traversableFrom(start.position, start.position)) {
     out.status = SearchStatus::kStartInCollision;
     return out;
   }
@@ -111,10 +129,10 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
   auto heuristic = [&](const Node& n) {
     const double dist = (position(n) - position(goal_node)).norm();
     if (!yaw_aware) return dist;
-    const double dyaw = std::max(0.0, std::abs(angleDiff(yawOf(n.yaw), goal.yaw_rad)) - params_.goal_yaw_tolerance_rad);
+    const double dyaw = std::max(0.0, std::abs(angleDiff(yawOf(n.yaw), goal.yaw_rad)) - yaw_tolerance);
     return dist + params_.yaw_weight_m_per_rad * dyaw;
   };
-  open.push({heuristic(s), 0.0, s});
+  open.push({params_.heuristic_weight * heuristic(s), 0.0, s});
   best_g[s] = 0.0;
   while (!open.empty()) {
     const Entry e = open.top();
@@ -126,7 +144,7 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
       return out;
     }
     const bool at_goal = n.x == goal_node.x && n.y == goal_node.y && n.z == goal_node.z &&
-                         (!yaw_aware || std::abs(angleDiff(yawOf(n.yaw), goal.yaw_rad)) <= params_.goal_yaw_tolerance_rad + 0.5 * bin);
+                         (!yaw_aware || std::abs(angleDiff(yawOf(n.yaw), goal.yaw_rad)) <= yaw_tolerance + 0.5 * bin);
     if (at_goal) {
       std::vector<Node> chain{n};
       while (!(chain.back() == s)) chain.push_back(parent.at(chain.back()));
@@ -147,20 +165,24 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
           const double horizontal = std::hypot(double(dx), double(dy));
           if (yaw_aware && std::abs(dz) > params_.max_climb_ratio * horizontal) continue;
           const double heading = std::atan2(double(dy), double(dx));
-          for (int dyaw = yaw_aware ? -1 : 0; dyaw <= (yaw_aware ? 1 : 0); ++dyaw) {
+          // Constraint 2 at the start of the step, before any collision check.
+          if (yaw_aware && std::abs(angleDiff(heading, yawOf(n.yaw))) > fov) continue;
+          const Vec3 q = position(Node{n.x + dx, n.y + dy, n.z + dz, 0});
+          int free = -1;  // the segment test does not depend on the yaw: once per direction, lazily
+          for (int dyaw = yaw_aware ? -params_.max_yaw_bins_per_step : 0; dyaw <= (yaw_aware ? params_.max_yaw_bins_per_step : 0); ++dyaw) {
             const int yb = (n.yaw + dyaw + params_.yaw_bins) % params_.yaw_bins;
             // Constraint 2: the step's velocity direction inside the FoV at both ends.
-            if (yaw_aware && (std::abs(angleDiff(heading, yawOf(n.yaw))) > fov || std::abs(angleDiff(heading, yawOf(yb))) > fov)) continue;
+            if (yaw_aware && std::abs(angleDiff(heading, yawOf(yb))) > fov) continue;
             const Node m{n.x + dx, n.y + dy, n.z + dz, yb};
-            const Vec3 q = position(m);
             const double step = (q - p).norm();
             const double g = e.g + step + params_.yaw_weight_m_per_rad * std::abs(dyaw) * bin;
             const auto it = best_g.find(m);
             if (it != best_g.end() && it->second <= g) continue;
-            if (!segmentFree(p, q)) continue;
+            if (free < 0) free = segmentFree(p, q, start.position) ? 1 : 0;
+            if (free == 0) break;
             best_g[m] = g;
             parent[m] = n;
-            open.push({g + heuristic(m), g, m});
+            open.push({g + params_.heuristic_weight * heuristic(m), g, m});
           }
         }
       }

@@ -5,8 +5,10 @@
 //   2. the step's velocity direction stays inside the camera's field of view: the heading of
 //      the step differs from the yaw (before and after the step) by at most half the
 //      horizontal field of view minus a margin.
-// The yaw may change by at most one bin per step, which bounds the yaw rate at the planned
-// speed (step length / v_max per step). Positions keep an ESDF clearance and never enter
+// The yaw may change by a few bins per step, so the drone can turn in narrow known space by
+// creeping forward; the yaw rate is bounded later by the trajectory's time allocation (a
+// tight turn is flown slowly), and the FoV rule at both ends of a step bounds the turn per
+// step to twice the usable half field of view. Positions keep an ESDF clearance and never enter
 // unknown space.
 //
 // Thread contract: thread-compatible; a search allocates its own open/closed sets.
@@ -23,13 +25,18 @@ namespace parallax::trajectory {
 
 struct YawAwareAStarParams {
   double resolution_m = 0.2;
-  int yaw_bins = 32;                  // 11.25 deg: one bin per 0.2 m step ~ 0.9 rad/s at 1 m/s
+  int yaw_bins = 32;                  // 11.25 deg
+  int max_yaw_bins_per_step = 3;      // turning while creeping forward; the optimiser's time
+                                      // allocation slows such steps to the yaw-rate limit
   double half_fov_rad = 0.608;        // DJI Mini 3 Pro: half of 69.7 deg
   double fov_margin_rad = 0.087;      // 5 deg
   double clearance_m = 0.4;           // ESDF distance kept from obstacles
+  double start_clearance_m = 0.25;    // near the start: a drone that hovers closer can still leave
+  double start_relief_radius_m = 0.6;
   double yaw_weight_m_per_rad = 0.3;  // cost of turning, in metres of path per radian
   double goal_yaw_tolerance_rad = 0.2;
-  int max_expansions = 200000;
+  int max_expansions = 30000;
+  double heuristic_weight = 2.0;      // weighted A*: paths within 2x of optimal, far fewer expansions
   double max_climb_ratio = 1.0;       // |dz| / |dxy| allowed per step
 
   void visit(ParamVisitor& v);
@@ -53,7 +60,9 @@ struct YawPath {
 class YawAwareAStar {
  public:
   YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf, const YawAwareAStarParams& params);
-  YawPath search(const PoseWaypoint& start, const PoseWaypoint& goal) const;
+  /// `goal_yaw_tolerance_rad` < 0: the configured tolerance; pi accepts any arrival yaw (and
+  /// the path ends with the yaw it arrived with).
+  YawPath search(const PoseWaypoint& start, const PoseWaypoint& goal, double goal_yaw_tolerance_rad = -1.0) const;
   /// FUEL's geometric search for the baseline: the same lattice and clearance without the yaw
   /// dimension and its two constraints (26-connected, vertical steps allowed); the waypoints
   /// keep the start yaw and end at the goal yaw.
@@ -62,8 +71,9 @@ class YawAwareAStar {
   const YawAwareAStarParams& params() const { return params_; }
 
  private:
-  YawPath searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware) const;
-  bool segmentFree(const Vec3& a, const Vec3& b) const;
+  YawPath searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware, double yaw_tolerance) const;
+  bool traversableFrom(const Vec3& p, const Vec3& start) const;
+  bool segmentFree(const Vec3& a, const Vec3& b, const Vec3& start) const;
   const map::OccupancyMap& map_;
   const map::Esdf& esdf_;
   YawAwareAStarParams params_;

@@ -3,7 +3,9 @@ find_package(assimp REQUIRED)
 
 parallax_add_module(NAME sim SOURCES
   drone_model.cpp
+  ground_truth.cpp
   mesh_builder.cpp
+  oracle_perception.cpp
   procedural_scenes.cpp
   renderer.cpp
   scene.cpp
@@ -11,7 +13,7 @@ parallax_add_module(NAME sim SOURCES
   sim_world.cpp
   texture.cpp
 )
-target_link_libraries(parallax_sim PUBLIC parallax::common parallax::geometry
+target_link_libraries(parallax_sim PUBLIC parallax::common parallax::geometry parallax::perception parallax::map
                       PRIVATE embree assimp::assimp)
 # The per-pixel shading loop is the simulator's hot path (docs/benchmarks.md).
 set_source_files_properties(renderer.cpp texture.cpp PROPERTIES COMPILE_OPTIONS "-O3")

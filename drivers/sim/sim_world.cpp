@@ -143,6 +143,8 @@ void SimWorld::sample(Drone& d, UavId id) {
   }
   if (now_ >= d.next_frame) {
     d.frames.push_back(FrameCapture{now_, d.frame_sequence++, cameraPose(id)});
+    d.recent_frames.push_back(d.frames.back());
+    if (d.recent_frames.size() > kFramePoseHistory) d.recent_frames.pop_front();
     d.next_frame += periodFromHz(params_.sensors.camera_rate_hz);
   }
   if (now_ >= d.next_groundtruth) {
@@ -160,6 +162,13 @@ Pose SimWorld::cameraPose(UavId uav) const {
 
 const std::vector<GroundTruthSample>& SimWorld::groundTruth(UavId uav) const {
   return drone(uav).groundtruth;
+}
+
+std::optional<Pose> SimWorld::frameCameraPose(UavId uav, std::uint64_t sequence) const {
+  for (const FrameCapture& f : drone(uav).recent_frames) {
+    if (f.sequence == sequence) return f.T_W_C;
+  }
+  return std::nullopt;
 }
 
 DepthImage SimWorld::renderDepth(const Pose& T_W_C) const {

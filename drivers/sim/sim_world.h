@@ -9,7 +9,9 @@
 //
 // Thread contract: thread-compatible (the executor's simulator thread owns it).
 
+#include <deque>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/common/component.h"
@@ -65,6 +67,8 @@ class SimWorld final : public Component {
   const DroneState& droneState(UavId uav) const;
   Pose cameraPose(UavId uav) const;
   const std::vector<GroundTruthSample>& groundTruth(UavId uav) const;
+  /// The true camera pose of a recent frame (the last `kFramePoseHistory` frames).
+  std::optional<Pose> frameCameraPose(UavId uav, std::uint64_t sequence) const;
   DepthImage renderDepth(const Pose& T_W_C) const;
   RgbImage renderRgb(const Pose& T_W_C, std::uint64_t noise_seed) const;
 
@@ -76,6 +80,7 @@ class SimWorld final : public Component {
   void takeOutputs(UavId uav, LinkInbox& inbox, bool render_images);
 
  private:
+  static constexpr std::size_t kFramePoseHistory = 256;
   struct FrameCapture {
     TimePoint stamp;
     std::uint64_t sequence;
@@ -93,6 +98,7 @@ class SimWorld final : public Component {
     std::uint64_t frame_sequence = 0;
     std::vector<Telemetry> telemetry;
     std::vector<FrameCapture> frames;
+    std::deque<FrameCapture> recent_frames;  // for frameCameraPose
     std::vector<VehicleEvent> events;
     std::vector<GroundTruthSample> groundtruth;
     FlightMode last_mode = FlightMode::kLanded;

@@ -89,3 +89,97 @@ exploration:
     min_score: 0.02
     max_candidates: 60
     pairs_kept: 5
+# The single-drone exploration agent (core/mission/exploration_agent.h): state machine,
+# controller, and the planner (tour, refinement, yaw-aware A*, trajectory optimisation).
+agent:
+  capture_position_tolerance_m: 0.15
+  capture_yaw_tolerance_rad: 0.1
+  capture_speed_tolerance_mps: 0.15
+  capture_timeout_s: 3
+  initial_pair_min_height_m: 0.35
+  traversed_radius_m: 0.3
+  replan_period_s: 1.5
+  safety_check_rate_hz: 10
+  max_failures_per_frontier: 3
+  retry_delay_s: 0.5
+  max_return_attempts: 3
+  periodic_pair_spacing_m: 0
+  controller:
+    rate_hz: 10
+    position_gain: 1
+    velocity_integral_gain: 1
+    integral_limit_mps: 0.3
+    yaw_gain: 1.5
+    max_horizontal_speed_mps: 1
+    max_vertical_speed_mps: 0.5
+    max_yaw_rate_radps: 0.9
+    velocity_resolution_mps: 0.1
+    yaw_rate_resolution_degps: 0.1
+  planner:
+    cost:
+      max_velocity_mps: 1
+      max_yaw_rate_radps: 0.9
+      intermediate_yaw: true
+      motion_consistency_weight: 1.5
+    tour:
+      exact_max_nodes: 13
+      time_budget_ms: 50
+      max_iterations: 400
+      work_budget: 70000
+      seed: 1
+    window_frontiers: 7
+    window_radius_m: 5
+    max_targets_tried: 4
+    trajectory:
+      mode: astar                # astar (the paper), constrained, baseline (FUEL)
+      limits:
+        max_velocity_mps: 1
+        max_vertical_velocity_mps: 0.5
+        max_acceleration_mps2: 0.8
+        max_yaw_rate_radps: 0.9
+      control_point_spacing_m: 0.35
+      planning_speed_fraction: 0.7
+      smoothness_position_weight: 5
+      smoothness_yaw_weight: 2.5
+      clearance_weight: 10
+      clearance_m: 0.6
+      feasibility_weight: 2
+      fov_weight: 10
+      fov_speed_scale_mps: 0.2
+      yaw_waypoint_weight: 0.3
+      look_ahead_s: 2
+      relax_time_s: 1
+      max_iterations: 300
+      max_time_ms: 100
+      astar:
+        resolution_m: 0.2
+        yaw_bins: 32
+        max_yaw_bins_per_step: 3
+        half_fov_rad: 0.608
+        fov_margin_rad: 0.087
+        clearance_m: 0.4
+        start_clearance_m: 0.25
+        start_relief_radius_m: 0.6
+        yaw_weight_m_per_rad: 0.3
+        goal_yaw_tolerance_rad: 0.2
+        max_expansions: 30000
+        heuristic_weight: 2
+        max_climb_ratio: 1
+    check:
+      min_clearance_m: 0.3
+      sample_period_s: 0.05
+      limit_tolerance: 1.05
+      fov_min_speed_mps: 0.15
+      half_fov_rad: 0.608
+# Noise of the oracle estimators (depth and poses read from the simulator).
+oracle:
+  depth:
+    relative_noise: 0
+  odometry:
+    position_noise_m: 0
+    yaw_noise_rad: 0
+# How a mission is scored against the scene (docs/metrics.md).
+evaluation:
+  surface_points_per_m2: 400
+  fov_min_speed_mps: 0.15
+  explored_curve_period_s: 5

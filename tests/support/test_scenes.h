@@ -37,4 +37,26 @@ inline sim::Scene boxScene(const Vec3& box_min, const Vec3& box_max) {
   return s;
 }
 
+/// A closed room for short missions: floor, four walls just outside the box [0, 6] x [0, 4] x
+/// [0, 2.5], and one crate in the middle; the drone starts at (1, 2, 1) facing +x.
+inline sim::Scene roomScene() {
+  sim::Scene s;
+  s.name = "room";
+  sim::MeshBuilder walls;
+  walls.box(Vec3(-0.3, -0.3, 0), Vec3(0.0, 4.3, 2.5));
+  walls.box(Vec3(6.0, -0.3, 0), Vec3(6.3, 4.3, 2.5));
+  walls.box(Vec3(0, -0.3, 0), Vec3(6, 0.0, 2.5));
+  walls.box(Vec3(0, 4.0, 0), Vec3(6, 4.3, 2.5));
+  s.meshes.push_back(walls.build("walls"));
+  sim::MeshBuilder crate;
+  crate.box(Vec3(3.2, 1.5, 0), Vec3(4.0, 2.5, 0.8));
+  s.meshes.push_back(crate.build("crate"));
+  sim::MeshBuilder ground;
+  ground.groundQuad(-1, -1, 7, 5, 0.0);
+  s.meshes.push_back(ground.build("ground"));
+  s.box = sim::AxisAlignedBox{Vec3(0, 0, 0), Vec3(6, 4, 2.5)};
+  s.starts = {{Vec3(1, 2, 1), 0.0}, {Vec3(1, 1, 1), 0.0}, {Vec3(1, 3, 1), 0.0}};
+  return s;
+}
+
 }  // namespace parallax::test

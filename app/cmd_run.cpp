@@ -1,0 +1,68 @@
+// parallax run: a whole exploration mission in the simulator, headless and in lockstep, with a
+// progress line; writes the summary and the trajectories and map to --out.
+
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "app/app_context.h"
+#include "app/sim_mission.h"
+#include "core/common/errors.h"
+
+namespace parallax::app {
+
+void addRunCommand(CLI::App& app) {
+  struct Options {
+    MissionOptions mission;
+    std::string out;
+    std::string sampling, pair_eval, trajectory, depth = "oracle", odometry = "oracle";
+    ConfigOptions config;
+  };
+  auto opts = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("run", "Run an exploration mission in the simulator (headless, lockstep)");
+  cmd->add_option("--scene", opts->mission.scene, "Built-in scene name or scene YAML")->capture_default_str();
+  cmd->add_option("--uavs", opts->mission.uavs, "Number of drones")->capture_default_str()->check(CLI::Range(1, 16));
+  cmd->add_option("--max-sim-time", opts->mission.max_sim_time_s, "Stop after this much simulated time (s)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--sampling", opts->sampling, "Viewpoint-pair sampling: uniform, line, combined (exploration.pairs.mode)");
+  cmd->add_option("--pair-eval", opts->pair_eval,
+                  "Pair evaluation: heuristic, overlap, none (exploration.pairs.evaluation; none also forms pairs every 0.5 m)");
+  cmd->add_option("--trajectory", opts->trajectory, "Trajectory mode: astar, constrained, baseline (agent.planner.trajectory.mode)");
+  cmd->add_option("--depth", opts->depth, "Depth source: oracle")->capture_default_str();
+  cmd->add_option("--odometry", opts->odometry, "Odometry source: oracle")->capture_default_str();
+  cmd->add_option("--out", opts->out, "Output folder")->required();
+  opts->config.addTo(*cmd);
+  cmd->callback([opts] {
+    if (opts->depth != "oracle") throw InputError("--depth " + opts->depth + ": only 'oracle' is built (pair depth estimation comes with core/perception)");
+    if (opts->odometry != "oracle") throw InputError("--odometry " + opts->odometry + ": only 'oracle' is built (VIO comes with core/perception)");
+    ParamDocument doc = opts->config.load();
+    if (!opts->sampling.empty()) doc.set("exploration.pairs.mode=" + opts->sampling);
+    if (!opts->pair_eval.empty()) {
+      doc.set("exploration.pairs.evaluation=" + opts->pair_eval);
+      // The paper's `none` ablation: single viewpoints, and consecutive frames 0.5 m apart as pairs.
+      if (opts->pair_eval == "none" && !doc.has("agent.periodic_pair_spacing_m")) doc.set("agent.periodic_pair_spacing_m=0.5");
+    }
+    if (!opts->trajectory.empty()) doc.set("agent.planner.trajectory.mode=" + opts->trajectory);
+    const AppConfig config = readParams<AppConfig>(doc);
+    SimMission mission(config, opts->mission);
+    const bool tty = isatty(fileno(stdout));
+    mission.run([tty](const MissionProgress& p) {
+      std::printf("%st = %6.1f s  %-11.*s known %6.1f m^3  explored %5.1f %%  frontiers %3zu  pairs %3d%s", tty ? "\r" : "",
+                  p.sim_time_s, int(p.phase.size()), p.phase.data(), p.known_volume_m3, 100.0 * p.explored_fraction,
+                  p.active_frontiers, p.pairs, tty ? "" : "\n");
+      std::fflush(stdout);
+    });
+    if (tty) std::printf("\n");
+    const std::filesystem::path out(opts->out);
+    mission.writeOutputs(out);
+    const auto& s = mission.summary();
+    std::printf("%s: completed %s, %.1f s simulated in %.1f s wall (x%.0f), explored %.1f %%, path %.1f m, "
+                "collisions %d, FoV violation %.1f s, planning median %.1f ms p95 %.1f ms -> %s\n",
+                s["scene"].get<std::string>().c_str(), s["completed"].get<bool>() ? "yes" : "NO", s["sim_time_s"].get<double>(),
+                s["wall_time_s"].get<double>(), s["realtime_factor"].get<double>(), 100.0 * s["explored_fraction"].get<double>(),
+                s["path_length_m"].get<double>(), s["collisions"].get<int>(), s["fov_violation_s"].get<double>(),
+                s["planning_ms"]["median"].get<double>(), s["planning_ms"]["p95"].get<double>(), out.string().c_str());
+  });
+}
+
+}  // namespace parallax::app

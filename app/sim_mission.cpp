@@ -1,0 +1,224 @@
+#include "app/sim_mission.h"
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+
+#include "app/app_context.h"
+#include "app/trajectory_io.h"
+#include "core/common/errors.h"
+#include "core/eval/metrics.h"
+#include "core/mission/lockstep_executor.h"
+#include "drivers/sim/ground_truth.h"
+
+namespace parallax::app {
+
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * double(v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(pos);
+  const double f = pos - double(i);
+  return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v.back();
+}
+
+void writeTum(const std::vector<eval::StampedPose>& poses, const std::filesystem::path& path) {
+  std::ofstream f(path);
+  if (!f) throw FileError(path.string() + ": cannot write file");
+  f << "# timestamp tx ty tz qx qy qz qw (estimated body pose, world frame)\n";
+  f.setf(std::ios::fixed);
+  f.precision(6);
+  for (const auto& p : poses) {
+    const Eigen::Quaterniond q(p.T_W_B.linear());
+    const Vec3 t = p.T_W_B.translation();
+    f << p.t_s << ' ' << t.x() << ' ' << t.y() << ' ' << t.z() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
+  }
+}
+
+}  // namespace
+
+SimMission::SimMission(const AppConfig& config, const MissionOptions& options)
+    : SimMission(config, sim::loadScene(sim::resolveScenePath(options.scene, resourceDir())), options) {}
+
+SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionOptions& options)
+    : config_(config), options_(options) {
+  config_.validate();
+  if (options_.uavs != 1) {
+    throw InputError("--uavs " + std::to_string(options_.uavs) +
+                     ": this build explores with one drone; fleet exploration (core/fleet) is not built yet");
+  }
+  if (!(options_.max_sim_time_s > 0.0)) throw InputError("--max-sim-time must be positive");
+  config_.sim.sensors.stream_images = false;  // the oracle needs no pixels
+  const Vec3 box_min = scene.box.min, box_max = scene.box.max;
+  world_ = std::make_unique<sim::SimWorld>(std::move(scene), config_.sim, options_.uavs);
+  link_ = std::make_unique<sim::SimLink>(*world_, 0);
+  odometry_ = std::make_unique<sim::OracleOdometry>(*world_, 0, config_.oracle.odometry);
+  depth_ = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
+  map_ = std::make_unique<exploration::ExplorationMap>(box_min, box_max, world_->cameraIntrinsics(),
+                                                       world_->gimbalPitchDownRad(), config_.exploration);
+  agent_ = std::make_unique<mission::ExplorationAgent>(*link_, *odometry_, *depth_, *map_, world_->cameraIntrinsics(),
+                                                       config_.agent);
+  const auto& start = world_->scene().starts.front();
+  reference_free_ = sim::reachableFreeVoxels(world_->renderer(), map_->map().grid(), start.position);
+}
+
+SimMission::~SimMission() = default;
+
+double SimMission::exploredFraction() const { return eval::exploredFraction(map_->map(), reference_free_); }
+
+void SimMission::run(const std::function<void(const MissionProgress&)>& progress) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const Duration step = fromSeconds(1.0 / config_.sim.physics_rate_hz);
+  mission::LockstepExecutor executor(clock_, step);
+  executor.add(*world_, step);
+  executor.add(*agent_, fromSeconds(0.05));
+  double next_progress = 0.0, next_curve = 0.0;
+  executor.runUntil([&] {
+    const double t = toSeconds(clock_.now());
+    if (t >= next_curve) {
+      explored_curve_.push_back({{t, map_->map().knownVolume(), exploredFraction()}});
+      next_curve += config_.evaluation.explored_curve_period_s;
+    }
+    if (progress && t >= next_progress) {
+      progress({t, mission::phaseName(agent_->phase()), map_->map().knownVolume(), explored_curve_.back()[2],
+                map_->frontiers().active().size(), agent_->record().pairs_completed});
+      next_progress += options_.progress_period_s;
+    }
+    return agent_->done();
+  }, timeFromSeconds(options_.max_sim_time_s));
+  explored_curve_.push_back({{toSeconds(clock_.now()), map_->map().knownVolume(), exploredFraction()}});
+  wall_time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  ran_ = true;
+  summary_ = nlohmann::json();
+}
+
+const nlohmann::json& SimMission::summary() {
+  if (!summary_.is_null()) return summary_;
+  const mission::AgentRecord& r = agent_->record();
+  const eval::Efficiency eff = eval::efficiency(r.commanded);
+  std::vector<eval::MotionSample> motion;
+  std::vector<eval::StampedPose> truth;
+  for (const auto& g : world_->groundTruth(0)) {
+    motion.push_back({toSeconds(g.stamp), g.velocity_W, yawOf(g.T_W_B.linear())});
+    truth.push_back({toSeconds(g.stamp), g.T_W_B});
+  }
+  const double half_fov = 0.5 * geometry::PinholeCamera(world_->cameraIntrinsics()).horizontalFov();
+  const double fov_violation = eval::fovViolationSeconds(motion, half_fov, config_.evaluation.fov_min_speed_mps);
+  const eval::TrajectoryError odo = eval::trajectoryError(r.estimated, truth);
+  // Map quality: occupied voxel centres against points on the scene's surfaces in the box.
+  std::vector<eval::Triangle> triangles;
+  for (const auto& mesh : world_->scene().meshes)
+    for (const auto& t : mesh.triangles)
+      triangles.push_back({mesh.vertices[t[0]].cast<double>(), mesh.vertices[t[1]].cast<double>(), mesh.vertices[t[2]].cast<double>()});
+  const auto& box = world_->scene().box;
+  const std::vector<Vec3> reference =
+      eval::sampleSurface(triangles, box.min, box.max, config_.evaluation.surface_points_per_m2, deriveSeed(config_.sim.seed, "eval-surface"));
+  const std::vector<Vec3> reconstruction = map_->map().occupiedCenters();
+  const std::vector<double> taus{0.05, 0.1, 0.2};
+  const eval::MapQuality mq = eval::mapQuality(reconstruction, reference, taus);
+
+  std::vector<double> planning, tour, refine, search, optimise, check, frontier_update;
+  for (const auto& p : r.planning) {
+    planning.push_back(p.total_ms);
+    tour.push_back(p.tour_ms);
+    refine.push_back(p.refine_ms);
+    search.push_back(p.search_ms);
+    optimise.push_back(p.optimise_ms);
+    check.push_back(p.check_ms);
+  }
+  for (const auto& t : r.integration) frontier_update.push_back(t.frontier_ms);
+  auto stats = [](const std::vector<double>& v) { return nlohmann::json{{"median", percentile(v, 0.5)}, {"p95", percentile(v, 0.95)}}; };
+  const int collisions = r.collisions;
+  const bool completed = r.exploration_finished && r.landed && !r.crashed && agent_->done();
+  nlohmann::json uav = {
+      {"id", 0},
+      {"completed", completed},
+      {"exploration_time_s", r.exploration_time_s},
+      {"flight_time_s", eff.flight_time_s},
+      {"path_length_m", eff.path_length_m},
+      {"avg_velocity_mps", eff.avg_velocity_mps},
+      {"energy", eff.energy},
+      {"collisions", collisions},
+      {"fov_violation_s", fov_violation},
+      {"pairs", r.pairs_completed},
+      {"depth_images", r.depth_images},
+      {"plans", r.planning.size()},
+      {"plan_failures", r.plan_failures},
+      {"safety_stops", r.safety_stops},
+      {"relaxed_hops", r.relaxed_hops},
+      {"returned_home", r.returned_home},
+      {"odometry", {{"ate_m", odo.ate_rmse_m}, {"ate_unaligned_m", odo.ate_unaligned_rmse_m}, {"rpe_m", odo.rpe_rmse_m},
+                    {"rpe_deg", odo.rpe_rot_rmse_deg}}},
+  };
+  nlohmann::json map_json = {{"ahd_m", mq.ahd_m}, {"mean_map_to_mesh_m", mq.mean_r_to_g_m}, {"mean_mesh_to_map_m", mq.mean_g_to_r_m},
+                             {"occupied_voxels", mq.reconstruction_points}, {"mesh_points", mq.reference_points}};
+  for (const auto& at : mq.at) {
+    if (std::abs(at.tau_m - 0.1) < 1e-9) {
+      map_json["acc"] = at.acc;
+      map_json["cov"] = at.cov;
+    }
+    char key[16];
+    std::snprintf(key, sizeof key, "tau_%.2f", at.tau_m);
+    map_json["at"][key] = {{"acc", at.acc}, {"cov", at.cov}};
+  }
+  const auto& agent_params = config_.agent;
+  summary_ = {
+      {"scene", world_->scene().name},
+      {"seed", config_.sim.seed},
+      {"modes", {{"sampling", enumName(config_.exploration.pairs.mode, {{"uniform", exploration::SamplingMode::kUniform},
+                                                                        {"line", exploration::SamplingMode::kLine},
+                                                                        {"combined", exploration::SamplingMode::kCombined}})},
+                 {"pair_evaluation", enumName(config_.exploration.pairs.evaluation, {{"heuristic", exploration::PairEvaluation::kHeuristic},
+                                                                                    {"overlap", exploration::PairEvaluation::kOverlap},
+                                                                                    {"none", exploration::PairEvaluation::kNone}})},
+                 {"trajectory", enumName(agent_params.planner.trajectory.mode, {{"baseline", trajectory::TrajectoryMode::kBaseline},
+                                                                               {"constrained", trajectory::TrajectoryMode::kConstrained},
+                                                                               {"astar", trajectory::TrajectoryMode::kAStar}})},
+                 {"depth", depth_->name()},
+                 {"odometry", odometry_->name()}}},
+      {"completed", completed},
+      {"sim_time_s", toSeconds(clock_.now())},
+      {"wall_time_s", wall_time_s_},
+      {"realtime_factor", wall_time_s_ > 0.0 ? toSeconds(clock_.now()) / wall_time_s_ : 0.0},
+      {"exploration_time_s", r.exploration_time_s},
+      {"path_length_m", eff.path_length_m},
+      {"avg_velocity_mps", eff.avg_velocity_mps},
+      {"energy", eff.energy},
+      {"explored_fraction", exploredFraction()},
+      {"known_volume_m3", map_->map().knownVolume()},
+      {"collisions", collisions},
+      {"fov_violation_s", fov_violation},
+      {"planning_ms", {{"median", percentile(planning, 0.5)}, {"p95", percentile(planning, 0.95)}, {"max", percentile(planning, 1.0)},
+                       {"count", planning.size()},
+                       {"stages", {{"frontier_update_per_depth_image", stats(frontier_update)}, {"tour", stats(tour)},
+                                   {"refinement", stats(refine)}, {"astar", stats(search)}, {"optimisation", stats(optimise)},
+                                   {"check", stats(check)}}}}},
+      {"map", map_json},
+      {"odometry", uav["odometry"]},
+      {"uavs", nlohmann::json::array({uav})},
+  };
+  return summary_;
+}
+
+void SimMission::writeOutputs(const std::filesystem::path& dir) {
+  makeOutputDir(dir);
+  const nlohmann::json& s = summary();
+  {
+    std::ofstream f(dir / "summary.json");
+    if (!f) throw FileError((dir / "summary.json").string() + ": cannot write file");
+    f << s.dump(2) << '\n';
+  }
+  writeGroundTruthTum(world_->groundTruth(0), dir / "groundtruth.tum");
+  writeTum(agent_->record().estimated, dir / "estimate.tum");
+  map_->map().saveBinary(dir / "map.bt");
+  map_->map().saveOccupiedPly(dir / "map.ply");
+  std::ofstream curve(dir / "explored.csv");
+  curve << "sim_time_s,known_volume_m3,explored_fraction\n";
+  for (const auto& c : explored_curve_) curve << c[0] << ',' << c[1] << ',' << c[2] << '\n';
+  std::ofstream log(dir / "log.txt");
+  for (const auto& line : agent_->record().log) log << line << '\n';
+}
+
+}  // namespace parallax::app

@@ -1,0 +1,78 @@
+#pragma once
+// A whole exploration mission in the built-in simulator, in lockstep: the scene, the drone,
+// the oracle estimators, the exploration map and the agent; then the metrics against the
+// scene's ground truth. `parallax run` is a thin CLI over this, the tests call it directly,
+// and the GUI will drive the same pieces on worker threads.
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "app/app_config.h"
+#include "core/common/clock.h"
+#include "core/exploration/exploration_map.h"
+#include "core/mission/exploration_agent.h"
+#include "drivers/sim/oracle_perception.h"
+#include "drivers/sim/sim_world.h"
+
+namespace parallax::app {
+
+struct MissionOptions {
+  std::string scene = "industrial";  // built-in name or path to a scene YAML
+  int uavs = 1;
+  double max_sim_time_s = 1500.0;
+  double progress_period_s = 10.0;   // simulated seconds between progress callbacks
+};
+
+struct MissionProgress {
+  double sim_time_s = 0.0;
+  std::string_view phase;
+  double known_volume_m3 = 0.0;
+  double explored_fraction = 0.0;
+  std::size_t active_frontiers = 0;
+  int pairs = 0;
+};
+
+class SimMission {
+ public:
+  /// Loads the scene and builds everything; throws InputError/ConfigError on bad input.
+  SimMission(const AppConfig& config, const MissionOptions& options);
+  /// The same on a scene built in memory (tests, generated scenes); `options.scene` is unused.
+  SimMission(const AppConfig& config, sim::Scene scene, const MissionOptions& options);
+  ~SimMission();
+
+  /// Runs to the end of the mission or the time limit; `progress` is called periodically.
+  void run(const std::function<void(const MissionProgress&)>& progress = {});
+  /// The summary (docs/metrics.md); computes the map metrics against the scene on first call.
+  const nlohmann::json& summary();
+  /// summary.json, estimate.tum, groundtruth.tum, map.bt, map.ply, explored.csv, log.txt.
+  void writeOutputs(const std::filesystem::path& dir);
+
+  const mission::ExplorationAgent& agent() const { return *agent_; }
+  const exploration::ExplorationMap& map() const { return *map_; }
+  const sim::SimWorld& world() const { return *world_; }
+
+ private:
+  double exploredFraction() const;
+  AppConfig config_;
+  MissionOptions options_;
+  std::unique_ptr<sim::SimWorld> world_;
+  std::unique_ptr<sim::SimLink> link_;
+  std::unique_ptr<sim::OracleOdometry> odometry_;
+  std::unique_ptr<sim::OracleDepthEstimator> depth_;
+  std::unique_ptr<exploration::ExplorationMap> map_;
+  std::unique_ptr<mission::ExplorationAgent> agent_;
+  std::vector<std::uint8_t> reference_free_;
+  std::vector<std::array<double, 3>> explored_curve_;  // t, known m^3, explored fraction
+  SimClock clock_;
+  double wall_time_s_ = 0.0;
+  bool ran_ = false;
+  nlohmann::json summary_;
+};
+
+}  // namespace parallax::app

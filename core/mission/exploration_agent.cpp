@@ -1,0 +1,477 @@
+#include "core/mission/exploration_agent.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/trajectory/trajectory_check.h"
+
+namespace parallax::mission {
+
+void AgentParams::visit(ParamVisitor& v) {
+  v.value("capture_position_tolerance_m", capture_position_tolerance_m);
+  v.value("capture_yaw_tolerance_rad", capture_yaw_tolerance_rad);
+  v.value("capture_speed_tolerance_mps", capture_speed_tolerance_mps);
+  v.value("capture_timeout_s", capture_timeout_s);
+  v.value("initial_pair_min_height_m", initial_pair_min_height_m);
+  v.value("traversed_radius_m", traversed_radius_m);
+  v.value("replan_period_s", replan_period_s);
+  v.value("safety_check_rate_hz", safety_check_rate_hz);
+  v.value("max_failures_per_frontier", max_failures_per_frontier);
+  v.value("retry_delay_s", retry_delay_s);
+  v.value("max_return_attempts", max_return_attempts);
+  v.value("periodic_pair_spacing_m", periodic_pair_spacing_m);
+  visitGroup(v, "controller", controller);
+  visitGroup(v, "planner", planner);
+}
+
+void AgentParams::validate() const {
+  checkPositive("capture_position_tolerance_m", capture_position_tolerance_m);
+  checkPositive("capture_yaw_tolerance_rad", capture_yaw_tolerance_rad);
+  checkPositive("capture_speed_tolerance_mps", capture_speed_tolerance_mps);
+  checkPositive("capture_timeout_s", capture_timeout_s);
+  checkNonNegative("initial_pair_min_height_m", initial_pair_min_height_m);
+  checkNonNegative("traversed_radius_m", traversed_radius_m);
+  checkPositive("replan_period_s", replan_period_s);
+  checkRange("safety_check_rate_hz", safety_check_rate_hz, 10.0, 200.0);  // the issue: at least 10 Hz
+  checkRange("max_failures_per_frontier", max_failures_per_frontier, 1, 100);
+  checkPositive("retry_delay_s", retry_delay_s);
+  checkRange("max_return_attempts", max_return_attempts, 1, 100);
+  checkNonNegative("periodic_pair_spacing_m", periodic_pair_spacing_m);
+  validateGroup("controller", controller);
+  validateGroup("planner", planner);
+}
+
+std::string_view phaseName(AgentPhase p) {
+  switch (p) {
+    case AgentPhase::kWaitLink: return "waiting for link";
+    case AgentPhase::kTakingOff: return "taking off";
+    case AgentPhase::kExploring: return "exploring";
+    case AgentPhase::kReturning: return "returning";
+    case AgentPhase::kLanding: return "landing";
+    case AgentPhase::kDone: return "done";
+  }
+  return "?";
+}
+
+ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odometry, perception::DepthEstimator& depth,
+                                   exploration::ExplorationMap& map, const geometry::CameraIntrinsics& intrinsics,
+                                   const AgentParams& params)
+    : link_(link), odometry_(odometry), depth_(depth), map_(map), intrinsics_(intrinsics), params_(params),
+      planner_(map, params.planner), controller_(params.controller) {
+  params_.validate();
+}
+
+void ExplorationAgent::note(TimePoint now, const std::string& text) {
+  char stamp[32];
+  std::snprintf(stamp, sizeof stamp, "[%8.2f s] ", toSeconds(now));
+  record_.log.push_back(stamp + text);
+}
+
+void ExplorationAgent::pollLink(TimePoint now) {
+  inbox_.clear();
+  link_.poll(inbox_);
+  for (const Telemetry& t : inbox_.telemetry) {
+    odometry_.addTelemetry(t);
+    telemetry_ = t;
+  }
+  for (const CameraFrame& f : inbox_.frames) onFrame(f, now);
+  for (const VehicleEvent& e : inbox_.events) {
+    if (e.kind == VehicleEvent::Kind::kCollision) {
+      ++record_.collisions;
+      note(now, "collision: " + e.detail);
+    }
+  }
+  if (telemetry_ && telemetry_->mode == FlightMode::kCrashed && phase_ != AgentPhase::kDone) {
+    record_.crashed = true;
+    phase_ = AgentPhase::kDone;
+    note(now, "the drone crashed; mission over");
+  }
+}
+
+void ExplorationAgent::onFrame(const CameraFrame& frame, TimePoint now) {
+  odometry_.addFrame(frame);
+  auto view = [&]() -> std::optional<perception::PairView> {
+    const auto pose = odometry_.cameraPoseOfFrame(frame.sequence);
+    if (!pose) return std::nullopt;
+    return perception::PairView{frame, *pose};
+  };
+  if (capture_after_ && frame.stamp >= *capture_after_) {
+    captured_ = view();
+    if (captured_) capture_after_.reset();
+  }
+  if (phase_ == AgentPhase::kTakingOff && !takeoff_view_ && telemetry_ &&
+      telemetry_->height_m >= params_.initial_pair_min_height_m) {
+    takeoff_view_ = view();
+  }
+  if (params_.periodic_pair_spacing_m > 0.0 && phase_ == AgentPhase::kExploring) {
+    const auto current = view();
+    if (!current) return;
+    if (!last_periodic_) {
+      last_periodic_ = current;
+    } else if ((current->T_W_C_estimate.translation() - last_periodic_->T_W_C_estimate.translation()).norm() >=
+               params_.periodic_pair_spacing_m) {
+      submitPair(*last_periodic_, *current);
+      last_periodic_ = current;
+    }
+  }
+  (void)now;
+}
+
+void ExplorationAgent::submitPair(const perception::PairView& reference, const perception::PairView& other) {
+  perception::DepthRequest r;
+  r.id = next_request_++;
+  r.uav = link_.uavId();
+  r.reference = reference;
+  r.other = other;
+  depth_.submit(r);
+}
+
+void ExplorationAgent::integrateDepth(TimePoint now) {
+  for (const perception::DepthResult& r : depth_.takeResults()) {
+    if (!r.ok) {
+      note(now, "depth request " + std::to_string(r.request_id) + " failed: " + r.detail);
+      continue;
+    }
+    record_.integration.push_back(map_.integrateDepth(r.depth, r.T_W_C, intrinsics_));
+    ++record_.depth_images;
+    map_changed_ = true;
+    if (current_.frontier_id >= 0) {
+      const exploration::Frontier* f = map_.frontiers().find(current_.frontier_id);
+      if (!f || f->dormant || map_.frontiers().isCovered(current_.frontier_id)) target_changed_ = true;
+    }
+  }
+}
+
+trajectory::StartState ExplorationAgent::startState(TimePoint now, const perception::OdometryEstimate& est) const {
+  if (following_ && !hold_ && !trajectory_.empty()) {
+    const trajectory::TrajectoryState s = trajectory_.at(now);
+    return {s.position, s.velocity, s.yaw_rad, s.yaw_rate_radps};
+  }
+  return {est.position_W, Vec3::Zero(), est.yaw_rad, 0.0};
+}
+
+void ExplorationAgent::follow(const trajectory::Trajectory& t) {
+  trajectory_ = t;
+  following_ = true;
+  hold_.reset();
+}
+
+void ExplorationAgent::hover(const perception::OdometryEstimate& est) {
+  hold_ = Hold{est.position_W, est.yaw_rad};
+  following_ = false;
+  controller_.reset();
+}
+
+bool ExplorationAgent::arrived(TimePoint now, const perception::OdometryEstimate& est) const {
+  if (now < trajectory_.end()) return false;
+  const trajectory::TrajectoryState goal = trajectory_.at(trajectory_.duration());
+  const bool settled = (est.position_W - goal.position).norm() <= params_.capture_position_tolerance_m &&
+                       std::abs(angleDiff(est.yaw_rad, goal.yaw_rad)) <= params_.capture_yaw_tolerance_rad &&
+                       est.velocity_W.norm() <= params_.capture_speed_tolerance_mps;
+  return settled || toSeconds(now - trajectory_.end()) >= params_.capture_timeout_s;
+}
+
+void ExplorationAgent::tick(TimePoint now) {
+  if (phase_ == AgentPhase::kDone) return;
+  pollLink(now);
+  if (phase_ == AgentPhase::kDone) return;
+  const auto est = odometry_.latest();
+  if (!est) return;
+  integrateDepth(now);
+  switch (phase_) {
+    case AgentPhase::kWaitLink:
+      if (link_.linkState().status == LinkStatus::kConnected) {
+        home_ = est->position_W;
+        home_yaw_ = est->yaw_rad;
+        start_time_ = now;
+        link_.send(VehicleAction::kTakeOff);
+        phase_ = AgentPhase::kTakingOff;
+        note(now, "take-off");
+      }
+      break;
+    case AgentPhase::kTakingOff: takeOff(now, *est); break;
+    case AgentPhase::kExploring: explore(now, *est); break;
+    case AgentPhase::kReturning:
+      if (following_ && arrived(now, *est)) {
+        link_.send(VehicleAction::kLand);
+        following_ = false;
+        record_.returned_home = true;
+        phase_ = AgentPhase::kLanding;
+        note(now, "home: landing");
+      }
+      break;
+    case AgentPhase::kLanding:
+      if (telemetry_ && telemetry_->mode == FlightMode::kLanded) {
+        record_.landed = true;
+        phase_ = AgentPhase::kDone;
+        note(now, "landed");
+      }
+      break;
+    case AgentPhase::kDone: break;
+  }
+  if (phase_ == AgentPhase::kExploring || phase_ == AgentPhase::kReturning) {
+    safetyCheck(now, *est);
+    control(now, *est);
+    record_.estimated.push_back({toSeconds(now), poseFromXyzYaw(est->position_W, est->yaw_rad)});
+  }
+}
+
+void ExplorationAgent::takeOff(TimePoint now, const perception::OdometryEstimate& est) {
+  if (!telemetry_ || telemetry_->mode != FlightMode::kFlying) return;
+  if (!capture_after_ && !captured_) {
+    capture_after_ = now;  // the top of the climb: the second view of the vertical pair
+    return;
+  }
+  if (!captured_) return;
+  // The column the drone climbed through is free, though no camera looked at it.
+  record_.integration.push_back(map_.integrateTraversed(home_, est.position_W, params_.traversed_radius_m));
+  flight_height_ = est.position_W.z();
+  if (takeoff_view_) {
+    submitPair(*captured_, *takeoff_view_);
+    note(now, "airborne; take-off pair submitted");
+  } else {
+    note(now, "airborne; no take-off pair (the climb was too short)");
+  }
+  captured_.reset();
+  hover(est);
+  phase_ = AgentPhase::kExploring;
+  need_plan_ = true;
+  next_plan_ = now;
+}
+
+void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate& est) {
+  if (paused_) return;
+  switch (task_) {
+    case Task::kNone:
+      if (need_plan_ && now >= next_plan_) planNext(now, est);
+      break;
+    case Task::kToFirst:
+      // Periodic replanning only matters once the map has changed since the last plan.
+      if (need_plan_ || target_changed_ || (map_changed_ && toSeconds(now - plan_time_) >= params_.replan_period_s)) {
+        if (!arrived(now, est)) {
+          planNext(now, est);
+          break;
+        }
+      }
+      if (following_ && arrived(now, est)) {
+        capture_after_ = now;
+        task_ = Task::kCaptureFirst;
+      }
+      break;
+    case Task::kCaptureFirst: {
+      if (!captured_) break;
+      first_view_ = captured_;
+      captured_.reset();
+      if (current_.pair.single) {
+        submitPair(*first_view_, *first_view_);
+        ++record_.pairs_completed;
+        task_ = Task::kNone;
+        need_plan_ = true;
+        break;
+      }
+      const planning::CheckedTrajectory t = planHop(now, est);
+      if (!t.ok) {
+        char text[200];
+        std::snprintf(text, sizeof text, "no way to the second viewpoint of a %s pair (baseline %.2f m, yaw %.2f -> %.2f): %s",
+                      current_.pair.sampled_by == exploration::SamplingMode::kLine ? "line" : "uniform",
+                      (current_.exit().position - current_.entry().position).norm(), current_.entry().yaw_rad,
+                      current_.exit().yaw_rad, t.detail.c_str());
+        failFrontier(current_.frontier_id, now, text);
+        break;
+      }
+      follow(t.plan.trajectory);
+      task_ = Task::kToSecond;
+      break;
+    }
+    case Task::kToSecond:
+      if (need_plan_) {  // stopped by the safety monitor: a new way to the same viewpoint
+        const planning::CheckedTrajectory t = planHop(now, est);
+        need_plan_ = false;
+        if (!t.ok) {
+          failFrontier(current_.frontier_id, now, "lost the way to the second viewpoint: " + t.detail);
+          break;
+        }
+        follow(t.plan.trajectory);
+      }
+      if (following_ && arrived(now, est)) {
+        capture_after_ = now;
+        task_ = Task::kCaptureSecond;
+      }
+      break;
+    case Task::kCaptureSecond:
+      if (!captured_) break;
+      submitPair(*first_view_, *captured_);
+      ++record_.pairs_completed;
+      note(now, "pair completed at frontier " + std::to_string(current_.frontier_id));
+      captured_.reset();
+      first_view_.reset();
+      task_ = Task::kNone;
+      need_plan_ = true;
+      next_plan_ = now;
+      break;
+  }
+}
+
+planning::CheckedTrajectory ExplorationAgent::planHop(TimePoint now, const perception::OdometryEstimate& est) {
+  const trajectory::PoseWaypoint exit{current_.exit().position, current_.exit().yaw_rad};
+  planning::CheckedTrajectory t = planner_.planTo(now, startState(now, est), exit);
+  if (t.ok) return t;
+  // The hop between the two views of a uniform pair is sideways to both: in narrow known space
+  // no in-view path may exist. The short hop through known free space is then planned without
+  // the in-view rule in the search (the joint optimisation still pulls the yaw to the flight
+  // direction); it is logged and counted, and the FoV metric shows its cost.
+  t = planner_.planTo(now, startState(now, est), exit, trajectory::PlanOptions{.relax_heading = true});
+  if (t.ok) {
+    ++record_.relaxed_hops;
+    note(now, "hop to the second viewpoint planned without the in-view rule");
+  }
+  return t;
+}
+
+void ExplorationAgent::failFrontier(int id, TimePoint now, const std::string& why) {
+  ++record_.plan_failures;
+  if (id >= 0) ++failures_[id];
+  note(now, why);
+  task_ = Task::kNone;
+  need_plan_ = true;
+  next_plan_ = now + fromSeconds(params_.retry_delay_s);
+}
+
+void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimate& est) {
+  std::set<int> excluded;
+  for (const auto& [id, n] : failures_) {
+    if (n >= params_.max_failures_per_frontier) excluded.insert(id);
+  }
+  std::optional<trajectory::PoseWaypoint> flying_to;
+  if (task_ == Task::kToFirst && following_ && !hold_) flying_to = trajectory::PoseWaypoint{current_.entry().position, current_.entry().yaw_rad};
+  const planning::ExplorationPlan plan = planner_.planNext(now, startState(now, est), excluded, flying_to);
+  record_.planning.push_back(plan.timing);
+  need_plan_ = false;
+  target_changed_ = false;
+  map_changed_ = false;
+  plan_time_ = now;
+  switch (plan.status) {
+    case planning::ExplorationPlan::Status::kOk:
+      if (plan.unchanged) break;  // depth arrives only at pairs: a periodic replan mostly confirms the target
+      if (plan.frontier_id != current_.frontier_id) {
+        char text[160];
+        std::snprintf(text, sizeof text, "target frontier %d: viewpoint (%.2f, %.2f, %.2f) yaw %.2f, %.1f s away", plan.frontier_id,
+                      plan.entry().position.x(), plan.entry().position.y(), plan.entry().position.z(), plan.entry().yaw_rad,
+                      plan.trajectory.duration());
+        note(now, text);
+      }
+      if (plan.relaxed) {
+        ++record_.relaxed_hops;
+        note(now, "no in-view path to any target: planned without the in-view rule");
+      }
+      current_ = plan;
+      follow(plan.trajectory);
+      task_ = Task::kToFirst;
+      for (int id : plan.failed_frontiers) ++failures_[id];
+      break;
+    case planning::ExplorationPlan::Status::kNoFrontier:
+      record_.exploration_finished = true;
+      record_.exploration_time_s = toSeconds(now - start_time_);
+      note(now, "no frontier left: exploration finished");
+      startReturn(now, est);
+      break;
+    case planning::ExplorationPlan::Status::kNoReachableTarget:
+      for (int id : plan.failed_frontiers) ++failures_[id];
+      ++record_.plan_failures;
+      note(now, "no reachable target (" + plan.detail + "); hovering");
+      hover(est);
+      task_ = Task::kNone;
+      need_plan_ = true;
+      next_plan_ = now + fromSeconds(params_.retry_delay_s);
+      break;
+  }
+}
+
+void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEstimate& est) {
+  task_ = Task::kNone;
+  current_ = planning::ExplorationPlan{};
+  const Vec3 goal(home_.x(), home_.y(), flight_height_);
+  while (return_attempts_ < params_.max_return_attempts) {
+    ++return_attempts_;
+    planning::CheckedTrajectory t =
+        planner_.planTo(now, startState(now, est), {goal, home_yaw_}, trajectory::PlanOptions{.free_goal_yaw = true});
+    if (!t.ok) {
+      t = planner_.planTo(now, startState(now, est), {goal, home_yaw_},
+                          trajectory::PlanOptions{.free_goal_yaw = true, .relax_heading = true});
+      if (t.ok) ++record_.relaxed_hops;
+    }
+    if (t.ok) {
+      follow(t.plan.trajectory);
+      phase_ = AgentPhase::kReturning;
+      note(now, "returning to the start");
+      return;
+    }
+    note(now, "no way home (" + t.detail + ")");
+  }
+  // Landing blind where the drone is could put it on an obstacle: hover and hand over.
+  hover(est);
+  phase_ = AgentPhase::kDone;
+  note(now, "no way home: hovering; the operator must take over");
+}
+
+void ExplorationAgent::safetyCheck(TimePoint now, const perception::OdometryEstimate& est) {
+  if (now < next_safety_) return;
+  next_safety_ = now + periodFromHz(params_.safety_check_rate_hz);
+  if (!following_ || trajectory_.empty() || now >= trajectory_.end()) return;
+  trajectory::CheckScope scope;
+  scope.limits = false;
+  scope.field_of_view = false;
+  scope.from_s = toSeconds(now - trajectory_.start());
+  const trajectory::TrajectoryCheck c = trajectory::checkTrajectory(trajectory_, map_.map(), map_.esdf(),
+                                                                    params_.planner.trajectory.limits,
+                                                                    params_.planner.check, scope);
+  if (c.ok) return;
+  ++record_.safety_stops;
+  note(now, "safety stop: " + c.reason);
+  hover(est);
+  need_plan_ = true;
+  next_plan_ = now;
+  if (phase_ == AgentPhase::kReturning) {
+    return_attempts_ = 0;
+    startReturn(now, est);
+  }
+}
+
+void ExplorationAgent::control(TimePoint now, const perception::OdometryEstimate& est) {
+  if (now < next_control_) return;
+  const double dt = last_control_ == TimePoint{} ? 1.0 / params_.controller.rate_hz : toSeconds(now - last_control_);
+  last_control_ = now;
+  next_control_ = now + periodFromHz(params_.controller.rate_hz);
+  trajectory::TrackingReference ref;
+  Vec3 jerk = Vec3::Zero();
+  if (following_ && !hold_ && !paused_) {
+    const trajectory::TrajectoryState s = trajectory_.at(now);
+    ref = {s.position, s.velocity, s.yaw_rad, s.yaw_rate_radps};
+    jerk = s.jerk;
+  } else {
+    if (!hold_) hold_ = Hold{est.position_W, est.yaw_rad};
+    ref = {hold_->position, Vec3::Zero(), hold_->yaw, 0.0};
+  }
+  const Vec3 measured = telemetry_ ? telemetry_->velocity_W_mps : Vec3::Zero();
+  VelocityCommand cmd = controller_.update(now, ref, est.position_W, est.yaw_rad, measured, dt);
+  link_.send(cmd);
+  record_.commanded.push_back({toSeconds(now), ref.position, jerk});
+}
+
+void ExplorationAgent::pause(TimePoint now) {
+  if (paused_) return;
+  paused_ = true;
+  if (const auto est = odometry_.latest()) hover(*est);
+  note(now, "paused by the operator");
+}
+
+void ExplorationAgent::resume(TimePoint now) {
+  if (!paused_) return;
+  paused_ = false;
+  need_plan_ = true;
+  next_plan_ = now;
+  if (task_ == Task::kToFirst || task_ == Task::kCaptureFirst) task_ = Task::kNone;
+  note(now, "resumed by the operator");
+}
+
+}  // namespace parallax::mission

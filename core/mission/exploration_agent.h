@@ -1,0 +1,169 @@
+#pragma once
+// One drone exploring on its own: the single-drone mission of the paper, as a Component that
+// talks to the drone only through its VehicleLink and sees the world only through the
+// odometry and the depth estimator.
+//
+// Phases: wait for the link -> take off (the climb gives the first, vertical pair) -> explore
+// -> return to the start -> land -> done. While exploring, each task is one viewpoint pair:
+// fly to its entry viewpoint, capture a frame, fly to its exit viewpoint, capture, hand both
+// views to the depth estimator; its depth comes back into the map.
+//
+// Replanning (FUEL's triggers, adapted to stopping at viewpoints): on the way to a pair's
+// first viewpoint, every `replan_period_s` (periodic), when new depth covered or removed the
+// target frontier, and when the safety monitor stops the drone. "Trajectory nearly done" is
+// the arrival at a viewpoint, where the drone stops to capture instead of replanning ahead.
+// Recovery: a frontier whose planning failed is skipped, and excluded after
+// `max_failures_per_frontier` failures, so the mission never retries one target forever.
+// Safety: at `safety_check_rate_hz` the rest of the flown trajectory is checked against the
+// map and ESDF; on failure the drone hovers at once and a new plan is made.
+//
+// Thread contract: thread-compatible; the mission thread owns it (and the map it writes).
+
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/common/component.h"
+#include "core/common/params.h"
+#include "core/common/vehicle_link.h"
+#include "core/eval/metrics.h"
+#include "core/exploration/exploration_map.h"
+#include "core/geometry/camera_model.h"
+#include "core/perception/depth_estimator.h"
+#include "core/perception/odometry.h"
+#include "core/planning/exploration_planner.h"
+#include "core/trajectory/controller.h"
+
+namespace parallax::mission {
+
+struct AgentParams {
+  double capture_position_tolerance_m = 0.15;
+  double capture_yaw_tolerance_rad = 0.1;
+  double capture_speed_tolerance_mps = 0.15;
+  double capture_timeout_s = 3.0;          // capture anyway after this long at the trajectory's end
+  double initial_pair_min_height_m = 0.35; // first take-off frame above this height
+  double traversed_radius_m = 0.3;         // the take-off column marked free
+  double replan_period_s = 1.5;            // FUEL thresh_replan3
+  double safety_check_rate_hz = 10.0;
+  int max_failures_per_frontier = 3;
+  double retry_delay_s = 0.5;
+  int max_return_attempts = 3;
+  double periodic_pair_spacing_m = 0.0;    // > 0: consecutive frames this far apart also form pairs
+  trajectory::ControllerParams controller;
+  planning::PlannerParams planner;
+
+  void visit(ParamVisitor& v);
+  void validate() const;
+};
+
+enum class AgentPhase : std::uint8_t { kWaitLink, kTakingOff, kExploring, kReturning, kLanding, kDone };
+std::string_view phaseName(AgentPhase p);
+
+/// What the agent did, for the metrics, the logs and the GUI.
+struct AgentRecord {
+  std::vector<eval::CommandSample> commanded;   // at every control tick while flying a trajectory
+  std::vector<eval::StampedPose> estimated;     // body pose estimates at every tick in the air
+  std::vector<planning::PlanningTiming> planning;
+  std::vector<exploration::IntegrationTiming> integration;
+  int pairs_completed = 0;
+  int depth_images = 0;
+  int plan_failures = 0;
+  int safety_stops = 0;
+  int relaxed_hops = 0;               // trajectories planned without the in-view rule (recovery)
+  int collisions = 0;
+  bool exploration_finished = false;  // no frontier left
+  double exploration_time_s = 0.0;    // take-off to no frontier left
+  bool returned_home = false;
+  bool landed = false;
+  bool crashed = false;
+  std::vector<std::string> log;       // human-readable events with their time
+};
+
+class ExplorationAgent final : public Component {
+ public:
+  ExplorationAgent(VehicleLink& link, perception::Odometry& odometry, perception::DepthEstimator& depth,
+                   exploration::ExplorationMap& map, const geometry::CameraIntrinsics& intrinsics, const AgentParams& params);
+
+  std::string_view name() const override { return "explorer"; }
+  void tick(TimePoint now) override;
+
+  AgentPhase phase() const { return phase_; }
+  bool done() const { return phase_ == AgentPhase::kDone; }
+  const AgentRecord& record() const { return record_; }
+  const trajectory::Trajectory& trajectory() const { return trajectory_; }
+  /// Operator: hover in place until resumed.
+  void pause(TimePoint now);
+  void resume(TimePoint now);
+  bool paused() const { return paused_; }
+
+ private:
+  enum class Task : std::uint8_t { kNone, kToFirst, kCaptureFirst, kToSecond, kCaptureSecond };
+  struct Hold {
+    Vec3 position;
+    double yaw;
+  };
+
+  void pollLink(TimePoint now);
+  void onFrame(const CameraFrame& frame, TimePoint now);
+  void integrateDepth(TimePoint now);
+  void takeOff(TimePoint now, const perception::OdometryEstimate& est);
+  void explore(TimePoint now, const perception::OdometryEstimate& est);
+  void planNext(TimePoint now, const perception::OdometryEstimate& est);
+  void startReturn(TimePoint now, const perception::OdometryEstimate& est);
+  void safetyCheck(TimePoint now, const perception::OdometryEstimate& est);
+  void control(TimePoint now, const perception::OdometryEstimate& est);
+  bool arrived(TimePoint now, const perception::OdometryEstimate& est) const;
+  void hover(const perception::OdometryEstimate& est);
+  void follow(const trajectory::Trajectory& t);
+  void submitPair(const perception::PairView& reference, const perception::PairView& other);
+  planning::CheckedTrajectory planHop(TimePoint now, const perception::OdometryEstimate& est);
+  void failFrontier(int id, TimePoint now, const std::string& why);
+  trajectory::StartState startState(TimePoint now, const perception::OdometryEstimate& est) const;
+  void note(TimePoint now, const std::string& text);
+
+  VehicleLink& link_;
+  perception::Odometry& odometry_;
+  perception::DepthEstimator& depth_;
+  exploration::ExplorationMap& map_;
+  geometry::CameraIntrinsics intrinsics_;
+  AgentParams params_;
+  planning::ExplorationPlanner planner_;
+  trajectory::TrajectoryController controller_;
+
+  AgentPhase phase_ = AgentPhase::kWaitLink;
+  Task task_ = Task::kNone;
+  LinkInbox inbox_;
+  std::optional<Telemetry> telemetry_;
+  TimePoint start_time_{};
+  Vec3 home_ = Vec3::Zero();
+  double home_yaw_ = 0.0;
+  double flight_height_ = 0.0;
+
+  trajectory::Trajectory trajectory_;
+  bool following_ = false;
+  std::optional<Hold> hold_;
+  bool paused_ = false;
+  TimePoint plan_time_{};
+  TimePoint next_plan_{};
+  TimePoint next_control_{};
+  TimePoint next_safety_{};
+  TimePoint last_control_{};
+  bool need_plan_ = false;
+  bool target_changed_ = false;
+  bool map_changed_ = false;     // depth integrated since the last plan  // new depth touched the current target frontier
+  int return_attempts_ = 0;
+
+  planning::ExplorationPlan current_;
+  std::optional<TimePoint> capture_after_;
+  std::optional<perception::PairView> captured_;
+  std::optional<perception::PairView> first_view_;
+  std::optional<perception::PairView> takeoff_view_;
+  std::optional<perception::PairView> last_periodic_;
+  std::uint64_t next_request_ = 1;
+  std::map<int, int> failures_;
+  AgentRecord record_;
+};
+
+}  // namespace parallax::mission

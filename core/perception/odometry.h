@@ -1,0 +1,40 @@
+#pragma once
+// The pose source of the mission: the drone's body state estimated from what the link
+// delivers (telemetry and camera frames). Implementations: the oracle (drivers/sim: ground
+// truth with optional noise) and visual-inertial odometry (perception issue). The planner,
+// controller and map use only this estimate.
+//
+// Thread contract: called from the mission's thread only.
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+
+#include "core/common/messages.h"
+#include "core/common/pose.h"
+
+namespace parallax::perception {
+
+enum class OdometryQuality : std::uint8_t { kGood, kDegraded, kLost };
+
+struct OdometryEstimate {
+  TimePoint stamp;
+  Vec3 position_W = Vec3::Zero();
+  Vec3 velocity_W = Vec3::Zero();
+  double yaw_rad = 0.0;
+  OdometryQuality quality = OdometryQuality::kGood;
+};
+
+class Odometry {
+ public:
+  virtual ~Odometry() = default;
+  virtual std::string_view name() const = 0;
+  virtual void addTelemetry(const Telemetry& telemetry) = 0;
+  virtual void addFrame(const CameraFrame& frame) = 0;
+  /// The latest body-state estimate, none before initialisation.
+  virtual std::optional<OdometryEstimate> latest() const = 0;
+  /// The estimated camera pose of a frame already added, none if unknown or too old.
+  virtual std::optional<Pose> cameraPoseOfFrame(std::uint64_t sequence) const = 0;
+};
+
+}  // namespace parallax::perception

@@ -1,0 +1,4 @@
+parallax_add_module(NAME planning SOURCES
+  exploration_planner.cpp
+)
+target_link_libraries(parallax_planning PUBLIC parallax::exploration parallax::trajectory)

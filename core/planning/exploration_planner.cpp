@@ -1,0 +1,154 @@
+#include "core/planning/exploration_planner.h"
+
+#include <chrono>
+
+namespace parallax::planning {
+
+void PlannerParams::visit(ParamVisitor& v) {
+  visitGroup(v, "cost", cost);
+  visitGroup(v, "tour", tour);
+  v.value("window_frontiers", window_frontiers);
+  v.value("window_radius_m", window_radius_m);
+  v.value("max_targets_tried", max_targets_tried);
+  visitGroup(v, "trajectory", trajectory);
+  visitGroup(v, "check", check);
+}
+
+void PlannerParams::validate() const {
+  validateGroup("cost", cost);
+  validateGroup("tour", tour);
+  checkRange("window_frontiers", window_frontiers, 1, 50);
+  checkPositive("window_radius_m", window_radius_m);
+  checkRange("max_targets_tried", max_targets_tried, 1, 100);
+  validateGroup("trajectory", trajectory);
+  validateGroup("check", check);
+}
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double straightLength(const Vec3& a, const Vec3& b) { return (b - a).norm(); }
+}  // namespace
+
+ExplorationPlanner::ExplorationPlanner(const exploration::ExplorationMap& map, const PlannerParams& params)
+    : map_(map), params_(params), optimizer_(map.map(), map.esdf(), params.trajectory) {
+  params_.validate();
+}
+
+CheckedTrajectory ExplorationPlanner::planTo(TimePoint now, const trajectory::StartState& start,
+                                             const trajectory::PoseWaypoint& goal, const trajectory::PlanOptions& options,
+                                             PlanningTiming* timing) const {
+  CheckedTrajectory out;
+  out.plan = optimizer_.plan(now, start, goal, options);
+  if (timing) {
+    timing->search_ms += out.plan.timing.search_ms;
+    timing->optimise_ms += out.plan.timing.optimise_ms;
+  }
+  if (out.plan.status != trajectory::PlanStatus::kOk) {
+    out.detail = out.plan.detail;
+    return out;
+  }
+  const auto t0 = Clock::now();
+  trajectory::CheckScope scope;
+  // The baseline makes no field-of-view promise; checking it would reject FUEL's behaviour.
+  scope.field_of_view = params_.trajectory.mode != trajectory::TrajectoryMode::kBaseline && !options.relax_heading;
+  out.check = trajectory::checkTrajectory(out.plan.trajectory, map_.map(), map_.esdf(), params_.trajectory.limits,
+                                          params_.check, scope);
+  if (timing) timing->check_ms += msSince(t0);
+  out.ok = out.check.ok;
+  if (!out.ok) out.detail = "rejected: " + out.check.reason;
+  return out;
+}
+
+ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::StartState& start,
+                                             const std::set<int>& excluded,
+                                             const std::optional<trajectory::PoseWaypoint>& current_entry) const {
+  const auto t_total = Clock::now();
+  ExplorationPlan out;
+  std::vector<const exploration::Frontier*> candidates;
+  for (const exploration::Frontier* f : map_.frontiers().active()) {
+    if (!f->pairs.empty() && !excluded.contains(f->id)) candidates.push_back(f);
+  }
+  if (candidates.empty()) {
+    out.status = ExplorationPlan::Status::kNoFrontier;
+    out.timing.total_ms = msSince(t_total);
+    return out;
+  }
+  // 1. Global tour over pair midpoints (node 0: the drone).
+  const auto t_tour = Clock::now();
+  const int n = static_cast<int>(candidates.size()) + 1;
+  std::vector<Vec3> pos{start.position};
+  std::vector<double> yaw{start.yaw_rad};
+  for (const auto* f : candidates) {
+    pos.push_back(f->pairs.front().midpoint());
+    yaw.push_back(f->pairs.front().first.yaw_rad);
+  }
+  Eigen::MatrixXd cost = Eigen::MatrixXd::Zero(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 1; j < n; ++j)
+      if (i != j) cost(i, j) = exploration::connectionCost(pos[i], yaw[i], pos[j], yaw[j], straightLength(pos[i], pos[j]), params_.cost);
+  const exploration::TourResult tour = exploration::solveOpenTour(cost, params_.tour);
+  std::vector<const exploration::Frontier*> ordered;
+  for (std::size_t k = 1; k < tour.order.size(); ++k) ordered.push_back(candidates[tour.order[k] - 1]);
+  for (const auto* f : ordered) out.tour.push_back(f->id);
+  out.timing.tour_ms = msSince(t_tour);
+
+  // 2-3. Refine the window at the head of the tour, plan to the entry; on failure move on.
+  const int attempts = std::min<int>(params_.max_targets_tried, static_cast<int>(ordered.size()));
+  for (int a = 0; a < attempts; ++a) {
+    const auto t_refine = Clock::now();
+    std::vector<std::vector<exploration::ViewpointPair>> window;
+    for (std::size_t k = a; k < ordered.size() && static_cast<int>(window.size()) < params_.window_frontiers; ++k) {
+      const double d = (ordered[k]->pairs.front().midpoint() - start.position).norm();
+      if (window.size() >= 2 && d > params_.window_radius_m) break;
+      window.push_back(ordered[k]->pairs);
+    }
+    const exploration::RefinementResult refined =
+        exploration::refineWindow({start.position, start.yaw_rad}, window, params_.cost, straightLength);
+    out.timing.refine_ms += msSince(t_refine);
+    const exploration::Frontier* target = ordered[a];
+    const exploration::RefinedVisit visit = refined.visits.front();
+    out.frontier_id = target->id;
+    out.pair = target->pairs[visit.pair_index];
+    out.reversed = visit.reversed;
+    if (a == 0 && current_entry && (out.entry().position - current_entry->position).norm() < 1e-6 &&
+        std::abs(angleDiff(out.entry().yaw_rad, current_entry->yaw_rad)) < 1e-6) {
+      out.status = ExplorationPlan::Status::kOk;
+      out.unchanged = true;
+      out.timing.total_ms = msSince(t_total);
+      return out;
+    }
+    const CheckedTrajectory t = planTo(now, start, {out.entry().position, out.entry().yaw_rad}, {}, &out.timing);
+    if (t.ok) {
+      out.status = ExplorationPlan::Status::kOk;
+      out.trajectory = t.plan.trajectory;
+      out.timing.total_ms = msSince(t_total);
+      return out;
+    }
+    out.failed_frontiers.push_back(target->id);
+    out.detail = "frontier " + std::to_string(target->id) + ": " + t.detail;
+  }
+  // Nothing reachable in view, e.g. the drone faces the edge of known space and may not turn
+  // on the spot: plan to the head of the tour without the in-view rule in the search, rather
+  // than strand the drone.
+  if (!ordered.empty()) {
+    const exploration::Frontier* target = ordered.front();
+    out.frontier_id = target->id;
+    out.pair = target->pairs.front();
+    out.reversed = false;
+    const CheckedTrajectory t = planTo(now, start, {out.entry().position, out.entry().yaw_rad},
+                                       trajectory::PlanOptions{.relax_heading = true}, &out.timing);
+    if (t.ok) {
+      out.status = ExplorationPlan::Status::kOk;
+      out.relaxed = true;
+      out.trajectory = t.plan.trajectory;
+      out.timing.total_ms = msSince(t_total);
+      return out;
+    }
+  }
+  out.status = ExplorationPlan::Status::kNoReachableTarget;
+  out.timing.total_ms = msSince(t_total);
+  return out;
+}
+
+}  // namespace parallax::planning

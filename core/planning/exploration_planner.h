@@ -1,0 +1,97 @@
+#pragma once
+// One exploration planning step (paper, "Trajectory Planning", coarse to fine):
+//   1. global tour: open ATSP from the drone through every active frontier with a pair, each
+//      pair represented by its midpoint, costs as FUEL's time lower bounds with the paper's
+//      intermediate yaw point (global_tour.h);
+//   2. local refinement of the pairs of the next frontiers of the tour within a window
+//      (local_refinement.h);
+//   3. a trajectory to the first viewpoint of the chosen pair in the configured mode
+//      (trajectory_optimizer.h), checked before it is returned (trajectory_check.h).
+// If the target cannot be reached, the next frontier of the tour is tried (recovery), up to
+// `max_targets_tried`; the caller learns which frontiers failed.
+//
+// Thread contract: thread-compatible; reads the exploration map only.
+
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/common/params.h"
+#include "core/exploration/exploration_map.h"
+#include "core/exploration/global_tour.h"
+#include "core/exploration/local_refinement.h"
+#include "core/trajectory/trajectory_check.h"
+#include "core/trajectory/trajectory_optimizer.h"
+
+namespace parallax::planning {
+
+struct PlannerParams {
+  exploration::TourCostParams cost;
+  exploration::TourSolverParams tour;
+  int window_frontiers = 7;         // FUEL refined_num
+  double window_radius_m = 5.0;     // FUEL refined_radius
+  int max_targets_tried = 4;
+  trajectory::TrajectoryOptimizerParams trajectory;
+  trajectory::TrajectoryCheckParams check;
+
+  void visit(ParamVisitor& v);
+  void validate() const;
+};
+
+struct PlanningTiming {
+  double tour_ms = 0.0;
+  double refine_ms = 0.0;
+  double search_ms = 0.0;    // A* (all attempts)
+  double optimise_ms = 0.0;  // B-spline optimisation (all attempts)
+  double check_ms = 0.0;
+  double total_ms = 0.0;
+};
+
+/// A checked trajectory, or why there is none.
+struct CheckedTrajectory {
+  bool ok = false;
+  trajectory::TrajectoryPlan plan;
+  trajectory::TrajectoryCheck check;
+  std::string detail;
+};
+
+struct ExplorationPlan {
+  enum class Status { kOk, kNoFrontier, kNoReachableTarget };
+  Status status = Status::kNoFrontier;
+  int frontier_id = -1;
+  exploration::ViewpointPair pair;  // copied: frontier ids and pairs change with the map
+  bool reversed = false;            // fly pair.second first
+  trajectory::Trajectory trajectory;  // to the entry viewpoint
+  std::vector<int> tour;            // frontier ids in tour order (for display)
+  std::vector<int> failed_frontiers;
+  bool relaxed = false;             // planned without the in-view rule (recovery)
+  bool unchanged = false;           // the same entry viewpoint as the current one: keep flying
+  PlanningTiming timing;
+  std::string detail;
+  const exploration::Viewpoint& entry() const { return reversed ? pair.second : pair.first; }
+  const exploration::Viewpoint& exit() const { return reversed ? pair.first : pair.second; }
+};
+
+class ExplorationPlanner {
+ public:
+  ExplorationPlanner(const exploration::ExplorationMap& map, const PlannerParams& params);
+
+  /// The next pair to visit and the trajectory to its entry viewpoint, skipping `excluded`.
+  /// When the chosen entry viewpoint equals `current_entry` (the one being flown to), no
+  /// trajectory is planned and the plan is marked `unchanged`.
+  ExplorationPlan planNext(TimePoint now, const trajectory::StartState& start, const std::set<int>& excluded,
+                           const std::optional<trajectory::PoseWaypoint>& current_entry = std::nullopt) const;
+  /// A checked trajectory to a pose (the second viewpoint of a pair, the way home).
+  CheckedTrajectory planTo(TimePoint now, const trajectory::StartState& start, const trajectory::PoseWaypoint& goal,
+                           const trajectory::PlanOptions& options = {}, PlanningTiming* timing = nullptr) const;
+
+  const PlannerParams& params() const { return params_; }
+
+ private:
+  const exploration::ExplorationMap& map_;
+  PlannerParams params_;
+  trajectory::TrajectoryOptimizer optimizer_;
+};
+
+}  // namespace parallax::planning

@@ -1,0 +1,64 @@
+// Whole missions in lockstep on a small room: the agent, the planner, the controller and the
+// oracle estimators together, seconds long.
+
+#include <gtest/gtest.h>
+
+#include "app/sim_mission.h"
+#include "core/common/errors.h"
+#include "core/common/yaml_params.h"
+#include "tests/support/test_scenes.h"
+
+namespace parallax::app {
+namespace {
+
+AppConfig defaults() {
+  return readParams<AppConfig>(ParamDocument::fromFile(std::filesystem::path(PARALLAX_TEST_RESOURCE_DIR) / "config" / "default.yaml"));
+}
+
+TEST(SimMissionTest, ExploresASmallRoomReturnsAndLandsWithoutCollision) {
+  MissionOptions options;
+  options.max_sim_time_s = 600.0;
+  SimMission mission(defaults(), test::roomScene(), options);
+  mission.run();
+  const auto& s = mission.summary();
+  EXPECT_TRUE(s["completed"].get<bool>());
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  EXPECT_TRUE(s["uavs"][0]["returned_home"].get<bool>());
+  EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
+  EXPECT_GT(s["uavs"][0]["pairs"].get<int>(), 2);
+  EXPECT_GT(s["path_length_m"].get<double>(), 3.0);
+  EXPECT_LT(s["map"]["ahd_m"].get<double>(), 0.5);
+  // Oracle odometry: the estimate is the truth up to the 20 ms ground-truth sampling.
+  EXPECT_LT(s["odometry"]["ate_m"].get<double>(), 0.02);
+  if (HasFailure()) {
+    std::printf("%s\n", s.dump(2).c_str());
+    for (const auto& line : mission.agent().record().log) std::printf("%s\n", line.c_str());
+  }
+}
+
+TEST(SimMissionTest, TheSameSeedGivesTheSameMission) {
+  MissionOptions options;
+  options.max_sim_time_s = 60.0;
+  auto once = [&] {
+    SimMission mission(defaults(), test::roomScene(), options);
+    mission.run();
+    nlohmann::json s = mission.summary();
+    s.erase("wall_time_s");
+    s.erase("realtime_factor");
+    s.erase("planning_ms");  // wall-clock timings
+    return std::make_pair(s.dump(), mission.agent().record().commanded.size());
+  };
+  const auto a = once();
+  const auto b = once();
+  EXPECT_EQ(a.first, b.first);
+  EXPECT_EQ(a.second, b.second);
+}
+
+TEST(SimMissionTest, AFleetIsRefusedWithAClearError) {
+  MissionOptions options;
+  options.uavs = 2;
+  EXPECT_THROW(SimMission(defaults(), test::roomScene(), options), InputError);
+}
+
+}  // namespace
+}  // namespace parallax::app
