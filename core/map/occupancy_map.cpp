@@ -247,6 +247,16 @@ double OccupancyMap::boundaryDistance(const Vec3& p, Vec3* gradient) const {
   return faces[best];
 }
 
+bool OccupancyMap::unknownWithin(const Vec3& p, double radius) const {
+  // Probes the six axis directions at `radius` and the point itself: the body's extent along
+  // the axes, cheap enough for every node of a search.
+  for (const Vec3& d : {Vec3(0, 0, 0), Vec3(radius, 0, 0), Vec3(-radius, 0, 0), Vec3(0, radius, 0), Vec3(0, -radius, 0),
+                        Vec3(0, 0, radius), Vec3(0, 0, -radius)}) {
+    if (state(grid_.indexOf(p + d)) == VoxelState::kUnknown) return true;
+  }
+  return false;
+}
+
 MapChanges OccupancyMap::markTraversed(const Vec3& bottom, const Vec3& top, double radius) {
   MapChanges changes;
   const Vec3 r = Vec3::Constant(radius);

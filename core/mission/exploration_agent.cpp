@@ -135,6 +135,7 @@ void ExplorationAgent::integrateDepth(TimePoint now) {
     record_.integration.push_back(map_.integrateDepth(r.depth, r.T_W_C, intrinsics_));
     ++record_.depth_images;
     map_changed_ = true;
+    failures_.clear();  // new depth may open the way: every frontier gets its attempts back
     if (current_.frontier_id >= 0) {
       const exploration::Frontier* f = map_.frontiers().find(current_.frontier_id);
       if (!f || f->dormant || map_.frontiers().isCovered(current_.frontier_id)) target_changed_ = true;
@@ -224,7 +225,10 @@ void ExplorationAgent::takeOff(TimePoint now, const perception::OdometryEstimate
   }
   if (!captured_) return;
   // The column the drone climbed through is free, though no camera looked at it.
-  record_.integration.push_back(map_.integrateTraversed(home_, est.position_W, params_.traversed_radius_m));
+  // The take-off volume, which the operator checks is clear: a capsule of the traversed radius
+  // from the ground up to that radius above the flight height.
+  record_.integration.push_back(map_.integrateTraversed(
+      home_, est.position_W + Vec3(0, 0, params_.traversed_radius_m), params_.traversed_radius_m));
   flight_height_ = est.position_W.z();
   if (takeoff_view_) {
     submitPair(*captured_, *takeoff_view_);

@@ -44,7 +44,7 @@ struct AgentParams {
   double capture_speed_tolerance_mps = 0.15;
   double capture_timeout_s = 3.0;          // capture anyway after this long at the trajectory's end
   double initial_pair_min_height_m = 0.35; // first take-off frame above this height
-  double traversed_radius_m = 0.3;         // the take-off column marked free
+  double traversed_radius_m = 0.5;         // the take-off column marked free (the operator checks the take-off spot is clear)
   double replan_period_s = 1.5;            // FUEL thresh_replan3
   double safety_check_rate_hz = 10.0;
   int max_failures_per_frontier = 3;

@@ -54,6 +54,17 @@ CheckedTrajectory ExplorationPlanner::planTo(TimePoint now, const trajectory::St
   scope.field_of_view = params_.trajectory.mode != trajectory::TrajectoryMode::kBaseline && !options.relax_heading;
   out.check = trajectory::checkTrajectory(out.plan.trajectory, map_.map(), map_.esdf(), params_.trajectory.limits,
                                           params_.check, scope);
+  // The optimiser knows obstacles, not unknown space: a smoothed corner may cut into it. The
+  // B-spline of the searched path itself stays in the path's convex hull; fly that instead.
+  if (!out.check.ok && params_.trajectory.mode != trajectory::TrajectoryMode::kConstrained) {
+    const trajectory::TrajectoryCheck fallback = trajectory::checkTrajectory(
+        out.plan.unoptimised, map_.map(), map_.esdf(), params_.trajectory.limits, params_.check, scope);
+    if (fallback.ok) {
+      out.plan.trajectory = out.plan.unoptimised;
+      out.check = fallback;
+      out.used_unoptimised = true;
+    }
+  }
   if (timing) timing->check_ms += msSince(t0);
   out.ok = out.check.ok;
   if (!out.ok) out.detail = "rejected: " + out.check.reason;

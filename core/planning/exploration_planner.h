@@ -53,6 +53,7 @@ struct CheckedTrajectory {
   bool ok = false;
   trajectory::TrajectoryPlan plan;
   trajectory::TrajectoryCheck check;
+  bool used_unoptimised = false;  // the optimised trajectory failed the check; its initial path passed
   std::string detail;
 };
 

@@ -16,6 +16,7 @@ namespace parallax::trajectory {
 
 struct TrajectoryCheckParams {
   double min_clearance_m = 0.3;      // ESDF distance: body radius 0.2 m + margin
+  double unknown_clearance_m = 0.2;  // no unknown space this close (axis probes): it may hide a surface
   double sample_period_s = 0.05;
   double limit_tolerance = 1.05;     // soft optimisation constraints may overshoot by this factor
   double fov_min_speed_mps = 0.15;   // below, the flight direction is undefined (readings: 0.1 m/s)

@@ -381,6 +381,7 @@ TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, 
   const UniformBspline init = initialise(start, path.waypoints);
   Eigen::MatrixXd q = init.controlPoints();
   const double dt = init.knotSpan();
+  out.unoptimised = Trajectory(t0, UniformBspline(q, feasibleKnotSpan(q, dt)));
   if (params_.mode == TrajectoryMode::kBaseline) {
     out.iterations = optimise(q, dt, false);
     out.iterations += optimiseYawSeparately(q, dt);

@@ -94,6 +94,7 @@ struct PlanTiming {
 struct TrajectoryPlan {
   PlanStatus status = PlanStatus::kNoPath;
   Trajectory trajectory;
+  Trajectory unoptimised;                  // the initial B-spline (time-scaled): a fallback
   std::vector<PoseWaypoint> initial_path;  // the path the optimisation started from
   int iterations = 0;
   double cost = 0.0;

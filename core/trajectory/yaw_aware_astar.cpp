@@ -15,6 +15,7 @@ void YawAwareAStarParams::visit(ParamVisitor& v) {
   v.value("fov_margin_rad", fov_margin_rad);
   v.value("clearance_m", clearance_m);
   v.value("start_clearance_m", start_clearance_m);
+  v.value("unknown_clearance_m", unknown_clearance_m);
   v.value("start_relief_radius_m", start_relief_radius_m);
   v.value("yaw_weight_m_per_rad", yaw_weight_m_per_rad);
   v.value("goal_yaw_tolerance_rad", goal_yaw_tolerance_rad);
@@ -31,6 +32,7 @@ void YawAwareAStarParams::validate() const {
   checkRange("fov_margin_rad", fov_margin_rad, 0.0, half_fov_rad);
   checkNonNegative("clearance_m", clearance_m);
   checkRange("start_clearance_m", start_clearance_m, 0.0, clearance_m);
+  checkNonNegative("unknown_clearance_m", unknown_clearance_m);
   checkNonNegative("start_relief_radius_m", start_relief_radius_m);
   checkNonNegative("yaw_weight_m_per_rad", yaw_weight_m_per_rad);
   checkPositive("goal_yaw_tolerance_rad", goal_yaw_tolerance_rad);
@@ -45,8 +47,10 @@ YawAwareAStar::YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf
 }
 
 bool YawAwareAStar::traversable(const Vec3& p) const {
-  return map_.grid().containsPoint(p) && map_.stateAt(p) == map::VoxelState::kFree &&
-         std::min(esdf_.distance(p), map_.boundaryDistance(p)) >= params_.clearance_m;
+  if (!map_.grid().containsPoint(p) || map_.stateAt(p) != map::VoxelState::kFree) return false;
+  if (std::min(esdf_.distance(p), map_.boundaryDistance(p)) < params_.clearance_m) return false;
+  // Unknown space may hide a surface the ESDF does not know: probe the body's extent.
+  return !map_.unknownWithin(p, params_.unknown_clearance_m);
 }
 
 bool YawAwareAStar::traversableFrom(const Vec3& p, const Vec3& start) const {

@@ -31,11 +31,12 @@ struct YawAwareAStarParams {
   double half_fov_rad = 0.608;        // DJI Mini 3 Pro: half of 69.7 deg
   double fov_margin_rad = 0.087;      // 5 deg
   double clearance_m = 0.4;           // ESDF distance kept from obstacles
+  double unknown_clearance_m = 0.25;  // probed along the axes: unknown space may hide surfaces
   double start_clearance_m = 0.25;    // near the start: a drone that hovers closer can still leave
   double start_relief_radius_m = 0.6;
   double yaw_weight_m_per_rad = 0.3;  // cost of turning, in metres of path per radian
   double goal_yaw_tolerance_rad = 0.2;
-  int max_expansions = 30000;
+  int max_expansions = 100000;
   double heuristic_weight = 2.0;      // weighted A*: paths within 2x of optimal, far fewer expansions
   double max_climb_ratio = 1.0;       // |dz| / |dxy| allowed per step
 

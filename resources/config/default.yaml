@@ -79,7 +79,7 @@ exploration:
     min_baseline_m: 0.3
     max_baseline_m: 2.5
     clearance_m: 0.45
-    unknown_clearance_m: 0.21
+    unknown_clearance_m: 0.25
     min_height_m: 0.5
     ceiling_margin_m: 0.3
     max_range_m: 4.5
@@ -97,7 +97,7 @@ agent:
   capture_speed_tolerance_mps: 0.15
   capture_timeout_s: 3
   initial_pair_min_height_m: 0.35
-  traversed_radius_m: 0.3
+  traversed_radius_m: 0.5
   replan_period_s: 1.5
   safety_check_rate_hz: 10
   max_failures_per_frontier: 3
@@ -158,15 +158,17 @@ agent:
         half_fov_rad: 0.608
         fov_margin_rad: 0.087
         clearance_m: 0.4
+        unknown_clearance_m: 0.25
         start_clearance_m: 0.25
         start_relief_radius_m: 0.6
         yaw_weight_m_per_rad: 0.3
         goal_yaw_tolerance_rad: 0.2
-        max_expansions: 30000
+        max_expansions: 100000
         heuristic_weight: 2
         max_climb_ratio: 1
     check:
       min_clearance_m: 0.3
+      unknown_clearance_m: 0.2
       sample_period_s: 0.05
       limit_tolerance: 1.05
       fov_min_speed_mps: 0.15

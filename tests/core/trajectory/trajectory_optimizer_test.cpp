@@ -13,6 +13,7 @@ TrajectoryOptimizerParams paramsFor(TrajectoryMode mode) {
   TrajectoryOptimizerParams p;
   p.mode = mode;
   p.max_time_ms = 1000.0;  // deterministic: iteration-limited, not time-limited, in tests
+  p.astar.max_expansions = 1000000;  // the 6 m detour through the gap in a 3 m tall room
   return p;
 }
 

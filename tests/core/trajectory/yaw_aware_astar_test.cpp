@@ -45,6 +45,7 @@ TEST(YawAwareAStarTest, NeverRotatesOnTheSpotEvenWhenTheGoalFacesBackwards) {
 TEST(YawAwareAStarTest, GoesThroughTheGapAndKeepsClearance) {
   Room room(true);
   YawAwareAStarParams p;
+  p.max_expansions = 1000000;  // the 6 m detour in a 3 m tall room
   const YawAwareAStar astar(room.map, *room.esdf, p);
   const YawPath path = astar.search({Vec3(2, 2, 1.5), 0.0}, {Vec3(8, 2, 1.5), 0.0});
   ASSERT_EQ(path.status, SearchStatus::kFound);
