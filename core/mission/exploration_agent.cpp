@@ -425,6 +425,9 @@ void ExplorationAgent::safetyCheck(TimePoint now, const perception::OdometryEsti
   trajectory::CheckScope scope;
   scope.limits = false;
   scope.field_of_view = false;
+  // The planning margin to unknown space is not a hazard by itself: checking it on shifted
+  // samples would stop trajectories the pre-flight check accepted on the same map.
+  scope.unknown_margin = false;
   scope.from_s = toSeconds(now - trajectory_.start());
   const trajectory::TrajectoryCheck c = trajectory::checkTrajectory(trajectory_, map_.map(), map_.esdf(),
                                                                     params_.planner.trajectory.limits,

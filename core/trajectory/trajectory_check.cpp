@@ -61,7 +61,7 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
     }
     const map::VoxelState state = map.stateAt(s.position);
     if (state != map::VoxelState::kFree) fail(describe(state == map::VoxelState::kUnknown ? "unknown space" : "occupied space", 0.0, t), t);
-    if (state == map::VoxelState::kFree && map.unknownWithin(s.position, params.unknown_clearance_m)) {
+    if (scope.unknown_margin && state == map::VoxelState::kFree && map.unknownWithin(s.position, params.unknown_clearance_m)) {
       fail(describe("unknown space within (m)", params.unknown_clearance_m, t), t);
     }
     const double d = std::min(esdf.distance(s.position), map.boundaryDistance(s.position));

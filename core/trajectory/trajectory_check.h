@@ -40,6 +40,7 @@ struct TrajectoryCheck {
 struct CheckScope {
   bool limits = true;
   bool field_of_view = true;
+  bool unknown_margin = true;  // the planning margin to unknown space (the safety monitor checks the point only)
   double from_s = 0.0;
   double to_s = std::numeric_limits<double>::infinity();
 };
