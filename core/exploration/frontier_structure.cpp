@@ -20,6 +20,7 @@ void FrontierParams::visit(ParamVisitor& v) {
   v.value("scan_margin_m", scan_margin_m);
   v.value("min_height_m", min_height_m);
   v.value("covered_fraction", covered_fraction);
+  v.value("resample_reach_m", resample_reach_m);
 }
 
 void FrontierParams::validate() const {
@@ -28,6 +29,7 @@ void FrontierParams::validate() const {
   checkPositive("downsample_m", downsample_m);
   checkSize("scan_margin_m", scan_margin_m.size(), 3);
   checkRange("covered_fraction", covered_fraction, 0.0, 1.0);
+  checkNonNegative("resample_reach_m", resample_reach_m);
 }
 
 FrontierGeometry Frontier::geometry() const {
@@ -92,6 +94,16 @@ bool FrontierStructure::isCovered(int id) const {
   std::size_t gone = 0;
   for (const std::int64_t a : f->cells) gone += !isFrontierCell(map_.grid().fromAddress(a));
   return double(gone) >= params_.covered_fraction * double(f->cells.size());
+}
+
+void FrontierStructure::removePair(int id, const ViewpointPair& pair) {
+  const auto it = frontiers_.find(id);
+  if (it == frontiers_.end()) return;
+  auto same = [&](const ViewpointPair& p) {
+    return (p.first.position - pair.first.position).norm() < 1e-9 && (p.second.position - pair.second.position).norm() < 1e-9;
+  };
+  std::erase_if(it->second.pairs, same);
+  if (it->second.pairs.empty()) it->second.dormant = true;
 }
 
 void FrontierStructure::makeDormant(int id) {
@@ -258,6 +270,7 @@ FrontierUpdateStats FrontierStructure::update(const map::MapChanges& changes) {
 FrontierUpdateStats FrontierStructure::refresh(const VoxelBox& changed) {
   FrontierUpdateStats stats;
   const auto t0 = std::chrono::steady_clock::now();
+  const int first_new_id = next_id_;
   if (!changed.empty()) {
     removeInvalid(changed, stats);
     const double r = map_.grid().resolution();
@@ -274,9 +287,30 @@ FrontierUpdateStats FrontierStructure::refresh(const VoxelBox& changed) {
       for (Frontier& part : split(std::move(f))) addFrontier(std::move(part), stats);
     }
     stats.detect_ms = detect_ms;
+    resampleDormantNear(changed, first_new_id, stats);
   }
   for (const auto& [id, f] : frontiers_) (f.dormant ? stats.dormant : stats.active)++;
   return stats;
+}
+
+void FrontierStructure::resampleDormantNear(const VoxelBox& changed, int first_new_id, FrontierUpdateStats& stats) {
+  // A frontier found when little free space was known around it may get viewpoints once the
+  // space around it is mapped, although its own cells did not change: re-sample dormant
+  // frontiers within reach of the change (new ones were just sampled).
+  if (changed.empty()) return;
+  const int reach = static_cast<int>(std::ceil(params_.resample_reach_m / map_.grid().resolution()));
+  const VoxelBox near = changed.inflated(reach, map_.grid());
+  for (auto& [id, f] : frontiers_) {
+    if (!f.dormant || id >= first_new_id || static_cast<int>(f.cells.size()) < params_.min_cluster_cells) continue;
+    if (!near.overlaps(f.box)) continue;
+    const auto t = std::chrono::steady_clock::now();
+    f.pairs = sampler_.sample(f.geometry());
+    stats.sample_ms += msSince(t);
+    if (!f.pairs.empty()) {
+      f.dormant = false;
+      ++stats.revived;
+    }
+  }
 }
 
 FrontierUpdateStats FrontierStructure::rebuild() {

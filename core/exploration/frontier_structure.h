@@ -29,6 +29,7 @@ struct FrontierParams {
   std::vector<double> scan_margin_m = {1.0, 1.0, 0.5};  // FUEL update-box inflation
   double min_height_m = 0.2;                   // RACER ground filter: no frontier below
   double covered_fraction = 0.2;               // FUEL min_view_finish_fraction
+  double resample_reach_m = 3.0;               // dormant frontiers this close to a change are re-sampled
 
   void visit(ParamVisitor& v);
   void validate() const;
@@ -54,6 +55,7 @@ struct FrontierUpdateStats {
   int added = 0;
   int active = 0;
   int dormant = 0;
+  int revived = 0;  // dormant frontiers that found a pair after new space became known
   double detect_ms = 0.0;
   double sample_ms = 0.0;
 };
@@ -76,6 +78,9 @@ class FrontierStructure {
   bool isCovered(int id) const;
   /// Marks a frontier dormant (e.g. the planner found its pairs unreachable).
   void makeDormant(int id);
+  /// Removes a pair the planner could not fly (matched by its viewpoint positions); the
+  /// frontier turns dormant when no pair is left.
+  void removePair(int id, const ViewpointPair& pair);
 
  private:
   /// Removes invalidated frontiers overlapping `changed` and detects new ones around it.
@@ -85,6 +90,7 @@ class FrontierStructure {
   std::vector<Frontier> split(Frontier f) const;
   void computeStatistics(Frontier& f) const;
   void addFrontier(Frontier f, FrontierUpdateStats& stats);
+  void resampleDormantNear(const map::VoxelBox& changed, int first_new_id, FrontierUpdateStats& stats);
 
   const map::OccupancyMap& map_;
   const PairSampler& sampler_;

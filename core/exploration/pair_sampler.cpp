@@ -76,6 +76,10 @@ bool PairSampler::validPosition(const Vec3& p) const {
   if (!g.containsPoint(p)) return false;
   if (map_.stateAt(p) != map::VoxelState::kFree) return false;
   if (esdf_.distance(p) < params_.clearance_m) return false;
+  // The planner's rules, so that every viewpoint is a valid goal for the yaw-aware A*: the box
+  // walls and ceiling count as obstacles, and no unknown space along the axes.
+  if (map_.boundaryDistance(p) < params_.clearance_m) return false;
+  if (map_.unknownWithin(p, params_.unknown_clearance_m)) return false;
   // No unknown voxel within the clearance (FUEL: +-2 voxels in x, y and +-1 in z).
   const int r = static_cast<int>(std::floor(params_.unknown_clearance_m / g.resolution()));
   const int rz = std::max(0, r / 2);

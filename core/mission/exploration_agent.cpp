@@ -280,6 +280,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
                       current_.pair.sampled_by == exploration::SamplingMode::kLine ? "line" : "uniform",
                       (current_.exit().position - current_.entry().position).norm(), current_.entry().yaw_rad,
                       current_.exit().yaw_rad, t.detail.c_str());
+        map_.frontiers().removePair(current_.frontier_id, current_.pair);  // the other pairs remain
         failFrontier(current_.frontier_id, now, text);
         break;
       }

@@ -356,7 +356,9 @@ TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, 
       options.relax_heading && params_.mode == TrajectoryMode::kAStar ? TrajectoryMode::kBaseline : params_.mode;
   switch (search_mode) {
     case TrajectoryMode::kAStar:
-      path = astar_.search(from, goal, options.free_goal_yaw ? std::numbers::pi : -1.0);
+      // The position search first: an unreachable goal is found out 32 yaw bins cheaper.
+      path = astar_.searchPosition(from, goal);
+      if (path.status == SearchStatus::kFound) path = astar_.search(from, goal, options.free_goal_yaw ? std::numbers::pi : -1.0);
       break;
     case TrajectoryMode::kBaseline: path = astar_.searchPosition(from, goal); break;
     case TrajectoryMode::kConstrained:

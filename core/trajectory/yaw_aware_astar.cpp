@@ -1,6 +1,7 @@
 #include "core/trajectory/yaw_aware_astar.h"
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <queue>
 #include <unordered_map>
@@ -21,6 +22,8 @@ void YawAwareAStarParams::visit(ParamVisitor& v) {
   v.value("goal_yaw_tolerance_rad", goal_yaw_tolerance_rad);
   v.value("max_expansions", max_expansions);
   v.value("heuristic_weight", heuristic_weight);
+  v.value("heuristic_margin_m", heuristic_margin_m);
+  v.value("heuristic_max_cells", heuristic_max_cells);
   v.value("max_climb_ratio", max_climb_ratio);
 }
 
@@ -38,6 +41,8 @@ void YawAwareAStarParams::validate() const {
   checkPositive("goal_yaw_tolerance_rad", goal_yaw_tolerance_rad);
   checkRange("max_expansions", max_expansions, 1, 100000000);
   checkRange("heuristic_weight", heuristic_weight, 1.0, 100.0);
+  checkNonNegative("heuristic_margin_m", heuristic_margin_m);
+  checkRange("heuristic_max_cells", heuristic_max_cells, 0, 100000000);
   checkNonNegative("max_climb_ratio", max_climb_ratio);
 }
 
@@ -59,14 +64,6 @@ bool YawAwareAStar::traversableFrom(const Vec3& p, const Vec3& start) const {
          std::min(esdf_.distance(p), map_.boundaryDistance(p)) >= params_.start_clearance_m;
 }
 
-bool YawAwareAStar::segmentFree(const Vec3& a, const Vec3& b, const Vec3& start) const {
-  const double step = 0.5 * map_.grid().resolution();
-  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / step)));
-  for (int i = 1; i <= n; ++i) {
-    if (!traversableFrom(a + (b - a) * (double(i) / n), start)) return false;
-  }
-  return true;
-}
 
 namespace {
 struct Node {
@@ -94,6 +91,64 @@ YawPath YawAwareAStar::searchPosition(const PoseWaypoint& start, const PoseWaypo
   for (std::size_t i = 1; i + 1 < path.waypoints.size(); ++i) path.waypoints[i].yaw_rad = start.yaw_rad;
   if (!path.waypoints.empty()) path.waypoints.back().yaw_rad = goal.yaw_rad;
   return path;
+}
+
+YawAwareAStar::DistanceField YawAwareAStar::distanceField(const Vec3& origin, int gx, int gy, int gz, const Vec3& start) const {
+  DistanceField f;
+  const double res = params_.resolution_m;
+  const int margin = static_cast<int>(std::ceil(params_.heuristic_margin_m / res));
+  f.lo = Eigen::Vector3i(std::min(0, gx), std::min(0, gy), std::min(0, gz)) - Eigen::Vector3i::Constant(margin);
+  const Eigen::Vector3i hi = Eigen::Vector3i(std::max(0, gx), std::max(0, gy), std::max(0, gz)) + Eigen::Vector3i::Constant(margin);
+  f.dims = hi - f.lo + Eigen::Vector3i::Ones();
+  const std::size_t size = std::size_t(f.dims.x()) * f.dims.y() * f.dims.z();
+  if (size > static_cast<std::size_t>(params_.heuristic_max_cells)) return DistanceField{};  // too large: straight line
+  f.dist.assign(size, std::numeric_limits<double>::infinity());
+  f.ok.assign(size, -1);
+  std::vector<std::int8_t>& ok = f.ok;
+  auto index = [&](int x, int y, int z) { return f.index(x, y, z); };
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  const std::size_t g = index(gx, gy, gz);
+  f.dist[g] = 0.0;
+  queue.push({0.0, g});
+  while (!queue.empty()) {
+    const auto [d, i] = queue.top();
+    queue.pop();
+    if (d > f.dist[i]) continue;
+    const int x = int(i % f.dims.x()) + f.lo.x();
+    const int y = int((i / f.dims.x()) % f.dims.y()) + f.lo.y();
+    const int z = int(i / (std::size_t(f.dims.x()) * f.dims.y())) + f.lo.z();
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const int nx = x + dx, ny = y + dy, nz = z + dz;
+          if (nx < f.lo.x() || ny < f.lo.y() || nz < f.lo.z() || nx > hi.x() || ny > hi.y() || nz > hi.z()) continue;
+          const std::size_t j = index(nx, ny, nz);
+          const double nd = d + res * std::sqrt(double(dx * dx + dy * dy + dz * dz));
+          if (nd >= f.dist[j]) continue;
+          if (ok[j] < 0) ok[j] = traversableFrom(origin + Vec3(nx, ny, nz) * res, start) ? 1 : 0;
+          if (!ok[j]) continue;
+          f.dist[j] = nd;
+          queue.push({nd, j});
+        }
+  }
+  return f;
+}
+
+bool YawAwareAStar::DistanceField::contains(int x, int y, int z) const {
+  return !dist.empty() && x >= lo.x() && y >= lo.y() && z >= lo.z() && x < lo.x() + dims.x() && y < lo.y() + dims.y() &&
+         z < lo.z() + dims.z();
+}
+
+std::size_t YawAwareAStar::DistanceField::index(int x, int y, int z) const {
+  return (std::size_t(z - lo.z()) * dims.y() + std::size_t(y - lo.y())) * dims.x() + std::size_t(x - lo.x());
+}
+
+double YawAwareAStar::DistanceField::at(int x, int y, int z) const {
+  if (!contains(x, y, z)) return 0.0;
+  const double d = dist[index(x, y, z)];
+  return std::isfinite(d) ? d : 0.0;
 }
 
 YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware, double yaw_tolerance) const {
@@ -130,9 +185,26 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
   std::unordered_map<Node, double, NodeHash> best_g;
   std::unordered_map<Node, Node, NodeHash> parent;
   const Node s{0, 0, 0, yawBin(start.yaw_rad)};
+  // The yaw-aware search is guided by the exact obstacle-aware distance to the goal, ignoring
+  // yaw (a backward Dijkstra over the position lattice in a box around start and goal), the
+  // "holonomic with obstacles" heuristic of hybrid A*: still a lower bound, far better than the
+  // straight line around walls.
+  const DistanceField field = yaw_aware ? distanceField(origin, goal_node.x, goal_node.y, goal_node.z, start.position)
+                                        : DistanceField{};
+  // A step is free when its end node (cached per node) and its midpoint are traversable: the
+  // lattice step (0.2-0.35 m) is short against the 0.4 m clearance, and the ESDF is
+  // 1-Lipschitz, so nothing fits between the samples.
+  auto stepFree = [&](int x, int y, int z, const Vec3& from, const Vec3& to) {
+    if (!traversableFrom(0.5 * (from + to), start.position)) return false;
+    if (!field.contains(x, y, z)) return traversableFrom(to, start.position);
+    std::int8_t& c = field.ok[field.index(x, y, z)];
+    if (c < 0) c = traversableFrom(to, start.position) ? 1 : 0;
+    return c == 1;
+  };
   auto heuristic = [&](const Node& n) {
-    const double dist = (position(n) - position(goal_node)).norm();
+    double dist = (position(n) - position(goal_node)).norm();
     if (!yaw_aware) return dist;
+    dist = std::max(dist, field.at(n.x, n.y, n.z));
     const double dyaw = std::max(0.0, std::abs(angleDiff(yawOf(n.yaw), goal.yaw_rad)) - yaw_tolerance);
     return dist + params_.yaw_weight_m_per_rad * dyaw;
   };
@@ -182,7 +254,7 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
             const double g = e.g + step + params_.yaw_weight_m_per_rad * std::abs(dyaw) * bin;
             const auto it = best_g.find(m);
             if (it != best_g.end() && it->second <= g) continue;
-            if (free < 0) free = segmentFree(p, q, start.position) ? 1 : 0;
+            if (free < 0) free = stepFree(n.x + dx, n.y + dy, n.z + dz, p, q) ? 1 : 0;
             if (free == 0) break;
             best_g[m] = g;
             parent[m] = n;

@@ -13,6 +13,7 @@
 //
 // Thread contract: thread-compatible; a search allocates its own open/closed sets.
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -38,6 +39,8 @@ struct YawAwareAStarParams {
   double goal_yaw_tolerance_rad = 0.2;
   int max_expansions = 100000;
   double heuristic_weight = 2.0;      // weighted A*: paths within 2x of optimal, far fewer expansions
+  double heuristic_margin_m = 1.5;    // the distance-field box: start and goal plus this margin
+  int heuristic_max_cells = 300000;   // larger boxes fall back to the straight-line heuristic
   double max_climb_ratio = 1.0;       // |dz| / |dxy| allowed per step
 
   void visit(ParamVisitor& v);
@@ -72,9 +75,18 @@ class YawAwareAStar {
   const YawAwareAStarParams& params() const { return params_; }
 
  private:
+  // Obstacle-aware distances to the goal on the position lattice (0 where unknown).
+  struct DistanceField {
+    Eigen::Vector3i lo = Eigen::Vector3i::Zero(), dims = Eigen::Vector3i::Zero();
+    std::vector<double> dist;
+    mutable std::vector<std::int8_t> ok;  // node traversability, -1 = not computed yet
+    double at(int x, int y, int z) const;
+    bool contains(int x, int y, int z) const;
+    std::size_t index(int x, int y, int z) const;
+  };
+  DistanceField distanceField(const Vec3& origin, int gx, int gy, int gz, const Vec3& start) const;
   YawPath searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware, double yaw_tolerance) const;
   bool traversableFrom(const Vec3& p, const Vec3& start) const;
-  bool segmentFree(const Vec3& a, const Vec3& b, const Vec3& start) const;
   const map::OccupancyMap& map_;
   const map::Esdf& esdf_;
   YawAwareAStarParams params_;

@@ -58,6 +58,7 @@ exploration:
     scan_margin_m: [1.0, 1.0, 0.5]
     min_height_m: 0.2
     covered_fraction: 0.2
+    resample_reach_m: 3
   pairs:
     mode: combined               # uniform | line | combined (paper: combined)
     evaluation: heuristic        # heuristic | overlap | none
@@ -165,6 +166,8 @@ agent:
         goal_yaw_tolerance_rad: 0.2
         max_expansions: 100000
         heuristic_weight: 2
+        heuristic_margin_m: 1.5
+        heuristic_max_cells: 300000
         max_climb_ratio: 1
     check:
       min_clearance_m: 0.3
