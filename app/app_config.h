@@ -5,6 +5,7 @@
 #include "core/common/params.h"
 #include "core/exploration/exploration_map.h"
 #include "core/mission/exploration_agent.h"
+#include "core/perception/pair_depth_estimator.h"
 #include "drivers/sim/oracle_perception.h"
 #include "drivers/sim/sim_world.h"
 
@@ -22,6 +23,13 @@ struct OracleParams {
     validateGroup("depth", depth);
     validateGroup("odometry", odometry);
   }
+};
+
+/// The real estimators (core/perception).
+struct PerceptionParams {
+  perception::PairDepthParams pair_depth;
+  void visit(ParamVisitor& v) { visitGroup(v, "pair_depth", pair_depth); }
+  void validate() const { validateGroup("pair_depth", pair_depth); }
 };
 
 /// How a mission is scored against the scene (docs/metrics.md).
@@ -46,6 +54,7 @@ struct AppConfig {
   exploration::ExplorationMapParams exploration;
   mission::AgentParams agent;
   OracleParams oracle;
+  PerceptionParams perception;
   EvaluationParams evaluation;
 
   void visit(ParamVisitor& v) {
@@ -53,6 +62,7 @@ struct AppConfig {
     visitGroup(v, "exploration", exploration);
     visitGroup(v, "agent", agent);
     visitGroup(v, "oracle", oracle);
+    visitGroup(v, "perception", perception);
     visitGroup(v, "evaluation", evaluation);
   }
   void validate() const {
@@ -60,6 +70,7 @@ struct AppConfig {
     validateGroup("exploration", exploration);
     validateGroup("agent", agent);
     validateGroup("oracle", oracle);
+    validateGroup("perception", perception);
     validateGroup("evaluation", evaluation);
   }
 };

@@ -15,7 +15,7 @@ void addRunCommand(CLI::App& app) {
   struct Options {
     MissionOptions mission;
     std::string out;
-    std::string sampling, pair_eval, trajectory, depth = "oracle", odometry = "oracle";
+    std::string sampling, pair_eval, trajectory, odometry = "oracle";
     ConfigOptions config;
   };
   auto opts = std::make_shared<Options>();
@@ -28,12 +28,13 @@ void addRunCommand(CLI::App& app) {
   cmd->add_option("--pair-eval", opts->pair_eval,
                   "Pair evaluation: heuristic, overlap, none (exploration.pairs.evaluation; none also forms pairs every 0.5 m)");
   cmd->add_option("--trajectory", opts->trajectory, "Trajectory mode: astar, constrained, baseline (agent.planner.trajectory.mode)");
-  cmd->add_option("--depth", opts->depth, "Depth source: oracle")->capture_default_str();
+  cmd->add_option("--depth", opts->mission.depth,
+                  "Depth source: oracle (rendered depth at the pairs) or pairs (DIS flow + triangulation from the pair's images)")
+      ->capture_default_str();
   cmd->add_option("--odometry", opts->odometry, "Odometry source: oracle")->capture_default_str();
   cmd->add_option("--out", opts->out, "Output folder")->required();
   opts->config.addTo(*cmd);
   cmd->callback([opts] {
-    if (opts->depth != "oracle") throw InputError("--depth " + opts->depth + ": only 'oracle' is built (pair depth estimation comes with core/perception)");
     if (opts->odometry != "oracle") throw InputError("--odometry " + opts->odometry + ": only 'oracle' is built (VIO comes with core/perception)");
     ParamDocument doc = opts->config.load();
     if (!opts->sampling.empty()) doc.set("exploration.pairs.mode=" + opts->sampling);

@@ -9,6 +9,7 @@
 #include "core/common/errors.h"
 #include "core/eval/metrics.h"
 #include "core/mission/lockstep_executor.h"
+#include "core/perception/pair_depth_estimator.h"
 #include "drivers/sim/ground_truth.h"
 
 namespace parallax::app {
@@ -55,7 +56,14 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
   world_ = std::make_unique<sim::SimWorld>(std::move(scene), config_.sim, options_.uavs);
   link_ = std::make_unique<sim::SimLink>(*world_, 0);
   odometry_ = std::make_unique<sim::OracleOdometry>(*world_, 0, config_.oracle.odometry);
-  depth_ = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
+  if (options_.depth == "oracle") {
+    depth_ = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
+  } else if (options_.depth == "pairs") {
+    estimator_ = std::make_unique<perception::PairDepthEstimator>(world_->cameraIntrinsics(), config_.perception.pair_depth);
+    depth_ = std::make_unique<sim::SimFrameImages>(*world_, *estimator_);
+  } else {
+    throw InputError("--depth " + options_.depth + ": expected 'oracle' or 'pairs'");
+  }
   map_ = std::make_unique<exploration::ExplorationMap>(box_min, box_max, world_->cameraIntrinsics(),
                                                        world_->gimbalPitchDownRad(), config_.exploration);
   agent_ = std::make_unique<mission::ExplorationAgent>(*link_, *odometry_, *depth_, *map_, world_->cameraIntrinsics(),

@@ -24,6 +24,7 @@ namespace parallax::app {
 
 struct MissionOptions {
   std::string scene = "industrial";  // built-in name or path to a scene YAML
+  std::string depth = "oracle";      // oracle | pairs
   int uavs = 1;
   double max_sim_time_s = 1500.0;
   double progress_period_s = 10.0;   // simulated seconds between progress callbacks
@@ -64,7 +65,8 @@ class SimMission {
   std::unique_ptr<sim::SimWorld> world_;
   std::unique_ptr<sim::SimLink> link_;
   std::unique_ptr<sim::OracleOdometry> odometry_;
-  std::unique_ptr<sim::OracleDepthEstimator> depth_;
+  std::unique_ptr<perception::DepthEstimator> estimator_;  // the pair estimator (depth = pairs)
+  std::unique_ptr<perception::DepthEstimator> depth_;      // what the agent talks to
   std::unique_ptr<exploration::ExplorationMap> map_;
   std::unique_ptr<mission::ExplorationAgent> agent_;
   std::vector<std::uint8_t> reference_free_;

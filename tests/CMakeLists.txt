@@ -53,6 +53,10 @@ parallax_add_tests(parallax_exploration_tests
   SOURCES core/exploration/reconstructability_test.cpp core/exploration/frontier_structure_test.cpp
           core/exploration/global_tour_test.cpp core/exploration/local_refinement_test.cpp
   LIBS parallax::exploration parallax::sim)
+parallax_add_tests(parallax_perception_tests
+  SOURCES core/perception/pair_depth_estimator_test.cpp
+  LIBS parallax::perception parallax::sim)
+
 parallax_add_tests(parallax_trajectory_tests
   SOURCES core/trajectory/yaw_aware_astar_test.cpp core/trajectory/controller_test.cpp
           core/trajectory/trajectory_optimizer_test.cpp

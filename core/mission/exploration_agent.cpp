@@ -14,6 +14,8 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("capture_timeout_s", capture_timeout_s);
   v.value("initial_pair_min_height_m", initial_pair_min_height_m);
   v.value("traversed_radius_m", traversed_radius_m);
+  v.value("body_clearance_radius_m", body_clearance_radius_m);
+  v.value("body_mark_spacing_m", body_mark_spacing_m);
   v.value("replan_period_s", replan_period_s);
   v.value("safety_check_rate_hz", safety_check_rate_hz);
   v.value("max_failures_per_frontier", max_failures_per_frontier);
@@ -31,6 +33,8 @@ void AgentParams::validate() const {
   checkPositive("capture_timeout_s", capture_timeout_s);
   checkNonNegative("initial_pair_min_height_m", initial_pair_min_height_m);
   checkNonNegative("traversed_radius_m", traversed_radius_m);
+  checkNonNegative("body_clearance_radius_m", body_clearance_radius_m);
+  checkPositive("body_mark_spacing_m", body_mark_spacing_m);
   checkPositive("replan_period_s", replan_period_s);
   checkRange("safety_check_rate_hz", safety_check_rate_hz, 10.0, 200.0);  // the issue: at least 10 Hz
   checkRange("max_failures_per_frontier", max_failures_per_frontier, 1, 100);
@@ -211,6 +215,7 @@ void ExplorationAgent::tick(TimePoint now) {
     case AgentPhase::kDone: break;
   }
   if (phase_ == AgentPhase::kExploring || phase_ == AgentPhase::kReturning) {
+    markBodySpace(*est);
     safetyCheck(now, *est);
     control(now, *est);
     record_.estimated.push_back({toSeconds(now), poseFromXyzYaw(est->position_W, est->yaw_rad)});
@@ -417,6 +422,15 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
   hover(est);
   phase_ = AgentPhase::kDone;
   note(now, "no way home: hovering; the operator must take over");
+}
+
+void ExplorationAgent::markBodySpace(const perception::OdometryEstimate& est) {
+  // Where the drone's body is, there is no obstacle: depth from pairs carves free space only
+  // along the rays of matched pixels, so the space around the drone itself may stay unknown.
+  if (params_.body_clearance_radius_m <= 0.0) return;
+  if (last_body_mark_ && (est.position_W - *last_body_mark_).norm() < params_.body_mark_spacing_m) return;
+  record_.integration.push_back(map_.integrateTraversed(est.position_W, est.position_W, params_.body_clearance_radius_m));
+  last_body_mark_ = est.position_W;
 }
 
 void ExplorationAgent::safetyCheck(TimePoint now, const perception::OdometryEstimate& est) {

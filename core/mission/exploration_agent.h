@@ -45,6 +45,8 @@ struct AgentParams {
   double capture_timeout_s = 3.0;          // capture anyway after this long at the trajectory's end
   double initial_pair_min_height_m = 0.35; // first take-off frame above this height
   double traversed_radius_m = 0.5;         // the take-off column marked free (the operator checks the take-off spot is clear)
+  double body_clearance_radius_m = 0.3;    // in flight, the space around the body is marked free as it goes
+  double body_mark_spacing_m = 0.2;        // ... every this much flight
   double replan_period_s = 1.5;            // FUEL thresh_replan3
   double safety_check_rate_hz = 10.0;
   int max_failures_per_frontier = 3;
@@ -114,6 +116,7 @@ class ExplorationAgent final : public Component {
   void startReturn(TimePoint now, const perception::OdometryEstimate& est);
   void safetyCheck(TimePoint now, const perception::OdometryEstimate& est);
   void control(TimePoint now, const perception::OdometryEstimate& est);
+  void markBodySpace(const perception::OdometryEstimate& est);
   bool arrived(TimePoint now, const perception::OdometryEstimate& est) const;
   void hover(const perception::OdometryEstimate& est);
   void follow(const trajectory::Trajectory& t);
@@ -154,6 +157,7 @@ class ExplorationAgent final : public Component {
   bool target_changed_ = false;
   bool map_changed_ = false;     // depth integrated since the last plan  // new depth touched the current target frontier
   int return_attempts_ = 0;
+  std::optional<Vec3> last_body_mark_;
 
   planning::ExplorationPlan current_;
   std::optional<TimePoint> capture_after_;

@@ -1,4 +1,7 @@
-# Interfaces now; the pair depth estimator and the VIO land here with the perception issue.
-add_library(parallax_perception INTERFACE)
-add_library(parallax::perception ALIAS parallax_perception)
-target_link_libraries(parallax_perception INTERFACE parallax::common)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc video)
+
+parallax_add_module(NAME perception SOURCES
+  pair_depth_estimator.cpp
+)
+target_include_directories(parallax_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(parallax_perception PUBLIC parallax::geometry PRIVATE ${OpenCV_LIBS})

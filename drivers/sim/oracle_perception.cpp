@@ -95,4 +95,15 @@ std::optional<Pose> OracleOdometry::cameraPoseOfFrame(std::uint64_t sequence) co
   return T;
 }
 
+void SimFrameImages::submit(const perception::DepthRequest& request) {
+  perception::DepthRequest r = request;
+  for (perception::PairView* view : {&r.reference, &r.other}) {
+    if (view->frame.rgb) continue;
+    if (auto image = world_.frameImage(r.uav, view->frame.sequence)) {
+      view->frame.rgb = std::make_shared<const RgbImage>(std::move(*image));
+    }
+  }
+  inner_.submit(r);
+}
+
 }  // namespace parallax::sim

@@ -171,6 +171,16 @@ std::optional<Pose> SimWorld::frameCameraPose(UavId uav, std::uint64_t sequence)
   return std::nullopt;
 }
 
+std::uint64_t SimWorld::frameNoiseSeed(UavId uav, std::uint64_t sequence) const {
+  return deriveSeed(params_.seed, "camera", (static_cast<std::uint64_t>(uav) << 40) | sequence);
+}
+
+std::optional<RgbImage> SimWorld::frameImage(UavId uav, std::uint64_t sequence) const {
+  const auto pose = frameCameraPose(uav, sequence);
+  if (!pose) return std::nullopt;
+  return renderRgb(*pose, frameNoiseSeed(uav, sequence));
+}
+
 DepthImage SimWorld::renderDepth(const Pose& T_W_C) const {
   DepthImage depth;
   renderer_->render(T_W_C, intrinsics_, nullptr, &depth, 0);
@@ -199,11 +209,7 @@ void SimWorld::takeOutputs(UavId uav, LinkInbox& inbox, bool render_images) {
   inbox.events.insert(inbox.events.end(), d.events.begin(), d.events.end());
   for (const FrameCapture& f : d.frames) {
     CameraFrame frame{f.stamp, f.sequence, nullptr};
-    if (render_images) {
-      const std::uint64_t seed =
-          deriveSeed(params_.seed, "camera", (static_cast<std::uint64_t>(uav) << 40) | f.sequence);
-      frame.rgb = std::make_shared<const RgbImage>(renderRgb(f.T_W_C, seed));
-    }
+    if (render_images) frame.rgb = std::make_shared<const RgbImage>(renderRgb(f.T_W_C, frameNoiseSeed(uav, f.sequence)));
     inbox.frames.push_back(std::move(frame));
   }
   d.telemetry.clear();

@@ -69,6 +69,8 @@ class SimWorld final : public Component {
   const std::vector<GroundTruthSample>& groundTruth(UavId uav) const;
   /// The true camera pose of a recent frame (the last `kFramePoseHistory` frames).
   std::optional<Pose> frameCameraPose(UavId uav, std::uint64_t sequence) const;
+  /// The image of a recent frame, exactly as the link streams it (same pose, same noise).
+  std::optional<RgbImage> frameImage(UavId uav, std::uint64_t sequence) const;
   DepthImage renderDepth(const Pose& T_W_C) const;
   RgbImage renderRgb(const Pose& T_W_C, std::uint64_t noise_seed) const;
 
@@ -80,7 +82,7 @@ class SimWorld final : public Component {
   void takeOutputs(UavId uav, LinkInbox& inbox, bool render_images);
 
  private:
-  static constexpr std::size_t kFramePoseHistory = 256;
+  static constexpr std::size_t kFramePoseHistory = 1024;  // ~68 s of frames: a pair's two views
   struct FrameCapture {
     TimePoint stamp;
     std::uint64_t sequence;
@@ -103,6 +105,7 @@ class SimWorld final : public Component {
     std::vector<GroundTruthSample> groundtruth;
     FlightMode last_mode = FlightMode::kLanded;
   };
+  std::uint64_t frameNoiseSeed(UavId uav, std::uint64_t sequence) const;
   void physicsStep(double dt);
   void checkCollisions();
   void sample(Drone& d, UavId id);

@@ -99,6 +99,8 @@ agent:
   capture_timeout_s: 3
   initial_pair_min_height_m: 0.35
   traversed_radius_m: 0.5
+  body_clearance_radius_m: 0.3
+  body_mark_spacing_m: 0.2
   replan_period_s: 1.5
   safety_check_rate_hz: 10
   max_failures_per_frontier: 3
@@ -183,6 +185,17 @@ oracle:
   odometry:
     position_noise_m: 0
     yaw_noise_rad: 0
+# The real estimators (core/perception): depth from viewpoint pairs (--depth pairs).
+perception:
+  pair_depth:
+    preset: medium               # DIS optical flow preset: ultrafast, fast, medium
+    forward_backward_max_px: 1
+    max_reprojection_px: 1
+    min_triangulation_angle_deg: 1.5
+    min_depth_m: 0.3
+    max_depth_m: 8
+    reweighting_iterations: 3
+    prior_depth_m: 3
 # How a mission is scored against the scene (docs/metrics.md).
 evaluation:
   surface_points_per_m2: 400

@@ -67,7 +67,7 @@ expect_exit(1 run --out ${OUT}/run --uavs 3)
 if(NOT LAST_ERR MATCHES "fleet exploration")
   message(FATAL_ERROR "unexpected message: ${LAST_ERR}")
 endif()
-expect_exit(1 run --out ${OUT}/run --depth pairs)
+expect_exit(1 run --out ${OUT}/run --depth lidar)
 expect_exit(1 run --out ${OUT}/run --scene atlantis)
 # A short mission writes its summary (the time limit ends it before the exploration does).
 expect_exit(0 run --scene industrial --max-sim-time 8 --out ${OUT}/run)

@@ -36,6 +36,31 @@ TEST(SimMissionTest, ExploresASmallRoomReturnsAndLandsWithoutCollision) {
   }
 }
 
+TEST(SimMissionTest, ExploresTheRoomOnDepthEstimatedFromThePairsImages) {
+  // The full depth pipeline: rendered frames at the two viewpoints, DIS flow, triangulation
+  // with the (oracle) poses, gating, insertion. The room's walls are textured throughout.
+  // Gaps the matcher leaves (occlusion edges, grazing surfaces) keep small frontiers alive, so
+  // the mission is cut at 300 s rather than run to completion.
+  MissionOptions options;
+  options.max_sim_time_s = 300.0;
+  options.depth = "pairs";
+  SimMission mission(defaults(), test::roomScene(), options);
+  mission.run();
+  const auto& s = mission.summary();
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  EXPECT_GE(s["explored_fraction"].get<double>(), 0.6);
+  EXPECT_GE(s["uavs"][0]["depth_images"].get<int>(), 5);
+  EXPECT_LT(s["map"]["ahd_m"].get<double>(), 0.3);
+  EXPECT_GT(s["map"]["acc"].get<double>(), 0.9);  // estimated surfaces lie on the real ones
+  std::printf("room, depth from pairs, 300 s: explored %.1f %%, AHD %.3f m, ACC %.3f, COV %.3f\n",
+              100.0 * s["explored_fraction"].get<double>(), s["map"]["ahd_m"].get<double>(), s["map"]["acc"].get<double>(),
+              s["map"]["cov"].get<double>());
+  if (HasFailure()) {
+    std::printf("%s\n", s.dump(2).c_str());
+    for (const auto& line : mission.agent().record().log) std::printf("%s\n", line.c_str());
+  }
+}
+
 TEST(SimMissionTest, TheSameSeedGivesTheSameMission) {
   MissionOptions options;
   options.max_sim_time_s = 60.0;

@@ -1,0 +1,192 @@
+#include "core/perception/pair_depth_estimator.h"
+
+#include <opencv2/imgproc.hpp>
+#include <opencv2/video/tracking.hpp>
+
+#include <Eigen/Cholesky>
+#include <chrono>
+#include <cmath>
+
+namespace parallax::perception {
+
+void PairDepthParams::visit(ParamVisitor& v) {
+  visitEnum(v, "preset", preset, {{"ultrafast", FlowPreset::kUltraFast}, {"fast", FlowPreset::kFast}, {"medium", FlowPreset::kMedium}});
+  v.value("forward_backward_max_px", forward_backward_max_px);
+  v.value("max_reprojection_px", max_reprojection_px);
+  v.value("min_triangulation_angle_deg", min_triangulation_angle_deg);
+  v.value("min_depth_m", min_depth_m);
+  v.value("max_depth_m", max_depth_m);
+  v.value("reweighting_iterations", reweighting_iterations);
+  v.value("prior_depth_m", prior_depth_m);
+}
+
+void PairDepthParams::validate() const {
+  checkPositive("forward_backward_max_px", forward_backward_max_px);
+  checkPositive("max_reprojection_px", max_reprojection_px);
+  checkRange("min_triangulation_angle_deg", min_triangulation_angle_deg, 0.0, 45.0);
+  checkPositive("min_depth_m", min_depth_m);
+  checkThat(max_depth_m > min_depth_m, "max_depth_m", "must exceed min_depth_m");
+  checkRange("reweighting_iterations", reweighting_iterations, 0, 20);
+  checkPositive("prior_depth_m", prior_depth_m);
+}
+
+std::optional<Triangulation> triangulate(const Eigen::Vector2d& x_ref, const Eigen::Vector2d& x_other, const Pose& T_other_ref,
+                                         int iterations, double focal_px) {
+  // Rows of P_ref = [I | 0] and P_other = [R | t]; for view i: (x p3 - p1) X = 0, (y p3 - p2) X = 0.
+  const Mat3 R = T_other_ref.linear();
+  const Vec3 t = T_other_ref.translation();
+  double w_ref = 1.0, w_other = 1.0;
+  Vec3 X = Vec3::Zero();
+  for (int it = 0; it <= iterations; ++it) {
+    Eigen::Matrix<double, 4, 3> A;
+    Eigen::Vector4d b;
+    // Reference view: p1 = (1,0,0,0), p2 = (0,1,0,0), p3 = (0,0,1,0).
+    A.row(0) << -1.0, 0.0, x_ref.x();
+    A.row(1) << 0.0, -1.0, x_ref.y();
+    b(0) = 0.0;
+    b(1) = 0.0;
+    A.row(0) /= w_ref;
+    A.row(1) /= w_ref;
+    // Other view: p_k = (R_k, t_k).
+    A.row(2) = (x_other.x() * R.row(2) - R.row(0)) / w_other;
+    A.row(3) = (x_other.y() * R.row(2) - R.row(1)) / w_other;
+    b(2) = -(x_other.x() * t(2) - t(0)) / w_other;
+    b(3) = -(x_other.y() * t(2) - t(1)) / w_other;
+    const Mat3 N = A.transpose() * A;
+    Eigen::LDLT<Mat3> ldlt(N);
+    if (ldlt.info() != Eigen::Success) return std::nullopt;
+    X = ldlt.solve(A.transpose() * b);
+    // Projective depths of the estimate: the weights of the next round.
+    w_ref = X.z();
+    w_other = (R.row(2).dot(X) + t(2));
+    if (w_ref <= 0.0 || w_other <= 0.0) return std::nullopt;
+  }
+  const Vec3 X_other = R * X + t;
+  const double e_ref = (X.head<2>() / X.z() - x_ref).norm() * focal_px;
+  const double e_other = (X_other.head<2>() / X_other.z() - x_other).norm() * focal_px;
+  const Vec3 c_other_in_ref = -R.transpose() * t;
+  const Vec3 ray_ref = X.normalized(), ray_other = (X - c_other_in_ref).normalized();
+  Triangulation out;
+  out.point_ref = X;
+  out.reprojection_px = std::max(e_ref, e_other);
+  out.angle_rad = std::acos(std::clamp(ray_ref.dot(ray_other), -1.0, 1.0));
+  return out;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+cv::Mat toGray(const RgbImage& rgb) {
+  const cv::Mat view(rgb.height(), rgb.width(), CV_8UC3, const_cast<std::uint8_t*>(rgb.data()));
+  cv::Mat gray;
+  cv::cvtColor(view, gray, cv::COLOR_RGB2GRAY);
+  return gray;
+}
+
+// Initial flow from `from` to `to` for a scene at the prior depth (per pixel, or a plane).
+cv::Mat seedFlow(const geometry::PinholeCamera& cam, const Pose& T_to_from, const DepthImage* prior, double plane_m) {
+  const auto& k = cam.intrinsics();
+  cv::Mat flow(k.height, k.width, CV_32FC2);
+  for (int v = 0; v < k.height; ++v) {
+    auto* row = flow.ptr<cv::Vec2f>(v);
+    for (int u = 0; u < k.width; ++u) {
+      double z = plane_m;
+      if (prior && !prior->empty()) {
+        const float p = prior->at(u, v);
+        if (p > 0.0f && std::isfinite(p)) z = p;
+      }
+      const Vec3 X = T_to_from * cam.backProject(u, v, z);
+      const auto px = cam.project(X);
+      row[u] = px ? cv::Vec2f(float(px->x() - u), float(px->y() - v)) : cv::Vec2f(0.0f, 0.0f);
+    }
+  }
+  return flow;
+}
+
+}  // namespace
+
+PairDepthEstimator::PairDepthEstimator(const geometry::CameraIntrinsics& intrinsics, const PairDepthParams& params)
+    : k_(intrinsics), params_(params) {
+  params_.validate();
+}
+
+PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_W_ref, const RgbImage& other,
+                                       const Pose& T_W_other, const DepthImage* prior) const {
+  PairDepth out;
+  out.depth = DepthImage(k_.width, k_.height, 1, 0.0f);
+  out.confidence = Image<float>(k_.width, k_.height, 1, 0.0f);
+  const geometry::PinholeCamera cam(k_);
+  const Pose T_other_ref = T_W_other.inverse() * T_W_ref;
+  const Pose T_ref_other = T_other_ref.inverse();
+
+  const auto t0 = Clock::now();
+  const cv::Mat g_ref = toGray(reference), g_other = toGray(other);
+  const int preset = params_.preset == FlowPreset::kMedium ? cv::DISOpticalFlow::PRESET_MEDIUM
+                     : params_.preset == FlowPreset::kFast ? cv::DISOpticalFlow::PRESET_FAST
+                                                            : cv::DISOpticalFlow::PRESET_ULTRAFAST;
+  cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(preset);
+  // A flow of the input's size and type initialises DIS (OpenCV's use_input_flow).
+  cv::Mat forward = seedFlow(cam, T_other_ref, prior, params_.prior_depth_m);
+  cv::Mat backward = seedFlow(cam, T_ref_other, nullptr, params_.prior_depth_m);
+  dis->calc(g_ref, g_other, forward);
+  dis->calc(g_other, g_ref, backward);
+  out.flow_ms = msSince(t0);
+
+  const auto t1 = Clock::now();
+  const double f = 0.5 * (k_.fx + k_.fy);
+  const double min_angle = params_.min_triangulation_angle_deg * std::numbers::pi / 180.0;
+  for (int v = 0; v < k_.height; ++v) {
+    const auto* fw = forward.ptr<cv::Vec2f>(v);
+    for (int u = 0; u < k_.width; ++u) {
+      const double u2 = u + fw[u][0], v2 = v + fw[u][1];
+      const int iu = static_cast<int>(std::lround(u2)), iv = static_cast<int>(std::lround(v2));
+      if (iu < 0 || iv < 0 || iu >= k_.width || iv >= k_.height) continue;
+      const cv::Vec2f bw = backward.at<cv::Vec2f>(iv, iu);
+      if (std::hypot(fw[u][0] + bw[0], fw[u][1] + bw[1]) > params_.forward_backward_max_px) continue;
+      const Vec3 r1 = cam.rayThrough(u, v), r2 = cam.rayThrough(u2, v2);
+      const auto tri = triangulate(r1.head<2>(), r2.head<2>(), T_other_ref, params_.reweighting_iterations, f);
+      if (!tri) continue;
+      const double z = tri->point_ref.z();
+      if (z < params_.min_depth_m || z > params_.max_depth_m) continue;
+      if (tri->reprojection_px > params_.max_reprojection_px || tri->angle_rad < min_angle) continue;
+      out.depth.at(u, v) = static_cast<float>(z);
+      // Confidence: agreement of the two flows and of the triangulation, and enough parallax.
+      const double agreement = 1.0 - tri->reprojection_px / params_.max_reprojection_px;
+      const double parallax = std::min(1.0, tri->angle_rad / (4.0 * min_angle));
+      out.confidence.at(u, v) = static_cast<float>(std::clamp(agreement * parallax, 0.0, 1.0));
+      ++out.valid;
+    }
+  }
+  out.triangulation_ms = msSince(t1);
+  return out;
+}
+
+void PairDepthEstimator::submit(const DepthRequest& request) {
+  DepthResult r;
+  r.request_id = request.id;
+  r.uav = request.uav;
+  r.T_W_C = request.reference.T_W_C_estimate;
+  if (!request.reference.frame.rgb || !request.other.frame.rgb) {
+    r.detail = "the pair's frames carry no image";
+  } else if (request.reference.frame.sequence == request.other.frame.sequence) {
+    r.detail = "a single view has no depth";
+  } else {
+    PairDepth d = estimate(*request.reference.frame.rgb, request.reference.T_W_C_estimate, *request.other.frame.rgb,
+                           request.other.T_W_C_estimate);
+    r.valid_fraction = double(d.valid) / double(std::max<std::size_t>(1, d.depth.size()));
+    r.depth = std::move(d.depth);
+    r.ok = d.valid > 0;
+    if (!r.ok) r.detail = "no pixel passed the gates (no parallax or no texture)";
+  }
+  done_.push_back(std::move(r));
+}
+
+std::vector<DepthResult> PairDepthEstimator::takeResults() {
+  std::vector<DepthResult> out;
+  out.swap(done_);
+  return out;
+}
+
+}  // namespace parallax::perception

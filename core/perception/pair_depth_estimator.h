@@ -1,0 +1,83 @@
+#pragma once
+// Dense depth from a viewpoint pair with known poses (paper, "Depth Estimation"): the paper
+// takes correspondences from MASt3R and triangulates them with the odometry poses by iterative
+// DLT. MASt3R's weights cannot be used here, so the correspondences come from the strongest
+// classical equivalent (perception-and-metrics.md §1):
+//   1. DIS optical flow (OpenCV) both ways, each seeded from the known relative pose and a
+//      depth prior (the map's depth for the view, or a plane at the planned viewing distance),
+//      so that wide baselines still match;
+//   2. a forward-backward consistency check;
+//   3. iteratively re-weighted linear triangulation (Hartley & Sturm 1997) per pixel;
+//   4. gates: positive depth in both views, reprojection error in both views, triangulation
+//      angle, depth range; a confidence per pixel.
+// A learned estimator replaces this class behind the same DepthEstimator interface.
+//
+// Thread contract: estimate() is const and reentrant; submit()/takeResults() from one thread.
+
+#include <optional>
+#include <vector>
+
+#include "core/common/image.h"
+#include "core/common/params.h"
+#include "core/common/pose.h"
+#include "core/geometry/camera_model.h"
+#include "core/perception/depth_estimator.h"
+
+namespace parallax::perception {
+
+enum class FlowPreset : std::uint8_t { kUltraFast, kFast, kMedium };
+
+struct PairDepthParams {
+  FlowPreset preset = FlowPreset::kMedium;
+  double forward_backward_max_px = 1.0;
+  double max_reprojection_px = 1.0;
+  double min_triangulation_angle_deg = 1.5;
+  double min_depth_m = 0.3;
+  double max_depth_m = 8.0;
+  int reweighting_iterations = 3;
+  double prior_depth_m = 3.0;  // the seeding plane when no depth prior is given
+
+  void visit(ParamVisitor& v);
+  void validate() const;
+};
+
+/// One triangulated correspondence in the reference camera's frame.
+struct Triangulation {
+  Vec3 point_ref = Vec3::Zero();
+  double reprojection_px = 0.0;  // the larger of the two views
+  double angle_rad = 0.0;        // between the two viewing rays at the point
+};
+
+/// Iteratively re-weighted linear-LS triangulation of normalised image points x_ref, x_other
+/// (z = 1) with X_other = T_other_ref * X_ref. None when the point is behind a camera or the
+/// system is degenerate. `focal_px` converts the reprojection error to pixels.
+std::optional<Triangulation> triangulate(const Eigen::Vector2d& x_ref, const Eigen::Vector2d& x_other, const Pose& T_other_ref,
+                                         int iterations, double focal_px);
+
+struct PairDepth {
+  DepthImage depth;        // z-depth of the reference view, 0 = no estimate
+  Image<float> confidence; // 0..1
+  std::size_t valid = 0;
+  double flow_ms = 0.0;
+  double triangulation_ms = 0.0;
+};
+
+class PairDepthEstimator final : public DepthEstimator {
+ public:
+  PairDepthEstimator(const geometry::CameraIntrinsics& intrinsics, const PairDepthParams& params);
+
+  /// Depth of `reference` from the pair; `prior` (optional) seeds the flow.
+  PairDepth estimate(const RgbImage& reference, const Pose& T_W_ref, const RgbImage& other, const Pose& T_W_other,
+                     const DepthImage* prior = nullptr) const;
+
+  std::string_view name() const override { return "pairs"; }
+  void submit(const DepthRequest& request) override;
+  std::vector<DepthResult> takeResults() override;
+
+ private:
+  geometry::CameraIntrinsics k_;
+  PairDepthParams params_;
+  std::vector<DepthResult> done_;
+};
+
+}  // namespace parallax::perception

@@ -1,0 +1,132 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "core/perception/pair_depth_estimator.h"
+#include "drivers/sim/renderer.h"
+#include "tests/support/test_scenes.h"
+
+namespace parallax::perception {
+namespace {
+
+geometry::CameraIntrinsics camera() { return geometry::CameraParams{}.intrinsics(); }
+
+TEST(TriangulationTest, RecoversExactCorrespondences) {
+  const Pose T_other_ref = Pose(Eigen::Translation3d(-0.5, 0.1, 0.05) * Eigen::AngleAxisd(0.1, Vec3::UnitY()));
+  for (const Vec3& X : {Vec3(0.2, -0.3, 3.0), Vec3(-1.0, 0.5, 6.0), Vec3(0.0, 0.0, 1.0)}) {
+    const Vec3 Xo = T_other_ref * X;
+    const auto t = triangulate(X.head<2>() / X.z(), Xo.head<2>() / Xo.z(), T_other_ref, 3, 459.0);
+    ASSERT_TRUE(t);
+    EXPECT_LT((t->point_ref - X).norm(), 1e-9);
+    EXPECT_LT(t->reprojection_px, 1e-6);
+    EXPECT_GT(t->angle_rad, 0.0);
+  }
+}
+
+TEST(TriangulationTest, NoisyCorrespondencesStayWithinTheExpectedDepthError) {
+  // sigma_Z ~ Z^2 sigma_d / (f b): Z = 3 m, b = 0.5 m, f = 459 px, sigma_d = 0.5 px -> 2 cm.
+  const Pose T_other_ref = Pose(Eigen::Translation3d(-0.5, 0.0, 0.0));
+  std::mt19937 rng(3);
+  std::normal_distribution<double> px(0.0, 0.5 / 459.0);
+  double sum2 = 0.0;
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {
+    const Vec3 X(0.3, -0.2, 3.0);
+    const Vec3 Xo = T_other_ref * X;
+    const auto t = triangulate(X.head<2>() / X.z() + Eigen::Vector2d(px(rng), px(rng)),
+                               Xo.head<2>() / Xo.z() + Eigen::Vector2d(px(rng), px(rng)), T_other_ref, 3, 459.0);
+    ASSERT_TRUE(t);
+    sum2 += std::pow(t->point_ref.z() - 3.0, 2);
+  }
+  const double rms = std::sqrt(sum2 / n);
+  EXPECT_LT(rms, 0.04);
+  EXPECT_GT(rms, 0.01);  // the noise is really there
+}
+
+TEST(TriangulationTest, RejectsPointsBehindTheCameras) {
+  const Pose T_other_ref = Pose(Eigen::Translation3d(-0.5, 0.0, 0.0));
+  // Rays that converge behind the reference camera.
+  EXPECT_FALSE(triangulate(Eigen::Vector2d(-0.2, 0.0), Eigen::Vector2d(0.2, 0.0), T_other_ref, 3, 459.0));
+}
+
+struct RenderedPair {
+  RgbImage a, b;
+  DepthImage truth;
+  Pose T_a, T_b;
+};
+
+RenderedPair renderPair(const sim::Scene& scene, const Pose& T_a, const Pose& T_b) {
+  const sim::EmbreeRenderer r(scene, sim::RenderParams{});
+  RenderedPair p{{}, {}, {}, T_a, T_b};
+  r.render(T_a, camera(), &p.a, &p.truth, 1);
+  r.render(T_b, camera(), &p.b, nullptr, 2);
+  return p;
+}
+
+TEST(PairDepthEstimatorTest, DepthOfARenderedWallFromALateralPair) {
+  // The wall x = 5, seen from x = 2 (3 m) by two views 0.5 m apart.
+  const auto p = renderPair(test::wallScene(5.0), cameraPoseFromBody(Vec3(2.0, 0.0, 1.5), 0.0, 0.0),
+                            cameraPoseFromBody(Vec3(2.0, -0.5, 1.5), 0.0, 0.0));
+  const PairDepthEstimator est(camera(), PairDepthParams{});
+  const PairDepth d = est.estimate(p.a, p.T_a, p.b, p.T_b);
+  std::vector<double> rel;
+  std::size_t bad = 0;
+  for (int v = 0; v < d.depth.height(); ++v)
+    for (int u = 0; u < d.depth.width(); ++u) {
+      const float z = d.depth.at(u, v), t = p.truth.at(u, v);
+      if (z <= 0.0f || !(t > 0.0f) || !std::isfinite(t)) continue;
+      rel.push_back(std::abs(z - t) / t);
+      bad += std::abs(z - t) > 0.1 * t;
+    }
+  ASSERT_GT(rel.size(), d.depth.size() / 2) << "density below 50 %";
+  std::nth_element(rel.begin(), rel.begin() + rel.size() / 2, rel.end());
+  std::printf("wall at 3 m, 0.5 m baseline: density %.1f %%, median relative error %.3f %%, flow %.0f ms, triangulation %.0f ms\n",
+              100.0 * double(rel.size()) / double(d.depth.size()), 100.0 * rel[rel.size() / 2], d.flow_ms, d.triangulation_ms);
+  EXPECT_LT(rel[rel.size() / 2], 0.01) << "median relative depth error";
+  EXPECT_LT(double(bad) / double(rel.size()), 0.05) << "share of pixels off by more than 10 %";
+}
+
+TEST(PairDepthEstimatorTest, DepthOfABoxInFrontOfTheWall) {
+  const Vec3 box_min(3.5, -0.4, 1.0), box_max(4.0, 0.4, 2.0);
+  sim::Scene scene = test::wallScene(6.0);
+  sim::MeshBuilder box;
+  box.box(box_min, box_max);
+  scene.meshes.push_back(box.build("box"));
+  const auto p = renderPair(scene, cameraPoseFromBody(Vec3(1.5, 0.2, 1.5), 0.0, 0.0),
+                            cameraPoseFromBody(Vec3(1.5, -0.4, 1.6), 0.05, 0.0));
+  const PairDepth d = PairDepthEstimator(camera(), PairDepthParams{}).estimate(p.a, p.T_a, p.b, p.T_b);
+  // The box's front face is 2 m away: check the pixels that see it.
+  int on_box = 0, good = 0;
+  for (int v = 0; v < d.depth.height(); v += 4)
+    for (int u = 0; u < d.depth.width(); u += 4) {
+      if (std::abs(p.truth.at(u, v) - 2.0f) > 1e-3 || d.depth.at(u, v) <= 0.0f) continue;
+      ++on_box;
+      good += std::abs(d.depth.at(u, v) - 2.0f) < 0.05f;
+    }
+  ASSERT_GT(on_box, 200);
+  EXPECT_GT(double(good) / on_box, 0.9);
+}
+
+TEST(PairDepthEstimatorTest, APairWithoutParallaxGivesNoDepth) {
+  // Pure rotation: no baseline, nothing to triangulate; the angle gate rejects every pixel.
+  const auto p = renderPair(test::wallScene(5.0), cameraPoseFromBody(Vec3(2.0, 0.0, 1.5), 0.0, 0.0),
+                            cameraPoseFromBody(Vec3(2.0, 0.0, 1.5), 0.15, 0.0));
+  const PairDepth d = PairDepthEstimator(camera(), PairDepthParams{}).estimate(p.a, p.T_a, p.b, p.T_b);
+  EXPECT_LT(double(d.valid) / double(d.depth.size()), 0.01);
+}
+
+TEST(PairDepthEstimatorTest, RequestsWithoutImagesFailWithAReason) {
+  PairDepthEstimator est(camera(), PairDepthParams{});
+  DepthRequest r;
+  r.id = 7;
+  est.submit(r);
+  const auto results = est.takeResults();
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_FALSE(results[0].ok);
+  EXPECT_EQ(results[0].request_id, 7u);
+  EXPECT_FALSE(results[0].detail.empty());
+}
+
+}  // namespace
+}  // namespace parallax::perception
