@@ -429,7 +429,7 @@ void ExplorationAgent::markBodySpace(const perception::OdometryEstimate& est) {
   // along the rays of matched pixels, so the space around the drone itself may stay unknown.
   if (params_.body_clearance_radius_m <= 0.0) return;
   if (last_body_mark_ && (est.position_W - *last_body_mark_).norm() < params_.body_mark_spacing_m) return;
-  record_.integration.push_back(map_.integrateTraversed(est.position_W, est.position_W, params_.body_clearance_radius_m));
+  map_.integrateTraversed(est.position_W, est.position_W, params_.body_clearance_radius_m);  // not a depth image: no timing record
   last_body_mark_ = est.position_W;
 }
 
