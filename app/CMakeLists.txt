@@ -5,6 +5,7 @@ find_package(nlohmann_json REQUIRED)
 # Command implementations live in a library so tests can call them in-process.
 add_library(parallax_app_commands STATIC
   app_context.cpp
+  cmd_experiments.cpp
   cmd_fly.cpp
   cmd_frontiers.cpp
   scripted_flight.cpp

@@ -39,5 +39,6 @@ void addFlyCommand(CLI::App& app);
 void addMakeScenesCommand(CLI::App& app);
 void addFrontiersCommand(CLI::App& app);
 void addRunCommand(CLI::App& app);
+void addExperimentsCommand(CLI::App& app);
 
 }  // namespace parallax::app

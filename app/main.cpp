@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   parallax::app::addFlyCommand(app);
   parallax::app::addFrontiersCommand(app);
   parallax::app::addRunCommand(app);
+  parallax::app::addExperimentsCommand(app);
   parallax::app::addMakeScenesCommand(app);
   try {
     app.parse(argc, argv);

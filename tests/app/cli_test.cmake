@@ -83,3 +83,12 @@ foreach(key completed sim_time_s wall_time_s exploration_time_s path_length_m av
     message(FATAL_ERROR "summary.json lacks ${key}")
   endif()
 endforeach()
+
+# parallax experiments: a bad study name fails before any mission; a tiny study tabulates.
+expect_exit(1 experiments --study nonsense --out ${OUT}/exp)
+expect_exit(1 experiments --study sampling --set exploration.pairs.bogus=1 --out ${OUT}/exp)
+expect_exit(0 experiments --study sampling --seeds 1 --max-sim-time 3 --jobs 1 --out ${OUT}/exp)
+file(READ ${OUT}/exp/results.md results)
+if(NOT results MATCHES "\\| combined \\|")
+  message(FATAL_ERROR "results.md lacks the combined row:\n${results}")
+endif()
