@@ -6,6 +6,8 @@
 #include <Eigen/Cholesky>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <thread>
 
 namespace parallax::perception {
 
@@ -18,6 +20,7 @@ void PairDepthParams::visit(ParamVisitor& v) {
   v.value("max_depth_m", max_depth_m);
   v.value("reweighting_iterations", reweighting_iterations);
   v.value("prior_depth_m", prior_depth_m);
+  v.value("threads", threads);
 }
 
 void PairDepthParams::validate() const {
@@ -28,6 +31,7 @@ void PairDepthParams::validate() const {
   checkThat(max_depth_m > min_depth_m, "max_depth_m", "must exceed min_depth_m");
   checkRange("reweighting_iterations", reweighting_iterations, 0, 20);
   checkPositive("prior_depth_m", prior_depth_m);
+  checkRange("threads", threads, 1, 64);
 }
 
 std::optional<Triangulation> triangulate(const Eigen::Vector2d& x_ref, const Eigen::Vector2d& x_other, const Pose& T_other_ref,
@@ -137,28 +141,41 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
   const auto t1 = Clock::now();
   const double f = 0.5 * (k_.fx + k_.fy);
   const double min_angle = params_.min_triangulation_angle_deg * std::numbers::pi / 180.0;
-  for (int v = 0; v < k_.height; ++v) {
-    const auto* fw = forward.ptr<cv::Vec2f>(v);
-    for (int u = 0; u < k_.width; ++u) {
-      const double u2 = u + fw[u][0], v2 = v + fw[u][1];
-      const int iu = static_cast<int>(std::lround(u2)), iv = static_cast<int>(std::lround(v2));
-      if (iu < 0 || iv < 0 || iu >= k_.width || iv >= k_.height) continue;
-      const cv::Vec2f bw = backward.at<cv::Vec2f>(iv, iu);
-      if (std::hypot(fw[u][0] + bw[0], fw[u][1] + bw[1]) > params_.forward_backward_max_px) continue;
-      const Vec3 r1 = cam.rayThrough(u, v), r2 = cam.rayThrough(u2, v2);
-      const auto tri = triangulate(r1.head<2>(), r2.head<2>(), T_other_ref, params_.reweighting_iterations, f);
-      if (!tri) continue;
-      const double z = tri->point_ref.z();
-      if (z < params_.min_depth_m || z > params_.max_depth_m) continue;
-      if (tri->reprojection_px > params_.max_reprojection_px || tri->angle_rad < min_angle) continue;
-      out.depth.at(u, v) = static_cast<float>(z);
-      // Confidence: agreement of the two flows and of the triangulation, and enough parallax.
-      const double agreement = 1.0 - tri->reprojection_px / params_.max_reprojection_px;
-      const double parallax = std::min(1.0, tri->angle_rad / (4.0 * min_angle));
-      out.confidence.at(u, v) = static_cast<float>(std::clamp(agreement * parallax, 0.0, 1.0));
-      ++out.valid;
+  // Every pixel is independent: rows are split over threads; the result does not depend on
+  // their number.
+  auto triangulateRows = [&](int v0, int v1, std::size_t& valid) {
+    for (int v = v0; v < v1; ++v) {
+      const auto* fw = forward.ptr<cv::Vec2f>(v);
+      for (int u = 0; u < k_.width; ++u) {
+        const double u2 = u + fw[u][0], v2 = v + fw[u][1];
+        const int iu = static_cast<int>(std::lround(u2)), iv = static_cast<int>(std::lround(v2));
+        if (iu < 0 || iv < 0 || iu >= k_.width || iv >= k_.height) continue;
+        const cv::Vec2f bw = backward.at<cv::Vec2f>(iv, iu);
+        if (std::hypot(fw[u][0] + bw[0], fw[u][1] + bw[1]) > params_.forward_backward_max_px) continue;
+        const Vec3 r1 = cam.rayThrough(u, v), r2 = cam.rayThrough(u2, v2);
+        const auto tri = triangulate(r1.head<2>(), r2.head<2>(), T_other_ref, params_.reweighting_iterations, f);
+        if (!tri) continue;
+        const double z = tri->point_ref.z();
+        if (z < params_.min_depth_m || z > params_.max_depth_m) continue;
+        if (tri->reprojection_px > params_.max_reprojection_px || tri->angle_rad < min_angle) continue;
+        out.depth.at(u, v) = static_cast<float>(z);
+        // Confidence: agreement of the two flows and of the triangulation, and enough parallax.
+        const double agreement = 1.0 - tri->reprojection_px / params_.max_reprojection_px;
+        const double parallax = std::min(1.0, tri->angle_rad / (4.0 * min_angle));
+        out.confidence.at(u, v) = static_cast<float>(std::clamp(agreement * parallax, 0.0, 1.0));
+        ++valid;
+      }
     }
+  };
+  const int threads = std::clamp(params_.threads, 1, k_.height);
+  std::vector<std::size_t> valid(threads, 0);
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) {
+    pool.emplace_back(triangulateRows, k_.height * t / threads, k_.height * (t + 1) / threads, std::ref(valid[t]));
   }
+  triangulateRows(0, k_.height / threads, valid[0]);
+  for (auto& th : pool) th.join();
+  for (std::size_t n : valid) out.valid += n;
   out.triangulation_ms = msSince(t1);
   return out;
 }

@@ -36,6 +36,7 @@ struct PairDepthParams {
   double max_depth_m = 8.0;
   int reweighting_iterations = 3;
   double prior_depth_m = 3.0;  // the seeding plane when no depth prior is given
+  int threads = 2;             // triangulation threads (the machine's cores)
 
   void visit(ParamVisitor& v);
   void validate() const;

@@ -196,6 +196,7 @@ perception:
     max_depth_m: 8
     reweighting_iterations: 3
     prior_depth_m: 3
+    threads: 2
 # How a mission is scored against the scene (docs/metrics.md).
 evaluation:
   surface_points_per_m2: 400
