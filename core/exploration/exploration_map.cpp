@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "core/common/stopwatch.h"
+
 namespace parallax::exploration {
 
 void ExplorationMapParams::visit(ParamVisitor& v) {
@@ -30,13 +32,6 @@ ExplorationMap::ExplorationMap(const Vec3& box_min, const Vec3& box_max, const g
   sampler_ = std::make_unique<PairSampler>(*map_, *esdf_, camera, gimbal_pitch_down_rad, params_.pairs);
   frontiers_ = std::make_unique<FrontierStructure>(*map_, *sampler_, params_.frontier);
 }
-
-namespace {
-using SteadyClock = std::chrono::steady_clock;
-double msBetween(SteadyClock::time_point a, SteadyClock::time_point b) {
-  return std::chrono::duration<double, std::milli>(b - a).count();
-}
-}  // namespace
 
 IntegrationTiming ExplorationMap::integrateDepth(const DepthImage& depth, const Pose& T_W_C,
                                                  const geometry::CameraIntrinsics& intrinsics) {

@@ -7,6 +7,8 @@
 #include <deque>
 #include <unordered_map>
 
+#include "core/common/stopwatch.h"
+
 namespace parallax::exploration {
 
 using map::VoxelBox;
@@ -43,9 +45,6 @@ FrontierGeometry Frontier::geometry() const {
 }
 
 namespace {
-double msSince(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
-}
 const VoxelIndex kSix[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
 }  // namespace
 
@@ -252,7 +251,7 @@ void FrontierStructure::addFrontier(Frontier f, FrontierUpdateStats& stats) {
   if (static_cast<int>(f.cells.size()) < params_.min_cluster_cells) {
     f.dormant = true;  // a fragment: kept so its cells are not re-grown every update
   } else {
-    const auto t = std::chrono::steady_clock::now();
+    const auto t = SteadyClock::now();
     f.pairs = sampler_.sample(f.geometry());
     stats.sample_ms += msSince(t);
     f.dormant = f.pairs.empty();
@@ -269,7 +268,7 @@ FrontierUpdateStats FrontierStructure::update(const map::MapChanges& changes) {
 
 FrontierUpdateStats FrontierStructure::refresh(const VoxelBox& changed) {
   FrontierUpdateStats stats;
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   const int first_new_id = next_id_;
   if (!changed.empty()) {
     removeInvalid(changed, stats);
@@ -303,7 +302,7 @@ void FrontierStructure::resampleDormantNear(const VoxelBox& changed, int first_n
   for (auto& [id, f] : frontiers_) {
     if (!f.dormant || id >= first_new_id || static_cast<int>(f.cells.size()) < params_.min_cluster_cells) continue;
     if (!near.overlaps(f.box)) continue;
-    const auto t = std::chrono::steady_clock::now();
+    const auto t = SteadyClock::now();
     f.pairs = sampler_.sample(f.geometry());
     stats.sample_ms += msSince(t);
     if (!f.pairs.empty()) {

@@ -9,6 +9,8 @@
 #include <functional>
 #include <thread>
 
+#include "core/common/stopwatch.h"
+
 namespace parallax::perception {
 
 void PairDepthParams::visit(ParamVisitor& v) {
@@ -79,8 +81,6 @@ std::optional<Triangulation> triangulate(const Eigen::Vector2d& x_ref, const Eig
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 cv::Mat toGray(const RgbImage& rgb) {
   const cv::Mat view(rgb.height(), rgb.width(), CV_8UC3, const_cast<std::uint8_t*>(rgb.data()));
@@ -125,7 +125,7 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
   const Pose T_other_ref = T_W_other.inverse() * T_W_ref;
   const Pose T_ref_other = T_other_ref.inverse();
 
-  const auto t0 = Clock::now();
+  const auto t0 = SteadyClock::now();
   const cv::Mat g_ref = toGray(reference), g_other = toGray(other);
   const int preset = params_.preset == FlowPreset::kMedium ? cv::DISOpticalFlow::PRESET_MEDIUM
                      : params_.preset == FlowPreset::kFast ? cv::DISOpticalFlow::PRESET_FAST
@@ -138,7 +138,7 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
   dis->calc(g_other, g_ref, backward);
   out.flow_ms = msSince(t0);
 
-  const auto t1 = Clock::now();
+  const auto t1 = SteadyClock::now();
   const double f = 0.5 * (k_.fx + k_.fy);
   const double min_angle = params_.min_triangulation_angle_deg * std::numbers::pi / 180.0;
   // Every pixel is independent: rows are split over threads; the result does not depend on

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "core/common/stopwatch.h"
+
 namespace parallax::planning {
 
 void PlannerParams::visit(ParamVisitor& v) {
@@ -25,8 +27,6 @@ void PlannerParams::validate() const {
 }
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 double straightLength(const Vec3& a, const Vec3& b) { return (b - a).norm(); }
 }  // namespace
 
@@ -48,7 +48,7 @@ CheckedTrajectory ExplorationPlanner::planTo(TimePoint now, const trajectory::St
     out.detail = out.plan.detail;
     return out;
   }
-  const auto t0 = Clock::now();
+  const auto t0 = SteadyClock::now();
   trajectory::CheckScope scope;
   // The baseline makes no field-of-view promise; checking it would reject FUEL's behaviour.
   scope.field_of_view = params_.trajectory.mode != trajectory::TrajectoryMode::kBaseline && !options.relax_heading;
@@ -74,7 +74,7 @@ CheckedTrajectory ExplorationPlanner::planTo(TimePoint now, const trajectory::St
 ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::StartState& start,
                                              const std::set<int>& excluded,
                                              const std::optional<trajectory::PoseWaypoint>& current_entry) const {
-  const auto t_total = Clock::now();
+  const auto t_total = SteadyClock::now();
   ExplorationPlan out;
   std::vector<const exploration::Frontier*> candidates;
   for (const exploration::Frontier* f : map_.frontiers().active()) {
@@ -86,7 +86,7 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
     return out;
   }
   // 1. Global tour over pair midpoints (node 0: the drone).
-  const auto t_tour = Clock::now();
+  const auto t_tour = SteadyClock::now();
   const int n = static_cast<int>(candidates.size()) + 1;
   std::vector<Vec3> pos{start.position};
   std::vector<double> yaw{start.yaw_rad};
@@ -107,7 +107,7 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
   // 2-3. Refine the window at the head of the tour, plan to the entry; on failure move on.
   const int attempts = std::min<int>(params_.max_targets_tried, static_cast<int>(ordered.size()));
   for (int a = 0; a < attempts; ++a) {
-    const auto t_refine = Clock::now();
+    const auto t_refine = SteadyClock::now();
     std::vector<std::vector<exploration::ViewpointPair>> window;
     for (std::size_t k = a; k < ordered.size() && static_cast<int>(window.size()) < params_.window_frontiers; ++k) {
       const double d = (ordered[k]->pairs.front().midpoint() - start.position).norm();

@@ -8,6 +8,8 @@
 #include <limits>
 #include <numbers>
 
+#include "core/common/stopwatch.h"
+
 namespace parallax::trajectory {
 
 void DynamicLimits::visit(ParamVisitor& v) {
@@ -66,8 +68,6 @@ void TrajectoryOptimizerParams::validate() const {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double msSince(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 constexpr int kFixed = 3;  // control points fixed at each end by the boundary conditions
 
@@ -349,7 +349,7 @@ double TrajectoryOptimizer::feasibleKnotSpan(const Eigen::MatrixXd& q, double dt
 TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, const PoseWaypoint& goal,
                                          const PlanOptions& options) const {
   TrajectoryPlan out;
-  const auto t_search = Clock::now();
+  const auto t_search = SteadyClock::now();
   const PoseWaypoint from{start.position, start.yaw_rad};
   YawPath path;
   const TrajectoryMode search_mode =
@@ -379,7 +379,7 @@ TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, 
     if (d.head<2>().norm() > 1e-6) path.waypoints.back().yaw_rad = std::atan2(d.y(), d.x());
   }
   out.initial_path = path.waypoints;
-  const auto t_opt = Clock::now();
+  const auto t_opt = SteadyClock::now();
   const UniformBspline init = initialise(start, path.waypoints);
   Eigen::MatrixXd q = init.controlPoints();
   const double dt = init.knotSpan();
