@@ -78,7 +78,7 @@ void ExplorationAgent::pollLink(TimePoint now) {
     odometry_.addTelemetry(t);
     telemetry_ = t;
   }
-  for (const CameraFrame& f : inbox_.frames) onFrame(f, now);
+  for (const CameraFrame& f : inbox_.frames) onFrame(f);
   for (const VehicleEvent& e : inbox_.events) {
     if (e.kind == VehicleEvent::Kind::kCollision) {
       ++record_.collisions;
@@ -92,7 +92,7 @@ void ExplorationAgent::pollLink(TimePoint now) {
   }
 }
 
-void ExplorationAgent::onFrame(const CameraFrame& frame, TimePoint now) {
+void ExplorationAgent::onFrame(const CameraFrame& frame) {
   odometry_.addFrame(frame);
   auto view = [&]() -> std::optional<perception::PairView> {
     const auto pose = odometry_.cameraPoseOfFrame(frame.sequence);
@@ -118,7 +118,6 @@ void ExplorationAgent::onFrame(const CameraFrame& frame, TimePoint now) {
       last_periodic_ = current;
     }
   }
-  (void)now;
 }
 
 void ExplorationAgent::submitPair(const perception::PairView& reference, const perception::PairView& other) {

@@ -108,7 +108,7 @@ class ExplorationAgent final : public Component {
   };
 
   void pollLink(TimePoint now);
-  void onFrame(const CameraFrame& frame, TimePoint now);
+  void onFrame(const CameraFrame& frame);
   void integrateDepth(TimePoint now);
   void takeOff(TimePoint now, const perception::OdometryEstimate& est);
   void explore(TimePoint now, const perception::OdometryEstimate& est);

@@ -26,8 +26,14 @@ void TrajectoryCheckParams::validate() const {
 
 namespace {
 std::string describe(const char* what, double value, double t) {
-  char buf[96];
+  char buf[112];
   std::snprintf(buf, sizeof buf, "%s %.2f at t = %.2f s", what, value, t);
+  return buf;
+}
+
+std::string describe(const char* what, double t) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%s at t = %.2f s", what, t);
   return buf;
 }
 }  // namespace
@@ -56,11 +62,11 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
     const double t = t0 + k * dt;
     const TrajectoryState s = trajectory.at(t);
     if (!map.grid().containsPoint(s.position)) {
-      fail(describe("outside the map box", 0.0, t), t);
+      fail(describe("outside the map box", t), t);
       continue;
     }
     const map::VoxelState state = map.stateAt(s.position);
-    if (state != map::VoxelState::kFree) fail(describe(state == map::VoxelState::kUnknown ? "unknown space" : "occupied space", 0.0, t), t);
+    if (state != map::VoxelState::kFree) fail(describe(state == map::VoxelState::kUnknown ? "unknown space" : "occupied space", t), t);
     if (scope.unknown_margin && state == map::VoxelState::kFree && map.unknownWithin(s.position, params.unknown_clearance_m)) {
       fail(describe("unknown space within (m)", params.unknown_clearance_m, t), t);
     }

@@ -286,7 +286,7 @@ double TrajectoryOptimizer::cost(const Eigen::MatrixXd& q, double dt, bool posit
   return c;
 }
 
-double TrajectoryOptimizer::yawWaypointCost(const Eigen::MatrixXd& q, double, const std::vector<double>& targets,
+double TrajectoryOptimizer::yawWaypointCost(const Eigen::MatrixXd& q, const std::vector<double>& targets,
                                             Eigen::MatrixXd* g) const {
   // ξ((i-1)Δt) = (q_{i-1} + 4q_i + q_{i+1})/6 against the look-forward heading.
   double c = 0.0;
@@ -327,7 +327,7 @@ int TrajectoryOptimizer::optimiseYawSeparately(Eigen::MatrixXd& q, double dt) co
     targets[i] = q(i, 3) + angleDiff(heading, wrapAngle(q(i, 3)));
   }
   return minimise(q, {3}, params_.max_iterations, params_.max_time_ms, [&](const Eigen::MatrixXd& x, Eigen::MatrixXd* g) {
-    return cost(x, dt, false, true, false, g) + yawWaypointCost(x, dt, targets, g);
+    return cost(x, dt, false, true, false, g) + yawWaypointCost(x, targets, g);
   });
 }
 

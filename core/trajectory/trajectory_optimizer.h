@@ -127,7 +127,7 @@ class TrajectoryOptimizer {
   const TrajectoryOptimizerParams& params() const { return params_; }
 
  private:
-  double yawWaypointCost(const Eigen::MatrixXd& q, double dt, const std::vector<double>& targets, Eigen::MatrixXd* g) const;
+  double yawWaypointCost(const Eigen::MatrixXd& q, const std::vector<double>& targets, Eigen::MatrixXd* g) const;
   const map::OccupancyMap& map_;
   const map::Esdf& esdf_;
   TrajectoryOptimizerParams params_;
