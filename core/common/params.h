@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <functional>
 #include <initializer_list>
+#include <span>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -69,10 +70,14 @@ void visitList(ParamVisitor& v, std::string_view key, std::vector<T>& items) {
   items.resize(count);
 }
 
+/// Name table of an enumeration: one per enum, next to it, shared by the parameter visitor and
+/// by everything that prints the value (summaries, logs).
+template <class E>
+using EnumNames = std::span<const std::pair<std::string_view, E>>;
+
 /// Enumerations are stored by name; an unknown name lists the accepted ones.
 template <class E>
-void visitEnum(ParamVisitor& v, std::string_view key, E& e,
-               std::initializer_list<std::pair<std::string_view, E>> names) {
+void visitEnum(ParamVisitor& v, std::string_view key, E& e, EnumNames<E> names) {
   std::string name;
   for (const auto& [n, value] : names) {
     if (value == e) name = n;
@@ -90,9 +95,14 @@ void visitEnum(ParamVisitor& v, std::string_view key, E& e,
   throw ConfigError(msg.str());
 }
 
+template <class E>
+void visitEnum(ParamVisitor& v, std::string_view key, E& e, std::initializer_list<std::pair<std::string_view, E>> names) {
+  visitEnum(v, key, e, EnumNames<E>(names.begin(), names.size()));
+}
+
 /// Name of an enum value from the same table used by visitEnum.
 template <class E>
-std::string_view enumName(E e, std::initializer_list<std::pair<std::string_view, E>> names) {
+std::string_view enumName(E e, EnumNames<E> names) {
   for (const auto& [n, value] : names) {
     if (value == e) return n;
   }

@@ -10,10 +10,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 }
 
 void PairSamplerParams::visit(ParamVisitor& v) {
-  visitEnum(v, "mode", mode,
-            {{"uniform", SamplingMode::kUniform}, {"line", SamplingMode::kLine}, {"combined", SamplingMode::kCombined}});
-  visitEnum(v, "evaluation", evaluation,
-            {{"heuristic", PairEvaluation::kHeuristic}, {"overlap", PairEvaluation::kOverlap}, {"none", PairEvaluation::kNone}});
+  visitEnum<SamplingMode>(v, "mode", mode, kSamplingModeNames);
+  visitEnum<PairEvaluation>(v, "evaluation", evaluation, kPairEvaluationNames);
   visitGroup(v, "reconstructability", reconstructability);
   v.value("ring_min_radius_m", ring_min_radius_m);
   v.value("ring_max_radius_m", ring_max_radius_m);

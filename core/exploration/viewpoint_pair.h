@@ -2,7 +2,10 @@
 // Viewpoints and viewpoint pairs: the unit the planner visits instead of FUEL's single
 // viewpoint, so that the two images taken there can be triangulated.
 
+#include <array>
 #include <cstdint>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/common/pose.h"
@@ -29,6 +32,11 @@ struct PairScore {
 
 enum class SamplingMode : std::uint8_t { kUniform, kLine, kCombined };
 enum class PairEvaluation : std::uint8_t { kHeuristic, kOverlap, kNone };
+
+inline constexpr std::array<std::pair<std::string_view, SamplingMode>, 3> kSamplingModeNames{
+    {{"uniform", SamplingMode::kUniform}, {"line", SamplingMode::kLine}, {"combined", SamplingMode::kCombined}}};
+inline constexpr std::array<std::pair<std::string_view, PairEvaluation>, 3> kPairEvaluationNames{
+    {{"heuristic", PairEvaluation::kHeuristic}, {"overlap", PairEvaluation::kOverlap}, {"none", PairEvaluation::kNone}}};
 
 struct ViewpointPair {
   Viewpoint first;

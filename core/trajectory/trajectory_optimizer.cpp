@@ -27,8 +27,7 @@ void DynamicLimits::validate() const {
 }
 
 void TrajectoryOptimizerParams::visit(ParamVisitor& v) {
-  visitEnum(v, "mode", mode, {{"baseline", TrajectoryMode::kBaseline}, {"constrained", TrajectoryMode::kConstrained},
-                             {"astar", TrajectoryMode::kAStar}});
+  visitEnum<TrajectoryMode>(v, "mode", mode, kTrajectoryModeNames);
   visitGroup(v, "limits", limits);
   v.value("control_point_spacing_m", control_point_spacing_m);
   v.value("planning_speed_fraction", planning_speed_fraction);

@@ -26,7 +26,10 @@
 //
 // Thread contract: thread-compatible; the optimiser reads the ESDF only.
 
+#include <array>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/common/params.h"
@@ -37,6 +40,8 @@
 namespace parallax::trajectory {
 
 enum class TrajectoryMode : std::uint8_t { kBaseline, kConstrained, kAStar };
+inline constexpr std::array<std::pair<std::string_view, TrajectoryMode>, 3> kTrajectoryModeNames{
+    {{"baseline", TrajectoryMode::kBaseline}, {"constrained", TrajectoryMode::kConstrained}, {"astar", TrajectoryMode::kAStar}}};
 
 struct DynamicLimits {
   double max_velocity_mps = 1.0;           // horizontal; FUEL's planner limit for indoor flight
