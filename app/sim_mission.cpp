@@ -25,19 +25,6 @@ double percentile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v.back();
 }
 
-void writeTum(const std::vector<eval::StampedPose>& poses, const std::filesystem::path& path) {
-  std::ofstream f(path);
-  if (!f) throw FileError(path.string() + ": cannot write file");
-  f << "# timestamp tx ty tz qx qy qz qw (estimated body pose, world frame)\n";
-  f.setf(std::ios::fixed);
-  f.precision(6);
-  for (const auto& p : poses) {
-    const Eigen::Quaterniond q(p.T_W_B.linear());
-    const Vec3 t = p.T_W_B.translation();
-    f << p.t_s << ' ' << t.x() << ' ' << t.y() << ' ' << t.z() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << ' ' << q.w() << '\n';
-  }
-}
-
 }  // namespace
 
 SimMission::SimMission(const AppConfig& config, const MissionOptions& options)
@@ -175,15 +162,10 @@ const nlohmann::json& SimMission::summary() {
   summary_ = {
       {"scene", world_->scene().name},
       {"seed", config_.sim.seed},
-      {"modes", {{"sampling", enumName(config_.exploration.pairs.mode, {{"uniform", exploration::SamplingMode::kUniform},
-                                                                        {"line", exploration::SamplingMode::kLine},
-                                                                        {"combined", exploration::SamplingMode::kCombined}})},
-                 {"pair_evaluation", enumName(config_.exploration.pairs.evaluation, {{"heuristic", exploration::PairEvaluation::kHeuristic},
-                                                                                    {"overlap", exploration::PairEvaluation::kOverlap},
-                                                                                    {"none", exploration::PairEvaluation::kNone}})},
-                 {"trajectory", enumName(agent_params.planner.trajectory.mode, {{"baseline", trajectory::TrajectoryMode::kBaseline},
-                                                                               {"constrained", trajectory::TrajectoryMode::kConstrained},
-                                                                               {"astar", trajectory::TrajectoryMode::kAStar}})},
+      {"modes", {{"sampling", enumName<exploration::SamplingMode>(config_.exploration.pairs.mode, exploration::kSamplingModeNames)},
+                 {"pair_evaluation",
+                  enumName<exploration::PairEvaluation>(config_.exploration.pairs.evaluation, exploration::kPairEvaluationNames)},
+                 {"trajectory", enumName<trajectory::TrajectoryMode>(agent_params.planner.trajectory.mode, trajectory::kTrajectoryModeNames)},
                  {"depth", depth_->name()},
                  {"odometry", odometry_->name()}}},
       {"completed", completed},
@@ -219,7 +201,7 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
     f << s.dump(2) << '\n';
   }
   writeGroundTruthTum(world_->groundTruth(0), dir / "groundtruth.tum");
-  writeTum(agent_->record().estimated, dir / "estimate.tum");
+  writeEstimateTum(agent_->record().estimated, dir / "estimate.tum");
   map_->map().saveBinary(dir / "map.bt");
   map_->map().saveOccupiedPly(dir / "map.ply");
   std::ofstream curve(dir / "explored.csv");

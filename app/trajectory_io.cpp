@@ -31,16 +31,26 @@ const char* modeName(FlightMode m) {
 }
 }  // namespace
 
+namespace {
+void writeTumLines(std::FILE* f, double t, const Pose& T) {
+  const Quat q(T.linear());
+  const Vec3& p = T.translation();
+  std::fprintf(f, "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", t, p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w());
+}
+}  // namespace
+
 void writeGroundTruthTum(const std::vector<sim::GroundTruthSample>& samples,
                          const std::filesystem::path& path) {
   File f = openForWrite(path);
   std::fprintf(f.get(), "# ground truth body pose T_W_B, world frame z up; t x y z qx qy qz qw\n");
-  for (const auto& s : samples) {
-    const Quat q(s.T_W_B.linear());
-    const Vec3& p = s.T_W_B.translation();
-    std::fprintf(f.get(), "%.6f %.6f %.6f %.6f %.9f %.9f %.9f %.9f\n", toSeconds(s.stamp), p.x(),
-                 p.y(), p.z(), q.x(), q.y(), q.z(), q.w());
-  }
+  for (const auto& s : samples) writeTumLines(f.get(), toSeconds(s.stamp), s.T_W_B);
+  if (std::ferror(f.get())) throw FileError(path.string() + ": write failed");
+}
+
+void writeEstimateTum(std::span<const eval::StampedPose> poses, const std::filesystem::path& path) {
+  File f = openForWrite(path);
+  std::fprintf(f.get(), "# estimated body pose T_W_B, world frame z up; t x y z qx qy qz qw\n");
+  for (const auto& p : poses) writeTumLines(f.get(), p.t_s, p.T_W_B);
   if (std::ferror(f.get())) throw FileError(path.string() + ": write failed");
 }
 
