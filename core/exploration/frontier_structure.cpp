@@ -102,6 +102,7 @@ void FrontierStructure::removePair(int id, const ViewpointPair& pair) {
     return (p.first.position - pair.first.position).norm() < 1e-9 && (p.second.position - pair.second.position).norm() < 1e-9;
   };
   std::erase_if(it->second.pairs, same);
+  if (it->second.pairs.empty() && pair.sampled_by == SamplingMode::kLine) it->second.pairs = sampler_.sampleFallback(it->second.geometry());
   if (it->second.pairs.empty()) it->second.dormant = true;
 }
 

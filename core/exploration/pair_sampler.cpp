@@ -227,6 +227,13 @@ std::vector<ViewpointPair> PairSampler::sampleLine(const FrontierGeometry& f) co
   return best(std::move(pairs));
 }
 
+std::vector<ViewpointPair> PairSampler::sampleFallback(const FrontierGeometry& f) const {
+  if (f.cells.empty() || params_.mode != SamplingMode::kCombined || params_.evaluation == PairEvaluation::kNone) return {};
+  std::vector<ViewpointPair> pairs = sampleUniform(f);
+  std::erase_if(pairs, [&](const ViewpointPair& p) { return p.score.h < params_.min_score; });
+  return pairs;
+}
+
 std::vector<ViewpointPair> PairSampler::sample(const FrontierGeometry& f) const {
   if (f.cells.empty()) return {};
   std::vector<ViewpointPair> pairs;

@@ -75,6 +75,9 @@ class PairSampler {
 
   /// Best pairs first; empty when the frontier cannot be reconstructed from any pair.
   std::vector<ViewpointPair> sample(const FrontierGeometry& frontier) const;
+  /// The combined mode's fallback once every line pair of a frontier proved unflyable: the
+  /// uniform pairs (empty in the other modes, which have no fallback).
+  std::vector<ViewpointPair> sampleFallback(const FrontierGeometry& frontier) const;
 
   /// Candidate validity and coverage, exposed for tests and the inspector.
   bool validPosition(const Vec3& p) const;

@@ -22,6 +22,7 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("retry_delay_s", retry_delay_s);
   v.value("max_return_attempts", max_return_attempts);
   v.value("periodic_pair_spacing_m", periodic_pair_spacing_m);
+  v.value("depth_for_both_views", depth_for_both_views);
   visitGroup(v, "controller", controller);
   visitGroup(v, "planner", planner);
 }
@@ -64,6 +65,16 @@ ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odom
       planner_(map, params.planner), controller_(params.controller) {
   params_.validate();
 }
+
+namespace {
+std::string describe(const trajectory::Trajectory& t, bool unoptimised) {
+  const trajectory::TrajectoryStats s = t.stats();
+  char text[120];
+  std::snprintf(text, sizeof text, "%.1f s, %.2f m, %.2f rad of yaw%s", s.duration_s, s.length_m, s.yaw_travel_rad,
+                unoptimised ? " (unoptimised path)" : "");
+  return text;
+}
+}  // namespace
 
 void ExplorationAgent::note(TimePoint now, const std::string& text) {
   char stamp[32];
@@ -127,6 +138,11 @@ void ExplorationAgent::submitPair(const perception::PairView& reference, const p
   r.reference = reference;
   r.other = other;
   depth_.submit(r);
+  if (params_.depth_for_both_views && reference.frame.sequence != other.frame.sequence) {
+    r.id = next_request_++;
+    std::swap(r.reference, r.other);
+    depth_.submit(r);
+  }
 }
 
 void ExplorationAgent::integrateDepth(TimePoint now) {
@@ -288,6 +304,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
         failFrontier(current_.frontier_id, now, text);
         break;
       }
+      note(now, "hop: " + describe(t.plan.trajectory, t.used_unoptimised));
       follow(t.plan.trajectory);
       task_ = Task::kToSecond;
       break;
@@ -364,10 +381,10 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       if (plan.unchanged) break;  // depth arrives only at pairs: a periodic replan mostly confirms the target
       if (plan.frontier_id != current_.frontier_id) {
         char text[160];
-        std::snprintf(text, sizeof text, "target frontier %d: viewpoint (%.2f, %.2f, %.2f) yaw %.2f, %.1f s away", plan.frontier_id,
-                      plan.entry().position.x(), plan.entry().position.y(), plan.entry().position.z(), plan.entry().yaw_rad,
-                      plan.trajectory.duration());
-        note(now, text);
+        std::snprintf(text, sizeof text, "target frontier %d (%s pair): viewpoint (%.2f, %.2f, %.2f) yaw %.2f; ", plan.frontier_id,
+                      std::string(enumName<exploration::SamplingMode>(plan.pair.sampled_by, exploration::kSamplingModeNames)).c_str(),
+                      plan.entry().position.x(), plan.entry().position.y(), plan.entry().position.z(), plan.entry().yaw_rad);
+        note(now, text + describe(plan.trajectory, plan.used_unoptimised));
       }
       if (plan.relaxed) {
         ++record_.relaxed_hops;
@@ -381,7 +398,8 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
     case planning::ExplorationPlan::Status::kNoFrontier:
       record_.exploration_finished = true;
       record_.exploration_time_s = toSeconds(now - start_time_);
-      note(now, "no frontier left: exploration finished");
+      note(now, plan.detail.empty() ? "no frontier left: exploration finished"
+                                    : "no reachable frontier left (" + plan.detail + "): exploration finished");
       startReturn(now, est);
       break;
     case planning::ExplorationPlan::Status::kNoReachableTarget:

@@ -53,6 +53,8 @@ struct AgentParams {
   double retry_delay_s = 0.5;
   int max_return_attempts = 3;
   double periodic_pair_spacing_m = 0.0;    // > 0: consecutive frames this far apart also form pairs
+  bool depth_for_both_views = false;       // a pair gives a depth image for each of its views
+                                           // (as MASt3R's two pointmaps); false: the first only
   trajectory::ControllerParams controller;
   planning::PlannerParams planner;
 

@@ -77,11 +77,18 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
   const auto t_total = SteadyClock::now();
   ExplorationPlan out;
   std::vector<const exploration::Frontier*> candidates;
+  int unreachable = 0;
   for (const exploration::Frontier* f : map_.frontiers().active()) {
-    if (!f->pairs.empty() && !excluded.contains(f->id)) candidates.push_back(f);
+    if (f->pairs.empty()) continue;
+    if (excluded.contains(f->id)) {
+      ++unreachable;
+    } else {
+      candidates.push_back(f);
+    }
   }
   if (candidates.empty()) {
     out.status = ExplorationPlan::Status::kNoFrontier;
+    if (unreachable > 0) out.detail = std::to_string(unreachable) + " frontiers left that no trajectory reaches";
     out.timing.total_ms = msSince(t_total);
     return out;
   }
@@ -133,6 +140,7 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
     if (t.ok) {
       out.status = ExplorationPlan::Status::kOk;
       out.trajectory = t.plan.trajectory;
+      out.used_unoptimised = t.used_unoptimised;
       out.timing.total_ms = msSince(t_total);
       return out;
     }
@@ -153,6 +161,7 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
       out.status = ExplorationPlan::Status::kOk;
       out.relaxed = true;
       out.trajectory = t.plan.trajectory;
+      out.used_unoptimised = t.used_unoptimised;
       out.timing.total_ms = msSince(t_total);
       return out;
     }

@@ -58,6 +58,7 @@ struct CheckedTrajectory {
 };
 
 struct ExplorationPlan {
+  // kNoFrontier: no active frontier with a pair outside `excluded` (detail counts the excluded).
   enum class Status { kOk, kNoFrontier, kNoReachableTarget };
   Status status = Status::kNoFrontier;
   int frontier_id = -1;
@@ -67,6 +68,7 @@ struct ExplorationPlan {
   std::vector<int> tour;            // frontier ids in tour order (for display)
   std::vector<int> failed_frontiers;
   bool relaxed = false;             // planned without the in-view rule (recovery)
+  bool used_unoptimised = false;    // see CheckedTrajectory
   bool unchanged = false;           // the same entry viewpoint as the current one: keep flying
   PlanningTiming timing;
   std::string detail;

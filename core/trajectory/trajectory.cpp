@@ -1,5 +1,7 @@
 #include "core/trajectory/trajectory.h"
 
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace parallax::trajectory {
@@ -26,6 +28,21 @@ TrajectoryState Trajectory::at(double t) const {
     s.yaw_rate_radps = 0.0;
   }
   return s;
+}
+
+TrajectoryStats Trajectory::stats(double sample_s) const {
+  TrajectoryStats out;
+  if (empty()) return out;
+  out.duration_s = duration();
+  const int n = std::max(1, static_cast<int>(std::ceil(out.duration_s / sample_s)));
+  Eigen::VectorXd prev = spline_.evaluate(0.0, 0);
+  for (int k = 1; k <= n; ++k) {
+    const Eigen::VectorXd p = spline_.evaluate(out.duration_s * k / n, 0);
+    out.length_m += (p.head<3>() - prev.head<3>()).norm();
+    out.yaw_travel_rad += std::abs(p(3) - prev(3));  // the spline's yaw is unwrapped
+    prev = p;
+  }
+  return out;
 }
 
 TrackingReference Trajectory::reference(TimePoint t) const {

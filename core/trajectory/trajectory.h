@@ -17,6 +17,13 @@ struct TrajectoryState {
   double yaw_rate_radps = 0.0;
 };
 
+/// How a trajectory spends its time: what an operator asks of a slow plan.
+struct TrajectoryStats {
+  double duration_s = 0.0;
+  double length_m = 0.0;        // path length of the position
+  double yaw_travel_rad = 0.0;  // total rotation, |dyaw| summed (a spin counts 2 pi)
+};
+
 class Trajectory {
  public:
   Trajectory() = default;
@@ -33,6 +40,8 @@ class Trajectory {
   TrajectoryState at(double t) const;
   TrajectoryState at(TimePoint t) const { return at(toSeconds(t - start_)); }
   TrackingReference reference(TimePoint t) const;
+  /// Length and rotation sampled every `sample_s` seconds.
+  TrajectoryStats stats(double sample_s = 0.05) const;
 
  private:
   TimePoint start_{};

@@ -107,6 +107,7 @@ agent:
   retry_delay_s: 0.5
   max_return_attempts: 3
   periodic_pair_spacing_m: 0
+  depth_for_both_views: false
   controller:
     rate_hz: 10
     position_gain: 1

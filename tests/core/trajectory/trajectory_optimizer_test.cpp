@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <numbers>
 
 #include "core/trajectory/trajectory_check.h"
@@ -30,6 +32,20 @@ TEST(UniformBsplineTest, DerivativesMatchFiniteDifferences) {
     }
   }
   EXPECT_THROW(UniformBspline(Eigen::MatrixXd::Zero(3, 2), 0.1), std::invalid_argument);
+}
+
+TEST(TrajectoryTest, StatsMeasureLengthAndUnwrappedRotation) {
+  // Control points on a straight 2 m line (three repeated at each end: at rest there) while
+  // the yaw makes one and a half turns: the
+  // rotation is counted in full, not wrapped to the net change.
+  const int n = 12;
+  Eigen::MatrixXd q(n, 4);
+  for (int i = 0; i < n; ++i) q.row(i) << 2.0 * std::clamp(i - 2, 0, n - 5) / (n - 5), 0.0, 1.0, 3.0 * std::numbers::pi * std::clamp(i - 2, 0, n - 5) / (n - 5);
+  const Trajectory t(TimePoint{}, UniformBspline(q, 0.5));
+  const TrajectoryStats s = t.stats();
+  EXPECT_NEAR(s.duration_s, t.duration(), 1e-12);
+  EXPECT_NEAR(s.length_m, 2.0, 0.02);
+  EXPECT_NEAR(s.yaw_travel_rad, 3.0 * std::numbers::pi, 0.05);
 }
 
 TEST(TrajectoryOptimizerTest, InitialisationHoldsTheBoundaryConditions) {

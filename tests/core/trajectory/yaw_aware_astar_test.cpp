@@ -42,6 +42,28 @@ TEST(YawAwareAStarTest, NeverRotatesOnTheSpotEvenWhenTheGoalFacesBackwards) {
   EXPECT_NEAR(std::abs(path.waypoints.back().yaw_rad), std::numbers::pi, 0.25);
 }
 
+double yawTravel(const YawPath& path) {
+  double sum = 0.0;
+  for (std::size_t i = 1; i < path.waypoints.size(); ++i)
+    sum += std::abs(angleDiff(path.waypoints[i].yaw_rad, path.waypoints[i - 1].yaw_rad));
+  return sum;
+}
+
+TEST(YawAwareAStarTest, ASidewaysHopFliesOneLoopAndNoMore) {
+  Room room(false);
+  const YawAwareAStar astar(room.map, *room.esdf, YawAwareAStarParams{});
+  // The hop between the two views of a uniform pair: 1.2 m to the side, both views facing +y.
+  // Leaving forwards (+y) and arriving forwards (+y) without turning on the spot, the flight
+  // has to head down (-y) somewhere in between: one full loop, 2 pi of yaw, is the least.
+  const double up = std::numbers::pi / 2;
+  const YawPath path = astar.search({Vec3(4, 3, 1.5), up}, {Vec3(5.2, 3, 1.5), up});
+  ASSERT_EQ(path.status, SearchStatus::kFound);
+  checkConstraints(path, astar.params());
+  EXPECT_GT(yawTravel(path), 1.5 * std::numbers::pi) << "turned on the spot";
+  EXPECT_LT(yawTravel(path), 2.5 * std::numbers::pi) << "more than the one loop the constraints force";
+  EXPECT_LT(path.length_m, 6.0);
+}
+
 TEST(YawAwareAStarTest, GoesThroughTheGapAndKeepsClearance) {
   Room room(true);
   YawAwareAStarParams p;
