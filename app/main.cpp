@@ -8,6 +8,9 @@
 #include <exception>
 
 #include "app/app_context.h"
+#ifdef PARALLAX_WITH_GUI
+#include "app/gui/gui_command.h"
+#endif
 #include "core/common/errors.h"
 
 int main(int argc, char** argv) {
@@ -20,6 +23,10 @@ int main(int argc, char** argv) {
   parallax::app::addRunCommand(app);
   parallax::app::addExperimentsCommand(app);
   parallax::app::addMakeScenesCommand(app);
+  int gui_exit = 0;
+#ifdef PARALLAX_WITH_GUI
+  parallax::app::addGuiCommand(app, argc, argv, &gui_exit);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -37,8 +44,12 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (app.get_subcommands().empty()) {
+#ifdef PARALLAX_WITH_GUI
+    return parallax::app::runGuiDefault(argc, argv);
+#else
     std::fprintf(stderr, "%s", app.help().c_str());
     return 0;
+#endif
   }
-  return 0;
+  return gui_exit;
 }

@@ -57,36 +57,107 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
                                                        config_.agent);
   const auto& start = world_->scene().starts.front();
   reference_free_ = sim::reachableFreeVoxels(world_->renderer(), map_->map().grid(), start.position);
+  const Duration step = fromSeconds(1.0 / config_.sim.physics_rate_hz);
+  executor_ = std::make_unique<mission::LockstepExecutor>(clock_, step);
+  executor_->add(*world_, step);
+  executor_->add(*agent_, fromSeconds(0.05));
 }
 
 SimMission::~SimMission() = default;
 
 double SimMission::exploredFraction() const { return eval::exploredFraction(map_->map(), reference_free_); }
 
-void SimMission::run(const std::function<void(const MissionProgress&)>& progress) {
+void SimMission::recordCurve(double t) {
+  if (t < next_curve_s_) return;
+  explored_curve_.push_back({{t, map_->map().knownVolume(), exploredFraction()}});
+  next_curve_s_ += config_.evaluation.explored_curve_period_s;
+}
+
+bool SimMission::over() const { return agent_->done() || clock_.now() >= timeFromSeconds(options_.max_sim_time_s); }
+
+bool SimMission::advance(double sim_seconds) {
+  if (ran_) return false;
   const auto wall0 = std::chrono::steady_clock::now();
-  const Duration step = fromSeconds(1.0 / config_.sim.physics_rate_hz);
-  mission::LockstepExecutor executor(clock_, step);
-  executor.add(*world_, step);
-  executor.add(*agent_, fromSeconds(0.05));
-  double next_progress = 0.0, next_curve = 0.0;
-  executor.runUntil([&] {
-    const double t = toSeconds(clock_.now());
-    if (t >= next_curve) {
-      explored_curve_.push_back({{t, map_->map().knownVolume(), exploredFraction()}});
-      next_curve += config_.evaluation.explored_curve_period_s;
-    }
-    if (progress && t >= next_progress) {
-      progress({t, mission::phaseName(agent_->phase()), map_->map().knownVolume(), explored_curve_.back()[2],
-                map_->frontiers().active().size(), agent_->record().pairs_completed});
-      next_progress += options_.progress_period_s;
-    }
+  const TimePoint limit = std::min(clock_.now() + fromSeconds(sim_seconds), timeFromSeconds(options_.max_sim_time_s));
+  executor_->runUntil([&] {
+    recordCurve(toSeconds(clock_.now()));
     return agent_->done();
-  }, timeFromSeconds(options_.max_sim_time_s));
+  }, limit);
+  stepped_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (over()) finish();
+  return !ran_;
+}
+
+void SimMission::finish() {
   explored_curve_.push_back({{toSeconds(clock_.now()), map_->map().knownVolume(), exploredFraction()}});
-  wall_time_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  wall_time_s_ = stepped_wall_s_;
   ran_ = true;
   summary_ = nlohmann::json();
+}
+
+void SimMission::run(const std::function<void(const MissionProgress&)>& progress) {
+  while (!ran_) {
+    if (progress) {
+      progress({simTime(), mission::phaseName(agent_->phase()), map_->map().knownVolume(), exploredFraction(),
+                map_->frontiers().active().size(), agent_->record().pairs_completed});
+    }
+    advance(options_.progress_period_s);
+  }
+}
+
+void SimMission::setPaused(int uav, bool paused) {
+  if (uav != 0) throw InputError("no drone " + std::to_string(uav) + " in this mission");
+  if (paused) {
+    agent_->pause(clock_.now());
+  } else {
+    agent_->resume(clock_.now());
+  }
+}
+
+std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {
+  auto s = std::make_shared<mission::MissionSnapshot>();
+  s->sim_time_s = simTime();
+  s->explored_fraction = exploredFraction();
+  s->known_volume_m3 = map_->map().knownVolume();
+  s->finished = ran_;
+  s->box_min = world_->scene().box.min;
+  s->box_max = world_->scene().box.max;
+  s->voxel_size_m = map_->map().grid().resolution();
+  s->occupied = map_->map().occupiedCenters();
+  for (const exploration::Frontier* f : map_->frontiers().active()) {
+    mission::FrontierSnapshot fs{f->id, f->dormant, {}};
+    for (const std::int64_t a : f->cells) fs.cells.push_back(map_->map().grid().center(map_->map().grid().fromAddress(a)));
+    s->frontiers.push_back(std::move(fs));
+    if (!f->pairs.empty()) s->pairs.push_back({f->id, f->pairs.front()});
+  }
+  mission::DroneSnapshot d;
+  d.id = 0;
+  d.phase = std::string(mission::phaseName(agent_->phase()));
+  d.task = std::string(agent_->taskName());
+  d.link = link_->linkState().status == LinkStatus::kConnected ? "connected" : "not connected";
+  d.paused = agent_->paused();
+  const auto& truth = world_->groundTruth(0);
+  if (!truth.empty()) {
+    d.T_W_B = truth.back().T_W_B;
+    d.velocity_W = truth.back().velocity_W;
+    const std::size_t stride = std::max<std::size_t>(1, truth.size() / 2000);
+    for (std::size_t i = 0; i < truth.size(); i += stride) d.track.push_back(truth[i].T_W_B.translation());
+    d.track.push_back(truth.back().T_W_B.translation());
+  }
+  if (const auto& t = agent_->telemetry()) {
+    d.height_m = t->height_m;
+    d.battery_percent = t->battery_percent;
+  }
+  d.target_frontier = agent_->targetFrontier();
+  d.pairs_completed = agent_->record().pairs_completed;
+  const trajectory::Trajectory& traj = agent_->trajectory();
+  if (!traj.empty() && clock_.now() < traj.end()) {
+    const int n = std::max(2, static_cast<int>(traj.duration() / 0.1));
+    for (int k = 0; k <= n; ++k) d.planned.push_back(traj.at(traj.duration() * k / n).position);
+  }
+  s->drones.push_back(std::move(d));
+  s->log = agent_->record().log;
+  return s;
 }
 
 const nlohmann::json& SimMission::summary() {

@@ -17,6 +17,8 @@
 #include "core/common/clock.h"
 #include "core/exploration/exploration_map.h"
 #include "core/mission/exploration_agent.h"
+#include "core/mission/lockstep_executor.h"
+#include "core/mission/mission_snapshot.h"
 #include "drivers/sim/oracle_perception.h"
 #include "drivers/sim/sim_world.h"
 
@@ -49,6 +51,15 @@ class SimMission {
 
   /// Runs to the end of the mission or the time limit; `progress` is called periodically.
   void run(const std::function<void(const MissionProgress&)>& progress = {});
+  /// Stepwise use (the GUI's worker thread): runs `sim_seconds` more of the mission, stopping
+  /// early when it ends or reaches the time limit. Returns false once the mission is over.
+  bool advance(double sim_seconds);
+  bool over() const;
+  double simTime() const { return toSeconds(clock_.now()); }
+  /// Operator commands for drone `uav`: hover in place / carry on.
+  void setPaused(int uav, bool paused);
+  /// What the operator sees now (built on the caller's thread, immutable afterwards).
+  std::shared_ptr<const mission::MissionSnapshot> snapshot() const;
   /// The summary (docs/metrics.md); computes the map metrics against the scene on first call.
   const nlohmann::json& summary();
   /// summary.json, estimate.tum, groundtruth.tum, map.bt, map.ply, explored.csv, log.txt.
@@ -60,6 +71,8 @@ class SimMission {
 
  private:
   double exploredFraction() const;
+  void recordCurve(double t);
+  void finish();
   AppConfig config_;
   MissionOptions options_;
   std::unique_ptr<sim::SimWorld> world_;
@@ -72,6 +85,9 @@ class SimMission {
   std::vector<std::uint8_t> reference_free_;
   std::vector<std::array<double, 3>> explored_curve_;  // t, known m^3, explored fraction
   SimClock clock_;
+  std::unique_ptr<mission::LockstepExecutor> executor_;
+  double next_curve_s_ = 0.0;
+  double stepped_wall_s_ = 0.0;
   double wall_time_s_ = 0.0;
   bool ran_ = false;
   nlohmann::json summary_;

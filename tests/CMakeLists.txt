@@ -61,3 +61,17 @@ parallax_add_tests(parallax_trajectory_tests
   SOURCES core/trajectory/yaw_aware_astar_test.cpp core/trajectory/controller_test.cpp
           core/trajectory/trajectory_optimizer_test.cpp
   LIBS parallax::trajectory)
+
+# GUI: QtTest under Xvfb with the xcb platform and Mesa's software renderer (QOpenGLWidget
+# cannot run on the offscreen platform).
+if(PARALLAX_BUILD_GUI)
+  find_package(Qt6 REQUIRED COMPONENTS Test)
+  set(CMAKE_AUTOMOC ON)
+  add_executable(parallax_gui_tests app/gui/gui_test.cpp)
+  target_link_libraries(parallax_gui_tests PRIVATE parallax_gui Qt6::Test parallax::warnings)
+  target_include_directories(parallax_gui_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  find_program(XVFB_RUN xvfb-run REQUIRED)
+  add_test(NAME gui.main_window COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:parallax_gui_tests>)
+  set_tests_properties(gui.main_window PROPERTIES LABELS integration TIMEOUT 180
+                       ENVIRONMENT "QT_QPA_PLATFORM=xcb;LIBGL_ALWAYS_SOFTWARE=1;XDG_RUNTIME_DIR=${CMAKE_CURRENT_BINARY_DIR}")
+endif()

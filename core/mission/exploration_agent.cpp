@@ -58,6 +58,18 @@ std::string_view phaseName(AgentPhase p) {
   return "?";
 }
 
+std::string_view ExplorationAgent::taskName() const {
+  if (paused_) return "paused: hovering";
+  switch (task_) {
+    case Task::kNone: return phase_ == AgentPhase::kExploring ? "planning" : phaseName(phase_);
+    case Task::kToFirst: return "to the first viewpoint";
+    case Task::kCaptureFirst: return "capturing the first view";
+    case Task::kToSecond: return "to the second viewpoint";
+    case Task::kCaptureSecond: return "capturing the second view";
+  }
+  return "?";
+}
+
 ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odometry, perception::DepthEstimator& depth,
                                    exploration::ExplorationMap& map, const geometry::CameraIntrinsics& intrinsics,
                                    const AgentParams& params)

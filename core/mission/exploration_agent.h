@@ -101,6 +101,10 @@ class ExplorationAgent final : public Component {
   void pause(TimePoint now);
   void resume(TimePoint now);
   bool paused() const { return paused_; }
+  /// The frontier whose pair the drone is visiting (-1: none) and the step of that visit.
+  int targetFrontier() const { return task_ == Task::kNone ? -1 : current_.frontier_id; }
+  std::string_view taskName() const;
+  const std::optional<Telemetry>& telemetry() const { return telemetry_; }
 
  private:
   enum class Task : std::uint8_t { kNone, kToFirst, kCaptureFirst, kToSecond, kCaptureSecond };

@@ -1,0 +1,79 @@
+#include "app/gui/gui_command.h"
+
+#include <QApplication>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <cstdio>
+#include <memory>
+
+#include "app/app_context.h"
+#include "app/gui/main_window.h"
+#include "widgets/map_view.h"
+
+namespace parallax::app {
+
+namespace {
+
+struct GuiCommandOptions {
+  ConfigOptions config;
+  MissionOptions mission;
+  double speed = 1.0;
+  bool start = true;
+  std::string screenshot;
+  double screenshot_at_s = 60.0;
+};
+
+int runGui(int argc, char** argv, const GuiCommandOptions& opts) {
+  QSurfaceFormat format;
+  format.setVersion(3, 3);
+  format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  QSurfaceFormat::setDefaultFormat(format);
+  QApplication::setOrganizationName("Parallax");
+  QApplication::setApplicationName("Parallax");
+  QApplication qt(argc, argv);
+  GuiOptions options;
+  options.config = readParams<AppConfig>(opts.config.load());
+  options.mission = opts.mission;
+  options.speed = opts.speed;
+  MainWindow window(options);
+  window.show();
+  if (opts.start || !opts.screenshot.empty()) window.startMission();
+  int status = 0;
+  if (!opts.screenshot.empty()) {
+    // Saves the whole window once the mission reaches the requested time, then quits.
+    QObject::connect(&window, &MainWindow::snapshotShown, &window, [&](double t) {
+      if (t < opts.screenshot_at_s && !(window.lastSnapshot() && window.lastSnapshot()->finished)) return;
+      window.mapView()->update();
+      QApplication::processEvents();
+      if (!window.grab().save(QString::fromStdString(opts.screenshot))) {
+        std::fprintf(stderr, "parallax: error: cannot write %s\n", opts.screenshot.c_str());
+        status = 1;
+      }
+      QApplication::quit();
+    });
+  }
+  const int rc = QApplication::exec();
+  return status != 0 ? status : rc;
+}
+
+}  // namespace
+
+void addGuiCommand(CLI::App& app, int argc, char** argv, int* exit_code) {
+  auto opts = std::make_shared<GuiCommandOptions>();
+  CLI::App* cmd = app.add_subcommand("gui", "Open the desktop app on the built-in simulator");
+  cmd->add_option("--scene", opts->mission.scene, "Built-in scene name or scene YAML")->capture_default_str();
+  cmd->add_option("--speed", opts->speed, "Simulation speed: 1, 2, 5 or 10")->check(CLI::IsMember({1.0, 2.0, 5.0, 10.0}));
+  cmd->add_option("--max-sim-time", opts->mission.max_sim_time_s, "Stop after this much simulated time (s)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_flag("!--no-start", opts->start, "Open without starting a mission");
+  cmd->add_option("--screenshot", opts->screenshot, "Save a screenshot of the window to this PNG and quit");
+  cmd->add_option("--screenshot-at", opts->screenshot_at_s, "Simulated time of the screenshot (s)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  opts->config.addTo(*cmd);
+  cmd->callback([opts, argc, argv, exit_code] { *exit_code = runGui(argc, argv, *opts); });
+}
+
+int runGuiDefault(int argc, char** argv) { return runGui(argc, argv, GuiCommandOptions{}); }
+
+}  // namespace parallax::app

@@ -1,0 +1,14 @@
+#pragma once
+// `parallax gui` (and `parallax` with no subcommand): the desktop app on the built-in
+// simulator. The only place a QApplication is created.
+
+#include <CLI/CLI.hpp>
+
+namespace parallax::app {
+
+/// Registers `gui`; its callback runs the event loop and stores the exit code.
+void addGuiCommand(CLI::App& app, int argc, char** argv, int* exit_code);
+/// The desktop app with default options (no subcommand given).
+int runGuiDefault(int argc, char** argv);
+
+}  // namespace parallax::app

@@ -1,0 +1,180 @@
+#include "app/gui/main_window.h"
+
+#include <QAction>
+#include <QCloseEvent>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QPlainTextEdit>
+#include <QSettings>
+#include <QShortcut>
+#include <QStatusBar>
+#include <QToolBar>
+
+#include "widgets/fleet_panel.h"
+#include "widgets/map_view.h"
+
+namespace parallax::app {
+
+namespace {
+constexpr double kSpeeds[] = {1.0, 2.0, 5.0, 10.0};
+}
+
+MainWindow::MainWindow(GuiOptions options, QWidget* parent) : QMainWindow(parent), options_(std::move(options)) {
+  setWindowTitle(tr("Parallax — perception-aware exploration"));
+  map_view_ = new widgets::MapView(this);
+  setCentralWidget(map_view_);
+
+  fleet_ = new widgets::FleetPanel(this);
+  auto* fleet_dock = new QDockWidget(tr("Fleet"), this);
+  fleet_dock->setObjectName("fleet_dock");
+  fleet_dock->setWidget(fleet_);
+  addDockWidget(Qt::RightDockWidgetArea, fleet_dock);
+
+  log_ = new QPlainTextEdit(this);
+  log_->setReadOnly(true);
+  log_->setMaximumBlockCount(5000);
+  auto* log_dock = new QDockWidget(tr("Mission log"), this);
+  log_dock->setObjectName("log_dock");
+  log_dock->setWidget(log_);
+  addDockWidget(Qt::BottomDockWidgetArea, log_dock);
+
+  auto* bar = addToolBar(tr("Mission"));
+  bar->setObjectName("mission_toolbar");
+  scene_ = new QComboBox(this);
+  scene_->addItems({"industrial", "warehouse", "pillars"});
+  if (scene_->findText(QString::fromStdString(options_.mission.scene)) < 0) scene_->addItem(QString::fromStdString(options_.mission.scene));
+  scene_->setCurrentText(QString::fromStdString(options_.mission.scene));
+  bar->addWidget(new QLabel(tr(" Scene "), this));
+  bar->addWidget(scene_);
+  QAction* start = bar->addAction(tr("Start"), this, &MainWindow::startMission);
+  start->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
+  hold_ = bar->addAction(tr("Hold time"));
+  hold_->setCheckable(true);
+  connect(hold_, &QAction::toggled, this, [this](bool hold) { toWorker([hold](MissionWorker& w) { w.setRunning(!hold); }); });
+  bar->addAction(tr("Stop"), this, &MainWindow::stopMission);
+  speed_ = new QComboBox(this);
+  for (double s : kSpeeds) speed_->addItem(QString("x%1").arg(s), s);
+  bar->addWidget(new QLabel(tr(" Speed "), this));
+  bar->addWidget(speed_);
+  connect(speed_, &QComboBox::currentIndexChanged, this, [this] {
+    const double s = speed_->currentData().toDouble();
+    toWorker([s](MissionWorker& w) { w.setSpeed(s); });
+  });
+
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  const std::pair<const char*, widgets::MapLayer> layers[] = {{"Voxels", widgets::MapLayer::kVoxels},
+                                                              {"Frontiers", widgets::MapLayer::kFrontiers},
+                                                              {"Viewpoint pairs", widgets::MapLayer::kPairs},
+                                                              {"Trajectories", widgets::MapLayer::kTrajectories},
+                                                              {"Exploration box", widgets::MapLayer::kBox}};
+  for (const auto& [name, layer] : layers) {
+    QAction* a = view->addAction(tr(name));
+    a->setCheckable(true);
+    a->setChecked(true);
+    connect(a, &QAction::toggled, this, [this, layer = layer](bool on) { map_view_->setLayerVisible(layer, on); });
+  }
+  view->addSeparator();
+  view->addAction(tr("Top view"), QKeySequence(Qt::Key_T), map_view_, &widgets::MapView::topView);
+  view->addAction(fleet_dock->toggleViewAction());
+  view->addAction(log_dock->toggleViewAction());
+
+  status_ = new QLabel(tr("No mission"), this);
+  statusBar()->addWidget(status_, 1);
+
+  auto* space = new QShortcut(QKeySequence(Qt::Key_Space), this);
+  space->setContext(Qt::ApplicationShortcut);
+  connect(space, &QShortcut::activated, this, &MainWindow::toggleAllDrones);
+  connect(fleet_, &widgets::FleetPanel::pauseRequested, this, &MainWindow::sendPause);
+
+  QSettings settings;
+  restoreGeometry(settings.value("main_window/geometry").toByteArray());
+  restoreState(settings.value("main_window/state").toByteArray());
+  const int speed_index = speed_->findData(options_.speed);
+  speed_->setCurrentIndex(speed_index >= 0 ? speed_index : settings.value("main_window/speed_index", 0).toInt());
+  resize(settings.contains("main_window/geometry") ? size() : QSize(1280, 800));
+}
+
+MainWindow::~MainWindow() { stopMission(); }
+
+template <class F>
+void MainWindow::toWorker(F&& f) {
+  MissionWorker* w = worker_.get();
+  if (!w) return;
+  if (options_.threaded) {
+    QMetaObject::invokeMethod(w, [w, f = std::forward<F>(f)] { f(*w); }, Qt::QueuedConnection);
+  } else {
+    f(*w);
+  }
+}
+
+void MainWindow::startMission() {
+  stopMission();
+  MissionOptions mission = options_.mission;
+  mission.scene = scene_->currentText().toStdString();
+  worker_ = std::make_unique<MissionWorker>(options_.config, mission);
+  worker_->setSpeed(speed_->currentData().toDouble());
+  connect(worker_.get(), &MissionWorker::snapshotReady, this, &MainWindow::showSnapshot);
+  connect(worker_.get(), &MissionWorker::failed, this, [this](const QString& m) { statusBar()->showMessage(m); log_->appendPlainText("error: " + m); });
+  connect(worker_.get(), &MissionWorker::finished, this, [this] { statusBar()->showMessage(tr("Mission over"), 10000); });
+  log_->clear();
+  log_lines_ = 0;
+  hold_->setChecked(false);
+  if (options_.threaded) {
+    worker_->moveToThread(&thread_);
+    thread_.start();
+    QMetaObject::invokeMethod(worker_.get(), [w = worker_.get()] { w->start(); }, Qt::QueuedConnection);
+  } else {
+    worker_->start(true);
+  }
+}
+
+void MainWindow::stopMission() {
+  if (!worker_) return;
+  if (options_.threaded && thread_.isRunning()) {
+    // The worker (and the mission it owns) is destroyed on its own thread.
+    MissionWorker* w = worker_.release();
+    QMetaObject::invokeMethod(w, [w] { w->stop(); delete w; }, Qt::BlockingQueuedConnection);
+    thread_.quit();
+    thread_.wait();
+  } else {
+    worker_.reset();
+  }
+}
+
+void MainWindow::sendPause(int drone, bool paused) {
+  toWorker([drone, paused](MissionWorker& w) { w.setPaused(drone, paused); });
+}
+
+void MainWindow::toggleAllDrones() {
+  if (!last_) return;
+  const bool any_flying = std::any_of(last_->drones.begin(), last_->drones.end(), [](const auto& d) { return !d.paused; });
+  for (const auto& d : last_->drones) sendPause(d.id, any_flying);
+}
+
+void MainWindow::showSnapshot(const SnapshotPtr& s) {
+  last_ = s;
+  map_view_->showSnapshot(s);
+  fleet_->showSnapshot(*s);
+  for (; log_lines_ < s->log.size(); ++log_lines_) log_->appendPlainText(QString::fromStdString(s->log[log_lines_]));
+  status_->setText(tr("t = %1 s   explored %2 %   known %3 m³   frontiers %4%5")
+                       .arg(s->sim_time_s, 0, 'f', 1)
+                       .arg(100.0 * s->explored_fraction, 0, 'f', 1)
+                       .arg(s->known_volume_m3, 0, 'f', 1)
+                       .arg(s->frontiers.size())
+                       .arg(s->finished ? tr("   (mission over)") : QString()));
+  emit snapshotShown(s->sim_time_s);
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+  QSettings settings;
+  settings.setValue("main_window/geometry", saveGeometry());
+  settings.setValue("main_window/state", saveState());
+  settings.setValue("main_window/speed_index", speed_->currentIndex());
+  stopMission();
+  e->accept();
+}
+
+}  // namespace parallax::app

@@ -1,0 +1,73 @@
+#pragma once
+// The operator's main window: the 3-D map in the centre, the fleet panel and the mission log
+// as dock panels, a toolbar to choose the scene, start / hold / stop the mission and set the
+// simulation speed (x1, x2, x5, x10), and a status bar with mission time and explored
+// fraction. Space pauses (or resumes) every drone. Layout and preferences persist (QSettings).
+
+#include <QMainWindow>
+#include <QThread>
+#include <memory>
+
+#include "app/gui/mission_worker.h"
+
+class QComboBox;
+class QLabel;
+class QPlainTextEdit;
+class QAction;
+
+namespace parallax::widgets {
+class MapView;
+class FleetPanel;
+}  // namespace parallax::widgets
+
+namespace parallax::app {
+
+struct GuiOptions {
+  AppConfig config;
+  MissionOptions mission;
+  double speed = 1.0;
+  bool threaded = true;  // false: the worker lives on the GUI thread and tests step it
+};
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(GuiOptions options, QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  /// Starts a mission on the scene chosen in the toolbar.
+  void startMission();
+  void stopMission();
+  MissionWorker* worker() const { return worker_.get(); }
+  widgets::MapView* mapView() const { return map_view_; }
+  widgets::FleetPanel* fleetPanel() const { return fleet_; }
+  const SnapshotPtr& lastSnapshot() const { return last_; }
+
+ signals:
+  void snapshotShown(double sim_time_s);
+
+ protected:
+  void closeEvent(QCloseEvent* e) override;
+
+ private:
+  void showSnapshot(const SnapshotPtr& s);
+  void toggleAllDrones();
+  void sendPause(int drone, bool paused);
+  template <class F>
+  void toWorker(F&& f);
+
+  GuiOptions options_;
+  std::unique_ptr<MissionWorker> worker_;
+  QThread thread_;
+  widgets::MapView* map_view_ = nullptr;
+  widgets::FleetPanel* fleet_ = nullptr;
+  QPlainTextEdit* log_ = nullptr;
+  QComboBox* scene_ = nullptr;
+  QComboBox* speed_ = nullptr;
+  QLabel* status_ = nullptr;
+  QAction* hold_ = nullptr;
+  SnapshotPtr last_;
+  std::size_t log_lines_ = 0;
+};
+
+}  // namespace parallax::app

@@ -1,0 +1,84 @@
+#include "app/gui/mission_worker.h"
+
+#include <QDateTime>
+
+#include "core/common/errors.h"
+
+namespace parallax::app {
+
+namespace {
+constexpr int kTickMs = 50;             // wall period of the simulation timer
+constexpr qint64 kPublishEveryMs = 100;  // snapshots at most 10 times a second
+}  // namespace
+
+MissionWorker::MissionWorker(AppConfig config, MissionOptions options)
+    : config_(std::move(config)), options_(std::move(options)) {
+  qRegisterMetaType<SnapshotPtr>();
+}
+
+MissionWorker::~MissionWorker() = default;
+
+void MissionWorker::start(bool manual) {
+  try {
+    mission_ = std::make_unique<SimMission>(config_, options_);
+  } catch (const std::exception& e) {
+    emit failed(QString::fromStdString(e.what()));
+    return;
+  }
+  finished_sent_ = false;
+  publish();
+  if (manual) return;
+  if (!timer_) {
+    timer_ = new QTimer(this);
+    connect(timer_, &QTimer::timeout, this, [this] { step(speed_ * kTickMs / 1000.0); });
+  }
+  timer_->start(kTickMs);
+}
+
+void MissionWorker::setSpeed(double factor) { speed_ = std::clamp(factor, 0.1, 100.0); }
+
+void MissionWorker::setRunning(bool running) {
+  if (!timer_) return;
+  if (running) {
+    timer_->start(kTickMs);
+  } else {
+    timer_->stop();
+  }
+}
+
+void MissionWorker::setPaused(int drone, bool paused) {
+  if (!mission_) return;
+  try {
+    mission_->setPaused(drone, paused);
+  } catch (const InputError& e) {
+    emit failed(QString::fromStdString(e.what()));
+    return;
+  }
+  last_publish_ms_ = -1;  // show the operator's command at once
+  publish();
+}
+
+void MissionWorker::stop() {
+  if (timer_) timer_->stop();
+  mission_.reset();
+}
+
+void MissionWorker::step(double sim_seconds) {
+  if (!mission_) return;
+  const bool running = mission_->advance(sim_seconds);
+  const qint64 now = QDateTime::currentMSecsSinceEpoch();
+  if (!running || last_publish_ms_ < 0 || now - last_publish_ms_ >= kPublishEveryMs || !timer_) publish();
+  if (!running && !finished_sent_) {
+    finished_sent_ = true;
+    if (timer_) timer_->stop();
+    emit finished();
+  }
+}
+
+void MissionWorker::publish() {
+  if (!mission_) return;
+  last_publish_ms_ = QDateTime::currentMSecsSinceEpoch();
+  emit snapshotReady(mission_->snapshot());
+}
+
+}  // namespace parallax::app

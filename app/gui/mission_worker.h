@@ -1,0 +1,54 @@
+#pragma once
+// Runs a simulated mission off the GUI thread: a QObject moved to a worker QThread whose timer
+// advances the lockstep mission by (wall period x speed) and publishes an immutable snapshot
+// at most 10 times a second. Operator commands arrive as queued calls. The GUI never touches
+// the mission itself, only the snapshots.
+
+#include <QObject>
+#include <QTimer>
+#include <memory>
+
+#include "app/sim_mission.h"
+#include "core/mission/mission_snapshot.h"
+
+namespace parallax::app {
+
+using SnapshotPtr = std::shared_ptr<const mission::MissionSnapshot>;
+
+class MissionWorker : public QObject {
+  Q_OBJECT
+ public:
+  MissionWorker(AppConfig config, MissionOptions options);
+  ~MissionWorker() override;
+  double speed() const { return speed_; }
+
+ public slots:
+  /// Builds the mission (bad input -> failed()) and starts the clock unless `manual`.
+  void start(bool manual = false);
+  void setSpeed(double factor);
+  /// Simulated time runs (true) or holds (false); drones are not touched.
+  void setRunning(bool running);
+  void setPaused(int drone, bool paused);
+  void stop();
+  /// Runs `sim_seconds` now and publishes a snapshot (the timer's work; tests call it directly).
+  void step(double sim_seconds);
+
+ signals:
+  void snapshotReady(parallax::app::SnapshotPtr snapshot);
+  void failed(QString message);
+  void finished();
+
+ private:
+  void publish();
+  AppConfig config_;
+  MissionOptions options_;
+  std::unique_ptr<SimMission> mission_;
+  QTimer* timer_ = nullptr;
+  double speed_ = 1.0;
+  qint64 last_publish_ms_ = -1;
+  bool finished_sent_ = false;
+};
+
+}  // namespace parallax::app
+
+Q_DECLARE_METATYPE(parallax::app::SnapshotPtr)

@@ -1,0 +1,57 @@
+#pragma once
+// An immutable picture of a mission at one instant, for the operator's display and anything
+// else that must not touch the live map: the GUI thread only ever reads these, built by the
+// mission's thread and handed over as shared_ptr<const MissionSnapshot>.
+//
+// Thread contract: a value type; once published it is never modified.
+
+#include <string>
+#include <vector>
+
+#include "core/common/pose.h"
+#include "core/exploration/viewpoint_pair.h"
+
+namespace parallax::mission {
+
+struct DroneSnapshot {
+  int id = 0;
+  std::string phase;              // phaseName()
+  std::string task;               // what the drone is doing inside the phase
+  std::string link;               // link state
+  bool paused = false;
+  Pose T_W_B = Pose::Identity();  // display pose (the simulator's truth, or the estimate on a real drone)
+  Vec3 velocity_W = Vec3::Zero();
+  double height_m = 0.0;
+  double battery_percent = 0.0;
+  int target_frontier = -1;
+  int pairs_completed = 0;
+  std::vector<Vec3> planned;      // the trajectory being flown, sampled
+  std::vector<Vec3> track;        // where the drone has been, decimated
+};
+
+struct FrontierSnapshot {
+  int id = -1;
+  bool dormant = false;
+  std::vector<Vec3> cells;
+};
+
+struct PairSnapshot {
+  int frontier_id = -1;
+  exploration::ViewpointPair pair;
+};
+
+struct MissionSnapshot {
+  double sim_time_s = 0.0;
+  double explored_fraction = 0.0;  // of the reachable free space (simulation only; < 0 unknown)
+  double known_volume_m3 = 0.0;
+  bool finished = false;
+  Vec3 box_min = Vec3::Zero(), box_max = Vec3::Zero();
+  double voxel_size_m = 0.1;
+  std::vector<Vec3> occupied;      // occupied voxel centres
+  std::vector<FrontierSnapshot> frontiers;
+  std::vector<PairSnapshot> pairs;  // the best pair of every active frontier
+  std::vector<DroneSnapshot> drones;
+  std::vector<std::string> log;    // the mission log so far
+};
+
+}  // namespace parallax::mission

@@ -1,0 +1,118 @@
+// GUI tests: run under Xvfb with the xcb platform (the map view needs an OpenGL context).
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QtTest>
+
+#include "app/gui/main_window.h"
+#include "widgets/fleet_panel.h"
+#include "widgets/map_view.h"
+
+namespace parallax::app {
+
+class GuiTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void fleetPanelShowsTheSnapshotAndRequestsPause();
+  void mapViewDrawsVoxelsInTheirHeightColour();
+  void pausingADroneFromTheFleetPanelMakesItHover();
+};
+
+void GuiTest::fleetPanelShowsTheSnapshotAndRequestsPause() {
+  widgets::FleetPanel panel;
+  mission::MissionSnapshot s;
+  mission::DroneSnapshot d;
+  d.id = 0;
+  d.phase = "exploring";
+  d.task = "to the first viewpoint";
+  d.velocity_W = Vec3(0.3, 0.4, 0.0);
+  d.height_m = 1.2;
+  d.battery_percent = 87;
+  s.drones.push_back(d);
+  panel.showSnapshot(s);
+  QCOMPARE(panel.cellText(0, widgets::FleetPanel::kPhase), QString("exploring"));
+  QCOMPARE(panel.cellText(0, widgets::FleetPanel::kSpeed), QString("0.50 m/s"));
+  QCOMPARE(panel.cellText(0, widgets::FleetPanel::kBattery), QString("87 %"));
+  QSignalSpy spy(&panel, &widgets::FleetPanel::pauseRequested);
+  panel.findChild<QPushButton*>("pause")->click();
+  QCOMPARE(spy.count(), 1);
+  QCOMPARE(spy.at(0).at(0).toInt(), 0);
+  QCOMPARE(spy.at(0).at(1).toBool(), true);
+  s.drones[0].paused = true;
+  panel.showSnapshot(s);
+  QCOMPARE(panel.cellText(0, widgets::FleetPanel::kPhase), QString("paused"));
+}
+
+void GuiTest::mapViewDrawsVoxelsInTheirHeightColour() {
+  // A 4 x 4 m floor of voxels at the bottom of a 3 m box, seen from the top.
+  auto s = std::make_shared<mission::MissionSnapshot>();
+  s->box_min = Vec3(0, 0, 0);
+  s->box_max = Vec3(4, 4, 3);
+  s->voxel_size_m = 0.1;
+  for (double x = 0.05; x < 4; x += 0.1)
+    for (double y = 0.05; y < 4; y += 0.1) s->occupied.emplace_back(x, y, 0.05);
+  widgets::MapView view;
+  view.resize(400, 300);
+  view.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&view));
+  view.showSnapshot(s);
+  view.topView();
+  const QImage image = view.grabFramebuffer();
+  QVERIFY(!image.isNull());
+  const QColor expected = [] {
+    const QVector3D c = widgets::MapView::heightColour(0.05, 0.0, 3.0);
+    return QColor::fromRgbF(c.x(), c.y(), c.z());
+  }();
+  const QColor background = QColor::fromRgbF(widgets::MapView::kBackground[0], widgets::MapView::kBackground[1],
+                                             widgets::MapView::kBackground[2]);
+  int lit = 0, voxel_hue = 0;
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) {
+      const QColor c = image.pixelColor(x, y);
+      if (std::abs(c.red() - background.red()) + std::abs(c.green() - background.green()) + std::abs(c.blue() - background.blue()) < 12) continue;
+      ++lit;
+      if (c.hsvSaturation() > 100 && std::abs(c.hsvHue() - expected.hsvHue()) <= 8) ++voxel_hue;
+    }
+  }
+  // The floor fills much of the view from above, in the floor's colour (shading changes only
+  // the brightness).
+  QVERIFY2(lit > image.width() * image.height() / 5, qPrintable(QString("lit pixels: %1").arg(lit)));
+  QVERIFY2(voxel_hue > lit / 2, qPrintable(QString("floor-coloured pixels: %1 of %2").arg(voxel_hue).arg(lit)));
+}
+
+void GuiTest::pausingADroneFromTheFleetPanelMakesItHover() {
+  GuiOptions options;
+  options.mission.scene = "industrial";
+  options.mission.max_sim_time_s = 120;
+  options.threaded = false;  // the test steps the simulated clock itself
+  MainWindow window(options);
+  window.show();
+  window.startMission();
+  MissionWorker* worker = window.worker();
+  QVERIFY(worker);
+  // Fly until the drone is under way.
+  for (int i = 0; i < 200 && !(window.lastSnapshot() && window.lastSnapshot()->drones[0].velocity_W.norm() > 0.15); ++i)
+    worker->step(0.5);
+  QVERIFY2(window.lastSnapshot()->drones[0].velocity_W.norm() > 0.15, "the drone never got going");
+  window.fleetPanel()->findChild<QPushButton*>("pause")->click();
+  QVERIFY(window.lastSnapshot()->drones[0].paused);
+  QCOMPARE(window.fleetPanel()->cellText(0, widgets::FleetPanel::kPhase), QString("paused"));
+  worker->step(3.0);  // braking, then hovering
+  const mission::DroneSnapshot hovering = window.lastSnapshot()->drones[0];
+  QVERIFY2(hovering.velocity_W.norm() < 0.1, qPrintable(QString("speed %1 m/s").arg(hovering.velocity_W.norm())));
+  worker->step(2.0);
+  const Vec3 drift = window.lastSnapshot()->drones[0].T_W_B.translation() - hovering.T_W_B.translation();
+  QVERIFY2(drift.norm() < 0.1, qPrintable(QString("drifted %1 m while paused").arg(drift.norm())));
+  window.fleetPanel()->findChild<QPushButton*>("resume")->click();
+  QVERIFY(!window.lastSnapshot()->drones[0].paused);
+  double moved = 0.0;
+  for (int i = 0; i < 40 && moved < 0.3; ++i) {
+    worker->step(0.5);
+    moved = (window.lastSnapshot()->drones[0].T_W_B.translation() - hovering.T_W_B.translation()).norm();
+  }
+  QVERIFY2(moved >= 0.3, "the drone did not carry on after Resume");
+}
+
+}  // namespace parallax::app
+
+QTEST_MAIN(parallax::app::GuiTest)
+#include "gui_test.moc"

@@ -1,0 +1,85 @@
+#pragma once
+// The 3-D map view (OpenGL 3.3 core): occupied voxels as instanced cubes coloured by height,
+// frontier cells as points coloured per cluster, each frontier's best viewpoint pair as two
+// small camera frusta joined by a segment coloured by its score (red 0 -> green >= 0.5),
+// each drone with its field-of-view frustum, its planned trajectory (cyan) and flown track
+// (orange). Orbit with the left button, pan with the right, zoom with the wheel; T gives the
+// top view, F follows the first drone. Buffers are rebuilt only when a new snapshot arrives,
+// and the widget repaints at most 30 times a second.
+
+#include <QElapsedTimer>
+#include <QMatrix4x4>
+#include <QOpenGLBuffer>
+#include <QOpenGLExtraFunctions>
+#include <QOpenGLShaderProgram>
+#include <QOpenGLVertexArrayObject>
+#include <QOpenGLWidget>
+#include <QTimer>
+#include <memory>
+#include <vector>
+
+#include "core/mission/mission_snapshot.h"
+
+namespace parallax::widgets {
+
+enum class MapLayer { kVoxels, kFrontiers, kPairs, kTrajectories, kBox };
+
+class MapView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
+  Q_OBJECT
+ public:
+  explicit MapView(QWidget* parent = nullptr);
+  ~MapView() override;
+
+  void showSnapshot(std::shared_ptr<const mission::MissionSnapshot> snapshot);
+  void setLayerVisible(MapLayer layer, bool visible);
+  bool layerVisible(MapLayer layer) const;
+  void topView();
+  void setFollow(bool follow);
+
+  /// The colour a voxel at height z gets in a box from z0 to z1 (tests check rendered pixels).
+  static QVector3D heightColour(double z, double z0, double z1);
+  static constexpr float kBackground[3] = {0.11f, 0.12f, 0.14f};
+
+ protected:
+  void initializeGL() override;
+  void resizeGL(int w, int h) override;
+  void paintGL() override;
+  void mousePressEvent(QMouseEvent* e) override;
+  void mouseMoveEvent(QMouseEvent* e) override;
+  void wheelEvent(QWheelEvent* e) override;
+  void keyPressEvent(QKeyEvent* e) override;
+
+ private:
+  struct Vertex {
+    float x, y, z, r, g, b;
+  };
+  void rebuild();
+  void upload();
+  QMatrix4x4 viewProjection() const;
+  void addLine(std::vector<Vertex>& out, const Vec3& a, const Vec3& b, const QVector3D& c) const;
+  void addFrustum(std::vector<Vertex>& out, const Vec3& p, double yaw, double size, const QVector3D& c) const;
+
+  std::shared_ptr<const mission::MissionSnapshot> snapshot_;
+  bool layers_[5] = {true, true, true, true, true};
+  // Camera: orbit about `target_`.
+  QVector3D target_{7.5f, 7.5f, 0.0f};
+  float yaw_deg_ = -60.0f, pitch_deg_ = 50.0f, distance_ = 22.0f;
+  bool follow_ = false;
+  QPoint last_mouse_;
+  bool framed_ = false;  // the camera has been fitted to the first snapshot's box
+
+  // CPU-side geometry, rebuilt per snapshot; uploaded in paintGL.
+  std::vector<float> instances_;  // x y z r g b per voxel
+  std::vector<Vertex> lines_, points_;
+  bool dirty_ = false, uploaded_ = false;
+  QTimer repaint_;                // caps redraws at 30 Hz
+
+  bool gl_ready_ = false;
+  QOpenGLShaderProgram cubes_, plain_;
+  QOpenGLVertexArrayObject cube_vao_, line_vao_, point_vao_;
+  QOpenGLBuffer cube_vbo_{QOpenGLBuffer::VertexBuffer}, instance_vbo_{QOpenGLBuffer::VertexBuffer};
+  QOpenGLBuffer line_vbo_{QOpenGLBuffer::VertexBuffer}, point_vbo_{QOpenGLBuffer::VertexBuffer};
+  int instance_count_ = 0, line_count_ = 0, point_count_ = 0;
+};
+
+}  // namespace parallax::widgets
