@@ -45,7 +45,12 @@ int main(int argc, char** argv) {
   }
   if (app.get_subcommands().empty()) {
 #ifdef PARALLAX_WITH_GUI
-    return parallax::app::runGuiDefault(argc, argv);
+    try {
+      return parallax::app::runGuiDefault(argc, argv);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "parallax: error: %s\n", e.what());
+      return 1;
+    }
 #else
     std::fprintf(stderr, "%s", app.help().c_str());
     return 0;

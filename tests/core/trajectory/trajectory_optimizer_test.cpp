@@ -1,7 +1,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <numbers>
 
 #include "core/trajectory/trajectory_check.h"
