@@ -37,7 +37,8 @@ struct DepthResult {
   UavId uav = 0;
   bool ok = false;
   std::string detail;                   // why not ok
-  DepthImage depth;                     // z-depth of the reference view (0 = no estimate)
+  DepthImage depth;                     // z-depth of the reference view: 0 = no estimate,
+                                        // +inf = no surface within range (a free ray)
   Pose T_W_C = Pose::Identity();        // pose to insert with: the reference view's estimate
   double valid_fraction = 0.0;
 };

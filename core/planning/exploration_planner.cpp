@@ -148,10 +148,10 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
     out.detail = "frontier " + std::to_string(target->id) + ": " + t.detail;
   }
   // Nothing reachable in view, e.g. the drone faces the edge of known space and may not turn
-  // on the spot: plan to the head of the tour without the in-view rule in the search, rather
-  // than strand the drone.
-  if (!ordered.empty()) {
-    const exploration::Frontier* target = ordered.front();
+  // on the spot (there is no known space to fly a turn in): plan to the same targets without
+  // the in-view rule in the search, rather than strand the drone.
+  for (int a = 0; a < attempts; ++a) {
+    const exploration::Frontier* target = ordered[a];
     out.frontier_id = target->id;
     out.pair = target->pairs.front();
     out.reversed = false;
@@ -162,6 +162,7 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
       out.relaxed = true;
       out.trajectory = t.plan.trajectory;
       out.used_unoptimised = t.used_unoptimised;
+      std::erase(out.failed_frontiers, target->id);
       out.timing.total_ms = msSince(t_total);
       return out;
     }

@@ -2,12 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <span>
 
 #include "core/common/random.h"
 
 namespace parallax::sim {
 
-void OracleDepthParams::visit(ParamVisitor& v) { v.value("relative_noise", relative_noise); }
+void OracleDepthParams::visit(ParamVisitor& v) {
+  v.value("relative_noise", relative_noise);
+  v.value("no_return_is_free", no_return_is_free);
+}
 void OracleDepthParams::validate() const { checkRange("relative_noise", relative_noise, 0.0, 0.5); }
 
 void OracleOdometryParams::visit(ParamVisitor& v) {
@@ -35,7 +40,12 @@ void OracleDepthEstimator::submit(const perception::DepthRequest& request) {
     done_.push_back(std::move(r));
     return;
   }
-  r.depth = world_.renderDepth(*truth);
+  r.depth = world_.renderDepth(*truth);  // 0 where the ray hits nothing
+  if (params_.no_return_is_free) {
+    for (float& z : std::span(r.depth.data(), r.depth.size())) {
+      if (z == 0.0f) z = std::numeric_limits<float>::infinity();
+    }
+  }
   if (params_.relative_noise > 0.0) {
     const std::uint64_t base = deriveSeed(world_.params().seed, "oracle-depth",
                                           (std::uint64_t(request.uav) << 40) | request.reference.frame.sequence);

@@ -15,6 +15,10 @@ namespace parallax::sim {
 
 struct OracleDepthParams {
   double relative_noise = 0.0;  // sigma of the depth noise as a share of the depth
+  // Pixels that see no surface (the sky, space beyond the scene) as +inf: "nothing within
+  // range", free up to the map's ray length. This is FUEL's rule for a depth camera's missing
+  // returns, and what a learned estimator gives for the sky (a far depth). false: no estimate.
+  bool no_return_is_free = true;
   void visit(ParamVisitor& v);
   void validate() const;
 };

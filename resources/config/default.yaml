@@ -183,6 +183,7 @@ agent:
 oracle:
   depth:
     relative_noise: 0
+    no_return_is_free: true
   odometry:
     position_noise_m: 0
     yaw_noise_rad: 0

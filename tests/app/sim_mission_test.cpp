@@ -36,6 +36,24 @@ TEST(SimMissionTest, ExploresASmallRoomReturnsAndLandsWithoutCollision) {
   }
 }
 
+TEST(SimMissionTest, SkyInTheOracleDepthIsFreeSpaceUpToTheRayLength) {
+  // An open field: after the take-off pair, the view above the horizon sees no surface. As a
+  // depth camera's missing returns in FUEL, it clears space up to the ray length; as "no
+  // estimate" it leaves it unknown.
+  auto knownAfterTakeOff = [](bool no_return_is_free) {
+    AppConfig config = defaults();
+    config.oracle.depth.no_return_is_free = no_return_is_free;
+    MissionOptions options;
+    options.max_sim_time_s = 3.0;
+    SimMission mission(config, test::boxScene(Vec3(4, -1, 0), Vec3(5, 1, 1)), options);
+    mission.run();
+    EXPECT_GE(mission.agent().record().depth_images, 1);
+    return mission.map().map().knownVolume();
+  };
+  const double free_sky = knownAfterTakeOff(true), unknown_sky = knownAfterTakeOff(false);
+  EXPECT_GT(free_sky, 1.5 * unknown_sky) << free_sky << " m^3 against " << unknown_sky << " m^3";
+}
+
 TEST(SimMissionTest, ExploresTheRoomOnDepthEstimatedFromThePairsImages) {
   // The full depth pipeline: rendered frames at the two viewpoints, DIS flow, triangulation
   // with the (oracle) poses, gating, insertion. The room's walls are textured throughout.
