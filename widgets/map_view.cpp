@@ -318,7 +318,43 @@ void MapView::paintGL() {
   }
 }
 
-void MapView::mousePressEvent(QMouseEvent* e) { last_mouse_ = e->position().toPoint(); }
+void MapView::mousePressEvent(QMouseEvent* e) { last_mouse_ = press_mouse_ = e->position().toPoint(); }
+
+void MapView::mouseReleaseEvent(QMouseEvent* e) {
+  // A click (not a drag) picks the nearest pair.
+  if (e->button() == Qt::LeftButton && (e->position().toPoint() - press_mouse_).manhattanLength() <= 3)
+    emit pairPicked(pairAt(e->position().toPoint()));
+}
+
+std::optional<QPointF> MapView::toScreen(const Vec3& p) const {
+  const QVector4D c = viewProjection() * QVector4D(float(p.x()), float(p.y()), float(p.z()), 1.0f);
+  if (c.w() <= 1e-6f) return std::nullopt;
+  return QPointF((c.x() / c.w() * 0.5 + 0.5) * width(), (0.5 - c.y() / c.w() * 0.5) * height());
+}
+
+std::optional<mission::PairSnapshot> MapView::pairAt(const QPoint& pixel) const {
+  if (!snapshot_) return std::nullopt;
+  constexpr double kPickRadiusPx = 12.0;
+  auto distanceToSegment = [](const QPointF& q, const QPointF& a, const QPointF& b) {
+    const QPointF ab = b - a;
+    const double len2 = QPointF::dotProduct(ab, ab);
+    const double t = len2 > 0 ? std::clamp(QPointF::dotProduct(q - a, ab) / len2, 0.0, 1.0) : 0.0;
+    const QPointF d = q - (a + t * ab);
+    return std::hypot(d.x(), d.y());
+  };
+  std::optional<mission::PairSnapshot> best;
+  double best_px = kPickRadiusPx;
+  for (const auto& p : snapshot_->pairs) {
+    const auto a = toScreen(p.pair.first.position), b = toScreen(p.pair.second.position);
+    if (!a || !b) continue;
+    const double d = distanceToSegment(QPointF(pixel), *a, *b);
+    if (d <= best_px) {
+      best_px = d;
+      best = p;
+    }
+  }
+  return best;
+}
 
 void MapView::mouseMoveEvent(QMouseEvent* e) {
   const QPoint d = e->position().toPoint() - last_mouse_;

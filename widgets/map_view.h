@@ -16,6 +16,7 @@
 #include <QOpenGLWidget>
 #include <QTimer>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/mission/mission_snapshot.h"
@@ -35,10 +36,18 @@ class MapView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   bool layerVisible(MapLayer layer) const;
   void topView();
   void setFollow(bool follow);
+  /// Where a world point appears in the widget (nullopt: behind the camera).
+  std::optional<QPointF> toScreen(const Vec3& p) const;
+  /// The pair whose drawn segment or frusta pass nearest to a widget pixel (within 12 px).
+  std::optional<mission::PairSnapshot> pairAt(const QPoint& pixel) const;
+
 
   /// The colour a voxel at height z gets in a box from z0 to z1 (tests check rendered pixels).
   static QVector3D heightColour(double z, double z0, double z1);
   static constexpr float kBackground[3] = {0.11f, 0.12f, 0.14f};
+
+ signals:
+  void pairPicked(const std::optional<parallax::mission::PairSnapshot>& pair);
 
  protected:
   void initializeGL() override;
@@ -46,6 +55,7 @@ class MapView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   void paintGL() override;
   void mousePressEvent(QMouseEvent* e) override;
   void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseReleaseEvent(QMouseEvent* e) override;
   void wheelEvent(QWheelEvent* e) override;
   void keyPressEvent(QKeyEvent* e) override;
 
@@ -65,7 +75,7 @@ class MapView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   QVector3D target_{7.5f, 7.5f, 0.0f};
   float yaw_deg_ = -60.0f, pitch_deg_ = 50.0f, distance_ = 22.0f;
   bool follow_ = false;
-  QPoint last_mouse_;
+  QPoint last_mouse_, press_mouse_;
   bool framed_ = false;  // the camera has been fitted to the first snapshot's box
 
   // CPU-side geometry, rebuilt per snapshot; uploaded in paintGL.

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "app/app_context.h"
+#include "app/gui/latency_probe.h"
 #include "app/gui/main_window.h"
 #include "widgets/map_view.h"
 
@@ -21,6 +22,8 @@ struct GuiCommandOptions {
   bool start = true;
   std::string screenshot;
   double screenshot_at_s = 60.0;
+  double quit_at_s = 0.0;  // > 0: quit when the mission reaches this time
+  bool report_latency = false;
 };
 
 int runGui(int argc, char** argv, const GuiCommandOptions& opts) {
@@ -40,6 +43,13 @@ int runGui(int argc, char** argv, const GuiCommandOptions& opts) {
   window.show();
   if (opts.start || !opts.screenshot.empty()) window.startMission();
   int status = 0;
+  LatencyProbe probe;
+  if (opts.report_latency) probe.start();
+  if (opts.quit_at_s > 0.0) {
+    QObject::connect(&window, &MainWindow::snapshotShown, &window, [&](double t) {
+      if (t >= opts.quit_at_s || (window.lastSnapshot() && window.lastSnapshot()->finished)) QApplication::quit();
+    });
+  }
   if (!opts.screenshot.empty()) {
     // Saves the whole window once the mission reaches the requested time, then quits.
     QObject::connect(&window, &MainWindow::snapshotShown, &window, [&](double t) {
@@ -54,6 +64,10 @@ int runGui(int argc, char** argv, const GuiCommandOptions& opts) {
     });
   }
   const int rc = QApplication::exec();
+  if (opts.report_latency) {
+    std::printf("GUI event loop lateness over %zu ticks of %d ms: median %.1f ms, p99 %.1f ms, max %.1f ms\n",
+                probe.samples(), LatencyProbe::kPeriodMs, probe.quantile(0.5), probe.quantile(0.99), probe.quantile(1.0));
+  }
   return status != 0 ? status : rc;
 }
 
@@ -70,6 +84,9 @@ void addGuiCommand(CLI::App& app, int argc, char** argv, int* exit_code) {
   cmd->add_option("--screenshot", opts->screenshot, "Save a screenshot of the window to this PNG and quit");
   cmd->add_option("--screenshot-at", opts->screenshot_at_s, "Simulated time of the screenshot (s)")
       ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--quit-at", opts->quit_at_s, "Quit when the mission reaches this simulated time (s)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--report-latency", opts->report_latency, "Print the GUI event loop's lateness on exit");
   opts->config.addTo(*cmd);
   cmd->callback([opts, argc, argv, exit_code] { *exit_code = runGui(argc, argv, *opts); });
 }

@@ -13,7 +13,11 @@
 #include <QStatusBar>
 #include <QToolBar>
 
+#include <QListWidget>
+
+#include "widgets/chart_panel.h"
 #include "widgets/fleet_panel.h"
+#include "widgets/pair_inspector.h"
 #include "widgets/map_view.h"
 
 namespace parallax::app {
@@ -40,6 +44,27 @@ MainWindow::MainWindow(GuiOptions options, QWidget* parent) : QMainWindow(parent
   log_dock->setObjectName("log_dock");
   log_dock->setWidget(log_);
   addDockWidget(Qt::BottomDockWidgetArea, log_dock);
+
+  inspector_ = new widgets::PairInspector(this);
+  auto* inspector_dock = new QDockWidget(tr("Viewpoint pair"), this);
+  inspector_dock->setObjectName("pair_dock");
+  inspector_dock->setWidget(inspector_);
+  addDockWidget(Qt::RightDockWidgetArea, inspector_dock);
+  connect(map_view_, &widgets::MapView::pairPicked, inspector_, &widgets::PairInspector::showPair);
+
+  chart_ = new widgets::ChartPanel(this);
+  auto* chart_dock = new QDockWidget(tr("Explored"), this);
+  chart_dock->setObjectName("chart_dock");
+  chart_dock->setWidget(chart_);
+  addDockWidget(Qt::RightDockWidgetArea, chart_dock);
+
+  alerts_ = new QListWidget(this);
+  auto* alert_dock = new QDockWidget(tr("Alerts"), this);
+  alert_dock->setObjectName("alert_dock");
+  alert_dock->setWidget(alerts_);
+  addDockWidget(Qt::BottomDockWidgetArea, alert_dock);
+  tabifyDockWidget(log_dock, alert_dock);
+  log_dock->raise();
 
   auto* bar = addToolBar(tr("Mission"));
   bar->setObjectName("mission_toolbar");
@@ -80,6 +105,9 @@ MainWindow::MainWindow(GuiOptions options, QWidget* parent) : QMainWindow(parent
   view->addAction(tr("Top view"), QKeySequence(Qt::Key_T), map_view_, &widgets::MapView::topView);
   view->addAction(fleet_dock->toggleViewAction());
   view->addAction(log_dock->toggleViewAction());
+  view->addAction(alert_dock->toggleViewAction());
+  view->addAction(inspector_dock->toggleViewAction());
+  view->addAction(chart_dock->toggleViewAction());
 
   status_ = new QLabel(tr("No mission"), this);
   statusBar()->addWidget(status_, 1);
@@ -121,6 +149,9 @@ void MainWindow::startMission() {
   connect(worker_.get(), &MissionWorker::finished, this, [this] { statusBar()->showMessage(tr("Mission over"), 10000); });
   log_->clear();
   log_lines_ = 0;
+  alerts_->clear();
+  chart_->clear();
+  low_battery_alerted_ = false;
   hold_->setChecked(false);
   if (options_.threaded) {
     worker_->moveToThread(&thread_);
@@ -158,6 +189,8 @@ void MainWindow::showSnapshot(const SnapshotPtr& s) {
   last_ = s;
   map_view_->showSnapshot(s);
   fleet_->showSnapshot(*s);
+  chart_->addSample(s->sim_time_s, s->explored_fraction);
+  raiseAlerts(*s, log_lines_);
   for (; log_lines_ < s->log.size(); ++log_lines_) log_->appendPlainText(QString::fromStdString(s->log[log_lines_]));
   status_->setText(tr("t = %1 s   explored %2 %   known %3 m³   frontiers %4%5")
                        .arg(s->sim_time_s, 0, 'f', 1)
@@ -166,6 +199,34 @@ void MainWindow::showSnapshot(const SnapshotPtr& s) {
                        .arg(s->frontiers.size())
                        .arg(s->finished ? tr("   (mission over)") : QString()));
   emit snapshotShown(s->sim_time_s);
+}
+
+QStringList MainWindow::alerts() const {
+  QStringList out;
+  for (int i = 0; i < alerts_->count(); ++i) out << alerts_->item(i)->text();
+  return out;
+}
+
+void MainWindow::raiseAlerts(const mission::MissionSnapshot& s, std::size_t first_new_log_line) {
+  // The mission log is the source of truth; these are the lines an operator must not miss.
+  static const char* kAlertWords[] = {"safety", "collision", "crashed", "no reachable", "no way", "lost", "failed"};
+  for (std::size_t i = first_new_log_line; i < s.log.size(); ++i) {
+    const QString line = QString::fromStdString(s.log[i]);
+    for (const char* word : kAlertWords) {
+      if (line.contains(QLatin1String(word))) {
+        alerts_->insertItem(0, line);
+        break;
+      }
+    }
+  }
+  constexpr double kLowBatteryPercent = 20.0;
+  for (const auto& d : s.drones) {
+    if (!low_battery_alerted_ && d.battery_percent > 0.0 && d.battery_percent < kLowBatteryPercent) {
+      alerts_->insertItem(0, tr("[%1 s] drone %2: battery low (%3 %)").arg(s.sim_time_s, 0, 'f', 1).arg(d.id).arg(d.battery_percent, 0, 'f', 0));
+      low_battery_alerted_ = true;
+    }
+    if (d.link != "connected") alerts_->insertItem(0, tr("[%1 s] drone %2: link %3").arg(s.sim_time_s, 0, 'f', 1).arg(d.id).arg(QString::fromStdString(d.link)));
+  }
 }
 
 void MainWindow::closeEvent(QCloseEvent* e) {

@@ -14,10 +14,13 @@ class QComboBox;
 class QLabel;
 class QPlainTextEdit;
 class QAction;
+class QListWidget;
 
 namespace parallax::widgets {
 class MapView;
 class FleetPanel;
+class PairInspector;
+class ChartPanel;
 }  // namespace parallax::widgets
 
 namespace parallax::app {
@@ -41,6 +44,10 @@ class MainWindow : public QMainWindow {
   MissionWorker* worker() const { return worker_.get(); }
   widgets::MapView* mapView() const { return map_view_; }
   widgets::FleetPanel* fleetPanel() const { return fleet_; }
+  widgets::PairInspector* pairInspector() const { return inspector_; }
+  widgets::ChartPanel* chartPanel() const { return chart_; }
+  /// Alerts raised so far (collision risk, failed planning, low battery, lost link).
+  QStringList alerts() const;
   const SnapshotPtr& lastSnapshot() const { return last_; }
 
  signals:
@@ -61,6 +68,11 @@ class MainWindow : public QMainWindow {
   QThread thread_;
   widgets::MapView* map_view_ = nullptr;
   widgets::FleetPanel* fleet_ = nullptr;
+  widgets::PairInspector* inspector_ = nullptr;
+  widgets::ChartPanel* chart_ = nullptr;
+  QListWidget* alerts_ = nullptr;
+  void raiseAlerts(const mission::MissionSnapshot& s, std::size_t first_new_log_line);
+  bool low_battery_alerted_ = false;
   QPlainTextEdit* log_ = nullptr;
   QComboBox* scene_ = nullptr;
   QComboBox* speed_ = nullptr;

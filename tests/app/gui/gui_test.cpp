@@ -4,8 +4,10 @@
 #include <QtTest>
 
 #include "app/gui/main_window.h"
+#include "widgets/chart_panel.h"
 #include "widgets/fleet_panel.h"
 #include "widgets/map_view.h"
+#include "widgets/pair_inspector.h"
 
 namespace parallax::app {
 
@@ -15,6 +17,7 @@ class GuiTest : public QObject {
   void fleetPanelShowsTheSnapshotAndRequestsPause();
   void mapViewDrawsVoxelsInTheirHeightColour();
   void pausingADroneFromTheFleetPanelMakesItHover();
+  void clickingAPairShowsItsFactorsAndTheChartGrows();
 };
 
 void GuiTest::fleetPanelShowsTheSnapshotAndRequestsPause() {
@@ -110,6 +113,33 @@ void GuiTest::pausingADroneFromTheFleetPanelMakesItHover() {
     moved = (window.lastSnapshot()->drones[0].T_W_B.translation() - hovering.T_W_B.translation()).norm();
   }
   QVERIFY2(moved >= 0.3, "the drone did not carry on after Resume");
+}
+
+void GuiTest::clickingAPairShowsItsFactorsAndTheChartGrows() {
+  GuiOptions options;
+  options.mission.scene = "industrial";
+  options.mission.max_sim_time_s = 60;
+  options.threaded = false;
+  MainWindow window(options);
+  window.resize(1280, 800);
+  window.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&window));
+  window.startMission();
+  for (int i = 0; i < 30; ++i) window.worker()->step(1.0);
+  const SnapshotPtr s = window.lastSnapshot();
+  QVERIFY(s && !s->pairs.empty());
+  QVERIFY2(window.chartPanel()->sampleCount() >= 10, "one chart sample per simulated second");
+  const mission::PairSnapshot& pair = s->pairs.front();
+  const auto pixel = window.mapView()->toScreen(0.5 * (pair.pair.first.position + pair.pair.second.position));
+  QVERIFY(pixel);
+  QTest::mouseClick(window.mapView(), Qt::LeftButton, {}, pixel->toPoint());
+  const QString text = window.pairInspector()->text();
+  QVERIFY2(text.contains("score h = "), qPrintable(text));
+  QVERIFY2(text.contains("w4 = "), qPrintable(text));
+  // The pair under the click (nearest segment) is a real pair of the snapshot.
+  bool matches = false;
+  for (const auto& p : s->pairs) matches |= text.startsWith(QString("frontier %1,").arg(p.frontier_id));
+  QVERIFY2(matches, qPrintable(text));
 }
 
 }  // namespace parallax::app
