@@ -114,6 +114,11 @@ void SimMission::setPaused(int uav, bool paused) {
   }
 }
 
+void SimMission::setRegion(int uav, const std::optional<planning::GroundRegion>& region) {
+  if (uav != 0) throw InputError("no drone " + std::to_string(uav) + " in this mission");
+  agent_->setRegion(clock_.now(), region);
+}
+
 std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {
   auto s = std::make_shared<mission::MissionSnapshot>();
   s->sim_time_s = simTime();
@@ -149,6 +154,12 @@ std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {
     d.battery_percent = t->battery_percent;
   }
   d.target_frontier = agent_->targetFrontier();
+  if (d.target_frontier >= 0) d.target_position = agent_->currentPlan().entry().position;
+  if (const auto& r = agent_->region()) {
+    d.has_region = true;
+    d.region_min = r->min;
+    d.region_max = r->max;
+  }
   d.pairs_completed = agent_->record().pairs_completed;
   const trajectory::Trajectory& traj = agent_->trajectory();
   if (!traj.empty() && clock_.now() < traj.end()) {

@@ -28,7 +28,7 @@ struct MissionOptions {
   std::string scene = "industrial";  // built-in name or path to a scene YAML
   std::string depth = "oracle";      // oracle | pairs
   int uavs = 1;
-  double max_sim_time_s = 1500.0;
+  double max_sim_time_s = 3600.0;   // an hour: the built-in scenes take 35-50 simulated minutes
   double progress_period_s = 10.0;   // simulated seconds between progress callbacks
 };
 
@@ -58,6 +58,8 @@ class SimMission {
   double simTime() const { return toSeconds(clock_.now()); }
   /// Operator commands for drone `uav`: hover in place / carry on.
   void setPaused(int uav, bool paused);
+  /// Operator: give drone `uav` this ground region first (nullopt: automatic assignment).
+  void setRegion(int uav, const std::optional<planning::GroundRegion>& region);
   /// What the operator sees now (built on the caller's thread, immutable afterwards).
   std::shared_ptr<const mission::MissionSnapshot> snapshot() const;
   /// The summary (docs/metrics.md); computes the map metrics against the scene on first call.

@@ -22,12 +22,18 @@ FleetPanel::FleetPanel(QWidget* parent) : QWidget(parent) {
   resume_ = new QPushButton(tr("Resume"), this);
   auto* pause_all = new QPushButton(tr("Pause all"), this);
   auto* resume_all = new QPushButton(tr("Resume all"), this);
+  auto* clear_region = new QPushButton(tr("Clear region"), this);
+  clear_region->setObjectName("clear_region");
+  clear_region->setToolTip(tr("Shift + drag on the map assigns a region to the selected drone"));
+  connect(clear_region, &QPushButton::clicked, this, [this] {
+    if (selectedDrone() >= 0) emit clearRegionRequested(selectedDrone());
+  });
   pause_->setObjectName("pause");
   resume_->setObjectName("resume");
   pause_all->setObjectName("pause_all");
   resume_all->setObjectName("resume_all");
   auto* buttons = new QHBoxLayout;
-  for (QPushButton* b : {pause_, resume_, pause_all, resume_all}) buttons->addWidget(b);
+  for (QPushButton* b : {pause_, resume_, pause_all, resume_all, clear_region}) buttons->addWidget(b);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(table_);
   layout->addLayout(buttons);

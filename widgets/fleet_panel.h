@@ -26,6 +26,7 @@ class FleetPanel : public QWidget {
 
  signals:
   void pauseRequested(int drone, bool paused);
+  void clearRegionRequested(int drone);
 
  private:
   QTableWidget* table_;

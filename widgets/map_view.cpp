@@ -72,6 +72,11 @@ QVector3D clusterColour(int id) {
   return {float(c.redF()), float(c.greenF()), float(c.blueF())};
 }
 
+QVector3D droneColour(int id) {
+  static const QVector3D kColours[] = {{1.0f, 0.85f, 0.2f}, {0.3f, 0.8f, 1.0f}, {1.0f, 0.4f, 0.8f}, {0.5f, 1.0f, 0.4f}};
+  return kColours[id % 4];
+}
+
 QVector3D scoreColour(double h) {
   const float t = float(std::clamp(h / 0.5, 0.0, 1.0));
   return {1.0f - t, t, 0.2f};
@@ -188,6 +193,18 @@ void MapView::rebuild() {
         for (std::size_t i = 1; i < d.track.size(); ++i) addLine(lines_, d.track[i - 1], d.track[i], {1.0f, 0.6f, 0.1f});
         for (std::size_t i = 1; i < d.planned.size(); ++i) addLine(lines_, d.planned[i - 1], d.planned[i], {0.2f, 0.9f, 1.0f});
       }
+    }
+    auto rectangle = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const QVector3D& c) {
+      constexpr double kLift = 0.02;  // above the floor voxels' bottom
+      const Vec3 p[4] = {Vec3(a.x(), a.y(), kLift), Vec3(b.x(), a.y(), kLift), Vec3(b.x(), b.y(), kLift), Vec3(a.x(), b.y(), kLift)};
+      for (int i = 0; i < 4; ++i) addLine(lines_, p[i], p[(i + 1) % 4], c);
+    };
+    for (const auto& d : s.drones) {
+      if (d.has_region) rectangle(d.region_min, d.region_max, droneColour(d.id));
+    }
+    if (region_start_ && region_end_) {
+      rectangle(region_start_->head<2>().cwiseMin(region_end_->head<2>()), region_start_->head<2>().cwiseMax(region_end_->head<2>()),
+                {1.0f, 1.0f, 1.0f});
     }
     for (const auto& d : s.drones) {
       addFrustum(lines_, d.T_W_B.translation(), yawOf(d.T_W_B.linear()), kDroneFrustumSize,
@@ -318,9 +335,39 @@ void MapView::paintGL() {
   }
 }
 
-void MapView::mousePressEvent(QMouseEvent* e) { last_mouse_ = press_mouse_ = e->position().toPoint(); }
+void MapView::mousePressEvent(QMouseEvent* e) {
+  last_mouse_ = press_mouse_ = e->position().toPoint();
+  if (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ShiftModifier)) {
+    region_start_ = region_end_ = groundAt(e->position());
+  }
+}
+
+std::optional<Vec3> MapView::groundAt(const QPointF& pixel) const {
+  bool invertible = false;
+  const QMatrix4x4 inverse = viewProjection().inverted(&invertible);
+  if (!invertible) return std::nullopt;
+  const float x = float(2.0 * pixel.x() / std::max(1, width()) - 1.0), y = float(1.0 - 2.0 * pixel.y() / std::max(1, height()));
+  const QVector4D a = inverse * QVector4D(x, y, -1.0f, 1.0f), b = inverse * QVector4D(x, y, 1.0f, 1.0f);
+  const Vec3 near(a.x() / a.w(), a.y() / a.w(), a.z() / a.w()), far(b.x() / b.w(), b.y() / b.w(), b.z() / b.w());
+  const Vec3 d = far - near;
+  if (std::abs(d.z()) < 1e-9) return std::nullopt;
+  const double t = -near.z() / d.z();
+  if (t < 0.0) return std::nullopt;
+  return near + t * d;
+}
 
 void MapView::mouseReleaseEvent(QMouseEvent* e) {
+  if (region_start_) {
+    const std::optional<Vec3> end = groundAt(e->position());
+    if (end) {
+      const Vec3 a = region_start_->cwiseMin(*end), b = region_start_->cwiseMax(*end);
+      if ((b - a).head<2>().minCoeff() > 0.2) emit regionDrawn(a.x(), a.y(), b.x(), b.y());
+    }
+    region_start_.reset();
+    region_end_.reset();
+    rebuild();
+    return;
+  }
   // A click (not a drag) picks the nearest pair.
   if (e->button() == Qt::LeftButton && (e->position().toPoint() - press_mouse_).manhattanLength() <= 3)
     emit pairPicked(pairAt(e->position().toPoint()));
@@ -359,6 +406,11 @@ std::optional<mission::PairSnapshot> MapView::pairAt(const QPoint& pixel) const 
 void MapView::mouseMoveEvent(QMouseEvent* e) {
   const QPoint d = e->position().toPoint() - last_mouse_;
   last_mouse_ = e->position().toPoint();
+  if (region_start_) {
+    region_end_ = groundAt(e->position());
+    rebuild();
+    return;
+  }
   if (e->buttons() & Qt::LeftButton) {
     yaw_deg_ -= 0.4f * d.x();
     pitch_deg_ = std::clamp(pitch_deg_ + 0.4f * d.y(), 5.0f, 89.0f);

@@ -36,6 +36,8 @@ class MapView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   bool layerVisible(MapLayer layer) const;
   void topView();
   void setFollow(bool follow);
+  /// The ground point (z = 0) under a widget pixel (nullopt: the ray misses the ground).
+  std::optional<Vec3> groundAt(const QPointF& pixel) const;
   /// Where a world point appears in the widget (nullopt: behind the camera).
   std::optional<QPointF> toScreen(const Vec3& p) const;
   /// The pair whose drawn segment or frusta pass nearest to a widget pixel (within 12 px).
@@ -48,6 +50,8 @@ class MapView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
 
  signals:
   void pairPicked(const std::optional<parallax::mission::PairSnapshot>& pair);
+  /// Shift + drag drew a rectangle on the ground: (x0, y0) - (x1, y1), x0 <= x1, y0 <= y1.
+  void regionDrawn(double x0, double y0, double x1, double y1);
 
  protected:
   void initializeGL() override;
@@ -76,7 +80,8 @@ class MapView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   float yaw_deg_ = -60.0f, pitch_deg_ = 50.0f, distance_ = 22.0f;
   bool follow_ = false;
   QPoint last_mouse_, press_mouse_;
-  bool framed_ = false;  // the camera has been fitted to the first snapshot's box
+  bool framed_ = false;
+  std::optional<Vec3> region_start_, region_end_;  // the rectangle being drawn  // the camera has been fitted to the first snapshot's box
 
   // CPU-side geometry, rebuilt per snapshot; uploaded in paintGL.
   std::vector<float> instances_;  // x y z r g b per voxel

@@ -116,6 +116,17 @@ MainWindow::MainWindow(GuiOptions options, QWidget* parent) : QMainWindow(parent
   space->setContext(Qt::ApplicationShortcut);
   connect(space, &QShortcut::activated, this, &MainWindow::toggleAllDrones);
   connect(fleet_, &widgets::FleetPanel::pauseRequested, this, &MainWindow::sendPause);
+  connect(map_view_, &widgets::MapView::regionDrawn, this, [this](double x0, double y0, double x1, double y1) {
+    const int drone = fleet_->selectedDrone();
+    if (drone < 0) {
+      statusBar()->showMessage(tr("Select a drone in the fleet panel, then Shift + drag its region"), 5000);
+      return;
+    }
+    const planning::GroundRegion region{Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y1)};
+    toWorker([drone, region](MissionWorker& w) { w.setRegion(drone, region); });
+  });
+  connect(fleet_, &widgets::FleetPanel::clearRegionRequested, this,
+          [this](int drone) { toWorker([drone](MissionWorker& w) { w.setRegion(drone, std::nullopt); }); });
 
   QSettings settings;
   restoreGeometry(settings.value("main_window/geometry").toByteArray());

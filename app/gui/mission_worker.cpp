@@ -58,6 +58,18 @@ void MissionWorker::setPaused(int drone, bool paused) {
   publish();
 }
 
+void MissionWorker::setRegion(int drone, std::optional<planning::GroundRegion> region) {
+  if (!mission_) return;
+  try {
+    mission_->setRegion(drone, region);
+  } catch (const InputError& e) {
+    emit failed(QString::fromStdString(e.what()));
+    return;
+  }
+  last_publish_ms_ = -1;
+  publish();
+}
+
 void MissionWorker::stop() {
   if (timer_) timer_->stop();
   mission_.reset();

@@ -29,6 +29,7 @@ class MissionWorker : public QObject {
   /// Simulated time runs (true) or holds (false); drones are not touched.
   void setRunning(bool running);
   void setPaused(int drone, bool paused);
+  void setRegion(int drone, std::optional<parallax::planning::GroundRegion> region);
   void stop();
   /// Runs `sim_seconds` now and publishes a snapshot (the timer's work; tests call it directly).
   void step(double sim_seconds);

@@ -43,7 +43,7 @@ struct PairSamplerParams {
   double max_baseline_m = 2.5;
   // validity
   double clearance_m = 0.45;                     // ESDF distance to obstacles
-  double unknown_clearance_m = 0.25;             // FUEL min_candidate_clearance 0.21; = the planner's unknown probe
+  double unknown_clearance_m = 0.3;              // FUEL min_candidate_clearance 0.21; = the planner's unknown probe
   double min_height_m = 0.5;
   double ceiling_margin_m = 0.3;
   double max_range_m = 4.5;                      // FUEL perception max_dist = map ray length

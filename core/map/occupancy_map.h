@@ -31,7 +31,8 @@ struct OccupancyMapParams {
   double max_ray_length_m = 4.5;   // FUEL max_ray_length
   double min_depth_m = 0.2;        // FUEL depth_filter_mindist: nearer depths are dropped
   double prob_hit = 0.65;          // FUEL p_hit
-  double prob_miss = 0.35;         // FUEL p_miss
+  double prob_miss = 0.45;         // FUEL p_miss is 0.35; weaker misses keep thin surfaces seen at
+                                   // grazing angles (a shelf top, a pillar's edge) from being carved free
   double clamp_min = 0.12;         // FUEL p_min
   double clamp_max = 0.90;         // FUEL p_max
   double prob_occupied = 0.80;     // FUEL p_occ: occupied above this

@@ -382,7 +382,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
   }
   std::optional<trajectory::PoseWaypoint> flying_to;
   if (task_ == Task::kToFirst && following_ && !hold_) flying_to = trajectory::PoseWaypoint{current_.entry().position, current_.entry().yaw_rad};
-  const planning::ExplorationPlan plan = planner_.planNext(now, startState(now, est), excluded, flying_to);
+  const planning::ExplorationPlan plan = planner_.planNext(now, startState(now, est), excluded, flying_to, region_);
   record_.planning.push_back(plan.timing);
   need_plan_ = false;
   target_changed_ = false;
@@ -417,6 +417,10 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
     case planning::ExplorationPlan::Status::kNoReachableTarget:
       for (int id : plan.failed_frontiers) ++failures_[id];
       ++record_.plan_failures;
+      if (flying_to) {  // a replan found nothing: the checked flight to the current target stands
+        note(now, "replanning found no reachable target (" + plan.detail + "); keeping the current one");
+        break;
+      }
       note(now, "no reachable target (" + plan.detail + "); hovering");
       hover(est);
       task_ = Task::kNone;
@@ -507,6 +511,19 @@ void ExplorationAgent::control(TimePoint now, const perception::OdometryEstimate
   VelocityCommand cmd = controller_.update(now, ref, est.position_W, est.yaw_rad, measured, dt);
   link_.send(cmd);
   record_.commanded.push_back({toSeconds(now), ref.position, jerk});
+}
+
+void ExplorationAgent::setRegion(TimePoint now, const std::optional<planning::GroundRegion>& region) {
+  region_ = region;
+  char text[160];
+  if (region) {
+    std::snprintf(text, sizeof text, "operator: region x %.1f..%.1f, y %.1f..%.1f assigned", region->min.x(), region->max.x(),
+                  region->min.y(), region->max.y());
+  } else {
+    std::snprintf(text, sizeof text, "operator: region cleared, automatic assignment");
+  }
+  note(now, text);
+  target_changed_ = true;  // replan towards the region now
 }
 
 void ExplorationAgent::pause(TimePoint now) {

@@ -101,8 +101,13 @@ class ExplorationAgent final : public Component {
   void pause(TimePoint now);
   void resume(TimePoint now);
   bool paused() const { return paused_; }
+  /// Operator: explore this ground region first (nullopt: automatic). Takes effect at the next plan.
+  void setRegion(TimePoint now, const std::optional<planning::GroundRegion>& region);
+  const std::optional<planning::GroundRegion>& region() const { return region_; }
   /// The frontier whose pair the drone is visiting (-1: none) and the step of that visit.
   int targetFrontier() const { return task_ == Task::kNone ? -1 : current_.frontier_id; }
+  /// The pair being visited (meaningful when targetFrontier() >= 0).
+  const planning::ExplorationPlan& currentPlan() const { return current_; }
   std::string_view taskName() const;
   const std::optional<Telemetry>& telemetry() const { return telemetry_; }
 
@@ -154,6 +159,7 @@ class ExplorationAgent final : public Component {
   bool following_ = false;
   std::optional<Hold> hold_;
   bool paused_ = false;
+  std::optional<planning::GroundRegion> region_;
   TimePoint plan_time_{};
   TimePoint next_plan_{};
   TimePoint next_control_{};

@@ -24,6 +24,9 @@ struct DroneSnapshot {
   double height_m = 0.0;
   double battery_percent = 0.0;
   int target_frontier = -1;
+  Vec3 target_position = Vec3::Zero();  // the entry viewpoint of the pair being visited
+  bool has_region = false;              // the operator assigned a ground region to this drone
+  Eigen::Vector2d region_min = Eigen::Vector2d::Zero(), region_max = Eigen::Vector2d::Zero();
   int pairs_completed = 0;
   std::vector<Vec3> planned;      // the trajectory being flown, sampled
   std::vector<Vec3> track;        // where the drone has been, decimated

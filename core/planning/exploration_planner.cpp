@@ -52,6 +52,7 @@ CheckedTrajectory ExplorationPlanner::planTo(TimePoint now, const trajectory::St
   trajectory::CheckScope scope;
   // The baseline makes no field-of-view promise; checking it would reject FUEL's behaviour.
   scope.field_of_view = params_.trajectory.mode != trajectory::TrajectoryMode::kBaseline && !options.relax_heading;
+  scope.heading_relaxed = options.relax_heading;
   out.check = trajectory::checkTrajectory(out.plan.trajectory, map_.map(), map_.esdf(), params_.trajectory.limits,
                                           params_.check, scope);
   // The optimiser knows obstacles, not unknown space: a smoothed corner may cut into it. The
@@ -73,7 +74,8 @@ CheckedTrajectory ExplorationPlanner::planTo(TimePoint now, const trajectory::St
 
 ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::StartState& start,
                                              const std::set<int>& excluded,
-                                             const std::optional<trajectory::PoseWaypoint>& current_entry) const {
+                                             const std::optional<trajectory::PoseWaypoint>& current_entry,
+                                             const std::optional<GroundRegion>& region) const {
   const auto t_total = SteadyClock::now();
   ExplorationPlan out;
   std::vector<const exploration::Frontier*> candidates;
@@ -85,6 +87,13 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
     } else {
       candidates.push_back(f);
     }
+  }
+  if (region) {
+    std::vector<const exploration::Frontier*> inside;
+    for (const auto* f : candidates)
+      if (region->contains(f->pairs.front().midpoint())) inside.push_back(f);
+    out.in_region = !inside.empty();
+    if (!inside.empty()) candidates = std::move(inside);  // an explored region no longer binds
   }
   if (candidates.empty()) {
     out.status = ExplorationPlan::Status::kNoFrontier;

@@ -39,6 +39,16 @@ struct PlannerParams {
   void validate() const;
 };
 
+/// An area of the ground (x, y) the operator gave to a drone: while frontiers with pairs lie
+/// over it, the drone's tour covers only those.
+struct GroundRegion {
+  Eigen::Vector2d min = Eigen::Vector2d::Zero();
+  Eigen::Vector2d max = Eigen::Vector2d::Zero();
+  bool contains(const Vec3& p) const {
+    return p.x() >= min.x() && p.x() <= max.x() && p.y() >= min.y() && p.y() <= max.y();
+  }
+};
+
 struct PlanningTiming {
   double tour_ms = 0.0;
   double refine_ms = 0.0;
@@ -69,6 +79,7 @@ struct ExplorationPlan {
   std::vector<int> failed_frontiers;
   bool relaxed = false;             // planned without the in-view rule (recovery)
   bool used_unoptimised = false;    // see CheckedTrajectory
+  bool in_region = false;           // the target lies in the operator's region for this drone
   bool unchanged = false;           // the same entry viewpoint as the current one: keep flying
   PlanningTiming timing;
   std::string detail;
@@ -84,7 +95,8 @@ class ExplorationPlanner {
   /// When the chosen entry viewpoint equals `current_entry` (the one being flown to), no
   /// trajectory is planned and the plan is marked `unchanged`.
   ExplorationPlan planNext(TimePoint now, const trajectory::StartState& start, const std::set<int>& excluded,
-                           const std::optional<trajectory::PoseWaypoint>& current_entry = std::nullopt) const;
+                           const std::optional<trajectory::PoseWaypoint>& current_entry = std::nullopt,
+                           const std::optional<GroundRegion>& region = std::nullopt) const;
   /// A checked trajectory to a pose (the second viewpoint of a pair, the way home).
   CheckedTrajectory planTo(TimePoint now, const trajectory::StartState& start, const trajectory::PoseWaypoint& goal,
                            const trajectory::PlanOptions& options = {}, PlanningTiming* timing = nullptr) const;

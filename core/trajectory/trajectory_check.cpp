@@ -9,6 +9,7 @@ namespace parallax::trajectory {
 void TrajectoryCheckParams::visit(ParamVisitor& v) {
   v.value("min_clearance_m", min_clearance_m);
   v.value("unknown_clearance_m", unknown_clearance_m);
+  v.value("relaxed_unknown_clearance_m", relaxed_unknown_clearance_m);
   v.value("sample_period_s", sample_period_s);
   v.value("limit_tolerance", limit_tolerance);
   v.value("fov_min_speed_mps", fov_min_speed_mps);
@@ -18,6 +19,7 @@ void TrajectoryCheckParams::visit(ParamVisitor& v) {
 void TrajectoryCheckParams::validate() const {
   checkNonNegative("min_clearance_m", min_clearance_m);
   checkNonNegative("unknown_clearance_m", unknown_clearance_m);
+  checkNonNegative("relaxed_unknown_clearance_m", relaxed_unknown_clearance_m);
   checkRange("sample_period_s", sample_period_s, 1e-3, 1.0);
   checkRange("limit_tolerance", limit_tolerance, 1.0, 2.0);
   checkNonNegative("fov_min_speed_mps", fov_min_speed_mps);
@@ -67,8 +69,9 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
     }
     const map::VoxelState state = map.stateAt(s.position);
     if (state != map::VoxelState::kFree) fail(describe(state == map::VoxelState::kUnknown ? "unknown space" : "occupied space", t), t);
-    if (scope.unknown_margin && state == map::VoxelState::kFree && map.unknownWithin(s.position, params.unknown_clearance_m)) {
-      fail(describe("unknown space within (m)", params.unknown_clearance_m, t), t);
+    const double unknown_margin = scope.heading_relaxed ? params.relaxed_unknown_clearance_m : params.unknown_clearance_m;
+    if (scope.unknown_margin && state == map::VoxelState::kFree && map.unknownWithin(s.position, unknown_margin)) {
+      fail(describe("unknown space within (m)", unknown_margin, t), t);
     }
     const double d = std::min(esdf.distance(s.position), map.boundaryDistance(s.position));
     out.min_clearance_m = std::min(out.min_clearance_m, d);

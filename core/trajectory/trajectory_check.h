@@ -17,6 +17,9 @@ namespace parallax::trajectory {
 struct TrajectoryCheckParams {
   double min_clearance_m = 0.3;      // ESDF distance: body radius 0.2 m + margin
   double unknown_clearance_m = 0.2;  // no unknown space this close (axis probes): it may hide a surface
+  // ... when the flight direction is not in view (relaxed recovery plans): the body radius,
+  // 0.2 m, plus a margin, since nothing the camera sees on the way can be in the flight path.
+  double relaxed_unknown_clearance_m = 0.3;
   double sample_period_s = 0.05;
   double limit_tolerance = 1.05;     // soft optimisation constraints may overshoot by this factor
   double fov_min_speed_mps = 0.15;   // below, the flight direction is undefined (readings: 0.1 m/s)
@@ -41,6 +44,7 @@ struct CheckScope {
   bool limits = true;
   bool field_of_view = true;
   bool unknown_margin = true;  // the planning margin to unknown space (the safety monitor checks the point only)
+  bool heading_relaxed = false;  // planned without the in-view rule: the wider unknown margin applies
   double from_s = 0.0;
   double to_s = std::numeric_limits<double>::infinity();
 };

@@ -39,7 +39,7 @@ exploration:
     max_ray_length_m: 4.5        # FUEL max_ray_length
     min_depth_m: 0.2
     prob_hit: 0.65               # FUEL log-odds parameters
-    prob_miss: 0.35
+    prob_miss: 0.45             # weaker than a hit (FUEL: 0.35): grazing rays must not carve thin surfaces away
     clamp_min: 0.12
     clamp_max: 0.90
     prob_occupied: 0.80
@@ -80,7 +80,7 @@ exploration:
     min_baseline_m: 0.3
     max_baseline_m: 2.5
     clearance_m: 0.45
-    unknown_clearance_m: 0.25
+    unknown_clearance_m: 0.3
     min_height_m: 0.5
     ceiling_margin_m: 0.3
     max_range_m: 4.5
@@ -175,6 +175,7 @@ agent:
     check:
       min_clearance_m: 0.3
       unknown_clearance_m: 0.2
+      relaxed_unknown_clearance_m: 0.3
       sample_period_s: 0.05
       limit_tolerance: 1.05
       fov_min_speed_mps: 0.15

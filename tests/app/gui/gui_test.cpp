@@ -18,6 +18,7 @@ class GuiTest : public QObject {
   void mapViewDrawsVoxelsInTheirHeightColour();
   void pausingADroneFromTheFleetPanelMakesItHover();
   void clickingAPairShowsItsFactorsAndTheChartGrows();
+  void aRegionDrawnOnTheMapReachesTheDroneUntilCleared();
 };
 
 void GuiTest::fleetPanelShowsTheSnapshotAndRequestsPause() {
@@ -140,6 +141,37 @@ void GuiTest::clickingAPairShowsItsFactorsAndTheChartGrows() {
   bool matches = false;
   for (const auto& p : s->pairs) matches |= text.startsWith(QString("frontier %1,").arg(p.frontier_id));
   QVERIFY2(matches, qPrintable(text));
+}
+
+void GuiTest::aRegionDrawnOnTheMapReachesTheDroneUntilCleared() {
+  GuiOptions options;
+  options.mission.scene = "industrial";
+  options.mission.max_sim_time_s = 200;
+  options.threaded = false;
+  MainWindow window(options);
+  window.resize(1280, 800);
+  window.show();
+  QVERIFY(QTest::qWaitForWindowExposed(&window));
+  window.startMission();
+  for (int i = 0; i < 20; ++i) window.worker()->step(1.0);
+  widgets::MapView* view = window.mapView();
+  view->topView();
+  // Shift + drag from (0, 1.5) to (2.5, 6) on the ground: north of the start, where the drone
+  // would not go next on its own (its tour heads east, to x > 3.5).
+  const auto a = view->toScreen(Vec3(0.0, 1.5, 0.0)), b = view->toScreen(Vec3(2.5, 6.0, 0.0));
+  QVERIFY(a && b);
+  QTest::mousePress(view, Qt::LeftButton, Qt::ShiftModifier, a->toPoint());
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::ShiftModifier, b->toPoint());
+  const mission::DroneSnapshot d = window.lastSnapshot()->drones[0];
+  QVERIFY2(d.has_region, "the drawn region did not reach the drone");
+  QVERIFY(std::abs(d.region_min.x() - 0.0) < 0.2 && std::abs(d.region_max.y() - 6.0) < 0.2);
+  window.worker()->step(0.5);
+  bool logged = false;
+  for (const auto& line : window.lastSnapshot()->log) logged |= line.find("region x -0.0..2.5, y 1.5..6.0 assigned") != std::string::npos ||
+                                                          line.find("region x 0.0..2.5, y 1.5..6.0 assigned") != std::string::npos;
+  QVERIFY2(logged, "the drone's log does not record the region");
+  window.fleetPanel()->findChild<QPushButton*>("clear_region")->click();
+  QVERIFY(!window.lastSnapshot()->drones[0].has_region);
 }
 
 }  // namespace parallax::app

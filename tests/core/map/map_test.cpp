@@ -73,10 +73,14 @@ TEST(OccupancyMapTest, OneObservationDecidesAndTheTreeMirrorsTheGrid) {
   WallFixture f;
   const VoxelIndex wall = f.map.grid().indexOf(Vec3(5.05, 0, 1.5));
   const VoxelIndex free = f.map.grid().indexOf(Vec3(3.0, 0, 1.5));
-  // FUEL: first observation starts at logit(0.8) = 1.386; +0.619 for a hit, -0.619 for a miss.
-  EXPECT_NEAR(f.map.probability(wall), 1.0 / (1.0 + std::exp(-(1.386 + 0.619))), 0.01);
-  EXPECT_NEAR(f.map.treeLogOdds(wall), 1.386 + 0.619, 0.01);
-  EXPECT_NEAR(f.map.treeLogOdds(free), 1.386 - 0.619, 0.01);
+  // FUEL: a first observation starts at logit(p_occ) = logit(0.8) = 1.386, then adds
+  // logit(p_hit) for a hit or logit(p_miss) for a miss.
+  const OccupancyMapParams p;
+  auto logit = [](double q) { return std::log(q / (1.0 - q)); };
+  EXPECT_NEAR(f.map.probability(wall), 1.0 / (1.0 + std::exp(-(1.386 + logit(p.prob_hit)))), 0.01);
+  EXPECT_NEAR(f.map.treeLogOdds(wall), 1.386 + logit(p.prob_hit), 0.01);
+  EXPECT_NEAR(f.map.treeLogOdds(free), 1.386 + logit(p.prob_miss), 0.01);
+  EXPECT_LT(f.map.treeLogOdds(free), 1.386) << "one miss decides: free";
   EXPECT_TRUE(std::isnan(f.map.treeLogOdds(f.map.grid().indexOf(Vec3(5.25, 0, 1.5)))));
 }
 
@@ -87,7 +91,7 @@ TEST(OccupancyMapTest, RepeatedMissesSaturateAndFreeAnOccupiedVoxel) {
   map.insertPointCloud(hit, Vec3(0.05, 0.55, 0.55));
   ASSERT_EQ(map.stateAt(hit[0]), VoxelState::kOccupied);
   const std::vector<Vec3> through = {Vec3(3.55, 0.55, 0.55)};
-  for (int i = 0; i < 6; ++i) map.insertPointCloud(through, Vec3(0.05, 0.55, 0.55));
+  for (int i = 0; i < 20; ++i) map.insertPointCloud(through, Vec3(0.05, 0.55, 0.55));
   EXPECT_EQ(map.stateAt(hit[0]), VoxelState::kFree);
   EXPECT_NEAR(map.probability(map.grid().indexOf(Vec3(1.0, 0.55, 0.55))), 0.12, 1e-3);  // clamp_min
 }
