@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
 
 #include "core/common/errors.h"
 
@@ -248,11 +249,29 @@ double OccupancyMap::boundaryDistance(const Vec3& p, Vec3* gradient) const {
 }
 
 bool OccupancyMap::unknownWithin(const Vec3& p, double radius) const {
-  // Probes the six axis directions at `radius` and the point itself: the body's extent along
-  // the axes, cheap enough for every node of a search.
-  for (const Vec3& d : {Vec3(0, 0, 0), Vec3(radius, 0, 0), Vec3(-radius, 0, 0), Vec3(0, radius, 0), Vec3(0, -radius, 0),
-                        Vec3(0, 0, radius), Vec3(0, 0, -radius)}) {
-    if (state(grid_.indexOf(p + d)) == VoxelState::kUnknown) return true;
+  // Probes the point and 18 directions at `radius`: the six axes and the twelve diagonals of
+  // the axis planes. Axis probes alone miss an unknown corner diagonally beside the body (a
+  // crate's edge 0.2 m away at 45 deg, measured); cube corners add little for a flat drone.
+  const double a = radius, d = radius * std::numbers::sqrt2 / 2.0;
+  static constexpr int kSigns[2] = {-1, 1};
+  if (state(grid_.indexOf(p)) == VoxelState::kUnknown) return true;
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int s : kSigns) {
+      Vec3 q = p;
+      q[axis] += s * a;
+      if (state(grid_.indexOf(q)) == VoxelState::kUnknown) return true;
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3;
+    for (int si : kSigns) {
+      for (int sj : kSigns) {
+        Vec3 q = p;
+        q[i] += si * d;
+        q[j] += sj * d;
+        if (state(grid_.indexOf(q)) == VoxelState::kUnknown) return true;
+      }
+    }
   }
   return false;
 }

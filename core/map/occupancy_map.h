@@ -91,8 +91,10 @@ class OccupancyMap {
   /// is the exploration boundary: beyond it nothing is mapped, so planners keep clear of it as
   /// of an obstacle. Negative outside. `gradient` (optional) points away from the nearest face.
   double boundaryDistance(const Vec3& p, Vec3* gradient = nullptr) const;
-  /// True when p or a point `radius` away along an axis is unknown (or outside the box). The ESDF treats unknown space as free (FUEL's optimistic mapping), so a body near
-  /// unknown space may touch a surface no camera has seen yet.
+  /// True when p or a point `radius` away along an axis or an axis-plane diagonal (18
+  /// directions) is unknown (or outside the box). The ESDF treats unknown space as free
+  /// (FUEL's optimistic mapping), so a body near unknown space may touch a surface no camera
+  /// has seen yet.
   bool unknownWithin(const Vec3& p, double radius) const;
   const OccupancyMapParams& params() const { return params_; }
   std::int64_t count(VoxelState s) const { return counts_[static_cast<int>(s)]; }

@@ -16,7 +16,7 @@ namespace parallax::trajectory {
 
 struct TrajectoryCheckParams {
   double min_clearance_m = 0.3;      // ESDF distance: body radius 0.2 m + margin
-  double unknown_clearance_m = 0.2;  // no unknown space this close (axis probes): it may hide a surface
+  double unknown_clearance_m = 0.2;  // no unknown space this close (18 probes): it may hide a surface
   // ... when the flight direction is not in view (relaxed recovery plans): the body radius,
   // 0.2 m, plus a margin, since nothing the camera sees on the way can be in the flight path.
   double relaxed_unknown_clearance_m = 0.3;
