@@ -114,6 +114,16 @@ void SimMission::setPaused(int uav, bool paused) {
   }
 }
 
+void SimMission::returnHome(int uav) {
+  if (uav != 0) throw InputError("no drone " + std::to_string(uav) + " in this mission");
+  agent_->returnHome(clock_.now());
+}
+
+void SimMission::landNow(int uav) {
+  if (uav != 0) throw InputError("no drone " + std::to_string(uav) + " in this mission");
+  agent_->landNow(clock_.now());
+}
+
 void SimMission::setRegion(int uav, const std::optional<planning::GroundRegion>& region) {
   if (uav != 0) throw InputError("no drone " + std::to_string(uav) + " in this mission");
   agent_->setRegion(clock_.now(), region);
@@ -129,6 +139,10 @@ std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {
   s->box_max = world_->scene().box.max;
   s->voxel_size_m = map_->map().grid().resolution();
   s->occupied = map_->map().occupiedCenters();
+  for (const int id : map_->hgrid().relevantCells()) {
+    const map::HGridCell& c = map_->hgrid().cell(id);
+    s->hgrid_cells.push_back({c.min_W, c.max_W, -1});  // -1: no drone assigned (one drone: automatic)
+  }
   for (const exploration::Frontier* f : map_->frontiers().active()) {
     mission::FrontierSnapshot fs{f->id, f->dormant, {}};
     for (const std::int64_t a : f->cells) fs.cells.push_back(map_->map().grid().center(map_->map().grid().fromAddress(a)));

@@ -58,6 +58,9 @@ class SimMission {
   double simTime() const { return toSeconds(clock_.now()); }
   /// Operator commands for drone `uav`: hover in place / carry on.
   void setPaused(int uav, bool paused);
+  /// Operator: drone `uav` returns to its take-off point and lands / lands where it is.
+  void returnHome(int uav);
+  void landNow(int uav);
   /// Operator: give drone `uav` this ground region first (nullopt: automatic assignment).
   void setRegion(int uav, const std::optional<planning::GroundRegion>& region);
   /// What the operator sees now (built on the caller's thread, immutable afterwards).

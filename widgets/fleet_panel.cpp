@@ -2,6 +2,7 @@
 
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QMessageBox>
 #include <QPushButton>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -22,6 +23,21 @@ FleetPanel::FleetPanel(QWidget* parent) : QWidget(parent) {
   resume_ = new QPushButton(tr("Resume"), this);
   auto* pause_all = new QPushButton(tr("Pause all"), this);
   auto* resume_all = new QPushButton(tr("Resume all"), this);
+  auto* return_home = new QPushButton(tr("Return home"), this);
+  auto* land = new QPushButton(tr("Land"), this);
+  return_home->setObjectName("return_home");
+  land->setObjectName("land");
+  confirm = [this](const QString& question) {
+    return QMessageBox::question(this, tr("Confirm"), question) == QMessageBox::Yes;
+  };
+  connect(return_home, &QPushButton::clicked, this, [this] {
+    const int d = selectedDrone();
+    if (d >= 0 && confirm(tr("Drone %1: stop exploring, fly back to the take-off point and land?").arg(d))) emit returnHomeRequested(d);
+  });
+  connect(land, &QPushButton::clicked, this, [this] {
+    const int d = selectedDrone();
+    if (d >= 0 && confirm(tr("Drone %1: land where it is now? Nothing has checked the ground below.").arg(d))) emit landRequested(d);
+  });
   auto* clear_region = new QPushButton(tr("Clear region"), this);
   clear_region->setObjectName("clear_region");
   clear_region->setToolTip(tr("Shift + drag on the map assigns a region to the selected drone"));
@@ -33,10 +49,13 @@ FleetPanel::FleetPanel(QWidget* parent) : QWidget(parent) {
   pause_all->setObjectName("pause_all");
   resume_all->setObjectName("resume_all");
   auto* buttons = new QHBoxLayout;
-  for (QPushButton* b : {pause_, resume_, pause_all, resume_all, clear_region}) buttons->addWidget(b);
+  for (QPushButton* b : {pause_, resume_, pause_all, resume_all}) buttons->addWidget(b);
+  auto* more = new QHBoxLayout;
+  for (QPushButton* b : {return_home, land, clear_region}) more->addWidget(b);
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(table_);
   layout->addLayout(buttons);
+  layout->addLayout(more);
   connect(pause_, &QPushButton::clicked, this, [this] {
     if (selectedDrone() >= 0) emit pauseRequested(selectedDrone(), true);
   });

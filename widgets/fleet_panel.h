@@ -4,6 +4,7 @@
 // last snapshot says; a pause request shows as "paused" once the mission confirms it.
 
 #include <QWidget>
+#include <functional>
 #include <memory>
 
 #include "core/mission/mission_snapshot.h"
@@ -27,6 +28,13 @@ class FleetPanel : public QWidget {
  signals:
   void pauseRequested(int drone, bool paused);
   void clearRegionRequested(int drone);
+  /// After the operator confirmed (see confirm()).
+  void returnHomeRequested(int drone);
+  void landRequested(int drone);
+
+ public:
+  /// Asks the operator to confirm a command; replaceable so tests need no modal dialog.
+  std::function<bool(const QString& question)> confirm;
 
  private:
   QTableWidget* table_;

@@ -199,6 +199,13 @@ void MapView::rebuild() {
       const Vec3 p[4] = {Vec3(a.x(), a.y(), kLift), Vec3(b.x(), a.y(), kLift), Vec3(b.x(), b.y(), kLift), Vec3(a.x(), b.y(), kLift)};
       for (int i = 0; i < 4; ++i) addLine(lines_, p[i], p[(i + 1) % 4], c);
     };
+    if (layerVisible(MapLayer::kHGrid)) {
+      constexpr double kInset = 0.05;  // neighbouring cells' outlines stay apart
+      for (const auto& c : s.hgrid_cells) {
+        const QVector3D colour = c.drone >= 0 ? droneColour(c.drone) : QVector3D(0.35f, 0.35f, 0.4f);
+        rectangle(c.min.head<2>().array() + kInset, c.max.head<2>().array() - kInset, colour);
+      }
+    }
     for (const auto& d : s.drones) {
       if (d.has_region) rectangle(d.region_min, d.region_max, droneColour(d.id));
     }

@@ -3,8 +3,10 @@
 // frontier cells as points coloured per cluster, each frontier's best viewpoint pair as two
 // small camera frusta joined by a segment coloured by its score (red 0 -> green >= 0.5),
 // each drone with its field-of-view frustum, its planned trajectory (cyan) and flown track
-// (orange). Orbit with the left button, pan with the right, zoom with the wheel; T gives the
-// top view, F follows the first drone. Buffers are rebuilt only when a new snapshot arrives,
+// (orange), the hgrid cells that still need exploring as ground outlines in the colour of
+// their drone (grey: unassigned). Orbit with the left button, pan with the right, zoom with
+// the wheel; T gives the top view, F follows the first drone; a click picks a pair, Shift +
+// drag draws a region on the ground. Buffers are rebuilt only when a new snapshot arrives,
 // and the widget repaints at most 30 times a second.
 
 #include <QElapsedTimer>
@@ -23,7 +25,7 @@
 
 namespace parallax::widgets {
 
-enum class MapLayer { kVoxels, kFrontiers, kPairs, kTrajectories, kBox };
+enum class MapLayer { kVoxels, kFrontiers, kPairs, kTrajectories, kBox, kHGrid };
 
 class MapView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   Q_OBJECT
@@ -74,7 +76,7 @@ class MapView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   void addFrustum(std::vector<Vertex>& out, const Vec3& p, double yaw, double size, const QVector3D& c) const;
 
   std::shared_ptr<const mission::MissionSnapshot> snapshot_;
-  bool layers_[5] = {true, true, true, true, true};
+  bool layers_[6] = {true, true, true, true, true, true};
   // Camera: orbit about `target_`.
   QVector3D target_{7.5f, 7.5f, 0.0f};
   float yaw_deg_ = -60.0f, pitch_deg_ = 50.0f, distance_ = 22.0f;

@@ -94,7 +94,8 @@ MainWindow::MainWindow(GuiOptions options, QWidget* parent) : QMainWindow(parent
                                                               {"Frontiers", widgets::MapLayer::kFrontiers},
                                                               {"Viewpoint pairs", widgets::MapLayer::kPairs},
                                                               {"Trajectories", widgets::MapLayer::kTrajectories},
-                                                              {"Exploration box", widgets::MapLayer::kBox}};
+                                                              {"Exploration box", widgets::MapLayer::kBox},
+                                                              {"HGrid cells", widgets::MapLayer::kHGrid}};
   for (const auto& [name, layer] : layers) {
     QAction* a = view->addAction(tr(name));
     a->setCheckable(true);
@@ -125,6 +126,10 @@ MainWindow::MainWindow(GuiOptions options, QWidget* parent) : QMainWindow(parent
     const planning::GroundRegion region{Eigen::Vector2d(x0, y0), Eigen::Vector2d(x1, y1)};
     toWorker([drone, region](MissionWorker& w) { w.setRegion(drone, region); });
   });
+  connect(fleet_, &widgets::FleetPanel::returnHomeRequested, this,
+          [this](int drone) { toWorker([drone](MissionWorker& w) { w.returnHome(drone); }); });
+  connect(fleet_, &widgets::FleetPanel::landRequested, this,
+          [this](int drone) { toWorker([drone](MissionWorker& w) { w.landNow(drone); }); });
   connect(fleet_, &widgets::FleetPanel::clearRegionRequested, this,
           [this](int drone) { toWorker([drone](MissionWorker& w) { w.setRegion(drone, std::nullopt); }); });
 

@@ -46,10 +46,11 @@ void MissionWorker::setRunning(bool running) {
   }
 }
 
-void MissionWorker::setPaused(int drone, bool paused) {
+template <class F>
+void MissionWorker::command(F&& f) {
   if (!mission_) return;
   try {
-    mission_->setPaused(drone, paused);
+    f(*mission_);
   } catch (const InputError& e) {
     emit failed(QString::fromStdString(e.what()));
     return;
@@ -58,16 +59,20 @@ void MissionWorker::setPaused(int drone, bool paused) {
   publish();
 }
 
+void MissionWorker::setPaused(int drone, bool paused) {
+  command([drone, paused](SimMission& m) { m.setPaused(drone, paused); });
+}
+
 void MissionWorker::setRegion(int drone, std::optional<planning::GroundRegion> region) {
-  if (!mission_) return;
-  try {
-    mission_->setRegion(drone, region);
-  } catch (const InputError& e) {
-    emit failed(QString::fromStdString(e.what()));
-    return;
-  }
-  last_publish_ms_ = -1;
-  publish();
+  command([drone, region](SimMission& m) { m.setRegion(drone, region); });
+}
+
+void MissionWorker::returnHome(int drone) {
+  command([drone](SimMission& m) { m.returnHome(drone); });
+}
+
+void MissionWorker::landNow(int drone) {
+  command([drone](SimMission& m) { m.landNow(drone); });
 }
 
 void MissionWorker::stop() {

@@ -30,6 +30,8 @@ class MissionWorker : public QObject {
   void setRunning(bool running);
   void setPaused(int drone, bool paused);
   void setRegion(int drone, std::optional<parallax::planning::GroundRegion> region);
+  void returnHome(int drone);
+  void landNow(int drone);
   void stop();
   /// Runs `sim_seconds` now and publishes a snapshot (the timer's work; tests call it directly).
   void step(double sim_seconds);
@@ -41,6 +43,8 @@ class MissionWorker : public QObject {
 
  private:
   void publish();
+  template <class F>
+  void command(F&& f);
   AppConfig config_;
   MissionOptions options_;
   std::unique_ptr<SimMission> mission_;

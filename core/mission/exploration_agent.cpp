@@ -513,6 +513,25 @@ void ExplorationAgent::control(TimePoint now, const perception::OdometryEstimate
   record_.commanded.push_back({toSeconds(now), ref.position, jerk});
 }
 
+void ExplorationAgent::returnHome(TimePoint now) {
+  if (phase_ != AgentPhase::kExploring) return;
+  const auto est = odometry_.latest();
+  if (!est) return;
+  paused_ = false;
+  note(now, "operator: return home");
+  startReturn(now, *est);
+}
+
+void ExplorationAgent::landNow(TimePoint now) {
+  if (phase_ != AgentPhase::kExploring && phase_ != AgentPhase::kReturning) return;
+  // The operator takes responsibility for the ground below: no camera has checked it.
+  link_.send(VehicleAction::kLand);
+  following_ = false;
+  task_ = Task::kNone;
+  phase_ = AgentPhase::kLanding;
+  note(now, "operator: land here");
+}
+
 void ExplorationAgent::setRegion(TimePoint now, const std::optional<planning::GroundRegion>& region) {
   region_ = region;
   char text[160];

@@ -101,6 +101,10 @@ class ExplorationAgent final : public Component {
   void pause(TimePoint now);
   void resume(TimePoint now);
   bool paused() const { return paused_; }
+  /// Operator: stop exploring, fly back to the take-off point and land (as when exploration
+  /// ends), or land where the drone is. Ignored before take-off and after landing.
+  void returnHome(TimePoint now);
+  void landNow(TimePoint now);
   /// Operator: explore this ground region first (nullopt: automatic). Takes effect at the next plan.
   void setRegion(TimePoint now, const std::optional<planning::GroundRegion>& region);
   const std::optional<planning::GroundRegion>& region() const { return region_; }

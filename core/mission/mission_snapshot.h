@@ -43,6 +43,12 @@ struct PairSnapshot {
   exploration::ViewpointPair pair;
 };
 
+/// An hgrid work cell that still needs exploring, and the drone it is assigned to (-1: none).
+struct HGridCellSnapshot {
+  Vec3 min = Vec3::Zero(), max = Vec3::Zero();
+  int drone = -1;
+};
+
 struct MissionSnapshot {
   double sim_time_s = 0.0;
   double explored_fraction = 0.0;  // of the reachable free space (simulation only; < 0 unknown)
@@ -52,6 +58,7 @@ struct MissionSnapshot {
   double voxel_size_m = 0.1;
   std::vector<Vec3> occupied;      // occupied voxel centres
   std::vector<FrontierSnapshot> frontiers;
+  std::vector<HGridCellSnapshot> hgrid_cells;
   std::vector<PairSnapshot> pairs;  // the best pair of every active frontier
   std::vector<DroneSnapshot> drones;
   std::vector<std::string> log;    // the mission log so far

@@ -19,6 +19,7 @@ class GuiTest : public QObject {
   void pausingADroneFromTheFleetPanelMakesItHover();
   void clickingAPairShowsItsFactorsAndTheChartGrows();
   void aRegionDrawnOnTheMapReachesTheDroneUntilCleared();
+  void returnHomeAfterConfirmationLandsAtTheStart();
 };
 
 void GuiTest::fleetPanelShowsTheSnapshotAndRequestsPause() {
@@ -172,6 +173,34 @@ void GuiTest::aRegionDrawnOnTheMapReachesTheDroneUntilCleared() {
   QVERIFY2(logged, "the drone's log does not record the region");
   window.fleetPanel()->findChild<QPushButton*>("clear_region")->click();
   QVERIFY(!window.lastSnapshot()->drones[0].has_region);
+}
+
+void GuiTest::returnHomeAfterConfirmationLandsAtTheStart() {
+  GuiOptions options;
+  options.mission.scene = "industrial";
+  options.mission.max_sim_time_s = 300;
+  options.threaded = false;
+  MainWindow window(options);
+  window.show();
+  window.startMission();
+  for (int i = 0; i < 30; ++i) window.worker()->step(1.0);
+  QString asked;
+  window.fleetPanel()->confirm = [&](const QString& q) {
+    asked = q;
+    return false;  // the operator says no: nothing happens
+  };
+  window.fleetPanel()->findChild<QPushButton*>("return_home")->click();
+  QVERIFY(asked.contains("fly back"));
+  QCOMPARE(QString::fromStdString(window.lastSnapshot()->drones[0].phase), QString("exploring"));
+  window.fleetPanel()->confirm = [](const QString&) { return true; };
+  window.fleetPanel()->findChild<QPushButton*>("return_home")->click();
+  QCOMPARE(QString::fromStdString(window.lastSnapshot()->drones[0].phase), QString("returning"));
+  for (int i = 0; i < 120 && !window.lastSnapshot()->finished; ++i) window.worker()->step(1.0);
+  const mission::DroneSnapshot d = window.lastSnapshot()->drones[0];
+  QCOMPARE(QString::fromStdString(d.phase), QString("done"));
+  // Landed where it took off (the first point of its track).
+  QVERIFY(!d.track.empty());
+  QVERIFY2((d.T_W_B.translation() - d.track.front()).norm() < 0.3, "landed away from the start");
 }
 
 }  // namespace parallax::app
