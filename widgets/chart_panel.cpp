@@ -11,6 +11,7 @@ namespace parallax::widgets {
 
 namespace {
 constexpr double kSamplePeriodS = 1.0;
+constexpr int kMinimumHeightPx = 200;  // room for the axis labels
 }
 
 ChartPanel::ChartPanel(QWidget* parent) : QWidget(parent) {
@@ -30,6 +31,7 @@ ChartPanel::ChartPanel(QWidget* parent) : QWidget(parent) {
   explored_->attachAxis(fraction_axis_);
   chart->legend()->setVisible(false);
   auto* view = new QChartView(chart, this);
+  view->setMinimumHeight(kMinimumHeightPx);
   view->setRenderHint(QPainter::Antialiasing);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
