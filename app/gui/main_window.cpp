@@ -31,38 +31,29 @@ MainWindow::MainWindow(GuiOptions options, QWidget* parent) : QMainWindow(parent
   map_view_ = new widgets::MapView(this);
   setCentralWidget(map_view_);
 
+  // Every panel is a dock the operator can move, close and reopen from the View menu.
+  std::vector<QDockWidget*> docks;
+  auto dock = [&](const QString& title, const char* name, QWidget* content, Qt::DockWidgetArea area) {
+    auto* d = new QDockWidget(title, this);
+    d->setObjectName(name);  // the key of its saved place (QSettings)
+    d->setWidget(content);
+    addDockWidget(area, d);
+    docks.push_back(d);
+    return d;
+  };
   fleet_ = new widgets::FleetPanel(this);
-  auto* fleet_dock = new QDockWidget(tr("Fleet"), this);
-  fleet_dock->setObjectName("fleet_dock");
-  fleet_dock->setWidget(fleet_);
-  addDockWidget(Qt::RightDockWidgetArea, fleet_dock);
-
+  dock(tr("Fleet"), "fleet_dock", fleet_, Qt::RightDockWidgetArea);
   log_ = new QPlainTextEdit(this);
   log_->setReadOnly(true);
   log_->setMaximumBlockCount(5000);
-  auto* log_dock = new QDockWidget(tr("Mission log"), this);
-  log_dock->setObjectName("log_dock");
-  log_dock->setWidget(log_);
-  addDockWidget(Qt::BottomDockWidgetArea, log_dock);
-
+  QDockWidget* log_dock = dock(tr("Mission log"), "log_dock", log_, Qt::BottomDockWidgetArea);
   inspector_ = new widgets::PairInspector(this);
-  auto* inspector_dock = new QDockWidget(tr("Viewpoint pair"), this);
-  inspector_dock->setObjectName("pair_dock");
-  inspector_dock->setWidget(inspector_);
-  addDockWidget(Qt::RightDockWidgetArea, inspector_dock);
+  dock(tr("Viewpoint pair"), "pair_dock", inspector_, Qt::RightDockWidgetArea);
   connect(map_view_, &widgets::MapView::pairPicked, inspector_, &widgets::PairInspector::showPair);
-
   chart_ = new widgets::ChartPanel(this);
-  auto* chart_dock = new QDockWidget(tr("Explored"), this);
-  chart_dock->setObjectName("chart_dock");
-  chart_dock->setWidget(chart_);
-  addDockWidget(Qt::RightDockWidgetArea, chart_dock);
-
+  dock(tr("Explored"), "chart_dock", chart_, Qt::RightDockWidgetArea);
   alerts_ = new QListWidget(this);
-  auto* alert_dock = new QDockWidget(tr("Alerts"), this);
-  alert_dock->setObjectName("alert_dock");
-  alert_dock->setWidget(alerts_);
-  addDockWidget(Qt::BottomDockWidgetArea, alert_dock);
+  QDockWidget* alert_dock = dock(tr("Alerts"), "alert_dock", alerts_, Qt::BottomDockWidgetArea);
   tabifyDockWidget(log_dock, alert_dock);
   log_dock->raise();
 
@@ -104,11 +95,7 @@ MainWindow::MainWindow(GuiOptions options, QWidget* parent) : QMainWindow(parent
   }
   view->addSeparator();
   view->addAction(tr("Top view"), QKeySequence(Qt::Key_T), map_view_, &widgets::MapView::topView);
-  view->addAction(fleet_dock->toggleViewAction());
-  view->addAction(log_dock->toggleViewAction());
-  view->addAction(alert_dock->toggleViewAction());
-  view->addAction(inspector_dock->toggleViewAction());
-  view->addAction(chart_dock->toggleViewAction());
+  for (QDockWidget* d : docks) view->addAction(d->toggleViewAction());
 
   status_ = new QLabel(tr("No mission"), this);
   statusBar()->addWidget(status_, 1);

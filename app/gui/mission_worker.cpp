@@ -1,6 +1,7 @@
 #include "app/gui/mission_worker.h"
 
 #include <QDateTime>
+#include <algorithm>
 
 #include "core/common/errors.h"
 

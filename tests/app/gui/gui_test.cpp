@@ -2,6 +2,7 @@
 #include <QPushButton>
 #include <QSignalSpy>
 #include <QtTest>
+#include <memory>
 
 #include "app/gui/main_window.h"
 #include "widgets/chart_panel.h"
@@ -10,6 +11,19 @@
 #include "widgets/pair_inspector.h"
 
 namespace parallax::app {
+
+// A main window on the industrial scene with a started mission that the test steps itself.
+std::unique_ptr<MainWindow> startedWindow(double max_sim_time_s) {
+  GuiOptions options;
+  options.mission.scene = "industrial";
+  options.mission.max_sim_time_s = max_sim_time_s;
+  options.threaded = false;  // the test steps the simulated clock itself
+  auto window = std::make_unique<MainWindow>(options);
+  window->resize(1280, 800);
+  window->show();
+  window->startMission();
+  return window;
+}
 
 class GuiTest : public QObject {
   Q_OBJECT
@@ -85,13 +99,9 @@ void GuiTest::mapViewDrawsVoxelsInTheirHeightColour() {
 }
 
 void GuiTest::pausingADroneFromTheFleetPanelMakesItHover() {
-  GuiOptions options;
-  options.mission.scene = "industrial";
-  options.mission.max_sim_time_s = 120;
-  options.threaded = false;  // the test steps the simulated clock itself
-  MainWindow window(options);
-  window.show();
-  window.startMission();
+  const auto owned = startedWindow(120);
+  MainWindow& window = *owned;
+  QVERIFY(QTest::qWaitForWindowExposed(&window));
   MissionWorker* worker = window.worker();
   QVERIFY(worker);
   // Fly until the drone is under way.
@@ -118,15 +128,9 @@ void GuiTest::pausingADroneFromTheFleetPanelMakesItHover() {
 }
 
 void GuiTest::clickingAPairShowsItsFactorsAndTheChartGrows() {
-  GuiOptions options;
-  options.mission.scene = "industrial";
-  options.mission.max_sim_time_s = 60;
-  options.threaded = false;
-  MainWindow window(options);
-  window.resize(1280, 800);
-  window.show();
+  const auto owned = startedWindow(60);
+  MainWindow& window = *owned;
   QVERIFY(QTest::qWaitForWindowExposed(&window));
-  window.startMission();
   for (int i = 0; i < 30; ++i) window.worker()->step(1.0);
   const SnapshotPtr s = window.lastSnapshot();
   QVERIFY(s && !s->pairs.empty());
@@ -145,15 +149,9 @@ void GuiTest::clickingAPairShowsItsFactorsAndTheChartGrows() {
 }
 
 void GuiTest::aRegionDrawnOnTheMapReachesTheDroneUntilCleared() {
-  GuiOptions options;
-  options.mission.scene = "industrial";
-  options.mission.max_sim_time_s = 200;
-  options.threaded = false;
-  MainWindow window(options);
-  window.resize(1280, 800);
-  window.show();
+  const auto owned = startedWindow(200);
+  MainWindow& window = *owned;
   QVERIFY(QTest::qWaitForWindowExposed(&window));
-  window.startMission();
   for (int i = 0; i < 20; ++i) window.worker()->step(1.0);
   widgets::MapView* view = window.mapView();
   view->topView();
@@ -176,13 +174,9 @@ void GuiTest::aRegionDrawnOnTheMapReachesTheDroneUntilCleared() {
 }
 
 void GuiTest::returnHomeAfterConfirmationLandsAtTheStart() {
-  GuiOptions options;
-  options.mission.scene = "industrial";
-  options.mission.max_sim_time_s = 300;
-  options.threaded = false;
-  MainWindow window(options);
-  window.show();
-  window.startMission();
+  const auto owned = startedWindow(300);
+  MainWindow& window = *owned;
+  QVERIFY(QTest::qWaitForWindowExposed(&window));
   for (int i = 0; i < 30; ++i) window.worker()->step(1.0);
   QString asked;
   window.fleetPanel()->confirm = [&](const QString& q) {
