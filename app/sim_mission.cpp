@@ -105,28 +105,25 @@ void SimMission::run(const std::function<void(const MissionProgress&)>& progress
   }
 }
 
-void SimMission::setPaused(int uav, bool paused) {
+mission::ExplorationAgent& SimMission::agentFor(int uav) {
   if (uav != 0) throw InputError("no drone " + std::to_string(uav) + " in this mission");
+  return *agent_;
+}
+
+void SimMission::setPaused(int uav, bool paused) {
   if (paused) {
-    agent_->pause(clock_.now());
+    agentFor(uav).pause(clock_.now());
   } else {
-    agent_->resume(clock_.now());
+    agentFor(uav).resume(clock_.now());
   }
 }
 
-void SimMission::returnHome(int uav) {
-  if (uav != 0) throw InputError("no drone " + std::to_string(uav) + " in this mission");
-  agent_->returnHome(clock_.now());
-}
+void SimMission::returnHome(int uav) { agentFor(uav).returnHome(clock_.now()); }
 
-void SimMission::landNow(int uav) {
-  if (uav != 0) throw InputError("no drone " + std::to_string(uav) + " in this mission");
-  agent_->landNow(clock_.now());
-}
+void SimMission::landNow(int uav) { agentFor(uav).landNow(clock_.now()); }
 
 void SimMission::setRegion(int uav, const std::optional<planning::GroundRegion>& region) {
-  if (uav != 0) throw InputError("no drone " + std::to_string(uav) + " in this mission");
-  agent_->setRegion(clock_.now(), region);
+  agentFor(uav).setRegion(clock_.now(), region);
 }
 
 std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {

@@ -76,6 +76,8 @@ class SimMission {
 
  private:
   double exploredFraction() const;
+  /// The agent flying drone `uav` (operator commands); InputError for an unknown drone.
+  mission::ExplorationAgent& agentFor(int uav);
   void recordCurve(double t);
   void finish();
   AppConfig config_;

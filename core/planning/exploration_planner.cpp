@@ -120,6 +120,14 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
   for (const auto* f : ordered) out.tour.push_back(f->id);
   out.timing.tour_ms = msSince(t_tour);
 
+  // A checked trajectory to the current target ends the step.
+  auto accept = [&](const CheckedTrajectory& t) {
+    out.status = ExplorationPlan::Status::kOk;
+    out.trajectory = t.plan.trajectory;
+    out.used_unoptimised = t.used_unoptimised;
+    out.timing.total_ms = msSince(t_total);
+    return out;
+  };
   // 2-3. Refine the window at the head of the tour, plan to the entry; on failure move on.
   const int attempts = std::min<int>(params_.max_targets_tried, static_cast<int>(ordered.size()));
   for (int a = 0; a < attempts; ++a) {
@@ -146,13 +154,7 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
       return out;
     }
     const CheckedTrajectory t = planTo(now, start, {out.entry().position, out.entry().yaw_rad}, {}, &out.timing);
-    if (t.ok) {
-      out.status = ExplorationPlan::Status::kOk;
-      out.trajectory = t.plan.trajectory;
-      out.used_unoptimised = t.used_unoptimised;
-      out.timing.total_ms = msSince(t_total);
-      return out;
-    }
+    if (t.ok) return accept(t);
     out.failed_frontiers.push_back(target->id);
     out.detail = "frontier " + std::to_string(target->id) + ": " + t.detail;
   }
@@ -167,13 +169,9 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
     const CheckedTrajectory t = planTo(now, start, {out.entry().position, out.entry().yaw_rad},
                                        trajectory::PlanOptions{.relax_heading = true}, &out.timing);
     if (t.ok) {
-      out.status = ExplorationPlan::Status::kOk;
       out.relaxed = true;
-      out.trajectory = t.plan.trajectory;
-      out.used_unoptimised = t.used_unoptimised;
       std::erase(out.failed_frontiers, target->id);
-      out.timing.total_ms = msSince(t_total);
-      return out;
+      return accept(t);
     }
   }
   out.status = ExplorationPlan::Status::kNoReachableTarget;
