@@ -154,7 +154,7 @@ void MainWindow::startMission() {
   log_lines_ = 0;
   alerts_->clear();
   chart_->clear();
-  low_battery_alerted_ = false;
+  drone_alerts_.clear();
   hold_->setChecked(false);
   if (options_.threaded) {
     worker_->moveToThread(&thread_);
@@ -224,11 +224,15 @@ void MainWindow::raiseAlerts(const mission::MissionSnapshot& s, std::size_t firs
   }
   constexpr double kLowBatteryPercent = 20.0;
   for (const auto& d : s.drones) {
-    if (!low_battery_alerted_ && d.battery_percent > 0.0 && d.battery_percent < kLowBatteryPercent) {
+    DroneAlerts& alerted = drone_alerts_[d.id];
+    if (!alerted.low_battery && d.battery_percent > 0.0 && d.battery_percent < kLowBatteryPercent) {
       alerts_->insertItem(0, tr("[%1 s] drone %2: battery low (%3 %)").arg(s.sim_time_s, 0, 'f', 1).arg(d.id).arg(d.battery_percent, 0, 'f', 0));
-      low_battery_alerted_ = true;
+      alerted.low_battery = true;
     }
-    if (d.link != "connected") alerts_->insertItem(0, tr("[%1 s] drone %2: link %3").arg(s.sim_time_s, 0, 'f', 1).arg(d.id).arg(QString::fromStdString(d.link)));
+    if (d.link != alerted.link) {  // on each change of the link state
+      alerts_->insertItem(0, tr("[%1 s] drone %2: link %3").arg(s.sim_time_s, 0, 'f', 1).arg(d.id).arg(QString::fromStdString(d.link)));
+      alerted.link = d.link;
+    }
   }
 }
 

@@ -6,7 +6,9 @@
 
 #include <QMainWindow>
 #include <QThread>
+#include <map>
 #include <memory>
+#include <string>
 
 #include "app/gui/mission_worker.h"
 
@@ -72,7 +74,12 @@ class MainWindow : public QMainWindow {
   widgets::ChartPanel* chart_ = nullptr;
   QListWidget* alerts_ = nullptr;
   void raiseAlerts(const mission::MissionSnapshot& s, std::size_t first_new_log_line);
-  bool low_battery_alerted_ = false;
+  // What has been alerted per drone, so that a state raises one alert, not one per snapshot.
+  struct DroneAlerts {
+    bool low_battery = false;
+    std::string link = "connected";
+  };
+  std::map<int, DroneAlerts> drone_alerts_;
   QPlainTextEdit* log_ = nullptr;
   QComboBox* scene_ = nullptr;
   QComboBox* speed_ = nullptr;
