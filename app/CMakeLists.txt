@@ -22,7 +22,7 @@ target_include_directories(parallax_app_commands SYSTEM PUBLIC ${OpenCV_INCLUDE_
 target_compile_definitions(parallax_app_commands PRIVATE
   PARALLAX_SOURCE_RESOURCE_DIR="${PARALLAX_SOURCE_RESOURCE_DIR}")
 target_link_libraries(parallax_app_commands
-  PUBLIC CLI11::CLI11 parallax::common parallax::mission parallax::sim parallax::exploration parallax::perception ${OpenCV_LIBS}
+  PUBLIC CLI11::CLI11 parallax::common parallax::mission parallax::fleet parallax::sim parallax::exploration parallax::perception ${OpenCV_LIBS}
          nlohmann_json::nlohmann_json
   PRIVATE parallax::warnings)
 

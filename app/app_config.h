@@ -4,6 +4,7 @@
 
 #include "core/common/params.h"
 #include "core/exploration/exploration_map.h"
+#include "core/fleet/base_node.h"
 #include "core/mission/exploration_agent.h"
 #include "core/perception/pair_depth_estimator.h"
 #include "drivers/sim/oracle_perception.h"
@@ -53,6 +54,7 @@ struct AppConfig {
   sim::SimParams sim;
   exploration::ExplorationMapParams exploration;
   mission::AgentParams agent;
+  fleet::BaseNodeParams fleet;
   OracleParams oracle;
   PerceptionParams perception;
   EvaluationParams evaluation;
@@ -61,6 +63,7 @@ struct AppConfig {
     visitGroup(v, "sim", sim);
     visitGroup(v, "exploration", exploration);
     visitGroup(v, "agent", agent);
+    visitGroup(v, "fleet", fleet);
     visitGroup(v, "oracle", oracle);
     visitGroup(v, "perception", perception);
     visitGroup(v, "evaluation", evaluation);
@@ -69,6 +72,7 @@ struct AppConfig {
     validateGroup("sim", sim);
     validateGroup("exploration", exploration);
     validateGroup("agent", agent);
+    validateGroup("fleet", fleet);
     validateGroup("oracle", oracle);
     validateGroup("perception", perception);
     validateGroup("evaluation", evaluation);

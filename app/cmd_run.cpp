@@ -22,6 +22,9 @@ void addRunCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("run", "Run an exploration mission in the simulator (headless, lockstep)");
   cmd->add_option("--scene", opts->mission.scene, "Built-in scene name or scene YAML")->capture_default_str();
   cmd->add_option("--uavs", opts->mission.uavs, "Number of drones")->capture_default_str()->check(CLI::Range(1, 16));
+  cmd->add_option("--fleet", opts->mission.fleet,
+                  "Fleet coordination with several drones: base (the paper's base node) or racer (distributed baseline)")
+      ->capture_default_str();
   cmd->add_option("--max-sim-time", opts->mission.max_sim_time_s, "Stop after this much simulated time (s)")
       ->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--sampling", opts->sampling, "Viewpoint-pair sampling: uniform, line, combined (exploration.pairs.mode)");

@@ -33,34 +33,50 @@ SimMission::SimMission(const AppConfig& config, const MissionOptions& options)
 SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionOptions& options)
     : config_(config), options_(options) {
   config_.validate();
-  if (options_.uavs != 1) {
-    throw InputError("--uavs " + std::to_string(options_.uavs) +
-                     ": this build explores with one drone; fleet exploration (core/fleet) is not built yet");
+  if (options_.fleet != "base") {
+    throw InputError("--fleet " + options_.fleet + ": expected 'base' (the distributed 'racer' baseline is not built yet)");
+  }
+  if (options_.depth != "oracle" && options_.depth != "pairs") {
+    throw InputError("--depth " + options_.depth + ": expected 'oracle' or 'pairs'");
   }
   if (!(options_.max_sim_time_s > 0.0)) throw InputError("--max-sim-time must be positive");
+  if (options_.uavs < 1 || options_.uavs > static_cast<int>(scene.starts.size())) {
+    throw InputError("--uavs " + std::to_string(options_.uavs) + ": scene '" + scene.name + "' has " +
+                     std::to_string(scene.starts.size()) + " start poses");
+  }
   config_.sim.sensors.stream_images = false;  // the oracle needs no pixels
   const Vec3 box_min = scene.box.min, box_max = scene.box.max;
   world_ = std::make_unique<sim::SimWorld>(std::move(scene), config_.sim, options_.uavs);
-  link_ = std::make_unique<sim::SimLink>(*world_, 0);
-  odometry_ = std::make_unique<sim::OracleOdometry>(*world_, 0, config_.oracle.odometry);
-  if (options_.depth == "oracle") {
-    depth_ = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
-  } else if (options_.depth == "pairs") {
-    estimator_ = std::make_unique<perception::PairDepthEstimator>(world_->cameraIntrinsics(), config_.perception.pair_depth);
-    depth_ = std::make_unique<sim::SimFrameImages>(*world_, *estimator_);
-  } else {
-    throw InputError("--depth " + options_.depth + ": expected 'oracle' or 'pairs'");
-  }
+  // One global map for the whole fleet: every drone's depth goes into it (the base node's map).
   map_ = std::make_unique<exploration::ExplorationMap>(box_min, box_max, world_->cameraIntrinsics(),
                                                        world_->gimbalPitchDownRad(), config_.exploration);
-  agent_ = std::make_unique<mission::ExplorationAgent>(*link_, *odometry_, *depth_, *map_, world_->cameraIntrinsics(),
-                                                       config_.agent);
+  for (int k = 0; k < options_.uavs; ++k) {
+    Drone d;
+    d.link = std::make_unique<sim::SimLink>(*world_, k);
+    d.odometry = std::make_unique<sim::OracleOdometry>(*world_, k, config_.oracle.odometry);
+    if (options_.depth == "oracle") {
+      d.depth = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
+    } else {
+      d.estimator = std::make_unique<perception::PairDepthEstimator>(world_->cameraIntrinsics(), config_.perception.pair_depth);
+      d.depth = std::make_unique<sim::SimFrameImages>(*world_, *d.estimator);
+    }
+    d.agent = std::make_unique<mission::ExplorationAgent>(*d.link, *d.odometry, *d.depth, *map_, world_->cameraIntrinsics(),
+                                                          config_.agent);
+    drones_.push_back(std::move(d));
+  }
   const auto& start = world_->scene().starts.front();
   reference_free_ = sim::reachableFreeVoxels(world_->renderer(), map_->map().grid(), start.position);
   const Duration step = fromSeconds(1.0 / config_.sim.physics_rate_hz);
+  const Duration agent_period = fromSeconds(0.05);
   executor_ = std::make_unique<mission::LockstepExecutor>(clock_, step);
   executor_->add(*world_, step);
-  executor_->add(*agent_, fromSeconds(0.05));
+  if (options_.uavs > 1) {
+    std::vector<fleet::BaseNode::AgentRef> agents;
+    for (auto& d : drones_) agents.emplace_back(*d.agent);
+    base_ = std::make_unique<fleet::BaseNode>(*map_, std::move(agents), config_.fleet);
+    executor_->add(*base_, agent_period);
+  }
+  for (auto& d : drones_) executor_->add(*d.agent, agent_period);
 }
 
 SimMission::~SimMission() = default;
@@ -73,7 +89,24 @@ void SimMission::recordCurve(double t) {
   next_curve_s_ += config_.evaluation.explored_curve_period_s;
 }
 
-bool SimMission::over() const { return agent_->done() || clock_.now() >= timeFromSeconds(options_.max_sim_time_s); }
+bool SimMission::allDone() const {
+  return std::all_of(drones_.begin(), drones_.end(), [](const Drone& d) { return d.agent->done(); });
+}
+
+bool SimMission::over() const { return allDone() || clock_.now() >= timeFromSeconds(options_.max_sim_time_s); }
+
+double SimMission::minSeparation() const {
+  double best = std::numeric_limits<double>::infinity();
+  for (int a = 0; a < uavs(); ++a) {
+    for (int b = a + 1; b < uavs(); ++b) {
+      const auto& ta = world_->groundTruth(a);
+      const auto& tb = world_->groundTruth(b);
+      for (std::size_t i = 0; i < std::min(ta.size(), tb.size()); ++i)  // sampled together
+        best = std::min(best, (ta[i].T_W_B.translation() - tb[i].T_W_B.translation()).norm());
+    }
+  }
+  return best;
+}
 
 bool SimMission::advance(double sim_seconds) {
   if (ran_) return false;
@@ -81,7 +114,7 @@ bool SimMission::advance(double sim_seconds) {
   const TimePoint limit = std::min(clock_.now() + fromSeconds(sim_seconds), timeFromSeconds(options_.max_sim_time_s));
   executor_->runUntil([&] {
     recordCurve(toSeconds(clock_.now()));
-    return agent_->done();
+    return allDone();
   }, limit);
   stepped_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (over()) finish();
@@ -98,16 +131,18 @@ void SimMission::finish() {
 void SimMission::run(const std::function<void(const MissionProgress&)>& progress) {
   while (!ran_) {
     if (progress) {
-      progress({simTime(), mission::phaseName(agent_->phase()), map_->map().knownVolume(), exploredFraction(),
-                map_->frontiers().active().size(), agent_->record().pairs_completed});
+      int pairs = 0;
+      for (const auto& d : drones_) pairs += d.agent->record().pairs_completed;
+      progress({simTime(), mission::phaseName(drones_.front().agent->phase()), map_->map().knownVolume(), exploredFraction(),
+                map_->frontiers().active().size(), pairs});
     }
     advance(options_.progress_period_s);
   }
 }
 
 mission::ExplorationAgent& SimMission::agentFor(int uav) {
-  if (uav != 0) throw InputError("no drone " + std::to_string(uav) + " in this mission");
-  return *agent_;
+  if (uav < 0 || uav >= uavs()) throw InputError("no drone " + std::to_string(uav) + " in this mission");
+  return *drones_[static_cast<std::size_t>(uav)].agent;
 }
 
 void SimMission::setPaused(int uav, bool paused) {
@@ -138,7 +173,8 @@ std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {
   s->occupied = map_->map().occupiedCenters();
   for (const int id : map_->hgrid().relevantCells()) {
     const map::HGridCell& c = map_->hgrid().cell(id);
-    s->hgrid_cells.push_back({c.min_W, c.max_W, -1});  // -1: no drone assigned (one drone: automatic)
+    const int owner = base_ && id < static_cast<int>(base_->cellOwner().size()) ? base_->cellOwner()[id] : -1;
+    s->hgrid_cells.push_back({c.min_W, c.max_W, owner});  // -1: no drone assigned (one drone: automatic)
   }
   for (const exploration::Frontier* f : map_->frontiers().active()) {
     mission::FrontierSnapshot fs{f->id, f->dormant, {}};
@@ -146,55 +182,105 @@ std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {
     s->frontiers.push_back(std::move(fs));
     if (!f->pairs.empty()) s->pairs.push_back({f->id, f->pairs.front()});
   }
-  mission::DroneSnapshot d;
-  d.id = 0;
-  d.phase = std::string(mission::phaseName(agent_->phase()));
-  d.task = std::string(agent_->taskName());
-  d.link = link_->linkState().status == LinkStatus::kConnected ? "connected" : "not connected";
-  d.paused = agent_->paused();
-  const auto& truth = world_->groundTruth(0);
-  if (!truth.empty()) {
-    d.T_W_B = truth.back().T_W_B;
-    d.velocity_W = truth.back().velocity_W;
-    const std::size_t stride = std::max<std::size_t>(1, truth.size() / 2000);
-    for (std::size_t i = 0; i < truth.size(); i += stride) d.track.push_back(truth[i].T_W_B.translation());
-    d.track.push_back(truth.back().T_W_B.translation());
+  for (int k = 0; k < uavs(); ++k) {
+    const Drone& drone = drones_[static_cast<std::size_t>(k)];
+    const mission::ExplorationAgent& agent = *drone.agent;
+    mission::DroneSnapshot d;
+    d.id = k;
+    d.phase = std::string(mission::phaseName(agent.phase()));
+    d.task = std::string(agent.taskName());
+    d.link = drone.link->linkState().status == LinkStatus::kConnected ? "connected" : "not connected";
+    d.paused = agent.paused();
+    const auto& truth = world_->groundTruth(k);
+    if (!truth.empty()) {
+      d.T_W_B = truth.back().T_W_B;
+      d.velocity_W = truth.back().velocity_W;
+      const std::size_t stride = std::max<std::size_t>(1, truth.size() / 2000);
+      for (std::size_t i = 0; i < truth.size(); i += stride) d.track.push_back(truth[i].T_W_B.translation());
+      d.track.push_back(truth.back().T_W_B.translation());
+    }
+    if (const auto& t = agent.telemetry()) {
+      d.height_m = t->height_m;
+      d.battery_percent = t->battery_percent;
+    }
+    d.target_frontier = agent.targetFrontier();
+    if (d.target_frontier >= 0) d.target_position = agent.currentPlan().entry().position;
+    if (const auto& r = agent.region()) {
+      d.has_region = true;
+      d.region_min = r->min;
+      d.region_max = r->max;
+    }
+    d.pairs_completed = agent.record().pairs_completed;
+    const trajectory::Trajectory& traj = agent.trajectory();
+    if (!traj.empty() && clock_.now() < traj.end()) {
+      const int n = std::max(2, static_cast<int>(traj.duration() / 0.1));
+      for (int i = 0; i <= n; ++i) d.planned.push_back(traj.at(traj.duration() * i / n).position);
+    }
+    s->drones.push_back(std::move(d));
   }
-  if (const auto& t = agent_->telemetry()) {
-    d.height_m = t->height_m;
-    d.battery_percent = t->battery_percent;
-  }
-  d.target_frontier = agent_->targetFrontier();
-  if (d.target_frontier >= 0) d.target_position = agent_->currentPlan().entry().position;
-  if (const auto& r = agent_->region()) {
-    d.has_region = true;
-    d.region_min = r->min;
-    d.region_max = r->max;
-  }
-  d.pairs_completed = agent_->record().pairs_completed;
-  const trajectory::Trajectory& traj = agent_->trajectory();
-  if (!traj.empty() && clock_.now() < traj.end()) {
-    const int n = std::max(2, static_cast<int>(traj.duration() / 0.1));
-    for (int k = 0; k <= n; ++k) d.planned.push_back(traj.at(traj.duration() * k / n).position);
-  }
-  s->drones.push_back(std::move(d));
-  s->log = agent_->record().log;
+  s->log = mergedLog();
   return s;
+}
+
+std::vector<std::string> SimMission::mergedLog() const {
+  if (uavs() == 1) return drones_.front().agent->record().log;
+  // Lines start with a fixed-width "[    t.tt s] " stamp: a stable sort on it keeps each
+  // source's order within one time.
+  constexpr std::size_t kStamp = 13;
+  std::vector<std::string> lines;
+  for (int k = 0; k < uavs(); ++k) {
+    for (const std::string& line : drones_[static_cast<std::size_t>(k)].agent->record().log)
+      lines.push_back(line.substr(0, kStamp) + "uav " + std::to_string(k) + ": " + line.substr(std::min(kStamp, line.size())));
+  }
+  if (base_) {
+    for (const std::string& line : base_->log())
+      lines.push_back(line.substr(0, kStamp) + "base node: " + line.substr(std::min(kStamp, line.size())));
+  }
+  std::stable_sort(lines.begin(), lines.end(),
+                   [](const std::string& x, const std::string& y) { return x.compare(0, kStamp, y, 0, kStamp) < 0; });
+  return lines;
+}
+
+nlohmann::json SimMission::droneSummary(int k, double half_fov) {
+  const Drone& drone = drones_[static_cast<std::size_t>(k)];
+  const mission::AgentRecord& r = drone.agent->record();
+  const eval::Efficiency eff = eval::efficiency(r.commanded);
+  std::vector<eval::MotionSample> motion;
+  std::vector<eval::StampedPose> truth;
+  for (const auto& g : world_->groundTruth(k)) {
+    motion.push_back({toSeconds(g.stamp), g.velocity_W, yawOf(g.T_W_B.linear())});
+    truth.push_back({toSeconds(g.stamp), g.T_W_B});
+  }
+  const double fov_violation = eval::fovViolationSeconds(motion, half_fov, config_.evaluation.fov_min_speed_mps);
+  const eval::TrajectoryError odo = eval::trajectoryError(r.estimated, truth);
+  const bool completed = r.exploration_finished && r.landed && !r.crashed && drone.agent->done();
+  return {
+      {"id", k},
+      {"completed", completed},
+      {"exploration_time_s", r.exploration_time_s},
+      {"flight_time_s", eff.flight_time_s},
+      {"path_length_m", eff.path_length_m},
+      {"avg_velocity_mps", eff.avg_velocity_mps},
+      {"energy", eff.energy},
+      {"collisions", r.collisions},
+      {"fov_violation_s", fov_violation},
+      {"pairs", r.pairs_completed},
+      {"depth_images", r.depth_images},
+      {"plans", r.planning.size()},
+      {"plan_failures", r.plan_failures},
+      {"safety_stops", r.safety_stops},
+      {"relaxed_hops", r.relaxed_hops},
+      {"returned_home", r.returned_home},
+      {"odometry", {{"ate_m", odo.ate_rmse_m}, {"ate_unaligned_m", odo.ate_unaligned_rmse_m}, {"rpe_m", odo.rpe_rmse_m},
+                    {"rpe_deg", odo.rpe_rot_rmse_deg}}},
+  };
 }
 
 const nlohmann::json& SimMission::summary() {
   if (!summary_.is_null()) return summary_;
-  const mission::AgentRecord& r = agent_->record();
-  const eval::Efficiency eff = eval::efficiency(r.commanded);
-  std::vector<eval::MotionSample> motion;
-  std::vector<eval::StampedPose> truth;
-  for (const auto& g : world_->groundTruth(0)) {
-    motion.push_back({toSeconds(g.stamp), g.velocity_W, yawOf(g.T_W_B.linear())});
-    truth.push_back({toSeconds(g.stamp), g.T_W_B});
-  }
   const double half_fov = 0.5 * geometry::PinholeCamera(world_->cameraIntrinsics()).horizontalFov();
-  const double fov_violation = eval::fovViolationSeconds(motion, half_fov, config_.evaluation.fov_min_speed_mps);
-  const eval::TrajectoryError odo = eval::trajectoryError(r.estimated, truth);
+  nlohmann::json uavs_json = nlohmann::json::array();
+  for (int k = 0; k < uavs(); ++k) uavs_json.push_back(droneSummary(k, half_fov));
   // Map quality: occupied voxel centres against points on the scene's surfaces in the box.
   std::vector<eval::Triangle> triangles;
   for (const auto& mesh : world_->scene().meshes)
@@ -208,38 +294,31 @@ const nlohmann::json& SimMission::summary() {
   const eval::MapQuality mq = eval::mapQuality(reconstruction, reference, taus);
 
   std::vector<double> planning, tour, refine, search, optimise, check, frontier_update;
-  for (const auto& p : r.planning) {
-    planning.push_back(p.total_ms);
-    tour.push_back(p.tour_ms);
-    refine.push_back(p.refine_ms);
-    search.push_back(p.search_ms);
-    optimise.push_back(p.optimise_ms);
-    check.push_back(p.check_ms);
+  for (const Drone& d : drones_) {
+    for (const auto& p : d.agent->record().planning) {
+      planning.push_back(p.total_ms);
+      tour.push_back(p.tour_ms);
+      refine.push_back(p.refine_ms);
+      search.push_back(p.search_ms);
+      optimise.push_back(p.optimise_ms);
+      check.push_back(p.check_ms);
+    }
+    for (const auto& t : d.agent->record().integration) frontier_update.push_back(t.frontier_ms);
   }
-  for (const auto& t : r.integration) frontier_update.push_back(t.frontier_ms);
   auto stats = [](const std::vector<double>& v) { return nlohmann::json{{"median", percentile(v, 0.5)}, {"p95", percentile(v, 0.95)}}; };
-  const int collisions = r.collisions;
-  const bool completed = r.exploration_finished && r.landed && !r.crashed && agent_->done();
-  nlohmann::json uav = {
-      {"id", 0},
-      {"completed", completed},
-      {"exploration_time_s", r.exploration_time_s},
-      {"flight_time_s", eff.flight_time_s},
-      {"path_length_m", eff.path_length_m},
-      {"avg_velocity_mps", eff.avg_velocity_mps},
-      {"energy", eff.energy},
-      {"collisions", collisions},
-      {"fov_violation_s", fov_violation},
-      {"pairs", r.pairs_completed},
-      {"depth_images", r.depth_images},
-      {"plans", r.planning.size()},
-      {"plan_failures", r.plan_failures},
-      {"safety_stops", r.safety_stops},
-      {"relaxed_hops", r.relaxed_hops},
-      {"returned_home", r.returned_home},
-      {"odometry", {{"ate_m", odo.ate_rmse_m}, {"ate_unaligned_m", odo.ate_unaligned_rmse_m}, {"rpe_m", odo.rpe_rmse_m},
-                    {"rpe_deg", odo.rpe_rot_rmse_deg}}},
-  };
+  // Fleet totals: the mission ends with its last drone; distances and energy add up.
+  bool completed = true;
+  double exploration_time = 0.0, path_length = 0.0, energy = 0.0, fov_violation = 0.0, velocity = 0.0;
+  int collisions = 0;
+  for (const auto& u : uavs_json) {
+    completed = completed && u["completed"].get<bool>();
+    exploration_time = std::max(exploration_time, u["exploration_time_s"].get<double>());
+    path_length += u["path_length_m"].get<double>();
+    energy += u["energy"].get<double>();
+    fov_violation += u["fov_violation_s"].get<double>();
+    velocity += u["avg_velocity_mps"].get<double>() / double(uavs());
+    collisions += u["collisions"].get<int>();
+  }
   nlohmann::json map_json = {{"ahd_m", mq.ahd_m}, {"mean_map_to_mesh_m", mq.mean_r_to_g_m}, {"mean_mesh_to_map_m", mq.mean_g_to_r_m},
                              {"occupied_voxels", mq.reconstruction_points}, {"mesh_points", mq.reference_points}};
   for (const auto& at : mq.at) {
@@ -259,16 +338,17 @@ const nlohmann::json& SimMission::summary() {
                  {"pair_evaluation",
                   enumName<exploration::PairEvaluation>(config_.exploration.pairs.evaluation, exploration::kPairEvaluationNames)},
                  {"trajectory", enumName<trajectory::TrajectoryMode>(agent_params.planner.trajectory.mode, trajectory::kTrajectoryModeNames)},
-                 {"depth", depth_->name()},
-                 {"odometry", odometry_->name()}}},
+                 {"depth", drones_.front().depth->name()},
+                 {"odometry", drones_.front().odometry->name()},
+                 {"fleet", uavs() > 1 ? options_.fleet : "single"}}},
       {"completed", completed},
       {"sim_time_s", toSeconds(clock_.now())},
       {"wall_time_s", wall_time_s_},
       {"realtime_factor", wall_time_s_ > 0.0 ? toSeconds(clock_.now()) / wall_time_s_ : 0.0},
-      {"exploration_time_s", r.exploration_time_s},
-      {"path_length_m", eff.path_length_m},
-      {"avg_velocity_mps", eff.avg_velocity_mps},
-      {"energy", eff.energy},
+      {"exploration_time_s", exploration_time},
+      {"path_length_m", path_length},
+      {"avg_velocity_mps", velocity},
+      {"energy", energy},
       {"explored_fraction", exploredFraction()},
       {"known_volume_m3", map_->map().knownVolume()},
       {"collisions", collisions},
@@ -279,9 +359,16 @@ const nlohmann::json& SimMission::summary() {
                                    {"refinement", stats(refine)}, {"astar", stats(search)}, {"optimisation", stats(optimise)},
                                    {"check", stats(check)}}}}},
       {"map", map_json},
-      {"odometry", uav["odometry"]},
-      {"uavs", nlohmann::json::array({uav})},
+      {"odometry", uavs_json[0]["odometry"]},
+      {"uavs", uavs_json},
   };
+  if (uavs() > 1) {
+    const double sep = minSeparation();
+    summary_["min_separation_m"] = sep;
+    std::vector<double> solve_ms;
+    for (const auto& a : base_->assignments()) solve_ms.push_back(a.solve_ms);
+    summary_["base_node"] = {{"assignments", solve_ms.size()}, {"assignment_ms", stats(solve_ms)}};
+  }
   return summary_;
 }
 
@@ -293,15 +380,19 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
     if (!f) throw FileError((dir / "summary.json").string() + ": cannot write file");
     f << s.dump(2) << '\n';
   }
-  writeGroundTruthTum(world_->groundTruth(0), dir / "groundtruth.tum");
-  writeEstimateTum(agent_->record().estimated, dir / "estimate.tum");
+  // Drone 0 keeps the single-drone names; the others get their index.
+  for (int k = 0; k < uavs(); ++k) {
+    const std::string suffix = k == 0 ? "" : "_uav" + std::to_string(k);
+    writeGroundTruthTum(world_->groundTruth(k), dir / ("groundtruth" + suffix + ".tum"));
+    writeEstimateTum(drones_[static_cast<std::size_t>(k)].agent->record().estimated, dir / ("estimate" + suffix + ".tum"));
+  }
   map_->map().saveBinary(dir / "map.bt");
   map_->map().saveOccupiedPly(dir / "map.ply");
   std::ofstream curve(dir / "explored.csv");
   curve << "sim_time_s,known_volume_m3,explored_fraction\n";
   for (const auto& c : explored_curve_) curve << c[0] << ',' << c[1] << ',' << c[2] << '\n';
   std::ofstream log(dir / "log.txt");
-  for (const auto& line : agent_->record().log) log << line << '\n';
+  for (const auto& line : mergedLog()) log << line << '\n';
 }
 
 }  // namespace parallax::app

@@ -1,7 +1,8 @@
 #pragma once
-// A whole exploration mission in the built-in simulator, in lockstep: the scene, the drone,
-// the oracle estimators, the exploration map and the agent; then the metrics against the
-// scene's ground truth. `parallax run` is a thin CLI over this, the tests call it directly,
+// A whole exploration mission in the built-in simulator, in lockstep: the scene, the drones,
+// their estimators (oracles or the pair estimator), the exploration map, one agent per drone
+// and, with several drones, the base node that assigns their work; then the metrics against
+// the scene's ground truth. `parallax run` is a thin CLI over this, the tests call it directly,
 // and the GUI will drive the same pieces on worker threads.
 
 #include <nlohmann/json.hpp>
@@ -16,6 +17,7 @@
 #include "app/app_config.h"
 #include "core/common/clock.h"
 #include "core/exploration/exploration_map.h"
+#include "core/fleet/base_node.h"
 #include "core/mission/exploration_agent.h"
 #include "core/mission/lockstep_executor.h"
 #include "core/mission/mission_snapshot.h"
@@ -28,6 +30,7 @@ struct MissionOptions {
   std::string scene = "industrial";  // built-in name or path to a scene YAML
   std::string depth = "oracle";      // oracle | pairs
   int uavs = 1;
+  std::string fleet = "base";        // base (the paper's base node) | racer (distributed baseline)
   double max_sim_time_s = 3600.0;   // an hour: the built-in scenes take 35-50 simulated minutes
   double progress_period_s = 10.0;   // simulated seconds between progress callbacks
 };
@@ -70,25 +73,39 @@ class SimMission {
   /// summary.json, estimate.tum, groundtruth.tum, map.bt, map.ply, explored.csv, log.txt.
   void writeOutputs(const std::filesystem::path& dir);
 
-  const mission::ExplorationAgent& agent() const { return *agent_; }
+  const mission::ExplorationAgent& agent(int uav = 0) const { return *drones_.at(static_cast<std::size_t>(uav)).agent; }
+  int uavs() const { return static_cast<int>(drones_.size()); }
+  /// The base node (nullptr with one drone).
+  const fleet::BaseNode* baseNode() const { return base_.get(); }
+  /// Closest approach of two drones' bodies so far (ground truth; +inf with one drone).
+  double minSeparation() const;
   const exploration::ExplorationMap& map() const { return *map_; }
   const sim::SimWorld& world() const { return *world_; }
 
  private:
   double exploredFraction() const;
+  /// Everything that flies one drone.
+  struct Drone {
+    std::unique_ptr<sim::SimLink> link;
+    std::unique_ptr<sim::OracleOdometry> odometry;
+    std::unique_ptr<perception::DepthEstimator> estimator;  // the pair estimator (depth = pairs)
+    std::unique_ptr<perception::DepthEstimator> depth;      // what the agent talks to
+    std::unique_ptr<mission::ExplorationAgent> agent;
+  };
   /// The agent flying drone `uav` (operator commands); InputError for an unknown drone.
   mission::ExplorationAgent& agentFor(int uav);
+  bool allDone() const;
+  nlohmann::json droneSummary(int uav, double half_fov);
+  /// Every agent's log and the base node's, in time order (one drone: its log unchanged).
+  std::vector<std::string> mergedLog() const;
   void recordCurve(double t);
   void finish();
   AppConfig config_;
   MissionOptions options_;
   std::unique_ptr<sim::SimWorld> world_;
-  std::unique_ptr<sim::SimLink> link_;
-  std::unique_ptr<sim::OracleOdometry> odometry_;
-  std::unique_ptr<perception::DepthEstimator> estimator_;  // the pair estimator (depth = pairs)
-  std::unique_ptr<perception::DepthEstimator> depth_;      // what the agent talks to
   std::unique_ptr<exploration::ExplorationMap> map_;
-  std::unique_ptr<mission::ExplorationAgent> agent_;
+  std::vector<Drone> drones_;
+  std::unique_ptr<fleet::BaseNode> base_;
   std::vector<std::uint8_t> reference_free_;
   std::vector<std::array<double, 3>> explored_curve_;  // t, known m^3, explored fraction
   SimClock clock_;

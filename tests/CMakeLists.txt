@@ -75,3 +75,6 @@ if(PARALLAX_BUILD_GUI)
   set_tests_properties(gui.main_window PROPERTIES LABELS integration TIMEOUT 180
                        ENVIRONMENT "QT_QPA_PLATFORM=xcb;LIBGL_ALWAYS_SOFTWARE=1;XDG_RUNTIME_DIR=${CMAKE_CURRENT_BINARY_DIR}")
 endif()
+parallax_add_tests(parallax_fleet_tests
+  SOURCES core/fleet/cell_assignment_test.cpp
+  LIBS parallax::fleet)

@@ -21,6 +21,8 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("max_failures_per_frontier", max_failures_per_frontier);
   v.value("retry_delay_s", retry_delay_s);
   v.value("max_return_attempts", max_return_attempts);
+  v.value("max_return_waits", max_return_waits);
+  v.value("wait_for_work_s", wait_for_work_s);
   v.value("periodic_pair_spacing_m", periodic_pair_spacing_m);
   v.value("depth_for_both_views", depth_for_both_views);
   visitGroup(v, "controller", controller);
@@ -41,6 +43,8 @@ void AgentParams::validate() const {
   checkRange("max_failures_per_frontier", max_failures_per_frontier, 1, 100);
   checkPositive("retry_delay_s", retry_delay_s);
   checkRange("max_return_attempts", max_return_attempts, 1, 100);
+  checkRange("max_return_waits", max_return_waits, 0, 100000);
+  checkPositive("wait_for_work_s", wait_for_work_s);
   checkNonNegative("periodic_pair_spacing_m", periodic_pair_spacing_m);
   validateGroup("controller", controller);
   validateGroup("planner", planner);
@@ -186,12 +190,29 @@ void ExplorationAgent::follow(const trajectory::Trajectory& t) {
   trajectory_ = t;
   following_ = true;
   hold_.reset();
+  if (path_listener_) path_listener_(predictedPath());
+}
+
+void ExplorationAgent::updateNeighbour(const trajectory::PredictedPath& path) {
+  for (trajectory::PredictedPath& p : neighbours_) {
+    if (p.uav == path.uav) {
+      p = path;
+      return;
+    }
+  }
+  neighbours_.push_back(path);
+}
+
+trajectory::PlanOptions ExplorationAgent::options(trajectory::PlanOptions base) const {
+  base.neighbours = &neighbours_;
+  return base;
 }
 
 void ExplorationAgent::hover(const perception::OdometryEstimate& est) {
   hold_ = Hold{est.position_W, est.yaw_rad};
   following_ = false;
   controller_.reset();
+  if (path_listener_) path_listener_(predictedPath());
 }
 
 bool ExplorationAgent::arrived(TimePoint now, const perception::OdometryEstimate& est) const {
@@ -224,6 +245,7 @@ void ExplorationAgent::tick(TimePoint now) {
     case AgentPhase::kTakingOff: takeOff(now, *est); break;
     case AgentPhase::kExploring: explore(now, *est); break;
     case AgentPhase::kReturning:
+      if (return_retry_ && now >= *return_retry_) startReturn(now, *est);
       if (following_ && arrived(now, *est)) {
         link_.send(VehicleAction::kLand);
         following_ = false;
@@ -352,13 +374,13 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
 
 planning::CheckedTrajectory ExplorationAgent::planHop(TimePoint now, const perception::OdometryEstimate& est) {
   const trajectory::PoseWaypoint exit{current_.exit().position, current_.exit().yaw_rad};
-  planning::CheckedTrajectory t = planner_.planTo(now, startState(now, est), exit);
+  planning::CheckedTrajectory t = planner_.planTo(now, startState(now, est), exit, options());
   if (t.ok) return t;
   // The hop between the two views of a uniform pair is sideways to both: in narrow known space
   // no in-view path may exist. The short hop through known free space is then planned without
   // the in-view rule in the search (the joint optimisation still pulls the yaw to the flight
   // direction); it is logged and counted, and the FoV metric shows its cost.
-  t = planner_.planTo(now, startState(now, est), exit, trajectory::PlanOptions{.relax_heading = true});
+  t = planner_.planTo(now, startState(now, est), exit, options({.relax_heading = true}));
   if (t.ok) {
     ++record_.relaxed_hops;
     note(now, "hop to the second viewpoint planned without the in-view rule");
@@ -382,12 +404,15 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
   }
   std::optional<trajectory::PoseWaypoint> flying_to;
   if (task_ == Task::kToFirst && following_ && !hold_) flying_to = trajectory::PoseWaypoint{current_.entry().position, current_.entry().yaw_rad};
-  const planning::ExplorationPlan plan = planner_.planNext(now, startState(now, est), excluded, flying_to, region_);
+  planning::TaskScope scope = scope_;
+  scope.neighbours = &neighbours_;
+  const planning::ExplorationPlan plan = planner_.planNext(now, startState(now, est), excluded, flying_to, scope);
   record_.planning.push_back(plan.timing);
   need_plan_ = false;
   target_changed_ = false;
   map_changed_ = false;
   plan_time_ = now;
+  if (plan.status != planning::ExplorationPlan::Status::kAllTaken) waiting_for_work_ = false;
   switch (plan.status) {
     case planning::ExplorationPlan::Status::kOk:
       if (plan.unchanged) break;  // depth arrives only at pairs: a periodic replan mostly confirms the target
@@ -414,6 +439,16 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
                                     : "no reachable frontier left (" + plan.detail + "): exploration finished");
       startReturn(now, est);
       break;
+    case planning::ExplorationPlan::Status::kAllTaken:
+      if (!waiting_for_work_) note(now, "waiting for work: " + plan.detail);
+      waiting_for_work_ = true;
+      if (!flying_to) {
+        hover(est);
+        task_ = Task::kNone;
+      }
+      need_plan_ = true;
+      next_plan_ = now + fromSeconds(params_.wait_for_work_s);
+      break;
     case planning::ExplorationPlan::Status::kNoReachableTarget:
       for (int id : plan.failed_frontiers) ++failures_[id];
       ++record_.plan_failures;
@@ -433,26 +468,33 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
 void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEstimate& est) {
   task_ = Task::kNone;
   current_ = planning::ExplorationPlan{};
+  phase_ = AgentPhase::kReturning;
+  return_retry_.reset();
   const Vec3 goal(home_.x(), home_.y(), flight_height_);
-  while (return_attempts_ < params_.max_return_attempts) {
-    ++return_attempts_;
-    planning::CheckedTrajectory t =
-        planner_.planTo(now, startState(now, est), {goal, home_yaw_}, trajectory::PlanOptions{.free_goal_yaw = true});
-    if (!t.ok) {
-      t = planner_.planTo(now, startState(now, est), {goal, home_yaw_},
-                          trajectory::PlanOptions{.free_goal_yaw = true, .relax_heading = true});
-      if (t.ok) ++record_.relaxed_hops;
-    }
-    if (t.ok) {
-      follow(t.plan.trajectory);
-      phase_ = AgentPhase::kReturning;
-      note(now, "returning to the start");
-      return;
-    }
-    note(now, "no way home (" + t.detail + ")");
+  planning::CheckedTrajectory t = planner_.planTo(now, startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true}));
+  if (!t.ok) {
+    t = planner_.planTo(now, startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true, .relax_heading = true}));
+    if (t.ok) ++record_.relaxed_hops;
+  }
+  if (t.ok) {
+    follow(t.plan.trajectory);
+    note(now, "returning to the start");
+    return;
+  }
+  hover(est);
+  // Another drone in the way moves on: wait for it rather than give up.
+  if (t.check.conflict_uav >= 0 && return_waits_ < params_.max_return_waits) {
+    if (return_waits_++ == 0) note(now, "the way home passes drone " + std::to_string(t.check.conflict_uav) + ": waiting");
+    return_retry_ = now + fromSeconds(params_.wait_for_work_s);
+    return;
+  }
+  ++return_attempts_;
+  note(now, "no way home (" + t.detail + ")");
+  if (return_attempts_ < params_.max_return_attempts) {
+    return_retry_ = now + fromSeconds(params_.retry_delay_s);
+    return;
   }
   // Landing blind where the drone is could put it on an obstacle: hover and hand over.
-  hover(est);
   phase_ = AgentPhase::kDone;
   note(now, "no way home: hovering; the operator must take over");
 }
@@ -477,6 +519,7 @@ void ExplorationAgent::safetyCheck(TimePoint now, const perception::OdometryEsti
   // samples would stop trajectories the pre-flight check accepted on the same map.
   scope.unknown_margin = false;
   scope.from_s = toSeconds(now - trajectory_.start());
+  scope.neighbours = &neighbours_;
   const trajectory::TrajectoryCheck c = trajectory::checkTrajectory(trajectory_, map_.map(), map_.esdf(),
                                                                     params_.planner.trajectory.limits,
                                                                     params_.planner.check, scope);
@@ -533,7 +576,7 @@ void ExplorationAgent::landNow(TimePoint now) {
 }
 
 void ExplorationAgent::setRegion(TimePoint now, const std::optional<planning::GroundRegion>& region) {
-  region_ = region;
+  scope_.region = region;
   char text[160];
   if (region) {
     std::snprintf(text, sizeof text, "operator: region x %.1f..%.1f, y %.1f..%.1f assigned", region->min.x(), region->max.x(),
@@ -543,6 +586,26 @@ void ExplorationAgent::setRegion(TimePoint now, const std::optional<planning::Gr
   }
   note(now, text);
   target_changed_ = true;  // replan towards the region now
+}
+
+void ExplorationAgent::setTaken(std::set<int> taken) {
+  scope_.taken = std::move(taken);
+  // Two drones chose the same frontier in one iteration: the one the base node favours keeps it.
+  if (task_ == Task::kToFirst && scope_.taken.contains(current_.frontier_id)) target_changed_ = true;
+}
+
+trajectory::PredictedPath ExplorationAgent::predictedPath() const {
+  trajectory::PredictedPath p;
+  p.uav = static_cast<int>(link_.uavId());
+  if (const auto est = odometry_.latest()) p.rest_position = est->position_W;
+  if (following_ && !hold_ && !paused_) p.trajectory = trajectory_;
+  return p;
+}
+
+std::optional<Vec3> ExplorationAgent::position() const {
+  const auto est = odometry_.latest();
+  if (!est) return std::nullopt;
+  return est->position_W;
 }
 
 void ExplorationAgent::pause(TimePoint now) {

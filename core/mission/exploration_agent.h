@@ -19,6 +19,7 @@
 //
 // Thread contract: thread-compatible; the mission thread owns it (and the map it writes).
 
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -51,7 +52,9 @@ struct AgentParams {
   double safety_check_rate_hz = 10.0;
   int max_failures_per_frontier = 3;
   double retry_delay_s = 0.5;
-  int max_return_attempts = 3;
+  int max_return_attempts = 3;            // retried retry_delay_s apart
+  int max_return_waits = 60;              // fleet: times the way home may wait for another drone (wait_for_work_s each)
+  double wait_for_work_s = 2.0;            // fleet: every frontier is another drone's target; ask again after this
   double periodic_pair_spacing_m = 0.0;    // > 0: consecutive frames this far apart also form pairs
   bool depth_for_both_views = false;       // a pair gives a depth image for each of its views
                                            // (as MASt3R's two pointmaps); false: the first only
@@ -107,7 +110,24 @@ class ExplorationAgent final : public Component {
   void landNow(TimePoint now);
   /// Operator: explore this ground region first (nullopt: automatic). Takes effect at the next plan.
   void setRegion(TimePoint now, const std::optional<planning::GroundRegion>& region);
-  const std::optional<planning::GroundRegion>& region() const { return region_; }
+  const std::optional<planning::GroundRegion>& region() const { return scope_.region; }
+  /// Fleet (base node): the frontiers of this drone's cells (nullopt: no assignment).
+  void setAssigned(std::optional<std::set<int>> assigned) { scope_.assigned = std::move(assigned); }
+  /// Fleet: the frontiers other drones are visiting. A target another drone took is given up.
+  void setTaken(std::set<int> taken);
+  /// Fleet: where the other drones will be; plans keep away from them and the safety monitor
+  /// stops the drone when its flight would come closer than the minimum separation.
+  void setNeighbours(trajectory::PredictedPaths neighbours) { neighbours_ = std::move(neighbours); }
+  /// Fleet: one neighbour's new path (replaces the entry of the same drone).
+  void updateNeighbour(const trajectory::PredictedPath& path);
+  /// Fleet: called whenever this drone starts a new trajectory or holds, so that a drone
+  /// planning later in the same tick already sees it (the base node relays it).
+  void setPathListener(std::function<void(const trajectory::PredictedPath&)> listener) { path_listener_ = std::move(listener); }
+  /// Where this drone will be, for the others: its trajectory while following one.
+  trajectory::PredictedPath predictedPath() const;
+  /// The latest odometry estimate of the body position (nullopt before the first).
+  std::optional<Vec3> position() const;
+  UavId uav() const { return link_.uavId(); }
   /// The frontier whose pair the drone is visiting (-1: none) and the step of that visit.
   int targetFrontier() const { return task_ == Task::kNone ? -1 : current_.frontier_id; }
   /// The pair being visited (meaningful when targetFrontier() >= 0).
@@ -135,6 +155,8 @@ class ExplorationAgent final : public Component {
   bool arrived(TimePoint now, const perception::OdometryEstimate& est) const;
   void hover(const perception::OdometryEstimate& est);
   void follow(const trajectory::Trajectory& t);
+  /// Plan options with the neighbours to keep away from.
+  trajectory::PlanOptions options(trajectory::PlanOptions base = {}) const;
   void submitPair(const perception::PairView& reference, const perception::PairView& other);
   planning::CheckedTrajectory planHop(TimePoint now, const perception::OdometryEstimate& est);
   void failFrontier(int id, TimePoint now, const std::string& why);
@@ -163,7 +185,10 @@ class ExplorationAgent final : public Component {
   bool following_ = false;
   std::optional<Hold> hold_;
   bool paused_ = false;
-  std::optional<planning::GroundRegion> region_;
+  planning::TaskScope scope_;           // operator region and base-node assignment
+  trajectory::PredictedPaths neighbours_;
+  std::function<void(const trajectory::PredictedPath&)> path_listener_;
+  bool waiting_for_work_ = false;
   TimePoint plan_time_{};
   TimePoint next_plan_{};
   TimePoint next_control_{};
@@ -173,6 +198,8 @@ class ExplorationAgent final : public Component {
   bool target_changed_ = false;
   bool map_changed_ = false;     // depth integrated since the last plan  // new depth touched the current target frontier
   int return_attempts_ = 0;
+  int return_waits_ = 0;
+  std::optional<TimePoint> return_retry_;
   std::optional<Vec3> last_body_mark_;
 
   planning::ExplorationPlan current_;

@@ -53,6 +53,7 @@ CheckedTrajectory ExplorationPlanner::planTo(TimePoint now, const trajectory::St
   // The baseline makes no field-of-view promise; checking it would reject FUEL's behaviour.
   scope.field_of_view = params_.trajectory.mode != trajectory::TrajectoryMode::kBaseline && !options.relax_heading;
   scope.heading_relaxed = options.relax_heading;
+  scope.neighbours = options.neighbours;
   out.check = trajectory::checkTrajectory(out.plan.trajectory, map_.map(), map_.esdf(), params_.trajectory.limits,
                                           params_.check, scope);
   // The optimiser knows obstacles, not unknown space: a smoothed corner may cut into it. The
@@ -75,29 +76,44 @@ CheckedTrajectory ExplorationPlanner::planTo(TimePoint now, const trajectory::St
 ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::StartState& start,
                                              const std::set<int>& excluded,
                                              const std::optional<trajectory::PoseWaypoint>& current_entry,
-                                             const std::optional<GroundRegion>& region) const {
+                                             const TaskScope& scope) const {
   const auto t_total = SteadyClock::now();
   ExplorationPlan out;
   std::vector<const exploration::Frontier*> candidates;
-  int unreachable = 0;
+  int unreachable = 0, taken = 0;
   for (const exploration::Frontier* f : map_.frontiers().active()) {
     if (f->pairs.empty()) continue;
     if (excluded.contains(f->id)) {
       ++unreachable;
+    } else if (scope.taken.contains(f->id)) {
+      ++taken;
     } else {
       candidates.push_back(f);
     }
   }
-  if (region) {
+  // Keeps the candidates `first` accepts when there are any (an explored region or cell set
+  // no longer binds); tells whether it did.
+  auto prefer = [&](auto&& first) {
     std::vector<const exploration::Frontier*> inside;
     for (const auto* f : candidates)
-      if (region->contains(f->pairs.front().midpoint())) inside.push_back(f);
-    out.in_region = !inside.empty();
-    if (!inside.empty()) candidates = std::move(inside);  // an explored region no longer binds
+      if (first(*f)) inside.push_back(f);
+    if (inside.empty()) return false;
+    candidates = std::move(inside);
+    return true;
+  };
+  if (scope.region) {
+    out.in_region = prefer([&](const exploration::Frontier& f) { return scope.region->contains(f.pairs.front().midpoint()); });
+  }
+  if (!out.in_region && scope.assigned) {
+    out.in_assignment = prefer([&](const exploration::Frontier& f) { return scope.assigned->contains(f.id); });
   }
   if (candidates.empty()) {
-    out.status = ExplorationPlan::Status::kNoFrontier;
-    if (unreachable > 0) out.detail = std::to_string(unreachable) + " frontiers left that no trajectory reaches";
+    out.status = taken > 0 ? ExplorationPlan::Status::kAllTaken : ExplorationPlan::Status::kNoFrontier;
+    if (taken > 0) {
+      out.detail = std::to_string(taken) + " frontiers left, all visited by other drones";
+    } else if (unreachable > 0) {
+      out.detail = std::to_string(unreachable) + " frontiers left that no trajectory reaches";
+    }
     out.timing.total_ms = msSince(t_total);
     return out;
   }
@@ -153,7 +169,8 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
       out.timing.total_ms = msSince(t_total);
       return out;
     }
-    const CheckedTrajectory t = planTo(now, start, {out.entry().position, out.entry().yaw_rad}, {}, &out.timing);
+    const CheckedTrajectory t = planTo(now, start, {out.entry().position, out.entry().yaw_rad},
+                                       trajectory::PlanOptions{.neighbours = scope.neighbours}, &out.timing);
     if (t.ok) return accept(t);
     out.failed_frontiers.push_back(target->id);
     out.detail = "frontier " + std::to_string(target->id) + ": " + t.detail;
@@ -167,7 +184,8 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
     out.pair = target->pairs.front();
     out.reversed = false;
     const CheckedTrajectory t = planTo(now, start, {out.entry().position, out.entry().yaw_rad},
-                                       trajectory::PlanOptions{.relax_heading = true}, &out.timing);
+                                       trajectory::PlanOptions{.relax_heading = true, .neighbours = scope.neighbours},
+                                       &out.timing);
     if (t.ok) {
       out.relaxed = true;
       std::erase(out.failed_frontiers, target->id);

@@ -49,6 +49,15 @@ struct GroundRegion {
   }
 };
 
+/// What a drone may work on; the default is everything. The operator's region and the base
+/// node's assignment say where to look first; they stop binding once nothing is left there.
+struct TaskScope {
+  std::optional<GroundRegion> region;      // operator: frontiers over this region first
+  std::optional<std::set<int>> assigned;   // base node: the frontiers of the drone's cells first
+  std::set<int> taken;                     // frontiers other drones are visiting: never
+  const trajectory::PredictedPaths* neighbours = nullptr;  // the other drones' paths: keep apart
+};
+
 struct PlanningTiming {
   double tour_ms = 0.0;
   double refine_ms = 0.0;
@@ -69,7 +78,8 @@ struct CheckedTrajectory {
 
 struct ExplorationPlan {
   // kNoFrontier: no active frontier with a pair outside `excluded` (detail counts the excluded).
-  enum class Status { kOk, kNoFrontier, kNoReachableTarget };
+  // kAllTaken: the frontiers left are all being visited by other drones (wait, do not go home).
+  enum class Status { kOk, kNoFrontier, kNoReachableTarget, kAllTaken };
   Status status = Status::kNoFrontier;
   int frontier_id = -1;
   exploration::ViewpointPair pair;  // copied: frontier ids and pairs change with the map
@@ -80,6 +90,7 @@ struct ExplorationPlan {
   bool relaxed = false;             // planned without the in-view rule (recovery)
   bool used_unoptimised = false;    // see CheckedTrajectory
   bool in_region = false;           // the target lies in the operator's region for this drone
+  bool in_assignment = false;       // the target lies in the drone's assigned cells
   bool unchanged = false;           // the same entry viewpoint as the current one: keep flying
   PlanningTiming timing;
   std::string detail;
@@ -96,7 +107,7 @@ class ExplorationPlanner {
   /// trajectory is planned and the plan is marked `unchanged`.
   ExplorationPlan planNext(TimePoint now, const trajectory::StartState& start, const std::set<int>& excluded,
                            const std::optional<trajectory::PoseWaypoint>& current_entry = std::nullopt,
-                           const std::optional<GroundRegion>& region = std::nullopt) const;
+                           const TaskScope& scope = {}) const;
   /// A checked trajectory to a pose (the second viewpoint of a pair, the way home).
   CheckedTrajectory planTo(TimePoint now, const trajectory::StartState& start, const trajectory::PoseWaypoint& goal,
                            const trajectory::PlanOptions& options = {}, PlanningTiming* timing = nullptr) const;

@@ -14,6 +14,7 @@ void TrajectoryCheckParams::visit(ParamVisitor& v) {
   v.value("limit_tolerance", limit_tolerance);
   v.value("fov_min_speed_mps", fov_min_speed_mps);
   v.value("half_fov_rad", half_fov_rad);
+  v.value("min_separation_m", min_separation_m);
 }
 
 void TrajectoryCheckParams::validate() const {
@@ -24,6 +25,7 @@ void TrajectoryCheckParams::validate() const {
   checkRange("limit_tolerance", limit_tolerance, 1.0, 2.0);
   checkNonNegative("fov_min_speed_mps", fov_min_speed_mps);
   checkRange("half_fov_rad", half_fov_rad, 0.05, 3.2);
+  checkNonNegative("min_separation_m", min_separation_m);
 }
 
 namespace {
@@ -84,6 +86,19 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
       if (std::abs(s.velocity.z()) > tol * limits.max_vertical_velocity_mps) fail(describe("vertical speed (m/s)", s.velocity.z(), t), t);
       if (s.acceleration.norm() > tol * limits.max_acceleration_mps2) fail(describe("acceleration (m/s^2)", s.acceleration.norm(), t), t);
       if (std::abs(s.yaw_rate_radps) > tol * limits.max_yaw_rate_radps) fail(describe("yaw rate (rad/s)", s.yaw_rate_radps, t), t);
+    }
+    if (scope.neighbours) {
+      const TimePoint at = trajectory.start() + fromSeconds(t);
+      for (const PredictedPath& other : *scope.neighbours) {
+        const double sep = (s.position - other.positionAt(at)).norm();
+        out.min_separation_m = std::min(out.min_separation_m, sep);
+        if (sep < params.min_separation_m) {
+          if (out.ok) out.conflict_uav = other.uav;
+          char what[64];
+          std::snprintf(what, sizeof what, "separation from drone %d (m)", other.uav);
+          fail(describe(what, sep, t), t);
+        }
+      }
     }
     if (speed >= params.fov_min_speed_mps) {
       const double off = std::abs(angleDiff(std::atan2(s.velocity.y(), s.velocity.x()), s.yaw_rad));

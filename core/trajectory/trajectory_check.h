@@ -9,6 +9,7 @@
 #include "core/common/params.h"
 #include "core/map/esdf.h"
 #include "core/map/occupancy_map.h"
+#include "core/trajectory/predicted_path.h"
 #include "core/trajectory/trajectory.h"
 #include "core/trajectory/trajectory_optimizer.h"
 
@@ -24,6 +25,9 @@ struct TrajectoryCheckParams {
   double limit_tolerance = 1.05;     // soft optimisation constraints may overshoot by this factor
   double fov_min_speed_mps = 0.15;   // below, the flight direction is undefined (readings: 0.1 m/s)
   double half_fov_rad = 0.608;       // horizontal half field of view of the camera
+  // From every other drone's predicted position at the same time: the fleet's 1 m minimum plus
+  // the tracking error of the two drones (up to 0.1 m each in the measured missions).
+  double min_separation_m = 1.25;
 
   void visit(ParamVisitor& v);
   void validate() const;
@@ -37,6 +41,8 @@ struct TrajectoryCheck {
   double max_speed_mps = 0.0;
   double max_yaw_rate_radps = 0.0;
   double fov_violation_s = 0.0;    // time with the horizontal velocity outside the field of view
+  double min_separation_m = std::numeric_limits<double>::infinity();  // to the nearest neighbour
+  int conflict_uav = -1;           // the first failure is this drone's predicted path (it moves: wait)
 };
 
 /// What to check: the safety monitor checks only the geometry (clearance and known space).
@@ -47,6 +53,7 @@ struct CheckScope {
   bool heading_relaxed = false;  // planned without the in-view rule: the wider unknown margin applies
   double from_s = 0.0;
   double to_s = std::numeric_limits<double>::infinity();
+  const PredictedPaths* neighbours = nullptr;  // the other drones (fleet): keep min_separation_m
 };
 
 TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::OccupancyMap& map, const map::Esdf& esdf,

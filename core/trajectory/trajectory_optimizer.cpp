@@ -38,6 +38,10 @@ void TrajectoryOptimizerParams::visit(ParamVisitor& v) {
   v.value("feasibility_weight", feasibility_weight);
   v.value("fov_weight", fov_weight);
   v.value("fov_speed_scale_mps", fov_speed_scale_mps);
+  v.value("separation_weight", separation_weight);
+  v.value("separation_m", separation_m);
+  v.value("separation_window_s", separation_window_s);
+  v.value("separation_window_step_s", separation_window_step_s);
   v.value("yaw_waypoint_weight", yaw_waypoint_weight);
   v.value("look_ahead_s", look_ahead_s);
   v.value("relax_time_s", relax_time_s);
@@ -57,6 +61,10 @@ void TrajectoryOptimizerParams::validate() const {
   checkNonNegative("feasibility_weight", feasibility_weight);
   checkNonNegative("fov_weight", fov_weight);
   checkPositive("fov_speed_scale_mps", fov_speed_scale_mps);
+  checkNonNegative("separation_weight", separation_weight);
+  checkNonNegative("separation_m", separation_m);
+  checkNonNegative("separation_window_s", separation_window_s);
+  checkPositive("separation_window_step_s", separation_window_step_s);
   checkNonNegative("yaw_waypoint_weight", yaw_waypoint_weight);
   checkPositive("look_ahead_s", look_ahead_s);
   checkNonNegative("relax_time_s", relax_time_s);
@@ -183,7 +191,7 @@ UniformBspline TrajectoryOptimizer::initialise(const StartState& start, const st
 }
 
 double TrajectoryOptimizer::cost(const Eigen::MatrixXd& q, double dt, bool position, bool yaw, bool fov,
-                                 Eigen::MatrixXd* g) const {
+                                 Eigen::MatrixXd* g, const SeparationTerm& separation) const {
   const auto& P = params_;
   const auto& lim = P.limits;
   const int N = static_cast<int>(q.rows());
@@ -221,6 +229,26 @@ double TrajectoryOptimizer::cost(const Eigen::MatrixXd& q, double dt, bool posit
       const double e = P.clearance_m - d;
       c += P.clearance_weight * e * e;
       if (g) g->row(i).head<3>() -= 2.0 * P.clearance_weight * e * grad.transpose();
+    }
+  }
+  // Separation from the other drones at the control point's time.
+  if (position && separation.neighbours) {
+    for (int i = kFixed; i < N - kFixed; ++i) {
+      const Vec3 p = q.row(i).head<3>().transpose();
+      // The other's positions over a window around the control point's time: time scaling
+      // after the optimisation and tracking lag shift the meeting by a few seconds.
+      const int half = static_cast<int>(P.separation_window_s / P.separation_window_step_s);
+      for (int w = -half; w <= half; ++w) {
+        const TimePoint t = separation.t0 + fromSeconds((i - 1) * dt + w * P.separation_window_step_s);
+        for (const PredictedPath& other : *separation.neighbours) {
+          const Vec3 d = p - other.positionAt(t);
+          const double r = d.norm();
+          if (r >= P.separation_m || r < 1e-9) continue;
+          const double e = P.separation_m - r;
+          c += P.separation_weight * e * e;
+          if (g) g->row(i).head<3>() -= 2.0 * P.separation_weight * e * (d / r).transpose();
+        }
+      }
     }
   }
   // Feasibility on velocity and acceleration control points, and the limited-FoV term.
@@ -303,10 +331,10 @@ double TrajectoryOptimizer::yawWaypointCost(const Eigen::MatrixXd& q, const std:
   return c;
 }
 
-int TrajectoryOptimizer::optimise(Eigen::MatrixXd& q, double dt, bool joint) const {
+int TrajectoryOptimizer::optimise(Eigen::MatrixXd& q, double dt, bool joint, const SeparationTerm& separation) const {
   const std::vector<int> dims = joint ? std::vector<int>{0, 1, 2, 3} : std::vector<int>{0, 1, 2};
   return minimise(q, dims, params_.max_iterations, params_.max_time_ms,
-                  [&](const Eigen::MatrixXd& x, Eigen::MatrixXd* g) { return cost(x, dt, true, joint, joint, g); });
+                  [&](const Eigen::MatrixXd& x, Eigen::MatrixXd* g) { return cost(x, dt, true, joint, joint, g, separation); });
 }
 
 int TrajectoryOptimizer::optimiseYawSeparately(Eigen::MatrixXd& q, double dt) const {
@@ -381,15 +409,24 @@ TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, 
   const auto t_opt = SteadyClock::now();
   const UniformBspline init = initialise(start, path.waypoints);
   Eigen::MatrixXd q = init.controlPoints();
-  const double dt = init.knotSpan();
-  out.unoptimised = Trajectory(t0, UniformBspline(q, feasibleKnotSpan(q, dt)));
-  if (params_.mode == TrajectoryMode::kBaseline) {
-    out.iterations = optimise(q, dt, false);
-    out.iterations += optimiseYawSeparately(q, dt);
-  } else {
-    out.iterations = optimise(q, dt, true);
+  out.unoptimised = Trajectory(t0, UniformBspline(q, feasibleKnotSpan(q, init.knotSpan())));
+  const SeparationTerm separation{t0, options.neighbours};
+  double dt = init.knotSpan();
+  // With other drones the timing matters: when time scaling stretches the result, the
+  // separation held at the old control-point times only, so it is optimised again at the new.
+  const int rounds = options.neighbours && !options.neighbours->empty() ? 3 : 1;
+  for (int round = 0; round < rounds; ++round) {
+    if (params_.mode == TrajectoryMode::kBaseline) {
+      out.iterations += optimise(q, dt, false, separation);
+      out.iterations += optimiseYawSeparately(q, dt);
+    } else {
+      out.iterations += optimise(q, dt, true, separation);
+    }
+    const double stretched = feasibleKnotSpan(q, dt);
+    if (stretched <= dt * 1.001) break;
+    dt = stretched;
   }
-  out.cost = cost(q, dt, true, true, params_.mode != TrajectoryMode::kBaseline, nullptr);
+  out.cost = cost(q, dt, true, true, params_.mode != TrajectoryMode::kBaseline, nullptr, separation);
   out.trajectory = Trajectory(t0, UniformBspline(q, feasibleKnotSpan(q, dt)));
   out.timing.optimise_ms = msSince(t_opt);
   out.status = PlanStatus::kOk;

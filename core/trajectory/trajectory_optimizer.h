@@ -16,6 +16,8 @@
 //     + λ_c Σ (d_0 - d(p_i))²₊                                          ESDF clearance
 //     + λ_d Σ [(‖v_i,xy‖ - v_max)²₊ + (|v_i,z| - v_z,max)²₊ + (|ξ̇_i| - ξ̇_max)²₊ + (‖a_i,xy‖ - a_max)²₊]
 //     + λ_fov Σ g(‖v_i,xy‖) · wrap(ξ̄_i - atan2(v_i,y, v_i,x))²         limited-FoV constraint
+//     + λ_sw Σ_i Σ_k Σ_τ (d_sw - ‖p_i - o_k(t_i + τ)‖)²₊                separation from the other drones
+//                                         (fleet; RACER's swarm term, over a window τ ∈ [-T, T])
 // with v_i, a_i the control-point differences (bspline.h), ξ̄_i the yaw between the two control
 // points of v_i, and g(s) = s² / (s² + s_0²) fading the FoV term out near hover, where the
 // heading is undefined (after Liu et al. 2018: penalise the angle between yaw and velocity).
@@ -34,6 +36,7 @@
 
 #include "core/common/params.h"
 #include "core/map/esdf.h"
+#include "core/trajectory/predicted_path.h"
 #include "core/trajectory/trajectory.h"
 #include "core/trajectory/yaw_aware_astar.h"
 
@@ -64,6 +67,10 @@ struct TrajectoryOptimizerParams {
   double feasibility_weight = 2.0;         // paper λ_d
   double fov_weight = 10.0;                // λ_fov (paper: 10)
   double fov_speed_scale_mps = 0.2;        // s_0 of g(s)
+  double separation_weight = 10.0;         // λ_sw
+  double separation_m = 1.5;               // d_sw: above the checked 1 m minimum, a margin for tracking
+  double separation_window_s = 2.0;        // ... from the other's positions within this many seconds
+  double separation_window_step_s = 0.5;
   double yaw_waypoint_weight = 0.3;        // baseline: FUEL ld_waypt
   double look_ahead_s = 2.0;               // baseline: FUEL look-forward time
   double relax_time_s = 1.0;               // baseline: no look-forward waypoint in the last second
@@ -87,6 +94,13 @@ struct StartState {
 struct PlanOptions {
   bool free_goal_yaw = false;   // any arrival yaw (the way home): the search picks it
   bool relax_heading = false;   // position search without the in-view rule, still jointly optimised
+  const PredictedPaths* neighbours = nullptr;  // the other drones' paths (fleet): keep d_sw away
+};
+
+/// The separation term's inputs: control point i is at time t0 + (i - 1) Δt.
+struct SeparationTerm {
+  TimePoint t0{};
+  const PredictedPaths* neighbours = nullptr;
 };
 
 enum class PlanStatus : std::uint8_t { kOk, kNoPath, kStartBlocked, kGoalBlocked };
@@ -120,12 +134,13 @@ class TrajectoryOptimizer {
 
   /// Optimises the inner control points; `joint` optimises yaw and position together with the
   /// FoV term, otherwise the position only. Returns the number of cost evaluations.
-  int optimise(Eigen::MatrixXd& q, double dt, bool joint) const;
+  int optimise(Eigen::MatrixXd& q, double dt, bool joint, const SeparationTerm& separation = {}) const;
   /// Baseline: the yaw control points after the position is fixed (look-forward waypoints).
   int optimiseYawSeparately(Eigen::MatrixXd& q, double dt) const;
   /// The joint cost and its gradient over all control points (tests check it against
   /// finite differences). `dims` selects the terms: position, yaw, or both.
-  double cost(const Eigen::MatrixXd& q, double dt, bool position, bool yaw, bool fov, Eigen::MatrixXd* gradient) const;
+  double cost(const Eigen::MatrixXd& q, double dt, bool position, bool yaw, bool fov, Eigen::MatrixXd* gradient,
+              const SeparationTerm& separation = {}) const;
   /// Stretches the knot span until every limit holds.
   double feasibleKnotSpan(const Eigen::MatrixXd& q, double dt) const;
 

@@ -63,10 +63,11 @@ expect_exit(1 run --out ${OUT}/run --trajectory zigzag)
 if(NOT LAST_ERR MATCHES "agent.planner.trajectory.mode = 'zigzag': expected one of 'baseline' 'constrained' 'astar'")
   message(FATAL_ERROR "unexpected message: ${LAST_ERR}")
 endif()
-expect_exit(1 run --out ${OUT}/run --uavs 3)
-if(NOT LAST_ERR MATCHES "fleet exploration")
+expect_exit(1 run --out ${OUT}/run --uavs 4)
+if(NOT LAST_ERR MATCHES "scene 'industrial' has 3 start poses")
   message(FATAL_ERROR "unexpected message: ${LAST_ERR}")
 endif()
+expect_exit(1 run --out ${OUT}/run --uavs 2 --fleet swarm)
 expect_exit(1 run --out ${OUT}/run --depth lidar)
 expect_exit(1 run --out ${OUT}/run --scene atlantis)
 # A short mission writes its summary (the time limit ends it before the exploration does).
@@ -83,6 +84,18 @@ foreach(key completed sim_time_s wall_time_s exploration_time_s path_length_m av
     message(FATAL_ERROR "summary.json lacks ${key}")
   endif()
 endforeach()
+
+# A fleet writes every drone's trajectories and the closest approach of two drones.
+expect_exit(0 run --scene industrial --uavs 3 --max-sim-time 8 --out ${OUT}/fleet)
+foreach(f groundtruth_uav1.tum groundtruth_uav2.tum estimate_uav2.tum)
+  if(NOT EXISTS ${OUT}/fleet/${f})
+    message(FATAL_ERROR "parallax run --uavs 3 did not write ${f}")
+  endif()
+endforeach()
+file(READ ${OUT}/fleet/summary.json summary)
+if(NOT summary MATCHES "\"min_separation_m\"")
+  message(FATAL_ERROR "a fleet's summary.json lacks min_separation_m")
+endif()
 
 # parallax experiments: a bad study name fails before any mission; a tiny study tabulates.
 expect_exit(1 experiments --study nonsense --out ${OUT}/exp)

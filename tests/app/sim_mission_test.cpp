@@ -97,9 +97,38 @@ TEST(SimMissionTest, TheSameSeedGivesTheSameMission) {
   EXPECT_EQ(a.second, b.second);
 }
 
-TEST(SimMissionTest, AFleetIsRefusedWithAClearError) {
+TEST(SimMissionTest, ThreeDronesExploreTheRoomKeepingTheirSeparation) {
   MissionOptions options;
+  options.uavs = 3;
+  options.max_sim_time_s = 600.0;
+  SimMission mission(defaults(), test::roomScene(), options);
+  mission.run();
+  const auto& s = mission.summary();
+  EXPECT_TRUE(s["completed"].get<bool>());
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  EXPECT_GE(s["min_separation_m"].get<double>(), 1.0);
+  EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
+  ASSERT_EQ(s["uavs"].size(), 3u);
+  int working = 0;
+  for (const auto& u : s["uavs"]) {
+    EXPECT_TRUE(u["returned_home"].get<bool>()) << "uav " << u["id"];
+    if (u["pairs"].get<int>() > 0) ++working;
+  }
+  EXPECT_GE(working, 2) << "the base node shares the work";
+  EXPECT_GT(s["base_node"]["assignments"].get<int>(), 10);
+  if (HasFailure()) {
+    std::printf("%s\n", s.dump(2).c_str());
+    const auto snapshot = mission.snapshot();  // kept alive while its log is read
+    for (const auto& line : snapshot->log) std::printf("%s\n", line.c_str());
+  }
+}
+
+TEST(SimMissionTest, FleetOptionsAreChecked) {
+  MissionOptions options;
+  options.uavs = 4;  // the room has three start poses
+  EXPECT_THROW(SimMission(defaults(), test::roomScene(), options), InputError);
   options.uavs = 2;
+  options.fleet = "swarm";
   EXPECT_THROW(SimMission(defaults(), test::roomScene(), options), InputError);
 }
 

@@ -13,3 +13,7 @@ target_compile_definitions(parallax_map_bench PRIVATE PARALLAX_BENCH_RESOURCE_DI
 add_executable(parallax_exploration_bench exploration_bench.cpp)
 target_link_libraries(parallax_exploration_bench PRIVATE parallax::exploration benchmark::benchmark parallax::warnings)
 target_include_directories(parallax_exploration_bench PRIVATE ${PROJECT_SOURCE_DIR})
+
+add_executable(parallax_fleet_bench fleet_bench.cpp)
+target_link_libraries(parallax_fleet_bench PRIVATE parallax::fleet benchmark::benchmark parallax::warnings)
+target_include_directories(parallax_fleet_bench PRIVATE ${PROJECT_SOURCE_DIR})

@@ -38,7 +38,8 @@ inline sim::Scene boxScene(const Vec3& box_min, const Vec3& box_max) {
 }
 
 /// A closed room for short missions: floor, four walls just outside the box [0, 6] x [0, 4] x
-/// [0, 2.5], and one crate in the middle; the drone starts at (1, 2, 1) facing +x.
+/// [0, 2.5], and one crate in the middle; the drone starts at (1, 2, 1) facing +x (a fleet's
+/// other two drones 1.3 m to either side).
 inline sim::Scene roomScene() {
   sim::Scene s;
   s.name = "room";
@@ -55,7 +56,7 @@ inline sim::Scene roomScene() {
   ground.groundQuad(-1, -1, 7, 5, 0.0);
   s.meshes.push_back(ground.build("ground"));
   s.box = sim::AxisAlignedBox{Vec3(0, 0, 0), Vec3(6, 4, 2.5)};
-  s.starts = {{Vec3(1, 2, 1), 0.0}, {Vec3(1, 1, 1), 0.0}, {Vec3(1, 3, 1), 0.0}};
+  s.starts = {{Vec3(1, 2, 1), 0.0}, {Vec3(1, 0.7, 1), 0.0}, {Vec3(1, 3.3, 1), 0.0}};  // 1.3 m apart
   return s;
 }
 

@@ -85,6 +85,55 @@ TEST(TrajectoryOptimizerTest, CostGradientMatchesFiniteDifferences) {
     }
 }
 
+TEST(TrajectoryOptimizerTest, SeparationGradientMatchesFiniteDifferences) {
+  test::KnownRoom room(false);
+  const TrajectoryOptimizer opt(room.map, *room.esdf, paramsFor(TrajectoryMode::kAStar));
+  const UniformBspline s = opt.initialise({Vec3(2, 2, 1.5), Vec3::Zero(), 0.0, 0.0}, {{Vec3(2, 2, 1.5), 0.0}, {Vec3(6, 2, 1.5), 0.0}});
+  const Eigen::MatrixXd q = s.controlPoints();
+  // Another drone hovering beside the middle of the path: the separation term is active.
+  const PredictedPaths others{{.uav = 1, .trajectory = {}, .rest_position = Vec3(4.0, 2.6, 1.5)}};
+  const SeparationTerm sep{TimePoint{}, &others};
+  Eigen::MatrixXd grad = Eigen::MatrixXd::Zero(q.rows(), q.cols());
+  const double with = opt.cost(q, s.knotSpan(), true, true, true, &grad, sep);
+  EXPECT_GT(with, opt.cost(q, s.knotSpan(), true, true, true, nullptr));
+  const double h = 1e-6;
+  for (int i = 3; i < q.rows() - 3; ++i)
+    for (int d = 0; d < 3; ++d) {
+      Eigen::MatrixXd a = q, b = q;
+      a(i, d) += h;
+      b(i, d) -= h;
+      const double fd = (opt.cost(a, s.knotSpan(), true, true, true, nullptr, sep) - opt.cost(b, s.knotSpan(), true, true, true, nullptr, sep)) / (2 * h);
+      EXPECT_NEAR(grad(i, d), fd, 1e-3 * std::max(1.0, std::abs(fd))) << "control point " << i << " dim " << d;
+    }
+}
+
+TEST(TrajectoryOptimizerTest, TwoDronesOnCrossingPathsKeepTheirSeparation) {
+  test::KnownRoom room(false);
+  const TrajectoryOptimizer opt(room.map, *room.esdf, paramsFor(TrajectoryMode::kAStar));
+  // Drone 1 flies its diagonal first; drone 0 then plans the other diagonal over the same
+  // seconds: without the other's path the two would meet in the middle of the room.
+  const TrajectoryPlan first = opt.plan(TimePoint{}, StartState{Vec3(2, 5, 1.5), Vec3::Zero(), -0.6, 0.0}, {Vec3(8, 1, 1.5), -0.6});
+  ASSERT_EQ(first.status, PlanStatus::kOk) << first.detail;
+  const PredictedPaths others{{.uav = 1, .trajectory = first.trajectory, .rest_position = Vec3(2, 5, 1.5)}};
+  const StartState start{Vec3(2, 1, 1.5), Vec3::Zero(), 0.6, 0.0};
+  const PoseWaypoint goal{Vec3(8, 5, 1.5), 0.6};
+  CheckScope scope;
+  scope.neighbours = &others;
+  const TrajectoryCheckParams check_params;
+  const TrajectoryPlan blind = opt.plan(TimePoint{}, start, goal);
+  ASSERT_EQ(blind.status, PlanStatus::kOk) << blind.detail;
+  const TrajectoryCheck blind_check = checkTrajectory(blind.trajectory, room.map, *room.esdf, DynamicLimits{}, check_params, scope);
+  EXPECT_FALSE(blind_check.ok);
+  EXPECT_EQ(blind_check.conflict_uav, 1);
+  EXPECT_LT(blind_check.min_separation_m, 1.0);
+
+  const TrajectoryPlan aware = opt.plan(TimePoint{}, start, goal, PlanOptions{.neighbours = &others});
+  ASSERT_EQ(aware.status, PlanStatus::kOk) << aware.detail;
+  const TrajectoryCheck aware_check = checkTrajectory(aware.trajectory, room.map, *room.esdf, DynamicLimits{}, check_params, scope);
+  EXPECT_TRUE(aware_check.ok) << aware_check.reason;
+  EXPECT_GE(aware_check.min_separation_m, check_params.min_separation_m);
+}
+
 struct ModeCase {
   TrajectoryMode mode;
 };

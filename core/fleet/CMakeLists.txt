@@ -1,0 +1,5 @@
+parallax_add_module(NAME fleet SOURCES
+  base_node.cpp
+  cell_assignment.cpp
+)
+target_link_libraries(parallax_fleet PUBLIC parallax::common parallax::mission)

@@ -1,0 +1,159 @@
+#include "core/fleet/base_node.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "core/common/stopwatch.h"
+
+namespace parallax::fleet {
+
+void BaseNodeParams::visit(ParamVisitor& v) {
+  v.value("assignment_period_s", assignment_period_s);
+  v.value("handover_after_s", handover_after_s);
+  v.value("cell_speed_mps", cell_speed_mps);
+  v.value("keep_bonus_s", keep_bonus_s);
+  v.value("min_cell_demand_m3", min_cell_demand_m3);
+  visitGroup(v, "assignment", assignment);
+}
+
+void BaseNodeParams::validate() const {
+  checkPositive("assignment_period_s", assignment_period_s);
+  checkNonNegative("handover_after_s", handover_after_s);
+  checkPositive("cell_speed_mps", cell_speed_mps);
+  checkNonNegative("keep_bonus_s", keep_bonus_s);
+  checkNonNegative("min_cell_demand_m3", min_cell_demand_m3);
+  validateGroup("assignment", assignment);
+}
+
+BaseNode::BaseNode(const exploration::ExplorationMap& map, std::vector<AgentRef> agents, const BaseNodeParams& params)
+    : map_(map), agents_(std::move(agents)), params_(params), unavailable_since_(agents_.size()),
+      handed_over_(agents_.size(), false) {
+  params_.validate();
+  for (std::size_t k = 0; k < agents_.size(); ++k) {
+    agents_[k].get().setPathListener([this, k](const trajectory::PredictedPath& path) {
+      for (std::size_t j = 0; j < agents_.size(); ++j)
+        if (j != k) agents_[j].get().updateNeighbour(path);
+    });
+  }
+}
+
+void BaseNode::note(TimePoint now, const std::string& text) {
+  char stamp[32];
+  std::snprintf(stamp, sizeof stamp, "[%8.2f s] ", toSeconds(now));
+  log_.push_back(stamp + text);
+}
+
+bool BaseNode::available(std::size_t k, TimePoint now) {
+  const mission::ExplorationAgent& a = agents_[k];
+  const bool flying = a.phase() == mission::AgentPhase::kTakingOff || a.phase() == mission::AgentPhase::kExploring;
+  if (!flying || !a.position()) return false;
+  const bool linked = !a.telemetry() || toSeconds(now - a.telemetry()->stamp) < params_.handover_after_s;
+  if (!a.paused() && linked) {
+    if (handed_over_[k]) note(now, "drone " + std::to_string(a.uav()) + " is back: it gets cells again");
+    unavailable_since_[k].reset();
+    handed_over_[k] = false;
+    return true;
+  }
+  // Paused or silent: it keeps its cells for a while, in case the operator resumes it.
+  if (!unavailable_since_[k]) unavailable_since_[k] = now;
+  if (toSeconds(now - *unavailable_since_[k]) < params_.handover_after_s) return true;
+  if (!handed_over_[k]) {
+    note(now, "drone " + std::to_string(a.uav()) + (a.paused() ? " paused" : " silent") + " for " +
+                  std::to_string(static_cast<int>(params_.handover_after_s)) + " s: its cells go to the others");
+    handed_over_[k] = true;
+  }
+  return false;
+}
+
+void BaseNode::shareTrajectories() {
+  std::vector<trajectory::PredictedPath> paths;
+  for (const mission::ExplorationAgent& a : agents_) paths.push_back(a.predictedPath());
+  // Frontiers over an operator region belong to its drone alone.
+  std::vector<std::set<int>> region_frontiers(agents_.size());
+  for (std::size_t j = 0; j < agents_.size(); ++j) {
+    const auto& region = agents_[j].get().region();
+    if (!region) continue;
+    for (const exploration::Frontier* f : map_.frontiers().active())
+      if (!f->pairs.empty() && region->contains(f->pairs.front().midpoint())) region_frontiers[j].insert(f->id);
+  }
+  for (std::size_t k = 0; k < agents_.size(); ++k) {
+    mission::ExplorationAgent& agent = agents_[k];
+    trajectory::PredictedPaths others;
+    std::set<int> taken;
+    const int own_target = agent.targetFrontier();
+    for (std::size_t j = 0; j < agents_.size(); ++j) {
+      if (j == k) continue;
+      others.push_back(paths[j]);
+      taken.insert(region_frontiers[j].begin(), region_frontiers[j].end());
+      const int t = agents_[j].get().targetFrontier();
+      // Two drones chose the same frontier: the lower id keeps it.
+      if (t >= 0 && !(t == own_target && k < j)) taken.insert(t);
+    }
+    agent.setNeighbours(std::move(others));
+    agent.setTaken(std::move(taken));
+  }
+}
+
+void BaseNode::assign(TimePoint now) {
+  const map::HGrid& hgrid = map_.hgrid();
+  const double res = map_.map().grid().resolution();
+  std::vector<std::size_t> drones;
+  for (std::size_t k = 0; k < agents_.size(); ++k)
+    if (available(k, now)) drones.push_back(k);
+  const std::vector<int> cells = hgrid.relevantCells();
+  std::vector<int> previous = std::move(cell_owner_);
+  previous.resize(hgrid.cells().size(), -1);
+  cell_owner_.assign(hgrid.cells().size(), -1);
+  if (drones.empty() || cells.empty()) {
+    for (mission::ExplorationAgent& a : agents_) a.setAssigned(std::nullopt);
+    return;
+  }
+  const int n = static_cast<int>(drones.size()), m = static_cast<int>(cells.size());
+  AssignmentProblem problem;
+  problem.drone_to_cell.resize(n, m);
+  problem.cell_to_cell.resize(m, m);
+  problem.fixed_drone.assign(m, -1);
+  std::vector<Vec3> centroid(m);
+  for (int j = 0; j < m; ++j) {
+    const map::HGridCell& c = hgrid.cell(cells[j]);
+    centroid[j] = c.unknownCentroid();
+    problem.demand.push_back(std::max(params_.min_cell_demand_m3, c.unknownVolume(res)));
+  }
+  for (int a = 0; a < n; ++a) {
+    const mission::ExplorationAgent& agent = agents_[drones[a]];
+    const Vec3 p = *agent.position();
+    for (int j = 0; j < m; ++j) {
+      double cost = (centroid[j] - p).norm() / params_.cell_speed_mps;
+      if (previous[cells[j]] == static_cast<int>(drones[a])) cost = std::max(0.0, cost - params_.keep_bonus_s);
+      problem.drone_to_cell(a, j) = cost;
+      if (agent.region() && agent.region()->contains(hgrid.cell(cells[j]).center())) problem.fixed_drone[j] = a;
+    }
+  }
+  for (int i = 0; i < m; ++i)
+    for (int j = 0; j < m; ++j) problem.cell_to_cell(i, j) = (centroid[j] - centroid[i]).norm() / params_.cell_speed_mps;
+  const auto t0 = SteadyClock::now();
+  const Assignment result = solveAssignment(problem, params_.assignment);
+  records_.push_back({toSeconds(now), n, m, msSince(t0), result.objective});
+  std::vector<std::set<int>> frontiers(agents_.size());
+  for (int a = 0; a < n; ++a) {
+    for (const int j : result.routes[a]) {
+      cell_owner_[cells[j]] = static_cast<int>(drones[a]);
+      const auto& ids = hgrid.cell(cells[j]).frontier_ids;
+      frontiers[drones[a]].insert(ids.begin(), ids.end());
+    }
+  }
+  for (std::size_t k = 0; k < agents_.size(); ++k) {
+    const bool has = std::find(drones.begin(), drones.end(), k) != drones.end();
+    agents_[k].get().setAssigned(has ? std::optional<std::set<int>>(std::move(frontiers[k])) : std::nullopt);
+  }
+}
+
+void BaseNode::tick(TimePoint now) {
+  if (now >= next_assignment_) {
+    next_assignment_ = now + fromSeconds(params_.assignment_period_s);
+    assign(now);
+  }
+  shareTrajectories();
+}
+
+}  // namespace parallax::fleet
