@@ -5,6 +5,7 @@
 #include "core/common/params.h"
 #include "core/exploration/exploration_map.h"
 #include "core/fleet/base_node.h"
+#include "core/fleet/distributed_fleet.h"
 #include "core/mission/exploration_agent.h"
 #include "core/perception/pair_depth_estimator.h"
 #include "drivers/sim/oracle_perception.h"
@@ -55,6 +56,7 @@ struct AppConfig {
   exploration::ExplorationMapParams exploration;
   mission::AgentParams agent;
   fleet::BaseNodeParams fleet;
+  fleet::DistributedParams racer;  // the distributed baseline (--fleet racer)
   OracleParams oracle;
   PerceptionParams perception;
   EvaluationParams evaluation;
@@ -64,6 +66,7 @@ struct AppConfig {
     visitGroup(v, "exploration", exploration);
     visitGroup(v, "agent", agent);
     visitGroup(v, "fleet", fleet);
+    visitGroup(v, "racer", racer);
     visitGroup(v, "oracle", oracle);
     visitGroup(v, "perception", perception);
     visitGroup(v, "evaluation", evaluation);
@@ -73,6 +76,7 @@ struct AppConfig {
     validateGroup("exploration", exploration);
     validateGroup("agent", agent);
     validateGroup("fleet", fleet);
+    validateGroup("racer", racer);
     validateGroup("oracle", oracle);
     validateGroup("perception", perception);
     validateGroup("evaluation", evaluation);

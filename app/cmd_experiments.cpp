@@ -19,10 +19,18 @@ namespace {
 struct Study {
   std::string name;
   std::string title;
-  std::string key;                  // the configuration key varied
+  std::string key;                  // the configuration key varied, or the mission option
   std::vector<std::string> values;
   std::string depth = "oracle";
+  bool fleet = false;               // values are "N" drones or "N base|racer"
 };
+
+/// A fleet study's value: "1", "3 base", "2 racer".
+void applyFleetValue(const std::string& value, MissionOptions& mo) {
+  const auto space = value.find(' ');
+  mo.uavs = std::stoi(value.substr(0, space));
+  if (space != std::string::npos) mo.fleet = value.substr(space + 1);
+}
 
 // The paper's experiments that the built system can run: trajectory generation (FoV
 // violations, efficiency) and viewpoint-pair evaluation and sampling.
@@ -33,6 +41,8 @@ std::vector<Study> paperStudies() {
       {"pair_evaluation", "Viewpoint-pair evaluation (paper Table 1: no / overlap / heuristic)", "exploration.pairs.evaluation",
        {"none", "overlap", "heuristic"}},
       {"sampling", "Viewpoint-pair sampling (uniform / line / combined)", "exploration.pairs.mode", {"uniform", "line", "combined"}},
+      {"fleet", "Fleet exploration (paper Table 6: one drone; the base node against the distributed RACER-like baseline)",
+       "--uavs --fleet", {"1", "2 base", "3 base", "2 racer", "3 racer"}, "oracle", true},
   };
 }
 
@@ -43,12 +53,14 @@ struct Metric {
 
 const std::vector<Metric>& metrics() {
   static const std::vector<Metric> m = {
+      {"time [s]", {"exploration_time_s"}},
       {"explored", {"explored_fraction"}},
       {"path [m]", {"path_length_m"}},
       {"avg v [m/s]", {"avg_velocity_mps"}},
       {"energy", {"energy"}},
       {"FoV violation [s]", {"fov_violation_s"}},
       {"collisions", {"collisions"}},
+      {"min separation [m]", {"min_separation_m"}},
       {"AHD [m]", {"map", "ahd_m"}},
       {"ACC", {"map", "acc"}},
       {"COV", {"map", "cov"}},
@@ -59,7 +71,10 @@ const std::vector<Metric>& metrics() {
 
 double lookup(const nlohmann::json& j, const std::vector<const char*>& path) {
   const nlohmann::json* node = &j;
-  for (const char* k : path) node = &(*node)[k];
+  for (const char* k : path) {
+    if (!node->contains(k)) return std::nan("");  // e.g. min_separation_m of a single drone
+    node = &(*node)[k];
+  }
   return node->is_number() ? node->get<double>() : std::nan("");
 }
 
@@ -81,7 +96,7 @@ void addExperimentsCommand(CLI::App& app) {
   cmd->add_option("--seeds", opts->seeds, "Seeds per setting (1..N)")->capture_default_str()->check(CLI::Range(1, 100));
   cmd->add_option("--max-sim-time", opts->max_sim_time_s, "Time limit of each mission (s)")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--jobs", opts->jobs, "Missions run at once")->capture_default_str()->check(CLI::Range(1, 64));
-  cmd->add_option("--study", opts->only, "Run only these studies (trajectory, pair_evaluation, sampling)");
+  cmd->add_option("--study", opts->only, "Run only these studies (trajectory, pair_evaluation, sampling, fleet)");
   cmd->add_option("--out", opts->out, "Output folder")->required();
   opts->config.addTo(*cmd);
   cmd->callback([opts] {
@@ -91,7 +106,7 @@ void addExperimentsCommand(CLI::App& app) {
     }
     for (const std::string& name : opts->only) {
       if (std::none_of(studies.begin(), studies.end(), [&](const Study& s) { return s.name == name; })) {
-        throw InputError("--study " + name + ": expected trajectory, pair_evaluation or sampling");
+        throw InputError("--study " + name + ": expected trajectory, pair_evaluation, sampling or fleet");
       }
     }
     struct Run {
@@ -110,7 +125,7 @@ void addExperimentsCommand(CLI::App& app) {
     for (const Run& r : runs) {
       ParamDocument doc = opts->config.load();
       doc.set("sim.seed=" + std::to_string(r.seed));
-      doc.set(r.study->key + "=" + r.value);
+      if (!r.study->fleet) doc.set(r.study->key + "=" + r.value);
       if (r.study->name == "pair_evaluation" && r.value == "none") doc.set("agent.periodic_pair_spacing_m=0.5");
       configs.push_back(readParams<AppConfig>(doc));
     }
@@ -126,9 +141,12 @@ void addExperimentsCommand(CLI::App& app) {
           mo.scene = opts->scene;
           mo.max_sim_time_s = opts->max_sim_time_s;
           mo.depth = r.study->depth;
+          if (r.study->fleet) applyFleetValue(r.value, mo);
           SimMission mission(configs[i], mo);
           mission.run();
-          mission.writeOutputs(out / r.study->name / (r.value + "_seed" + std::to_string(r.seed)));
+          std::string folder = r.value;
+          std::replace(folder.begin(), folder.end(), ' ', '_');
+          mission.writeOutputs(out / r.study->name / (folder + "_seed" + std::to_string(r.seed)));
           r.summary = mission.summary();
         } catch (const std::exception& e) {
           r.error = e.what();
@@ -160,7 +178,9 @@ void addExperimentsCommand(CLI::App& app) {
         for (const Metric& m : metrics()) {
           std::vector<double> xs;
           for (const Run& r : runs) {
-            if (r.study == &s && r.value == v && r.error.empty()) xs.push_back(lookup(r.summary, m.path));
+            if (r.study != &s || r.value != v || !r.error.empty()) continue;
+            const double x = lookup(r.summary, m.path);
+            if (!std::isnan(x)) xs.push_back(x);
           }
           double mean = 0.0, var = 0.0;
           for (double x : xs) mean += x / double(xs.size());

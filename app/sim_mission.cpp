@@ -33,8 +33,8 @@ SimMission::SimMission(const AppConfig& config, const MissionOptions& options)
 SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionOptions& options)
     : config_(config), options_(options) {
   config_.validate();
-  if (options_.fleet != "base") {
-    throw InputError("--fleet " + options_.fleet + ": expected 'base' (the distributed 'racer' baseline is not built yet)");
+  if (options_.fleet != "base" && options_.fleet != "racer") {
+    throw InputError("--fleet " + options_.fleet + ": expected 'base' (the paper's base node) or 'racer' (distributed baseline)");
   }
   if (options_.depth != "oracle" && options_.depth != "pairs") {
     throw InputError("--depth " + options_.depth + ": expected 'oracle' or 'pairs'");
@@ -48,8 +48,14 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
   const Vec3 box_min = scene.box.min, box_max = scene.box.max;
   world_ = std::make_unique<sim::SimWorld>(std::move(scene), config_.sim, options_.uavs);
   // One global map for the whole fleet: every drone's depth goes into it (the base node's map).
-  map_ = std::make_unique<exploration::ExplorationMap>(box_min, box_max, world_->cameraIntrinsics(),
-                                                       world_->gimbalPitchDownRad(), config_.exploration);
+  // The distributed baseline has none: each drone keeps its own, and this one, fed with every
+  // drone's depth, only scores the mission.
+  auto newMap = [&] {
+    return std::make_unique<exploration::ExplorationMap>(box_min, box_max, world_->cameraIntrinsics(),
+                                                         world_->gimbalPitchDownRad(), config_.exploration);
+  };
+  map_ = newMap();
+  const bool distributed = options_.uavs > 1 && options_.fleet == "racer";
   for (int k = 0; k < options_.uavs; ++k) {
     Drone d;
     d.link = std::make_unique<sim::SimLink>(*world_, k);
@@ -60,8 +66,9 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
       d.estimator = std::make_unique<perception::PairDepthEstimator>(world_->cameraIntrinsics(), config_.perception.pair_depth);
       d.depth = std::make_unique<sim::SimFrameImages>(*world_, *d.estimator);
     }
-    d.agent = std::make_unique<mission::ExplorationAgent>(*d.link, *d.odometry, *d.depth, *map_, world_->cameraIntrinsics(),
-                                                          config_.agent);
+    if (distributed) d.own_map = newMap();
+    d.agent = std::make_unique<mission::ExplorationAgent>(*d.link, *d.odometry, *d.depth, distributed ? *d.own_map : *map_,
+                                                          world_->cameraIntrinsics(), config_.agent);
     drones_.push_back(std::move(d));
   }
   const auto& start = world_->scene().starts.front();
@@ -70,7 +77,15 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
   const Duration agent_period = fromSeconds(0.05);
   executor_ = std::make_unique<mission::LockstepExecutor>(clock_, step);
   executor_->add(*world_, step);
-  if (options_.uavs > 1) {
+  if (distributed) {
+    std::vector<fleet::DistributedMember> members;
+    for (auto& d : drones_) members.push_back({*d.agent, *d.own_map});
+    const geometry::CameraIntrinsics intrinsics = world_->cameraIntrinsics();
+    racer_ = std::make_unique<fleet::DistributedFleet>(
+        std::move(members), intrinsics, config_.racer,
+        [this, intrinsics](const perception::DepthResult& r) { map_->integrateDepth(r.depth, r.T_W_C, intrinsics); });
+    executor_->add(*racer_, agent_period);
+  } else if (options_.uavs > 1) {
     std::vector<fleet::BaseNode::AgentRef> agents;
     for (auto& d : drones_) agents.emplace_back(*d.agent);
     base_ = std::make_unique<fleet::BaseNode>(*map_, std::move(agents), config_.fleet);
@@ -173,7 +188,8 @@ std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {
   s->occupied = map_->map().occupiedCenters();
   for (const int id : map_->hgrid().relevantCells()) {
     const map::HGridCell& c = map_->hgrid().cell(id);
-    const int owner = base_ && id < static_cast<int>(base_->cellOwner().size()) ? base_->cellOwner()[id] : -1;
+    const std::vector<int>* owners = base_ ? &base_->cellOwner() : racer_ ? &racer_->cellOwner() : nullptr;
+    const int owner = owners && id < static_cast<int>(owners->size()) ? (*owners)[id] : -1;
     s->hgrid_cells.push_back({c.min_W, c.max_W, owner});  // -1: no drone assigned (one drone: automatic)
   }
   for (const exploration::Frontier* f : map_->frontiers().active()) {
@@ -362,12 +378,16 @@ const nlohmann::json& SimMission::summary() {
       {"odometry", uavs_json[0]["odometry"]},
       {"uavs", uavs_json},
   };
-  if (uavs() > 1) {
-    const double sep = minSeparation();
-    summary_["min_separation_m"] = sep;
+  if (uavs() > 1) summary_["min_separation_m"] = minSeparation();
+  if (base_) {
     std::vector<double> solve_ms;
     for (const auto& a : base_->assignments()) solve_ms.push_back(a.solve_ms);
     summary_["base_node"] = {{"assignments", solve_ms.size()}, {"assignment_ms", stats(solve_ms)}};
+  }
+  if (racer_) {
+    const fleet::ChannelStats& c = racer_->channelStats();
+    summary_["racer"] = {{"interactions", racer_->interactions()}, {"assignment_ms", stats(racer_->solveTimesMs())},
+                         {"messages_sent", c.sent}, {"messages_lost", c.lost}, {"megabytes_sent", c.bytes_sent / 1e6}};
   }
   return summary_;
 }

@@ -75,11 +75,12 @@ class SimMission {
 
   const mission::ExplorationAgent& agent(int uav = 0) const { return *drones_.at(static_cast<std::size_t>(uav)).agent; }
   int uavs() const { return static_cast<int>(drones_.size()); }
-  /// The base node (nullptr with one drone).
+  /// The base node (nullptr with one drone or the distributed baseline).
   const fleet::BaseNode* baseNode() const { return base_.get(); }
+  /// The map the metrics and the display use: the base node's, or (racer) every drone's depth.
+  const exploration::ExplorationMap& map() const { return *map_; }
   /// Closest approach of two drones' bodies so far (ground truth; +inf with one drone).
   double minSeparation() const;
-  const exploration::ExplorationMap& map() const { return *map_; }
   const sim::SimWorld& world() const { return *world_; }
 
  private:
@@ -90,6 +91,7 @@ class SimMission {
     std::unique_ptr<sim::OracleOdometry> odometry;
     std::unique_ptr<perception::DepthEstimator> estimator;  // the pair estimator (depth = pairs)
     std::unique_ptr<perception::DepthEstimator> depth;      // what the agent talks to
+    std::unique_ptr<exploration::ExplorationMap> own_map;   // racer: the map this drone alone keeps
     std::unique_ptr<mission::ExplorationAgent> agent;
   };
   /// The agent flying drone `uav` (operator commands); InputError for an unknown drone.
@@ -106,6 +108,7 @@ class SimMission {
   std::unique_ptr<exploration::ExplorationMap> map_;
   std::vector<Drone> drones_;
   std::unique_ptr<fleet::BaseNode> base_;
+  std::unique_ptr<fleet::DistributedFleet> racer_;
   std::vector<std::uint8_t> reference_free_;
   std::vector<std::array<double, 3>> explored_curve_;  // t, known m^3, explored fraction
   SimClock clock_;

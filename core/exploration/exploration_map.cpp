@@ -35,6 +35,7 @@ ExplorationMap::ExplorationMap(const Vec3& box_min, const Vec3& box_max, const g
 
 IntegrationTiming ExplorationMap::integrateDepth(const DepthImage& depth, const Pose& T_W_C,
                                                  const geometry::CameraIntrinsics& intrinsics) {
+  ++depth_integrations_;
   IntegrationTiming t;
   const auto t0 = SteadyClock::now();
   const map::MapChanges changes = map_->insertDepth(depth, T_W_C, intrinsics);

@@ -48,6 +48,8 @@ class ExplorationMap {
   /// Space the drone's body flew through, seen by no camera (OccupancyMap::markTraversed).
   IntegrationTiming integrateTraversed(const Vec3& bottom, const Vec3& top, double radius);
 
+  /// Depth images integrated so far: lets a planner tell whether the map changed since.
+  std::uint64_t depthIntegrations() const { return depth_integrations_; }
   const map::OccupancyMap& map() const { return *map_; }
   const map::Esdf& esdf() const { return *esdf_; }
   const map::HGrid& hgrid() const { return *hgrid_; }
@@ -65,6 +67,7 @@ class ExplorationMap {
   std::unique_ptr<map::HGrid> hgrid_;
   std::unique_ptr<PairSampler> sampler_;
   std::unique_ptr<FrontierStructure> frontiers_;
+  std::uint64_t depth_integrations_ = 0;
 };
 
 }  // namespace parallax::exploration

@@ -23,6 +23,7 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("max_return_attempts", max_return_attempts);
   v.value("max_return_waits", max_return_waits);
   v.value("wait_for_work_s", wait_for_work_s);
+  v.value("max_stranded_s", max_stranded_s);
   v.value("periodic_pair_spacing_m", periodic_pair_spacing_m);
   v.value("depth_for_both_views", depth_for_both_views);
   visitGroup(v, "controller", controller);
@@ -45,6 +46,7 @@ void AgentParams::validate() const {
   checkRange("max_return_attempts", max_return_attempts, 1, 100);
   checkRange("max_return_waits", max_return_waits, 0, 100000);
   checkPositive("wait_for_work_s", wait_for_work_s);
+  checkNonNegative("max_stranded_s", max_stranded_s);
   checkNonNegative("periodic_pair_spacing_m", periodic_pair_spacing_m);
   validateGroup("controller", controller);
   validateGroup("planner", planner);
@@ -168,6 +170,7 @@ void ExplorationAgent::integrateDepth(TimePoint now) {
       continue;
     }
     record_.integration.push_back(map_.integrateDepth(r.depth, r.T_W_C, intrinsics_));
+    if (depth_listener_) depth_listener_(r);
     ++record_.depth_images;
     map_changed_ = true;
     failures_.clear();  // new depth may open the way: every frontier gets its attempts back
@@ -413,6 +416,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
   map_changed_ = false;
   plan_time_ = now;
   if (plan.status != planning::ExplorationPlan::Status::kAllTaken) waiting_for_work_ = false;
+  if (plan.status == planning::ExplorationPlan::Status::kOk) stranded_since_.reset();
   switch (plan.status) {
     case planning::ExplorationPlan::Status::kOk:
       if (plan.unchanged) break;  // depth arrives only at pairs: a periodic replan mostly confirms the target
@@ -433,6 +437,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       for (int id : plan.failed_frontiers) ++failures_[id];
       break;
     case planning::ExplorationPlan::Status::kNoFrontier:
+      if (!excluded.empty() && waitForNewDepth(now, est, plan.detail)) break;
       record_.exploration_finished = true;
       record_.exploration_time_s = toSeconds(now - start_time_);
       note(now, plan.detail.empty() ? "no frontier left: exploration finished"
@@ -463,6 +468,29 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       next_plan_ = now + fromSeconds(params_.retry_delay_s);
       break;
   }
+}
+
+bool ExplorationAgent::waitForNewDepth(TimePoint now, const perception::OdometryEstimate& est, const std::string& detail) {
+  const std::uint64_t depth = map_.depthIntegrations();
+  if (stranded_since_ && depth != stranded_depth_) {
+    // The map changed (another drone's depth, a late result): every frontier gets its attempts back.
+    failures_.clear();
+    stranded_since_.reset();
+    need_plan_ = true;
+    next_plan_ = now;
+    return true;
+  }
+  if (!stranded_since_) {
+    stranded_since_ = now;
+    stranded_depth_ = depth;
+    note(now, "every frontier left failed (" + detail + "): waiting for new depth");
+  }
+  if (toSeconds(now - *stranded_since_) >= params_.max_stranded_s) return false;
+  hover(est);
+  task_ = Task::kNone;
+  need_plan_ = true;
+  next_plan_ = now + fromSeconds(params_.wait_for_work_s);
+  return true;
 }
 
 void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEstimate& est) {

@@ -55,6 +55,7 @@ struct AgentParams {
   int max_return_attempts = 3;            // retried retry_delay_s apart
   int max_return_waits = 60;              // fleet: times the way home may wait for another drone (wait_for_work_s each)
   double wait_for_work_s = 2.0;            // fleet: every frontier is another drone's target; ask again after this
+  double max_stranded_s = 30.0;            // every frontier left failed: wait this long for new depth before ending
   double periodic_pair_spacing_m = 0.0;    // > 0: consecutive frames this far apart also form pairs
   bool depth_for_both_views = false;       // a pair gives a depth image for each of its views
                                            // (as MASt3R's two pointmaps); false: the first only
@@ -123,6 +124,8 @@ class ExplorationAgent final : public Component {
   /// Fleet: called whenever this drone starts a new trajectory or holds, so that a drone
   /// planning later in the same tick already sees it (the base node relays it).
   void setPathListener(std::function<void(const trajectory::PredictedPath&)> listener) { path_listener_ = std::move(listener); }
+  /// Fleet: called with every depth image this drone put into its map (map sharing).
+  void setDepthListener(std::function<void(const perception::DepthResult&)> listener) { depth_listener_ = std::move(listener); }
   /// Where this drone will be, for the others: its trajectory while following one.
   trajectory::PredictedPath predictedPath() const;
   /// The latest odometry estimate of the body position (nullopt before the first).
@@ -149,6 +152,8 @@ class ExplorationAgent final : public Component {
   void explore(TimePoint now, const perception::OdometryEstimate& est);
   void planNext(TimePoint now, const perception::OdometryEstimate& est);
   void startReturn(TimePoint now, const perception::OdometryEstimate& est);
+  /// Every frontier left failed: hover while new depth may still open a way (true), or give up.
+  bool waitForNewDepth(TimePoint now, const perception::OdometryEstimate& est, const std::string& detail);
   void safetyCheck(TimePoint now, const perception::OdometryEstimate& est);
   void control(TimePoint now, const perception::OdometryEstimate& est);
   void markBodySpace(const perception::OdometryEstimate& est);
@@ -188,7 +193,10 @@ class ExplorationAgent final : public Component {
   planning::TaskScope scope_;           // operator region and base-node assignment
   trajectory::PredictedPaths neighbours_;
   std::function<void(const trajectory::PredictedPath&)> path_listener_;
+  std::function<void(const perception::DepthResult&)> depth_listener_;
   bool waiting_for_work_ = false;
+  std::optional<TimePoint> stranded_since_;
+  std::uint64_t stranded_depth_ = 0;
   TimePoint plan_time_{};
   TimePoint next_plan_{};
   TimePoint next_control_{};

@@ -123,6 +123,88 @@ TEST(SimMissionTest, ThreeDronesExploreTheRoomKeepingTheirSeparation) {
   }
 }
 
+TEST(SimMissionTest, TheDistributedBaselineExploresTheRoomOnItsOwnMaps) {
+  MissionOptions options;
+  options.uavs = 3;
+  options.fleet = "racer";
+  options.max_sim_time_s = 600.0;
+  SimMission mission(defaults(), test::roomScene(), options);
+  mission.run();
+  const auto& s = mission.summary();
+  EXPECT_TRUE(s["completed"].get<bool>());
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  EXPECT_GE(s["min_separation_m"].get<double>(), 1.0);
+  EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
+  EXPECT_GT(s["racer"]["interactions"].get<int>(), 5);
+  EXPECT_GT(s["racer"]["messages_sent"].get<int>(), 100);
+  EXPECT_EQ(mission.baseNode(), nullptr);
+  if (HasFailure()) {
+    std::printf("%s\n", s.dump(2).c_str());
+    const auto snapshot = mission.snapshot();
+    for (const auto& line : snapshot->log) std::printf("%s\n", line.c_str());
+  }
+}
+
+TEST(SimMissionTest, TheOperatorsRegionGoesToItsDroneOnly) {
+  MissionOptions options;
+  options.uavs = 3;
+  SimMission mission(defaults(), test::roomScene(), options);
+  mission.advance(3.0);
+  const planning::GroundRegion region{Eigen::Vector2d(3.0, 0.0), Eigen::Vector2d(6.0, 4.0)};
+  mission.setRegion(2, region);
+  int region_cells = 0, drone2_inside = 0;
+  for (int step = 0; step < 60 && !mission.over(); ++step) {
+    mission.advance(1.0);
+    const auto snap = mission.snapshot();
+    for (const auto& cell : snap->hgrid_cells) {
+      const Vec3 c = 0.5 * (cell.min + cell.max);
+      if (!region.contains(c)) continue;
+      region_cells += cell.drone == 2 ? 1 : 0;  // -1 once drone 2 is on its way home
+      EXPECT_TRUE(cell.drone == 2 || cell.drone == -1) << "cell at (" << c.x() << ", " << c.y() << ") went to drone "
+                                                       << cell.drone << " at t = " << snap->sim_time_s;
+    }
+    // A frontier lies over the region when its best pair's midpoint does (as the planner decides).
+    for (const auto& d : snap->drones) {
+      const auto pair = std::find_if(snap->pairs.begin(), snap->pairs.end(), [&](const auto& p) { return p.frontier_id == d.target_frontier; });
+      if (d.target_frontier < 0 || pair == snap->pairs.end()) continue;
+      const bool inside = region.contains(pair->pair.midpoint());
+      if (d.id == 2) {
+        drone2_inside += inside ? 1 : 0;
+      } else {
+        EXPECT_FALSE(inside) << "drone " << d.id << " targets frontier " << d.target_frontier << " in the region at t = " << snap->sim_time_s;
+      }
+    }
+  }
+  EXPECT_GT(region_cells, 0);
+  EXPECT_GT(drone2_inside, 0);
+}
+
+TEST(SimMissionTest, APausedDroneHandsItsCellsOverAndGetsThemBack) {
+  AppConfig config = defaults();
+  config.fleet.handover_after_s = 3.0;
+  MissionOptions options;
+  options.uavs = 3;
+  SimMission mission(config, test::roomScene(), options);
+  mission.advance(6.0);
+  auto owned = [&](int uav) {
+    const auto snap = mission.snapshot();
+    return std::count_if(snap->hgrid_cells.begin(), snap->hgrid_cells.end(), [&](const auto& c) { return c.drone == uav; });
+  };
+  mission.setPaused(1, true);
+  mission.advance(1.0);
+  EXPECT_GT(owned(1), 0) << "a short pause keeps the cells";
+  mission.advance(3.0);
+  EXPECT_EQ(owned(1), 0) << "after handover_after_s the others have them";
+  const auto paused = mission.snapshot();
+  EXPECT_LT(paused->drones[1].velocity_W.norm(), 0.1) << "a paused drone hovers";
+  EXPECT_GT(owned(0) + owned(2), 0);
+  mission.setPaused(1, false);
+  mission.advance(2.0);
+  EXPECT_GT(owned(1), 0) << "a resumed drone gets work again";
+  const auto log = mission.snapshot()->log;
+  EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string& l) { return l.find("its cells go to the others") != std::string::npos; }));
+}
+
 TEST(SimMissionTest, FleetOptionsAreChecked) {
   MissionOptions options;
   options.uavs = 4;  // the room has three start poses
