@@ -81,8 +81,11 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
     std::vector<fleet::DistributedMember> members;
     for (auto& d : drones_) members.push_back({*d.agent, *d.own_map});
     const geometry::CameraIntrinsics intrinsics = world_->cameraIntrinsics();
+    // The radio's losses vary with the mission's seed (racer.channel.seed picks another stream).
+    fleet::DistributedParams racer = config_.racer;
+    racer.channel.seed = deriveSeed(config_.sim.seed, "racer-channel-" + std::to_string(racer.channel.seed));
     racer_ = std::make_unique<fleet::DistributedFleet>(
-        std::move(members), intrinsics, config_.racer,
+        std::move(members), intrinsics, racer,
         [this, intrinsics](const perception::DepthResult& r) { map_->integrateDepth(r.depth, r.T_W_C, intrinsics); });
     executor_->add(*racer_, agent_period);
   } else if (options_.uavs > 1) {

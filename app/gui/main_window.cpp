@@ -10,6 +10,7 @@
 #include <QPlainTextEdit>
 #include <QSettings>
 #include <QShortcut>
+#include <QSpinBox>
 #include <QStatusBar>
 #include <QToolBar>
 
@@ -65,6 +66,12 @@ MainWindow::MainWindow(GuiOptions options, QWidget* parent) : QMainWindow(parent
   scene_->setCurrentText(QString::fromStdString(options_.mission.scene));
   bar->addWidget(new QLabel(tr(" Scene "), this));
   bar->addWidget(scene_);
+  drones_ = new QSpinBox(this);
+  drones_->setRange(1, 3);  // the built-in scenes have three start poses
+  drones_->setValue(options_.mission.uavs);
+  drones_->setToolTip(tr("Drones in the next mission (several: the base node shares the work)"));
+  bar->addWidget(new QLabel(tr(" Drones "), this));
+  bar->addWidget(drones_);
   QAction* start = bar->addAction(tr("Start"), this, &MainWindow::startMission);
   start->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_R));
   hold_ = bar->addAction(tr("Hold time"));
@@ -145,6 +152,7 @@ void MainWindow::startMission() {
   stopMission();
   MissionOptions mission = options_.mission;
   mission.scene = scene_->currentText().toStdString();
+  mission.uavs = drones_->value();
   worker_ = std::make_unique<MissionWorker>(options_.config, mission);
   worker_->setSpeed(speed_->currentData().toDouble());
   connect(worker_.get(), &MissionWorker::snapshotReady, this, &MainWindow::showSnapshot);

@@ -13,6 +13,7 @@
 #include "app/gui/mission_worker.h"
 
 class QComboBox;
+class QSpinBox;
 class QLabel;
 class QPlainTextEdit;
 class QAction;
@@ -82,6 +83,7 @@ class MainWindow : public QMainWindow {
   std::map<int, DroneAlerts> drone_alerts_;
   QPlainTextEdit* log_ = nullptr;
   QComboBox* scene_ = nullptr;
+  QSpinBox* drones_ = nullptr;
   QComboBox* speed_ = nullptr;
   QLabel* status_ = nullptr;
   QAction* hold_ = nullptr;

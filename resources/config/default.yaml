@@ -90,7 +90,7 @@ exploration:
     min_score: 0.02
     max_candidates: 60
     pairs_kept: 5
-# The single-drone exploration agent (core/mission/exploration_agent.h): state machine,
+# One drone's exploration agent (core/mission/exploration_agent.h): state machine,
 # controller, and the planner (tour, refinement, yaw-aware A*, trajectory optimisation).
 agent:
   capture_position_tolerance_m: 0.15
@@ -106,6 +106,9 @@ agent:
   max_failures_per_frontier: 3
   retry_delay_s: 0.5
   max_return_attempts: 3
+  max_return_waits: 60
+  wait_for_work_s: 2
+  max_stranded_s: 30
   periodic_pair_spacing_m: 0
   depth_for_both_views: false
   controller:
@@ -150,6 +153,10 @@ agent:
       feasibility_weight: 2
       fov_weight: 10
       fov_speed_scale_mps: 0.2
+      separation_weight: 10        # fleet: lambda_sw, d_sw and the time window (docs/fleet.md)
+      separation_m: 1.5
+      separation_window_s: 2
+      separation_window_step_s: 0.5
       yaw_waypoint_weight: 0.3
       look_ahead_s: 2
       relax_time_s: 1
@@ -180,6 +187,37 @@ agent:
       limit_tolerance: 1.05
       fov_min_speed_mps: 0.15
       half_fov_rad: 0.608
+      min_separation_m: 1.25     # the fleet's 1 m plus both drones' tracking error
+# Several drones (--uavs N): the base node (docs/fleet.md).
+fleet:
+  assignment_period_s: 1
+  handover_after_s: 10         # a paused or silent drone keeps its cells this long
+  cell_speed_mps: 1
+  keep_bonus_s: 5
+  min_cell_demand_m3: 0.5
+  assignment:
+    capacity_slack: 0.25
+    overload_penalty_per_m3: 10
+    max_perturbations: 150
+    acceptance_margin: 0.02
+    seed: 1
+# The distributed baseline (--fleet racer): pairwise interactions over a simulated radio.
+racer:
+  interaction_period_s: 2
+  path_share_period_s: 0.5
+  cell_speed_mps: 1
+  min_cell_demand_m3: 0.5
+  assignment:
+    capacity_slack: 0.25
+    overload_penalty_per_m3: 10
+    max_perturbations: 150
+    acceptance_margin: 0.02
+    seed: 1
+  channel:
+    latency_s: 0.05
+    bandwidth_bytes_per_s: 4000000
+    loss_probability: 0.02
+    seed: 1
 # Noise of the oracle estimators (depth and poses read from the simulator).
 oracle:
   depth:

@@ -1,8 +1,10 @@
 // GUI tests: run under Xvfb with the xcb platform (the map view needs an OpenGL context).
 #include <QPushButton>
 #include <QSignalSpy>
+#include <QTableWidget>
 #include <QtTest>
 #include <memory>
+#include <set>
 
 #include "app/gui/main_window.h"
 #include "widgets/chart_panel.h"
@@ -13,10 +15,11 @@
 namespace parallax::app {
 
 // A main window on the industrial scene with a started mission that the test steps itself.
-std::unique_ptr<MainWindow> startedWindow(double max_sim_time_s) {
+std::unique_ptr<MainWindow> startedWindow(double max_sim_time_s, int uavs = 1) {
   GuiOptions options;
   options.mission.scene = "industrial";
   options.mission.max_sim_time_s = max_sim_time_s;
+  options.mission.uavs = uavs;
   options.threaded = false;  // the test steps the simulated clock itself
   auto window = std::make_unique<MainWindow>(options);
   window->resize(1280, 800);
@@ -34,6 +37,7 @@ class GuiTest : public QObject {
   void clickingAPairShowsItsFactorsAndTheChartGrows();
   void aRegionDrawnOnTheMapReachesTheDroneUntilCleared();
   void returnHomeAfterConfirmationLandsAtTheStart();
+  void aFleetShowsEveryDroneItsCellsAndPausesOne();
 };
 
 void GuiTest::fleetPanelShowsTheSnapshotAndRequestsPause() {
@@ -195,6 +199,28 @@ void GuiTest::returnHomeAfterConfirmationLandsAtTheStart() {
   // Landed where it took off (the first point of its track).
   QVERIFY(!d.track.empty());
   QVERIFY2((d.T_W_B.translation() - d.track.front()).norm() < 0.3, "landed away from the start");
+}
+
+void GuiTest::aFleetShowsEveryDroneItsCellsAndPausesOne() {
+  const auto owned = startedWindow(120, 3);
+  MainWindow& window = *owned;
+  QVERIFY(QTest::qWaitForWindowExposed(&window));
+  for (int i = 0; i < 20; ++i) window.worker()->step(1.0);
+  const SnapshotPtr s = window.lastSnapshot();
+  QCOMPARE(static_cast<int>(s->drones.size()), 3);
+  for (int row = 0; row < 3; ++row) QVERIFY(!window.fleetPanel()->cellText(row, widgets::FleetPanel::kPhase).isEmpty());
+  std::set<int> owners;
+  for (const auto& c : s->hgrid_cells)
+    if (c.drone >= 0) owners.insert(c.drone);
+  QVERIFY2(owners.size() >= 2, "the base node's cells are shown per drone");
+  // Drone 2 selected in the fleet panel, then Pause: only drone 2 holds.
+  window.fleetPanel()->findChild<QTableWidget*>()->selectRow(2);
+  QCOMPARE(window.fleetPanel()->selectedDrone(), 2);
+  window.fleetPanel()->findChild<QPushButton*>("pause")->click();
+  window.worker()->step(3.0);
+  const SnapshotPtr p = window.lastSnapshot();
+  QVERIFY(p->drones[2].paused && !p->drones[0].paused && !p->drones[1].paused);
+  QVERIFY2(p->drones[2].velocity_W.norm() < 0.1, "the paused drone hovers");
 }
 
 }  // namespace parallax::app
