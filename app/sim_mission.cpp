@@ -237,8 +237,34 @@ std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {
     }
     s->drones.push_back(std::move(d));
   }
+  for (const Drone& d : drones_)
+    s->flown_pairs.insert(s->flown_pairs.end(), d.agent->record().flown_pairs.begin(), d.agent->record().flown_pairs.end());
+  std::stable_sort(s->flown_pairs.begin(), s->flown_pairs.end(), [](const auto& a, const auto& b) { return a->time_s < b->time_s; });
   s->log = mergedLog();
   return s;
+}
+
+FlownPairViews SimMission::renderFlownPair(const mission::FlownPair& p, int max_matches) const {
+  FlownPairViews out;
+  out.reference = world_->renderRgb(p.T_W_C_reference, p.request_id);
+  out.other = world_->renderRgb(p.T_W_C_other, p.request_id + 1);
+  if (!p.depth_ok || p.depth_preview.empty() || max_matches <= 0) return out;
+  const geometry::PinholeCamera camera(world_->cameraIntrinsics());
+  const Pose T_C2_C1 = p.T_W_C_other.inverse() * p.T_W_C_reference;
+  // An even grid over the preview: enough lines to judge the geometry, few enough to see them.
+  const int w = p.depth_preview.width(), h = p.depth_preview.height();
+  const int step = std::max(1, static_cast<int>(std::sqrt(double(w) * h / max_matches)));
+  for (int y = step / 2; y < h; y += step) {
+    for (int x = step / 2; x < w; x += step) {
+      const float d = p.depth_preview.at(x, y);
+      if (!(d > 0.0f) || !std::isfinite(d)) continue;
+      const double u = double(x * p.preview_stride), v = double(y * p.preview_stride);
+      const auto px = camera.project(T_C2_C1 * camera.backProject(u, v, double(d)));
+      if (!px || !camera.inImage(*px)) continue;
+      out.matches.push_back({float(u), float(v), float(px->x()), float(px->y())});
+    }
+  }
+  return out;
 }
 
 std::vector<std::string> SimMission::mergedLog() const {

@@ -44,6 +44,13 @@ struct MissionProgress {
   int pairs = 0;
 };
 
+/// A flown pair's two views rendered again (the oracle streams no pixels) and the
+/// correspondences its depth implies: reference pixel -> the other view's pixel.
+struct FlownPairViews {
+  RgbImage reference, other;
+  std::vector<std::array<float, 4>> matches;  // u_ref, v_ref, u_other, v_other
+};
+
 class SimMission {
  public:
   /// Loads the scene and builds everything; throws InputError/ConfigError on bad input.
@@ -66,6 +73,8 @@ class SimMission {
   void landNow(int uav);
   /// Operator: give drone `uav` this ground region first (nullopt: automatic assignment).
   void setRegion(int uav, const std::optional<planning::GroundRegion>& region);
+  /// The two views of a flown pair and up to `max_matches` correspondences from its depth.
+  FlownPairViews renderFlownPair(const mission::FlownPair& pair, int max_matches = 60) const;
   /// What the operator sees now (built on the caller's thread, immutable afterwards).
   std::shared_ptr<const mission::MissionSnapshot> snapshot() const;
   /// The summary (docs/metrics.md); computes the map metrics against the scene on first call.

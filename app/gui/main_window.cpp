@@ -51,6 +51,8 @@ MainWindow::MainWindow(GuiOptions options, QWidget* parent) : QMainWindow(parent
   inspector_ = new widgets::PairInspector(this);
   dock(tr("Viewpoint pair"), "pair_dock", inspector_, Qt::RightDockWidgetArea);
   connect(map_view_, &widgets::MapView::pairPicked, inspector_, &widgets::PairInspector::showPair);
+  connect(inspector_, &widgets::PairInspector::flownPairRequested, this,
+          [this](std::shared_ptr<const mission::FlownPair> pair) { toWorker([pair](MissionWorker& w) { w.renderFlownPair(pair); }); });
   chart_ = new widgets::ChartPanel(this);
   dock(tr("Explored"), "chart_dock", chart_, Qt::RightDockWidgetArea);
   alerts_ = new QListWidget(this);
@@ -156,6 +158,7 @@ void MainWindow::startMission() {
   worker_ = std::make_unique<MissionWorker>(options_.config, mission);
   worker_->setSpeed(speed_->currentData().toDouble());
   connect(worker_.get(), &MissionWorker::snapshotReady, this, &MainWindow::showSnapshot);
+  connect(worker_.get(), &MissionWorker::flownPairRendered, inspector_, &widgets::PairInspector::showFlownImages);
   connect(worker_.get(), &MissionWorker::failed, this, [this](const QString& m) { statusBar()->showMessage(m); log_->appendPlainText("error: " + m); });
   connect(worker_.get(), &MissionWorker::finished, this, [this] { statusBar()->showMessage(tr("Mission over"), 10000); });
   log_->clear();
@@ -200,6 +203,7 @@ void MainWindow::showSnapshot(const SnapshotPtr& s) {
   last_ = s;
   map_view_->showSnapshot(s);
   fleet_->showSnapshot(*s);
+  inspector_->showFlownPairs(s->flown_pairs);
   chart_->addSample(s->sim_time_s, s->explored_fraction);
   raiseAlerts(*s, log_lines_);
   for (; log_lines_ < s->log.size(); ++log_lines_) log_->appendPlainText(QString::fromStdString(s->log[log_lines_]));

@@ -1,5 +1,7 @@
 #include "app/gui/mission_worker.h"
 
+#include <cstring>
+
 #include <QDateTime>
 #include <algorithm>
 
@@ -15,6 +17,8 @@ constexpr qint64 kPublishEveryMs = 100;  // snapshots at most 10 times a second
 MissionWorker::MissionWorker(AppConfig config, MissionOptions options)
     : config_(std::move(config)), options_(std::move(options)) {
   qRegisterMetaType<SnapshotPtr>();
+  qRegisterMetaType<widgets::FlownPairImages>();
+  qRegisterMetaType<std::shared_ptr<const mission::FlownPair>>();
 }
 
 MissionWorker::~MissionWorker() = default;
@@ -91,6 +95,20 @@ void MissionWorker::step(double sim_seconds) {
     if (timer_) timer_->stop();
     emit finished();
   }
+}
+
+namespace {
+QImage toQImage(const RgbImage& rgb) {
+  QImage img(rgb.width(), rgb.height(), QImage::Format_RGB888);
+  for (int y = 0; y < rgb.height(); ++y) std::memcpy(img.scanLine(y), rgb.row(y), std::size_t(rgb.width()) * 3);
+  return img;
+}
+}  // namespace
+
+void MissionWorker::renderFlownPair(std::shared_ptr<const mission::FlownPair> pair) {
+  if (!mission_ || !pair) return;
+  const FlownPairViews views = mission_->renderFlownPair(*pair);
+  emit flownPairRendered({pair, toQImage(views.reference), toQImage(views.other), views.matches});
 }
 
 void MissionWorker::publish() {

@@ -10,6 +10,7 @@
 
 #include "app/sim_mission.h"
 #include "core/mission/mission_snapshot.h"
+#include "widgets/pair_inspector.h"
 
 namespace parallax::app {
 
@@ -35,9 +36,12 @@ class MissionWorker : public QObject {
   void stop();
   /// Runs `sim_seconds` now and publishes a snapshot (the timer's work; tests call it directly).
   void step(double sim_seconds);
+  /// Renders a flown pair's two views (the inspector asked) -> flownPairRendered().
+  void renderFlownPair(std::shared_ptr<const parallax::mission::FlownPair> pair);
 
  signals:
   void snapshotReady(parallax::app::SnapshotPtr snapshot);
+  void flownPairRendered(parallax::widgets::FlownPairImages images);
   void failed(QString message);
   void finished();
 

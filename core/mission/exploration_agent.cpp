@@ -143,19 +143,32 @@ void ExplorationAgent::onFrame(const CameraFrame& frame) {
       last_periodic_ = current;
     } else if ((current->T_W_C_estimate.translation() - last_periodic_->T_W_C_estimate.translation()).norm() >=
                params_.periodic_pair_spacing_m) {
-      submitPair(*last_periodic_, *current);
+      submitPair(frame.stamp, *last_periodic_, *current, "periodic pair");
       last_periodic_ = current;
     }
   }
 }
 
-void ExplorationAgent::submitPair(const perception::PairView& reference, const perception::PairView& other) {
+void ExplorationAgent::submitPair(TimePoint now, const perception::PairView& reference, const perception::PairView& other,
+                                  std::string_view kind) {
   perception::DepthRequest r;
   r.id = next_request_++;
   r.uav = link_.uavId();
   r.reference = reference;
   r.other = other;
   depth_.submit(r);
+  auto flown = std::make_shared<FlownPair>();
+  flown->uav = static_cast<int>(r.uav);
+  flown->kind = std::string(kind);
+  if (kind == "viewpoint pair" || kind == "single view") {
+    flown->frontier_id = current_.frontier_id;
+    flown->pair = current_.pair;
+  }
+  flown->time_s = toSeconds(now);
+  flown->T_W_C_reference = reference.T_W_C_estimate;
+  flown->T_W_C_other = other.T_W_C_estimate;
+  flown->request_id = r.id;
+  record_.flown_pairs.push_back(std::move(flown));
   if (params_.depth_for_both_views && reference.frame.sequence != other.frame.sequence) {
     r.id = next_request_++;
     std::swap(r.reference, r.other);
@@ -163,13 +176,40 @@ void ExplorationAgent::submitPair(const perception::PairView& reference, const p
   }
 }
 
+void ExplorationAgent::recordDepth(const perception::DepthResult& r, const exploration::IntegrationTiming* integration) {
+  // The latest pairs are the likely ones: search from the back.
+  for (auto it = record_.flown_pairs.rbegin(); it != record_.flown_pairs.rend(); ++it) {
+    if ((*it)->request_id != r.request_id) continue;
+    auto done = std::make_shared<FlownPair>(**it);  // published states are never modified
+    done->depth_ready = true;
+    done->depth_ok = r.ok;
+    done->detail = r.detail;
+    done->valid_fraction = r.valid_fraction;
+    if (integration) done->changed_voxels = integration->changed_voxels;
+    if (r.ok) {
+      const int s = done->preview_stride;
+      done->depth_preview = DepthImage(r.depth.width() / s, r.depth.height() / s, 1);
+      for (int y = 0; y < done->depth_preview.height(); ++y)
+        for (int x = 0; x < done->depth_preview.width(); ++x) done->depth_preview.at(x, y) = r.depth.at(x * s, y * s);
+      for (std::size_t i = 0; i < r.depth.size(); ++i) {
+        const float d = r.depth.data()[i];
+        if (d > 0.0f && std::isfinite(d)) ++done->surface_points;
+      }
+    }
+    *it = std::move(done);
+    return;
+  }
+}
+
 void ExplorationAgent::integrateDepth(TimePoint now) {
   for (const perception::DepthResult& r : depth_.takeResults()) {
     if (!r.ok) {
       note(now, "depth request " + std::to_string(r.request_id) + " failed: " + r.detail);
+      recordDepth(r, nullptr);
       continue;
     }
     record_.integration.push_back(map_.integrateDepth(r.depth, r.T_W_C, intrinsics_));
+    recordDepth(r, &record_.integration.back());
     if (depth_listener_) depth_listener_(r);
     ++record_.depth_images;
     map_changed_ = true;
@@ -288,7 +328,7 @@ void ExplorationAgent::takeOff(TimePoint now, const perception::OdometryEstimate
       home_, est.position_W + Vec3(0, 0, params_.traversed_radius_m), params_.traversed_radius_m));
   flight_height_ = est.position_W.z();
   if (takeoff_view_) {
-    submitPair(*captured_, *takeoff_view_);
+    submitPair(now, *captured_, *takeoff_view_, "take-off pair");
     note(now, "airborne; take-off pair submitted");
   } else {
     note(now, "airborne; no take-off pair (the climb was too short)");
@@ -324,7 +364,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       first_view_ = captured_;
       captured_.reset();
       if (current_.pair.single) {
-        submitPair(*first_view_, *first_view_);
+        submitPair(now, *first_view_, *first_view_, "single view");
         ++record_.pairs_completed;
         task_ = Task::kNone;
         need_plan_ = true;
@@ -363,7 +403,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       break;
     case Task::kCaptureSecond:
       if (!captured_) break;
-      submitPair(*first_view_, *captured_);
+      submitPair(now, *first_view_, *captured_, "viewpoint pair");
       ++record_.pairs_completed;
       note(now, "pair completed at frontier " + std::to_string(current_.frontier_id));
       captured_.reset();

@@ -21,6 +21,7 @@
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -35,6 +36,7 @@
 #include "core/perception/depth_estimator.h"
 #include "core/perception/odometry.h"
 #include "core/planning/exploration_planner.h"
+#include "core/mission/flown_pair.h"
 #include "core/trajectory/controller.h"
 
 namespace parallax::mission {
@@ -87,6 +89,7 @@ struct AgentRecord {
   bool landed = false;
   bool crashed = false;
   std::vector<std::string> log;       // human-readable events with their time
+  std::vector<std::shared_ptr<const FlownPair>> flown_pairs;  // every pair sent for depth, in order
 };
 
 class ExplorationAgent final : public Component {
@@ -162,7 +165,8 @@ class ExplorationAgent final : public Component {
   void follow(const trajectory::Trajectory& t);
   /// Plan options with the neighbours to keep away from.
   trajectory::PlanOptions options(trajectory::PlanOptions base = {}) const;
-  void submitPair(const perception::PairView& reference, const perception::PairView& other);
+  void submitPair(TimePoint now, const perception::PairView& reference, const perception::PairView& other, std::string_view kind);
+  void recordDepth(const perception::DepthResult& r, const exploration::IntegrationTiming* integration);
   planning::CheckedTrajectory planHop(TimePoint now, const perception::OdometryEstimate& est);
   void failFrontier(int id, TimePoint now, const std::string& why);
   trajectory::StartState startState(TimePoint now, const perception::OdometryEstimate& est) const;

@@ -5,11 +5,13 @@
 //
 // Thread contract: a value type; once published it is never modified.
 
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "core/common/pose.h"
 #include "core/exploration/viewpoint_pair.h"
+#include "core/mission/flown_pair.h"
 
 namespace parallax::mission {
 
@@ -61,6 +63,7 @@ struct MissionSnapshot {
   std::vector<HGridCellSnapshot> hgrid_cells;
   std::vector<PairSnapshot> pairs;  // the best pair of every active frontier
   std::vector<DroneSnapshot> drones;
+  std::vector<std::shared_ptr<const FlownPair>> flown_pairs;  // every drone's, by capture time
   std::vector<std::string> log;    // the mission log so far
 };
 

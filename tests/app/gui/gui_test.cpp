@@ -38,6 +38,7 @@ class GuiTest : public QObject {
   void aRegionDrawnOnTheMapReachesTheDroneUntilCleared();
   void returnHomeAfterConfirmationLandsAtTheStart();
   void aFleetShowsEveryDroneItsCellsAndPausesOne();
+  void aFlownPairShowsItsImagesCorrespondencesAndDepth();
 };
 
 void GuiTest::fleetPanelShowsTheSnapshotAndRequestsPause() {
@@ -221,6 +222,36 @@ void GuiTest::aFleetShowsEveryDroneItsCellsAndPausesOne() {
   const SnapshotPtr p = window.lastSnapshot();
   QVERIFY(p->drones[2].paused && !p->drones[0].paused && !p->drones[1].paused);
   QVERIFY2(p->drones[2].velocity_W.norm() < 0.1, "the paused drone hovers");
+}
+
+void GuiTest::aFlownPairShowsItsImagesCorrespondencesAndDepth() {
+  const auto owned = startedWindow(120);
+  MainWindow& window = *owned;
+  QVERIFY(QTest::qWaitForWindowExposed(&window));
+  widgets::PairInspector* inspector = window.pairInspector();
+  for (int i = 0; i < 60 && inspector->flownCount() < 3; ++i) window.worker()->step(1.0);
+  QVERIFY2(inspector->flownCount() >= 3, "the take-off pair and two viewpoint pairs were flown");
+  const SnapshotPtr s = window.lastSnapshot();
+  int index = -1;
+  for (int i = 0; i < static_cast<int>(s->flown_pairs.size()); ++i)
+    if (s->flown_pairs[i]->frontier_id >= 0 && s->flown_pairs[i]->depth_ok) index = i;
+  QVERIFY(index >= 0);
+  inspector->selectFlown(index);  // the test's worker runs on this thread: the images are back at once
+  const QString text = inspector->flownText();
+  QVERIFY2(text.contains("points into the map"), qPrintable(text));
+  QVERIFY2(text.contains(QString("frontier %1").arg(s->flown_pairs[index]->frontier_id)), qPrintable(text));
+  const QImage picture = inspector->flownPicture();
+  QVERIFY(!picture.isNull());
+  int green = 0, coloured = 0;
+  for (int y = 0; y < picture.height(); ++y) {
+    for (int x = 0; x < picture.width(); ++x) {
+      const QColor c = picture.pixelColor(x, y);
+      green += c == QColor(80, 255, 120) ? 1 : 0;
+      coloured += c.saturation() > 150 ? 1 : 0;
+    }
+  }
+  QVERIFY2(green > 100, qPrintable(QString("correspondence pixels: %1").arg(green)));
+  QVERIFY2(coloured > picture.width() * picture.height() / 10, "the depth image is drawn");
 }
 
 }  // namespace parallax::app
