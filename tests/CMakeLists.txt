@@ -70,6 +70,9 @@ if(PARALLAX_BUILD_GUI)
   add_executable(parallax_gui_tests app/gui/gui_test.cpp)
   target_link_libraries(parallax_gui_tests PRIVATE parallax_gui Qt6::Test parallax::warnings)
   target_include_directories(parallax_gui_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  parallax_add_tests(parallax_widgets_tests
+    SOURCES widgets/voxel_instances_test.cpp
+    LIBS parallax::widgets)
   find_program(XVFB_RUN xvfb-run REQUIRED)
   add_test(NAME gui.main_window COMMAND ${XVFB_RUN} -a -s "-screen 0 1280x1024x24" $<TARGET_FILE:parallax_gui_tests>)
   set_tests_properties(gui.main_window PROPERTIES LABELS integration TIMEOUT 180

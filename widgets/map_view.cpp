@@ -19,13 +19,13 @@ constexpr double kHalfFovRad = 0.608;  // drawing only: the DJI Mini 3 Pro's hal
 const char* kCubeVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec3 i_offset;
+layout(location = 2) in vec4 i_offset;  // xyz, and 0 for a hidden (reusable) slot
 layout(location = 3) in vec3 i_colour;
 uniform mat4 u_mvp;
 uniform float u_size;
 out vec3 v_colour;
 void main() {
-  gl_Position = u_mvp * vec4(i_offset + a_pos * u_size, 1.0);
+  gl_Position = u_mvp * vec4(i_offset.xyz + a_pos * u_size * i_offset.w, 1.0);
   float light = 0.6 + 0.4 * max(dot(a_normal, normalize(vec3(0.3, 0.2, 0.9))), 0.0);
   v_colour = i_colour * light;
 })";
@@ -160,18 +160,14 @@ void MapView::addFrustum(std::vector<Vertex>& out, const Vec3& p, double yaw, do
 }
 
 void MapView::rebuild() {
-  instances_.clear();
   lines_.clear();
   points_.clear();
   if (snapshot_) {
     const mission::MissionSnapshot& s = *snapshot_;
-    if (layerVisible(MapLayer::kVoxels)) {
-      instances_.reserve(s.occupied.size() * 6);
-      for (const Vec3& v : s.occupied) {
-        const QVector3D c = heightColour(v.z(), s.box_min.z(), s.box_max.z());
-        instances_.insert(instances_.end(), {float(v.x()), float(v.y()), float(v.z()), c.x(), c.y(), c.z()});
-      }
-    }
+    pending_voxels_.merge(voxels_.update(s.occupied, s.voxel_size_m, [&](const Vec3& v) {
+      const QVector3D c = heightColour(v.z(), s.box_min.z(), s.box_max.z());
+      return std::array<float, 3>{c.x(), c.y(), c.z()};
+    }));
     if (layerVisible(MapLayer::kFrontiers)) {
       for (const auto& f : s.frontiers) {
         const QVector3D c = clusterColour(f.id);
@@ -262,11 +258,12 @@ void MapView::initializeGL() {
   instance_vbo_.create();
   instance_vbo_.setUsagePattern(QOpenGLBuffer::DynamicDraw);
   instance_vbo_.bind();
+  constexpr int kStride = VoxelInstances::kFloats * sizeof(float);
   glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+  glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, kStride, nullptr);
   glVertexAttribDivisor(2, 1);
   glEnableVertexAttribArray(3);
-  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+  glVertexAttribPointer(3, 3, GL_FLOAT, GL_FALSE, kStride, reinterpret_cast<void*>(4 * sizeof(float)));
   glVertexAttribDivisor(3, 1);
   cube_vao_.release();
 
@@ -290,8 +287,19 @@ void MapView::initializeGL() {
 
 void MapView::upload() {
   instance_vbo_.bind();
-  instance_vbo_.allocate(instances_.data(), int(instances_.size() * sizeof(float)));
-  instance_count_ = int(instances_.size() / 6);
+  constexpr int kSlotBytes = VoxelInstances::kFloats * sizeof(float);
+  if (pending_voxels_.reallocate) {
+    instance_vbo_.allocate(voxels_.data().data(), voxels_.capacity() * kSlotBytes);
+    ++voxel_buffer_stats_.reallocations;
+    voxel_buffer_stats_.bytes += voxels_.capacity() * kSlotBytes;
+  } else if (pending_voxels_.slot_count > 0) {
+    instance_vbo_.write(pending_voxels_.first_slot * kSlotBytes, voxels_.data().data() + std::size_t(pending_voxels_.first_slot) * VoxelInstances::kFloats,
+                        pending_voxels_.slot_count * kSlotBytes);
+    ++voxel_buffer_stats_.partial_writes;
+    voxel_buffer_stats_.bytes += pending_voxels_.slot_count * kSlotBytes;
+  }
+  pending_voxels_ = {};
+  instance_count_ = layerVisible(MapLayer::kVoxels) ? voxels_.usedSlots() : 0;
   line_vbo_.bind();
   line_vbo_.allocate(lines_.data(), int(lines_.size() * sizeof(Vertex)));
   line_count_ = int(lines_.size());

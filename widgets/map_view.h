@@ -22,14 +22,23 @@
 #include <vector>
 
 #include "core/mission/mission_snapshot.h"
+#include "widgets/voxel_instances.h"
 
 namespace parallax::widgets {
+
+/// How the voxel instance buffer was updated (tests and the latency report).
+struct VoxelBufferStats {
+  int reallocations = 0;    // full uploads (the buffer grew)
+  int partial_writes = 0;   // in-place updates of the changed slots
+  long long bytes = 0;      // uploaded in total
+};
 
 enum class MapLayer { kVoxels, kFrontiers, kPairs, kTrajectories, kBox, kHGrid };
 
 class MapView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   Q_OBJECT
  public:
+  const VoxelBufferStats& voxelBufferStats() const { return voxel_buffer_stats_; }
   explicit MapView(QWidget* parent = nullptr);
   ~MapView() override;
 
@@ -85,8 +94,11 @@ class MapView : public QOpenGLWidget, protected QOpenGLExtraFunctions {
   bool framed_ = false;
   std::optional<Vec3> region_start_, region_end_;  // the rectangle being drawn  // the camera has been fitted to the first snapshot's box
 
-  // CPU-side geometry, rebuilt per snapshot; uploaded in paintGL.
-  std::vector<float> instances_;  // x y z r g b per voxel
+  // CPU-side geometry: voxels in stable slots (only changes are uploaded), lines and points
+  // rebuilt per snapshot; uploaded in paintGL.
+  VoxelInstances voxels_;
+  VoxelInstances::Upload pending_voxels_;
+  VoxelBufferStats voxel_buffer_stats_;
   std::vector<Vertex> lines_, points_;
   bool dirty_ = false, uploaded_ = false;
   QTimer repaint_;                // caps redraws at 30 Hz

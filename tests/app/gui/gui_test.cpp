@@ -206,7 +206,14 @@ void GuiTest::aFleetShowsEveryDroneItsCellsAndPausesOne() {
   const auto owned = startedWindow(120, 3);
   MainWindow& window = *owned;
   QVERIFY(QTest::qWaitForWindowExposed(&window));
-  for (int i = 0; i < 20; ++i) window.worker()->step(1.0);
+  for (int i = 0; i < 40; ++i) {
+    window.worker()->step(1.0);
+    window.mapView()->repaint();  // paint now (uploads what changed), as the 30 Hz timer would
+  }
+  // Three drones' depth grows the map every few seconds: most uploads write the changed slots only.
+  const widgets::VoxelBufferStats& gpu = window.mapView()->voxelBufferStats();
+  QVERIFY2(gpu.partial_writes > gpu.reallocations,
+           qPrintable(QString("voxel buffer: %1 partial writes, %2 reallocations").arg(gpu.partial_writes).arg(gpu.reallocations)));
   const SnapshotPtr s = window.lastSnapshot();
   QCOMPARE(static_cast<int>(s->drones.size()), 3);
   for (int row = 0; row < 3; ++row) QVERIFY(!window.fleetPanel()->cellText(row, widgets::FleetPanel::kPhase).isEmpty());
