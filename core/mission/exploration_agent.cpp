@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 
 #include "core/trajectory/trajectory_check.h"
 
@@ -22,6 +23,7 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("retry_delay_s", retry_delay_s);
   v.value("max_return_attempts", max_return_attempts);
   v.value("max_return_waits", max_return_waits);
+  v.value("return_goal_radius_m", return_goal_radius_m);
   v.value("wait_for_work_s", wait_for_work_s);
   v.value("max_stranded_s", max_stranded_s);
   v.value("periodic_pair_spacing_m", periodic_pair_spacing_m);
@@ -45,6 +47,7 @@ void AgentParams::validate() const {
   checkPositive("retry_delay_s", retry_delay_s);
   checkRange("max_return_attempts", max_return_attempts, 1, 100);
   checkRange("max_return_waits", max_return_waits, 0, 100000);
+  checkNonNegative("return_goal_radius_m", return_goal_radius_m);
   checkPositive("wait_for_work_s", wait_for_work_s);
   checkNonNegative("max_stranded_s", max_stranded_s);
   checkNonNegative("periodic_pair_spacing_m", periodic_pair_spacing_m);
@@ -538,16 +541,32 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
   current_ = planning::ExplorationPlan{};
   phase_ = AgentPhase::kReturning;
   return_retry_.reset();
-  const Vec3 goal(home_.x(), home_.y(), flight_height_);
-  planning::CheckedTrajectory t = planner_.planTo(now, startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true}));
-  if (!t.ok) {
-    t = planner_.planTo(now, startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true, .relax_heading = true}));
-    if (t.ok) ++record_.relaxed_hops;
-  }
-  if (t.ok) {
-    follow(t.plan.trajectory);
-    note(now, "returning to the start");
-    return;
+  // Home at the flight height first; when the checks reject every way there (a corner the
+  // optimiser cuts, a margin missed by centimetres), the points around it within
+  // return_goal_radius_m: the drone lands beside its take-off spot rather than hover forever.
+  std::vector<Vec3> goals{Vec3(home_.x(), home_.y(), flight_height_)};
+  for (const double r : {0.5 * params_.return_goal_radius_m, params_.return_goal_radius_m})
+    for (int k = 0; k < 8; ++k)
+      goals.push_back(goals.front() + r * Vec3(std::cos(k * std::numbers::pi / 4), std::sin(k * std::numbers::pi / 4), 0.0));
+  planning::CheckedTrajectory t;
+  for (const Vec3& goal : goals) {
+    t = planner_.planTo(now, startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true}));
+    if (!t.ok) {
+      t = planner_.planTo(now, startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true, .relax_heading = true}));
+      if (!t.ok && t.check.conflict_uav < 0) {  // smoothing cut a corner: follow the search path itself
+        t = planner_.planTo(now, startState(now, est), {goal, home_yaw_},
+                            options({.free_goal_yaw = true, .relax_heading = true, .follow_search_path = true}));
+      }
+      if (t.ok) ++record_.relaxed_hops;
+    }
+    if (t.ok) {
+      follow(t.plan.trajectory);
+      char text[96];
+      std::snprintf(text, sizeof text, "returning to the start%s", goal == goals.front() ? "" : " (a point beside it: the way to it is blocked)");
+      note(now, text);
+      return;
+    }
+    if (t.check.conflict_uav >= 0) break;  // another drone in the way: wait for it below
   }
   hover(est);
   // Another drone in the way moves on: wait for it rather than give up.

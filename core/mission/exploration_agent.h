@@ -55,6 +55,7 @@ struct AgentParams {
   int max_failures_per_frontier = 3;
   double retry_delay_s = 0.5;
   int max_return_attempts = 3;            // retried retry_delay_s apart
+  double return_goal_radius_m = 0.6;       // no way home: land this close to the take-off spot instead
   int max_return_waits = 60;              // fleet: times the way home may wait for another drone (wait_for_work_s each)
   double wait_for_work_s = 2.0;            // fleet: every frontier is another drone's target; ask again after this
   double max_stranded_s = 30.0;            // every frontier left failed: wait this long for new depth before ending

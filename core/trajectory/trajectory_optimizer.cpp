@@ -30,6 +30,7 @@ void TrajectoryOptimizerParams::visit(ParamVisitor& v) {
   visitEnum<TrajectoryMode>(v, "mode", mode, kTrajectoryModeNames);
   visitGroup(v, "limits", limits);
   v.value("control_point_spacing_m", control_point_spacing_m);
+  v.value("dense_spacing_m", dense_spacing_m);
   v.value("planning_speed_fraction", planning_speed_fraction);
   v.value("smoothness_position_weight", smoothness_position_weight);
   v.value("smoothness_yaw_weight", smoothness_yaw_weight);
@@ -53,6 +54,7 @@ void TrajectoryOptimizerParams::visit(ParamVisitor& v) {
 void TrajectoryOptimizerParams::validate() const {
   validateGroup("limits", limits);
   checkPositive("control_point_spacing_m", control_point_spacing_m);
+  checkPositive("dense_spacing_m", dense_spacing_m);
   checkRange("planning_speed_fraction", planning_speed_fraction, 0.05, 1.0);
   checkNonNegative("smoothness_position_weight", smoothness_position_weight);
   checkNonNegative("smoothness_yaw_weight", smoothness_yaw_weight);
@@ -147,7 +149,8 @@ TrajectoryOptimizer::TrajectoryOptimizer(const map::OccupancyMap& map, const map
   params_.validate();
 }
 
-UniformBspline TrajectoryOptimizer::initialise(const StartState& start, const std::vector<PoseWaypoint>& path) const {
+UniformBspline TrajectoryOptimizer::initialise(const StartState& start, const std::vector<PoseWaypoint>& path,
+                                               double spacing_m) const {
   const auto& lim = params_.limits;
   const double f = params_.planning_speed_fraction;
   // Unwrapped 4-D polyline from the start state.
@@ -166,7 +169,7 @@ UniformBspline TrajectoryOptimizer::initialise(const StartState& start, const st
                                  std::abs(d(3)) / (f * lim.max_yaw_rate_radps)});
     times.push_back(times.back() + tau);
   }
-  const double nominal_dt = params_.control_point_spacing_m / (f * lim.max_velocity_mps);
+  const double nominal_dt = (spacing_m > 0.0 ? spacing_m : params_.control_point_spacing_m) / (f * lim.max_velocity_mps);
   const double total = std::max(times.back(), 2.0 * nominal_dt);
   const int n = std::max(2, static_cast<int>(std::ceil(total / nominal_dt)));
   const double dt = total / n;
@@ -407,9 +410,15 @@ TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, 
   }
   out.initial_path = path.waypoints;
   const auto t_opt = SteadyClock::now();
-  const UniformBspline init = initialise(start, path.waypoints);
+  const UniformBspline init = initialise(start, path.waypoints, options.follow_search_path ? params_.dense_spacing_m : 0.0);
   Eigen::MatrixXd q = init.controlPoints();
   out.unoptimised = Trajectory(t0, UniformBspline(q, feasibleKnotSpan(q, init.knotSpan())));
+  if (options.follow_search_path) {
+    out.trajectory = out.unoptimised;
+    out.timing.optimise_ms = msSince(t_opt);
+    out.status = PlanStatus::kOk;
+    return out;
+  }
   const SeparationTerm separation{t0, options.neighbours};
   double dt = init.knotSpan();
   // With other drones the timing matters: when time scaling stretches the result, the

@@ -59,6 +59,7 @@ struct TrajectoryOptimizerParams {
   TrajectoryMode mode = TrajectoryMode::kAStar;
   DynamicLimits limits;
   double control_point_spacing_m = 0.35;   // FUEL manager/control_points_distance
+  double dense_spacing_m = 0.1;            // follow_search_path fallback: the A* grid is 0.2 m
   double planning_speed_fraction = 0.7;    // initial time allocation at this share of the limits
   double smoothness_position_weight = 5.0; // paper w_s,p
   double smoothness_yaw_weight = 2.5;      // paper w_s,ξ
@@ -95,6 +96,9 @@ struct PlanOptions {
   bool free_goal_yaw = false;   // any arrival yaw (the way home): the search picks it
   bool relax_heading = false;   // position search without the in-view rule, still jointly optimised
   const PredictedPaths* neighbours = nullptr;  // the other drones' paths (fleet): keep d_sw away
+  // A fallback: no optimisation, a B-spline with control points dense_spacing_m apart through
+  // the search path, which hugs the path's clearance instead of cutting its corners.
+  bool follow_search_path = false;
 };
 
 /// The separation term's inputs: control point i is at time t0 + (i - 1) Δt.
@@ -130,7 +134,7 @@ class TrajectoryOptimizer {
 
   /// The B-spline control points sampled along `path` (initial time allocation, boundary
   /// control points from `start` and the goal at rest). Exposed for tests.
-  UniformBspline initialise(const StartState& start, const std::vector<PoseWaypoint>& path) const;
+  UniformBspline initialise(const StartState& start, const std::vector<PoseWaypoint>& path, double spacing_m = 0.0) const;
 
   /// Optimises the inner control points; `joint` optimises yaw and position together with the
   /// FoV term, otherwise the position only. Returns the number of cost evaluations.

@@ -107,6 +107,7 @@ agent:
   retry_delay_s: 0.5
   max_return_attempts: 3
   max_return_waits: 60
+  return_goal_radius_m: 0.6
   wait_for_work_s: 2
   max_stranded_s: 30
   periodic_pair_spacing_m: 0
@@ -145,6 +146,7 @@ agent:
         max_acceleration_mps2: 0.8
         max_yaw_rate_radps: 0.9
       control_point_spacing_m: 0.35
+      dense_spacing_m: 0.1
       planning_speed_fraction: 0.7
       smoothness_position_weight: 5
       smoothness_yaw_weight: 2.5

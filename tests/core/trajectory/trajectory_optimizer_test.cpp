@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <numbers>
 
 #include "core/trajectory/trajectory_check.h"
@@ -132,6 +133,40 @@ TEST(TrajectoryOptimizerTest, TwoDronesOnCrossingPathsKeepTheirSeparation) {
   const TrajectoryCheck aware_check = checkTrajectory(aware.trajectory, room.map, *room.esdf, DynamicLimits{}, check_params, scope);
   EXPECT_TRUE(aware_check.ok) << aware_check.reason;
   EXPECT_GE(aware_check.min_separation_m, check_params.min_separation_m);
+}
+
+// Largest distance of the trajectory from the polyline it was built on.
+double deviationFromPath(const Trajectory& t, const std::vector<PoseWaypoint>& path) {
+  double worst = 0.0;
+  for (double s = 0.0; s <= t.duration(); s += 0.05) {
+    const Vec3 p = t.at(s).position;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+      const Vec3 a = path[k].position, b = path[k + 1].position;
+      const double u = std::clamp((p - a).dot(b - a) / std::max(1e-12, (b - a).squaredNorm()), 0.0, 1.0);
+      best = std::min(best, (p - (a + u * (b - a))).norm());
+    }
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+TEST(TrajectoryOptimizerTest, FollowingTheSearchPathHugsItInsteadOfCuttingCorners) {
+  test::KnownRoom room(true);
+  const TrajectoryOptimizer opt(room.map, *room.esdf, paramsFor(TrajectoryMode::kAStar));
+  const StartState start{Vec3(2, 2, 1.5), Vec3::Zero(), 0.0, 0.0};
+  const PoseWaypoint goal{Vec3(8, 2, 1.5), 0.0};
+  const TrajectoryPlan dense = opt.plan(TimePoint{}, start, goal, PlanOptions{.relax_heading = true, .follow_search_path = true});
+  ASSERT_EQ(dense.status, PlanStatus::kOk) << dense.detail;
+  const TrajectoryPlan smooth = opt.plan(TimePoint{}, start, goal, PlanOptions{.relax_heading = true});
+  ASSERT_EQ(smooth.status, PlanStatus::kOk) << smooth.detail;
+  const double hug = deviationFromPath(dense.trajectory, dense.initial_path);
+  EXPECT_LT(hug, 0.1);
+  EXPECT_LT(hug, deviationFromPath(smooth.unoptimised, smooth.initial_path));
+  EXPECT_EQ(dense.iterations, 0) << "no optimisation";
+  const TrajectoryCheck check = checkTrajectory(dense.trajectory, room.map, *room.esdf, DynamicLimits{}, TrajectoryCheckParams{},
+                                                CheckScope{.field_of_view = false, .heading_relaxed = true});
+  EXPECT_TRUE(check.ok) << check.reason;
 }
 
 struct ModeCase {
