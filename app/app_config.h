@@ -7,6 +7,7 @@
 #include "core/fleet/base_node.h"
 #include "core/fleet/distributed_fleet.h"
 #include "core/mission/exploration_agent.h"
+#include "core/perception/depth_worker_pool.h"
 #include "core/perception/pair_depth_estimator.h"
 #include "drivers/sim/oracle_perception.h"
 #include "drivers/sim/sim_world.h"
@@ -30,8 +31,15 @@ struct OracleParams {
 /// The real estimators (core/perception).
 struct PerceptionParams {
   perception::PairDepthParams pair_depth;
-  void visit(ParamVisitor& v) { visitGroup(v, "pair_depth", pair_depth); }
-  void validate() const { validateGroup("pair_depth", pair_depth); }
+  perception::DepthPoolParams depth_pool;  // every drone's depth requests run on this pool
+  void visit(ParamVisitor& v) {
+    visitGroup(v, "pair_depth", pair_depth);
+    visitGroup(v, "depth_pool", depth_pool);
+  }
+  void validate() const {
+    validateGroup("pair_depth", pair_depth);
+    validateGroup("depth_pool", depth_pool);
+  }
 };
 
 /// How a mission is scored against the scene (docs/metrics.md).

@@ -55,17 +55,19 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
                                                          world_->gimbalPitchDownRad(), config_.exploration);
   };
   map_ = newMap();
+  depth_pool_ = std::make_unique<perception::DepthWorkerPool>(clock_, config_.perception.depth_pool);
   const bool distributed = options_.uavs > 1 && options_.fleet == "racer";
   for (int k = 0; k < options_.uavs; ++k) {
     Drone d;
     d.link = std::make_unique<sim::SimLink>(*world_, k);
     d.odometry = std::make_unique<sim::OracleOdometry>(*world_, k, config_.oracle.odometry);
     if (options_.depth == "oracle") {
-      d.depth = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
+      d.source = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
     } else {
       d.estimator = std::make_unique<perception::PairDepthEstimator>(world_->cameraIntrinsics(), config_.perception.pair_depth);
-      d.depth = std::make_unique<sim::SimFrameImages>(*world_, *d.estimator);
+      d.source = std::make_unique<sim::SimFrameImages>(*world_, *d.estimator);
     }
+    d.depth = depth_pool_->wrap(*d.source);
     if (distributed) d.own_map = newMap();
     d.agent = std::make_unique<mission::ExplorationAgent>(*d.link, *d.odometry, *d.depth, distributed ? *d.own_map : *map_,
                                                           world_->cameraIntrinsics(), config_.agent);

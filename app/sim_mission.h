@@ -99,7 +99,8 @@ class SimMission {
     std::unique_ptr<sim::SimLink> link;
     std::unique_ptr<sim::OracleOdometry> odometry;
     std::unique_ptr<perception::DepthEstimator> estimator;  // the pair estimator (depth = pairs)
-    std::unique_ptr<perception::DepthEstimator> depth;      // what the agent talks to
+    std::unique_ptr<perception::DepthEstimator> source;     // the oracle, or the images for the pair estimator
+    std::unique_ptr<perception::DepthEstimator> depth;      // what the agent talks to: `source` on the pool
     std::unique_ptr<exploration::ExplorationMap> own_map;   // racer: the map this drone alone keeps
     std::unique_ptr<mission::ExplorationAgent> agent;
   };
@@ -115,12 +116,13 @@ class SimMission {
   MissionOptions options_;
   std::unique_ptr<sim::SimWorld> world_;
   std::unique_ptr<exploration::ExplorationMap> map_;
+  SimClock clock_;
+  std::unique_ptr<perception::DepthWorkerPool> depth_pool_;  // outlives the drones' clients
   std::vector<Drone> drones_;
   std::unique_ptr<fleet::BaseNode> base_;
   std::unique_ptr<fleet::DistributedFleet> racer_;
   std::vector<std::uint8_t> reference_free_;
   std::vector<std::array<double, 3>> explored_curve_;  // t, known m^3, explored fraction
-  SimClock clock_;
   std::unique_ptr<mission::LockstepExecutor> executor_;
   double next_curve_s_ = 0.0;
   double stepped_wall_s_ = 0.0;

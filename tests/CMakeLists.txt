@@ -54,7 +54,7 @@ parallax_add_tests(parallax_exploration_tests
           core/exploration/global_tour_test.cpp core/exploration/local_refinement_test.cpp
   LIBS parallax::exploration parallax::sim)
 parallax_add_tests(parallax_perception_tests
-  SOURCES core/perception/pair_depth_estimator_test.cpp
+  SOURCES core/perception/pair_depth_estimator_test.cpp core/perception/depth_worker_pool_test.cpp
   LIBS parallax::perception parallax::sim)
 
 parallax_add_tests(parallax_trajectory_tests

@@ -1,7 +1,8 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc video)
 
 parallax_add_module(NAME perception SOURCES
+  depth_worker_pool.cpp
   pair_depth_estimator.cpp
 )
 target_include_directories(parallax_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(parallax_perception PUBLIC parallax::geometry PRIVATE ${OpenCV_LIBS})
+target_link_libraries(parallax_perception PUBLIC parallax::geometry parallax::common PRIVATE ${OpenCV_LIBS})

@@ -143,8 +143,11 @@ void SimWorld::sample(Drone& d, UavId id) {
   }
   if (now_ >= d.next_frame) {
     d.frames.push_back(FrameCapture{now_, d.frame_sequence++, cameraPose(id)});
-    d.recent_frames.push_back(d.frames.back());
-    if (d.recent_frames.size() > kFramePoseHistory) d.recent_frames.pop_front();
+    {
+      std::lock_guard lock(frames_mutex_);  // depth workers read the history (frameCameraPose)
+      d.recent_frames.push_back(d.frames.back());
+      if (d.recent_frames.size() > kFramePoseHistory) d.recent_frames.pop_front();
+    }
     d.next_frame += periodFromHz(params_.sensors.camera_rate_hz);
   }
   if (now_ >= d.next_groundtruth) {
@@ -165,6 +168,7 @@ const std::vector<GroundTruthSample>& SimWorld::groundTruth(UavId uav) const {
 }
 
 std::optional<Pose> SimWorld::frameCameraPose(UavId uav, std::uint64_t sequence) const {
+  std::lock_guard lock(frames_mutex_);
   for (const FrameCapture& f : drone(uav).recent_frames) {
     if (f.sequence == sequence) return f.T_W_C;
   }

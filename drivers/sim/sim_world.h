@@ -7,9 +7,12 @@
 // VehicleLink. The ground-truth accessors exist for evaluation and for the oracle estimators;
 // nothing on the link side sees them.
 //
-// Thread contract: thread-compatible (the executor's simulator thread owns it).
+// Thread contract: thread-compatible (the executor's simulator thread owns it), except the
+// frame queries for the depth workers (frameCameraPose, frameImage, renderDepth, renderRgb),
+// which are thread-safe.
 
 #include <deque>
+#include <mutex>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -118,6 +121,7 @@ class SimWorld final : public Component {
   geometry::CameraIntrinsics intrinsics_;
   std::vector<Drone> drones_;
   TimePoint now_{};
+  mutable std::mutex frames_mutex_;  // recent_frames: appended by tick(), read by depth workers
 };
 
 /// One simulated drone as a VehicleLink.

@@ -240,6 +240,9 @@ perception:
     reweighting_iterations: 3
     prior_depth_m: 3
     threads: 2
+  depth_pool:                  # every drone's depth requests run here (pairs of several drones at once)
+    threads: 2
+    result_latency_s: 0        # > 0: results come this much mission time later (the work overlaps the flight)
 # How a mission is scored against the scene (docs/metrics.md).
 evaluation:
   surface_points_per_m2: 400
