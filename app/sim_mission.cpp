@@ -232,6 +232,7 @@ std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {
       d.region_max = r->max;
     }
     d.pairs_completed = agent.record().pairs_completed;
+    d.explored_m3 = agent.record().explored_m3;
     const trajectory::Trajectory& traj = agent.trajectory();
     if (!traj.empty() && clock_.now() < traj.end()) {
       const int n = std::max(2, static_cast<int>(traj.duration() / 0.1));
@@ -313,6 +314,7 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
       {"fov_violation_s", fov_violation},
       {"pairs", r.pairs_completed},
       {"depth_images", r.depth_images},
+      {"explored_m3", r.explored_m3},
       {"plans", r.planning.size()},
       {"plan_failures", r.plan_failures},
       {"safety_stops", r.safety_stops},

@@ -204,7 +204,9 @@ void MainWindow::showSnapshot(const SnapshotPtr& s) {
   map_view_->showSnapshot(s);
   fleet_->showSnapshot(*s);
   inspector_->showFlownPairs(s->flown_pairs);
-  chart_->addSample(s->sim_time_s, s->explored_fraction);
+  std::vector<double> per_drone;
+  for (const auto& d : s->drones) per_drone.push_back(d.explored_m3);
+  chart_->addSample(s->sim_time_s, s->known_volume_m3, per_drone);
   raiseAlerts(*s, log_lines_);
   for (; log_lines_ < s->log.size(); ++log_lines_) log_->appendPlainText(QString::fromStdString(s->log[log_lines_]));
   status_->setText(tr("t = %1 s   explored %2 %   known %3 m³   frontiers %4%5")

@@ -1,5 +1,7 @@
 #include "core/exploration/exploration_map.h"
 
+#include <algorithm>
+
 #include <chrono>
 
 #include "core/common/stopwatch.h"
@@ -71,6 +73,9 @@ void ExplorationMap::propagate(const map::MapChanges& changes, IntegrationTiming
   t.frontier_ms = msBetween(t3, t4);
   t.sample_ms = t.frontiers.sample_ms;
   t.changed_voxels = changes.changed.size();
+  t.newly_known = static_cast<std::size_t>(std::count_if(changes.changed.begin(), changes.changed.end(), [](const auto& c) {
+    return c.before == map::VoxelState::kUnknown && c.after != map::VoxelState::kUnknown;
+  }));
 }
 
 }  // namespace parallax::exploration

@@ -35,6 +35,7 @@ struct IntegrationTiming {
   double frontier_ms = 0.0;  // detection + pair sampling and scoring
   double sample_ms = 0.0;    // of which pair sampling and scoring
   std::size_t changed_voxels = 0;
+  std::size_t newly_known = 0;  // of which unknown before: the explored volume the image added
   FrontierUpdateStats frontiers;
 };
 

@@ -213,6 +213,8 @@ void ExplorationAgent::integrateDepth(TimePoint now) {
     }
     record_.integration.push_back(map_.integrateDepth(r.depth, r.T_W_C, intrinsics_));
     recordDepth(r, &record_.integration.back());
+    const double res = map_.map().grid().resolution();
+    record_.explored_m3 += double(record_.integration.back().newly_known) * res * res * res;
     if (depth_listener_) depth_listener_(r);
     ++record_.depth_images;
     map_changed_ = true;

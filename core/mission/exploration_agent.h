@@ -80,6 +80,7 @@ struct AgentRecord {
   std::vector<exploration::IntegrationTiming> integration;
   int pairs_completed = 0;
   int depth_images = 0;
+  double explored_m3 = 0.0;           // volume this drone's depth made known (the first to see it)
   int plan_failures = 0;
   int safety_stops = 0;
   int relaxed_hops = 0;               // trajectories planned without the in-view rule (recovery)

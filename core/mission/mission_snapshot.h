@@ -17,6 +17,7 @@ namespace parallax::mission {
 
 struct DroneSnapshot {
   int id = 0;
+  double explored_m3 = 0.0;       // volume this drone's depth made known
   std::string phase;              // phaseName()
   std::string task;               // what the drone is doing inside the phase
   std::string link;               // link state

@@ -221,6 +221,11 @@ void GuiTest::aFleetShowsEveryDroneItsCellsAndPausesOne() {
   for (const auto& c : s->hgrid_cells)
     if (c.drone >= 0) owners.insert(c.drone);
   QVERIFY2(owners.size() >= 2, "the base node's cells are shown per drone");
+  QCOMPARE(window.chartPanel()->droneSeries(), 3);
+  double sum = 0.0;
+  for (const auto& d : s->drones) sum += d.explored_m3;
+  QVERIFY2(sum > 0.5 * s->known_volume_m3 && sum <= s->known_volume_m3 + 1e-6,
+           qPrintable(QString("per-drone explored %1 m3 of %2 m3 known").arg(sum).arg(s->known_volume_m3)));
   // Drone 2 selected in the fleet panel, then Pause: only drone 2 holds.
   window.fleetPanel()->findChild<QTableWidget*>()->selectRow(2);
   QCOMPARE(window.fleetPanel()->selectedDrone(), 2);
