@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "core/common/stopwatch.h"
+#include "core/fleet/cell_problem.h"
 
 namespace parallax::fleet {
 
@@ -109,28 +110,18 @@ void BaseNode::assign(TimePoint now) {
     return;
   }
   const int n = static_cast<int>(drones.size()), m = static_cast<int>(cells.size());
-  AssignmentProblem problem;
-  problem.drone_to_cell.resize(n, m);
-  problem.cell_to_cell.resize(m, m);
+  std::vector<Vec3> positions;
+  for (const std::size_t k : drones) positions.push_back(*agents_[k].get().position());
+  AssignmentProblem problem = cellProblem(hgrid, res, cells, positions, {params_.cell_speed_mps, params_.min_cell_demand_m3});
   problem.fixed_drone.assign(m, -1);
-  std::vector<Vec3> centroid(m);
-  for (int j = 0; j < m; ++j) {
-    const map::HGridCell& c = hgrid.cell(cells[j]);
-    centroid[j] = c.unknownCentroid();
-    problem.demand.push_back(std::max(params_.min_cell_demand_m3, c.unknownVolume(res)));
-  }
   for (int a = 0; a < n; ++a) {
     const mission::ExplorationAgent& agent = agents_[drones[a]];
-    const Vec3 p = *agent.position();
     for (int j = 0; j < m; ++j) {
-      double cost = (centroid[j] - p).norm() / params_.cell_speed_mps;
-      if (previous[cells[j]] == static_cast<int>(drones[a])) cost = std::max(0.0, cost - params_.keep_bonus_s);
-      problem.drone_to_cell(a, j) = cost;
+      if (previous[cells[j]] == static_cast<int>(drones[a]))
+        problem.drone_to_cell(a, j) = std::max(0.0, problem.drone_to_cell(a, j) - params_.keep_bonus_s);
       if (agent.region() && agent.region()->contains(hgrid.cell(cells[j]).center())) problem.fixed_drone[j] = a;
     }
   }
-  for (int i = 0; i < m; ++i)
-    for (int j = 0; j < m; ++j) problem.cell_to_cell(i, j) = (centroid[j] - centroid[i]).norm() / params_.cell_speed_mps;
   const auto t0 = SteadyClock::now();
   const Assignment result = solveAssignment(problem, params_.assignment);
   records_.push_back({toSeconds(now), n, m, msSince(t0), result.objective});

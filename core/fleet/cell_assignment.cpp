@@ -148,6 +148,23 @@ class Solution {
     return false;
   }
 
+  /// Routes k and l become `nk` and `nl` if that lowers the objective.
+  bool replaceIfBetter(int k, int l, std::vector<int> nk, std::vector<int> nl) {
+    double lk = 0.0, ll = 0.0;
+    for (const int c : nk) lk += p_->demand[c];
+    for (const int c : nl) ll += p_->demand[c];
+    const double ck = routeCost(*p_, k, nk), cl = routeCost(*p_, l, nl);
+    const double before = cost_[k] + cost_[l] + penalty_ * (over(k, load_[k]) + over(l, load_[l]));
+    if (ck + cl + penalty_ * (over(k, lk) + over(l, ll)) >= before - kEps) return false;
+    routes_[k] = std::move(nk);
+    routes_[l] = std::move(nl);
+    cost_[k] = ck;
+    cost_[l] = cl;
+    load_[k] = lk;
+    load_[l] = ll;
+    return true;
+  }
+
   /// Exchange: two cells of different routes swap places.
   bool exchange() {
     for (int k = 0; k < p_->drones(); ++k) {
@@ -158,21 +175,10 @@ class Solution {
           for (int j = 0; j < static_cast<int>(routes_[l].size()); ++j) {
             const int b = routes_[l][j];
             if (fixedOf(*p_, b) >= 0) continue;
-            const double before = cost_[k] + cost_[l] + penalty_ * (over(k, load_[k]) + over(l, load_[l]));
             std::vector<int> rk = routes_[k], rl = routes_[l];
             rk[i] = b;
             rl[j] = a;
-            const double lk = load_[k] - p_->demand[a] + p_->demand[b], ll = load_[l] - p_->demand[b] + p_->demand[a];
-            const double ck = routeCost(*p_, k, rk), cl = routeCost(*p_, l, rl);
-            if (ck + cl + penalty_ * (over(k, lk) + over(l, ll)) < before - kEps) {
-              routes_[k] = std::move(rk);
-              routes_[l] = std::move(rl);
-              cost_[k] = ck;
-              cost_[l] = cl;
-              load_[k] = lk;
-              load_[l] = ll;
-              return true;
-            }
+            if (replaceIfBetter(k, l, std::move(rk), std::move(rl))) return true;
           }
         }
       }
@@ -206,7 +212,6 @@ class Solution {
       for (int l = k + 1; l < p_->drones(); ++l) {
         const auto& rk = routes_[k];
         const auto& rl = routes_[l];
-        const double before = cost_[k] + cost_[l] + penalty_ * (over(k, load_[k]) + over(l, load_[l]));
         for (int i = 0; i <= static_cast<int>(rk.size()); ++i) {
           for (int j = 0; j <= static_cast<int>(rl.size()); ++j) {
             if (i == static_cast<int>(rk.size()) && j == static_cast<int>(rl.size())) continue;
@@ -214,19 +219,7 @@ class Solution {
             nk.insert(nk.end(), rl.begin() + j, rl.end());
             nl.insert(nl.end(), rk.begin() + i, rk.end());
             if (!allowedOn(k, nk) || !allowedOn(l, nl)) continue;
-            double lk = 0.0, ll = 0.0;
-            for (const int c : nk) lk += p_->demand[c];
-            for (const int c : nl) ll += p_->demand[c];
-            const double ck = routeCost(*p_, k, nk), cl = routeCost(*p_, l, nl);
-            if (ck + cl + penalty_ * (over(k, lk) + over(l, ll)) < before - kEps) {
-              routes_[k] = std::move(nk);
-              routes_[l] = std::move(nl);
-              cost_[k] = ck;
-              cost_[l] = cl;
-              load_[k] = lk;
-              load_[l] = ll;
-              return true;
-            }
+            if (replaceIfBetter(k, l, std::move(nk), std::move(nl))) return true;
           }
         }
       }

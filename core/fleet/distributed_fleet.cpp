@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "core/common/stopwatch.h"
+#include "core/fleet/cell_problem.h"
 
 namespace parallax::fleet {
 
@@ -118,20 +119,8 @@ void DistributedFleet::interact(TimePoint now, std::size_t k) {
   b.last_contact[pj] = now;
   if (cells.empty()) return;
   // The two-vehicle CVRP over the pair's cells (RACER's pairwise interaction).
-  const int m = static_cast<int>(cells.size());
-  AssignmentProblem problem;
-  problem.drone_to_cell.resize(2, m);
-  problem.cell_to_cell.resize(m, m);
-  const std::array<Vec3, 2> at{*agent.position(), *b.partner_position[pj]};
-  std::vector<Vec3> centroid(m);
-  for (int i = 0; i < m; ++i) {
-    const map::HGridCell& cell = map.hgrid().cell(cells[i]);
-    centroid[i] = cell.unknownCentroid();
-    problem.demand.push_back(std::max(params_.min_cell_demand_m3, cell.unknownVolume(res)));
-    for (int d = 0; d < 2; ++d) problem.drone_to_cell(d, i) = (centroid[i] - at[d]).norm() / params_.cell_speed_mps;
-  }
-  for (int i = 0; i < m; ++i)
-    for (int j = 0; j < m; ++j) problem.cell_to_cell(i, j) = (centroid[j] - centroid[i]).norm() / params_.cell_speed_mps;
+  const AssignmentProblem problem = cellProblem(map.hgrid(), res, cells, {*agent.position(), *b.partner_position[pj]},
+                                                {params_.cell_speed_mps, params_.min_cell_demand_m3});
   const auto t0 = SteadyClock::now();
   const Assignment result = solveAssignment(problem, params_.assignment);
   solve_ms_.push_back(msSince(t0));

@@ -97,17 +97,35 @@ TEST(SimMissionTest, TheSameSeedGivesTheSameMission) {
   EXPECT_EQ(a.second, b.second);
 }
 
-TEST(SimMissionTest, ThreeDronesExploreTheRoomKeepingTheirSeparation) {
+// A whole fleet mission on the room with the given coordination.
+std::unique_ptr<SimMission> roomFleetMission(const std::string& fleet) {
   MissionOptions options;
   options.uavs = 3;
+  options.fleet = fleet;
   options.max_sim_time_s = 600.0;
-  SimMission mission(defaults(), test::roomScene(), options);
-  mission.run();
+  auto mission = std::make_unique<SimMission>(defaults(), test::roomScene(), options);
+  mission->run();
+  return mission;
+}
+
+// What every fleet mission must show; on failure the summary and the log are printed.
+void expectSafeCompleteFleet(SimMission& mission) {
   const auto& s = mission.summary();
   EXPECT_TRUE(s["completed"].get<bool>());
   EXPECT_EQ(s["collisions"].get<int>(), 0);
   EXPECT_GE(s["min_separation_m"].get<double>(), 1.0);
   EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
+  if (::testing::Test::HasFailure()) {
+    std::printf("%s\n", s.dump(2).c_str());
+    const auto snapshot = mission.snapshot();  // kept alive while its log is read
+    for (const auto& line : snapshot->log) std::printf("%s\n", line.c_str());
+  }
+}
+
+TEST(SimMissionTest, ThreeDronesExploreTheRoomKeepingTheirSeparation) {
+  const auto mission = roomFleetMission("base");
+  expectSafeCompleteFleet(*mission);
+  const auto& s = mission->summary();
   ASSERT_EQ(s["uavs"].size(), 3u);
   int working = 0;
   for (const auto& u : s["uavs"]) {
@@ -116,33 +134,15 @@ TEST(SimMissionTest, ThreeDronesExploreTheRoomKeepingTheirSeparation) {
   }
   EXPECT_GE(working, 2) << "the base node shares the work";
   EXPECT_GT(s["base_node"]["assignments"].get<int>(), 10);
-  if (HasFailure()) {
-    std::printf("%s\n", s.dump(2).c_str());
-    const auto snapshot = mission.snapshot();  // kept alive while its log is read
-    for (const auto& line : snapshot->log) std::printf("%s\n", line.c_str());
-  }
 }
 
 TEST(SimMissionTest, TheDistributedBaselineExploresTheRoomOnItsOwnMaps) {
-  MissionOptions options;
-  options.uavs = 3;
-  options.fleet = "racer";
-  options.max_sim_time_s = 600.0;
-  SimMission mission(defaults(), test::roomScene(), options);
-  mission.run();
-  const auto& s = mission.summary();
-  EXPECT_TRUE(s["completed"].get<bool>());
-  EXPECT_EQ(s["collisions"].get<int>(), 0);
-  EXPECT_GE(s["min_separation_m"].get<double>(), 1.0);
-  EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
+  const auto mission = roomFleetMission("racer");
+  expectSafeCompleteFleet(*mission);
+  const auto& s = mission->summary();
   EXPECT_GT(s["racer"]["interactions"].get<int>(), 5);
   EXPECT_GT(s["racer"]["messages_sent"].get<int>(), 100);
-  EXPECT_EQ(mission.baseNode(), nullptr);
-  if (HasFailure()) {
-    std::printf("%s\n", s.dump(2).c_str());
-    const auto snapshot = mission.snapshot();
-    for (const auto& line : snapshot->log) std::printf("%s\n", line.c_str());
-  }
+  EXPECT_EQ(mission->baseNode(), nullptr);
 }
 
 TEST(SimMissionTest, TheOperatorsRegionGoesToItsDroneOnly) {
