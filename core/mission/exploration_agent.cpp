@@ -20,6 +20,7 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("replan_period_s", replan_period_s);
   v.value("safety_check_rate_hz", safety_check_rate_hz);
   v.value("max_failures_per_frontier", max_failures_per_frontier);
+  v.value("max_pairs_per_frontier", max_pairs_per_frontier);
   v.value("retry_delay_s", retry_delay_s);
   v.value("max_return_attempts", max_return_attempts);
   v.value("max_return_waits", max_return_waits);
@@ -44,6 +45,7 @@ void AgentParams::validate() const {
   checkPositive("replan_period_s", replan_period_s);
   checkRange("safety_check_rate_hz", safety_check_rate_hz, 10.0, 200.0);  // the issue: at least 10 Hz
   checkRange("max_failures_per_frontier", max_failures_per_frontier, 1, 100);
+  checkRange("max_pairs_per_frontier", max_pairs_per_frontier, 1, 100);
   checkPositive("retry_delay_s", retry_delay_s);
   checkRange("max_return_attempts", max_return_attempts, 1, 100);
   checkRange("max_return_waits", max_return_waits, 0, 100000);
@@ -411,6 +413,10 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       submitPair(now, *first_view_, *captured_, "viewpoint pair");
       ++record_.pairs_completed;
       note(now, "pair completed at frontier " + std::to_string(current_.frontier_id));
+      if (++visits_[current_.frontier_id] == params_.max_pairs_per_frontier) {
+        note(now, "frontier " + std::to_string(current_.frontier_id) + " is still there after " +
+                      std::to_string(params_.max_pairs_per_frontier) + " pairs: no more pairs for it");
+      }
       captured_.reset();
       first_view_.reset();
       task_ = Task::kNone;
@@ -449,6 +455,11 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
   std::set<int> excluded;
   for (const auto& [id, n] : failures_) {
     if (n >= params_.max_failures_per_frontier) excluded.insert(id);
+  }
+  // A frontier keeps its id while it does not change: pairs that left it as it was would be
+  // flown again and again (measured: one drone flew the same pair 60 times in the warehouse).
+  for (const auto& [id, n] : visits_) {
+    if (n >= params_.max_pairs_per_frontier) excluded.insert(id);
   }
   std::optional<trajectory::PoseWaypoint> flying_to;
   if (task_ == Task::kToFirst && following_ && !hold_) flying_to = trajectory::PoseWaypoint{current_.entry().position, current_.entry().yaw_rad};

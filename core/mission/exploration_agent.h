@@ -53,6 +53,7 @@ struct AgentParams {
   double replan_period_s = 1.5;            // FUEL thresh_replan3
   double safety_check_rate_hz = 10.0;
   int max_failures_per_frontier = 3;
+  int max_pairs_per_frontier = 3;          // pairs flown at one unchanged frontier before it is given up
   double retry_delay_s = 0.5;
   int max_return_attempts = 3;            // retried retry_delay_s apart
   double return_goal_radius_m = 0.6;       // no way home: land this close to the take-off spot instead
@@ -224,6 +225,7 @@ class ExplorationAgent final : public Component {
   std::optional<perception::PairView> last_periodic_;
   std::uint64_t next_request_ = 1;
   std::map<int, int> failures_;
+  std::map<int, int> visits_;  // pairs completed per frontier id (an id lives while the frontier is unchanged)
   AgentRecord record_;
 };
 

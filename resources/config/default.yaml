@@ -104,6 +104,7 @@ agent:
   replan_period_s: 1.5
   safety_check_rate_hz: 10
   max_failures_per_frontier: 3
+  max_pairs_per_frontier: 3
   retry_delay_s: 0.5
   max_return_attempts: 3
   max_return_waits: 60
