@@ -4,6 +4,7 @@
 #include <QHeaderView>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QScrollBar>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
@@ -19,6 +20,10 @@ FleetPanel::FleetPanel(QWidget* parent) : QWidget(parent) {
   table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   table_->horizontalHeader()->setStretchLastSection(true);
+  // Room for a three-drone fleet without scrolling: the header, three rows and the scroll bar.
+  constexpr int kVisibleRows = 3;
+  table_->setMinimumHeight(table_->horizontalHeader()->sizeHint().height() +
+                           kVisibleRows * table_->verticalHeader()->defaultSectionSize() + table_->horizontalScrollBar()->sizeHint().height() + 4);
   pause_ = new QPushButton(tr("Pause"), this);
   resume_ = new QPushButton(tr("Resume"), this);
   auto* pause_all = new QPushButton(tr("Pause all"), this);
