@@ -566,9 +566,12 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
     t = planner_.planTo(now, startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true}));
     if (!t.ok) {
       t = planner_.planTo(now, startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true, .relax_heading = true}));
-      if (!t.ok && t.check.conflict_uav < 0) {  // smoothing cut a corner: follow the search path itself
+      // Smoothing cut a corner: follow the search path itself, the in-view one first (it may
+      // keep the closer margin to unknown space), then the relaxed one.
+      for (const bool relax : {false, true}) {
+        if (t.ok || t.check.conflict_uav >= 0) break;
         t = planner_.planTo(now, startState(now, est), {goal, home_yaw_},
-                            options({.free_goal_yaw = true, .relax_heading = true, .follow_search_path = true}));
+                            options({.free_goal_yaw = true, .relax_heading = relax, .follow_search_path = true}));
       }
       if (t.ok) ++record_.relaxed_hops;
     }
