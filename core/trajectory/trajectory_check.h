@@ -16,7 +16,10 @@
 namespace parallax::trajectory {
 
 struct TrajectoryCheckParams {
-  double min_clearance_m = 0.3;      // ESDF distance: body radius 0.2 m + margin
+  // ESDF distance to occupied voxel centres: body radius 0.2 m, plus one voxel (the mapped
+  // surface lies up to a voxel inside the true one where rays meet it obliquely), plus 0.1 m
+  // for tracking. 0.3 m let three drones touch pillars (docs/benchmarks.md).
+  double min_clearance_m = 0.4;
   double unknown_clearance_m = 0.2;  // no unknown space this close (18 probes): it may hide a surface
   // ... when the flight direction is not in view (relaxed recovery plans): the body radius,
   // 0.2 m, plus a margin, since nothing the camera sees on the way can be in the flight path.

@@ -183,7 +183,7 @@ agent:
         heuristic_max_cells: 300000
         max_climb_ratio: 1
     check:
-      min_clearance_m: 0.3
+      min_clearance_m: 0.4        # body 0.2 + one voxel + 0.1 tracking
       unknown_clearance_m: 0.2
       relaxed_unknown_clearance_m: 0.3
       sample_period_s: 0.05
