@@ -493,7 +493,8 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       for (int id : plan.failed_frontiers) ++failures_[id];
       break;
     case planning::ExplorationPlan::Status::kNoFrontier:
-      if (!excluded.empty() && waitForNewDepth(now, est, plan.detail)) break;
+      // Only frontiers still active count: `excluded` keeps the ids of frontiers long gone.
+      if (plan.excluded_left > 0 && waitForNewDepth(now, est, plan.detail)) break;
       record_.exploration_finished = true;
       record_.exploration_time_s = toSeconds(now - start_time_);
       note(now, plan.detail.empty() ? "no frontier left: exploration finished"

@@ -109,6 +109,7 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
   }
   if (candidates.empty()) {
     out.status = taken > 0 ? ExplorationPlan::Status::kAllTaken : ExplorationPlan::Status::kNoFrontier;
+    out.excluded_left = unreachable;
     if (taken > 0) {
       out.detail = std::to_string(taken) + " frontiers left, all visited by other drones";
     } else if (unreachable > 0) {

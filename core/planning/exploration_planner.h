@@ -91,6 +91,7 @@ struct ExplorationPlan {
   bool used_unoptimised = false;    // see CheckedTrajectory
   bool in_region = false;           // the target lies in the operator's region for this drone
   bool in_assignment = false;       // the target lies in the drone's assigned cells
+  int excluded_left = 0;            // kNoFrontier: active frontiers with pairs that `excluded` held back
   bool unchanged = false;           // the same entry viewpoint as the current one: keep flying
   PlanningTiming timing;
   std::string detail;
