@@ -173,6 +173,11 @@ void SimMission::setPaused(int uav, bool paused) {
   }
 }
 
+void SimMission::setLinkOutage(int uav, bool outage) {
+  agentFor(uav);  // checks the id
+  drones_[static_cast<std::size_t>(uav)].link->setOutage(outage);
+}
+
 void SimMission::returnHome(int uav) { agentFor(uav).returnHome(clock_.now()); }
 
 void SimMission::landNow(int uav) { agentFor(uav).landNow(clock_.now()); }
@@ -210,7 +215,7 @@ std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {
     d.id = k;
     d.phase = std::string(mission::phaseName(agent.phase()));
     d.task = std::string(agent.taskName());
-    d.link = drone.link->linkState().status == LinkStatus::kConnected ? "connected" : "not connected";
+    d.link = linkStatusName(drone.link->linkState().status);
     d.paused = agent.paused();
     const auto& truth = world_->groundTruth(k);
     if (!truth.empty()) {

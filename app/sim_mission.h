@@ -68,6 +68,8 @@ class SimMission {
   double simTime() const { return toSeconds(clock_.now()); }
   /// Operator commands for drone `uav`: hover in place / carry on.
   void setPaused(int uav, bool paused);
+  /// The simulator's radio to drone `uav` fails / works again (tests and experiments).
+  void setLinkOutage(int uav, bool outage);
   /// Operator: drone `uav` returns to its take-off point and lands / lands where it is.
   void returnHome(int uav);
   void landNow(int uav);

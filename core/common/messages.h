@@ -55,6 +55,16 @@ enum class VehicleAction : std::uint8_t { kTakeOff, kLand, kHover };
 
 enum class LinkStatus : std::uint8_t { kConnecting, kConnected, kDegraded, kLost };
 
+constexpr const char* linkStatusName(LinkStatus s) {
+  switch (s) {
+    case LinkStatus::kConnecting: return "connecting";
+    case LinkStatus::kConnected: return "connected";
+    case LinkStatus::kDegraded: return "degraded";
+    case LinkStatus::kLost: return "lost";
+  }
+  return "?";
+}
+
 struct LinkState {
   LinkStatus status = LinkStatus::kConnecting;
   TimePoint last_message;

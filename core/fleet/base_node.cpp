@@ -11,6 +11,7 @@ namespace parallax::fleet {
 void BaseNodeParams::visit(ParamVisitor& v) {
   v.value("assignment_period_s", assignment_period_s);
   v.value("handover_after_s", handover_after_s);
+  v.value("silent_after_s", silent_after_s);
   v.value("cell_speed_mps", cell_speed_mps);
   v.value("keep_bonus_s", keep_bonus_s);
   v.value("min_cell_demand_m3", min_cell_demand_m3);
@@ -20,6 +21,7 @@ void BaseNodeParams::visit(ParamVisitor& v) {
 void BaseNodeParams::validate() const {
   checkPositive("assignment_period_s", assignment_period_s);
   checkNonNegative("handover_after_s", handover_after_s);
+  checkPositive("silent_after_s", silent_after_s);
   checkPositive("cell_speed_mps", cell_speed_mps);
   checkNonNegative("keep_bonus_s", keep_bonus_s);
   checkNonNegative("min_cell_demand_m3", min_cell_demand_m3);
@@ -48,15 +50,17 @@ bool BaseNode::available(std::size_t k, TimePoint now) {
   const mission::ExplorationAgent& a = agents_[k];
   const bool flying = a.phase() == mission::AgentPhase::kTakingOff || a.phase() == mission::AgentPhase::kExploring;
   if (!flying || !a.position()) return false;
-  const bool linked = !a.telemetry() || toSeconds(now - a.telemetry()->stamp) < params_.handover_after_s;
+  const bool linked = !a.telemetry() || toSeconds(now - a.telemetry()->stamp) < params_.silent_after_s;
   if (!a.paused() && linked) {
     if (handed_over_[k]) note(now, "drone " + std::to_string(a.uav()) + " is back: it gets cells again");
     unavailable_since_[k].reset();
     handed_over_[k] = false;
     return true;
   }
-  // Paused or silent: it keeps its cells for a while, in case the operator resumes it.
-  if (!unavailable_since_[k]) unavailable_since_[k] = now;
+  // Paused or silent: it keeps its cells for a while, in case the operator resumes it or the
+  // link comes back. A silent drone's clock starts at its last telemetry.
+  const TimePoint since = linked ? now : a.telemetry()->stamp;
+  if (!unavailable_since_[k] || since < *unavailable_since_[k]) unavailable_since_[k] = since;
   if (toSeconds(now - *unavailable_since_[k]) < params_.handover_after_s) return true;
   if (!handed_over_[k]) {
     note(now, "drone " + std::to_string(a.uav()) + (a.paused() ? " paused" : " silent") + " for " +

@@ -32,6 +32,7 @@ namespace parallax::fleet {
 struct BaseNodeParams {
   double assignment_period_s = 1.0;
   double handover_after_s = 10.0;     // a paused or disconnected drone keeps its cells this long
+  double silent_after_s = 1.0;        // no telemetry (10 Hz) for this long: the link is gone
   double cell_speed_mps = 1.0;        // assignment costs: straight-line flight time at this speed
   double keep_bonus_s = 5.0;          // a drone's current cells cost this much less (no dithering)
   double min_cell_demand_m3 = 0.5;    // a cell with frontiers but little unknown volume still weighs

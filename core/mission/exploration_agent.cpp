@@ -70,6 +70,7 @@ std::string_view phaseName(AgentPhase p) {
 }
 
 std::string_view ExplorationAgent::taskName() const {
+  if (link_lost_) return "link lost: the drone brakes to a hover";
   if (paused_) return "paused: hovering";
   switch (task_) {
     case Task::kNone: return phase_ == AgentPhase::kExploring ? "planning" : phaseName(phase_);
@@ -281,6 +282,7 @@ void ExplorationAgent::tick(TimePoint now) {
   const auto est = odometry_.latest();
   if (!est) return;
   integrateDepth(now);
+  if (!watchLink(now, *est)) return;
   switch (phase_) {
     case AgentPhase::kWaitLink:
       if (link_.linkState().status == LinkStatus::kConnected) {
@@ -319,6 +321,30 @@ void ExplorationAgent::tick(TimePoint now) {
     control(now, *est);
     record_.estimated.push_back({toSeconds(now), poseFromXyzYaw(est->position_W, est->yaw_rad)});
   }
+}
+
+bool ExplorationAgent::watchLink(TimePoint now, const perception::OdometryEstimate& est) {
+  const bool flying = phase_ == AgentPhase::kExploring || phase_ == AgentPhase::kReturning;
+  const bool lost = link_.linkState().status == LinkStatus::kLost;
+  if (lost && flying && !link_lost_) {
+    // Commands no longer arrive: the drone brakes on its own command timeout. Planning on
+    // would only make trajectories nobody flies; the base node hands the cells over.
+    link_lost_ = true;
+    hover(est);
+    note(now, "link lost: the drone brakes to a hover on its command timeout");
+  } else if (!lost && link_lost_) {
+    link_lost_ = false;
+    hover(est);  // where it stopped, not where the link went
+    need_plan_ = true;
+    next_plan_ = now;
+    if (task_ == Task::kToFirst || task_ == Task::kCaptureFirst) task_ = Task::kNone;
+    note(now, "link back: replanning from where the drone stopped");
+    if (phase_ == AgentPhase::kReturning) {
+      return_attempts_ = 0;
+      startReturn(now, est);
+    }
+  }
+  return !link_lost_;
 }
 
 void ExplorationAgent::takeOff(TimePoint now, const perception::OdometryEstimate& est) {

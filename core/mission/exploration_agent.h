@@ -111,6 +111,8 @@ class ExplorationAgent final : public Component {
   void pause(TimePoint now);
   void resume(TimePoint now);
   bool paused() const { return paused_; }
+  /// The link reports kLost: nothing is planned or sent until it is back.
+  bool linkLost() const { return link_lost_; }
   /// Operator: stop exploring, fly back to the take-off point and land (as when exploration
   /// ends), or land where the drone is. Ignored before take-off and after landing.
   void returnHome(TimePoint now);
@@ -154,6 +156,7 @@ class ExplorationAgent final : public Component {
   void pollLink(TimePoint now);
   void onFrame(const CameraFrame& frame);
   void integrateDepth(TimePoint now);
+  bool watchLink(TimePoint now, const perception::OdometryEstimate& est);
   void takeOff(TimePoint now, const perception::OdometryEstimate& est);
   void explore(TimePoint now, const perception::OdometryEstimate& est);
   void planNext(TimePoint now, const perception::OdometryEstimate& est);
@@ -197,6 +200,7 @@ class ExplorationAgent final : public Component {
   bool following_ = false;
   std::optional<Hold> hold_;
   bool paused_ = false;
+  bool link_lost_ = false;
   planning::TaskScope scope_;           // operator region and base-node assignment
   trajectory::PredictedPaths neighbours_;
   std::function<void(const trajectory::PredictedPath&)> path_listener_;

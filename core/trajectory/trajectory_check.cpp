@@ -8,6 +8,9 @@ namespace parallax::trajectory {
 
 void TrajectoryCheckParams::visit(ParamVisitor& v) {
   v.value("min_clearance_m", min_clearance_m);
+  v.value("start_relief_m", start_relief_m);
+  v.value("start_relief_tolerance_m", start_relief_tolerance_m);
+  v.value("start_relief_floor_m", start_relief_floor_m);
   v.value("unknown_clearance_m", unknown_clearance_m);
   v.value("relaxed_unknown_clearance_m", relaxed_unknown_clearance_m);
   v.value("sample_period_s", sample_period_s);
@@ -19,6 +22,9 @@ void TrajectoryCheckParams::visit(ParamVisitor& v) {
 
 void TrajectoryCheckParams::validate() const {
   checkNonNegative("min_clearance_m", min_clearance_m);
+  checkNonNegative("start_relief_m", start_relief_m);
+  checkNonNegative("start_relief_tolerance_m", start_relief_tolerance_m);
+  checkRange("start_relief_floor_m", start_relief_floor_m, 0.0, min_clearance_m);
   checkNonNegative("unknown_clearance_m", unknown_clearance_m);
   checkNonNegative("relaxed_unknown_clearance_m", relaxed_unknown_clearance_m);
   checkRange("sample_period_s", sample_period_s, 1e-3, 1.0);
@@ -39,6 +45,9 @@ std::string describe(const char* what, double t) {
   char buf[96];
   std::snprintf(buf, sizeof buf, "%s at t = %.2f s", what, t);
   return buf;
+}
+double clearanceAt(const Eigen::Vector3d& p, const map::OccupancyMap& map, const map::Esdf& esdf) {
+  return std::min(esdf.distance(p), map.boundaryDistance(p));
 }
 }  // namespace
 
@@ -62,9 +71,19 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
   const int n = std::max(1, static_cast<int>(std::ceil((t1 - t0) / params.sample_period_s)));
   const double dt = (t1 - t0) / n;
   const double tol = params.limit_tolerance;
+  // The relief is measured from the trajectory's start even when checking its rest (monitor).
+  const Eigen::Vector3d start = trajectory.at(0.0).position;
+  const double relief_clearance =
+      std::clamp(clearanceAt(start, map, esdf) - params.start_relief_tolerance_m, params.start_relief_floor_m,
+                 params.min_clearance_m);
+  double travelled = 0.0;  // path length from the start to the sample, bounded below by the chord
+  Eigen::Vector3d previous = start;
+  if (t0 > 0.0) travelled = (trajectory.at(t0).position - start).norm();
   for (int k = 0; k <= n; ++k) {
     const double t = t0 + k * dt;
     const TrajectoryState s = trajectory.at(t);
+    if (k > 0) travelled += (s.position - previous).norm();
+    previous = s.position;
     if (!map.grid().containsPoint(s.position)) {
       fail(describe("outside the map box", t), t);
       continue;
@@ -75,9 +94,10 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
     if (scope.unknown_margin && state == map::VoxelState::kFree && map.unknownWithin(s.position, unknown_margin)) {
       fail(describe("unknown space within (m)", unknown_margin, t), t);
     }
-    const double d = std::min(esdf.distance(s.position), map.boundaryDistance(s.position));
+    const double d = clearanceAt(s.position, map, esdf);
     out.min_clearance_m = std::min(out.min_clearance_m, d);
-    if (d < params.min_clearance_m) fail(describe("clearance (m)", d, t), t);
+    const double required = travelled <= params.start_relief_m ? relief_clearance : params.min_clearance_m;
+    if (d < required) fail(describe("clearance (m)", d, t), t);
     const double speed = s.velocity.head<2>().norm();
     out.max_speed_mps = std::max(out.max_speed_mps, speed);
     out.max_yaw_rate_radps = std::max(out.max_yaw_rate_radps, std::abs(s.yaw_rate_radps));

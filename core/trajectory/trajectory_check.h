@@ -20,6 +20,13 @@ struct TrajectoryCheckParams {
   // surface lies up to a voxel inside the true one where rays meet it obliquely), plus 0.1 m
   // for tracking. 0.3 m let three drones touch pillars (docs/benchmarks.md).
   double min_clearance_m = 0.4;
+  // Start relief: a drone already closer than min_clearance_m (viewpoint drift, a surface mapped
+  // late) could otherwise plan nothing, not even the way out. Over the first start_relief_m of
+  // path the clearance may stay at the start's own (less start_relief_tolerance_m), but never
+  // below start_relief_floor_m: the body radius 0.2 m plus 0.05 m.
+  double start_relief_m = 0.6;
+  double start_relief_tolerance_m = 0.02;
+  double start_relief_floor_m = 0.25;
   double unknown_clearance_m = 0.2;  // no unknown space this close (18 probes): it may hide a surface
   // ... when the flight direction is not in view (relaxed recovery plans): the body radius,
   // 0.2 m, plus a margin, since nothing the camera sees on the way can be in the flight path.

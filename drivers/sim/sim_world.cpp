@@ -221,16 +221,33 @@ void SimWorld::takeOutputs(UavId uav, LinkInbox& inbox, bool render_images) {
   d.frames.clear();
 }
 
+void SimWorld::dropStreams(UavId uav) {
+  Drone& d = drone(uav);
+  d.telemetry.clear();
+  d.frames.clear();
+}
+
 void SimLink::poll(LinkInbox& inbox) {
+  if (outage_) {
+    world_.dropStreams(uav_);
+    return;
+  }
   world_.takeOutputs(uav_, inbox, world_.params().sensors.stream_images);
   state_.last_message = world_.now();
 }
 
 void SimLink::send(const VelocityCommand& command) {
   ++state_.commands_sent;
-  if (!world_.command(uav_, command)) ++state_.commands_dropped;
+  if (outage_ || !world_.command(uav_, command)) ++state_.commands_dropped;
 }
 
-void SimLink::send(VehicleAction action) { world_.action(uav_, action); }
+void SimLink::send(VehicleAction action) {
+  if (!outage_) world_.action(uav_, action);
+}
+
+void SimLink::setOutage(bool outage) {
+  outage_ = outage;
+  state_.status = outage ? LinkStatus::kLost : LinkStatus::kConnected;
+}
 
 }  // namespace parallax::sim

@@ -83,6 +83,9 @@ class SimWorld final : public Component {
   /// Moves the telemetry, frames and events produced since the last call into `inbox`;
   /// frames get an image only when `render_images` is true.
   void takeOutputs(UavId uav, LinkInbox& inbox, bool render_images);
+  /// What a dead radio loses: telemetry and frames. Events (collisions) stay queued: the drone
+  /// records them and they arrive with the link, so no collision goes uncounted.
+  void dropStreams(UavId uav);
 
  private:
   static constexpr std::size_t kFramePoseHistory = 1024;  // ~68 s of frames: a pair's two views
@@ -133,10 +136,15 @@ class SimLink final : public VehicleLink {
   void poll(LinkInbox& inbox) override;
   void send(const VelocityCommand& command) override;
   void send(VehicleAction action) override;
+  /// A radio outage (tests, experiments): nothing arrives, every command is dropped, the state
+  /// is kLost; the drone brakes to a hover after its command timeout, as a DJI drone does.
+  void setOutage(bool outage);
+  bool outage() const { return outage_; }
 
  private:
   SimWorld& world_;
   UavId uav_;
+  bool outage_ = false;
   LinkState state_{LinkStatus::kConnected, TimePoint{}, 0, 0};
 };
 

@@ -184,6 +184,9 @@ agent:
         max_climb_ratio: 1
     check:
       min_clearance_m: 0.4        # body 0.2 + one voxel + 0.1 tracking
+      start_relief_m: 0.6         # over the first 0.6 m the start's own clearance may hold ...
+      start_relief_tolerance_m: 0.02
+      start_relief_floor_m: 0.25  # ... but never less than the body 0.2 + 0.05
       unknown_clearance_m: 0.2
       relaxed_unknown_clearance_m: 0.3
       sample_period_s: 0.05
@@ -195,6 +198,7 @@ agent:
 fleet:
   assignment_period_s: 1
   handover_after_s: 10         # a paused or silent drone keeps its cells this long
+  silent_after_s: 1            # no telemetry for this long: the link is gone
   cell_speed_mps: 1
   keep_bonus_s: 5
   min_cell_demand_m3: 0.5

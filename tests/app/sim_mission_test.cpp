@@ -205,6 +205,41 @@ TEST(SimMissionTest, APausedDroneHandsItsCellsOverAndGetsThemBack) {
   EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string& l) { return l.find("its cells go to the others") != std::string::npos; }));
 }
 
+TEST(SimMissionTest, ADroneThatLosesItsLinkStopsAndHandsItsCellsOver) {
+  AppConfig config = defaults();
+  config.fleet.handover_after_s = 3.0;
+  MissionOptions options;
+  options.uavs = 3;
+  SimMission mission(config, test::roomScene(), options);
+  mission.advance(6.0);
+  auto owned = [&](int uav) {
+    const auto snap = mission.snapshot();
+    return std::count_if(snap->hgrid_cells.begin(), snap->hgrid_cells.end(), [&](const auto& c) { return c.drone == uav; });
+  };
+  ASSERT_GT(owned(1), 0);
+  mission.setLinkOutage(1, true);
+  mission.advance(2.0);
+  EXPECT_GT(owned(1), 0) << "a short outage keeps the cells";
+  EXPECT_TRUE(mission.agent(1).linkLost());
+  // Commands stop arriving: the drone brakes on its command timeout (0.5 s) and hovers.
+  EXPECT_LT(mission.snapshot()->drones[1].velocity_W.norm(), 0.1);
+  mission.advance(2.5);  // 3 s after the last telemetry
+  EXPECT_EQ(owned(1), 0) << "after handover_after_s of silence the others have them";
+  EXPECT_GT(owned(0) + owned(2), 0);
+  mission.setLinkOutage(1, false);
+  mission.advance(2.0);
+  EXPECT_FALSE(mission.agent(1).linkLost());
+  EXPECT_GT(owned(1), 0) << "a drone whose link is back gets work again";
+  const auto log = mission.snapshot()->log;
+  auto logged = [&](const char* text) {
+    return std::any_of(log.begin(), log.end(), [&](const std::string& l) { return l.find(text) != std::string::npos; });
+  };
+  EXPECT_TRUE(logged("silent for 3 s: its cells go to the others"));
+  EXPECT_TRUE(logged("link lost"));
+  EXPECT_TRUE(logged("link back"));
+  EXPECT_THROW(mission.setLinkOutage(5, true), InputError);
+}
+
 TEST(SimMissionTest, FleetOptionsAreChecked) {
   MissionOptions options;
   options.uavs = 4;  // the room has three start poses

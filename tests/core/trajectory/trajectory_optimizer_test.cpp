@@ -226,5 +226,34 @@ TEST(TrajectoryCheckTest, RejectsUnknownSpaceAndReportsWhere) {
   EXPECT_FALSE(check.reason.empty());
 }
 
+TEST(TrajectoryCheckTest, StartReliefLetsADroneTooCloseToAWallLeaveButNotFollowIt) {
+  test::KnownRoom room(true);  // wall voxels centred at x = 5.05
+  const TrajectoryOptimizer opt(room.map, *room.esdf, paramsFor(TrajectoryMode::kConstrained));
+  auto line = [&](const Vec3& from, const Vec3& to) {
+    return Trajectory(TimePoint{}, opt.initialise({from, Vec3::Zero(), 0.0, 0.0}, {{from, 0.0}, {to, 0.0}}));
+  };
+  CheckScope scope;
+  scope.field_of_view = false;  // unoptimised straight lines with a fixed yaw: only the clearance matters
+  scope.limits = false;
+  const TrajectoryCheckParams params;
+  const DynamicLimits limits;
+  // 0.33 m from the wall, under the 0.4 m clearance: moving away is the way out.
+  const TrajectoryCheck away = checkTrajectory(line(Vec3(4.72, 2, 1.5), Vec3(3.2, 2, 1.5)), room.map, *room.esdf, limits, params, scope);
+  EXPECT_TRUE(away.ok) << away.reason;
+  EXPECT_LT(away.min_clearance_m, params.min_clearance_m);
+  // ... but flying along the wall at that distance past the relief is not.
+  const TrajectoryCheck along = checkTrajectory(line(Vec3(4.72, 1, 1.5), Vec3(4.72, 3, 1.5)), room.map, *room.esdf, limits, params, scope);
+  EXPECT_FALSE(along.ok);
+  EXPECT_NE(along.reason.find("clearance"), std::string::npos) << along.reason;
+  EXPECT_GT(along.first_failure_s, 0.0);
+  // Closer than the body radius and margin (0.2 m): no relief at all.
+  const TrajectoryCheck touching = checkTrajectory(line(Vec3(4.85, 2, 1.5), Vec3(3.2, 2, 1.5)), room.map, *room.esdf, limits, params, scope);
+  EXPECT_FALSE(touching.ok);
+  EXPECT_EQ(touching.first_failure_s, 0.0);
+  // Towards the wall from the reduced clearance: rejected within the relief too.
+  const TrajectoryCheck closer = checkTrajectory(line(Vec3(4.72, 2, 1.5), Vec3(4.78, 2.5, 1.5)), room.map, *room.esdf, limits, params, scope);
+  EXPECT_FALSE(closer.ok);
+}
+
 }  // namespace
 }  // namespace parallax::trajectory
