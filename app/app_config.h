@@ -9,6 +9,7 @@
 #include "core/mission/exploration_agent.h"
 #include "core/perception/depth_worker_pool.h"
 #include "core/perception/pair_depth_estimator.h"
+#include "core/perception/visual_inertial_odometry.h"
 #include "drivers/sim/oracle_perception.h"
 #include "drivers/sim/sim_world.h"
 
@@ -32,13 +33,16 @@ struct OracleParams {
 struct PerceptionParams {
   perception::PairDepthParams pair_depth;
   perception::DepthPoolParams depth_pool;  // every drone's depth requests run on this pool
+  perception::VioParams vio;               // --odometry vio
   void visit(ParamVisitor& v) {
     visitGroup(v, "pair_depth", pair_depth);
     visitGroup(v, "depth_pool", depth_pool);
+    visitGroup(v, "vio", vio);
   }
   void validate() const {
     validateGroup("pair_depth", pair_depth);
     validateGroup("depth_pool", depth_pool);
+    validateGroup("vio", vio);
   }
 };
 

@@ -15,7 +15,7 @@ void addRunCommand(CLI::App& app) {
   struct Options {
     MissionOptions mission;
     std::string out;
-    std::string sampling, pair_eval, trajectory, odometry = "oracle";
+    std::string sampling, pair_eval, trajectory;
     ConfigOptions config;
   };
   auto opts = std::make_shared<Options>();
@@ -34,11 +34,12 @@ void addRunCommand(CLI::App& app) {
   cmd->add_option("--depth", opts->mission.depth,
                   "Depth source: oracle (rendered depth at the pairs) or pairs (DIS flow + triangulation from the pair's images)")
       ->capture_default_str();
-  cmd->add_option("--odometry", opts->odometry, "Odometry source: oracle")->capture_default_str();
+  cmd->add_option("--odometry", opts->mission.odometry,
+                  "Odometry source: oracle (ground truth) or vio (KLT tracks + sliding-window BA with the DJI readings)")
+      ->capture_default_str();
   cmd->add_option("--out", opts->out, "Output folder")->required();
   opts->config.addTo(*cmd);
   cmd->callback([opts] {
-    if (opts->odometry != "oracle") throw InputError("--odometry " + opts->odometry + ": only 'oracle' is built (VIO comes with core/perception)");
     ParamDocument doc = opts->config.load();
     if (!opts->sampling.empty()) doc.set("exploration.pairs.mode=" + opts->sampling);
     if (!opts->pair_eval.empty()) {

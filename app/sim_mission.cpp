@@ -39,12 +39,17 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
   if (options_.depth != "oracle" && options_.depth != "pairs") {
     throw InputError("--depth " + options_.depth + ": expected 'oracle' or 'pairs'");
   }
+  if (options_.odometry != "oracle" && options_.odometry != "vio") {
+    throw InputError("--odometry " + options_.odometry + ": expected 'oracle' or 'vio'");
+  }
   if (!(options_.max_sim_time_s > 0.0)) throw InputError("--max-sim-time must be positive");
   if (options_.uavs < 1 || options_.uavs > static_cast<int>(scene.starts.size())) {
     throw InputError("--uavs " + std::to_string(options_.uavs) + ": scene '" + scene.name + "' has " +
                      std::to_string(scene.starts.size()) + " start poses");
   }
-  config_.sim.sensors.stream_images = false;  // the oracle needs no pixels
+  // The oracle needs no pixels; the VIO tracks the video stream (depth pairs render their
+  // full-size stills on demand either way).
+  config_.sim.sensors.stream_images = options_.odometry == "vio";
   const Vec3 box_min = scene.box.min, box_max = scene.box.max;
   world_ = std::make_unique<sim::SimWorld>(std::move(scene), config_.sim, options_.uavs);
   // One global map for the whole fleet: every drone's depth goes into it (the base node's map).
@@ -60,7 +65,16 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
   for (int k = 0; k < options_.uavs; ++k) {
     Drone d;
     d.link = std::make_unique<sim::SimLink>(*world_, k);
-    d.odometry = std::make_unique<sim::OracleOdometry>(*world_, k, config_.oracle.odometry);
+    if (options_.odometry == "vio") {
+      // The operator places the drone: its start is known, everything after is estimated.
+      auto vio = std::make_unique<perception::VisualInertialOdometry>(
+          world_->streamIntrinsics(), world_->gimbalPitchDownRad(), perception::VioStart{world_->droneState(k).position_W},
+          config_.perception.vio);
+      d.vio = vio.get();
+      d.odometry = std::move(vio);
+    } else {
+      d.odometry = std::make_unique<sim::OracleOdometry>(*world_, k, config_.oracle.odometry);
+    }
     if (options_.depth == "oracle") {
       d.source = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
     } else {
@@ -307,7 +321,7 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
   const double fov_violation = eval::fovViolationSeconds(motion, half_fov, config_.evaluation.fov_min_speed_mps);
   const eval::TrajectoryError odo = eval::trajectoryError(r.estimated, truth);
   const bool completed = r.exploration_finished && r.landed && !r.crashed && drone.agent->done();
-  return {
+  nlohmann::json out = {
       {"id", k},
       {"completed", completed},
       {"exploration_time_s", r.exploration_time_s},
@@ -328,6 +342,18 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
       {"odometry", {{"ate_m", odo.ate_rmse_m}, {"ate_unaligned_m", odo.ate_unaligned_rmse_m}, {"rpe_m", odo.rpe_rmse_m},
                     {"rpe_deg", odo.rpe_rot_rmse_deg}}},
   };
+  if (const auto* vio = drones_[static_cast<std::size_t>(k)].vio) {
+    const perception::VioStats& v = vio->stats();
+    const double frames = static_cast<double>(std::max<std::size_t>(1, v.frames));
+    out["odometry"]["vio"] = {{"frames", v.frames},
+                              {"keyframes", v.keyframes},
+                              {"good_share", v.good_frames / frames},
+                              {"degraded_share", v.degraded_frames / frames},
+                              {"lost_share", v.lost_frames / frames},
+                              {"ms_per_frame", v.total_ms / frames},
+                              {"max_frame_ms", v.max_frame_ms}};
+  }
+  return out;
 }
 
 const nlohmann::json& SimMission::summary() {

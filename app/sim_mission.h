@@ -29,6 +29,7 @@ namespace parallax::app {
 struct MissionOptions {
   std::string scene = "industrial";  // built-in name or path to a scene YAML
   std::string depth = "oracle";      // oracle | pairs
+  std::string odometry = "oracle";   // oracle | vio
   int uavs = 1;
   std::string fleet = "base";        // base (the paper's base node) | racer (distributed baseline)
   double max_sim_time_s = 3600.0;   // an hour: the built-in scenes take 35-50 simulated minutes
@@ -99,7 +100,8 @@ class SimMission {
   /// Everything that flies one drone.
   struct Drone {
     std::unique_ptr<sim::SimLink> link;
-    std::unique_ptr<sim::OracleOdometry> odometry;
+    std::unique_ptr<perception::Odometry> odometry;  // the oracle or the VIO
+    const perception::VisualInertialOdometry* vio = nullptr;  // `odometry` when it is the VIO (its statistics)
     std::unique_ptr<perception::DepthEstimator> estimator;  // the pair estimator (depth = pairs)
     std::unique_ptr<perception::DepthEstimator> source;     // the oracle, or the images for the pair estimator
     std::unique_ptr<perception::DepthEstimator> depth;      // what the agent talks to: `source` on the pool

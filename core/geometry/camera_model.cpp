@@ -25,6 +25,15 @@ void CameraParams::validate() const {
   checkRange("gimbal_pitch_down_deg", gimbal_pitch_down_deg, -30.0, 90.0);
 }
 
+CameraIntrinsics CameraIntrinsics::scaled(double scale) const {
+  return CameraIntrinsics{.width = static_cast<int>(std::lround(width * scale)),
+                          .height = static_cast<int>(std::lround(height * scale)),
+                          .fx = fx * scale,
+                          .fy = fy * scale,
+                          .cx = (cx + 0.5) * scale - 0.5,
+                          .cy = (cy + 0.5) * scale - 0.5};
+}
+
 CameraIntrinsics CameraParams::intrinsics() const {
   // Square pixels: the focal length follows from the half diagonal in pixels.
   const double half_diag_px = 0.5 * std::hypot(double(width_px), double(height_px));

@@ -20,6 +20,8 @@ struct CameraIntrinsics {
   double cx = 0.0;
   double cy = 0.0;
   Eigen::Matrix3d K() const;
+  /// The same camera at `scale` times the resolution (pixel centres at integer coordinates).
+  CameraIntrinsics scaled(double scale) const;
 };
 
 struct CameraParams {

@@ -279,7 +279,7 @@ void ExplorationAgent::tick(TimePoint now) {
   if (phase_ == AgentPhase::kDone) return;
   pollLink(now);
   if (phase_ == AgentPhase::kDone) return;
-  const auto est = odometry_.latest();
+  const auto est = odometry_.predicted(now);
   if (!est) return;
   integrateDepth(now);
   if (!watchLink(now, *est)) return;
@@ -688,7 +688,7 @@ void ExplorationAgent::control(TimePoint now, const perception::OdometryEstimate
 
 void ExplorationAgent::returnHome(TimePoint now) {
   if (phase_ != AgentPhase::kExploring) return;
-  const auto est = odometry_.latest();
+  const auto est = odometry_.predicted(now);
   if (!est) return;
   paused_ = false;
   note(now, "operator: return home");
@@ -741,7 +741,7 @@ std::optional<Vec3> ExplorationAgent::position() const {
 void ExplorationAgent::pause(TimePoint now) {
   if (paused_) return;
   paused_ = true;
-  if (const auto est = odometry_.latest()) hover(*est);
+  if (const auto est = odometry_.predicted(now)) hover(*est);
   note(now, "paused by the operator");
 }
 

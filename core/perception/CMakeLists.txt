@@ -1,8 +1,11 @@
-find_package(OpenCV REQUIRED COMPONENTS core imgproc video)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc video calib3d)
+find_package(Ceres REQUIRED)
 
 parallax_add_module(NAME perception SOURCES
   depth_worker_pool.cpp
+  feature_tracker.cpp
   pair_depth_estimator.cpp
+  visual_inertial_odometry.cpp
 )
 target_include_directories(parallax_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(parallax_perception PUBLIC parallax::geometry parallax::common PRIVATE ${OpenCV_LIBS})
+target_link_libraries(parallax_perception PUBLIC parallax::geometry parallax::common PRIVATE ${OpenCV_LIBS} Ceres::ceres)

@@ -108,7 +108,9 @@ std::optional<Pose> OracleOdometry::cameraPoseOfFrame(std::uint64_t sequence) co
 void SimFrameImages::submit(const perception::DepthRequest& request) {
   perception::DepthRequest r = request;
   for (perception::PairView* view : {&r.reference, &r.other}) {
-    if (view->frame.rgb) continue;
+    // A full-size still for each view: the stream may be smaller (sensors.stream_scale).
+    const auto& k = world_.cameraIntrinsics();
+    if (view->frame.rgb && view->frame.rgb->width() == k.width && view->frame.rgb->height() == k.height) continue;
     if (auto image = world_.frameImage(r.uav, view->frame.sequence)) {
       view->frame.rgb = std::make_shared<const RgbImage>(std::move(*image));
     }

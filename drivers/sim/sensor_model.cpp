@@ -10,6 +10,7 @@ void SensorParams::visit(ParamVisitor& v) {
   v.value("velocity_resolution_mps", velocity_resolution_mps);
   v.value("attitude_resolution_deg", attitude_resolution_deg);
   v.value("height_resolution_m", height_resolution_m);
+  v.value("stream_scale", stream_scale);
   v.value("velocity_noise_std_mps", velocity_noise_std_mps);
   v.value("attitude_noise_std_deg", attitude_noise_std_deg);
   v.value("height_noise_std_m", height_noise_std_m);
@@ -22,6 +23,7 @@ void SensorParams::validate() const {
   checkNonNegative("velocity_resolution_mps", velocity_resolution_mps);
   checkNonNegative("attitude_resolution_deg", attitude_resolution_deg);
   checkNonNegative("height_resolution_m", height_resolution_m);
+  checkRange("stream_scale", stream_scale, 0.1, 1.0);
   checkNonNegative("velocity_noise_std_mps", velocity_noise_std_mps);
   checkNonNegative("attitude_noise_std_deg", attitude_noise_std_deg);
   checkNonNegative("height_noise_std_m", height_noise_std_m);

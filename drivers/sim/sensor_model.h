@@ -20,6 +20,9 @@ struct SensorParams {
   double height_noise_std_m = 0.03;
   double camera_rate_hz = 15.0;
   bool stream_images = true;  // render the frames; off when nothing consumes images
+  // The video stream's resolution as a share of the camera's. DJI's live stream is lower
+  // resolution than its stills: VIO tracks the stream, depth pairs use full-size captures.
+  double stream_scale = 0.5;
 
   void visit(ParamVisitor& v);
   void validate() const;

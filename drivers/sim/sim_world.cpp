@@ -192,8 +192,12 @@ DepthImage SimWorld::renderDepth(const Pose& T_W_C) const {
 }
 
 RgbImage SimWorld::renderRgb(const Pose& T_W_C, std::uint64_t noise_seed) const {
+  return renderRgb(T_W_C, noise_seed, intrinsics_);
+}
+
+RgbImage SimWorld::renderRgb(const Pose& T_W_C, std::uint64_t noise_seed, const geometry::CameraIntrinsics& camera) const {
   RgbImage rgb;
-  renderer_->render(T_W_C, intrinsics_, &rgb, nullptr, noise_seed);
+  renderer_->render(T_W_C, camera, &rgb, nullptr, noise_seed);
   return rgb;
 }
 
@@ -213,7 +217,9 @@ void SimWorld::takeOutputs(UavId uav, LinkInbox& inbox, bool render_images) {
   inbox.events.insert(inbox.events.end(), d.events.begin(), d.events.end());
   for (const FrameCapture& f : d.frames) {
     CameraFrame frame{f.stamp, f.sequence, nullptr};
-    if (render_images) frame.rgb = std::make_shared<const RgbImage>(renderRgb(f.T_W_C, frameNoiseSeed(uav, f.sequence)));
+    if (render_images) {
+      frame.rgb = std::make_shared<const RgbImage>(renderRgb(f.T_W_C, frameNoiseSeed(uav, f.sequence), streamIntrinsics()));
+    }
     inbox.frames.push_back(std::move(frame));
   }
   d.telemetry.clear();

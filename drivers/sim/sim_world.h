@@ -64,6 +64,8 @@ class SimWorld final : public Component {
   const SimParams& params() const { return params_; }
   const EmbreeRenderer& renderer() const { return *renderer_; }
   const geometry::CameraIntrinsics& cameraIntrinsics() const { return intrinsics_; }
+  /// The streamed frames' camera (sensors.stream_scale of the full resolution).
+  geometry::CameraIntrinsics streamIntrinsics() const { return intrinsics_.scaled(params_.sensors.stream_scale); }
   double gimbalPitchDownRad() const;
 
   // ---- ground truth: evaluation and oracles only ----
@@ -76,6 +78,7 @@ class SimWorld final : public Component {
   std::optional<RgbImage> frameImage(UavId uav, std::uint64_t sequence) const;
   DepthImage renderDepth(const Pose& T_W_C) const;
   RgbImage renderRgb(const Pose& T_W_C, std::uint64_t noise_seed) const;
+  RgbImage renderRgb(const Pose& T_W_C, std::uint64_t noise_seed, const geometry::CameraIntrinsics& camera) const;
 
   // ---- link side (SimLink) ----
   bool command(UavId uav, const VelocityCommand& cmd);

@@ -25,6 +25,7 @@ sim:
     height_noise_std_m: 0.03
     camera_rate_hz: 15
     stream_images: true
+    stream_scale: 0.5             # the live stream (VIO) at half the stills' resolution
   camera:
     width_px: 640
     height_px: 480
@@ -248,6 +249,38 @@ perception:
   depth_pool:                  # every drone's depth requests run here (pairs of several drones at once)
     threads: 2
     result_latency_s: 0        # > 0: results come this much mission time later (the work overlaps the flight)
+  vio:                         # --odometry vio (docs/perception.md); pixels of the 320 x 240 stream
+    tracker:
+      max_features: 150
+      redetect_below: 0.8      # detect new corners when fewer than 80 % are left
+      min_distance_px: 12
+      quality_level: 0.01
+      window_px: 15
+      pyramid_levels: 3
+      max_forward_backward_px: 1
+      ransac_threshold_px: 1
+      border_px: 5
+    window_keyframes: 12
+    keyframe_parallax_px: 5      # median, rotation taken out
+    keyframe_max_interval_s: 3    # hovering adds no keyframes without parallax before this
+    keyframe_min_interval_s: 0.1
+    keyframe_min_shared_tracks: 50
+    reprojection_sigma_px: 1
+    robust_loss_px: 2
+    velocity_sigma_mps: 0.05   # integrated readings between keyframes
+    displacement_sigma_floor_m: 0.005
+    yaw_sigma_deg: 0.2
+    height_sigma_m: 0.1
+    min_triangulation_angle_deg: 1.5
+    min_depth_m: 0.3
+    max_depth_m: 40
+    max_reprojection_px: 3
+    max_iterations: 10
+    frame_max_iterations: 5
+    good_min_landmarks: 25
+    degraded_min_landmarks: 8
+    lost_after_s: 2
+    frame_history: 1024        # frames whose poses a pair can still ask for (68 s)
 # How a mission is scored against the scene (docs/metrics.md).
 evaluation:
   surface_points_per_m2: 400

@@ -1,0 +1,533 @@
+#include "core/perception/visual_inertial_odometry.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <ceres/ceres.h>
+
+#include "core/common/stopwatch.h"
+#include "core/perception/pair_depth_estimator.h"
+
+namespace parallax::perception {
+
+void VioParams::visit(ParamVisitor& v) {
+  visitGroup(v, "tracker", tracker);
+  v.value("window_keyframes", window_keyframes);
+  v.value("keyframe_parallax_px", keyframe_parallax_px);
+  v.value("keyframe_max_interval_s", keyframe_max_interval_s);
+  v.value("keyframe_min_interval_s", keyframe_min_interval_s);
+  v.value("keyframe_min_shared_tracks", keyframe_min_shared_tracks);
+  v.value("reprojection_sigma_px", reprojection_sigma_px);
+  v.value("robust_loss_px", robust_loss_px);
+  v.value("velocity_sigma_mps", velocity_sigma_mps);
+  v.value("displacement_sigma_floor_m", displacement_sigma_floor_m);
+  v.value("yaw_sigma_deg", yaw_sigma_deg);
+  v.value("height_sigma_m", height_sigma_m);
+  v.value("min_triangulation_angle_deg", min_triangulation_angle_deg);
+  v.value("min_depth_m", min_depth_m);
+  v.value("max_depth_m", max_depth_m);
+  v.value("max_reprojection_px", max_reprojection_px);
+  v.value("max_iterations", max_iterations);
+  v.value("frame_max_iterations", frame_max_iterations);
+  v.value("good_min_landmarks", good_min_landmarks);
+  v.value("degraded_min_landmarks", degraded_min_landmarks);
+  v.value("lost_after_s", lost_after_s);
+  v.value("frame_history", frame_history);
+}
+
+void VioParams::validate() const {
+  validateGroup("tracker", tracker);
+  checkRange("window_keyframes", window_keyframes, 2, 50);
+  checkPositive("keyframe_parallax_px", keyframe_parallax_px);
+  checkPositive("keyframe_max_interval_s", keyframe_max_interval_s);
+  checkRange("keyframe_min_interval_s", keyframe_min_interval_s, 0.0, keyframe_max_interval_s);
+  checkNonNegative("keyframe_min_shared_tracks", keyframe_min_shared_tracks);
+  checkPositive("reprojection_sigma_px", reprojection_sigma_px);
+  checkPositive("robust_loss_px", robust_loss_px);
+  checkPositive("velocity_sigma_mps", velocity_sigma_mps);
+  checkPositive("displacement_sigma_floor_m", displacement_sigma_floor_m);
+  checkPositive("yaw_sigma_deg", yaw_sigma_deg);
+  checkPositive("height_sigma_m", height_sigma_m);
+  checkRange("min_triangulation_angle_deg", min_triangulation_angle_deg, 0.0, 90.0);
+  checkPositive("min_depth_m", min_depth_m);
+  checkRange("max_depth_m", max_depth_m, min_depth_m, 1e4);
+  checkPositive("max_reprojection_px", max_reprojection_px);
+  checkRange("max_iterations", max_iterations, 1, 1000);
+  checkRange("frame_max_iterations", frame_max_iterations, 1, 1000);
+  checkNonNegative("good_min_landmarks", good_min_landmarks);
+  checkRange("degraded_min_landmarks", degraded_min_landmarks, 1, std::max(1, good_min_landmarks));
+  checkPositive("lost_after_s", lost_after_s);
+  checkRange("frame_history", frame_history, 16, 100000);
+}
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// ---- residuals (Ceres, automatic derivatives) ----------------------------------------------
+// The state block is s = (x, y, z, ψ): the camera centre in the world and its yaw.
+
+// Reprojection: the landmark X_W seen in the camera, X_C = R_CY · R_z(−ψ) · (X_W − p), against the
+// tracked pixel, in units of the pixel noise σ_px.
+struct ReprojectionError {
+  ReprojectionError(const Eigen::Vector2d& uv, const Mat3& R_C_Y, const geometry::CameraIntrinsics& k, double sigma)
+      : uv(uv), R(R_C_Y), fx(k.fx), fy(k.fy), cx(k.cx), cy(k.cy), inv_sigma(1.0 / sigma) {}
+  template <class T>
+  bool operator()(const T* s, const T* X, T* r) const {
+    const T dx = X[0] - s[0], dy = X[1] - s[1], dz = X[2] - s[2];
+    const T c = ceres::cos(s[3]), sn = ceres::sin(s[3]);
+    const T e0 = c * dx + sn * dy, e1 = -sn * dx + c * dy;
+    T xc[3];
+    for (int i = 0; i < 3; ++i) xc[i] = R(i, 0) * e0 + R(i, 1) * e1 + R(i, 2) * dz;
+    if (xc[2] < T(1e-3)) return false;  // behind the camera: not a valid step
+    r[0] = (fx * xc[0] / xc[2] + cx - uv.x()) * inv_sigma;
+    r[1] = (fy * xc[1] / xc[2] + cy - uv.y()) * inv_sigma;
+    return true;
+  }
+  Eigen::Vector2d uv;
+  Mat3 R;
+  double fx, fy, cx, cy, inv_sigma;
+};
+
+// Velocity readings between two keyframes: p_j − p_i − ∫ v dt = 0 (σ grows with the interval).
+struct DisplacementError {
+  DisplacementError(const Vec3& d, double sigma) : d(d), inv_sigma(1.0 / sigma) {}
+  template <class T>
+  bool operator()(const T* si, const T* sj, T* r) const {
+    for (int a = 0; a < 3; ++a) r[a] = (sj[a] - si[a] - d[a]) * inv_sigma;
+    return true;
+  }
+  Vec3 d;
+  double inv_sigma;
+};
+
+// A frame's position against its velocity-integrated prediction (motion-only solves).
+struct PositionPrior {
+  PositionPrior(const Vec3& p, double sigma) : p(p), inv_sigma(1.0 / sigma) {}
+  template <class T>
+  bool operator()(const T* s, T* r) const {
+    for (int a = 0; a < 3; ++a) r[a] = (s[a] - p[a]) * inv_sigma;
+    return true;
+  }
+  Vec3 p;
+  double inv_sigma;
+};
+
+// The attitude reading's yaw and the barometer's height: r = (wrap(ψ − ψ_reading)/σ_ψ, (z − z_baro)/σ_z).
+struct AttitudeHeightPrior {
+  AttitudeHeightPrior(double yaw, double z, double sigma_yaw, double sigma_z)
+      : yaw(yaw), z(z), inv_sigma_yaw(1.0 / sigma_yaw), inv_sigma_z(1.0 / sigma_z) {}
+  template <class T>
+  bool operator()(const T* s, T* r) const {
+    const T d = s[3] - yaw;
+    r[0] = ceres::atan2(ceres::sin(d), ceres::cos(d)) * inv_sigma_yaw;
+    r[1] = (s[2] - z) * inv_sigma_z;
+    return true;
+  }
+  double yaw, z, inv_sigma_yaw, inv_sigma_z;
+};
+
+ceres::Solver::Options solverOptions(int iterations) {
+  ceres::Solver::Options o;
+  o.linear_solver_type = ceres::DENSE_SCHUR;
+  o.max_num_iterations = iterations;
+  o.num_threads = 1;  // deterministic, and the depth workers have the other core
+  o.logging_type = ceres::SILENT;
+  o.minimizer_progress_to_stdout = false;
+  return o;
+}
+
+}  // namespace
+
+VisualInertialOdometry::VisualInertialOdometry(const geometry::CameraIntrinsics& intrinsics, double gimbal_pitch_down_rad,
+                                               const VioStart& start, const VioParams& params)
+    : k_(intrinsics), start_(start), params_(params), tracker_(params.tracker) {
+  params_.validate();
+  R_C_Y_ = (Eigen::AngleAxisd(gimbal_pitch_down_rad, Vec3::UnitY()).matrix() * rotationBodyFromOptical()).transpose();
+}
+
+VisualInertialOdometry::~VisualInertialOdometry() = default;
+
+// ---- readings --------------------------------------------------------------------------
+
+void VisualInertialOdometry::addTelemetry(const Telemetry& telemetry) {
+  if (!readings_.empty() && telemetry.stamp <= readings_.back().stamp) return;  // out of order: ignored
+  readings_.push_back(telemetry);
+  // Keep what the window and the latest frame may still integrate over.
+  TimePoint keep_from = telemetry.stamp;
+  if (!window_.empty()) keep_from = std::min(keep_from, window_.front().stamp);
+  if (last_frame_) keep_from = std::min(keep_from, last_frame_->stamp);
+  while (readings_.size() > 2 && readings_[1].stamp < keep_from - fromSeconds(1.0)) readings_.pop_front();
+}
+
+Vec3 VisualInertialOdometry::displacement(TimePoint from, TimePoint to) const {
+  if (readings_.empty() || to <= from) return Vec3::Zero();
+  // The velocity is piecewise linear through the readings (held before the first and after the
+  // last): the trapezoid rule over the breakpoints integrates it exactly.
+  auto velocityAt = [&](TimePoint t) -> Vec3 {
+    if (t <= readings_.front().stamp) return readings_.front().velocity_W_mps;
+    if (t >= readings_.back().stamp) return readings_.back().velocity_W_mps;
+    const auto it = std::upper_bound(readings_.begin(), readings_.end(), t, [](TimePoint a, const Telemetry& r) { return a < r.stamp; });
+    const Telemetry& b = *it;
+    const Telemetry& a = *std::prev(it);
+    const double w = toSeconds(t - a.stamp) / toSeconds(b.stamp - a.stamp);
+    return (1.0 - w) * a.velocity_W_mps + w * b.velocity_W_mps;
+  };
+  Vec3 sum = Vec3::Zero();
+  TimePoint t = from;
+  Vec3 v = velocityAt(from);
+  auto it = std::upper_bound(readings_.begin(), readings_.end(), from, [](TimePoint a, const Telemetry& r) { return a < r.stamp; });
+  for (; it != readings_.end() && it->stamp < to; ++it) {
+    sum += 0.5 * (v + it->velocity_W_mps) * toSeconds(it->stamp - t);
+    t = it->stamp;
+    v = it->velocity_W_mps;
+  }
+  sum += 0.5 * (v + velocityAt(to)) * toSeconds(to - t);
+  return sum;
+}
+
+std::optional<Telemetry> VisualInertialOdometry::readingAt(TimePoint t) const {
+  if (readings_.empty()) return std::nullopt;
+  const auto it = std::lower_bound(readings_.begin(), readings_.end(), t, [](const Telemetry& r, TimePoint a) { return r.stamp < a; });
+  if (it == readings_.end()) return readings_.back();
+  if (it == readings_.begin()) return *it;
+  const auto prev = std::prev(it);
+  return (t - prev->stamp) < (it->stamp - t) ? *prev : *it;
+}
+
+double VisualInertialOdometry::yawRate() const {
+  if (readings_.size() < 2) return 0.0;
+  const Telemetry& a = readings_[readings_.size() - 2];
+  const Telemetry& b = readings_.back();
+  return angleDiff(b.yaw_rad, a.yaw_rad) / toSeconds(b.stamp - a.stamp);
+}
+
+double VisualInertialOdometry::yawAt(TimePoint t) const {
+  if (readings_.empty()) return 0.0;
+  if (t <= readings_.front().stamp) return readings_.front().yaw_rad;
+  // A frame newer than the last reading (10 Hz readings, 15 Hz frames): at 1 rad/s holding the
+  // last yaw would be 0.1 rad off, and the tight prior would push the error into the position.
+  if (t >= readings_.back().stamp) return wrapAngle(readings_.back().yaw_rad + yawRate() * toSeconds(t - readings_.back().stamp));
+  const auto it = std::upper_bound(readings_.begin(), readings_.end(), t, [](TimePoint a, const Telemetry& r) { return a < r.stamp; });
+  const Telemetry& a = *std::prev(it);
+  const double w = toSeconds(t - a.stamp) / toSeconds(it->stamp - a.stamp);
+  return wrapAngle(a.yaw_rad + w * angleDiff(it->yaw_rad, a.yaw_rad));
+}
+
+double VisualInertialOdometry::yawSigmaAt(TimePoint t) const {
+  const double sigma = params_.yaw_sigma_deg * kDeg;
+  if (readings_.empty() || t <= readings_.back().stamp) return sigma;
+  // The rate may change within the gap: half its extrapolated change as the extra σ.
+  return sigma + 0.5 * std::abs(yawRate()) * toSeconds(t - readings_.back().stamp);
+}
+
+double VisualInertialOdometry::heightPriorAt(TimePoint t) const {
+  const auto r = readingAt(t);
+  return start_.position_W.z() + (r ? r->height_m : 0.0);
+}
+
+VisualInertialOdometry::State VisualInertialOdometry::predict(TimePoint stamp) const {
+  State s;
+  Vec3 p = start_.position_W;
+  if (last_frame_) p = last_frame_->state.position() + displacement(last_frame_->stamp, stamp);
+  s.x[0] = p.x();
+  s.x[1] = p.y();
+  s.x[2] = p.z();
+  // The reading's yaw, with the correction the last solve found (the readings are absolute).
+  const double correction = last_frame_ ? angleDiff(last_frame_->state.x[3], yawAt(last_frame_->stamp)) : 0.0;
+  s.x[3] = wrapAngle(yawAt(stamp) + correction);
+  return s;
+}
+
+Pose VisualInertialOdometry::cameraPose(const State& s) const {
+  Pose T = Pose::Identity();
+  T.linear() = rotationFromYaw(s.x[3]) * R_C_Y_.transpose();
+  T.translation() = s.position();
+  return T;
+}
+
+// ---- frames ----------------------------------------------------------------------------
+
+void VisualInertialOdometry::addFrame(const CameraFrame& frame) {
+  if (readings_.empty()) return;  // no attitude yet: the first frames cannot be placed
+  if (last_frame_ && frame.sequence <= last_frame_->sequence) return;
+  const auto t0 = SteadyClock::now();
+  State s = predict(frame.stamp);
+  int visible = 0;
+  if (frame.rgb && frame.rgb->width() == k_.width && frame.rgb->height() == k_.height) {
+    const std::vector<FeatureTrack>& tracks = tracker_.track(*frame.rgb);
+    const auto t1 = SteadyClock::now();
+    stats_.tracking_ms += msBetween(t0, t1);
+    visible = visibleLandmarks(tracks);
+    if (visible >= params_.degraded_min_landmarks) refineFrame(s, frame.stamp, tracks);
+    const auto t2 = SteadyClock::now();
+    stats_.frame_solve_ms += msBetween(t1, t2);
+    if (wantKeyframe(s, frame.stamp, tracks)) {
+      addKeyframe(frame.sequence, frame.stamp, s, tracks);
+      stats_.window_solve_ms += msSince(t2);
+      s = window_.back().state;
+      visible = visibleLandmarks(tracks);
+    }
+  }
+  updateQuality(frame.stamp, visible);
+  ++(quality_ == OdometryQuality::kGood ? stats_.good_frames
+     : quality_ == OdometryQuality::kDegraded ? stats_.degraded_frames : stats_.lost_frames);
+  last_frame_ = FrameRecord{frame.sequence, frame.stamp, s};
+  frames_.push_back(*last_frame_);
+  while (frames_.size() > static_cast<std::size_t>(params_.frame_history)) frames_.pop_front();
+  ++stats_.frames;
+  stats_.visible_landmarks = visible;
+  stats_.landmarks = static_cast<int>(landmarks_.size());
+  stats_.last_frame_ms = msSince(t0);
+  stats_.max_frame_ms = std::max(stats_.max_frame_ms, stats_.last_frame_ms);
+  stats_.total_ms += stats_.last_frame_ms;
+}
+
+int VisualInertialOdometry::visibleLandmarks(const std::vector<FeatureTrack>& tracks) const {
+  int n = 0;
+  for (const FeatureTrack& t : tracks) n += landmarks_.contains(t.id) ? 1 : 0;
+  return n;
+}
+
+void VisualInertialOdometry::refineFrame(State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const {
+  ceres::Problem problem;
+  State x = s;
+  problem.AddParameterBlock(x.x, 4);
+  std::vector<Landmark> fixed;  // copies: the window's landmarks stay untouched here
+  fixed.reserve(tracks.size());
+  ceres::LossFunction* huber = new ceres::HuberLoss(params_.robust_loss_px / params_.reprojection_sigma_px);
+  const Pose T_C_W = cameraPose(x).inverse();
+  int used = 0;
+  for (const FeatureTrack& t : tracks) {
+    const auto it = landmarks_.find(t.id);
+    if (it == landmarks_.end()) continue;
+    const Vec3 X(it->second.X[0], it->second.X[1], it->second.X[2]);
+    if ((T_C_W * X).z() < params_.min_depth_m) continue;
+    fixed.push_back(it->second);
+    auto* cost = new ceres::AutoDiffCostFunction<ReprojectionError, 2, 4, 3>(
+        new ReprojectionError(t.pixel, R_C_Y_, k_, params_.reprojection_sigma_px));
+    problem.AddResidualBlock(cost, huber, x.x, fixed.back().X);
+    problem.SetParameterBlockConstant(fixed.back().X);
+    ++used;
+  }
+  if (used < params_.degraded_min_landmarks) {
+    if (fixed.empty()) delete huber;  // the problem owns it only once a block uses it
+    return;
+  }
+  const TimePoint anchor = window_.empty() ? stamp : window_.back().stamp;
+  const double sigma = params_.velocity_sigma_mps * toSeconds(stamp - anchor) + params_.displacement_sigma_floor_m;
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PositionPrior, 3, 4>(new PositionPrior(s.position(), sigma)), nullptr, x.x);
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AttitudeHeightPrior, 2, 4>(new AttitudeHeightPrior(
+                               yawAt(stamp), heightPriorAt(stamp), yawSigmaAt(stamp), params_.height_sigma_m)),
+                           nullptr, x.x);
+  ceres::Solver::Options options = solverOptions(params_.frame_max_iterations);
+  options.linear_solver_type = ceres::DENSE_QR;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  if (summary.IsSolutionUsable()) s = x;
+}
+
+bool VisualInertialOdometry::wantKeyframe(const State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const {
+  if (window_.empty()) return true;
+  const Keyframe& last = window_.back();
+  // Parallax is what a keyframe adds: the image motion a rotation explains is taken out, so a
+  // drone turning on the spot does not flush the window's baselines with keyframes.
+  const Mat3 R_cur_last = (cameraPose(s).linear().transpose() * cameraPose(last.state).linear());
+  const double dt = toSeconds(stamp - last.stamp);
+  if (dt < params_.keyframe_min_interval_s) return false;
+  if (dt >= params_.keyframe_max_interval_s) return true;
+  std::vector<double> moved;
+  for (const FeatureTrack& t : tracks) {
+    const auto it = last.observations.find(t.id);
+    if (it == last.observations.end()) continue;
+    const Vec3 ray = R_cur_last * Vec3((it->second.x() - k_.cx) / k_.fx, (it->second.y() - k_.cy) / k_.fy, 1.0);
+    if (ray.z() <= 1e-3) continue;
+    const Eigen::Vector2d rotated(k_.fx * ray.x() / ray.z() + k_.cx, k_.fy * ray.y() / ray.z() + k_.cy);
+    moved.push_back((t.pixel - rotated).norm());
+  }
+  if (static_cast<int>(moved.size()) < params_.keyframe_min_shared_tracks) return true;
+  std::nth_element(moved.begin(), moved.begin() + moved.size() / 2, moved.end());
+  return moved[moved.size() / 2] >= params_.keyframe_parallax_px;
+}
+
+void VisualInertialOdometry::addKeyframe(std::uint64_t sequence, TimePoint stamp, const State& s,
+                                         const std::vector<FeatureTrack>& tracks) {
+  Keyframe kf{sequence, stamp, s, {}};
+  for (const FeatureTrack& t : tracks) kf.observations.emplace(t.id, t.pixel);
+  window_.push_back(std::move(kf));
+  ++stats_.keyframes;
+  triangulateNew();
+  solveWindow();
+  pruneOutliers();
+  slideWindow();
+  // The solve moved the keyframes: the frames they are keep the new poses.
+  for (const Keyframe& w : window_) {
+    const auto it = std::lower_bound(frames_.begin(), frames_.end(), w.sequence,
+                                     [](const FrameRecord& f, std::uint64_t q) { return f.sequence < q; });
+    if (it != frames_.end() && it->sequence == w.sequence) it->state = w.state;
+  }
+}
+
+void VisualInertialOdometry::triangulateNew() {
+  if (window_.size() < 2) return;
+  const Keyframe& newest = window_.back();
+  const Pose T_W_Cb = cameraPose(newest.state);
+  const double focal = 0.5 * (k_.fx + k_.fy);
+  for (const auto& [id, uv_b] : newest.observations) {
+    if (landmarks_.contains(id)) continue;
+    // The oldest keyframe that saw it: the widest baseline in the window.
+    const Keyframe* first = nullptr;
+    for (const Keyframe& kf : window_) {
+      if (&kf != &newest && kf.observations.contains(id)) {
+        first = &kf;
+        break;
+      }
+    }
+    if (!first) continue;
+    const Eigen::Vector2d& uv_a = first->observations.at(id);
+    const Pose T_W_Ca = cameraPose(first->state);
+    const Pose T_b_a = T_W_Cb.inverse() * T_W_Ca;
+    const Eigen::Vector2d xa((uv_a.x() - k_.cx) / k_.fx, (uv_a.y() - k_.cy) / k_.fy);
+    const Eigen::Vector2d xb((uv_b.x() - k_.cx) / k_.fx, (uv_b.y() - k_.cy) / k_.fy);
+    const auto tri = triangulate(xa, xb, T_b_a, 3, focal);
+    if (!tri || tri->angle_rad < params_.min_triangulation_angle_deg * kDeg) continue;
+    if (tri->point_ref.z() < params_.min_depth_m || tri->point_ref.z() > params_.max_depth_m) continue;
+    if (tri->reprojection_px > params_.max_reprojection_px) continue;
+    const Vec3 X = T_W_Ca * tri->point_ref;
+    landmarks_[id] = Landmark{{X.x(), X.y(), X.z()}};
+  }
+}
+
+void VisualInertialOdometry::solveWindow() {
+  if (window_.size() < 2) return;
+  ceres::Problem::Options problem_options;
+  ceres::Problem problem(problem_options);
+  for (Keyframe& kf : window_) problem.AddParameterBlock(kf.state.x, 4);
+  problem.SetParameterBlockConstant(window_.front().state.x);  // the gauge: see the header
+  ceres::LossFunction* huber = new ceres::HuberLoss(params_.robust_loss_px / params_.reprojection_sigma_px);
+  bool huber_used = false;
+  std::unordered_map<std::uint64_t, int> seen;
+  for (const Keyframe& kf : window_)
+    for (const auto& [id, uv] : kf.observations) seen[id] += landmarks_.contains(id) ? 1 : 0;
+  for (Keyframe& kf : window_) {
+    const Pose T_C_W = cameraPose(kf.state).inverse();
+    for (const auto& [id, uv] : kf.observations) {
+      if (seen[id] < 2) continue;  // one view says nothing about the landmark, little about the pose
+      Landmark& l = landmarks_.at(id);
+      if ((T_C_W * Vec3(l.X[0], l.X[1], l.X[2])).z() < params_.min_depth_m) continue;
+      auto* cost = new ceres::AutoDiffCostFunction<ReprojectionError, 2, 4, 3>(
+          new ReprojectionError(uv, R_C_Y_, k_, params_.reprojection_sigma_px));
+      problem.AddResidualBlock(cost, huber, kf.state.x, l.X);
+      huber_used = true;
+    }
+  }
+  if (!huber_used) delete huber;
+  for (std::size_t i = 0; i < window_.size(); ++i) {
+    Keyframe& kf = window_[i];
+    if (i > 0) {
+      const Keyframe& prev = window_[i - 1];
+      const double dt = toSeconds(kf.stamp - prev.stamp);
+      const double sigma = params_.velocity_sigma_mps * dt + params_.displacement_sigma_floor_m;
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<DisplacementError, 3, 4, 4>(
+                                   new DisplacementError(displacement(prev.stamp, kf.stamp), sigma)),
+                               nullptr, window_[i - 1].state.x, kf.state.x);
+    }
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AttitudeHeightPrior, 2, 4>(new AttitudeHeightPrior(
+                                 yawAt(kf.stamp), heightPriorAt(kf.stamp), yawSigmaAt(kf.stamp), params_.height_sigma_m)),
+                             nullptr, kf.state.x);
+  }
+  ceres::Solver::Summary summary;
+  const std::deque<Keyframe> before = window_;
+  const auto landmarks_before = landmarks_;
+  ceres::Solve(solverOptions(params_.max_iterations), &problem, &summary);
+  if (!summary.IsSolutionUsable()) {  // keep the prediction rather than a failed step
+    window_ = before;
+    landmarks_ = landmarks_before;
+  }
+}
+
+void VisualInertialOdometry::pruneOutliers() {
+  std::unordered_map<std::uint64_t, int> remaining;
+  for (Keyframe& kf : window_) {
+    const Pose T_C_W = cameraPose(kf.state).inverse();
+    for (auto it = kf.observations.begin(); it != kf.observations.end();) {
+      const auto l = landmarks_.find(it->first);
+      if (l == landmarks_.end()) {
+        ++it;
+        continue;
+      }
+      const Vec3 Xc = T_C_W * Vec3(l->second.X[0], l->second.X[1], l->second.X[2]);
+      const bool bad = Xc.z() < params_.min_depth_m ||
+                       (Eigen::Vector2d(k_.fx * Xc.x() / Xc.z() + k_.cx, k_.fy * Xc.y() / Xc.z() + k_.cy) - it->second).norm() >
+                           params_.max_reprojection_px;
+      if (bad) {
+        it = kf.observations.erase(it);
+      } else {
+        ++remaining[it->first];
+        ++it;
+      }
+    }
+  }
+  for (auto it = landmarks_.begin(); it != landmarks_.end();) it = remaining[it->first] >= 2 ? std::next(it) : landmarks_.erase(it);
+}
+
+void VisualInertialOdometry::slideWindow() {
+  while (static_cast<int>(window_.size()) > params_.window_keyframes) window_.pop_front();
+  // A landmark no keyframe in the window sees can no longer be refined: forget it.
+  std::unordered_map<std::uint64_t, int> seen;
+  for (const Keyframe& kf : window_)
+    for (const auto& [id, uv] : kf.observations) ++seen[id];
+  for (auto it = landmarks_.begin(); it != landmarks_.end();) it = seen.contains(it->first) ? std::next(it) : landmarks_.erase(it);
+}
+
+void VisualInertialOdometry::updateQuality(TimePoint stamp, int visible) {
+  if (visible >= params_.degraded_min_landmarks) last_visual_ = stamp;
+  if (visible >= params_.good_min_landmarks) {
+    quality_ = OdometryQuality::kGood;
+  } else if (last_visual_ && toSeconds(stamp - *last_visual_) <= params_.lost_after_s) {
+    quality_ = OdometryQuality::kDegraded;
+  } else {
+    quality_ = last_visual_ ? OdometryQuality::kLost : OdometryQuality::kDegraded;
+  }
+}
+
+// ---- output ----------------------------------------------------------------------------
+
+std::optional<OdometryEstimate> VisualInertialOdometry::latest() const {
+  if (readings_.empty()) return std::nullopt;
+  const Telemetry& r = readings_.back();
+  OdometryEstimate e;
+  e.velocity_W = r.velocity_W_mps;
+  e.quality = quality_;
+  if (!last_frame_) {
+    e.stamp = r.stamp;
+    e.position_W = start_.position_W + displacement(readings_.front().stamp, r.stamp);
+    e.yaw_rad = r.yaw_rad;
+    return e;
+  }
+  const TimePoint t = std::max(r.stamp, last_frame_->stamp);
+  e.stamp = t;
+  e.position_W = last_frame_->state.position() + displacement(last_frame_->stamp, t);
+  e.yaw_rad = wrapAngle(yawAt(t) + angleDiff(last_frame_->state.x[3], yawAt(last_frame_->stamp)));
+  return e;
+}
+
+std::optional<OdometryEstimate> VisualInertialOdometry::predicted(TimePoint now) const {
+  auto e = latest();
+  if (!e || now <= e->stamp) return e;
+  const double dt = toSeconds(now - e->stamp);
+  e->position_W += dt * e->velocity_W;
+  e->yaw_rad = wrapAngle(e->yaw_rad + dt * yawRate());
+  e->stamp = now;
+  return e;
+}
+
+std::optional<Pose> VisualInertialOdometry::cameraPoseOfFrame(std::uint64_t sequence) const {
+  const auto it = std::lower_bound(frames_.begin(), frames_.end(), sequence,
+                                   [](const FrameRecord& f, std::uint64_t q) { return f.sequence < q; });
+  if (it == frames_.end() || it->sequence != sequence) return std::nullopt;
+  return cameraPose(it->state);
+}
+
+}  // namespace parallax::perception

@@ -1,0 +1,162 @@
+#pragma once
+// Visual-inertial odometry for a drone that streams monocular frames and DJI readings
+// (ground-frame velocity, attitude, barometric height at 10 Hz, 0.1 m/s / 0.1 deg / 0.1 m
+// resolution) but no IMU samples and no depth (perception-and-metrics.md §2).
+//
+// The camera hangs on a stabilised gimbal: its orientation is the body's yaw and the fixed
+// gimbal pitch, so the state of a frame is 4-DoF, (p_W, ψ). The estimator is a keyframe
+// sliding-window bundle adjustment (Ceres):
+//   - reprojection residuals of KLT feature tracks (FeatureTracker) against landmarks
+//     triangulated from two keyframes (Huber loss);
+//   - velocity residuals between consecutive keyframes: p_j − p_i − ∫ v_reading dt;
+//   - attitude priors (the reading's yaw) and height priors (the barometer) per keyframe.
+// The oldest keyframe of the window is held fixed instead of carrying a marginalisation prior
+// (the information of dropped keyframes is lost; see docs/perception.md). Every frame between
+// keyframes gets a motion-only solve (its pose against the window's landmarks, with the
+// velocity-integrated prediction as a prior), so estimates come at frame rate.
+//
+// The error is not modelled: rotation on the spot and fast yaw lose tracks and leave new ones
+// without parallax, so no landmark constrains the translation and the estimate drifts with the
+// integrated velocity readings; the quality flag says so (kDegraded, then kLost).
+//
+// Thread contract: thread-compatible; called from the mission's thread.
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include "core/common/params.h"
+#include "core/geometry/camera_model.h"
+#include "core/perception/feature_tracker.h"
+#include "core/perception/odometry.h"
+
+namespace parallax::perception {
+
+struct VioParams {
+  FeatureTrackerParams tracker;
+  int window_keyframes = 12;
+  double keyframe_parallax_px = 5.0;       // median track displacement since the last keyframe
+  // A hovering drone adds no keyframe until this long: keyframes without parallax would push
+  // the ones with a baseline out of the window.
+  double keyframe_max_interval_s = 3.0;
+  double keyframe_min_interval_s = 0.1;
+  int keyframe_min_shared_tracks = 50;     // fewer tracks shared with the last keyframe: a new one
+  double reprojection_sigma_px = 1.0;
+  double robust_loss_px = 2.0;             // Huber threshold on the whitened reprojection error
+  // The readings come in 0.1 m/s steps plus noise: integrated between keyframes their error
+  // grows about linearly with the interval (a step error is a bias while the velocity holds).
+  double velocity_sigma_mps = 0.05;
+  double displacement_sigma_floor_m = 0.005;
+  double yaw_sigma_deg = 0.2;              // 0.1 deg steps plus noise (compass-fused on DJI)
+  double height_sigma_m = 0.1;             // barometer: 0.1 m steps plus noise
+  double min_triangulation_angle_deg = 1.5;
+  double min_depth_m = 0.3;
+  double max_depth_m = 40.0;
+  double max_reprojection_px = 3.0;        // observations worse than this after a solve are dropped
+  int max_iterations = 10;                 // per window solve
+  int frame_max_iterations = 5;            // per motion-only solve
+  int good_min_landmarks = 25;             // landmarks seen in the latest frame for kGood
+  int degraded_min_landmarks = 8;          // ... for any visual correction at all
+  double lost_after_s = 2.0;               // no visual correction for this long: kLost
+  int frame_history = 1024;                // frames whose poses cameraPoseOfFrame() still knows (68 s)
+
+  void visit(ParamVisitor& v);
+  void validate() const;
+};
+
+/// Where the drone starts: the operator places it (the mission frame's origin and the
+/// compass give the rest).
+struct VioStart {
+  Vec3 position_W = Vec3::Zero();
+};
+
+struct VioStats {
+  std::size_t frames = 0;
+  std::size_t keyframes = 0;
+  std::size_t good_frames = 0, degraded_frames = 0, lost_frames = 0;  // by the quality flag
+  int landmarks = 0;            // in the window
+  int visible_landmarks = 0;    // seen in the latest frame
+  double last_frame_ms = 0.0;   // tracking + motion-only solve (+ the window solve on keyframes)
+  double max_frame_ms = 0.0;
+  double total_ms = 0.0;
+  double tracking_ms = 0.0;     // totals by stage
+  double frame_solve_ms = 0.0;
+  double window_solve_ms = 0.0;
+};
+
+class VisualInertialOdometry final : public Odometry {
+ public:
+  VisualInertialOdometry(const geometry::CameraIntrinsics& intrinsics, double gimbal_pitch_down_rad, const VioStart& start,
+                         const VioParams& params);
+  ~VisualInertialOdometry() override;
+
+  std::string_view name() const override { return "vio"; }
+  void addTelemetry(const Telemetry& telemetry) override;
+  void addFrame(const CameraFrame& frame) override;
+  std::optional<OdometryEstimate> latest() const override;
+  std::optional<OdometryEstimate> predicted(TimePoint now) const override;
+  std::optional<Pose> cameraPoseOfFrame(std::uint64_t sequence) const override;
+
+  const VioStats& stats() const { return stats_; }
+
+ private:
+  struct State {  // the camera's 4-DoF pose: p_W and yaw ψ
+    double x[4] = {0, 0, 0, 0};
+    Vec3 position() const { return Vec3(x[0], x[1], x[2]); }
+  };
+  struct Keyframe {
+    std::uint64_t sequence = 0;
+    TimePoint stamp;
+    State state;
+    std::map<std::uint64_t, Eigen::Vector2d> observations;  // track id -> pixel
+  };
+  struct Landmark {
+    double X[3] = {0, 0, 0};
+  };
+  struct FrameRecord {
+    std::uint64_t sequence = 0;
+    TimePoint stamp;
+    State state;
+  };
+
+  // Readings between the window's oldest keyframe and now.
+  Vec3 displacement(TimePoint from, TimePoint to) const;
+  std::optional<Telemetry> readingAt(TimePoint t) const;
+  double yawAt(TimePoint t) const;
+  /// σ of the yaw prior at t: the readings' σ, widened past the last reading (extrapolated).
+  double yawSigmaAt(TimePoint t) const;
+  double yawRate() const;  // from the last two readings
+  double heightPriorAt(TimePoint t) const;
+  State predict(TimePoint stamp) const;
+  Pose cameraPose(const State& s) const;
+
+  void refineFrame(State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const;
+  bool wantKeyframe(const State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const;
+  void addKeyframe(std::uint64_t sequence, TimePoint stamp, const State& s, const std::vector<FeatureTrack>& tracks);
+  void triangulateNew();
+  void solveWindow();
+  void pruneOutliers();
+  void slideWindow();
+  int visibleLandmarks(const std::vector<FeatureTrack>& tracks) const;
+  void updateQuality(TimePoint stamp, int visible);
+
+  geometry::CameraIntrinsics k_;
+  Mat3 R_C_Y_;  // camera from the yaw frame: the gimbal pitch and the optical axes
+  VioStart start_;
+  VioParams params_;
+  FeatureTracker tracker_;
+
+  std::deque<Telemetry> readings_;
+  std::deque<Keyframe> window_;
+  std::unordered_map<std::uint64_t, Landmark> landmarks_;
+  std::deque<FrameRecord> frames_;
+  std::optional<FrameRecord> last_frame_;
+  std::optional<TimePoint> last_visual_;
+  OdometryQuality quality_ = OdometryQuality::kDegraded;
+  VioStats stats_;
+};
+
+}  // namespace parallax::perception

@@ -1,0 +1,149 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <numbers>
+
+#include "core/perception/visual_inertial_odometry.h"
+#include "drivers/sim/sim_world.h"
+#include "tests/support/test_scenes.h"
+
+namespace parallax::perception {
+namespace {
+
+// Flies one simulated drone with a scripted velocity command and feeds what its link delivers
+// (telemetry and rendered frames, nothing else) to the VIO, stepping the simulated clock.
+struct ScriptedVioFlight {
+  struct Result {
+    double final_error_m = 0.0;       // VIO position against the truth at the end
+    double rms_error_m = 0.0;         // over every frame
+    double dead_reckoning_error_m = 0.0;  // the readings integrated alone, at the end
+    double max_yaw_error_rad = 0.0;
+    int degraded_frames = 0;
+    int frames = 0;
+    int max_visible = 0;
+    VioStats stats;
+  };
+
+  static Result fly(const Vec3& start, double seconds, const std::function<VelocityCommand(double)>& command,
+                    VioParams params = {}, double velocity_noise = 0.03) {
+    sim::Scene scene = test::roomScene();
+    scene.starts = {{start, 0.0}};
+    sim::SimParams sp;
+    sp.start_airborne = true;
+    sp.sensors.velocity_noise_std_mps = velocity_noise;
+    sim::SimWorld world(std::move(scene), sp, 1);
+    sim::SimLink link(world, 0);
+    VisualInertialOdometry vio(world.streamIntrinsics(), world.gimbalPitchDownRad(), VioStart{world.droneState(0).position_W}, params);
+    Result out;
+    Vec3 dead = world.droneState(0).position_W;
+    std::optional<Telemetry> previous;
+    double sum2 = 0.0;
+    LinkInbox inbox;
+    const double dt = 0.05;
+    for (int k = 1; k * dt <= seconds + 1e-9; ++k) {
+      const TimePoint now = TimePoint{} + fromSeconds(k * dt);
+      VelocityCommand cmd = command(k * dt);
+      cmd.stamp = now;
+      link.send(cmd);
+      world.tick(now);
+      inbox.clear();
+      link.poll(inbox);
+      for (const Telemetry& t : inbox.telemetry) {
+        if (previous) dead += 0.5 * (previous->velocity_W_mps + t.velocity_W_mps) * toSeconds(t.stamp - previous->stamp);
+        previous = t;
+        vio.addTelemetry(t);
+      }
+      for (const CameraFrame& f : inbox.frames) {
+        vio.addFrame(f);
+        const auto pose = vio.cameraPoseOfFrame(f.sequence);
+        const auto truth = world.frameCameraPose(0, f.sequence);
+        if (!pose || !truth) continue;
+        sum2 += (pose->translation() - truth->translation()).squaredNorm();
+        ++out.frames;
+        const auto est = vio.latest();
+        if (est && est->quality != OdometryQuality::kGood) ++out.degraded_frames;
+        out.max_visible = std::max(out.max_visible, vio.stats().visible_landmarks);
+      }
+      if (std::getenv("VIO_TRACE") && k % 10 == 0) {
+        const auto e = vio.latest();
+        std::printf("t %.1f err %.3f vis %d lm %d q %d\n", k * dt, (e->position_W - world.droneState(0).position_W).norm(),
+                    vio.stats().visible_landmarks, vio.stats().landmarks, int(e->quality));
+      }
+      if (const auto est = vio.latest()) {
+        out.max_yaw_error_rad = std::max(out.max_yaw_error_rad, std::abs(angleDiff(est->yaw_rad, world.droneState(0).yaw_rad)));
+      }
+    }
+    const Vec3 truth = world.droneState(0).position_W;
+    out.final_error_m = (vio.latest()->position_W - truth).norm();
+    out.dead_reckoning_error_m = (dead - truth).norm();
+    out.rms_error_m = std::sqrt(sum2 / std::max(1, out.frames));
+    out.stats = vio.stats();
+    return out;
+  }
+};
+
+TEST(VisualInertialOdometryTest, StraightFlightWithTheMotionInViewStaysAccurate) {
+  // 2 m forward along +x towards the textured far wall, camera looking the way it flies.
+  const auto r = ScriptedVioFlight::fly(Vec3(1.0, 2.0, 1.2), 6.0, [](double t) {
+    VelocityCommand c;
+    c.velocity_W_mps = Vec3(t < 4.5 ? 0.5 : 0.0, 0.0, 0.0);
+    return c;
+  });
+  const double n = static_cast<double>(std::max<std::size_t>(1, r.stats.frames));
+  std::printf("straight: final %.3f m, rms %.3f m, dead reckoning %.3f m, keyframes %zu, visible max %d, %.1f ms/frame "
+              "(tracking %.1f, frame solve %.1f, window %.1f)\n",
+              r.final_error_m, r.rms_error_m, r.dead_reckoning_error_m, r.stats.keyframes, r.max_visible, r.stats.total_ms / n,
+              r.stats.tracking_ms / n, r.stats.frame_solve_ms / n, r.stats.window_solve_ms / n);
+  EXPECT_GT(r.frames, 80);
+  EXPECT_LT(r.final_error_m, 0.05);
+  EXPECT_LT(r.rms_error_m, 0.05);
+  EXPECT_LT(r.max_yaw_error_rad, 0.01);
+  EXPECT_GT(r.max_visible, 40) << "landmarks constrain the pose";
+  EXPECT_GE(r.stats.keyframes, 8u);
+}
+
+TEST(VisualInertialOdometryTest, CircleFlownAlongTheHeadingStaysAccurate) {
+  // A full circle of radius 0.6 m, the heading along the motion (the paper's in-view flight).
+  const double v = 0.3, w = 0.5;
+  const auto r = ScriptedVioFlight::fly(Vec3(2.0, 1.5, 1.2), 2 * std::numbers::pi / w + 0.5, [&](double t) {
+    VelocityCommand c;
+    if (t > 2 * std::numbers::pi / w) return c;
+    c.velocity_W_mps = Vec3(v * std::cos(w * t), v * std::sin(w * t), 0.0);
+    c.yaw_rate_radps = w;
+    return c;
+  });
+  std::printf("circle: final %.3f m, rms %.3f m, dead reckoning %.3f m, keyframes %zu, visible max %d, degraded %d/%d\n",
+              r.final_error_m, r.rms_error_m, r.dead_reckoning_error_m, r.stats.keyframes, r.max_visible, r.degraded_frames, r.frames);
+  EXPECT_GT(r.frames, 150);
+  EXPECT_LT(r.final_error_m, 0.1);
+  EXPECT_LT(r.rms_error_m, 0.08);
+  EXPECT_LE(r.final_error_m, r.dead_reckoning_error_m) << "the tracks must not make it worse than the readings alone";
+}
+
+TEST(VisualInertialOdometryTest, RotationOnTheSpotDegradesTheQuality) {
+  // First a short forward leg to build landmarks, then a fast turn on the spot: the tracks
+  // leave the image and the new ones have no parallax.
+  const auto r = ScriptedVioFlight::fly(Vec3(1.0, 2.0, 1.2), 7.0, [](double t) {
+    VelocityCommand c;
+    if (t < 2.5) c.velocity_W_mps = Vec3(0.4, 0.0, 0.0);
+    else if (t > 3.0) c.yaw_rate_radps = 1.2;
+    return c;
+  });
+  std::printf("rotation: final %.3f m, degraded %d/%d frames\n", r.final_error_m, r.degraded_frames, r.frames);
+  EXPECT_GT(r.degraded_frames, 20) << "pure rotation must show in the quality flag";
+  EXPECT_LT(r.final_error_m, 0.1) << "the velocity readings still bound the drift";
+}
+
+TEST(VisualInertialOdometryTest, BadParametersAreRejected) {
+  VioParams p;
+  p.window_keyframes = 1;
+  EXPECT_THROW(p.validate(), ConfigError);
+  p = {};
+  p.tracker.max_features = 2;
+  EXPECT_THROW(p.validate(), ConfigError);
+}
+
+}  // namespace
+}  // namespace parallax::perception
