@@ -230,6 +230,8 @@ std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {
     d.phase = std::string(mission::phaseName(agent.phase()));
     d.task = std::string(agent.taskName());
     d.link = linkStatusName(drone.link->linkState().status);
+    d.odometry = std::string(drone.odometry->name());
+    if (const auto est = drone.odometry->latest()) d.odometry += std::string(": ") + perception::qualityName(est->quality);
     d.paused = agent.paused();
     const auto& truth = world_->groundTruth(k);
     if (!truth.empty()) {

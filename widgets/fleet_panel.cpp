@@ -12,7 +12,7 @@ namespace parallax::widgets {
 
 FleetPanel::FleetPanel(QWidget* parent) : QWidget(parent) {
   table_ = new QTableWidget(0, kColumnCount, this);
-  table_->setHorizontalHeaderLabels({tr("Drone"), tr("Mode"), tr("Task"), tr("Link"), tr("Battery"), tr("Speed"),
+  table_->setHorizontalHeaderLabels({tr("Drone"), tr("Mode"), tr("Task"), tr("Link"), tr("Pose"), tr("Battery"), tr("Speed"),
                                      tr("Height"), tr("Pairs")});
   table_->verticalHeader()->hide();
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
@@ -98,6 +98,7 @@ void FleetPanel::showSnapshot(const mission::MissionSnapshot& snapshot) {
         d.paused ? tr("paused") : QString::fromStdString(d.phase),
         QString::fromStdString(d.task),
         QString::fromStdString(d.link),
+        QString::fromStdString(d.odometry),
         QString("%1 %").arg(d.battery_percent, 0, 'f', 0),
         QString("%1 m/s").arg(d.velocity_W.norm(), 0, 'f', 2),
         QString("%1 m").arg(d.height_m, 0, 'f', 1),

@@ -23,7 +23,7 @@ class FleetPanel : public QWidget {
   QString cellText(int row, int column) const;
   int selectedDrone() const;
 
-  enum Column { kId, kPhase, kTask, kLink, kBattery, kSpeed, kHeight, kPairs, kColumnCount };
+  enum Column { kId, kPhase, kTask, kLink, kPose, kBattery, kSpeed, kHeight, kPairs, kColumnCount };
 
  signals:
   void pauseRequested(int drone, bool paused);

@@ -21,6 +21,7 @@ struct DroneSnapshot {
   std::string phase;              // phaseName()
   std::string task;               // what the drone is doing inside the phase
   std::string link;               // link state
+  std::string odometry;           // the pose source and its quality flag, e.g. "vio: degraded"
   bool paused = false;
   Pose T_W_B = Pose::Identity();  // display pose (the simulator's truth, or the estimate on a real drone)
   Vec3 velocity_W = Vec3::Zero();

@@ -17,6 +17,15 @@ namespace parallax::perception {
 
 enum class OdometryQuality : std::uint8_t { kGood, kDegraded, kLost };
 
+constexpr const char* qualityName(OdometryQuality q) {
+  switch (q) {
+    case OdometryQuality::kGood: return "good";
+    case OdometryQuality::kDegraded: return "degraded";
+    case OdometryQuality::kLost: return "lost";
+  }
+  return "?";
+}
+
 struct OdometryEstimate {
   TimePoint stamp;
   Vec3 position_W = Vec3::Zero();

@@ -33,6 +33,7 @@ void VioParams::visit(ParamVisitor& v) {
   v.value("good_min_landmarks", good_min_landmarks);
   v.value("degraded_min_landmarks", degraded_min_landmarks);
   v.value("lost_after_s", lost_after_s);
+  v.value("mature_observations", mature_observations);
   v.value("frame_history", frame_history);
 }
 
@@ -58,6 +59,7 @@ void VioParams::validate() const {
   checkNonNegative("good_min_landmarks", good_min_landmarks);
   checkRange("degraded_min_landmarks", degraded_min_landmarks, 1, std::max(1, good_min_landmarks));
   checkPositive("lost_after_s", lost_after_s);
+  checkRange("mature_observations", mature_observations, 2, 1000);
   checkRange("frame_history", frame_history, 16, 100000);
 }
 
@@ -413,12 +415,16 @@ void VisualInertialOdometry::solveWindow() {
   for (Keyframe& kf : window_) {
     const Pose T_C_W = cameraPose(kf.state).inverse();
     for (const auto& [id, uv] : kf.observations) {
-      if (seen[id] < 2) continue;  // one view says nothing about the landmark, little about the pose
-      Landmark& l = landmarks_.at(id);
+      const auto found = landmarks_.find(id);
+      if (found == landmarks_.end()) continue;
+      Landmark& l = found->second;
+      // One view says nothing about a new landmark; a mature one is a fixed point.
+      if (seen[id] < 2 && !l.mature) continue;
       if ((T_C_W * Vec3(l.X[0], l.X[1], l.X[2])).z() < params_.min_depth_m) continue;
       auto* cost = new ceres::AutoDiffCostFunction<ReprojectionError, 2, 4, 3>(
           new ReprojectionError(uv, R_C_Y_, k_, params_.reprojection_sigma_px));
       problem.AddResidualBlock(cost, huber, kf.state.x, l.X);
+      if (seen[id] < 2) problem.SetParameterBlockConstant(l.X);
       huber_used = true;
     }
   }
@@ -444,7 +450,9 @@ void VisualInertialOdometry::solveWindow() {
   if (!summary.IsSolutionUsable()) {  // keep the prediction rather than a failed step
     window_ = before;
     landmarks_ = landmarks_before;
+    return;
   }
+  for (auto& [id, l] : landmarks_) l.mature = l.mature || seen[id] >= params_.mature_observations;
 }
 
 void VisualInertialOdometry::pruneOutliers() {
@@ -469,16 +477,28 @@ void VisualInertialOdometry::pruneOutliers() {
       }
     }
   }
-  for (auto it = landmarks_.begin(); it != landmarks_.end();) it = remaining[it->first] >= 2 ? std::next(it) : landmarks_.erase(it);
+  std::unordered_map<std::uint64_t, bool> alive;
+  for (const FeatureTrack& t : tracker_.tracks()) alive[t.id] = true;
+  for (auto it = landmarks_.begin(); it != landmarks_.end();) {
+    const int left = remaining[it->first];
+    const bool keep = left >= 2 || (it->second.mature && (left >= 1 || alive.contains(it->first)));
+    it = keep ? std::next(it) : landmarks_.erase(it);
+  }
 }
 
 void VisualInertialOdometry::slideWindow() {
   while (static_cast<int>(window_.size()) > params_.window_keyframes) window_.pop_front();
-  // A landmark no keyframe in the window sees can no longer be refined: forget it.
+  // A landmark no keyframe in the window sees is kept only while its track lives and it is
+  // mature: a fixed point for the frames and keyframes that still see it.
   std::unordered_map<std::uint64_t, int> seen;
   for (const Keyframe& kf : window_)
     for (const auto& [id, uv] : kf.observations) ++seen[id];
-  for (auto it = landmarks_.begin(); it != landmarks_.end();) it = seen.contains(it->first) ? std::next(it) : landmarks_.erase(it);
+  std::unordered_map<std::uint64_t, bool> alive;
+  for (const FeatureTrack& t : tracker_.tracks()) alive[t.id] = true;
+  for (auto it = landmarks_.begin(); it != landmarks_.end();) {
+    const bool keep = seen.contains(it->first) || (it->second.mature && alive.contains(it->first));
+    it = keep ? std::next(it) : landmarks_.erase(it);
+  }
 }
 
 void VisualInertialOdometry::updateQuality(TimePoint stamp, int visible) {

@@ -61,6 +61,7 @@ struct VioParams {
   int good_min_landmarks = 25;             // landmarks seen in the latest frame for kGood
   int degraded_min_landmarks = 8;          // ... for any visual correction at all
   double lost_after_s = 2.0;               // no visual correction for this long: kLost
+  int mature_observations = 3;
   int frame_history = 1024;                // frames whose poses cameraPoseOfFrame() still knows (68 s)
 
   void visit(ParamVisitor& v);
@@ -115,6 +116,11 @@ class VisualInertialOdometry final : public Odometry {
   };
   struct Landmark {
     double X[3] = {0, 0, 0};
+    // Refined by a window solve with at least `mature_observations` views: when those views
+    // leave the window while the track lives on, the landmark stays as a fixed point (its
+    // position carries what the dropped keyframes knew, which a re-triangulation from the
+    // window's shorter baselines would lose).
+    bool mature = false;
   };
   struct FrameRecord {
     std::uint64_t sequence = 0;

@@ -280,6 +280,7 @@ perception:
     good_min_landmarks: 25
     degraded_min_landmarks: 8
     lost_after_s: 2
+    mature_observations: 3     # refined from this many views: kept as a fixed point after they leave
     frame_history: 1024        # frames whose poses a pair can still ask for (68 s)
 # How a mission is scored against the scene (docs/metrics.md).
 evaluation:

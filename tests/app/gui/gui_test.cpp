@@ -51,8 +51,10 @@ void GuiTest::fleetPanelShowsTheSnapshotAndRequestsPause() {
   d.velocity_W = Vec3(0.3, 0.4, 0.0);
   d.height_m = 1.2;
   d.battery_percent = 87;
+  d.odometry = "vio: degraded";
   s.drones.push_back(d);
   panel.showSnapshot(s);
+  QCOMPARE(panel.cellText(0, widgets::FleetPanel::kPose), QString("vio: degraded"));
   QCOMPARE(panel.cellText(0, widgets::FleetPanel::kPhase), QString("exploring"));
   QCOMPARE(panel.cellText(0, widgets::FleetPanel::kSpeed), QString("0.50 m/s"));
   QCOMPARE(panel.cellText(0, widgets::FleetPanel::kBattery), QString("87 %"));
