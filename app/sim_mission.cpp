@@ -353,7 +353,8 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
                               {"degraded_share", v.degraded_frames / frames},
                               {"lost_share", v.lost_frames / frames},
                               {"ms_per_frame", v.total_ms / frames},
-                              {"max_frame_ms", v.max_frame_ms}};
+                              {"max_frame_ms", v.max_frame_ms},
+                              {"rejected_solves", v.rejected_solves}};
   }
   return out;
 }

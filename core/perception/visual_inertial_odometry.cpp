@@ -34,6 +34,7 @@ void VioParams::visit(ParamVisitor& v) {
   v.value("degraded_min_landmarks", degraded_min_landmarks);
   v.value("lost_after_s", lost_after_s);
   v.value("mature_observations", mature_observations);
+  v.value("consistency_gate_sigma", consistency_gate_sigma);
   v.value("frame_history", frame_history);
 }
 
@@ -60,6 +61,7 @@ void VioParams::validate() const {
   checkRange("degraded_min_landmarks", degraded_min_landmarks, 1, std::max(1, good_min_landmarks));
   checkPositive("lost_after_s", lost_after_s);
   checkRange("mature_observations", mature_observations, 2, 1000);
+  checkPositive("consistency_gate_sigma", consistency_gate_sigma);
   checkRange("frame_history", frame_history, 16, 100000);
 }
 
@@ -317,6 +319,7 @@ void VisualInertialOdometry::refineFrame(State& s, TimePoint stamp, const std::v
     if (fixed.empty()) delete huber;  // the problem owns it only once a block uses it
     return;
   }
+  // Loose: the readings' error since the last keyframe (the frames in between follow it).
   const TimePoint anchor = window_.empty() ? stamp : window_.back().stamp;
   const double sigma = params_.velocity_sigma_mps * toSeconds(stamp - anchor) + params_.displacement_sigma_floor_m;
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PositionPrior, 3, 4>(new PositionPrior(s.position(), sigma)), nullptr, x.x);
@@ -327,7 +330,7 @@ void VisualInertialOdometry::refineFrame(State& s, TimePoint stamp, const std::v
   options.linear_solver_type = ceres::DENSE_QR;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-  if (summary.IsSolutionUsable()) s = x;
+  if (summary.IsSolutionUsable() && (x.position() - s.position()).norm() <= params_.consistency_gate_sigma * sigma) s = x;
 }
 
 bool VisualInertialOdometry::wantKeyframe(const State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const {
@@ -372,6 +375,7 @@ void VisualInertialOdometry::addKeyframe(std::uint64_t sequence, TimePoint stamp
 }
 
 void VisualInertialOdometry::triangulateNew() {
+  fresh_.clear();
   if (window_.size() < 2) return;
   const Keyframe& newest = window_.back();
   const Pose T_W_Cb = cameraPose(newest.state);
@@ -398,6 +402,7 @@ void VisualInertialOdometry::triangulateNew() {
     if (tri->reprojection_px > params_.max_reprojection_px) continue;
     const Vec3 X = T_W_Ca * tri->point_ref;
     landmarks_[id] = Landmark{{X.x(), X.y(), X.z()}};
+    fresh_.push_back(id);
   }
 }
 
@@ -450,6 +455,16 @@ void VisualInertialOdometry::solveWindow() {
   if (!summary.IsSolutionUsable()) {  // keep the prediction rather than a failed step
     window_ = before;
     landmarks_ = landmarks_before;
+    return;
+  }
+  const Keyframe& newest = window_.back();
+  const Keyframe& previous = window_[window_.size() - 2];
+  const double sigma = params_.velocity_sigma_mps * toSeconds(newest.stamp - previous.stamp) + params_.displacement_sigma_floor_m;
+  if ((newest.state.position() - before.back().state.position()).norm() > params_.consistency_gate_sigma * sigma) {
+    window_ = before;
+    landmarks_ = landmarks_before;
+    for (const std::uint64_t id : fresh_) landmarks_.erase(id);
+    ++stats_.rejected_solves;
     return;
   }
   for (auto& [id, l] : landmarks_) l.mature = l.mature || seen[id] >= params_.mature_observations;

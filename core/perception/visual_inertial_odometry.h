@@ -62,6 +62,10 @@ struct VioParams {
   int degraded_min_landmarks = 8;          // ... for any visual correction at all
   double lost_after_s = 2.0;               // no visual correction for this long: kLost
   int mature_observations = 3;
+  // A solve that moves the newest pose more than this many σ of the readings' prediction is
+  // inconsistent (wrong landmarks agree with each other more often than the readings are that
+  // wrong): it is rejected, and the landmarks it made are dropped (an innovation gate).
+  double consistency_gate_sigma = 4.0;
   int frame_history = 1024;                // frames whose poses cameraPoseOfFrame() still knows (68 s)
 
   void visit(ParamVisitor& v);
@@ -78,6 +82,7 @@ struct VioStats {
   std::size_t frames = 0;
   std::size_t keyframes = 0;
   std::size_t good_frames = 0, degraded_frames = 0, lost_frames = 0;  // by the quality flag
+  std::size_t rejected_solves = 0;  // window or frame solves the consistency gate refused
   int landmarks = 0;            // in the window
   int visible_landmarks = 0;    // seen in the latest frame
   double last_frame_ms = 0.0;   // tracking + motion-only solve (+ the window solve on keyframes)
@@ -158,6 +163,7 @@ class VisualInertialOdometry final : public Odometry {
   std::deque<Telemetry> readings_;
   std::deque<Keyframe> window_;
   std::unordered_map<std::uint64_t, Landmark> landmarks_;
+  std::vector<std::uint64_t> fresh_;  // landmarks the newest keyframe triangulated
   std::deque<FrameRecord> frames_;
   std::optional<FrameRecord> last_frame_;
   std::optional<TimePoint> last_visual_;

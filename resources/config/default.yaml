@@ -281,6 +281,7 @@ perception:
     degraded_min_landmarks: 8
     lost_after_s: 2
     mature_observations: 3     # refined from this many views: kept as a fixed point after they leave
+    consistency_gate_sigma: 4  # a solve moving the newest pose more than 4 sigma of the readings is refused
     frame_history: 1024        # frames whose poses a pair can still ask for (68 s)
 # How a mission is scored against the scene (docs/metrics.md).
 evaluation:
