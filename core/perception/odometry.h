@@ -44,7 +44,7 @@ class Odometry {
   virtual std::optional<OdometryEstimate> latest() const = 0;
   /// The estimate carried forward to `now` (the readings arrive at 10 Hz, up to 100 ms old: at
   /// 1 rad/s the last one is up to 6 deg behind). Estimators that are current already return latest().
-  virtual std::optional<OdometryEstimate> predicted(TimePoint now) const { return latest(); }
+  virtual std::optional<OdometryEstimate> predicted(TimePoint /*now*/) const { return latest(); }
   /// The estimated camera pose of a frame already added, none if unknown or too old.
   virtual std::optional<Pose> cameraPoseOfFrame(std::uint64_t sequence) const = 0;
 };

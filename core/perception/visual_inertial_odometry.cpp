@@ -492,13 +492,18 @@ void VisualInertialOdometry::pruneOutliers() {
       }
     }
   }
-  std::unordered_map<std::uint64_t, bool> alive;
-  for (const FeatureTrack& t : tracker_.tracks()) alive[t.id] = true;
+  const std::unordered_set<std::uint64_t> alive = liveTracks();
   for (auto it = landmarks_.begin(); it != landmarks_.end();) {
     const int left = remaining[it->first];
     const bool keep = left >= 2 || (it->second.mature && (left >= 1 || alive.contains(it->first)));
     it = keep ? std::next(it) : landmarks_.erase(it);
   }
+}
+
+std::unordered_set<std::uint64_t> VisualInertialOdometry::liveTracks() const {
+  std::unordered_set<std::uint64_t> ids;
+  for (const FeatureTrack& t : tracker_.tracks()) ids.insert(t.id);
+  return ids;
 }
 
 void VisualInertialOdometry::slideWindow() {
@@ -508,8 +513,7 @@ void VisualInertialOdometry::slideWindow() {
   std::unordered_map<std::uint64_t, int> seen;
   for (const Keyframe& kf : window_)
     for (const auto& [id, uv] : kf.observations) ++seen[id];
-  std::unordered_map<std::uint64_t, bool> alive;
-  for (const FeatureTrack& t : tracker_.tracks()) alive[t.id] = true;
+  const std::unordered_set<std::uint64_t> alive = liveTracks();
   for (auto it = landmarks_.begin(); it != landmarks_.end();) {
     const bool keep = seen.contains(it->first) || (it->second.mature && alive.contains(it->first));
     it = keep ? std::next(it) : landmarks_.erase(it);

@@ -26,6 +26,7 @@
 #include <map>
 #include <optional>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "core/common/params.h"
@@ -151,6 +152,7 @@ class VisualInertialOdometry final : public Odometry {
   void solveWindow();
   void pruneOutliers();
   void slideWindow();
+  std::unordered_set<std::uint64_t> liveTracks() const;
   int visibleLandmarks(const std::vector<FeatureTrack>& tracks) const;
   void updateQuality(TimePoint stamp, int visible);
 

@@ -31,6 +31,8 @@ void TrajectoryOptimizerParams::visit(ParamVisitor& v) {
   visitGroup(v, "limits", limits);
   v.value("control_point_spacing_m", control_point_spacing_m);
   v.value("dense_spacing_m", dense_spacing_m);
+  v.value("relaxed_face_motion_min_m", relaxed_face_motion_min_m);
+  v.value("heading_lookahead_m", heading_lookahead_m);
   v.value("planning_speed_fraction", planning_speed_fraction);
   v.value("smoothness_position_weight", smoothness_position_weight);
   v.value("smoothness_yaw_weight", smoothness_yaw_weight);
@@ -55,6 +57,8 @@ void TrajectoryOptimizerParams::validate() const {
   validateGroup("limits", limits);
   checkPositive("control_point_spacing_m", control_point_spacing_m);
   checkPositive("dense_spacing_m", dense_spacing_m);
+  checkNonNegative("relaxed_face_motion_min_m", relaxed_face_motion_min_m);
+  checkPositive("heading_lookahead_m", heading_lookahead_m);
   checkRange("planning_speed_fraction", planning_speed_fraction, 0.05, 1.0);
   checkNonNegative("smoothness_position_weight", smoothness_position_weight);
   checkNonNegative("smoothness_yaw_weight", smoothness_yaw_weight);
@@ -139,6 +143,34 @@ int minimise(Eigen::MatrixXd& q, const std::vector<int>& dims, int max_iteration
 void addVelocityGradient(Eigen::MatrixXd& g, int i, int dim, double dc_dv, double dt) {
   g(i + 1, dim) += dc_dv / dt;
   g(i, dim) -= dc_dv / dt;
+}
+
+double horizontalLength(const std::vector<PoseWaypoint>& path) {
+  double length = 0.0;
+  for (std::size_t k = 1; k < path.size(); ++k) length += (path[k].position - path[k - 1].position).head<2>().norm();
+  return length;
+}
+
+// Turn, fly facing the motion, turn: the waypoints' yaw becomes the heading towards the path
+// point `lookahead_m` ahead (the lattice path zigzags in 45-degree steps; the heading over a
+// stretch of it does not), with a rotation in place at the start and, unless any arrival yaw
+// will do, at the goal.
+std::vector<PoseWaypoint> facingTheMotion(const std::vector<PoseWaypoint>& path, double lookahead_m, bool keep_arrival_yaw) {
+  if (path.size() < 2) return path;
+  std::vector<double> heading(path.size(), path.front().yaw_rad);
+  double last = path.front().yaw_rad;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    std::size_t j = k + 1;
+    while (j + 1 < path.size() && (path[j].position - path[k].position).head<2>().norm() < lookahead_m) ++j;
+    const Vec3 d = path[j].position - path[k].position;
+    if (d.head<2>().norm() > 1e-6) last = std::atan2(d.y(), d.x());  // a vertical stretch keeps the last heading
+    heading[k] = last;
+  }
+  heading.back() = last;
+  std::vector<PoseWaypoint> out{path.front(), {path.front().position, heading.front()}};
+  for (std::size_t k = 1; k < path.size(); ++k) out.push_back({path[k].position, heading[k]});
+  if (keep_arrival_yaw) out.push_back(path.back());
+  return out;
 }
 
 }  // namespace
@@ -407,6 +439,10 @@ TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, 
   if (options.free_goal_yaw && search_mode != TrajectoryMode::kAStar && path.waypoints.size() >= 2) {
     const Vec3 d = path.waypoints.back().position - path.waypoints[path.waypoints.size() - 2].position;
     if (d.head<2>().norm() > 1e-6) path.waypoints.back().yaw_rad = std::atan2(d.y(), d.x());
+  }
+  if (options.relax_heading && params_.mode != TrajectoryMode::kBaseline &&
+      horizontalLength(path.waypoints) >= params_.relaxed_face_motion_min_m) {
+    path.waypoints = facingTheMotion(path.waypoints, params_.heading_lookahead_m, !options.free_goal_yaw);
   }
   out.initial_path = path.waypoints;
   const auto t_opt = SteadyClock::now();

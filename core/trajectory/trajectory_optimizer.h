@@ -60,6 +60,12 @@ struct TrajectoryOptimizerParams {
   DynamicLimits limits;
   double control_point_spacing_m = 0.35;   // FUEL manager/control_points_distance
   double dense_spacing_m = 0.1;            // follow_search_path fallback: the A* grid is 0.2 m
+  // A relaxed plan (no in-view search) longer than this turns on the spot to face its motion,
+  // flies facing it (the heading towards the path point heading_lookahead_m ahead), and turns
+  // to the goal yaw at the end. Flying metres sideways or backwards is blind flight; a turn in
+  // place is the lesser evil. Shorter relaxed hops (a pair's sideways baseline) fly as searched.
+  double relaxed_face_motion_min_m = 1.5;
+  double heading_lookahead_m = 0.8;
   double planning_speed_fraction = 0.7;    // initial time allocation at this share of the limits
   double smoothness_position_weight = 5.0; // paper w_s,p
   double smoothness_yaw_weight = 2.5;      // paper w_s,ξ

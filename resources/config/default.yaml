@@ -149,6 +149,8 @@ agent:
         max_yaw_rate_radps: 0.9
       control_point_spacing_m: 0.35
       dense_spacing_m: 0.1
+      relaxed_face_motion_min_m: 1.5  # longer relaxed plans turn in place, fly facing the motion, turn
+      heading_lookahead_m: 0.8
       planning_speed_fraction: 0.7
       smoothness_position_weight: 5
       smoothness_yaw_weight: 2.5

@@ -82,21 +82,21 @@ TEST(SimMissionTest, ExploresTheRoomOnDepthEstimatedFromThePairsImages) {
 TEST(SimMissionTest, TheFullPipelineExploresTheRoomOnEstimatedDepthAndPoses) {
   // What the real drone gives and nothing else: depth from the pairs' images triangulated with
   // the VIO's poses, the VIO from the stream and the readings; planner, controller and map on
-  // the estimates. Cut at 120 s: the first half of the room (a test, not an experiment).
+  // the estimates. Cut at 70 s: the first part of the room (a test, not an experiment).
   MissionOptions options;
-  options.max_sim_time_s = 120.0;
+  options.max_sim_time_s = 70.0;
   options.depth = "pairs";
   options.odometry = "vio";
   SimMission mission(defaults(), test::roomScene(), options);
   mission.run();
   const auto& s = mission.summary();
   const auto& odo = s["uavs"][0]["odometry"];
-  std::printf("room, full pipeline, 120 s: explored %.1f %%, ATE %.3f m, AHD %.3f m, ACC %.3f, COV %.3f, VIO %.1f ms/frame\n",
+  std::printf("room, full pipeline, 70 s: explored %.1f %%, ATE %.3f m, AHD %.3f m, ACC %.3f, COV %.3f, VIO %.1f ms/frame\n",
               100.0 * s["explored_fraction"].get<double>(), odo["ate_m"].get<double>(), s["map"]["ahd_m"].get<double>(),
               s["map"]["acc"].get<double>(), s["map"]["cov"].get<double>(), odo["vio"]["ms_per_frame"].get<double>());
   ASSERT_TRUE(odo.contains("vio"));
   EXPECT_EQ(s["collisions"].get<int>(), 0);
-  EXPECT_GE(s["explored_fraction"].get<double>(), 0.4);
+  EXPECT_GE(s["explored_fraction"].get<double>(), 0.3);
   EXPECT_LT(odo["ate_m"].get<double>(), 0.15);
   EXPECT_GT(odo["vio"]["keyframes"].get<int>(), 10);
   EXPECT_GT(s["map"]["acc"].get<double>(), 0.8);

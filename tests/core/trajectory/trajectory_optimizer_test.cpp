@@ -215,6 +215,30 @@ TEST(TrajectoryOptimizerTest, ConstrainedModeFromAStraightLineCannotPassTheWall)
   EXPECT_FALSE(check.ok);
 }
 
+TEST(TrajectoryOptimizerTest, ALongRelaxedPlanTurnsToFaceItsMotionAndAShortHopFliesSideways) {
+  test::KnownRoom room(false);
+  const TrajectoryOptimizer opt(room.map, *room.esdf, paramsFor(TrajectoryMode::kAStar));
+  const double sideways = std::numbers::pi / 2;  // facing +y, flying along +x
+  CheckScope scope;
+  scope.field_of_view = false;  // relaxed plans are not held to it: measure it instead
+  scope.heading_relaxed = true;
+  auto relaxed = [&](double length) {
+    const TrajectoryPlan plan = opt.plan(TimePoint{}, {Vec3(1, 3, 1.5), Vec3::Zero(), sideways, 0.0},
+                                         {Vec3(1 + length, 3, 1.5), sideways}, PlanOptions{.relax_heading = true});
+    EXPECT_EQ(plan.status, PlanStatus::kOk) << plan.detail;
+    return plan;
+  };
+  const TrajectoryPlan transit = relaxed(4.0);
+  const TrajectoryCheck far = checkTrajectory(transit.trajectory, room.map, *room.esdf, DynamicLimits{}, TrajectoryCheckParams{}, scope);
+  EXPECT_TRUE(far.ok) << far.reason;
+  EXPECT_LT(far.fov_violation_s, 0.3) << "a 4 m transit faces its motion";
+  EXPECT_NEAR(angleDiff(transit.trajectory.at(transit.trajectory.duration()).yaw_rad, sideways), 0.0, 1e-6);
+  const TrajectoryPlan hop = relaxed(0.8);
+  const TrajectoryCheck near = checkTrajectory(hop.trajectory, room.map, *room.esdf, DynamicLimits{}, TrajectoryCheckParams{}, scope);
+  EXPECT_TRUE(near.ok) << near.reason;
+  EXPECT_GT(near.fov_violation_s, 0.5) << "a pair's short sideways hop is flown as searched";
+}
+
 TEST(TrajectoryCheckTest, RejectsUnknownSpaceAndReportsWhere) {
   test::KnownRoom room(false);
   const TrajectoryOptimizer opt(room.map, *room.esdf, paramsFor(TrajectoryMode::kConstrained));

@@ -93,8 +93,14 @@ TEST(SimWorldTest, CameraFramesArriveAtTheCameraRateWithImagesWhenStreamed) {
   for (std::size_t i = 0; i < inbox.frames.size(); ++i) {
     EXPECT_EQ(inbox.frames[i].sequence, i);
     ASSERT_TRUE(inbox.frames[i].rgb);
-    EXPECT_EQ(inbox.frames[i].rgb->width(), 64);
+    // The live stream at sensors.stream_scale (0.5) of the camera; stills stay full size.
+    EXPECT_EQ(inbox.frames[i].rgb->width(), 32);
+    EXPECT_EQ(inbox.frames[i].rgb->height(), 24);
   }
+  const auto still = world.frameImage(0, inbox.frames.back().sequence);
+  ASSERT_TRUE(still);
+  EXPECT_EQ(still->width(), 64);
+  EXPECT_EQ(still->height(), 48);
 }
 
 TEST(SimWorldTest, TwoRunsWithTheSameSeedAreIdentical) {
