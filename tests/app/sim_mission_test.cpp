@@ -11,6 +11,12 @@
 namespace parallax::app {
 namespace {
 
+// What a failing mission test shows: the whole summary and the drone's log.
+void printSummaryAndLog(SimMission& mission) {
+  std::printf("%s\n", mission.summary().dump(2).c_str());
+  for (const auto& line : mission.agent().record().log) std::printf("%s\n", line.c_str());
+}
+
 AppConfig defaults() {
   return readParams<AppConfig>(ParamDocument::fromFile(std::filesystem::path(PARALLAX_TEST_RESOURCE_DIR) / "config" / "default.yaml"));
 }
@@ -30,10 +36,7 @@ TEST(SimMissionTest, ExploresASmallRoomReturnsAndLandsWithoutCollision) {
   EXPECT_LT(s["map"]["ahd_m"].get<double>(), 0.5);
   // Oracle odometry: the estimate is the truth up to the 20 ms ground-truth sampling.
   EXPECT_LT(s["odometry"]["ate_m"].get<double>(), 0.02);
-  if (HasFailure()) {
-    std::printf("%s\n", s.dump(2).c_str());
-    for (const auto& line : mission.agent().record().log) std::printf("%s\n", line.c_str());
-  }
+  if (HasFailure()) printSummaryAndLog(mission);
 }
 
 TEST(SimMissionTest, SkyInTheOracleDepthIsFreeSpaceUpToTheRayLength) {
@@ -73,10 +76,7 @@ TEST(SimMissionTest, ExploresTheRoomOnDepthEstimatedFromThePairsImages) {
   std::printf("room, depth from pairs, 300 s: explored %.1f %%, AHD %.3f m, ACC %.3f, COV %.3f\n",
               100.0 * s["explored_fraction"].get<double>(), s["map"]["ahd_m"].get<double>(), s["map"]["acc"].get<double>(),
               s["map"]["cov"].get<double>());
-  if (HasFailure()) {
-    std::printf("%s\n", s.dump(2).c_str());
-    for (const auto& line : mission.agent().record().log) std::printf("%s\n", line.c_str());
-  }
+  if (HasFailure()) printSummaryAndLog(mission);
 }
 
 TEST(SimMissionTest, TheFullPipelineExploresTheRoomOnEstimatedDepthAndPoses) {
@@ -100,10 +100,7 @@ TEST(SimMissionTest, TheFullPipelineExploresTheRoomOnEstimatedDepthAndPoses) {
   EXPECT_LT(odo["ate_m"].get<double>(), 0.15);
   EXPECT_GT(odo["vio"]["keyframes"].get<int>(), 10);
   EXPECT_GT(s["map"]["acc"].get<double>(), 0.8);
-  if (HasFailure()) {
-    std::printf("%s\n", s.dump(2).c_str());
-    for (const auto& line : mission.agent().record().log) std::printf("%s\n", line.c_str());
-  }
+  if (HasFailure()) printSummaryAndLog(mission);
 }
 
 TEST(SimMissionTest, TheSameSeedGivesTheSameMission) {

@@ -1,7 +1,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <functional>
 #include <numbers>
 
@@ -65,11 +64,6 @@ struct ScriptedVioFlight {
         const auto est = vio.latest();
         if (est && est->quality != OdometryQuality::kGood) ++out.degraded_frames;
         out.max_visible = std::max(out.max_visible, vio.stats().visible_landmarks);
-      }
-      if (std::getenv("VIO_TRACE") && k % 10 == 0) {
-        const auto e = vio.latest();
-        std::printf("t %.1f err %.3f vis %d lm %d q %d\n", k * dt, (e->position_W - world.droneState(0).position_W).norm(),
-                    vio.stats().visible_landmarks, vio.stats().landmarks, int(e->quality));
       }
       if (const auto est = vio.latest()) {
         out.max_yaw_error_rad = std::max(out.max_yaw_error_rad, std::abs(angleDiff(est->yaw_rad, world.droneState(0).yaw_rad)));
