@@ -103,6 +103,29 @@ TEST(SimMissionTest, TheFullPipelineExploresTheRoomOnEstimatedDepthAndPoses) {
   if (HasFailure()) printSummaryAndLog(mission);
 }
 
+TEST(SimMissionTest, ThePaperNoneAblationTriangulatesConsecutiveFramesHalfAMetreApart) {
+  // `--pair-eval none`: single viewpoints, and depth from consecutive frames every 0.5 m of
+  // flight, estimated from their images like any pair.
+  AppConfig config = defaults();
+  config.exploration.pairs.evaluation = exploration::PairEvaluation::kNone;
+  config.agent.periodic_pair_spacing_m = 0.5;
+  MissionOptions options;
+  options.max_sim_time_s = 40.0;
+  options.depth = "pairs";
+  SimMission mission(config, test::roomScene(), options);
+  mission.run();
+  const auto& s = mission.summary();
+  const auto& u = s["uavs"][0];
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  const auto snapshot = mission.snapshot();
+  const auto periodic = std::count_if(snapshot->flown_pairs.begin(), snapshot->flown_pairs.end(),
+                                      [](const auto& p) { return p->kind == "periodic pair"; });
+  EXPECT_GE(periodic, 3) << "pairs every 0.5 m of flight";
+  EXPECT_GT(u["depth_images"].get<int>(), u["pairs"].get<int>()) << "the periodic pairs give depth too";
+  EXPECT_GT(s["explored_fraction"].get<double>(), 0.1);
+  if (HasFailure()) printSummaryAndLog(mission);
+}
+
 TEST(SimMissionTest, TheSameSeedGivesTheSameMission) {
   MissionOptions options;
   options.max_sim_time_s = 60.0;
