@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "app/sim_mission.h"
 #include "core/common/errors.h"
 
 #ifndef PARALLAX_SOURCE_RESOURCE_DIR
@@ -12,6 +13,22 @@
 #endif
 
 namespace parallax::app {
+
+void addMissionOptions(CLI::App& cmd, MissionOptions& mission) {
+  cmd.add_option("--scene", mission.scene, "Built-in scene name or scene YAML")->capture_default_str();
+  cmd.add_option("--uavs", mission.uavs, "Number of drones (1-3 on the built-in scenes)")->capture_default_str()->check(CLI::Range(1, 16));
+  cmd.add_option("--fleet", mission.fleet,
+                 "Fleet coordination with several drones: base (the paper's base node) or racer (distributed baseline)")
+      ->capture_default_str();
+  cmd.add_option("--depth", mission.depth,
+                 "Depth source: oracle (rendered depth at the pairs) or pairs (DIS flow + triangulation from the pair's images)")
+      ->capture_default_str();
+  cmd.add_option("--odometry", mission.odometry,
+                 "Odometry source: oracle (ground truth) or vio (KLT tracks + sliding-window BA with the DJI readings)")
+      ->capture_default_str();
+  cmd.add_option("--max-sim-time", mission.max_sim_time_s, "Stop after this much simulated time (s)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+}
 
 std::filesystem::path resourceDir() {
   if (const char* env = std::getenv("PARALLAX_RESOURCE_DIR"); env && *env) return env;

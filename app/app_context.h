@@ -28,6 +28,10 @@ struct ConfigOptions {
   ParamDocument load() const;
 };
 
+struct MissionOptions;
+/// The options `run` and `gui` share: --scene, --uavs, --fleet, --depth, --odometry, --max-sim-time.
+void addMissionOptions(CLI::App& cmd, MissionOptions& mission);
+
 /// Parses "x,y,z,yaw". Throws InputError naming the option.
 std::pair<Vec3, double> parsePose(const std::string& text, const std::string& option);
 

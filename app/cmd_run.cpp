@@ -20,23 +20,11 @@ void addRunCommand(CLI::App& app) {
   };
   auto opts = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("run", "Run an exploration mission in the simulator (headless, lockstep)");
-  cmd->add_option("--scene", opts->mission.scene, "Built-in scene name or scene YAML")->capture_default_str();
-  cmd->add_option("--uavs", opts->mission.uavs, "Number of drones")->capture_default_str()->check(CLI::Range(1, 16));
-  cmd->add_option("--fleet", opts->mission.fleet,
-                  "Fleet coordination with several drones: base (the paper's base node) or racer (distributed baseline)")
-      ->capture_default_str();
-  cmd->add_option("--max-sim-time", opts->mission.max_sim_time_s, "Stop after this much simulated time (s)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+  addMissionOptions(*cmd, opts->mission);
   cmd->add_option("--sampling", opts->sampling, "Viewpoint-pair sampling: uniform, line, combined (exploration.pairs.mode)");
   cmd->add_option("--pair-eval", opts->pair_eval,
                   "Pair evaluation: heuristic, overlap, none (exploration.pairs.evaluation; none also forms pairs every 0.5 m)");
   cmd->add_option("--trajectory", opts->trajectory, "Trajectory mode: astar, constrained, baseline (agent.planner.trajectory.mode)");
-  cmd->add_option("--depth", opts->mission.depth,
-                  "Depth source: oracle (rendered depth at the pairs) or pairs (DIS flow + triangulation from the pair's images)")
-      ->capture_default_str();
-  cmd->add_option("--odometry", opts->mission.odometry,
-                  "Odometry source: oracle (ground truth) or vio (KLT tracks + sliding-window BA with the DJI readings)")
-      ->capture_default_str();
   cmd->add_option("--out", opts->out, "Output folder")->required();
   opts->config.addTo(*cmd);
   cmd->callback([opts] {

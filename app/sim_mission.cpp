@@ -174,10 +174,12 @@ void SimMission::run(const std::function<void(const MissionProgress&)>& progress
   }
 }
 
-mission::ExplorationAgent& SimMission::agentFor(int uav) {
+SimMission::Drone& SimMission::droneFor(int uav) {
   if (uav < 0 || uav >= uavs()) throw InputError("no drone " + std::to_string(uav) + " in this mission");
-  return *drones_[static_cast<std::size_t>(uav)].agent;
+  return drones_[static_cast<std::size_t>(uav)];
 }
+
+mission::ExplorationAgent& SimMission::agentFor(int uav) { return *droneFor(uav).agent; }
 
 void SimMission::setPaused(int uav, bool paused) {
   if (paused) {
@@ -188,8 +190,7 @@ void SimMission::setPaused(int uav, bool paused) {
 }
 
 void SimMission::setLinkOutage(int uav, bool outage) {
-  agentFor(uav);  // checks the id
-  drones_[static_cast<std::size_t>(uav)].link->setOutage(outage);
+  droneFor(uav).link->setOutage(outage);
 }
 
 void SimMission::returnHome(int uav) { agentFor(uav).returnHome(clock_.now()); }

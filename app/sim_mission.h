@@ -108,7 +108,8 @@ class SimMission {
     std::unique_ptr<exploration::ExplorationMap> own_map;   // racer: the map this drone alone keeps
     std::unique_ptr<mission::ExplorationAgent> agent;
   };
-  /// The agent flying drone `uav` (operator commands); InputError for an unknown drone.
+  /// Drone `uav` (operator commands); InputError for an unknown drone.
+  Drone& droneFor(int uav);
   mission::ExplorationAgent& agentFor(int uav);
   bool allDone() const;
   nlohmann::json droneSummary(int uav, double half_fov);

@@ -76,14 +76,8 @@ int runGui(int argc, char** argv, const GuiCommandOptions& opts) {
 void addGuiCommand(CLI::App& app, int argc, char** argv, int* exit_code) {
   auto opts = std::make_shared<GuiCommandOptions>();
   CLI::App* cmd = app.add_subcommand("gui", "Open the desktop app on the built-in simulator");
-  cmd->add_option("--scene", opts->mission.scene, "Built-in scene name or scene YAML")->capture_default_str();
-  cmd->add_option("--uavs", opts->mission.uavs, "Number of drones (1-3 on the built-in scenes)")->capture_default_str()->check(CLI::Range(1, 16));
-  cmd->add_option("--fleet", opts->mission.fleet, "Fleet coordination: base or racer")->capture_default_str();
-  cmd->add_option("--depth", opts->mission.depth, "Depth source: oracle or pairs")->capture_default_str();
-  cmd->add_option("--odometry", opts->mission.odometry, "Odometry source: oracle or vio")->capture_default_str();
+  addMissionOptions(*cmd, opts->mission);
   cmd->add_option("--speed", opts->speed, "Simulation speed: 1, 2, 5 or 10")->check(CLI::IsMember({1.0, 2.0, 5.0, 10.0}));
-  cmd->add_option("--max-sim-time", opts->mission.max_sim_time_s, "Stop after this much simulated time (s)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_flag("!--no-start", opts->start, "Open without starting a mission");
   cmd->add_option("--screenshot", opts->screenshot, "Save a screenshot of the window to this PNG and quit");
   cmd->add_option("--screenshot-at", opts->screenshot_at_s, "Simulated time of the screenshot (s)")

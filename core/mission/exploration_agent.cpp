@@ -335,9 +335,7 @@ bool ExplorationAgent::watchLink(TimePoint now, const perception::OdometryEstima
   } else if (!lost && link_lost_) {
     link_lost_ = false;
     hover(est);  // where it stopped, not where the link went
-    need_plan_ = true;
-    next_plan_ = now;
-    if (task_ == Task::kToFirst || task_ == Task::kCaptureFirst) task_ = Task::kNone;
+    replanAfterStop(now);
     note(now, "link back: replanning from where the drone stopped");
     if (phase_ == AgentPhase::kReturning) {
       return_attempts_ = 0;
@@ -748,10 +746,15 @@ void ExplorationAgent::pause(TimePoint now) {
 void ExplorationAgent::resume(TimePoint now) {
   if (!paused_) return;
   paused_ = false;
+  replanAfterStop(now);
+  note(now, "resumed by the operator");
+}
+
+void ExplorationAgent::replanAfterStop(TimePoint now) {
   need_plan_ = true;
   next_plan_ = now;
+  // On the way to a first viewpoint or capturing it: the pair starts over from here.
   if (task_ == Task::kToFirst || task_ == Task::kCaptureFirst) task_ = Task::kNone;
-  note(now, "resumed by the operator");
 }
 
 }  // namespace parallax::mission

@@ -157,6 +157,8 @@ class ExplorationAgent final : public Component {
   void onFrame(const CameraFrame& frame);
   void integrateDepth(TimePoint now);
   bool watchLink(TimePoint now, const perception::OdometryEstimate& est);
+  /// After a pause or a link outage: plan again at once from where the drone hovers.
+  void replanAfterStop(TimePoint now);
   void takeOff(TimePoint now, const perception::OdometryEstimate& est);
   void explore(TimePoint now, const perception::OdometryEstimate& est);
   void planNext(TimePoint now, const perception::OdometryEstimate& est);

@@ -4,6 +4,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
+#include "core/perception/grey_image.h"
+
 namespace parallax::perception {
 
 void FeatureTrackerParams::visit(ParamVisitor& v) {
@@ -41,13 +43,6 @@ FeatureTracker::FeatureTracker(FeatureTracker&&) noexcept = default;
 FeatureTracker& FeatureTracker::operator=(FeatureTracker&&) noexcept = default;
 
 namespace {
-cv::Mat toGrey(const RgbImage& rgb) {
-  const cv::Mat view(rgb.height(), rgb.width(), CV_8UC3, const_cast<std::uint8_t*>(rgb.data()));
-  cv::Mat grey;
-  cv::cvtColor(view, grey, cv::COLOR_RGB2GRAY);
-  return grey;
-}
-
 bool inside(const cv::Point2f& p, const cv::Size& size, int border) {
   return p.x >= border && p.y >= border && p.x < size.width - border && p.y < size.height - border;
 }
@@ -56,7 +51,7 @@ bool inside(const cv::Point2f& p, const cv::Size& size, int border) {
 const std::vector<FeatureTrack>& FeatureTracker::track(const RgbImage& frame) {
   stats_ = {};
   auto current = std::make_unique<Pyramid>();
-  current->grey = toGrey(frame);
+  current->grey = greyImage(frame);
   const cv::Size win(params_.window_px, params_.window_px);
   cv::buildOpticalFlowPyramid(current->grey, current->levels, win, params_.pyramid_levels);
 

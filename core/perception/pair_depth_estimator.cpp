@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "core/common/stopwatch.h"
+#include "core/perception/grey_image.h"
 
 namespace parallax::perception {
 
@@ -82,13 +83,6 @@ std::optional<Triangulation> triangulate(const Eigen::Vector2d& x_ref, const Eig
 namespace {
 
 
-cv::Mat toGray(const RgbImage& rgb) {
-  const cv::Mat view(rgb.height(), rgb.width(), CV_8UC3, const_cast<std::uint8_t*>(rgb.data()));
-  cv::Mat gray;
-  cv::cvtColor(view, gray, cv::COLOR_RGB2GRAY);
-  return gray;
-}
-
 // Initial flow from `from` to `to` for a scene at the prior depth (per pixel, or a plane).
 cv::Mat seedFlow(const geometry::PinholeCamera& cam, const Pose& T_to_from, const DepthImage* prior, double plane_m) {
   const auto& k = cam.intrinsics();
@@ -126,7 +120,7 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
   const Pose T_ref_other = T_other_ref.inverse();
 
   const auto t0 = SteadyClock::now();
-  const cv::Mat g_ref = toGray(reference), g_other = toGray(other);
+  const cv::Mat g_ref = greyImage(reference), g_other = greyImage(other);
   const int preset = params_.preset == FlowPreset::kMedium ? cv::DISOpticalFlow::PRESET_MEDIUM
                      : params_.preset == FlowPreset::kFast ? cv::DISOpticalFlow::PRESET_FAST
                                                             : cv::DISOpticalFlow::PRESET_ULTRAFAST;

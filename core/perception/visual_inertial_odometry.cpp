@@ -165,6 +165,10 @@ void VisualInertialOdometry::addTelemetry(const Telemetry& telemetry) {
   while (readings_.size() > 2 && readings_[1].stamp < keep_from - fromSeconds(1.0)) readings_.pop_front();
 }
 
+std::deque<Telemetry>::const_iterator VisualInertialOdometry::firstReadingAfter(TimePoint t) const {
+  return std::upper_bound(readings_.begin(), readings_.end(), t, [](TimePoint a, const Telemetry& r) { return a < r.stamp; });
+}
+
 Vec3 VisualInertialOdometry::displacement(TimePoint from, TimePoint to) const {
   if (readings_.empty() || to <= from) return Vec3::Zero();
   // The velocity is piecewise linear through the readings (held before the first and after the
@@ -172,7 +176,7 @@ Vec3 VisualInertialOdometry::displacement(TimePoint from, TimePoint to) const {
   auto velocityAt = [&](TimePoint t) -> Vec3 {
     if (t <= readings_.front().stamp) return readings_.front().velocity_W_mps;
     if (t >= readings_.back().stamp) return readings_.back().velocity_W_mps;
-    const auto it = std::upper_bound(readings_.begin(), readings_.end(), t, [](TimePoint a, const Telemetry& r) { return a < r.stamp; });
+    const auto it = firstReadingAfter(t);
     const Telemetry& b = *it;
     const Telemetry& a = *std::prev(it);
     const double w = toSeconds(t - a.stamp) / toSeconds(b.stamp - a.stamp);
@@ -181,8 +185,7 @@ Vec3 VisualInertialOdometry::displacement(TimePoint from, TimePoint to) const {
   Vec3 sum = Vec3::Zero();
   TimePoint t = from;
   Vec3 v = velocityAt(from);
-  auto it = std::upper_bound(readings_.begin(), readings_.end(), from, [](TimePoint a, const Telemetry& r) { return a < r.stamp; });
-  for (; it != readings_.end() && it->stamp < to; ++it) {
+  for (auto it = firstReadingAfter(from); it != readings_.end() && it->stamp < to; ++it) {
     sum += 0.5 * (v + it->velocity_W_mps) * toSeconds(it->stamp - t);
     t = it->stamp;
     v = it->velocity_W_mps;
@@ -213,7 +216,7 @@ double VisualInertialOdometry::yawAt(TimePoint t) const {
   // A frame newer than the last reading (10 Hz readings, 15 Hz frames): at 1 rad/s holding the
   // last yaw would be 0.1 rad off, and the tight prior would push the error into the position.
   if (t >= readings_.back().stamp) return wrapAngle(readings_.back().yaw_rad + yawRate() * toSeconds(t - readings_.back().stamp));
-  const auto it = std::upper_bound(readings_.begin(), readings_.end(), t, [](TimePoint a, const Telemetry& r) { return a < r.stamp; });
+  const auto it = firstReadingAfter(t);
   const Telemetry& a = *std::prev(it);
   const double w = toSeconds(t - a.stamp) / toSeconds(it->stamp - a.stamp);
   return wrapAngle(a.yaw_rad + w * angleDiff(it->yaw_rad, a.yaw_rad));
@@ -364,8 +367,9 @@ void VisualInertialOdometry::addKeyframe(std::uint64_t sequence, TimePoint stamp
   ++stats_.keyframes;
   triangulateNew();
   solveWindow();
-  pruneOutliers();
-  slideWindow();
+  const std::unordered_set<std::uint64_t> alive = liveTracks();
+  pruneOutliers(alive);
+  slideWindow(alive);
   // The solve moved the keyframes: the frames they are keep the new poses.
   for (const Keyframe& w : window_) {
     const auto it = std::lower_bound(frames_.begin(), frames_.end(), w.sequence,
@@ -470,7 +474,7 @@ void VisualInertialOdometry::solveWindow() {
   for (auto& [id, l] : landmarks_) l.mature = l.mature || seen[id] >= params_.mature_observations;
 }
 
-void VisualInertialOdometry::pruneOutliers() {
+void VisualInertialOdometry::pruneOutliers(const std::unordered_set<std::uint64_t>& alive) {
   std::unordered_map<std::uint64_t, int> remaining;
   for (Keyframe& kf : window_) {
     const Pose T_C_W = cameraPose(kf.state).inverse();
@@ -492,7 +496,6 @@ void VisualInertialOdometry::pruneOutliers() {
       }
     }
   }
-  const std::unordered_set<std::uint64_t> alive = liveTracks();
   for (auto it = landmarks_.begin(); it != landmarks_.end();) {
     const int left = remaining[it->first];
     const bool keep = left >= 2 || (it->second.mature && (left >= 1 || alive.contains(it->first)));
@@ -506,14 +509,13 @@ std::unordered_set<std::uint64_t> VisualInertialOdometry::liveTracks() const {
   return ids;
 }
 
-void VisualInertialOdometry::slideWindow() {
+void VisualInertialOdometry::slideWindow(const std::unordered_set<std::uint64_t>& alive) {
   while (static_cast<int>(window_.size()) > params_.window_keyframes) window_.pop_front();
   // A landmark no keyframe in the window sees is kept only while its track lives and it is
   // mature: a fixed point for the frames and keyframes that still see it.
   std::unordered_map<std::uint64_t, int> seen;
   for (const Keyframe& kf : window_)
     for (const auto& [id, uv] : kf.observations) ++seen[id];
-  const std::unordered_set<std::uint64_t> alive = liveTracks();
   for (auto it = landmarks_.begin(); it != landmarks_.end();) {
     const bool keep = seen.contains(it->first) || (it->second.mature && alive.contains(it->first));
     it = keep ? std::next(it) : landmarks_.erase(it);

@@ -136,6 +136,7 @@ class VisualInertialOdometry final : public Odometry {
 
   // Readings between the window's oldest keyframe and now.
   Vec3 displacement(TimePoint from, TimePoint to) const;
+  std::deque<Telemetry>::const_iterator firstReadingAfter(TimePoint t) const;
   std::optional<Telemetry> readingAt(TimePoint t) const;
   double yawAt(TimePoint t) const;
   /// σ of the yaw prior at t: the readings' σ, widened past the last reading (extrapolated).
@@ -150,8 +151,9 @@ class VisualInertialOdometry final : public Odometry {
   void addKeyframe(std::uint64_t sequence, TimePoint stamp, const State& s, const std::vector<FeatureTrack>& tracks);
   void triangulateNew();
   void solveWindow();
-  void pruneOutliers();
-  void slideWindow();
+  // `alive`: the tracks in the current frame (a mature landmark outlives its views while tracked).
+  void pruneOutliers(const std::unordered_set<std::uint64_t>& alive);
+  void slideWindow(const std::unordered_set<std::uint64_t>& alive);
   std::unordered_set<std::uint64_t> liveTracks() const;
   int visibleLandmarks(const std::vector<FeatureTrack>& tracks) const;
   void updateQuality(TimePoint stamp, int visible);

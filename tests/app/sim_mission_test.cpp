@@ -226,17 +226,32 @@ TEST(SimMissionTest, TheOperatorsRegionGoesToItsDroneOnly) {
   EXPECT_GT(drone2_inside, 0);
 }
 
-TEST(SimMissionTest, APausedDroneHandsItsCellsOverAndGetsThemBack) {
+// Three drones on the room that hand a drone's cells over after 3 s, 6 s into the mission.
+std::unique_ptr<SimMission> handoverMission() {
   AppConfig config = defaults();
   config.fleet.handover_after_s = 3.0;
   MissionOptions options;
   options.uavs = 3;
-  SimMission mission(config, test::roomScene(), options);
-  mission.advance(6.0);
-  auto owned = [&](int uav) {
-    const auto snap = mission.snapshot();
-    return std::count_if(snap->hgrid_cells.begin(), snap->hgrid_cells.end(), [&](const auto& c) { return c.drone == uav; });
-  };
+  auto mission = std::make_unique<SimMission>(config, test::roomScene(), options);
+  mission->advance(6.0);
+  return mission;
+}
+
+// The hgrid cells the base node has given drone `uav`.
+long cellsOwnedBy(const SimMission& mission, int uav) {
+  const auto snap = mission.snapshot();
+  return std::count_if(snap->hgrid_cells.begin(), snap->hgrid_cells.end(), [&](const auto& c) { return c.drone == uav; });
+}
+
+bool logged(const SimMission& mission, const std::string& text) {
+  const auto log = mission.snapshot()->log;
+  return std::any_of(log.begin(), log.end(), [&](const std::string& l) { return l.find(text) != std::string::npos; });
+}
+
+TEST(SimMissionTest, APausedDroneHandsItsCellsOverAndGetsThemBack) {
+  const auto handover = handoverMission();
+  SimMission& mission = *handover;
+  auto owned = [&](int uav) { return cellsOwnedBy(mission, uav); };
   mission.setPaused(1, true);
   mission.advance(1.0);
   EXPECT_GT(owned(1), 0) << "a short pause keeps the cells";
@@ -248,21 +263,13 @@ TEST(SimMissionTest, APausedDroneHandsItsCellsOverAndGetsThemBack) {
   mission.setPaused(1, false);
   mission.advance(2.0);
   EXPECT_GT(owned(1), 0) << "a resumed drone gets work again";
-  const auto log = mission.snapshot()->log;
-  EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string& l) { return l.find("its cells go to the others") != std::string::npos; }));
+  EXPECT_TRUE(logged(mission, "its cells go to the others"));
 }
 
 TEST(SimMissionTest, ADroneThatLosesItsLinkStopsAndHandsItsCellsOver) {
-  AppConfig config = defaults();
-  config.fleet.handover_after_s = 3.0;
-  MissionOptions options;
-  options.uavs = 3;
-  SimMission mission(config, test::roomScene(), options);
-  mission.advance(6.0);
-  auto owned = [&](int uav) {
-    const auto snap = mission.snapshot();
-    return std::count_if(snap->hgrid_cells.begin(), snap->hgrid_cells.end(), [&](const auto& c) { return c.drone == uav; });
-  };
+  const auto handover = handoverMission();
+  SimMission& mission = *handover;
+  auto owned = [&](int uav) { return cellsOwnedBy(mission, uav); };
   ASSERT_GT(owned(1), 0);
   mission.setLinkOutage(1, true);
   mission.advance(2.0);
@@ -277,13 +284,9 @@ TEST(SimMissionTest, ADroneThatLosesItsLinkStopsAndHandsItsCellsOver) {
   mission.advance(2.0);
   EXPECT_FALSE(mission.agent(1).linkLost());
   EXPECT_GT(owned(1), 0) << "a drone whose link is back gets work again";
-  const auto log = mission.snapshot()->log;
-  auto logged = [&](const char* text) {
-    return std::any_of(log.begin(), log.end(), [&](const std::string& l) { return l.find(text) != std::string::npos; });
-  };
-  EXPECT_TRUE(logged("silent for 3 s: its cells go to the others"));
-  EXPECT_TRUE(logged("link lost"));
-  EXPECT_TRUE(logged("link back"));
+  EXPECT_TRUE(logged(mission, "silent for 3 s: its cells go to the others"));
+  EXPECT_TRUE(logged(mission, "link lost"));
+  EXPECT_TRUE(logged(mission, "link back"));
   EXPECT_THROW(mission.setLinkOutage(5, true), InputError);
 }
 
