@@ -355,7 +355,9 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
                               {"lost_share", v.lost_frames / frames},
                               {"ms_per_frame", v.total_ms / frames},
                               {"max_frame_ms", v.max_frame_ms},
-                              {"rejected_solves", v.rejected_solves}};
+                              {"rejected_solves", v.rejected_solves},
+                              {"relocated_landmarks", v.relocated},
+                              {"recovered_landmarks", v.recovered}};
   }
   return out;
 }
@@ -460,6 +462,24 @@ const nlohmann::json& SimMission::summary() {
   return summary_;
 }
 
+namespace {
+
+void writeVioTrace(const std::vector<perception::VioFrameTrace>& trace, const std::filesystem::path& path) {
+  std::ofstream f(path);
+  if (!f) throw FileError(path.string() + ": cannot write file");
+  f << "sequence,stamp_s,predicted_x,predicted_y,predicted_z,refined_x,refined_y,refined_z,x,y,z,yaw_rad,"
+       "tracks,visible,keyframe,rejected,window_shift_m,landmarks,relocated\n";
+  f.precision(9);
+  for (const auto& r : trace) {
+    f << r.sequence << ',' << r.stamp_s;
+    for (const Vec3* v : {&r.predicted, &r.refined, &r.estimate}) f << ',' << v->x() << ',' << v->y() << ',' << v->z();
+    f << ',' << r.yaw_rad << ',' << r.tracks << ',' << r.visible << ',' << int(r.keyframe) << ',' << int(r.rejected) << ','
+      << r.window_shift_m << ',' << r.landmarks << ',' << r.relocated << '\n';
+  }
+}
+
+}  // namespace
+
 void SimMission::writeOutputs(const std::filesystem::path& dir) {
   makeOutputDir(dir);
   const nlohmann::json& s = summary();
@@ -473,6 +493,9 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
     const std::string suffix = k == 0 ? "" : "_uav" + std::to_string(k);
     writeGroundTruthTum(world_->groundTruth(k), dir / ("groundtruth" + suffix + ".tum"));
     writeEstimateTum(drones_[static_cast<std::size_t>(k)].agent->record().estimated, dir / ("estimate" + suffix + ".tum"));
+    if (const auto* vio = drones_[static_cast<std::size_t>(k)].vio; vio && !vio->trace().empty()) {
+      writeVioTrace(vio->trace(), dir / ("vio_trace" + suffix + ".csv"));
+    }
   }
   map_->map().saveBinary(dir / "map.bt");
   map_->map().saveOccupiedPly(dir / "map.ply");

@@ -55,7 +55,7 @@ parallax_add_tests(parallax_exploration_tests
   LIBS parallax::exploration parallax::sim)
 parallax_add_tests(parallax_perception_tests
   SOURCES core/perception/pair_depth_estimator_test.cpp core/perception/depth_worker_pool_test.cpp
-    core/perception/visual_inertial_odometry_test.cpp
+    core/perception/visual_inertial_odometry_test.cpp core/perception/feature_tracker_test.cpp
   LIBS parallax::perception parallax::sim)
 
 parallax_add_tests(parallax_trajectory_tests

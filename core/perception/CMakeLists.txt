@@ -5,6 +5,7 @@ parallax_add_module(NAME perception SOURCES
   depth_worker_pool.cpp
   feature_tracker.cpp
   pair_depth_estimator.cpp
+  sky_mask.cpp
   visual_inertial_odometry.cpp
 )
 target_include_directories(parallax_perception SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -1,6 +1,9 @@
 #include "core/perception/feature_tracker.h"
 
+#include <bit>
+
 #include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -18,6 +21,7 @@ void FeatureTrackerParams::visit(ParamVisitor& v) {
   v.value("max_forward_backward_px", max_forward_backward_px);
   v.value("ransac_threshold_px", ransac_threshold_px);
   v.value("border_px", border_px);
+  v.value("descriptor_patch_px", descriptor_patch_px);
 }
 
 void FeatureTrackerParams::validate() const {
@@ -30,6 +34,13 @@ void FeatureTrackerParams::validate() const {
   checkPositive("max_forward_backward_px", max_forward_backward_px);
   checkPositive("ransac_threshold_px", ransac_threshold_px);
   checkRange("border_px", border_px, 0, 100);
+  checkRange("descriptor_patch_px", descriptor_patch_px, 7, 63);
+}
+
+int hammingDistance(const Descriptor& a, const Descriptor& b) {
+  int d = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) d += std::popcount(static_cast<unsigned>(a[i] ^ b[i]));
+  return d;
 }
 
 struct FeatureTracker::Pyramid {
@@ -118,6 +129,32 @@ const std::vector<FeatureTrack>& FeatureTracker::track(const RgbImage& frame) {
   tracks_ = std::move(kept);
   previous_ = std::move(current);
   return tracks_;
+}
+
+std::vector<std::optional<Descriptor>> FeatureTracker::describe() const {
+  std::vector<std::optional<Descriptor>> out(tracks_.size());
+  if (!previous_ || tracks_.empty()) return out;
+  const int patch = params_.descriptor_patch_px;
+  // One pyramid level at the stream's scale: the drone comes back to where it saw the corner, so
+  // the scale changes little. Upright patterns reach half the patch (plus the blur) from the centre.
+  const int edge = patch / 2 + 4;
+  const cv::Ptr<cv::ORB> orb = cv::ORB::create(static_cast<int>(tracks_.size()), 1.2f, 1, edge, 0, 2, cv::ORB::HARRIS_SCORE, patch);
+  std::vector<cv::KeyPoint> keypoints;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    cv::KeyPoint k(static_cast<float>(tracks_[i].pixel.x()), static_cast<float>(tracks_[i].pixel.y()), static_cast<float>(patch), 0.0f);
+    k.class_id = static_cast<int>(i);  // ORB drops keypoints near the edge: the index survives
+    keypoints.push_back(k);
+  }
+  cv::Mat descriptors;
+  orb->compute(previous_->grey, keypoints, descriptors);
+  for (int r = 0; r < descriptors.rows; ++r) {
+    const int i = keypoints[static_cast<std::size_t>(r)].class_id;
+    if (i < 0 || i >= static_cast<int>(out.size())) continue;
+    Descriptor d;
+    std::copy_n(descriptors.ptr<std::uint8_t>(r), d.size(), d.begin());
+    out[static_cast<std::size_t>(i)] = d;
+  }
+  return out;
 }
 
 }  // namespace parallax::perception

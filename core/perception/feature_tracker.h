@@ -7,8 +7,10 @@
 //
 // Thread contract: thread-compatible (one owner).
 
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/common/image.h"
@@ -30,6 +32,7 @@ struct FeatureTrackerParams {
   double max_forward_backward_px = 1.0; // a track must come back this close
   double ransac_threshold_px = 1.0;     // epipolar distance of an inlier
   int border_px = 5;                    // tracks this close to the edge are dropped
+  int descriptor_patch_px = 25;         // describe(): the ORB patch (tracks nearer the edge get none)
 
   void visit(ParamVisitor& v);
   void validate() const;
@@ -40,6 +43,11 @@ struct FeatureTrack {
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
   int age = 0;  // frames tracked so far (0: detected in this frame)
 };
+
+/// A binary (ORB) descriptor of the patch around a track: how a corner is recognised after its
+/// track was lost (256 bits, compared by Hamming distance).
+using Descriptor = std::array<std::uint8_t, 32>;
+int hammingDistance(const Descriptor& a, const Descriptor& b);
 
 struct TrackerStats {
   int tracked = 0;            // survived from the previous frame
@@ -59,6 +67,10 @@ class FeatureTracker {
   /// Tracks the live features into `frame` and detects new ones; returns every live track.
   const std::vector<FeatureTrack>& track(const RgbImage& frame);
   const std::vector<FeatureTrack>& tracks() const { return tracks_; }
+  /// Descriptors of the live tracks in the last frame, in the order of tracks(); none for a
+  /// track too close to the image edge. The camera does not roll (stabilised gimbal), so the
+  /// descriptors are upright: no orientation to estimate, and more distinctive.
+  std::vector<std::optional<Descriptor>> describe() const;
   const TrackerStats& stats() const { return stats_; }
 
  private:

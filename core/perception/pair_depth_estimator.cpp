@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <thread>
 
 #include "core/common/stopwatch.h"
@@ -24,6 +25,7 @@ void PairDepthParams::visit(ParamVisitor& v) {
   v.value("reweighting_iterations", reweighting_iterations);
   v.value("prior_depth_m", prior_depth_m);
   v.value("threads", threads);
+  visitGroup(v, "sky", sky);
 }
 
 void PairDepthParams::validate() const {
@@ -35,6 +37,7 @@ void PairDepthParams::validate() const {
   checkRange("reweighting_iterations", reweighting_iterations, 0, 20);
   checkPositive("prior_depth_m", prior_depth_m);
   checkRange("threads", threads, 1, 64);
+  validateGroup("sky", sky);
 }
 
 std::optional<Triangulation> triangulate(const Eigen::Vector2d& x_ref, const Eigen::Vector2d& x_other, const Pose& T_other_ref,
@@ -170,6 +173,19 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
   triangulateRows(0, k_.height / threads, valid[0]);
   for (auto& th : pool) th.join();
   for (std::size_t n : valid) out.valid += n;
+  // The sky has no texture to match, but it is where nothing is within range: free rays.
+  if (params_.sky.enabled) {
+    const GrayImage sky = skyMask(reference, k_, T_W_ref.linear(), params_.sky);
+    for (int v = 0; v < k_.height; ++v) {
+      for (int u = 0; u < k_.width; ++u) {
+        if (!sky.at(u, v)) continue;
+        if (out.depth.at(u, v) > 0.0f) --out.valid;
+        out.depth.at(u, v) = std::numeric_limits<float>::infinity();
+        out.confidence.at(u, v) = 0.0f;
+        ++out.sky;
+      }
+    }
+  }
   out.triangulation_ms = msSince(t1);
   return out;
 }
@@ -188,7 +204,7 @@ void PairDepthEstimator::submit(const DepthRequest& request) {
                            request.other.T_W_C_estimate);
     r.valid_fraction = double(d.valid) / double(std::max<std::size_t>(1, d.depth.size()));
     r.depth = std::move(d.depth);
-    r.ok = d.valid > 0;
+    r.ok = d.valid > 0 || d.sky > 0;
     if (!r.ok) r.detail = "no pixel passed the gates (no parallax or no texture)";
   }
   done_.push_back(std::move(r));

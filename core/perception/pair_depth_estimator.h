@@ -9,7 +9,8 @@
 //   2. a forward-backward consistency check;
 //   3. iteratively re-weighted linear triangulation (Hartley & Sturm 1997) per pixel;
 //   4. gates: positive depth in both views, reprojection error in both views, triangulation
-//      angle, depth range; a confidence per pixel.
+//      angle, depth range; a confidence per pixel;
+//   5. the sky (SkyMask) becomes free rays: no surface within range.
 // A learned estimator replaces this class behind the same DepthEstimator interface.
 //
 // Thread contract: estimate() is const and reentrant; submit()/takeResults() from one thread.
@@ -22,6 +23,7 @@
 #include "core/common/pose.h"
 #include "core/geometry/camera_model.h"
 #include "core/perception/depth_estimator.h"
+#include "core/perception/sky_mask.h"
 
 namespace parallax::perception {
 
@@ -37,6 +39,7 @@ struct PairDepthParams {
   int reweighting_iterations = 3;
   double prior_depth_m = 3.0;  // the seeding plane when no depth prior is given
   int threads = 2;             // triangulation threads (the machine's cores)
+  SkyMaskParams sky;           // sky pixels become free rays (+inf): nothing within range
 
   void visit(ParamVisitor& v);
   void validate() const;
@@ -59,6 +62,7 @@ struct PairDepth {
   DepthImage depth;        // z-depth of the reference view, 0 = no estimate
   Image<float> confidence; // 0..1
   std::size_t valid = 0;
+  std::size_t sky = 0;     // pixels masked as sky (depth +inf)
   double flow_ms = 0.0;
   double triangulation_ms = 0.0;
 };

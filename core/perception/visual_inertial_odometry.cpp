@@ -11,8 +11,33 @@
 
 namespace parallax::perception {
 
+void RelocalisationParams::visit(ParamVisitor& v) {
+  v.value("enabled", enabled);
+  v.value("search_radius_px", search_radius_px);
+  v.value("max_hamming", max_hamming);
+  v.value("ratio", ratio);
+  v.value("min_matches", min_matches);
+  v.value("max_view_angle_deg", max_view_angle_deg);
+  v.value("max_distance_ratio", max_distance_ratio);
+  v.value("max_dormant", max_dormant);
+  v.value("min_dormant_parallax_deg", min_dormant_parallax_deg);
+  v.value("anchor_recovered", anchor_recovered);
+}
+
+void RelocalisationParams::validate() const {
+  checkPositive("search_radius_px", search_radius_px);
+  checkRange("max_hamming", max_hamming, 0, 256);
+  checkRange("ratio", ratio, 0.0, 1.0);
+  checkRange("min_matches", min_matches, 1, 1000);
+  checkRange("max_view_angle_deg", max_view_angle_deg, 0.0, 180.0);
+  checkRange("max_distance_ratio", max_distance_ratio, 1.0, 100.0);
+  checkRange("max_dormant", max_dormant, 0, 1000000);
+  checkRange("min_dormant_parallax_deg", min_dormant_parallax_deg, 0.0, 90.0);
+}
+
 void VioParams::visit(ParamVisitor& v) {
   visitGroup(v, "tracker", tracker);
+  visitGroup(v, "relocalisation", relocalisation);
   v.value("window_keyframes", window_keyframes);
   v.value("keyframe_parallax_px", keyframe_parallax_px);
   v.value("keyframe_max_interval_s", keyframe_max_interval_s);
@@ -36,10 +61,12 @@ void VioParams::visit(ParamVisitor& v) {
   v.value("mature_observations", mature_observations);
   v.value("consistency_gate_sigma", consistency_gate_sigma);
   v.value("frame_history", frame_history);
+  v.value("keep_trace", keep_trace);
 }
 
 void VioParams::validate() const {
   validateGroup("tracker", tracker);
+  validateGroup("relocalisation", relocalisation);
   checkRange("window_keyframes", window_keyframes, 2, 50);
   checkPositive("keyframe_parallax_px", keyframe_parallax_px);
   checkPositive("keyframe_max_interval_s", keyframe_max_interval_s);
@@ -261,21 +288,49 @@ void VisualInertialOdometry::addFrame(const CameraFrame& frame) {
   if (last_frame_ && frame.sequence <= last_frame_->sequence) return;
   const auto t0 = SteadyClock::now();
   State s = predict(frame.stamp);
+  VioFrameTrace record;
+  if (params_.keep_trace) {
+    record.sequence = frame.sequence;
+    record.stamp_s = toSeconds(frame.stamp.time_since_epoch());
+    record.predicted = s.position();
+    current_trace_ = &record;
+  }
   int visible = 0;
   if (frame.rgb && frame.rgb->width() == k_.width && frame.rgb->height() == k_.height) {
-    const std::vector<FeatureTrack>& tracks = tracker_.track(*frame.rgb);
+    std::vector<FeatureTrack> tracks = relabel(tracker_.track(*frame.rgb));
     const auto t1 = SteadyClock::now();
     stats_.tracking_ms += msBetween(t0, t1);
     visible = visibleLandmarks(tracks);
-    if (visible >= params_.degraded_min_landmarks) refineFrame(s, frame.stamp, tracks);
+    record.tracks = static_cast<int>(tracks.size());
+    bool accepted = true;
+    if (visible >= params_.degraded_min_landmarks && !refineFrame(s, frame.stamp, tracks)) {
+      ++stats_.rejected_solves;
+      record.rejected = true;
+      accepted = false;
+    }
+    record.refined = s.position();
     const auto t2 = SteadyClock::now();
     stats_.frame_solve_ms += msBetween(t1, t2);
     if (wantKeyframe(s, frame.stamp, tracks)) {
+      const std::size_t relocated_before = stats_.relocated;
       addKeyframe(frame.sequence, frame.stamp, s, tracks);
       stats_.window_solve_ms += msSince(t2);
       s = window_.back().state;
       visible = visibleLandmarks(tracks);
+      record.keyframe = true;
+      record.relocated = static_cast<int>(stats_.relocated - relocated_before);
     }
+    if (accepted && visible >= params_.good_min_landmarks) anchor_stamp_ = frame.stamp;
+  } else {
+    record.refined = s.position();
+  }
+  if (params_.keep_trace) {
+    record.estimate = s.position();
+    record.yaw_rad = s.x[3];
+    record.visible = visible;
+    record.landmarks = static_cast<int>(landmarks_.size());
+    trace_.push_back(record);
+    current_trace_ = nullptr;
   }
   updateQuality(frame.stamp, visible);
   ++(quality_ == OdometryQuality::kGood ? stats_.good_frames
@@ -286,6 +341,7 @@ void VisualInertialOdometry::addFrame(const CameraFrame& frame) {
   ++stats_.frames;
   stats_.visible_landmarks = visible;
   stats_.landmarks = static_cast<int>(landmarks_.size());
+  stats_.dormant = static_cast<int>(dormant_.size());
   stats_.last_frame_ms = msSince(t0);
   stats_.max_frame_ms = std::max(stats_.max_frame_ms, stats_.last_frame_ms);
   stats_.total_ms += stats_.last_frame_ms;
@@ -297,7 +353,7 @@ int VisualInertialOdometry::visibleLandmarks(const std::vector<FeatureTrack>& tr
   return n;
 }
 
-void VisualInertialOdometry::refineFrame(State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const {
+bool VisualInertialOdometry::refineFrame(State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const {
   ceres::Problem problem;
   State x = s;
   problem.AddParameterBlock(x.x, 4);
@@ -320,7 +376,7 @@ void VisualInertialOdometry::refineFrame(State& s, TimePoint stamp, const std::v
   }
   if (used < params_.degraded_min_landmarks) {
     if (fixed.empty()) delete huber;  // the problem owns it only once a block uses it
-    return;
+    return true;
   }
   // Loose: the readings' error since the last keyframe (the frames in between follow it).
   const TimePoint anchor = window_.empty() ? stamp : window_.back().stamp;
@@ -333,7 +389,10 @@ void VisualInertialOdometry::refineFrame(State& s, TimePoint stamp, const std::v
   options.linear_solver_type = ceres::DENSE_QR;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
-  if (summary.IsSolutionUsable() && (x.position() - s.position()).norm() <= params_.consistency_gate_sigma * sigma) s = x;
+  if (!summary.IsSolutionUsable()) return true;
+  if ((x.position() - s.position()).norm() > params_.consistency_gate_sigma * predictionSigma(stamp, anchor)) return false;
+  s = x;
+  return true;
 }
 
 bool VisualInertialOdometry::wantKeyframe(const State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const {
@@ -360,16 +419,20 @@ bool VisualInertialOdometry::wantKeyframe(const State& s, TimePoint stamp, const
 }
 
 void VisualInertialOdometry::addKeyframe(std::uint64_t sequence, TimePoint stamp, const State& s,
-                                         const std::vector<FeatureTrack>& tracks) {
+                                         std::vector<FeatureTrack>& tracks) {
   Keyframe kf{sequence, stamp, s, {}};
   for (const FeatureTrack& t : tracks) kf.observations.emplace(t.id, t.pixel);
   window_.push_back(std::move(kf));
   ++stats_.keyframes;
+  const std::vector<std::optional<Descriptor>> descriptors =
+      params_.relocalisation.enabled ? tracker_.describe() : std::vector<std::optional<Descriptor>>(tracks.size());
+  relocate(tracks, descriptors);
   triangulateNew();
   solveWindow();
-  const std::unordered_set<std::uint64_t> alive = liveTracks();
+  const std::unordered_set<std::uint64_t> alive = idsOf(tracks);
   pruneOutliers(alive);
   slideWindow(alive);
+  rememberAppearance(tracks, descriptors);
   // The solve moved the keyframes: the frames they are keep the new poses.
   for (const Keyframe& w : window_) {
     const auto it = std::lower_bound(frames_.begin(), frames_.end(), w.sequence,
@@ -405,7 +468,10 @@ void VisualInertialOdometry::triangulateNew() {
     if (tri->point_ref.z() < params_.min_depth_m || tri->point_ref.z() > params_.max_depth_m) continue;
     if (tri->reprojection_px > params_.max_reprojection_px) continue;
     const Vec3 X = T_W_Ca * tri->point_ref;
-    landmarks_[id] = Landmark{{X.x(), X.y(), X.z()}};
+    Landmark l;
+    std::copy_n(X.data(), 3, l.X);
+    l.first_seen_from = first->state.position();
+    landmarks_[id] = l;
     fresh_.push_back(id);
   }
 }
@@ -433,7 +499,7 @@ void VisualInertialOdometry::solveWindow() {
       auto* cost = new ceres::AutoDiffCostFunction<ReprojectionError, 2, 4, 3>(
           new ReprojectionError(uv, R_C_Y_, k_, params_.reprojection_sigma_px));
       problem.AddResidualBlock(cost, huber, kf.state.x, l.X);
-      if (seen[id] < 2) problem.SetParameterBlockConstant(l.X);
+      if (seen[id] < 2 || l.anchored) problem.SetParameterBlockConstant(l.X);
       huber_used = true;
     }
   }
@@ -462,14 +528,20 @@ void VisualInertialOdometry::solveWindow() {
     return;
   }
   const Keyframe& newest = window_.back();
-  const Keyframe& previous = window_[window_.size() - 2];
-  const double sigma = params_.velocity_sigma_mps * toSeconds(newest.stamp - previous.stamp) + params_.displacement_sigma_floor_m;
+  const double sigma = predictionSigma(newest.stamp, window_[window_.size() - 2].stamp);
   if ((newest.state.position() - before.back().state.position()).norm() > params_.consistency_gate_sigma * sigma) {
     window_ = before;
     landmarks_ = landmarks_before;
     for (const std::uint64_t id : fresh_) landmarks_.erase(id);
     ++stats_.rejected_solves;
+    if (current_trace_) current_trace_->rejected = true;
     return;
+  }
+  if (current_trace_) {
+    for (std::size_t i = 0; i < window_.size(); ++i) {
+      current_trace_->window_shift_m =
+          std::max(current_trace_->window_shift_m, (window_[i].state.position() - before[i].state.position()).norm());
+    }
   }
   for (auto& [id, l] : landmarks_) l.mature = l.mature || seen[id] >= params_.mature_observations;
 }
@@ -503,10 +575,149 @@ void VisualInertialOdometry::pruneOutliers(const std::unordered_set<std::uint64_
   }
 }
 
-std::unordered_set<std::uint64_t> VisualInertialOdometry::liveTracks() const {
+std::unordered_set<std::uint64_t> VisualInertialOdometry::idsOf(const std::vector<FeatureTrack>& tracks) {
   std::unordered_set<std::uint64_t> ids;
-  for (const FeatureTrack& t : tracker_.tracks()) ids.insert(t.id);
+  for (const FeatureTrack& t : tracks) ids.insert(t.id);
   return ids;
+}
+
+// ---- relocalisation --------------------------------------------------------------------
+
+std::vector<FeatureTrack> VisualInertialOdometry::relabel(const std::vector<FeatureTrack>& raw) {
+  std::vector<FeatureTrack> tracks = raw;
+  std::unordered_map<std::uint64_t, std::uint64_t> alive;  // aliases of dead tracks go
+  for (FeatureTrack& t : tracks) {
+    const auto it = alias_.find(t.id);
+    if (it == alias_.end()) continue;
+    alive.emplace(it->first, it->second);
+    t.id = it->second;
+  }
+  alias_ = std::move(alive);
+  return tracks;
+}
+
+double VisualInertialOdometry::predictionSigma(TimePoint stamp, TimePoint keyframe) const {
+  TimePoint since = keyframe;
+  if (anchor_stamp_) {
+    since = std::min(since, *anchor_stamp_);
+  } else if (!window_.empty()) {
+    since = std::min(since, window_.front().stamp);
+  }
+  return params_.velocity_sigma_mps * std::max(0.0, toSeconds(stamp - since)) + params_.displacement_sigma_floor_m;
+}
+
+int VisualInertialOdometry::relocate(std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors) {
+  const RelocalisationParams& p = params_.relocalisation;
+  if (!p.enabled || window_.empty()) return 0;
+  Keyframe& newest = window_.back();
+  const Pose T_C_W = cameraPose(newest.state).inverse();
+  const Vec3 centre = newest.state.position();
+  const std::unordered_set<std::uint64_t> tracked = idsOf(tracks);
+  // Young tracks with no landmark are what a landmark seen before may have become.
+  std::vector<std::size_t> young;
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    if (descriptors[i] && !landmarks_.contains(tracks[i].id)) young.push_back(i);
+  }
+  if (young.empty()) return 0;
+  const double cos_view = std::cos(p.max_view_angle_deg * kDeg);
+  struct Match {
+    std::uint64_t landmark;
+    std::size_t track;
+    int distance;
+  };
+  std::vector<Match> matches;
+  auto consider = [&](std::uint64_t id, const Landmark& l) {
+    if (!l.descriptor || tracked.contains(id)) return;
+    const Vec3 X(l.X[0], l.X[1], l.X[2]);
+    const Vec3 Xc = T_C_W * X;
+    if (Xc.z() < params_.min_depth_m || Xc.z() > params_.max_depth_m) return;
+    const Eigen::Vector2d uv(k_.fx * Xc.x() / Xc.z() + k_.cx, k_.fy * Xc.y() / Xc.z() + k_.cy);
+    if (uv.x() < 0 || uv.y() < 0 || uv.x() >= k_.width || uv.y() >= k_.height) return;
+    // The descriptor holds for a similar view only: direction and distance close to then.
+    const Vec3 now = X - centre, then = X - l.seen_from;
+    const double ratio = now.norm() / std::max(then.norm(), 1e-6);
+    if (now.dot(then) < cos_view * now.norm() * then.norm() || ratio > p.max_distance_ratio || ratio < 1.0 / p.max_distance_ratio) return;
+    int best = 257, second = 257;
+    std::size_t best_track = 0;
+    for (const std::size_t i : young) {
+      if ((tracks[i].pixel - uv).norm() > p.search_radius_px) continue;
+      const int d = hammingDistance(*l.descriptor, *descriptors[i]);
+      if (d < best) {
+        second = best;
+        best = d;
+        best_track = i;
+      } else if (d < second) {
+        second = d;
+      }
+    }
+    if (best > p.max_hamming || (second <= 256 && best >= p.ratio * second)) return;
+    matches.push_back({id, best_track, best});
+  };
+  for (const auto& [id, l] : landmarks_) consider(id, l);
+  for (const auto& [id, l] : dormant_) consider(id, l);
+  // One landmark per track and one track per landmark, the closest descriptors first.
+  std::sort(matches.begin(), matches.end(), [](const Match& a, const Match& b) {
+    return a.distance != b.distance ? a.distance < b.distance : a.landmark < b.landmark;
+  });
+  std::unordered_set<std::size_t> used_tracks;
+  std::vector<Match> accepted;
+  for (const Match& m : matches) {
+    if (used_tracks.insert(m.track).second) accepted.push_back(m);
+  }
+  if (static_cast<int>(accepted.size()) < p.min_matches) return 0;
+  const std::vector<FeatureTrack>& raw = tracker_.tracks();  // same order as `tracks`
+  for (const Match& m : accepted) {
+    const std::uint64_t young_id = tracks[m.track].id;
+    // The young track's views in the window become views of the landmark.
+    for (Keyframe& kf : window_) {
+      const auto obs = kf.observations.find(young_id);
+      if (obs == kf.observations.end()) continue;
+      if (!kf.observations.contains(m.landmark)) kf.observations.emplace(m.landmark, obs->second);
+      kf.observations.erase(obs);
+    }
+    alias_[raw[m.track].id] = m.landmark;
+    tracks[m.track].id = m.landmark;
+    if (const auto d = dormant_.find(m.landmark); d != dormant_.end()) {
+      Landmark l = d->second;
+      l.mature = true;
+      l.anchored = params_.relocalisation.anchor_recovered;
+      landmarks_[m.landmark] = l;
+      dormant_.erase(d);
+      ++stats_.recovered;
+    }
+    ++stats_.relocated;
+  }
+  return static_cast<int>(accepted.size());
+}
+
+void VisualInertialOdometry::rememberAppearance(const std::vector<FeatureTrack>& tracks,
+                                                const std::vector<std::optional<Descriptor>>& descriptors) {
+  if (window_.empty()) return;
+  const Vec3 centre = window_.back().state.position();
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    if (!descriptors[i]) continue;
+    const auto it = landmarks_.find(tracks[i].id);
+    if (it == landmarks_.end()) continue;
+    it->second.descriptor = descriptors[i];
+    it->second.seen_from = centre;
+  }
+}
+
+void VisualInertialOdometry::makeDormant(std::uint64_t id, const Landmark& l) {
+  const RelocalisationParams& p = params_.relocalisation;
+  if (!p.enabled || !l.mature || !l.descriptor || p.max_dormant == 0) return;
+  const Vec3 X(l.X[0], l.X[1], l.X[2]);
+  const Vec3 a = X - l.first_seen_from, b = X - l.seen_from;
+  const double parallax = std::atan2(a.cross(b).norm(), a.dot(b));
+  if (parallax < p.min_dormant_parallax_deg * kDeg) return;
+  dormant_[id] = l;
+  dormant_order_.push_back(id);
+  while (static_cast<int>(dormant_.size()) > p.max_dormant && !dormant_order_.empty()) {
+    dormant_.erase(dormant_order_.front());
+    dormant_order_.pop_front();
+  }
+  // Ids recovered or evicted leave stale entries behind: keep the queue bounded too.
+  while (dormant_order_.size() > 2 * static_cast<std::size_t>(p.max_dormant) + 16) dormant_order_.pop_front();
 }
 
 void VisualInertialOdometry::slideWindow(const std::unordered_set<std::uint64_t>& alive) {
@@ -518,6 +729,7 @@ void VisualInertialOdometry::slideWindow(const std::unordered_set<std::uint64_t>
     for (const auto& [id, uv] : kf.observations) ++seen[id];
   for (auto it = landmarks_.begin(); it != landmarks_.end();) {
     const bool keep = seen.contains(it->first) || (it->second.mature && alive.contains(it->first));
+    if (!keep) makeDormant(it->first, it->second);
     it = keep ? std::next(it) : landmarks_.erase(it);
   }
 }

@@ -36,8 +36,32 @@
 
 namespace parallax::perception {
 
+/// Recognising landmarks again when the camera looks back at them (after a turn, or on the way
+/// back past a place): a landmark whose track was lost keeps its ORB descriptor and, when it
+/// projects into a new keyframe near a young track with a matching descriptor, that track
+/// becomes the landmark again. A landmark that had left the window comes back as a fixed point,
+/// so the drift accumulated while it was out of sight is taken out (a local loop closure).
+struct RelocalisationParams {
+  bool enabled = true;
+  double search_radius_px = 12.0;     // around the landmark's projection (pose error at 3 m: ~10 px)
+  int max_hamming = 50;               // of 256 bits
+  double ratio = 0.8;                 // best against the second best candidate track
+  int min_matches = 4;                // fewer in one keyframe: coincidences, not a place seen before
+  double max_view_angle_deg = 30.0;   // between the rays now and when the descriptor was taken
+  double max_distance_ratio = 1.5;    // distance now against then (one pyramid level)
+  int max_dormant = 0;                // landmarks that left the window, kept for recognition (0: none)
+  // Only a landmark seen under at least this angle (between its first and last keyframe rays)
+  // is kept: a short baseline leaves a depth error that, fixed, would pull the pose.
+  double min_dormant_parallax_deg = 5.0;
+  bool anchor_recovered = true;       // a recovered landmark stays fixed (else the window refines it)
+
+  void visit(ParamVisitor& v);
+  void validate() const;
+};
+
 struct VioParams {
   FeatureTrackerParams tracker;
+  RelocalisationParams relocalisation;
   int window_keyframes = 12;
   double keyframe_parallax_px = 5.0;       // median track displacement since the last keyframe
   // A hovering drone adds no keyframe until this long: keyframes without parallax would push
@@ -68,6 +92,9 @@ struct VioParams {
   // wrong): it is rejected, and the landmarks it made are dropped (an innovation gate).
   double consistency_gate_sigma = 4.0;
   int frame_history = 1024;                // frames whose poses cameraPoseOfFrame() still knows (68 s)
+  // Keep a per-frame record of what the estimator did (trace()): for studying where an error
+  // came from after a mission; a 2000 s mission keeps 30 000 records (~3 MB).
+  bool keep_trace = false;
 
   void visit(ParamVisitor& v);
   void validate() const;
@@ -84,6 +111,9 @@ struct VioStats {
   std::size_t keyframes = 0;
   std::size_t good_frames = 0, degraded_frames = 0, lost_frames = 0;  // by the quality flag
   std::size_t rejected_solves = 0;  // window or frame solves the consistency gate refused
+  std::size_t relocated = 0;        // landmarks recognised again by their descriptors
+  std::size_t recovered = 0;        // ... of them from the dormant store (out of the window)
+  int dormant = 0;                  // landmarks kept for recognition outside the window
   int landmarks = 0;            // in the window
   int visible_landmarks = 0;    // seen in the latest frame
   double last_frame_ms = 0.0;   // tracking + motion-only solve (+ the window solve on keyframes)
@@ -92,6 +122,23 @@ struct VioStats {
   double tracking_ms = 0.0;     // totals by stage
   double frame_solve_ms = 0.0;
   double window_solve_ms = 0.0;
+};
+
+/// What the estimator did with one frame (VioParams::keep_trace).
+struct VioFrameTrace {
+  std::uint64_t sequence = 0;
+  double stamp_s = 0.0;
+  Vec3 predicted = Vec3::Zero();     // from the last frame and the integrated readings
+  Vec3 refined = Vec3::Zero();       // after the motion-only solve (= predicted without one)
+  Vec3 estimate = Vec3::Zero();      // what the frame reports (after the window solve on keyframes)
+  double yaw_rad = 0.0;
+  int tracks = 0;
+  int visible = 0;                   // tracks with a landmark
+  bool keyframe = false;
+  bool rejected = false;             // a solve of this frame was refused by the consistency gate
+  double window_shift_m = 0.0;       // keyframes: the largest move of a window keyframe by the solve
+  int landmarks = 0;
+  int relocated = 0;                 // landmarks recognised again in this keyframe
 };
 
 class VisualInertialOdometry final : public Odometry {
@@ -108,6 +155,7 @@ class VisualInertialOdometry final : public Odometry {
   std::optional<Pose> cameraPoseOfFrame(std::uint64_t sequence) const override;
 
   const VioStats& stats() const { return stats_; }
+  const std::vector<VioFrameTrace>& trace() const { return trace_; }
 
  private:
   struct State {  // the camera's 4-DoF pose: p_W and yaw ψ
@@ -127,6 +175,12 @@ class VisualInertialOdometry final : public Odometry {
     // position carries what the dropped keyframes knew, which a re-triangulation from the
     // window's shorter baselines would lose).
     bool mature = false;
+    // Recognised again after leaving the window: fixed in the solves from then on (it carries
+    // the pose of the time it was mapped, which is what removes the drift since).
+    bool anchored = false;
+    std::optional<Descriptor> descriptor;  // its appearance in the last keyframe that saw it
+    Vec3 seen_from = Vec3::Zero();         // that keyframe's camera centre
+    Vec3 first_seen_from = Vec3::Zero();   // the camera centre of the first keyframe that saw it
   };
   struct FrameRecord {
     std::uint64_t sequence = 0;
@@ -146,15 +200,26 @@ class VisualInertialOdometry final : public Odometry {
   State predict(TimePoint stamp) const;
   Pose cameraPose(const State& s) const;
 
-  void refineFrame(State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const;
+  /// The motion-only solve of a frame between keyframes; false when the consistency gate refused it.
+  bool refineFrame(State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const;
   bool wantKeyframe(const State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const;
-  void addKeyframe(std::uint64_t sequence, TimePoint stamp, const State& s, const std::vector<FeatureTrack>& tracks);
+  // `tracks` gets the ids of the landmarks recognised again.
+  void addKeyframe(std::uint64_t sequence, TimePoint stamp, const State& s, std::vector<FeatureTrack>& tracks);
+  /// The tracker's tracks under the VIO's ids: a track that was recognised as an older landmark
+  /// carries that landmark's id.
+  std::vector<FeatureTrack> relabel(const std::vector<FeatureTrack>& raw);
+  int relocate(std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors);
+  void rememberAppearance(const std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors);
+  void makeDormant(std::uint64_t id, const Landmark& l);
+  /// σ of the readings' prediction at `stamp` flown from the keyframe at `keyframe`, or from the
+  /// last frame that saw enough landmarks when that is older: blind stretches make the drift.
+  double predictionSigma(TimePoint stamp, TimePoint keyframe) const;
   void triangulateNew();
   void solveWindow();
   // `alive`: the tracks in the current frame (a mature landmark outlives its views while tracked).
   void pruneOutliers(const std::unordered_set<std::uint64_t>& alive);
   void slideWindow(const std::unordered_set<std::uint64_t>& alive);
-  std::unordered_set<std::uint64_t> liveTracks() const;
+  static std::unordered_set<std::uint64_t> idsOf(const std::vector<FeatureTrack>& tracks);
   int visibleLandmarks(const std::vector<FeatureTrack>& tracks) const;
   void updateQuality(TimePoint stamp, int visible);
 
@@ -168,11 +233,17 @@ class VisualInertialOdometry final : public Odometry {
   std::deque<Keyframe> window_;
   std::unordered_map<std::uint64_t, Landmark> landmarks_;
   std::vector<std::uint64_t> fresh_;  // landmarks the newest keyframe triangulated
+  std::unordered_map<std::uint64_t, std::uint64_t> alias_;  // tracker id -> landmark id (relocalised)
+  std::unordered_map<std::uint64_t, Landmark> dormant_;     // out of the window, kept for recognition
+  std::deque<std::uint64_t> dormant_order_;                 // oldest first, for eviction
+  std::optional<TimePoint> anchor_stamp_;                   // last keyframe with enough landmarks
   std::deque<FrameRecord> frames_;
   std::optional<FrameRecord> last_frame_;
   std::optional<TimePoint> last_visual_;
   OdometryQuality quality_ = OdometryQuality::kDegraded;
   VioStats stats_;
+  std::vector<VioFrameTrace> trace_;
+  VioFrameTrace* current_trace_ = nullptr;  // the frame addFrame() is handling, when tracing
 };
 
 }  // namespace parallax::perception

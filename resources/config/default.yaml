@@ -248,6 +248,13 @@ perception:
     reweighting_iterations: 3
     prior_depth_m: 3
     threads: 2
+    sky:                       # sky pixels become free rays (docs/perception.md, "Sky")
+      enabled: true
+      min_elevation_deg: 3     # above the horizon
+      max_gradient: 3          # grey levels per pixel after a 5 x 5 blur
+      min_brightness: 0.45
+      min_blue_excess: 0.05    # 0 for an overcast sky
+      min_region_px: 400       # connected to the top edge of the image
   depth_pool:                  # every drone's depth requests run here (pairs of several drones at once)
     threads: 2
     result_latency_s: 0        # > 0: results come this much mission time later (the work overlaps the flight)
@@ -262,6 +269,18 @@ perception:
       max_forward_backward_px: 1
       ransac_threshold_px: 1
       border_px: 5
+      descriptor_patch_px: 25  # ORB patch for recognising a corner again (relocalisation)
+    relocalisation:            # landmarks recognised again after a turn (docs/perception.md)
+      enabled: true
+      search_radius_px: 12     # around the landmark's projection
+      max_hamming: 50          # of 256 bits
+      ratio: 0.8               # best against second best track
+      min_matches: 4           # per keyframe
+      max_view_angle_deg: 30
+      max_distance_ratio: 1.5
+      max_dormant: 0           # landmarks kept outside the window (0: none; 3000 measured worse, docs/perception.md)
+      min_dormant_parallax_deg: 5  # ... only when seen under this angle (depth known well)
+      anchor_recovered: true   # a recovered landmark stays fixed
     window_keyframes: 12
     keyframe_parallax_px: 5      # median, rotation taken out
     keyframe_max_interval_s: 3    # hovering adds no keyframes without parallax before this
@@ -285,6 +304,7 @@ perception:
     mature_observations: 3     # refined from this many views: kept as a fixed point after they leave
     consistency_gate_sigma: 4  # a solve moving the newest pose more than 4 sigma of the readings is refused
     frame_history: 1024        # frames whose poses a pair can still ask for (68 s)
+    keep_trace: false          # true: the mission writes vio_trace.csv (per frame: prediction, solve, landmarks)
 # How a mission is scored against the scene (docs/metrics.md).
 evaluation:
   surface_points_per_m2: 400

@@ -130,12 +130,38 @@ TEST(VisualInertialOdometryTest, RotationOnTheSpotDegradesTheQuality) {
   EXPECT_LT(r.final_error_m, 0.1) << "the velocity readings still bound the drift";
 }
 
+TEST(VisualInertialOdometryTest, LandmarksAreRecognisedAfterATurnAndTheDriftIsTakenOut) {
+  // A forward leg maps the far wall, then a full turn on the spot: every track is lost on the
+  // way round and the readings alone carry the pose. Facing the wall again, the landmarks
+  // mapped on the way in are recognised by their descriptors.
+  auto command = [](double t) {
+    VelocityCommand c;
+    if (t < 2.5) c.velocity_W_mps = Vec3(0.5, 0.0, 0.0);
+    else if (t > 3.0 && t < 3.0 + 2 * std::numbers::pi) c.yaw_rate_radps = 1.0;
+    return c;
+  };
+  const double seconds = 3.0 + 2 * std::numbers::pi + 1.5;
+  VioParams with;
+  VioParams without;
+  without.relocalisation.enabled = false;
+  const auto r = ScriptedVioFlight::fly(Vec3(1.0, 2.0, 1.2), seconds, command, with, 0.06);
+  const auto b = ScriptedVioFlight::fly(Vec3(1.0, 2.0, 1.2), seconds, command, without, 0.06);
+  std::printf("turn: relocated %zu (recovered %zu), final %.3f m (without relocalisation %.3f, dead reckoning %.3f)\n",
+              r.stats.relocated, r.stats.recovered, r.final_error_m, b.final_error_m, r.dead_reckoning_error_m);
+  EXPECT_GT(r.stats.relocated, 10u) << "landmarks from before the turn come back";
+  EXPECT_EQ(b.stats.relocated, 0u);
+  EXPECT_LT(r.final_error_m, b.final_error_m);
+}
+
 TEST(VisualInertialOdometryTest, BadParametersAreRejected) {
   VioParams p;
   p.window_keyframes = 1;
   EXPECT_THROW(p.validate(), ConfigError);
   p = {};
   p.tracker.max_features = 2;
+  EXPECT_THROW(p.validate(), ConfigError);
+  p = {};
+  p.relocalisation.ratio = 1.5;
   EXPECT_THROW(p.validate(), ConfigError);
 }
 
