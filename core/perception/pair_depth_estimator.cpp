@@ -26,6 +26,11 @@ void PairDepthParams::visit(ParamVisitor& v) {
   v.value("prior_depth_m", prior_depth_m);
   v.value("threads", threads);
   visitGroup(v, "sky", sky);
+  v.value("far_free", far_free);
+  v.value("far_free_min_m", far_free_min_m);
+  v.value("far_parallax_margin_px", far_parallax_margin_px);
+  v.value("far_min_baseline_m", far_min_baseline_m);
+  v.value("far_min_gradient", far_min_gradient);
 }
 
 void PairDepthParams::validate() const {
@@ -38,6 +43,10 @@ void PairDepthParams::validate() const {
   checkPositive("prior_depth_m", prior_depth_m);
   checkRange("threads", threads, 1, 64);
   validateGroup("sky", sky);
+  checkPositive("far_free_min_m", far_free_min_m);
+  checkPositive("far_parallax_margin_px", far_parallax_margin_px);
+  checkPositive("far_min_baseline_m", far_min_baseline_m);
+  checkNonNegative("far_min_gradient", far_min_gradient);
 }
 
 std::optional<Triangulation> triangulate(const Eigen::Vector2d& x_ref, const Eigen::Vector2d& x_other, const Pose& T_other_ref,
@@ -138,9 +147,37 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
   const auto t1 = SteadyClock::now();
   const double f = 0.5 * (k_.fx + k_.fy);
   const double min_angle = params_.min_triangulation_angle_deg * std::numbers::pi / 180.0;
+  cv::Mat gradient;  // where a far verdict may be trusted: the flow there follows texture
+  if (params_.far_free) {
+    cv::Mat blurred, gx, gy;
+    cv::GaussianBlur(g_ref, blurred, cv::Size(5, 5), 0.0);
+    cv::Sobel(blurred, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
+    cv::Sobel(blurred, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
+    cv::magnitude(gx, gy, gradient);
+  }
+  const Mat3 R_ref_other = T_ref_other.linear();
+  const Vec3 c_other = T_ref_other.translation();  // the other camera's centre in the reference frame
+  // Far: the two rays are (nearly) parallel. With b the baseline across the ray r1, a point at
+  // depth z tilts the other ray by α ≈ b / z towards r1 from the side away from the other
+  // centre; α plus the margin bounds z from below: z ≥ b / (α + δ/f).
+  auto farPixel = [&](int u, int v, double u2, double v2) {
+    if (gradient.at<float>(v, u) < params_.far_min_gradient) return false;
+    const Vec3 r1 = cam.rayThrough(u, v).normalized();
+    const Vec3 r2 = (R_ref_other * cam.rayThrough(u2, v2)).normalized();
+    const Vec3 across = c_other - c_other.dot(r1) * r1;
+    const double b = across.norm();
+    if (b < params_.far_min_baseline_m) return false;
+    const Vec3 side = across / b;
+    const Vec3 normal = r1.cross(side);  // of the epipolar plane
+    if (std::abs(r2.dot(normal)) * f > params_.max_reprojection_px) return false;  // off the epipolar line
+    const double alpha = (r1 - r2).dot(side);
+    const double margin = params_.far_parallax_margin_px / f;
+    if (alpha < -margin) return false;  // diverging rays: the flow is wrong
+    return b / (std::max(alpha, 0.0) + margin) >= params_.far_free_min_m;
+  };
   // Every pixel is independent: rows are split over threads; the result does not depend on
   // their number.
-  auto triangulateRows = [&](int v0, int v1, std::size_t& valid) {
+  auto triangulateRows = [&](int v0, int v1, std::size_t& valid, std::size_t& far) {
     for (int v = v0; v < v1; ++v) {
       const auto* fw = forward.ptr<cv::Vec2f>(v);
       for (int u = 0; u < k_.width; ++u) {
@@ -151,10 +188,16 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
         if (std::hypot(fw[u][0] + bw[0], fw[u][1] + bw[1]) > params_.forward_backward_max_px) continue;
         const Vec3 r1 = cam.rayThrough(u, v), r2 = cam.rayThrough(u2, v2);
         const auto tri = triangulate(r1.head<2>(), r2.head<2>(), T_other_ref, params_.reweighting_iterations, f);
-        if (!tri) continue;
+        const bool gated = !tri || tri->point_ref.z() < params_.min_depth_m || tri->point_ref.z() > params_.max_depth_m ||
+                           tri->reprojection_px > params_.max_reprojection_px || tri->angle_rad < min_angle;
+        if (gated) {
+          if (params_.far_free && farPixel(u, v, u2, v2)) {
+            out.depth.at(u, v) = std::numeric_limits<float>::infinity();
+            ++far;
+          }
+          continue;
+        }
         const double z = tri->point_ref.z();
-        if (z < params_.min_depth_m || z > params_.max_depth_m) continue;
-        if (tri->reprojection_px > params_.max_reprojection_px || tri->angle_rad < min_angle) continue;
         out.depth.at(u, v) = static_cast<float>(z);
         // Confidence: agreement of the two flows and of the triangulation, and enough parallax.
         const double agreement = 1.0 - tri->reprojection_px / params_.max_reprojection_px;
@@ -165,21 +208,24 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
     }
   };
   const int threads = std::clamp(params_.threads, 1, k_.height);
-  std::vector<std::size_t> valid(threads, 0);
+  std::vector<std::size_t> valid(threads, 0), far(threads, 0);
   std::vector<std::thread> pool;
   for (int t = 1; t < threads; ++t) {
-    pool.emplace_back(triangulateRows, k_.height * t / threads, k_.height * (t + 1) / threads, std::ref(valid[t]));
+    pool.emplace_back(triangulateRows, k_.height * t / threads, k_.height * (t + 1) / threads, std::ref(valid[t]), std::ref(far[t]));
   }
-  triangulateRows(0, k_.height / threads, valid[0]);
+  triangulateRows(0, k_.height / threads, valid[0], far[0]);
   for (auto& th : pool) th.join();
   for (std::size_t n : valid) out.valid += n;
+  for (std::size_t n : far) out.far += n;
   // The sky has no texture to match, but it is where nothing is within range: free rays.
   if (params_.sky.enabled) {
     const GrayImage sky = skyMask(reference, k_, T_W_ref.linear(), params_.sky);
     for (int v = 0; v < k_.height; ++v) {
       for (int u = 0; u < k_.width; ++u) {
         if (!sky.at(u, v)) continue;
-        if (out.depth.at(u, v) > 0.0f) --out.valid;
+        const float z = out.depth.at(u, v);
+        if (std::isinf(z)) --out.far;
+        else if (z > 0.0f) --out.valid;
         out.depth.at(u, v) = std::numeric_limits<float>::infinity();
         out.confidence.at(u, v) = 0.0f;
         ++out.sky;
@@ -204,7 +250,7 @@ void PairDepthEstimator::submit(const DepthRequest& request) {
                            request.other.T_W_C_estimate);
     r.valid_fraction = double(d.valid) / double(std::max<std::size_t>(1, d.depth.size()));
     r.depth = std::move(d.depth);
-    r.ok = d.valid > 0 || d.sky > 0;
+    r.ok = d.valid > 0 || d.sky > 0 || d.far > 0;
     if (!r.ok) r.detail = "no pixel passed the gates (no parallax or no texture)";
   }
   done_.push_back(std::move(r));

@@ -10,7 +10,7 @@
 //   3. iteratively re-weighted linear triangulation (Hartley & Sturm 1997) per pixel;
 //   4. gates: positive depth in both views, reprojection error in both views, triangulation
 //      angle, depth range; a confidence per pixel;
-//   5. the sky (SkyMask) becomes free rays: no surface within range.
+//   5. the sky (SkyMask) and far textured pixels become free rays: no surface within range.
 // A learned estimator replaces this class behind the same DepthEstimator interface.
 //
 // Thread contract: estimate() is const and reentrant; submit()/takeResults() from one thread.
@@ -40,6 +40,15 @@ struct PairDepthParams {
   double prior_depth_m = 3.0;  // the seeding plane when no depth prior is given
   int threads = 2;             // triangulation threads (the machine's cores)
   SkyMaskParams sky;           // sky pixels become free rays (+inf): nothing within range
+  // A textured pixel whose flow fits the epipolar geometry but shows too little parallax to
+  // triangulate is far: when even its depth lower bound (the parallax plus
+  // `far_parallax_margin_px`) is beyond `far_free_min_m`, it becomes a free ray (+inf). Without
+  // this a level camera outdoors carves no free space at its own height (docs/perception.md).
+  bool far_free = true;
+  double far_free_min_m = 5.0;         // at least the map's max_ray_length_m
+  double far_parallax_margin_px = 1.0;
+  double far_min_baseline_m = 0.1;     // across the ray
+  double far_min_gradient = 2.0;       // grey levels per pixel after a 5 x 5 blur: textured
 
   void visit(ParamVisitor& v);
   void validate() const;
@@ -63,6 +72,7 @@ struct PairDepth {
   Image<float> confidence; // 0..1
   std::size_t valid = 0;
   std::size_t sky = 0;     // pixels masked as sky (depth +inf)
+  std::size_t far = 0;     // pixels beyond far_free_min_m (depth +inf)
   double flow_ms = 0.0;
   double triangulation_ms = 0.0;
 };

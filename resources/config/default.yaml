@@ -255,6 +255,11 @@ perception:
       min_brightness: 0.45
       min_blue_excess: 0.05    # 0 for an overcast sky
       min_region_px: 400       # connected to the top edge of the image
+    far_free: true             # textured pixels too far to triangulate become free rays
+    far_free_min_m: 5          # when their depth lower bound exceeds this (>= the map's max ray)
+    far_parallax_margin_px: 1
+    far_min_baseline_m: 0.1
+    far_min_gradient: 2        # grey levels per pixel: only where the flow follows texture
   depth_pool:                  # every drone's depth requests run here (pairs of several drones at once)
     threads: 2
     result_latency_s: 0        # > 0: results come this much mission time later (the work overlaps the flight)

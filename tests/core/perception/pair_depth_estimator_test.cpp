@@ -118,38 +118,44 @@ TEST(PairDepthEstimatorTest, APairWithoutParallaxGivesNoDepth) {
   EXPECT_LT(double(d.valid) / double(d.depth.size()), 0.01);
 }
 
-TEST(PairDepthEstimatorTest, TheSkyBecomesFreeRaysAndNothingElseDoes) {
+TEST(PairDepthEstimatorTest, TheSkyAndFarSurfacesBecomeFreeRaysAndNothingNearDoes) {
   // Outdoors, a level camera: a textured box 4 m ahead reaching above the horizon, the ground
-  // below and the sky over both. The sky has no texture and no depth; it must come out as
-  // +inf (free rays), and no pixel of the box or the ground may.
+  // below and the sky over both. The sky has no texture and the far ground too little parallax
+  // to triangulate; both must come out as +inf (free rays), and nothing nearer than the map's
+  // 4.5 m rays may.
   sim::Scene scene = test::boxScene(Vec3(4.0, -1.0, 0.0), Vec3(4.5, 1.0, 2.5));
   const auto p = renderPair(scene, cameraPoseFromBody(Vec3(0.0, 0.2, 1.0), 0.0, 0.0),
                             cameraPoseFromBody(Vec3(0.0, -0.3, 1.0), 0.0, 0.0));
   const PairDepth d = PairDepthEstimator(camera(), PairDepthParams{}).estimate(p.a, p.T_a, p.b, p.T_b);
   const geometry::CameraIntrinsics k = camera();
   const Mat3 R = p.T_a.linear();
-  std::size_t sky_truth = 0, sky_found = 0, false_sky = 0;
+  std::size_t sky_truth = 0, sky_found = 0, near_free = 0, far_ground = 0;
   for (int v = 0; v < k.height; ++v)
     for (int u = 0; u < k.width; ++u) {
-      const bool is_sky = !(p.truth.at(u, v) > 0.0f);  // the renderer's ray hit nothing
-      const bool masked = std::isinf(d.depth.at(u, v));
+      const float truth = p.truth.at(u, v);
+      const bool is_sky = !(truth > 0.0f);  // the renderer's ray hit nothing
+      const bool free_ray = std::isinf(d.depth.at(u, v));
       const Vec3 ray = R * Vec3((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
       if (is_sky && ray.normalized().z() > std::sin(5.0 * std::numbers::pi / 180.0)) {
         ++sky_truth;
-        sky_found += masked;
+        sky_found += free_ray;
       }
-      false_sky += masked && !is_sky;
+      near_free += free_ray && !is_sky && truth < 4.5f;
+      far_ground += free_ray && !is_sky && truth > 5.0f;
     }
-  std::printf("sky: %zu of %zu sky pixels (above 5 deg) found, %zu false\n", sky_found, sky_truth, false_sky);
+  std::printf("sky: %zu of %zu sky pixels (above 5 deg) free, far %zu (ground beyond 5 m %zu), near surfaces claimed free %zu\n",
+              sky_found, sky_truth, d.far, far_ground, near_free);
   ASSERT_GT(sky_truth, 20000u);
   EXPECT_GT(double(sky_found) / double(sky_truth), 0.95);
-  EXPECT_EQ(false_sky, 0u);
   EXPECT_GE(d.sky, sky_found) << "every masked pixel is counted";
+  EXPECT_GT(far_ground, 5000u) << "the far ground is free within range";
+  EXPECT_EQ(near_free, 0u) << "a free ray through a near surface would carve it away";
 
   PairDepthParams off;
   off.sky.enabled = false;
+  off.far_free = false;
   const PairDepth none = PairDepthEstimator(camera(), off).estimate(p.a, p.T_a, p.b, p.T_b);
-  EXPECT_EQ(none.sky, 0u);
+  EXPECT_EQ(none.sky + none.far, 0u);
 }
 
 TEST(PairDepthEstimatorTest, RequestsWithoutImagesFailWithAReason) {
