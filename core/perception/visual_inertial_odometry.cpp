@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include <Eigen/Cholesky>
 #include <ceres/ceres.h>
 
 #include "core/common/stopwatch.h"
@@ -95,6 +96,7 @@ void VioParams::validate() const {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr std::size_t kConsensusSeeds = 24;  // 276 centre hypotheses: a few tenths of a millisecond
 
 // ---- residuals (Ceres, automatic derivatives) ----------------------------------------------
 // The state block is s = (x, y, z, ψ): the camera centre in the world and its yaw.
@@ -158,6 +160,60 @@ struct AttitudeHeightPrior {
   }
   double yaw, z, inv_sigma_yaw, inv_sigma_z;
 };
+
+// The camera centre closest to the lines through the landmarks X_i along the observed rays d_i
+// (unit, world frame): Σ (I − d dᵀ) c = Σ (I − d dᵀ) X.
+std::optional<Vec3> centreFromRays(const std::vector<Vec3>& X, const std::vector<Vec3>& d, const std::vector<std::size_t>& use) {
+  Mat3 M = Mat3::Zero();
+  Vec3 r = Vec3::Zero();
+  for (const std::size_t i : use) {
+    const Mat3 P = Mat3::Identity() - d[i] * d[i].transpose();
+    M += P;
+    r += P * X[i];
+  }
+  Eigen::LDLT<Mat3> ldlt(M);
+  if (ldlt.info() != Eigen::Success || std::abs(M.determinant()) < 1e-9) return std::nullopt;
+  return ldlt.solve(r);
+}
+
+// Which 3D–2D matches one camera centre explains when the orientation is known (the yaw is read,
+// the gimbal level): two matches fix the centre, every pair is tried in order (deterministic),
+// the largest set within `max_px` wins and the centre is refitted on it. Hypotheses come from
+// the first `max_seeds` matches (the caller orders them best first).
+struct Consensus {
+  std::vector<std::size_t> inliers;
+  Vec3 centre = Vec3::Zero();
+};
+Consensus consensusByCentre(const std::vector<Vec3>& X, const std::vector<Eigen::Vector2d>& uv, const Mat3& R_W_C,
+                            const geometry::CameraIntrinsics& k, double max_px, std::size_t max_seeds) {
+  std::vector<Vec3> d;
+  for (const auto& p : uv) d.push_back((R_W_C * Vec3((p.x() - k.cx) / k.fx, (p.y() - k.cy) / k.fy, 1.0)).normalized());
+  const Mat3 R_C_W = R_W_C.transpose();
+  auto inliersOf = [&](const Vec3& c) {
+    std::vector<std::size_t> in;
+    for (std::size_t i = 0; i < X.size(); ++i) {
+      const Vec3 Xc = R_C_W * (X[i] - c);
+      if (Xc.z() <= 1e-3) continue;
+      const Eigen::Vector2d e(k.fx * Xc.x() / Xc.z() + k.cx - uv[i].x(), k.fy * Xc.y() / Xc.z() + k.cy - uv[i].y());
+      if (e.norm() <= max_px) in.push_back(i);
+    }
+    return in;
+  };
+  Consensus best;
+  const std::size_t seeds = std::min(X.size(), max_seeds);
+  for (std::size_t i = 0; i < seeds; ++i) {
+    for (std::size_t j = i + 1; j < seeds; ++j) {
+      const auto c = centreFromRays(X, d, {i, j});
+      if (!c) continue;
+      std::vector<std::size_t> in = inliersOf(*c);
+      if (in.size() > best.inliers.size()) best = {std::move(in), *c};
+    }
+  }
+  if (best.inliers.size() >= 2) {
+    if (const auto c = centreFromRays(X, d, best.inliers)) best = {inliersOf(*c), *c};
+  }
+  return best;
+}
 
 ceres::Solver::Options solverOptions(int iterations) {
   ceres::Solver::Options o;
@@ -665,6 +721,26 @@ int VisualInertialOdometry::relocate(std::vector<FeatureTrack>& tracks, const st
     if (used_tracks.insert(m.track).second) accepted.push_back(m);
   }
   if (static_cast<int>(accepted.size()) < p.min_matches) return 0;
+  // Descriptors alone are not enough: the matches must agree on one camera centre, near the
+  // prediction (a wrong set agrees with the readings no better than chance).
+  {
+    std::vector<Vec3> X;
+    std::vector<Eigen::Vector2d> uv;
+    for (const Match& m : accepted) {
+      const auto it = landmarks_.find(m.landmark);
+      const Landmark& l = it != landmarks_.end() ? it->second : dormant_.at(m.landmark);
+      X.emplace_back(l.X[0], l.X[1], l.X[2]);
+      uv.push_back(tracks[m.track].pixel);
+    }
+    const Consensus consensus = consensusByCentre(X, uv, cameraPose(newest.state).linear(), k_, params_.max_reprojection_px,
+                                                        kConsensusSeeds);
+    const TimePoint reference = window_.size() >= 2 ? window_[window_.size() - 2].stamp : newest.stamp;
+    const double gate = params_.consistency_gate_sigma * predictionSigma(newest.stamp, reference);
+    if (static_cast<int>(consensus.inliers.size()) < p.min_matches || (consensus.centre - centre).norm() > gate) return 0;
+    std::vector<Match> agreed;
+    for (const std::size_t i : consensus.inliers) agreed.push_back(accepted[i]);
+    accepted = std::move(agreed);
+  }
   const std::vector<FeatureTrack>& raw = tracker_.tracks();  // same order as `tracks`
   for (const Match& m : accepted) {
     const std::uint64_t young_id = tracks[m.track].id;

@@ -17,6 +17,9 @@ void ControllerParams::visit(ParamVisitor& v) {
   v.value("max_yaw_rate_radps", max_yaw_rate_radps);
   v.value("velocity_resolution_mps", velocity_resolution_mps);
   v.value("yaw_rate_resolution_degps", yaw_rate_resolution_degps);
+  v.value("keep_motion_in_view", keep_motion_in_view);
+  v.value("in_view_half_angle_rad", in_view_half_angle_rad);
+  v.value("in_view_free_speed_mps", in_view_free_speed_mps);
 }
 
 void ControllerParams::validate() const {
@@ -30,6 +33,8 @@ void ControllerParams::validate() const {
   checkPositive("max_yaw_rate_radps", max_yaw_rate_radps);
   checkNonNegative("velocity_resolution_mps", velocity_resolution_mps);
   checkNonNegative("yaw_rate_resolution_degps", yaw_rate_resolution_degps);
+  checkRange("in_view_half_angle_rad", in_view_half_angle_rad, 0.01, 1.57);
+  checkNonNegative("in_view_free_speed_mps", in_view_free_speed_mps);
 }
 
 namespace {
@@ -37,6 +42,24 @@ double roundTo(double value, double resolution) {
   return resolution > 0.0 ? std::round(value / resolution) * resolution : value;
 }
 }  // namespace
+
+Eigen::Vector2d TrajectoryController::keepInView(const Eigen::Vector2d& v, const Eigen::Vector2d& v_ref, double yaw) const {
+  const double free_speed = params_.in_view_free_speed_mps;
+  const Eigen::Vector2d forward(std::cos(yaw), std::sin(yaw)), left(-forward.y(), forward.x());
+  const double tan_half = std::tan(params_.in_view_half_angle_rad);
+  auto inView = [&](const Eigen::Vector2d& u) {
+    return u.norm() <= free_speed || std::abs(u.dot(left)) <= tan_half * u.dot(forward);
+  };
+  // A reference that leaves the view on purpose (a relaxed plan flown sideways) is followed.
+  if (!inView(v_ref) || inView(v)) return v;
+  const double f = v.dot(forward), l = v.dot(left);
+  if (f > 0.0) {
+    // The widest lateral part the cone allows at this forward speed, or the free speed.
+    const double allowed = std::max(tan_half * f, std::sqrt(std::max(0.0, free_speed * free_speed - f * f)));
+    return f * forward + std::clamp(l, -allowed, allowed) * left;
+  }
+  return v * (free_speed / v.norm());  // backwards: only as fast as the free speed
+}
 
 TrajectoryController::TrajectoryController(const ControllerParams& params) : params_(params) { params_.validate(); }
 
@@ -52,6 +75,7 @@ VelocityCommand TrajectoryController::update(TimePoint now, const TrackingRefere
   const double h = v.head<2>().norm();
   if (h > params_.max_horizontal_speed_mps) v.head<2>() *= params_.max_horizontal_speed_mps / h;
   v.z() = std::clamp(v.z(), -params_.max_vertical_speed_mps, params_.max_vertical_speed_mps);
+  if (params_.keep_motion_in_view) v.head<2>() = keepInView(v.head<2>(), ref.velocity.head<2>(), yaw_est);
   double rate = ref.yaw_rate_radps + params_.yaw_gain * angleDiff(ref.yaw_rad, yaw_est);
   rate = std::clamp(rate, -params_.max_yaw_rate_radps, params_.max_yaw_rate_radps);
 

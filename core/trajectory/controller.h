@@ -7,7 +7,15 @@
 //   v_des = v_ref + K_p (p_ref - p_est)                      position feedback (odometry)
 //   v_cmd = v_des + K_i * integral(v_des - v_meas) dt        sent vs executed (telemetry)
 //   yaw_rate_cmd = yaw_rate_ref + K_yaw wrap(yaw_ref - yaw_est)
-// then clamped to the limits and rounded to 0.1 m/s and 0.1 deg/s.
+// then clamped to the limits, kept in the camera's view (below), and rounded to 0.1 m/s and
+// 0.1 deg/s.
+//
+// Keeping the motion in view: when the reference itself moves within the field of view (or
+// barely moves), the feedback terms must not push the drone sideways or backwards faster than
+// `in_view_free_speed_mps`: the part of v_cmd outside the cone of half-angle
+// `in_view_half_angle_rad` around the yaw is cut to what keeps it in the cone, or the whole
+// horizontal command to the free speed. This is the paper's rule for the planner carried into
+// the tracking loop: at low speed the position feedback was 30 s of a 70 s FoV violation time.
 //
 // Thread contract: thread-compatible (one per drone).
 
@@ -28,6 +36,9 @@ struct ControllerParams {
   double max_yaw_rate_radps = 0.9;
   double velocity_resolution_mps = 0.1;  // DJI readings: 0.1 m/s
   double yaw_rate_resolution_degps = 0.1;
+  bool keep_motion_in_view = true;
+  double in_view_half_angle_rad = 0.52;  // 30 deg: inside the camera's 34.9 deg with margin
+  double in_view_free_speed_mps = 0.12;  // slower motion is not a FoV violation (0.15 in the metric)
 
   void visit(ParamVisitor& v);
   void validate() const;
@@ -53,6 +64,8 @@ class TrajectoryController {
   const ControllerParams& params() const { return params_; }
 
  private:
+  // The horizontal command with its out-of-view part cut (see the header comment).
+  Eigen::Vector2d keepInView(const Eigen::Vector2d& v, const Eigen::Vector2d& v_ref, double yaw) const;
   ControllerParams params_;
   Vec3 integral_ = Vec3::Zero();
 };

@@ -125,6 +125,9 @@ agent:
     max_yaw_rate_radps: 0.9
     velocity_resolution_mps: 0.1
     yaw_rate_resolution_degps: 0.1
+    keep_motion_in_view: true  # feedback may not push the drone out of its view (docs/exploration.md)
+    in_view_half_angle_rad: 0.52
+    in_view_free_speed_mps: 0.12
   planner:
     cost:
       max_velocity_mps: 1

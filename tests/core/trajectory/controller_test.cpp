@@ -27,6 +27,34 @@ TEST(ControllerTest, PositionErrorPullsTowardsTheReference) {
   EXPECT_NEAR(cmd.velocity_W_mps.y(), -0.2, 1e-9);
 }
 
+TEST(ControllerTest, FeedbackKeepsTheMotionInViewUnlessTheReferenceLeavesIt) {
+  ControllerParams p;
+  p.velocity_integral_gain = 0.0;
+  const double yaw = 0.3;
+  const Vec3 forward(std::cos(yaw), std::sin(yaw), 0.0), left(-std::sin(yaw), std::cos(yaw), 0.0);
+  // `at`: where the drone is relative to the reference.
+  auto command = [&](const ControllerParams& params, const Vec3& v_ref, const Vec3& at) {
+    TrajectoryController c(params);
+    return c.update(TimePoint{}, TrackingReference{Vec3(0, 0, 1), v_ref, yaw, 0}, Vec3(0, 0, 1) + at, yaw, Vec3::Zero(), 0.1)
+        .velocity_W_mps;
+  };
+  // Hovering 0.5 m to the right of the reference: the correction is sideways, so it is slow.
+  const Vec3 hover = command(p, Vec3::Zero(), -0.5 * left);
+  EXPECT_LE(hover.head<2>().norm(), 0.12 + 0.071) << "the free speed, plus rounding to 0.1 m/s per axis";
+  EXPECT_GT(hover.dot(left), 0.05) << "still pulled back";
+  ControllerParams off = p;
+  off.keep_motion_in_view = false;
+  EXPECT_NEAR(command(off, Vec3::Zero(), -0.5 * left).dot(left), 0.5, 0.08);
+  // Flying forward at 0.5 m/s with the same error: the sideways part is cut to the 30 deg cone.
+  const Vec3 flying = command(p, 0.5 * forward, -0.5 * left);
+  EXPECT_NEAR(flying.dot(forward), 0.5, 0.08);
+  EXPECT_LE(std::abs(flying.dot(left)), std::tan(0.52) * 0.5 + 0.08);
+  // Ahead of the reference: the correction is backwards, never faster than the free speed.
+  EXPECT_LE(command(p, Vec3::Zero(), 0.6 * forward).head<2>().norm(), 0.12 + 0.071);
+  // A relaxed plan flown sideways on purpose is followed as planned.
+  EXPECT_NEAR(command(p, 0.4 * left, -0.2 * left).dot(left), 0.6, 0.08);
+}
+
 TEST(ControllerTest, FeedbackCompensatesADroneThatExecutesLessThanCommanded) {
   // The drone flies only 80 % of each command (a first-order lag at steady state).
   ControllerParams p;
