@@ -24,7 +24,9 @@ void addMissionOptions(CLI::App& cmd, MissionOptions& mission) {
                  "Depth source: oracle (rendered depth at the pairs) or pairs (DIS flow + triangulation from the pair's images)")
       ->capture_default_str();
   cmd.add_option("--odometry", mission.odometry,
-                 "Odometry source: oracle (ground truth) or vio (KLT tracks + sliding-window BA with the DJI readings)")
+                 "Odometry source: oracle (ground truth), vio (KLT tracks + sliding-window BA with the DJI readings), or "
+                 "shadow (the oracle flies, the VIO estimates beside it from the same inputs and is scored: "
+                 "odometry.shadow_vio in summary.json)")
       ->capture_default_str();
   cmd.add_option("--max-sim-time", mission.max_sim_time_s, "Stop after this much simulated time (s)")
       ->capture_default_str()->check(CLI::PositiveNumber);

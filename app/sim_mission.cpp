@@ -39,8 +39,8 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
   if (options_.depth != "oracle" && options_.depth != "pairs") {
     throw InputError("--depth " + options_.depth + ": expected 'oracle' or 'pairs'");
   }
-  if (options_.odometry != "oracle" && options_.odometry != "vio") {
-    throw InputError("--odometry " + options_.odometry + ": expected 'oracle' or 'vio'");
+  if (options_.odometry != "oracle" && options_.odometry != "vio" && options_.odometry != "shadow") {
+    throw InputError("--odometry " + options_.odometry + ": expected 'oracle', 'vio' or 'shadow'");
   }
   if (!(options_.max_sim_time_s > 0.0)) throw InputError("--max-sim-time must be positive");
   if (options_.uavs < 1 || options_.uavs > static_cast<int>(scene.starts.size())) {
@@ -49,7 +49,7 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
   }
   // The oracle needs no pixels; the VIO tracks the video stream (depth pairs render their
   // full-size stills on demand either way).
-  config_.sim.sensors.stream_images = options_.odometry == "vio";
+  config_.sim.sensors.stream_images = options_.odometry != "oracle";
   const Vec3 box_min = scene.box.min, box_max = scene.box.max;
   world_ = std::make_unique<sim::SimWorld>(std::move(scene), config_.sim, options_.uavs);
   // One global map for the whole fleet: every drone's depth goes into it (the base node's map).
@@ -65,13 +65,20 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
   for (int k = 0; k < options_.uavs; ++k) {
     Drone d;
     d.link = std::make_unique<sim::SimLink>(*world_, k);
-    if (options_.odometry == "vio") {
+    if (options_.odometry != "oracle") {
       // The operator places the drone: its start is known, everything after is estimated.
       auto vio = std::make_unique<perception::VisualInertialOdometry>(
           world_->streamIntrinsics(), world_->gimbalPitchDownRad(), perception::VioStart{world_->droneState(k).position_W},
           config_.perception.vio);
       d.vio = vio.get();
-      d.odometry = std::move(vio);
+      if (options_.odometry == "vio") {
+        d.odometry = std::move(vio);
+      } else {  // shadow: the oracle flies, the VIO estimates beside it from the same inputs
+        auto shadowed = std::make_unique<perception::ShadowedOdometry>(
+            std::make_unique<sim::OracleOdometry>(*world_, k, config_.oracle.odometry), std::move(vio));
+        d.shadow = shadowed.get();
+        d.odometry = std::move(shadowed);
+      }
     } else {
       d.odometry = std::make_unique<sim::OracleOdometry>(*world_, k, config_.oracle.odometry);
     }
@@ -345,6 +352,18 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
       {"odometry", {{"ate_m", odo.ate_rmse_m}, {"ate_unaligned_m", odo.ate_unaligned_rmse_m}, {"rpe_m", odo.rpe_rmse_m},
                     {"rpe_deg", odo.rpe_rot_rmse_deg}}},
   };
+  if (const auto* shadow = drone.shadow) {
+    std::vector<eval::StampedPose> track;
+    for (const perception::OdometryEstimate& e : shadow->shadowTrack()) {
+      Pose T = Pose::Identity();
+      T.linear() = rotationFromYaw(e.yaw_rad);
+      T.translation() = e.position_W;
+      track.push_back({toSeconds(e.stamp), T});
+    }
+    const eval::TrajectoryError s = eval::trajectoryError(track, truth);
+    out["odometry"]["shadow_vio"] = {{"ate_m", s.ate_rmse_m}, {"ate_unaligned_m", s.ate_unaligned_rmse_m},
+                                     {"rpe_m", s.rpe_rmse_m}, {"rpe_deg", s.rpe_rot_rmse_deg}};
+  }
   if (const auto* vio = drones_[static_cast<std::size_t>(k)].vio) {
     const perception::VioStats& v = vio->stats();
     const double frames = static_cast<double>(std::max<std::size_t>(1, v.frames));

@@ -21,6 +21,7 @@
 #include "core/mission/exploration_agent.h"
 #include "core/mission/lockstep_executor.h"
 #include "core/mission/mission_snapshot.h"
+#include "core/perception/shadow_odometry.h"
 #include "drivers/sim/oracle_perception.h"
 #include "drivers/sim/sim_world.h"
 
@@ -29,7 +30,7 @@ namespace parallax::app {
 struct MissionOptions {
   std::string scene = "industrial";  // built-in name or path to a scene YAML
   std::string depth = "oracle";      // oracle | pairs
-  std::string odometry = "oracle";   // oracle | vio
+  std::string odometry = "oracle";   // oracle | vio | shadow (the oracle flies, a VIO is scored beside it)
   int uavs = 1;
   std::string fleet = "base";        // base (the paper's base node) | racer (distributed baseline)
   double max_sim_time_s = 3600.0;   // an hour: the built-in scenes take 35-50 simulated minutes
@@ -101,7 +102,8 @@ class SimMission {
   struct Drone {
     std::unique_ptr<sim::SimLink> link;
     std::unique_ptr<perception::Odometry> odometry;  // the oracle or the VIO
-    const perception::VisualInertialOdometry* vio = nullptr;  // `odometry` when it is the VIO (its statistics)
+    const perception::VisualInertialOdometry* vio = nullptr;  // the VIO, flying or in the shadow (its statistics)
+    const perception::ShadowedOdometry* shadow = nullptr;     // `odometry` when the VIO runs in the shadow
     std::unique_ptr<perception::DepthEstimator> estimator;  // the pair estimator (depth = pairs)
     std::unique_ptr<perception::DepthEstimator> source;     // the oracle, or the images for the pair estimator
     std::unique_ptr<perception::DepthEstimator> depth;      // what the agent talks to: `source` on the pool

@@ -103,6 +103,34 @@ TEST(SimMissionTest, TheFullPipelineExploresTheRoomOnEstimatedDepthAndPoses) {
   if (HasFailure()) printSummaryAndLog(mission);
 }
 
+TEST(SimMissionTest, AVioInTheShadowIsScoredWithoutChangingTheFlight) {
+  // `--odometry shadow`: the oracle flies, the VIO gets the same stream and readings. Its
+  // estimates must not reach the planner or the controller (the flight is the oracle's, to the
+  // command), and the summary scores it against the truth.
+  MissionOptions options;
+  options.max_sim_time_s = 30.0;
+  auto fly = [&](const std::string& odometry) {
+    options.odometry = odometry;
+    auto mission = std::make_unique<SimMission>(defaults(), test::roomScene(), options);
+    mission->run();
+    return mission;
+  };
+  const auto oracle = fly("oracle");
+  const auto shadow = fly("shadow");
+  const auto& a = oracle->agent().record().commanded;
+  const auto& b = shadow->agent().record().commanded;
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i].position, b[i].position) << "command " << i;
+  const auto& odo = shadow->summary()["uavs"][0]["odometry"];
+  ASSERT_TRUE(odo.contains("shadow_vio"));
+  std::printf("shadow VIO, room, 30 s: ATE %.3f m (unaligned %.3f), %d frames\n", odo["shadow_vio"]["ate_m"].get<double>(),
+              odo["shadow_vio"]["ate_unaligned_m"].get<double>(), odo["vio"]["frames"].get<int>());
+  EXPECT_LT(odo["ate_m"].get<double>(), 0.02) << "the flight's odometry is the oracle";
+  EXPECT_GT(odo["shadow_vio"]["ate_m"].get<double>(), odo["ate_m"].get<double>());
+  EXPECT_LT(odo["shadow_vio"]["ate_m"].get<double>(), 0.15);
+  EXPECT_GT(odo["vio"]["frames"].get<int>(), 300);
+}
+
 TEST(SimMissionTest, ThePaperNoneAblationTriangulatesConsecutiveFramesHalfAMetreApart) {
   // `--pair-eval none`: single viewpoints, and depth from consecutive frames every 0.5 m of
   // flight, estimated from their images like any pair.
