@@ -49,7 +49,7 @@ struct RelocalisationParams {
   int min_matches = 4;                // fewer in one keyframe: coincidences, not a place seen before
   double max_view_angle_deg = 30.0;   // between the rays now and when the descriptor was taken
   double max_distance_ratio = 1.5;    // distance now against then (one pyramid level)
-  int max_dormant = 0;                // landmarks that left the window, kept for recognition (0: none)
+  int max_dormant = 3000;             // landmarks that left the window, kept for recognition (0: none)
   // Only a landmark seen under at least this angle (between its first and last keyframe rays)
   // is kept: a short baseline leaves a depth error that, fixed, would pull the pose.
   double min_dormant_parallax_deg = 5.0;

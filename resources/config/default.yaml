@@ -286,7 +286,7 @@ perception:
       min_matches: 4           # per keyframe
       max_view_angle_deg: 30
       max_distance_ratio: 1.5
-      max_dormant: 0           # landmarks kept outside the window (0: none; 3000 measured worse, docs/perception.md)
+      max_dormant: 3000        # landmarks kept outside the window for recognition (0: none)
       min_dormant_parallax_deg: 5  # ... only when seen under this angle (depth known well)
       anchor_recovered: true   # a recovered landmark stays fixed
     window_keyframes: 12
