@@ -45,6 +45,7 @@ void OccupancyMapParams::visit(ParamVisitor& v) {
   v.value("min_depth_m", min_depth_m);
   v.value("prob_hit", prob_hit);
   v.value("prob_miss", prob_miss);
+  v.value("prob_miss_occupied", prob_miss_occupied);
   v.value("clamp_min", clamp_min);
   v.value("clamp_max", clamp_max);
   v.value("prob_occupied", prob_occupied);
@@ -57,6 +58,7 @@ void OccupancyMapParams::validate() const {
   checkRange("min_depth_m", min_depth_m, 0.0, max_ray_length_m);
   checkRange("prob_hit", prob_hit, 0.5001, 0.9999);
   checkRange("prob_miss", prob_miss, 0.0001, 0.4999);
+  checkRange("prob_miss_occupied", prob_miss_occupied, prob_miss, 0.4999);
   checkRange("clamp_min", clamp_min, 0.0001, 0.4999);
   checkRange("clamp_max", clamp_max, 0.5001, 0.9999);
   checkRange("prob_occupied", prob_occupied, 0.5, clamp_max);
@@ -86,9 +88,11 @@ OccupancyMap::OccupancyMap(const Vec3& box_min, const Vec3& box_max, const Occup
   state_.assign(n, VoxelState::kUnknown);
   frame_stamp_.assign(n, 0);
   hit_stamp_.assign(n, 0);
+  once_occupied_.assign(n, 0);
   counts_[0] = grid_.size();
   l_hit_ = logit(params_.prob_hit);
   l_miss_ = logit(params_.prob_miss);
+  l_miss_occupied_ = logit(params_.prob_miss_occupied);
   l_min_ = logit(params_.clamp_min);
   l_max_ = logit(params_.clamp_max);
   l_occ_ = logit(params_.prob_occupied);
@@ -217,7 +221,8 @@ MapChanges OccupancyMap::integrate(const Vec3& origin, std::span<const Ray> rays
     const bool hit = hit_stamp_[addr] == frame_;
     float l = log_odds_[addr];
     if (std::isnan(l)) l = l_occ_;  // first observation starts from p_occupied (FUEL)
-    const float updated = std::clamp(l + (hit ? l_hit_ : l_miss_), l_min_, l_max_);
+    const float miss = once_occupied_[addr] ? l_miss_occupied_ : l_miss_;
+    const float updated = std::clamp(l + (hit ? l_hit_ : miss), l_min_, l_max_);
     const VoxelIndex v = grid_.fromAddress(addr);
     changes.touched.extend(v);
     if (updated == log_odds_[addr]) continue;  // saturated: nothing to write
@@ -226,6 +231,7 @@ MapChanges OccupancyMap::integrate(const Vec3& origin, std::span<const Ray> rays
     octree.setNodeValue(octomap::point3d(float(c.x()), float(c.y()), float(c.z())), updated, true);
     const VoxelState before = state_[addr];
     const VoxelState after = updated > l_occ_ ? VoxelState::kOccupied : VoxelState::kFree;
+    if (after == VoxelState::kOccupied) once_occupied_[addr] = 1;
     if (after != before) {
       state_[addr] = after;
       --counts_[static_cast<int>(before)];

@@ -33,6 +33,11 @@ struct OccupancyMapParams {
   double prob_hit = 0.65;          // FUEL p_hit
   double prob_miss = 0.45;         // FUEL p_miss is 0.35; weaker misses keep thin surfaces seen at
                                    // grazing angles (a shelf top, a pillar's edge) from being carved free
+  // A miss on a voxel that has been occupied: a thin surface (a 5 cm shelf plate in a 10 cm
+  // voxel) seen edge-on or from below gets rays through the rest of its voxel in every frame
+  // and only a few hits; with prob_miss four such frames cleared a plate the drone then flew
+  // into. Once a surface is seen, it takes about 16 frames seen through to clear it.
+  double prob_miss_occupied = 0.49;
   double clamp_min = 0.12;         // FUEL p_min
   double clamp_max = 0.90;         // FUEL p_max
   double prob_occupied = 0.80;     // FUEL p_occ: occupied above this
@@ -127,12 +132,13 @@ class OccupancyMap {
   OccupancyMapParams params_;
   VoxelGrid grid_;
   std::vector<float> log_odds_;        // NaN = never observed
+  std::vector<std::uint8_t> once_occupied_;  // misses weigh prob_miss_occupied on these
   std::vector<VoxelState> state_;
   std::vector<std::uint32_t> frame_stamp_;  // per-frame de-duplication
   std::vector<std::uint32_t> hit_stamp_;
   std::uint32_t frame_ = 0;
   std::int64_t counts_[3] = {0, 0, 0};
-  float l_hit_, l_miss_, l_min_, l_max_, l_occ_;
+  float l_hit_, l_miss_, l_miss_occupied_, l_min_, l_max_, l_occ_;
   std::unique_ptr<Tree> tree_;
 };
 

@@ -41,6 +41,7 @@ exploration:
     min_depth_m: 0.2
     prob_hit: 0.65               # FUEL log-odds parameters
     prob_miss: 0.45             # weaker than a hit (FUEL: 0.35): grazing rays must not carve thin surfaces away
+    prob_miss_occupied: 0.49     # a miss on a voxel once occupied: a thin plate seen edge-on stays (docs/exploration.md)
     clamp_min: 0.12
     clamp_max: 0.90
     prob_occupied: 0.80
@@ -296,7 +297,7 @@ perception:
     keyframe_min_shared_tracks: 50
     reprojection_sigma_px: 1
     robust_loss_px: 2
-    velocity_sigma_mps: 0.05   # integrated readings between keyframes
+    velocity_sigma_mps: 0.03   # integrated readings between keyframes (0.05: mean ATE 0.123 m against 0.105 m, docs/benchmarks.md)
     displacement_sigma_floor_m: 0.005
     yaw_sigma_deg: 0.2
     height_sigma_m: 0.1

@@ -7,6 +7,7 @@
 #include "core/map/esdf.h"
 #include "core/map/hgrid.h"
 #include "core/map/occupancy_map.h"
+#include "drivers/sim/mesh_builder.h"
 #include "drivers/sim/renderer.h"
 #include "tests/support/test_scenes.h"
 
@@ -94,6 +95,49 @@ TEST(OccupancyMapTest, RepeatedMissesSaturateAndFreeAnOccupiedVoxel) {
   for (int i = 0; i < 20; ++i) map.insertPointCloud(through, Vec3(0.05, 0.55, 0.55));
   EXPECT_EQ(map.stateAt(hit[0]), VoxelState::kFree);
   EXPECT_NEAR(map.probability(map.grid().indexOf(Vec3(1.0, 0.55, 0.55))), 0.12, 1e-3);  // clamp_min
+}
+
+// A 5 cm plate whose top lies on a voxel boundary (a warehouse shelf top, z 2.35-2.40), seen
+// once from above, then from just above its height: the rays over the plate cross the voxels
+// its top was seen in, in every frame, and hit it only at a few distances. The plate must stay
+// in the map (a column counts when either voxel layer is occupied).
+double plateLeftAfterGrazingViews(const OccupancyMapParams& p, int grazing_frames) {
+  sim::Scene scene;
+  scene.name = "plate";
+  sim::MeshBuilder plate;
+  plate.box(Vec3(2.0, -1.0, 2.35), Vec3(6.0, 1.0, 2.40));
+  scene.meshes.push_back(plate.build("plate"));
+  scene.box = sim::AxisAlignedBox{Vec3(-1, -3, 0), Vec3(7, 3, 3.5)};
+  const sim::EmbreeRenderer r(scene, sim::RenderParams{});
+  OccupancyMap map(scene.box.min, scene.box.max, p);
+  auto view = [&](const Pose& T_W_C) {
+    DepthImage depth;
+    r.render(T_W_C, camera(), nullptr, &depth, 0);
+    map.insertDepth(depth, T_W_C, camera());
+  };
+  view(cameraPoseFromBody(Vec3(1.0, 0.0, 3.3), 0.0, 0.5));  // from above, 29 deg down
+  for (int k = 0; k < grazing_frames; ++k) view(cameraPoseFromBody(Vec3(0.5 + 0.1 * k, 0.02 * k, 2.46), 0.0, 0.0));
+  int occupied = 0, total = 0;
+  for (double x = 2.55; x < 4.0; x += 0.1)
+    for (double y = -0.45; y < 0.5; y += 0.1) {
+      ++total;
+      occupied += map.stateAt(Vec3(x, y, 2.35)) == VoxelState::kOccupied || map.stateAt(Vec3(x, y, 2.45)) == VoxelState::kOccupied;
+    }
+  return double(occupied) / total;
+}
+
+TEST(OccupancyMapTest, AThinPlateSeenEdgeOnStaysInTheMap) {
+  OccupancyMapParams p;
+  const double seen_from_above = plateLeftAfterGrazingViews(p, 0);
+  const double kept = plateLeftAfterGrazingViews(p, 8);
+  OccupancyMapParams plain = p;
+  plain.prob_miss_occupied = plain.prob_miss;  // every miss alike
+  const double carved = plateLeftAfterGrazingViews(plain, 8);
+  std::printf("plate voxels occupied: %.2f after the view from above, %.2f after 8 grazing views (%.2f with plain misses)\n",
+              seen_from_above, kept, carved);
+  ASSERT_GT(seen_from_above, 0.9);
+  EXPECT_GT(kept, 0.9);
+  EXPECT_LT(carved, kept);
 }
 
 TEST(OccupancyMapTest, ChangesListEveryStateTransitionInsideTheTouchedBox) {
