@@ -73,7 +73,7 @@ struct VioParams {
   double robust_loss_px = 2.0;             // Huber threshold on the whitened reprojection error
   // The readings come in 0.1 m/s steps plus noise: integrated between keyframes their error
   // grows about linearly with the interval (a step error is a bias while the velocity holds).
-  double velocity_sigma_mps = 0.03;
+  double velocity_sigma_mps = 0.05;
   double displacement_sigma_floor_m = 0.005;
   double yaw_sigma_deg = 0.2;              // 0.1 deg steps plus noise (compass-fused on DJI)
   double height_sigma_m = 0.1;             // barometer: 0.1 m steps plus noise
