@@ -147,14 +147,8 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
   const auto t1 = SteadyClock::now();
   const double f = 0.5 * (k_.fx + k_.fy);
   const double min_angle = params_.min_triangulation_angle_deg * std::numbers::pi / 180.0;
-  cv::Mat gradient;  // where a far verdict may be trusted: the flow there follows texture
-  if (params_.far_free) {
-    cv::Mat blurred, gx, gy;
-    cv::GaussianBlur(g_ref, blurred, cv::Size(5, 5), 0.0);
-    cv::Sobel(blurred, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);
-    cv::Sobel(blurred, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
-    cv::magnitude(gx, gy, gradient);
-  }
+  // Where a far verdict may be trusted: the flow there follows texture.
+  const cv::Mat gradient = params_.far_free ? blurredGradientMagnitude(g_ref) : cv::Mat();
   const Mat3 R_ref_other = T_ref_other.linear();
   const Vec3 c_other = T_ref_other.translation();  // the other camera's centre in the reference frame
   // Far: the two rays are (nearly) parallel. With b the baseline across the ray r1, a point at

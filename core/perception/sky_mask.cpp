@@ -30,11 +30,7 @@ GrayImage skyMask(const RgbImage& rgb, const geometry::CameraIntrinsics& k, cons
   GrayImage out(rgb.width(), rgb.height(), 1, 0);
   if (!p.enabled || rgb.empty()) return out;
   PARALLAX_CHECK(rgb.width() == k.width && rgb.height() == k.height);
-  cv::Mat grey;
-  cv::GaussianBlur(greyImage(rgb), grey, cv::Size(5, 5), 0.0);
-  cv::Mat gx, gy;
-  cv::Sobel(grey, gx, CV_32F, 1, 0, 3, 1.0 / 8.0);  // / 8: grey levels per pixel
-  cv::Sobel(grey, gy, CV_32F, 0, 1, 3, 1.0 / 8.0);
+  const cv::Mat gradient = blurredGradientMagnitude(greyImage(rgb));
   const double sin_min = std::sin(p.min_elevation_deg * std::numbers::pi / 180.0);
   cv::Mat candidate(rgb.height(), rgb.width(), CV_8U, cv::Scalar(0));
   for (int v = 0; v < rgb.height(); ++v) {
@@ -42,8 +38,7 @@ GrayImage skyMask(const RgbImage& rgb, const geometry::CameraIntrinsics& k, cons
     for (int u = 0; u < rgb.width(); ++u, px += 3) {
       const Vec3 ray = R_W_C * Vec3((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
       if (ray.z() < sin_min * ray.norm()) continue;
-      const double g = std::hypot(gx.at<float>(v, u), gy.at<float>(v, u));
-      if (g > p.max_gradient) continue;
+      if (gradient.at<float>(v, u) > p.max_gradient) continue;
       const double r = px[0] / 255.0, gr = px[1] / 255.0, b = px[2] / 255.0;
       if ((r + gr + b) / 3.0 < p.min_brightness || b - r < p.min_blue_excess) continue;
       candidate.at<std::uint8_t>(v, u) = 1;
