@@ -25,6 +25,20 @@ double percentile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v.back();
 }
 
+void writeVioTrace(const std::vector<perception::VioFrameTrace>& trace, const std::filesystem::path& path) {
+  std::ofstream f(path);
+  if (!f) throw FileError(path.string() + ": cannot write file");
+  f << "sequence,stamp_s,predicted_x,predicted_y,predicted_z,refined_x,refined_y,refined_z,x,y,z,yaw_rad,"
+       "tracks,visible,keyframe,rejected,window_shift_m,landmarks,relocated\n";
+  f.precision(9);
+  for (const auto& r : trace) {
+    f << r.sequence << ',' << r.stamp_s;
+    for (const Vec3* v : {&r.predicted, &r.refined, &r.estimate}) f << ',' << v->x() << ',' << v->y() << ',' << v->z();
+    f << ',' << r.yaw_rad << ',' << r.tracks << ',' << r.visible << ',' << int(r.keyframe) << ',' << int(r.rejected) << ','
+      << r.window_shift_m << ',' << r.landmarks << ',' << r.relocated << '\n';
+  }
+}
+
 }  // namespace
 
 SimMission::SimMission(const AppConfig& config, const MissionOptions& options)
@@ -355,10 +369,7 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
   if (const auto* shadow = drone.shadow) {
     std::vector<eval::StampedPose> track;
     for (const perception::OdometryEstimate& e : shadow->shadowTrack()) {
-      Pose T = Pose::Identity();
-      T.linear() = rotationFromYaw(e.yaw_rad);
-      T.translation() = e.position_W;
-      track.push_back({toSeconds(e.stamp), T});
+      track.push_back({toSeconds(e.stamp), poseFromXyzYaw(e.position_W, e.yaw_rad)});
     }
     const eval::TrajectoryError s = eval::trajectoryError(track, truth);
     out["odometry"]["shadow_vio"] = {{"ate_m", s.ate_rmse_m}, {"ate_unaligned_m", s.ate_unaligned_rmse_m},
@@ -481,23 +492,6 @@ const nlohmann::json& SimMission::summary() {
   return summary_;
 }
 
-namespace {
-
-void writeVioTrace(const std::vector<perception::VioFrameTrace>& trace, const std::filesystem::path& path) {
-  std::ofstream f(path);
-  if (!f) throw FileError(path.string() + ": cannot write file");
-  f << "sequence,stamp_s,predicted_x,predicted_y,predicted_z,refined_x,refined_y,refined_z,x,y,z,yaw_rad,"
-       "tracks,visible,keyframe,rejected,window_shift_m,landmarks,relocated\n";
-  f.precision(9);
-  for (const auto& r : trace) {
-    f << r.sequence << ',' << r.stamp_s;
-    for (const Vec3* v : {&r.predicted, &r.refined, &r.estimate}) f << ',' << v->x() << ',' << v->y() << ',' << v->z();
-    f << ',' << r.yaw_rad << ',' << r.tracks << ',' << r.visible << ',' << int(r.keyframe) << ',' << int(r.rejected) << ','
-      << r.window_shift_m << ',' << r.landmarks << ',' << r.relocated << '\n';
-  }
-}
-
-}  // namespace
 
 void SimMission::writeOutputs(const std::filesystem::path& dir) {
   makeOutputDir(dir);

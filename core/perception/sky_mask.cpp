@@ -31,12 +31,13 @@ GrayImage skyMask(const RgbImage& rgb, const geometry::CameraIntrinsics& k, cons
   if (!p.enabled || rgb.empty()) return out;
   PARALLAX_CHECK(rgb.width() == k.width && rgb.height() == k.height);
   const cv::Mat gradient = blurredGradientMagnitude(greyImage(rgb));
+  const geometry::PinholeCamera cam(k);
   const double sin_min = std::sin(p.min_elevation_deg * std::numbers::pi / 180.0);
   cv::Mat candidate(rgb.height(), rgb.width(), CV_8U, cv::Scalar(0));
   for (int v = 0; v < rgb.height(); ++v) {
     const std::uint8_t* px = rgb.row(v);
     for (int u = 0; u < rgb.width(); ++u, px += 3) {
-      const Vec3 ray = R_W_C * Vec3((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);
+      const Vec3 ray = R_W_C * cam.rayThrough(u, v);
       if (ray.z() < sin_min * ray.norm()) continue;
       if (gradient.at<float>(v, u) > p.max_gradient) continue;
       const double r = px[0] / 255.0, gr = px[1] / 255.0, b = px[2] / 255.0;

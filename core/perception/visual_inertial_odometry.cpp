@@ -185,17 +185,16 @@ struct Consensus {
   Vec3 centre = Vec3::Zero();
 };
 Consensus consensusByCentre(const std::vector<Vec3>& X, const std::vector<Eigen::Vector2d>& uv, const Mat3& R_W_C,
-                            const geometry::CameraIntrinsics& k, double max_px, std::size_t max_seeds) {
+                            const geometry::PinholeCamera& cam, double max_px, std::size_t max_seeds) {
   std::vector<Vec3> d;
-  for (const auto& p : uv) d.push_back((R_W_C * Vec3((p.x() - k.cx) / k.fx, (p.y() - k.cy) / k.fy, 1.0)).normalized());
+  for (const auto& p : uv) d.push_back((R_W_C * cam.rayThrough(p.x(), p.y())).normalized());
   const Mat3 R_C_W = R_W_C.transpose();
   auto inliersOf = [&](const Vec3& c) {
     std::vector<std::size_t> in;
     for (std::size_t i = 0; i < X.size(); ++i) {
       const Vec3 Xc = R_C_W * (X[i] - c);
       if (Xc.z() <= 1e-3) continue;
-      const Eigen::Vector2d e(k.fx * Xc.x() / Xc.z() + k.cx - uv[i].x(), k.fy * Xc.y() / Xc.z() + k.cy - uv[i].y());
-      if (e.norm() <= max_px) in.push_back(i);
+      if ((*cam.project(Xc) - uv[i]).norm() <= max_px) in.push_back(i);
     }
     return in;
   };
@@ -349,7 +348,6 @@ void VisualInertialOdometry::addFrame(const CameraFrame& frame) {
     record.sequence = frame.sequence;
     record.stamp_s = toSeconds(frame.stamp.time_since_epoch());
     record.predicted = s.position();
-    current_trace_ = &record;
   }
   int visible = 0;
   if (frame.rgb && frame.rgb->width() == k_.width && frame.rgb->height() == k_.height) {
@@ -368,13 +366,14 @@ void VisualInertialOdometry::addFrame(const CameraFrame& frame) {
     const auto t2 = SteadyClock::now();
     stats_.frame_solve_ms += msBetween(t1, t2);
     if (wantKeyframe(s, frame.stamp, tracks)) {
-      const std::size_t relocated_before = stats_.relocated;
-      addKeyframe(frame.sequence, frame.stamp, s, tracks);
+      const KeyframeOutcome outcome = addKeyframe(frame.sequence, frame.stamp, s, tracks);
       stats_.window_solve_ms += msSince(t2);
       s = window_.back().state;
       visible = visibleLandmarks(tracks);
       record.keyframe = true;
-      record.relocated = static_cast<int>(stats_.relocated - relocated_before);
+      record.relocated = outcome.relocated;
+      record.rejected = record.rejected || outcome.rejected;
+      record.window_shift_m = outcome.window_shift_m;
     }
     if (accepted && visible >= params_.good_min_landmarks) anchor_stamp_ = frame.stamp;
   } else {
@@ -386,7 +385,6 @@ void VisualInertialOdometry::addFrame(const CameraFrame& frame) {
     record.visible = visible;
     record.landmarks = static_cast<int>(landmarks_.size());
     trace_.push_back(record);
-    current_trace_ = nullptr;
   }
   updateQuality(frame.stamp, visible);
   ++(quality_ == OdometryQuality::kGood ? stats_.good_frames
@@ -474,17 +472,18 @@ bool VisualInertialOdometry::wantKeyframe(const State& s, TimePoint stamp, const
   return moved[moved.size() / 2] >= params_.keyframe_parallax_px;
 }
 
-void VisualInertialOdometry::addKeyframe(std::uint64_t sequence, TimePoint stamp, const State& s,
-                                         std::vector<FeatureTrack>& tracks) {
+VisualInertialOdometry::KeyframeOutcome VisualInertialOdometry::addKeyframe(std::uint64_t sequence, TimePoint stamp,
+                                                                           const State& s, std::vector<FeatureTrack>& tracks) {
+  KeyframeOutcome outcome;
   Keyframe kf{sequence, stamp, s, {}};
   for (const FeatureTrack& t : tracks) kf.observations.emplace(t.id, t.pixel);
   window_.push_back(std::move(kf));
   ++stats_.keyframes;
   const std::vector<std::optional<Descriptor>> descriptors =
       params_.relocalisation.enabled ? tracker_.describe() : std::vector<std::optional<Descriptor>>(tracks.size());
-  relocate(tracks, descriptors);
+  outcome.relocated = relocate(tracks, descriptors);
   triangulateNew();
-  solveWindow();
+  solveWindow(outcome);
   const std::unordered_set<std::uint64_t> alive = idsOf(tracks);
   pruneOutliers(alive);
   slideWindow(alive);
@@ -495,6 +494,7 @@ void VisualInertialOdometry::addKeyframe(std::uint64_t sequence, TimePoint stamp
                                      [](const FrameRecord& f, std::uint64_t q) { return f.sequence < q; });
     if (it != frames_.end() && it->sequence == w.sequence) it->state = w.state;
   }
+  return outcome;
 }
 
 void VisualInertialOdometry::triangulateNew() {
@@ -532,7 +532,7 @@ void VisualInertialOdometry::triangulateNew() {
   }
 }
 
-void VisualInertialOdometry::solveWindow() {
+void VisualInertialOdometry::solveWindow(KeyframeOutcome& outcome) {
   if (window_.size() < 2) return;
   ceres::Problem::Options problem_options;
   ceres::Problem problem(problem_options);
@@ -590,14 +590,11 @@ void VisualInertialOdometry::solveWindow() {
     landmarks_ = landmarks_before;
     for (const std::uint64_t id : fresh_) landmarks_.erase(id);
     ++stats_.rejected_solves;
-    if (current_trace_) current_trace_->rejected = true;
+    outcome.rejected = true;
     return;
   }
-  if (current_trace_) {
-    for (std::size_t i = 0; i < window_.size(); ++i) {
-      current_trace_->window_shift_m =
-          std::max(current_trace_->window_shift_m, (window_[i].state.position() - before[i].state.position()).norm());
-    }
+  for (std::size_t i = 0; i < window_.size(); ++i) {
+    outcome.window_shift_m = std::max(outcome.window_shift_m, (window_[i].state.position() - before[i].state.position()).norm());
   }
   for (auto& [id, l] : landmarks_) l.mature = l.mature || seen[id] >= params_.mature_observations;
 }
@@ -668,6 +665,7 @@ int VisualInertialOdometry::relocate(std::vector<FeatureTrack>& tracks, const st
   Keyframe& newest = window_.back();
   const Pose T_C_W = cameraPose(newest.state).inverse();
   const Vec3 centre = newest.state.position();
+  const geometry::PinholeCamera cam(k_);
   const std::unordered_set<std::uint64_t> tracked = idsOf(tracks);
   // Young tracks with no landmark are what a landmark seen before may have become.
   std::vector<std::size_t> young;
@@ -687,7 +685,7 @@ int VisualInertialOdometry::relocate(std::vector<FeatureTrack>& tracks, const st
     const Vec3 X(l.X[0], l.X[1], l.X[2]);
     const Vec3 Xc = T_C_W * X;
     if (Xc.z() < params_.min_depth_m || Xc.z() > params_.max_depth_m) return;
-    const Eigen::Vector2d uv(k_.fx * Xc.x() / Xc.z() + k_.cx, k_.fy * Xc.y() / Xc.z() + k_.cy);
+    const Eigen::Vector2d uv = *cam.project(Xc);  // in front: the depth range is checked above
     if (uv.x() < 0 || uv.y() < 0 || uv.x() >= k_.width || uv.y() >= k_.height) return;
     // The descriptor holds for a similar view only: direction and distance close to then.
     const Vec3 now = X - centre, then = X - l.seen_from;
@@ -732,7 +730,7 @@ int VisualInertialOdometry::relocate(std::vector<FeatureTrack>& tracks, const st
       X.emplace_back(l.X[0], l.X[1], l.X[2]);
       uv.push_back(tracks[m.track].pixel);
     }
-    const Consensus consensus = consensusByCentre(X, uv, cameraPose(newest.state).linear(), k_, params_.max_reprojection_px,
+    const Consensus consensus = consensusByCentre(X, uv, cameraPose(newest.state).linear(), cam, params_.max_reprojection_px,
                                                         kConsensusSeeds);
     const TimePoint reference = window_.size() >= 2 ? window_[window_.size() - 2].stamp : newest.stamp;
     const double gate = params_.consistency_gate_sigma * predictionSigma(newest.stamp, reference);

@@ -203,8 +203,14 @@ class VisualInertialOdometry final : public Odometry {
   /// The motion-only solve of a frame between keyframes; false when the consistency gate refused it.
   bool refineFrame(State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const;
   bool wantKeyframe(const State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const;
+  // What a keyframe did, for the trace.
+  struct KeyframeOutcome {
+    int relocated = 0;           // landmarks recognised again
+    bool rejected = false;       // the window solve was refused by the consistency gate
+    double window_shift_m = 0.0; // the largest move of a window keyframe by the solve
+  };
   // `tracks` gets the ids of the landmarks recognised again.
-  void addKeyframe(std::uint64_t sequence, TimePoint stamp, const State& s, std::vector<FeatureTrack>& tracks);
+  KeyframeOutcome addKeyframe(std::uint64_t sequence, TimePoint stamp, const State& s, std::vector<FeatureTrack>& tracks);
   /// The tracker's tracks under the VIO's ids: a track that was recognised as an older landmark
   /// carries that landmark's id.
   std::vector<FeatureTrack> relabel(const std::vector<FeatureTrack>& raw);
@@ -215,7 +221,8 @@ class VisualInertialOdometry final : public Odometry {
   /// last frame that saw enough landmarks when that is older: blind stretches make the drift.
   double predictionSigma(TimePoint stamp, TimePoint keyframe) const;
   void triangulateNew();
-  void solveWindow();
+  /// Fills the outcome's `rejected` and `window_shift_m`.
+  void solveWindow(KeyframeOutcome& outcome);
   // `alive`: the tracks in the current frame (a mature landmark outlives its views while tracked).
   void pruneOutliers(const std::unordered_set<std::uint64_t>& alive);
   void slideWindow(const std::unordered_set<std::uint64_t>& alive);
@@ -243,7 +250,6 @@ class VisualInertialOdometry final : public Odometry {
   OdometryQuality quality_ = OdometryQuality::kDegraded;
   VioStats stats_;
   std::vector<VioFrameTrace> trace_;
-  VioFrameTrace* current_trace_ = nullptr;  // the frame addFrame() is handling, when tracing
 };
 
 }  // namespace parallax::perception
