@@ -15,6 +15,29 @@ namespace {
 
 float logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
 constexpr float kUnobserved = std::numeric_limits<float>::quiet_NaN();
+constexpr std::uint8_t kAllOctants = 0xFF;
+
+// Per pixel, the farthest valid depth within `radius` pixels (0 where none is valid): a voxel
+// counts as hidden only behind a surface that covers the whole window, so that an outlier
+// pixel of estimated depth, or a silhouette edge between the rays, hides nothing.
+DepthImage farthestDepth(const DepthImage& depth, int radius) {
+  const int w = depth.width(), h = depth.height();
+  auto valid_max = [](float a, float b) { return (b > 0.0f && !(b <= a)) ? b : a; };  // skips 0 and NaN
+  DepthImage rows(w, h, 1, 0.0f), out(w, h, 1, 0.0f);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      float m = 0.0f;
+      for (int k = std::max(0, x - radius); k <= std::min(w - 1, x + radius); ++k) m = valid_max(m, depth.at(k, y));
+      rows.at(x, y) = m;
+    }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      float m = 0.0f;
+      for (int k = std::max(0, y - radius); k <= std::min(h - 1, y + radius); ++k) m = valid_max(m, rows.at(x, k));
+      out.at(x, y) = m;
+    }
+  return out;
+}
 
 // Clips the segment [a, b] to the axis-aligned box [lo, hi]. Returns false when it misses.
 bool clipSegment(const Vec3& lo, const Vec3& hi, Vec3& a, Vec3& b) {
@@ -46,6 +69,10 @@ void OccupancyMapParams::visit(ParamVisitor& v) {
   v.value("prob_hit", prob_hit);
   v.value("prob_miss", prob_miss);
   v.value("prob_miss_occupied", prob_miss_occupied);
+  v.value("free_requires_whole_voxel_seen", free_requires_whole_voxel_seen);
+  v.value("seen_tolerance_m", seen_tolerance_m);
+  v.value("seen_tolerance_relative", seen_tolerance_relative);
+  v.value("seen_window_px", seen_window_px);
   v.value("clamp_min", clamp_min);
   v.value("clamp_max", clamp_max);
   v.value("prob_occupied", prob_occupied);
@@ -59,6 +86,9 @@ void OccupancyMapParams::validate() const {
   checkRange("prob_hit", prob_hit, 0.5001, 0.9999);
   checkRange("prob_miss", prob_miss, 0.0001, 0.4999);
   checkRange("prob_miss_occupied", prob_miss_occupied, prob_miss, 0.4999);
+  checkRange("seen_tolerance_m", seen_tolerance_m, 0.0, 1.0);
+  checkRange("seen_tolerance_relative", seen_tolerance_relative, 0.0, 0.5);
+  checkRange("seen_window_px", seen_window_px, 0, 16);
   checkRange("clamp_min", clamp_min, 0.0001, 0.4999);
   checkRange("clamp_max", clamp_max, 0.5001, 0.9999);
   checkRange("prob_occupied", prob_occupied, 0.5, clamp_max);
@@ -75,6 +105,12 @@ void MapChanges::clear() {
   touched = VoxelBox{};
 }
 
+struct OccupancyMap::View {
+  const DepthImage& farthest;  // farthestDepth() of the frame's depth image
+  Pose T_C_W;
+  const geometry::CameraIntrinsics& K;
+};
+
 struct OccupancyMap::Tree {
   explicit Tree(double res) : octree(res) {}
   octomap::OcTree octree;
@@ -89,6 +125,7 @@ OccupancyMap::OccupancyMap(const Vec3& box_min, const Vec3& box_max, const Occup
   frame_stamp_.assign(n, 0);
   hit_stamp_.assign(n, 0);
   once_occupied_.assign(n, 0);
+  seen_octants_.assign(n, 0);
   counts_[0] = grid_.size();
   l_hit_ = logit(params_.prob_hit);
   l_miss_ = logit(params_.prob_miss);
@@ -135,7 +172,10 @@ MapChanges OccupancyMap::insertDepth(const DepthImage& depth, const Pose& T_W_C,
       rays.push_back(rayTo(origin, origin + R * (dir_C * (std::isinf(d) ? 1e6 : double(d)))));
     }
   }
-  return integrate(origin, rays);
+  if (!params_.free_requires_whole_voxel_seen) return integrate(origin, rays, nullptr);
+  const DepthImage farthest = farthestDepth(depth, params_.seen_window_px);
+  const View view{farthest, T_W_C.inverse(), K};
+  return integrate(origin, rays, &view);
 }
 
 MapChanges OccupancyMap::insertPointCloud(std::span<const Vec3> points_W, const Vec3& origin_W) {
@@ -146,7 +186,7 @@ MapChanges OccupancyMap::insertPointCloud(std::span<const Vec3> points_W, const 
     if (!std::isfinite(len) || len < params_.min_depth_m) continue;
     rays.push_back(rayTo(origin_W, p));
   }
-  return integrate(origin_W, rays);
+  return integrate(origin_W, rays, nullptr);
 }
 
 OccupancyMap::Ray OccupancyMap::rayTo(const Vec3& origin, const Vec3& end) const {
@@ -204,7 +244,36 @@ void OccupancyMap::castRay(const Vec3& origin, const Vec3& end, bool hit, std::v
   if (hit) hit_stamp_[addr] = frame_;  // any hit in this frame wins
 }
 
-MapChanges OccupancyMap::integrate(const Vec3& origin, std::span<const Ray> rays) {
+bool OccupancyMap::wholeVoxelSeen(std::int64_t address, const View& view) {
+  std::uint8_t& seen = seen_octants_[address];
+  if (seen == kAllOctants) return true;
+  const Vec3 centre = grid_.center(grid_.fromAddress(address));
+  const double quarter = 0.25 * grid_.resolution();
+  const auto& K = view.K;
+  bool in_view = false, hidden = false;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 q_W = centre + quarter * Vec3(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
+    const Vec3 q_C = view.T_C_W * q_W;
+    if (q_C.z() <= 0.0 || q_C.norm() > params_.max_ray_length_m) continue;  // not in view
+    const int u = int(std::lround(K.fx * q_C.x() / q_C.z() + K.cx));
+    const int v = int(std::lround(K.fy * q_C.y() / q_C.z() + K.cy));
+    if (u < 0 || v < 0 || u >= view.farthest.width() || v >= view.farthest.height()) continue;
+    in_view = true;
+    const float d = view.farthest.at(u, v);
+    if (!(d > 0.0f)) continue;  // no depth at the pixel: no evidence either way
+    const std::uint8_t bit = std::uint8_t(1u << k);
+    if (std::isinf(d) || q_C.z() < double(d) * (1.0 + params_.seen_tolerance_relative) + params_.seen_tolerance_m) {
+      seen |= bit;
+    } else if (!(seen & bit)) {
+      hidden = true;  // behind a nearer surface, and never seen free
+    }
+  }
+  // A ray through the corner of a voxel at the image's border, none of whose octant centres
+  // is in the image, is no sight of it: this frame must show part of the voxel.
+  return in_view && !hidden;
+}
+
+MapChanges OccupancyMap::integrate(const Vec3& origin, std::span<const Ray> rays, const View* view) {
   ++frame_;
   if (frame_ == 0) {  // stamp wrap-around: clear and restart
     std::fill(frame_stamp_.begin(), frame_stamp_.end(), 0);
@@ -220,6 +289,10 @@ MapChanges OccupancyMap::integrate(const Vec3& origin, std::span<const Ray> rays
   for (const std::int64_t addr : touched) {
     const bool hit = hit_stamp_[addr] == frame_;
     float l = log_odds_[addr];
+    // Only a voxel's first observation needs to see it whole: once it is known, misses carve
+    // it as usual (a surface mapped at a wrong pose must still be cleared; a voxel once
+    // occupied resists with prob_miss_occupied).
+    if (!hit && view && std::isnan(l) && !wholeVoxelSeen(addr, *view)) continue;
     if (std::isnan(l)) l = l_occ_;  // first observation starts from p_occupied (FUEL)
     const float miss = once_occupied_[addr] ? l_miss_occupied_ : l_miss_;
     const float updated = std::clamp(l + (hit ? l_hit_ : miss), l_min_, l_max_);
@@ -300,6 +373,7 @@ MapChanges OccupancyMap::markTraversed(const Vec3& bottom, const Vec3& top, doub
         const std::int64_t addr = grid_.address(v);
         if (state_[addr] != VoxelState::kUnknown) continue;
         const float l = l_occ_ + l_miss_;  // one free observation from the FUEL prior
+        seen_octants_[addr] = kAllOctants;
         log_odds_[addr] = l;
         octree.setNodeValue(octomap::point3d(float(c.x()), float(c.y()), float(c.z())), l, true);
         state_[addr] = VoxelState::kFree;

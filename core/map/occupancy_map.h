@@ -38,6 +38,22 @@ struct OccupancyMapParams {
   // and only a few hits; with prob_miss four such frames cleared a plate the drone then flew
   // into. Once a surface is seen, it takes about 16 frames seen through to clear it.
   double prob_miss_occupied = 0.49;
+  // A depth image's miss on an unknown voxel counts only when no part of the voxel that the
+  // image shows lies behind a nearer surface: each of its eight octant centres is out of view, has no depth,
+  // or lies in front of the depth at its pixel (in this frame or an earlier one). A 5 cm plate
+  // fills half of its 10 cm voxel; a camera level with the half below it sees under the plate
+  // along whole rows of voxels and hits it almost never, so plain misses turned the plate's
+  // voxels free and a viewpoint was sampled 0.25 m above it (warehouse seed 1,
+  // docs/exploration.md). Here the octants inside the plate are in view but hidden behind the
+  // plate's edge or underside: the voxels stay unknown (or occupied, once hit) until a camera
+  // sees the plate. A point cloud (no image) counts every miss.
+  bool free_requires_whole_voxel_seen = true;
+  // An octant centre counts as seen up to this far behind the measured depth, so that a
+  // surface measured a little too near (estimated depth) does not leave unknown voxels in
+  // front of it: seen_tolerance_m + seen_tolerance_relative x depth.
+  double seen_tolerance_m = 0.05;
+  double seen_tolerance_relative = 0.02;
+  int seen_window_px = 2;  // the farthest depth within this many pixels decides (= pixel_step: the rays' spacing)
   double clamp_min = 0.12;         // FUEL p_min
   double clamp_max = 0.90;         // FUEL p_max
   double prob_occupied = 0.80;     // FUEL p_occ: occupied above this
@@ -74,10 +90,11 @@ class OccupancyMap {
   MapChanges insertDepth(const DepthImage& depth, const Pose& T_W_C,
                          const geometry::CameraIntrinsics& intrinsics);
   /// Inserts world points measured from `origin_W` (each a hit unless beyond the max range).
+  /// With no image to check a voxel against, every miss counts.
   MapChanges insertPointCloud(std::span<const Vec3> points_W, const Vec3& origin_W);
   /// Marks the unknown voxels whose centres lie inside the vertical capsule from `bottom` to
-  /// `top` with `radius` as free, as if seen free once: the drone's body has been there (the
-  /// take-off column, which no camera sees). Known voxels keep their state.
+  /// `top` with `radius` as free, as if seen free once, whole: the drone's body has been there
+  /// (the take-off column, which no camera sees). Known voxels keep their state.
   MapChanges markTraversed(const Vec3& bottom, const Vec3& top, double radius);
 
   VoxelState state(const VoxelIndex& v) const {
@@ -125,7 +142,10 @@ class OccupancyMap {
   /// The ray from origin to a measured point: a hit, or shortened to the maximum length and
   /// then a miss (FUEL).
   Ray rayTo(const Vec3& origin, const Vec3& end) const;
-  MapChanges integrate(const Vec3& origin, std::span<const Ray> rays);
+  struct View;  // the depth image a frame's rays came from
+  MapChanges integrate(const Vec3& origin, std::span<const Ray> rays, const View* view);
+  /// Whether this frame shows voxel `address` free and hides no part of it that was never seen free.
+  bool wholeVoxelSeen(std::int64_t address, const View& view);
   void castRay(const Vec3& origin, const Vec3& end, bool hit, std::vector<std::int64_t>& touched);
 
   struct Tree;
@@ -133,6 +153,7 @@ class OccupancyMap {
   VoxelGrid grid_;
   std::vector<float> log_odds_;        // NaN = never observed
   std::vector<std::uint8_t> once_occupied_;  // misses weigh prob_miss_occupied on these
+  std::vector<std::uint8_t> seen_octants_;   // octants seen free so far (bit x + 2y + 4z)
   std::vector<VoxelState> state_;
   std::vector<std::uint32_t> frame_stamp_;  // per-frame de-duplication
   std::vector<std::uint32_t> hit_stamp_;

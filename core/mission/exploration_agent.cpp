@@ -397,6 +397,9 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       if (current_.pair.single) {
         submitPair(now, *first_view_, *first_view_, "single view");
         ++record_.pairs_completed;
+        // With estimated depth a single view brings none (the none ablation's depth comes from
+        // the periodic pairs): counted, the drone moves on instead of capturing it forever.
+        countVisit(now);
         task_ = Task::kNone;
         need_plan_ = true;
         break;
@@ -437,10 +440,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       submitPair(now, *first_view_, *captured_, "viewpoint pair");
       ++record_.pairs_completed;
       note(now, "pair completed at frontier " + std::to_string(current_.frontier_id));
-      if (++visits_[current_.frontier_id] == params_.max_pairs_per_frontier) {
-        note(now, "frontier " + std::to_string(current_.frontier_id) + " is still there after " +
-                      std::to_string(params_.max_pairs_per_frontier) + " pairs: no more pairs for it");
-      }
+      countVisit(now);
       captured_.reset();
       first_view_.reset();
       task_ = Task::kNone;
@@ -473,6 +473,13 @@ void ExplorationAgent::failFrontier(int id, TimePoint now, const std::string& wh
   task_ = Task::kNone;
   need_plan_ = true;
   next_plan_ = now + fromSeconds(params_.retry_delay_s);
+}
+
+void ExplorationAgent::countVisit(TimePoint now) {
+  if (++visits_[current_.frontier_id] == params_.max_pairs_per_frontier) {
+    note(now, "frontier " + std::to_string(current_.frontier_id) + " is still there after " +
+                  std::to_string(params_.max_pairs_per_frontier) + " pairs: no more pairs for it");
+  }
 }
 
 void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimate& est) {

@@ -161,6 +161,9 @@ class ExplorationAgent final : public Component {
   void replanAfterStop(TimePoint now);
   void takeOff(TimePoint now, const perception::OdometryEstimate& est);
   void explore(TimePoint now, const perception::OdometryEstimate& est);
+  /// A pair (or single view) flown at the current frontier: after max_pairs_per_frontier the
+  /// frontier is left alone while it stays unchanged.
+  void countVisit(TimePoint now);
   void planNext(TimePoint now, const perception::OdometryEstimate& est);
   void startReturn(TimePoint now, const perception::OdometryEstimate& est);
   /// Every frontier left failed: hover while new depth may still open a way (true), or give up.

@@ -42,6 +42,10 @@ exploration:
     prob_hit: 0.65               # FUEL log-odds parameters
     prob_miss: 0.45             # weaker than a hit (FUEL: 0.35): grazing rays must not carve thin surfaces away
     prob_miss_occupied: 0.49     # a miss on a voxel once occupied: a thin plate seen edge-on stays (docs/exploration.md)
+    free_requires_whole_voxel_seen: true  # an unknown voxel becomes free only if no part of it in view hides behind a nearer surface
+    seen_tolerance_m: 0.05       # ... an octant centre up to 0.05 m + 2 % of the depth behind the surface counts as seen
+    seen_tolerance_relative: 0.02
+    seen_window_px: 2            # ... behind the farthest depth within 2 px (the rays' spacing)
     clamp_min: 0.12
     clamp_max: 0.90
     prob_occupied: 0.80

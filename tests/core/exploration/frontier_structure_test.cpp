@@ -205,6 +205,7 @@ TEST(FrontierStructureTest, TheInsideOfTheIndustrialPipeIsDormant) {
     DepthImage depth;
     renderer.render(T, K, nullptr, &depth, 0);
     world.integrateDepth(depth, T, K);
+    world.integrateTraversed(T.translation(), T.translation(), 0.3);  // the body's space, as the agent marks it
   }
   int inside = 0;
   for (const auto& [id, f] : world.frontiers().frontiers()) {

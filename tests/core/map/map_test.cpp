@@ -130,14 +130,95 @@ TEST(OccupancyMapTest, AThinPlateSeenEdgeOnStaysInTheMap) {
   OccupancyMapParams p;
   const double seen_from_above = plateLeftAfterGrazingViews(p, 0);
   const double kept = plateLeftAfterGrazingViews(p, 8);
-  OccupancyMapParams plain = p;
+  OccupancyMapParams sticky_only = p;  // the rule for voxels once occupied on its own
+  sticky_only.free_requires_whole_voxel_seen = false;
+  const double kept_by_sticky = plateLeftAfterGrazingViews(sticky_only, 8);
+  OccupancyMapParams plain = sticky_only;
   plain.prob_miss_occupied = plain.prob_miss;  // every miss alike
   const double carved = plateLeftAfterGrazingViews(plain, 8);
-  std::printf("plate voxels occupied: %.2f after the view from above, %.2f after 8 grazing views (%.2f with plain misses)\n",
-              seen_from_above, kept, carved);
+  std::printf("plate voxels occupied: %.2f after the view from above, %.2f after 8 grazing views "
+              "(%.2f with the once-occupied rule alone, %.2f with plain misses)\n",
+              seen_from_above, kept, kept_by_sticky, carved);
   ASSERT_GT(seen_from_above, 0.9);
   EXPECT_GT(kept, 0.9);
-  EXPECT_LT(carved, kept);
+  EXPECT_GT(kept_by_sticky, 0.9);
+  EXPECT_LT(carved, kept_by_sticky);
+}
+
+// A ray that ends on a voxel face (a surface on the grid: the warehouse shelf tops at z = 2.40)
+// must stop in the end voxel. Rounding can step the traversal past the face into the layer
+// below, beside the end voxel; it must not go on from there through the surface.
+TEST(OccupancyMapTest, ARayEndingOnAVoxelFaceStopsThere) {
+  OccupancyMap map(Vec3(0, 0, 0), Vec3(8, 8, 4), OccupancyMapParams{});
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> coord(0.5, 7.5), height(2.45, 3.6);
+  std::vector<Vec3> end(1);
+  for (int i = 0; i < 20000; ++i) {
+    end[0] = Vec3(coord(rng), coord(rng), 2.4);
+    map.insertPointCloud(end, Vec3(coord(rng), coord(rng), height(rng)));
+  }
+  int below = 0;
+  for (double z = 0.05; z < 2.3; z += 0.1)
+    for (double y = 0.05; y < 8; y += 0.1)
+      for (double x = 0.05; x < 8; x += 0.1) below += map.stateAt(Vec3(x, y, z)) != VoxelState::kUnknown;
+  EXPECT_EQ(below, 0) << "voxels below the end points' layer were traversed";
+  int free_in_surface_layer = 0;
+  for (double y = 0.05; y < 8; y += 0.1)
+    for (double x = 0.05; x < 8; x += 0.1) free_in_surface_layer += map.stateAt(Vec3(x, y, 2.35)) == VoxelState::kFree;
+  EXPECT_EQ(free_in_surface_layer, 0);
+}
+
+// A 5 cm plate in the upper half of its voxel layer (z 2.35-2.40 in [2.3, 2.4)), seen from
+// cameras 1 cm below its underside looking along it, as from a viewpoint level with a shelf
+// top: the rays pass under the plate through whole rows of its voxels and hit it almost never.
+// Returns how many of the plate's voxels end up free.
+int plateVoxelsFreedFromJustBelow(const OccupancyMapParams& p) {
+  sim::Scene scene;
+  scene.name = "shelf";
+  sim::MeshBuilder mesh;
+  mesh.box(Vec3(2.0, 8.2, 2.35), Vec3(8.0, 9.2, 2.40));  // the plate
+  mesh.box(Vec3(2.0, 5.6, 0.0), Vec3(8.0, 6.6, 3.0));    // something behind it to hit
+  scene.meshes.push_back(mesh.build("shelf"));
+  scene.box = sim::AxisAlignedBox{Vec3(0, 0, 0), Vec3(10, 12, 3.5)};
+  const sim::EmbreeRenderer r(scene, sim::RenderParams{});
+  OccupancyMap map(scene.box.min, scene.box.max, p);
+  for (double x = 3; x < 7.1; x += 0.5)
+    for (double yaw : {-1.2, -1.57, -1.9}) {
+      DepthImage depth;
+      const Pose T_W_C = cameraPoseFromBody(Vec3(x, 9.9, 2.34), yaw, 0.0);
+      r.render(T_W_C, camera(), nullptr, &depth, 0);
+      map.insertDepth(depth, T_W_C, camera());
+    }
+  int freed = 0;
+  for (double x = 3.05; x < 7; x += 0.1)
+    for (double y = 8.25; y < 9.2; y += 0.1) freed += map.stateAt(Vec3(x, y, 2.35)) == VoxelState::kFree;
+  return freed;
+}
+
+TEST(OccupancyMapTest, APlateSkimmedFromJustBelowIsNotCarvedFree) {
+  OccupancyMapParams p;
+  OccupancyMapParams plain = p;
+  plain.free_requires_whole_voxel_seen = false;
+  const int carved = plateVoxelsFreedFromJustBelow(plain);
+  const int kept = plateVoxelsFreedFromJustBelow(p);
+  std::printf("plate voxels (of 400) freed by rays skimming under the plate: %d with plain misses, %d when the whole voxel must be seen\n",
+              carved, kept);
+  EXPECT_GT(carved, 100) << "the scene no longer shows the problem";
+  EXPECT_EQ(kept, 0);
+}
+
+TEST(OccupancyMapTest, FreeSpaceInFrontOfAWallIsSeenWholeInOneView) {
+  WallFixture f;  // one view: every voxel in view on the way to the wall is free
+  const double tan_half_vfov = 0.45;  // the camera's is 0.52; voxels well inside the view
+  int free = 0, total = 0;
+  for (double x = 1.85; x < 4.95; x += 0.1)
+    for (double z = 1.05; z < 2.0; z += 0.1) {
+      if (std::abs(z - 1.5) + 0.05 > (x - 0.05 - 1.3) * tan_half_vfov) continue;
+      ++total;
+      free += f.map.stateAt(Vec3(x, 0.05, z)) == VoxelState::kFree;
+    }
+  EXPECT_GT(total, 100);
+  EXPECT_EQ(free, total);
 }
 
 TEST(OccupancyMapTest, ChangesListEveryStateTransitionInsideTheTouchedBox) {
