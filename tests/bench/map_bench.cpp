@@ -66,16 +66,20 @@ void BM_MappingPipelinePerImage(benchmark::State& state) {
 }
 BENCHMARK(BM_MappingPipelinePerImage)->Unit(benchmark::kMillisecond)->Iterations(3);
 
+// Argument: 1 = an unknown voxel must be seen whole to become free (the default), 0 = plain misses.
+// The map starts empty and fills as the flight's images are inserted over and over.
 void BM_DepthInsertion(benchmark::State& state) {
   const Flight& f = flight();
-  map::OccupancyMap m(f.scene.box.min, f.scene.box.max, map::OccupancyMapParams{});
+  map::OccupancyMapParams params;
+  params.free_requires_whole_voxel_seen = state.range(0) != 0;
+  map::OccupancyMap m(f.scene.box.min, f.scene.box.max, params);
   std::size_t i = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(m.insertDepth(f.depths[i % f.depths.size()], f.poses[i % f.poses.size()], f.K));
     ++i;
   }
 }
-BENCHMARK(BM_DepthInsertion)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DepthInsertion)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 void BM_EsdfFullRecompute(benchmark::State& state) {
   const Flight& f = flight();
