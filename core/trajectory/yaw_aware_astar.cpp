@@ -194,12 +194,42 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
   // A step is free when its end node (cached per node) and its midpoint are traversable: the
   // lattice step (0.2-0.35 m) is short against the 0.4 m clearance, and the ESDF is
   // 1-Lipschitz, so nothing fits between the samples.
+  // The yaw-aware search expands one position with many yaws, each time testing the same
+  // step midpoints: they are cached by their place on the half-step lattice.
+  std::unordered_map<std::int64_t, bool> midpoint_free;
+  auto midpointKey = [](int x2, int y2, int z2) {
+    constexpr std::int64_t kOffset = std::int64_t(1) << 20;  // lattice indices stay within +-2^20
+    return (std::int64_t(x2) + kOffset) | (std::int64_t(y2) + kOffset) << 21 | (std::int64_t(z2) + kOffset) << 42;
+  };
   auto stepFree = [&](int x, int y, int z, const Vec3& from, const Vec3& to) {
-    if (!traversableFrom(0.5 * (from + to), start.position)) return false;
+    const Vec3 mid = 0.5 * (from + to);
+    const Vec3 mid_rel = 2.0 * (mid - origin) / res;
+    const auto [it, fresh] = midpoint_free.try_emplace(
+        midpointKey(int(std::lround(mid_rel.x())), int(std::lround(mid_rel.y())), int(std::lround(mid_rel.z()))), false);
+    if (fresh) it->second = traversableFrom(mid, start.position);
+    if (!it->second) return false;
     if (!field.contains(x, y, z)) return traversableFrom(to, start.position);
     std::int8_t& c = field.ok[field.index(x, y, z)];
     if (c < 0) c = traversableFrom(to, start.position) ? 1 : 0;
     return c == 1;
+  };
+  // Best cost so far per node: inside the heuristic's box (where nearly all expansions are) a
+  // dense array, a node beyond it in a hash map. The search looks a node up for every
+  // neighbour and yaw it tries, a hundred times per expansion.
+  const bool dense = !field.dist.empty();
+  std::vector<double> dense_g(dense ? field.dist.size() * std::size_t(params_.yaw_bins) : 0,
+                              std::numeric_limits<double>::infinity());
+  auto bestG = [&](const Node& m) -> double {
+    if (dense && field.contains(m.x, m.y, m.z)) return dense_g[field.index(m.x, m.y, m.z) * params_.yaw_bins + m.yaw];
+    const auto it = best_g.find(m);
+    return it == best_g.end() ? std::numeric_limits<double>::infinity() : it->second;
+  };
+  auto setBestG = [&](const Node& m, double g) {
+    if (dense && field.contains(m.x, m.y, m.z)) {
+      dense_g[field.index(m.x, m.y, m.z) * params_.yaw_bins + m.yaw] = g;
+    } else {
+      best_g[m] = g;
+    }
   };
   auto heuristic = [&](const Node& n) {
     double dist = (position(n) - position(goal_node)).norm();
@@ -209,11 +239,11 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
     return dist + params_.yaw_weight_m_per_rad * dyaw;
   };
   open.push({params_.heuristic_weight * heuristic(s), 0.0, s});
-  best_g[s] = 0.0;
+  setBestG(s, 0.0);
   while (!open.empty()) {
     const Entry e = open.top();
     open.pop();
-    if (e.g > best_g[e.node] + 1e-12) continue;  // stale entry
+    if (e.g > bestG(e.node) + 1e-12) continue;  // stale entry
     const Node& n = e.node;
     if (++out.expansions > params_.max_expansions) {
       out.status = SearchStatus::kExpansionLimit;
@@ -252,11 +282,10 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
             const Node m{n.x + dx, n.y + dy, n.z + dz, yb};
             const double step = (q - p).norm();
             const double g = e.g + step + params_.yaw_weight_m_per_rad * std::abs(dyaw) * bin;
-            const auto it = best_g.find(m);
-            if (it != best_g.end() && it->second <= g) continue;
+            if (bestG(m) <= g) continue;
             if (free < 0) free = stepFree(n.x + dx, n.y + dy, n.z + dz, p, q) ? 1 : 0;
             if (free == 0) break;
-            best_g[m] = g;
+            setBestG(m, g);
             parent[m] = n;
             open.push({g + params_.heuristic_weight * heuristic(m), g, m});
           }
