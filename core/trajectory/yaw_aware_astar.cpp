@@ -1,10 +1,13 @@
 #include "core/trajectory/yaw_aware_astar.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <queue>
 #include <unordered_map>
+
+#include "core/common/check.h"
 
 namespace parallax::trajectory {
 
@@ -169,11 +172,31 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
   };
   // Explicit Vec3: returning the Eigen expression would dangle on the temporary.
   auto position = [&](const Node& n) -> Vec3 { return origin + Vec3(n.x, n.y, n.z) * res; };
-  auto yawOf = [&](int b) { return wrapAngle(b * bin); };
+  // Per yaw bin and per lattice direction, the angles the inner loop needs (std::remainder and
+  // atan2 were a quarter of a mission's CPU time when computed per neighbour).
+  std::vector<double> yaw_of(params_.yaw_bins), goal_yaw_gap(params_.yaw_bins);
+  for (int b = 0; b < params_.yaw_bins; ++b) {
+    yaw_of[b] = wrapAngle(b * bin);
+    goal_yaw_gap[b] = std::abs(angleDiff(yaw_of[b], goal.yaw_rad));
+  }
+  auto yawOf = [&](int b) { return yaw_of[b]; };
   const Vec3 goal_rel = (goal.position - origin) / res;
   const Node goal_node{int(std::lround(goal_rel.x())), int(std::lround(goal_rel.y())), int(std::lround(goal_rel.z())),
                        yawBin(goal.yaw_rad)};
   const double fov = params_.half_fov_rad - params_.fov_margin_rad;
+  // in_view[direction x yaw_bins + bin]: a step along lattice direction (dx, dy, dz), index
+  // (dx + 1) + 3 (dy + 1) + 9 (dz + 1), lies within the FoV of yaw bin `bin`.
+  std::vector<std::uint8_t> in_view(27 * std::size_t(params_.yaw_bins), 0);
+  std::array<double, 27> horizontal_of{};
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const double heading = std::atan2(double(dy), double(dx));
+        horizontal_of[(dx + 1) + 3 * (dy + 1) + 9 * (dz + 1)] = std::hypot(double(dx), double(dy));
+        for (int b = 0; b < params_.yaw_bins; ++b)
+          in_view[((dx + 1) + 3 * (dy + 1) + 9 * (dz + 1)) * params_.yaw_bins + b] =
+              std::abs(angleDiff(heading, wrapAngle(b * bin))) <= fov ? 1 : 0;
+      }
 
   struct Entry {
     double f;
@@ -231,11 +254,30 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
       best_g[m] = g;
     }
   };
+  // The parent of a node in the box as the step that reached it: direction x 7 + yaw change + 3.
+  constexpr std::uint16_t kNoParent = 0xFFFF;  // codes stay below 27 x (2 x yaw_bins / 4 + 1)
+  std::vector<std::uint16_t> dense_parent(dense_g.size(), kNoParent);
+  const int max_dyaw = params_.max_yaw_bins_per_step;
+  auto setParent = [&](const Node& m, int direction, int dyaw, const Node& from) {
+    if (dense && field.contains(m.x, m.y, m.z)) {
+      dense_parent[field.index(m.x, m.y, m.z) * params_.yaw_bins + m.yaw] = std::uint16_t(direction * (2 * max_dyaw + 1) + dyaw + max_dyaw);
+    } else {
+      parent[m] = from;
+    }
+  };
+  auto parentOf = [&](const Node& m) -> Node {
+    if (!(dense && field.contains(m.x, m.y, m.z))) return parent.at(m);
+    const int code = dense_parent[field.index(m.x, m.y, m.z) * params_.yaw_bins + m.yaw];
+    PARALLAX_CHECK(code != kNoParent);
+    const int direction = code / (2 * max_dyaw + 1), dyaw = code % (2 * max_dyaw + 1) - max_dyaw;
+    const int dx = direction % 3 - 1, dy = direction / 3 % 3 - 1, dz = direction / 9 - 1;
+    return Node{m.x - dx, m.y - dy, m.z - dz, ((m.yaw - dyaw) % params_.yaw_bins + params_.yaw_bins) % params_.yaw_bins};
+  };
   auto heuristic = [&](const Node& n) {
     double dist = (position(n) - position(goal_node)).norm();
     if (!yaw_aware) return dist;
     dist = std::max(dist, field.at(n.x, n.y, n.z));
-    const double dyaw = std::max(0.0, std::abs(angleDiff(yawOf(n.yaw), goal.yaw_rad)) - yaw_tolerance);
+    const double dyaw = std::max(0.0, goal_yaw_gap[n.yaw] - yaw_tolerance);
     return dist + params_.yaw_weight_m_per_rad * dyaw;
   };
   open.push({params_.heuristic_weight * heuristic(s), 0.0, s});
@@ -250,10 +292,10 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
       return out;
     }
     const bool at_goal = n.x == goal_node.x && n.y == goal_node.y && n.z == goal_node.z &&
-                         (!yaw_aware || std::abs(angleDiff(yawOf(n.yaw), goal.yaw_rad)) <= yaw_tolerance + 0.5 * bin);
+                         (!yaw_aware || goal_yaw_gap[n.yaw] <= yaw_tolerance + 0.5 * bin);
     if (at_goal) {
       std::vector<Node> chain{n};
-      while (!(chain.back() == s)) chain.push_back(parent.at(chain.back()));
+      while (!(chain.back() == s)) chain.push_back(parentOf(chain.back()));
       for (auto it = chain.rbegin(); it != chain.rend(); ++it) out.waypoints.push_back({position(*it), yawOf(it->yaw)});
       out.waypoints.front() = start;
       out.waypoints.back() = {goal.position, out.waypoints.back().yaw_rad};
@@ -268,25 +310,26 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           if (dx == 0 && dy == 0 && (yaw_aware || dz == 0)) continue;  // constraint 1: no rotation on the spot, no pure climbs
-          const double horizontal = std::hypot(double(dx), double(dy));
+          const int direction = (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1);
+          const double horizontal = horizontal_of[direction];
           if (yaw_aware && std::abs(dz) > params_.max_climb_ratio * horizontal) continue;
-          const double heading = std::atan2(double(dy), double(dx));
+          const auto inView = [&](int yaw_bin) { return in_view[direction * params_.yaw_bins + yaw_bin] != 0; };
           // Constraint 2 at the start of the step, before any collision check.
-          if (yaw_aware && std::abs(angleDiff(heading, yawOf(n.yaw))) > fov) continue;
+          if (yaw_aware && !inView(n.yaw)) continue;
           const Vec3 q = position(Node{n.x + dx, n.y + dy, n.z + dz, 0});
           int free = -1;  // the segment test does not depend on the yaw: once per direction, lazily
+          const double step = (q - p).norm();
           for (int dyaw = yaw_aware ? -params_.max_yaw_bins_per_step : 0; dyaw <= (yaw_aware ? params_.max_yaw_bins_per_step : 0); ++dyaw) {
             const int yb = (n.yaw + dyaw + params_.yaw_bins) % params_.yaw_bins;
             // Constraint 2: the step's velocity direction inside the FoV at both ends.
-            if (yaw_aware && std::abs(angleDiff(heading, yawOf(yb))) > fov) continue;
+            if (yaw_aware && !inView(yb)) continue;
             const Node m{n.x + dx, n.y + dy, n.z + dz, yb};
-            const double step = (q - p).norm();
             const double g = e.g + step + params_.yaw_weight_m_per_rad * std::abs(dyaw) * bin;
             if (bestG(m) <= g) continue;
             if (free < 0) free = stepFree(n.x + dx, n.y + dy, n.z + dz, p, q) ? 1 : 0;
             if (free == 0) break;
             setBestG(m, g);
-            parent[m] = n;
+            setParent(m, direction, dyaw, n);
             open.push({g + params_.heuristic_weight * heuristic(m), g, m});
           }
         }
