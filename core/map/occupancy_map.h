@@ -39,9 +39,9 @@ struct OccupancyMapParams {
   // into. Once a surface is seen, it takes about 16 frames seen through to clear it.
   double prob_miss_occupied = 0.49;
   // A depth image's miss on an unknown voxel counts only when no part of the voxel that the
-  // image shows lies behind a nearer surface: each of its eight octant centres is out of view, has no depth,
-  // or lies in front of the depth at its pixel (in this frame or an earlier one). A 5 cm plate
-  // fills half of its 10 cm voxel; a camera level with the half below it sees under the plate
+  // image shows lies behind a nearer surface: each of its eight octant centres is out of view,
+  // has no depth, or lies in front of the depth at its pixel (in this frame or an earlier one),
+  // and one at least is in the image. A 5 cm plate fills half of its 10 cm voxel; a camera level with the half below it sees under the plate
   // along whole rows of voxels and hits it almost never, so plain misses turned the plate's
   // voxels free and a viewpoint was sampled 0.25 m above it (warehouse seed 1,
   // docs/exploration.md). Here the octants inside the plate are in view but hidden behind the
@@ -144,7 +144,7 @@ class OccupancyMap {
   Ray rayTo(const Vec3& origin, const Vec3& end) const;
   struct View;  // the depth image a frame's rays came from
   MapChanges integrate(const Vec3& origin, std::span<const Ray> rays, const View* view);
-  /// Whether this frame shows voxel `address` free and hides no part of it that was never seen free.
+  /// Whether this frame shows part of voxel `address` and hides no part of it that was never seen free.
   bool wholeVoxelSeen(std::int64_t address, const View& view);
   void castRay(const Vec3& origin, const Vec3& end, bool hit, std::vector<std::int64_t>& touched);
 

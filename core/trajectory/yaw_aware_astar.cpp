@@ -191,11 +191,11 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
   for (int dz = -1; dz <= 1; ++dz)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
+        const int direction = (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1);
         const double heading = std::atan2(double(dy), double(dx));
-        horizontal_of[(dx + 1) + 3 * (dy + 1) + 9 * (dz + 1)] = std::hypot(double(dx), double(dy));
+        horizontal_of[direction] = std::hypot(double(dx), double(dy));
         for (int b = 0; b < params_.yaw_bins; ++b)
-          in_view[((dx + 1) + 3 * (dy + 1) + 9 * (dz + 1)) * params_.yaw_bins + b] =
-              std::abs(angleDiff(heading, wrapAngle(b * bin))) <= fov ? 1 : 0;
+          in_view[direction * params_.yaw_bins + b] = std::abs(angleDiff(heading, yaw_of[b])) <= fov ? 1 : 0;
       }
 
   struct Entry {
