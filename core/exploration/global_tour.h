@@ -37,7 +37,9 @@ double connectionCost(const Vec3& p_i, double yaw_i, const Vec3& p_j, double yaw
 
 struct TourSolverParams {
   int exact_max_nodes = 13;     // Held-Karp up to this many nodes (including the start)
-  double time_budget_ms = 50.0; // guard only: the iteration cap binds, so runs are reproducible
+  // A guard against a hang only: the iteration cap binds, so runs are reproducible. At 50 ms it
+  // could bind on a loaded machine (tour p95 10 ms alone) and make a run depend on the load.
+  double time_budget_ms = 500.0;
   int max_iterations = 400;     // perturbations of the iterated local search
   int work_budget = 70000;      // ... at most work_budget / n^2 of them (n nodes)
   std::uint64_t seed = 1;

@@ -82,7 +82,10 @@ struct TrajectoryOptimizerParams {
   double look_ahead_s = 2.0;               // baseline: FUEL look-forward time
   double relax_time_s = 1.0;               // baseline: no look-forward waypoint in the last second
   int max_iterations = 300;
-  double max_time_ms = 100.0;              // guard only: the evaluation cap binds (reproducible runs)
+  // A guard against a hang only: the evaluation cap binds (reproducible runs). At 100 ms it can
+  // bind on a loaded machine (optimisation p95 30-55 ms with two missions on two cores); runs
+  // of the same seed under different load differed (docs/benchmarks.md), likely from this.
+  double max_time_ms = 1000.0;
   YawAwareAStarParams astar;
 
   void visit(ParamVisitor& v);

@@ -141,7 +141,7 @@ agent:
       motion_consistency_weight: 1.5
     tour:
       exact_max_nodes: 13
-      time_budget_ms: 50
+      time_budget_ms: 500         # a guard against a hang only: the iteration cap binds (a wall-clock stop would make runs depend on the machine's load)
       max_iterations: 400
       work_budget: 70000
       seed: 1
@@ -175,7 +175,7 @@ agent:
       look_ahead_s: 2
       relax_time_s: 1
       max_iterations: 300
-      max_time_ms: 100
+      max_time_ms: 1000           # a guard against a hang only: the evaluation cap binds
       astar:
         resolution_m: 0.2
         yaw_bins: 32
