@@ -73,6 +73,10 @@ struct Node {
   int x, y, z, yaw;
   bool operator==(const Node&) const = default;
 };
+// The 26 lattice steps (and the null step) as one index, (dx + 1) + 3 (dy + 1) + 9 (dz + 1).
+constexpr int kDirections = 27;
+int directionIndex(int dx, int dy, int dz) { return (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1); }
+Eigen::Vector3i directionStep(int direction) { return {direction % 3 - 1, direction / 3 % 3 - 1, direction / 9 - 1}; }
 struct NodeHash {
   std::size_t operator()(const Node& n) const {
     return (std::size_t(n.x) * 73856093u) ^ (std::size_t(n.y) * 19349663u) ^ (std::size_t(n.z) * 83492791u) ^
@@ -184,19 +188,17 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
   const Node goal_node{int(std::lround(goal_rel.x())), int(std::lround(goal_rel.y())), int(std::lround(goal_rel.z())),
                        yawBin(goal.yaw_rad)};
   const double fov = params_.half_fov_rad - params_.fov_margin_rad;
-  // in_view[direction x yaw_bins + bin]: a step along lattice direction (dx, dy, dz), index
-  // (dx + 1) + 3 (dy + 1) + 9 (dz + 1), lies within the FoV of yaw bin `bin`.
-  std::vector<std::uint8_t> in_view(27 * std::size_t(params_.yaw_bins), 0);
-  std::array<double, 27> horizontal_of{};
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int direction = (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1);
-        const double heading = std::atan2(double(dy), double(dx));
-        horizontal_of[direction] = std::hypot(double(dx), double(dy));
-        for (int b = 0; b < params_.yaw_bins; ++b)
-          in_view[direction * params_.yaw_bins + b] = std::abs(angleDiff(heading, yaw_of[b])) <= fov ? 1 : 0;
-      }
+  // in_view[direction x yaw_bins + bin]: a step along the lattice direction lies within the
+  // FoV of yaw bin `bin`.
+  std::vector<std::uint8_t> in_view(kDirections * std::size_t(params_.yaw_bins), 0);
+  std::array<double, kDirections> horizontal_of{};
+  for (int direction = 0; direction < kDirections; ++direction) {
+    const Eigen::Vector3i d = directionStep(direction);
+    const double heading = std::atan2(double(d.y()), double(d.x()));
+    horizontal_of[direction] = std::hypot(double(d.x()), double(d.y()));
+    for (int b = 0; b < params_.yaw_bins; ++b)
+      in_view[direction * params_.yaw_bins + b] = std::abs(angleDiff(heading, yaw_of[b])) <= fov ? 1 : 0;
+  }
 
   struct Entry {
     double f;
@@ -240,38 +242,44 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
   // dense array, a node beyond it in a hash map. The search looks a node up for every
   // neighbour and yaw it tries, a hundred times per expansion.
   const bool dense = !field.dist.empty();
+  constexpr std::size_t kNotDense = std::numeric_limits<std::size_t>::max();
+  auto denseSlot = [&](const Node& m) {
+    return dense && field.contains(m.x, m.y, m.z) ? field.index(m.x, m.y, m.z) * params_.yaw_bins + m.yaw : kNotDense;
+  };
   std::vector<double> dense_g(dense ? field.dist.size() * std::size_t(params_.yaw_bins) : 0,
                               std::numeric_limits<double>::infinity());
   auto bestG = [&](const Node& m) -> double {
-    if (dense && field.contains(m.x, m.y, m.z)) return dense_g[field.index(m.x, m.y, m.z) * params_.yaw_bins + m.yaw];
+    if (const std::size_t slot = denseSlot(m); slot != kNotDense) return dense_g[slot];
     const auto it = best_g.find(m);
     return it == best_g.end() ? std::numeric_limits<double>::infinity() : it->second;
   };
   auto setBestG = [&](const Node& m, double g) {
-    if (dense && field.contains(m.x, m.y, m.z)) {
-      dense_g[field.index(m.x, m.y, m.z) * params_.yaw_bins + m.yaw] = g;
+    if (const std::size_t slot = denseSlot(m); slot != kNotDense) {
+      dense_g[slot] = g;
     } else {
       best_g[m] = g;
     }
   };
-  // The parent of a node in the box as the step that reached it: direction x 7 + yaw change + 3.
-  constexpr std::uint16_t kNoParent = 0xFFFF;  // codes stay below 27 x (2 x yaw_bins / 4 + 1)
+  // The parent of a node in the box as the step that reached it:
+  // direction x (2 max_dyaw + 1) + yaw change + max_dyaw, below 27 x 181 (yaw_bins <= 360).
+  constexpr std::uint16_t kNoParent = 0xFFFF;
   std::vector<std::uint16_t> dense_parent(dense_g.size(), kNoParent);
   const int max_dyaw = params_.max_yaw_bins_per_step;
   auto setParent = [&](const Node& m, int direction, int dyaw, const Node& from) {
-    if (dense && field.contains(m.x, m.y, m.z)) {
-      dense_parent[field.index(m.x, m.y, m.z) * params_.yaw_bins + m.yaw] = std::uint16_t(direction * (2 * max_dyaw + 1) + dyaw + max_dyaw);
+    if (const std::size_t slot = denseSlot(m); slot != kNotDense) {
+      dense_parent[slot] = std::uint16_t(direction * (2 * max_dyaw + 1) + dyaw + max_dyaw);
     } else {
       parent[m] = from;
     }
   };
   auto parentOf = [&](const Node& m) -> Node {
-    if (!(dense && field.contains(m.x, m.y, m.z))) return parent.at(m);
-    const int code = dense_parent[field.index(m.x, m.y, m.z) * params_.yaw_bins + m.yaw];
+    const std::size_t slot = denseSlot(m);
+    if (slot == kNotDense) return parent.at(m);
+    const int code = dense_parent[slot];
     PARALLAX_CHECK(code != kNoParent);
-    const int direction = code / (2 * max_dyaw + 1), dyaw = code % (2 * max_dyaw + 1) - max_dyaw;
-    const int dx = direction % 3 - 1, dy = direction / 3 % 3 - 1, dz = direction / 9 - 1;
-    return Node{m.x - dx, m.y - dy, m.z - dz, ((m.yaw - dyaw) % params_.yaw_bins + params_.yaw_bins) % params_.yaw_bins};
+    const Eigen::Vector3i d = directionStep(code / (2 * max_dyaw + 1));
+    const int dyaw = code % (2 * max_dyaw + 1) - max_dyaw;
+    return Node{m.x - d.x(), m.y - d.y(), m.z - d.z(), ((m.yaw - dyaw) % params_.yaw_bins + params_.yaw_bins) % params_.yaw_bins};
   };
   auto heuristic = [&](const Node& n) {
     double dist = (position(n) - position(goal_node)).norm();
@@ -310,7 +318,7 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           if (dx == 0 && dy == 0 && (yaw_aware || dz == 0)) continue;  // constraint 1: no rotation on the spot, no pure climbs
-          const int direction = (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1);
+          const int direction = directionIndex(dx, dy, dz);
           const double horizontal = horizontal_of[direction];
           if (yaw_aware && std::abs(dz) > params_.max_climb_ratio * horizontal) continue;
           const auto inView = [&](int yaw_bin) { return in_view[direction * params_.yaw_bins + yaw_bin] != 0; };
