@@ -59,7 +59,7 @@ parallax_add_tests(parallax_perception_tests
   LIBS parallax::perception parallax::sim)
 
 parallax_add_tests(parallax_trajectory_tests
-  SOURCES core/trajectory/yaw_aware_astar_test.cpp core/trajectory/controller_test.cpp
+  SOURCES core/trajectory/yaw_aware_astar_test.cpp core/trajectory/yaw_lattice_test.cpp core/trajectory/controller_test.cpp
           core/trajectory/trajectory_optimizer_test.cpp
   LIBS parallax::trajectory)
 

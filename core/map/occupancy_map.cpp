@@ -3,6 +3,7 @@
 #include <octomap/OcTree.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -73,6 +74,7 @@ void OccupancyMapParams::visit(ParamVisitor& v) {
   v.value("seen_tolerance_m", seen_tolerance_m);
   v.value("seen_tolerance_relative", seen_tolerance_relative);
   v.value("seen_window_px", seen_window_px);
+  v.value("hit_nudge_m", hit_nudge_m);
   v.value("clamp_min", clamp_min);
   v.value("clamp_max", clamp_max);
   v.value("prob_occupied", prob_occupied);
@@ -89,6 +91,7 @@ void OccupancyMapParams::validate() const {
   checkRange("seen_tolerance_m", seen_tolerance_m, 0.0, 1.0);
   checkRange("seen_tolerance_relative", seen_tolerance_relative, 0.0, 0.5);
   checkRange("seen_window_px", seen_window_px, 0, 16);
+  checkRange("hit_nudge_m", hit_nudge_m, 0.0, 0.1 * resolution_m);
   checkRange("clamp_min", clamp_min, 0.0001, 0.4999);
   checkRange("clamp_max", clamp_max, 0.5001, 0.9999);
   checkRange("prob_occupied", prob_occupied, 0.5, clamp_max);
@@ -196,7 +199,19 @@ OccupancyMap::Ray OccupancyMap::rayTo(const Vec3& origin, const Vec3& end) const
   return Ray{end, true};
 }
 
-void OccupancyMap::castRay(const Vec3& origin, const Vec3& end, bool hit, std::vector<std::int64_t>& touched) {
+void OccupancyMap::castRay(const Vec3& origin, const Vec3& measured_end, bool hit, std::vector<std::int64_t>& touched) {
+  // A hit counts in the voxel hit_nudge_m on along the ray: the surface's voxel when the end
+  // lies on a voxel face. The floor is the box's bottom face: a nudge out of the box is dropped.
+  Vec3 end = measured_end;
+  double nudge = 0.0;
+  if (hit) {
+    const Vec3 ray = measured_end - origin;
+    const Vec3 nudged = measured_end + ray * (params_.hit_nudge_m / std::max(ray.norm(), 1e-12));
+    if (grid_.containsPoint(nudged)) {
+      end = nudged;
+      nudge = params_.hit_nudge_m;
+    }
+  }
   Vec3 a = origin, b = end;
   // The upper bound stays strictly inside the last voxel layer.
   const Vec3 hi = grid_.maxCorner() - Vec3::Constant(1e-6);
@@ -204,11 +219,10 @@ void OccupancyMap::castRay(const Vec3& origin, const Vec3& end, bool hit, std::v
   if ((b - end).squaredNorm() > 1e-12) hit = false;  // the end left the box: a miss (FUEL)
 
   VoxelIndex cur = grid_.indexOf(a).cwiseMax(VoxelIndex::Zero()).cwiseMin(grid_.dims() - VoxelIndex::Ones());
-  const VoxelIndex last = grid_.indexOf(b).cwiseMax(VoxelIndex::Zero()).cwiseMin(grid_.dims() - VoxelIndex::Ones());
   const Vec3 d = b - a;
   const double res = grid_.resolution();
   int step[3];
-  double t_max[3], t_delta[3];
+  double t_max[3], t_delta[3];  // ray parameter (0 at a, 1 at b) of the next face per axis
   for (int i = 0; i < 3; ++i) {
     if (d[i] > 0) {
       step[i] = 1;
@@ -224,23 +238,36 @@ void OccupancyMap::castRay(const Vec3& origin, const Vec3& end, bool hit, std::v
       t_delta[i] = std::numeric_limits<double>::infinity();
     }
   }
-  const int max_steps = grid_.dims().sum() + 3;
-  for (int n = 0; n < max_steps && cur != last; ++n) {
-    const std::int64_t addr = grid_.address(cur);
+  // Voxels entered within a nudge of the measured end (two nudges before the walk's end) get
+  // no miss: with the end on a face, rounding may step into the surface's voxel there, or the
+  // nudge may cross into it beside the hit voxel.
+  const double length = d.norm();
+  const double t_no_miss = length > 0.0 ? 1.0 - 2.0 * nudge / length : 1.0;
+  double t_entry = 0.0;
+  auto touch = [&](std::int64_t addr) {
     if (frame_stamp_[addr] != frame_) {
       frame_stamp_[addr] = frame_;
       touched.push_back(addr);
     }
+  };
+  // The walk ends where the next face lies beyond the segment's end, not at the voxel the end
+  // point rounds into: the two can disagree by rounding, and a walk that missed its end voxel
+  // went on through the surface.
+  const int max_steps = grid_.dims().sum() + 3;
+  for (int n = 0; n < max_steps; ++n) {
     const int axis = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    if (t_max[axis] >= 1.0) break;
+    if (t_entry < t_no_miss) touch(grid_.address(cur));
+    t_entry = t_max[axis];
     cur[axis] += step[axis];
     t_max[axis] += t_delta[axis];
-    if (!grid_.contains(cur)) return;
+    if (!grid_.contains(cur)) {  // rounding at an end on the box's face (the floor): end inside
+      cur[axis] -= step[axis];
+      break;
+    }
   }
-  const std::int64_t addr = grid_.address(last);
-  if (frame_stamp_[addr] != frame_) {
-    frame_stamp_[addr] = frame_;
-    touched.push_back(addr);
-  }
+  const std::int64_t addr = grid_.address(cur);
+  touch(addr);
   if (hit) hit_stamp_[addr] = frame_;  // any hit in this frame wins
 }
 
@@ -328,28 +355,29 @@ double OccupancyMap::boundaryDistance(const Vec3& p, Vec3* gradient) const {
 }
 
 bool OccupancyMap::unknownWithin(const Vec3& p, double radius) const {
-  // Probes the point and 18 directions at `radius`: the six axes and the twelve diagonals of
-  // the axis planes. Axis probes alone miss an unknown corner diagonally beside the body (a
-  // crate's edge 0.2 m away at 45 deg, measured); cube corners add little for a flat drone.
-  const double a = radius, d = radius * std::numbers::sqrt2 / 2.0;
-  static constexpr int kSigns[2] = {-1, 1};
+  // Probes the point and 18 directions: the six axes and the twelve diagonals of the axis
+  // planes. Axis probes alone miss an unknown corner diagonally beside the body (a crate's
+  // edge 0.2 m away at 45 deg, measured); cube corners add little for a flat drone. Each
+  // direction is probed every voxel out to the radius: a probe at the radius alone steps over
+  // a one-voxel unknown layer nearer than it (a wall face on a voxel boundary whose voxel was
+  // never seen whole, 0.15 m from the body: a collision in the warehouse).
   if (state(grid_.indexOf(p)) == VoxelState::kUnknown) return true;
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int s : kSigns) {
-      Vec3 q = p;
-      q[axis] += s * a;
-      if (state(grid_.indexOf(q)) == VoxelState::kUnknown) return true;
-    }
-  }
+  static constexpr double kDiagonal = std::numbers::sqrt2 / 2.0;
+  static constexpr int kSigns[2] = {-1, 1};
+  std::array<Vec3, 18> directions;
+  int k = 0;
+  for (int axis = 0; axis < 3; ++axis)
+    for (int s : kSigns) directions[k++] = double(s) * Vec3::Unit(axis);
   for (int i = 0; i < 3; ++i) {
     const int j = (i + 1) % 3;
-    for (int si : kSigns) {
-      for (int sj : kSigns) {
-        Vec3 q = p;
-        q[i] += si * d;
-        q[j] += sj * d;
-        if (state(grid_.indexOf(q)) == VoxelState::kUnknown) return true;
-      }
+    for (int si : kSigns)
+      for (int sj : kSigns) directions[k++] = kDiagonal * (double(si) * Vec3::Unit(i) + double(sj) * Vec3::Unit(j));
+  }
+  const double res = grid_.resolution();
+  const int steps = std::max(1, static_cast<int>(std::ceil(radius / res - 1e-9)));
+  for (const Vec3& u : directions) {
+    for (int n = 1; n <= steps; ++n) {
+      if (state(grid_.indexOf(p + std::min(n * res, radius) * u)) == VoxelState::kUnknown) return true;
     }
   }
   return false;

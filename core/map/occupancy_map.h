@@ -54,6 +54,13 @@ struct OccupancyMapParams {
   double seen_tolerance_m = 0.05;
   double seen_tolerance_relative = 0.02;
   int seen_window_px = 2;  // the farthest depth within this many pixels decides (= pixel_step: the rays' spacing)
+  // A hit is moved this far on along its ray before its voxel is looked up. A surface on a
+  // voxel face (the simulator's walls, at whole decimetres) is otherwise hit on either side of
+  // the face by rounding, mostly in the voxel in front of it: that voxel is free space, and
+  // rays grazing the wall on their way farther carve it free, while the voxel behind the face,
+  // which holds the surface, is never hit and stays unknown. A corridor wall was mapped that
+  // way 0.2 m behind its face, and the drone touched it (warehouse seed 1).
+  double hit_nudge_m = 0.001;
   double clamp_min = 0.12;         // FUEL p_min
   double clamp_max = 0.90;         // FUEL p_max
   double prob_occupied = 0.80;     // FUEL p_occ: occupied above this
@@ -113,8 +120,8 @@ class OccupancyMap {
   /// is the exploration boundary: beyond it nothing is mapped, so planners keep clear of it as
   /// of an obstacle. Negative outside. `gradient` (optional) points away from the nearest face.
   double boundaryDistance(const Vec3& p, Vec3* gradient = nullptr) const;
-  /// True when p or a point `radius` away along an axis or an axis-plane diagonal (18
-  /// directions) is unknown (or outside the box). The ESDF treats unknown space as free
+  /// True when p or a point up to `radius` away along an axis or an axis-plane diagonal (18
+  /// directions, probed every voxel) is unknown (or outside the box). The ESDF treats unknown space as free
   /// (FUEL's optimistic mapping), so a body near unknown space may touch a surface no camera
   /// has seen yet.
   bool unknownWithin(const Vec3& p, double radius) const;

@@ -5,5 +5,6 @@ parallax_add_module(NAME trajectory SOURCES
   trajectory_check.cpp
   trajectory_optimizer.cpp
   yaw_aware_astar.cpp
+  yaw_lattice.cpp
 )
 target_link_libraries(parallax_trajectory PUBLIC parallax::map PRIVATE NLopt::nlopt)

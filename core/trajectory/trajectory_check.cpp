@@ -35,15 +35,16 @@ void TrajectoryCheckParams::validate() const {
 }
 
 namespace {
-std::string describe(const char* what, double value, double t) {
-  char buf[112];
-  std::snprintf(buf, sizeof buf, "%s %.2f at t = %.2f s", what, value, t);
+// The place is part of the message: a rejection names where, so that it can be found in the map.
+std::string describe(const char* what, double value, double t, const Eigen::Vector3d& p) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%s %.2f at t = %.2f s (%.2f, %.2f, %.2f)", what, value, t, p.x(), p.y(), p.z());
   return buf;
 }
 
-std::string describe(const char* what, double t) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "%s at t = %.2f s", what, t);
+std::string describe(const char* what, double t, const Eigen::Vector3d& p) {
+  char buf[144];
+  std::snprintf(buf, sizeof buf, "%s at t = %.2f s (%.2f, %.2f, %.2f)", what, t, p.x(), p.y(), p.z());
   return buf;
 }
 double clearanceAt(const Eigen::Vector3d& p, const map::OccupancyMap& map, const map::Esdf& esdf) {
@@ -76,6 +77,16 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
   const double relief_clearance =
       std::clamp(clearanceAt(start, map, esdf) - params.start_relief_tolerance_m, params.start_relief_floor_m,
                  params.min_clearance_m);
+  // Two drones already closer than min_separation_m (one stopped beside another's path) may
+  // fly anything that does not bring them closer: without this relief each rejected every
+  // trajectory, itself included, and both hovered until the mission ended.
+  std::vector<double> required_separation;
+  if (scope.neighbours) {
+    for (const PredictedPath& other : *scope.neighbours) {
+      const double at_start = (start - other.positionAt(trajectory.start())).norm();
+      required_separation.push_back(std::min(params.min_separation_m, at_start - params.start_relief_tolerance_m));
+    }
+  }
   double travelled = 0.0;  // path length from the start to the sample, bounded below by the chord
   Eigen::Vector3d previous = start;
   if (t0 > 0.0) travelled = (trajectory.at(t0).position - start).norm();
@@ -85,38 +96,39 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
     if (k > 0) travelled += (s.position - previous).norm();
     previous = s.position;
     if (!map.grid().containsPoint(s.position)) {
-      fail(describe("outside the map box", t), t);
+      fail(describe("outside the map box", t, s.position), t);
       continue;
     }
     const map::VoxelState state = map.stateAt(s.position);
-    if (state != map::VoxelState::kFree) fail(describe(state == map::VoxelState::kUnknown ? "unknown space" : "occupied space", t), t);
+    if (state != map::VoxelState::kFree) fail(describe(state == map::VoxelState::kUnknown ? "unknown space" : "occupied space", t, s.position), t);
     const double unknown_margin = scope.heading_relaxed ? params.relaxed_unknown_clearance_m : params.unknown_clearance_m;
     if (scope.unknown_margin && state == map::VoxelState::kFree && map.unknownWithin(s.position, unknown_margin)) {
-      fail(describe("unknown space within (m)", unknown_margin, t), t);
+      fail(describe("unknown space within (m)", unknown_margin, t, s.position), t);
     }
     const double d = clearanceAt(s.position, map, esdf);
     out.min_clearance_m = std::min(out.min_clearance_m, d);
     const double required = travelled <= params.start_relief_m ? relief_clearance : params.min_clearance_m;
-    if (d < required) fail(describe("clearance (m)", d, t), t);
+    if (d < required) fail(describe("clearance (m)", d, t, s.position), t);
     const double speed = s.velocity.head<2>().norm();
     out.max_speed_mps = std::max(out.max_speed_mps, speed);
     out.max_yaw_rate_radps = std::max(out.max_yaw_rate_radps, std::abs(s.yaw_rate_radps));
     if (scope.limits) {
-      if (speed > tol * limits.max_velocity_mps) fail(describe("horizontal speed (m/s)", speed, t), t);
-      if (std::abs(s.velocity.z()) > tol * limits.max_vertical_velocity_mps) fail(describe("vertical speed (m/s)", s.velocity.z(), t), t);
-      if (s.acceleration.norm() > tol * limits.max_acceleration_mps2) fail(describe("acceleration (m/s^2)", s.acceleration.norm(), t), t);
-      if (std::abs(s.yaw_rate_radps) > tol * limits.max_yaw_rate_radps) fail(describe("yaw rate (rad/s)", s.yaw_rate_radps, t), t);
+      if (speed > tol * limits.max_velocity_mps) fail(describe("horizontal speed (m/s)", speed, t, s.position), t);
+      if (std::abs(s.velocity.z()) > tol * limits.max_vertical_velocity_mps) fail(describe("vertical speed (m/s)", s.velocity.z(), t, s.position), t);
+      if (s.acceleration.norm() > tol * limits.max_acceleration_mps2) fail(describe("acceleration (m/s^2)", s.acceleration.norm(), t, s.position), t);
+      if (std::abs(s.yaw_rate_radps) > tol * limits.max_yaw_rate_radps) fail(describe("yaw rate (rad/s)", s.yaw_rate_radps, t, s.position), t);
     }
     if (scope.neighbours) {
       const TimePoint at = trajectory.start() + fromSeconds(t);
-      for (const PredictedPath& other : *scope.neighbours) {
+      for (std::size_t i = 0; i < scope.neighbours->size(); ++i) {
+        const PredictedPath& other = (*scope.neighbours)[i];
         const double sep = (s.position - other.positionAt(at)).norm();
         out.min_separation_m = std::min(out.min_separation_m, sep);
-        if (sep < params.min_separation_m) {
+        if (sep < required_separation[i]) {
           if (out.ok) out.conflict_uav = other.uav;
           char what[64];
           std::snprintf(what, sizeof what, "separation from drone %d (m)", other.uav);
-          fail(describe(what, sep, t), t);
+          fail(describe(what, sep, t, s.position), t);
         }
       }
     }
@@ -124,7 +136,7 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
       const double off = std::abs(angleDiff(std::atan2(s.velocity.y(), s.velocity.x()), s.yaw_rad));
       if (off > params.half_fov_rad) {
         out.fov_violation_s += (k == 0 || k == n) ? 0.5 * dt : dt;
-        if (scope.field_of_view) fail(describe("flight direction outside the field of view (rad)", off, t), t);
+        if (scope.field_of_view) fail(describe("flight direction outside the field of view (rad)", off, t, s.position), t);
       }
     }
   }

@@ -1,11 +1,13 @@
 #include "core/trajectory/yaw_aware_astar.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <queue>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "core/common/check.h"
 
@@ -27,6 +29,10 @@ void YawAwareAStarParams::visit(ParamVisitor& v) {
   v.value("heuristic_weight", heuristic_weight);
   v.value("heuristic_margin_m", heuristic_margin_m);
   v.value("heuristic_max_cells", heuristic_max_cells);
+  v.value("free_space_radius_m", free_space_radius_m);
+  v.value("unreachable_probe_after", unreachable_probe_after);
+  v.value("unreachable_probe_states", unreachable_probe_states);
+  v.value("free_space_margin_m", free_space_margin_m);
   v.value("max_climb_ratio", max_climb_ratio);
 }
 
@@ -46,12 +52,29 @@ void YawAwareAStarParams::validate() const {
   checkRange("heuristic_weight", heuristic_weight, 1.0, 100.0);
   checkNonNegative("heuristic_margin_m", heuristic_margin_m);
   checkRange("heuristic_max_cells", heuristic_max_cells, 0, 100000000);
+  checkRange("free_space_radius_m", free_space_radius_m, 0.0, 100.0 * resolution_m);
+  checkRange("unreachable_probe_after", unreachable_probe_after, 1, 100000000);
+  checkRange("unreachable_probe_states", unreachable_probe_states, 0, 100000000);
+  checkRange("free_space_margin_m", free_space_margin_m, 0.0, 50.0 * resolution_m);
   checkNonNegative("max_climb_ratio", max_climb_ratio);
 }
 
+namespace {
+YawLatticeParams latticeParams(const YawAwareAStarParams& p) {
+  p.validate();  // before the lattice is built from them
+  return {.resolution_m = p.resolution_m,
+          .yaw_bins = p.yaw_bins,
+          .max_yaw_bins_per_step = p.max_yaw_bins_per_step,
+          .usable_half_fov_rad = p.half_fov_rad - p.fov_margin_rad,
+          .yaw_weight_m_per_rad = p.yaw_weight_m_per_rad};
+}
+}  // namespace
+
 YawAwareAStar::YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf, const YawAwareAStarParams& params)
-    : map_(map), esdf_(esdf), params_(params) {
-  params_.validate();
+    : map_(map), esdf_(esdf), params_(params), lattice_(latticeParams(params)) {
+  const int radius = static_cast<int>(std::lround(params_.free_space_radius_m / params_.resolution_m));
+  const int margin = static_cast<int>(std::lround(params_.free_space_margin_m / params_.resolution_m));
+  if (radius > 0) cost_to_go_ = std::make_shared<const FreeSpaceCostToGo>(lattice_, radius, margin);
 }
 
 bool YawAwareAStar::traversable(const Vec3& p) const {
@@ -73,10 +96,6 @@ struct Node {
   int x, y, z, yaw;
   bool operator==(const Node&) const = default;
 };
-// The 26 lattice steps (and the null step) as one index, (dx + 1) + 3 (dy + 1) + 9 (dz + 1).
-constexpr int kDirections = 27;
-int directionIndex(int dx, int dy, int dz) { return (dx + 1) + 3 * (dy + 1) + 9 * (dz + 1); }
-Eigen::Vector3i directionStep(int direction) { return {direction % 3 - 1, direction / 3 % 3 - 1, direction / 9 - 1}; }
 struct NodeHash {
   std::size_t operator()(const Node& n) const {
     return (std::size_t(n.x) * 73856093u) ^ (std::size_t(n.y) * 19349663u) ^ (std::size_t(n.z) * 83492791u) ^
@@ -158,194 +177,295 @@ double YawAwareAStar::DistanceField::at(int x, int y, int z) const {
   return std::isfinite(d) ? d : 0.0;
 }
 
-YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware, double yaw_tolerance) const {
-  YawPath out;
-  if (!traversableFrom(start.position, start.position)) {
-    out.status = SearchStatus::kStartInCollision;
-    return out;
-  }
-  if (!traversable(goal.position)) {
-    out.status = SearchStatus::kGoalInCollision;
-    return out;
-  }
-  const double res = params_.resolution_m;
-  const double bin = 2.0 * std::numbers::pi / params_.yaw_bins;
-  const Vec3 origin = start.position;  // lattice anchored at the start
-  auto yawBin = [&](double yaw) {
-    return ((static_cast<int>(std::lround(wrapAngle(yaw) / bin)) % params_.yaw_bins) + params_.yaw_bins) % params_.yaw_bins;
-  };
-  // Explicit Vec3: returning the Eigen expression would dangle on the temporary.
-  auto position = [&](const Node& n) -> Vec3 { return origin + Vec3(n.x, n.y, n.z) * res; };
-  // Per yaw bin and per lattice direction, the angles the inner loop needs (std::remainder and
-  // atan2 were a quarter of a mission's CPU time when computed per neighbour).
-  std::vector<double> yaw_of(params_.yaw_bins), goal_yaw_gap(params_.yaw_bins);
-  for (int b = 0; b < params_.yaw_bins; ++b) {
-    yaw_of[b] = wrapAngle(b * bin);
-    goal_yaw_gap[b] = std::abs(angleDiff(yaw_of[b], goal.yaw_rad));
-  }
-  auto yawOf = [&](int b) { return yaw_of[b]; };
-  const Vec3 goal_rel = (goal.position - origin) / res;
-  const Node goal_node{int(std::lround(goal_rel.x())), int(std::lround(goal_rel.y())), int(std::lround(goal_rel.z())),
-                       yawBin(goal.yaw_rad)};
-  const double fov = params_.half_fov_rad - params_.fov_margin_rad;
-  // in_view[direction x yaw_bins + bin]: a step along the lattice direction lies within the
-  // FoV of yaw bin `bin`.
-  std::vector<std::uint8_t> in_view(kDirections * std::size_t(params_.yaw_bins), 0);
-  std::array<double, kDirections> horizontal_of{};
-  for (int direction = 0; direction < kDirections; ++direction) {
-    const Eigen::Vector3i d = directionStep(direction);
-    const double heading = std::atan2(double(d.y()), double(d.x()));
-    horizontal_of[direction] = std::hypot(double(d.x()), double(d.y()));
-    for (int b = 0; b < params_.yaw_bins; ++b)
-      in_view[direction * params_.yaw_bins + b] = std::abs(angleDiff(heading, yaw_of[b])) <= fov ? 1 : 0;
-  }
+// One search: the lattice anchored at the start, the caches and the open and closed sets.
+class YawAwareAStar::Search {
+ public:
+  Search(const YawAwareAStar& planner, const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware,
+         double yaw_tolerance);
+  YawPath run();
 
+ private:
   struct Entry {
     double f;
     double g;
     Node node;
     bool operator>(const Entry& o) const { return f > o.f; }
   };
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
-  std::unordered_map<Node, double, NodeHash> best_g;
-  std::unordered_map<Node, Node, NodeHash> parent;
-  const Node s{0, 0, 0, yawBin(start.yaw_rad)};
+  static constexpr std::size_t kNotDense = std::numeric_limits<std::size_t>::max();
+  static constexpr std::uint16_t kNoParent = 0xFFFF;
+
+  Vec3 position(const Node& n) const { return origin_ + Vec3(n.x, n.y, n.z) * res_; }
+  bool acceptsArrivalYaw(int bin) const { return !yaw_aware_ || goal_yaw_gap_[bin] <= yaw_tolerance_ + 0.5 * lattice_.binWidth(); }
+  bool atGoal(const Node& n) const {
+    return n.x == goal_.x && n.y == goal_.y && n.z == goal_.z && acceptsArrivalYaw(n.yaw);
+  }
+  bool stepFree(const Node& to, const Vec3& from_position, const Vec3& to_position);
+  double stepCost(double length, int dyaw) const { return length + params_.yaw_weight_m_per_rad * std::abs(dyaw) * lattice_.binWidth(); }
+  double heuristic(const Node& n) const;
+  std::size_t denseSlot(const Node& m) const;
+  double bestG(const Node& m) const;
+  void setBestG(const Node& m, double g);
+  void setParent(const Node& m, int direction, int dyaw, const Node& from);
+  Node parentOf(const Node& m) const;
+  void push(const Node& m, double g) { open_.push({g + params_.heuristic_weight * heuristic(m), g, m}); }
+  void expand(const Entry& e);
+  bool provenUnreachable();
+  YawPath path(const Node& last);
+
+  const YawAwareAStar& planner_;
+  const YawAwareAStarParams& params_;
+  const YawLattice& lattice_;
+  const PoseWaypoint start_pose_, goal_pose_;
+  const bool yaw_aware_;
+  const double yaw_tolerance_, res_;
+  const Vec3 origin_;  // lattice anchored at the start
+  std::vector<double> goal_yaw_gap_;
+  Node start_{}, goal_{};
+  DistanceField field_;
+  GoalCostToGo turning_;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
+  std::vector<double> dense_g_;
+  std::vector<std::uint16_t> dense_parent_;
+  std::unordered_map<Node, double, NodeHash> best_g_;
+  std::unordered_map<Node, Node, NodeHash> parent_;
+  std::unordered_map<std::int64_t, bool> midpoint_free_;
+};
+
+YawAwareAStar::Search::Search(const YawAwareAStar& planner, const PoseWaypoint& start, const PoseWaypoint& goal,
+                              bool yaw_aware, double yaw_tolerance)
+    : planner_(planner), params_(planner.params_), lattice_(planner.lattice_), start_pose_(start), goal_pose_(goal),
+      yaw_aware_(yaw_aware), yaw_tolerance_(yaw_tolerance), res_(params_.resolution_m), origin_(start.position),
+      goal_yaw_gap_(params_.yaw_bins) {
+  // The angles the inner loop needs come from the lattice's tables (std::remainder and atan2
+  // were a quarter of a mission's CPU time when computed per neighbour).
+  std::vector<int> goal_bins;  // the arrival yaws the goal test accepts; empty: any
+  for (int b = 0; b < params_.yaw_bins; ++b) {
+    goal_yaw_gap_[b] = std::abs(angleDiff(lattice_.yawOf(b), goal.yaw_rad));
+    if (acceptsArrivalYaw(b)) goal_bins.push_back(b);
+  }
+  if (int(goal_bins.size()) == params_.yaw_bins) goal_bins.clear();
+  const Vec3 goal_rel = (goal.position - origin_) / res_;
+  goal_ = Node{int(std::lround(goal_rel.x())), int(std::lround(goal_rel.y())), int(std::lround(goal_rel.z())),
+               lattice_.binOf(goal.yaw_rad)};
+  start_ = Node{0, 0, 0, lattice_.binOf(start.yaw_rad)};
+  if (!yaw_aware_) return;
   // The yaw-aware search is guided by the exact obstacle-aware distance to the goal, ignoring
   // yaw (a backward Dijkstra over the position lattice in a box around start and goal), the
   // "holonomic with obstacles" heuristic of hybrid A*: still a lower bound, far better than the
-  // straight line around walls.
-  const DistanceField field = yaw_aware ? distanceField(origin, goal_node.x, goal_node.y, goal_node.z, start.position)
-                                        : DistanceField{};
-  // A step is free when its end node (cached per node) and its midpoint are traversable: the
-  // lattice step (0.2-0.35 m) is short against the 0.4 m clearance, and the ESDF is
-  // 1-Lipschitz, so nothing fits between the samples.
-  // The yaw-aware search expands one position with many yaws, each time testing the same
-  // step midpoints: they are cached by their place on the half-step lattice.
-  std::unordered_map<std::int64_t, bool> midpoint_free;
-  auto midpointKey = [](int x2, int y2, int z2) {
-    constexpr std::int64_t kOffset = std::int64_t(1) << 20;  // lattice indices stay within +-2^20
-    return (std::int64_t(x2) + kOffset) | (std::int64_t(y2) + kOffset) << 21 | (std::int64_t(z2) + kOffset) << 42;
-  };
-  auto stepFree = [&](int x, int y, int z, const Vec3& from, const Vec3& to) {
-    const Vec3 mid = 0.5 * (from + to);
-    const Vec3 mid_rel = 2.0 * (mid - origin) / res;
-    const auto [it, fresh] = midpoint_free.try_emplace(
-        midpointKey(int(std::lround(mid_rel.x())), int(std::lround(mid_rel.y())), int(std::lround(mid_rel.z()))), false);
-    if (fresh) it->second = traversableFrom(mid, start.position);
-    if (!it->second) return false;
-    if (!field.contains(x, y, z)) return traversableFrom(to, start.position);
-    std::int8_t& c = field.ok[field.index(x, y, z)];
-    if (c < 0) c = traversableFrom(to, start.position) ? 1 : 0;
-    return c == 1;
-  };
-  // Best cost so far per node: inside the heuristic's box (where nearly all expansions are) a
-  // dense array, a node beyond it in a hash map. The search looks a node up for every
-  // neighbour and yaw it tries, a hundred times per expansion.
-  const bool dense = !field.dist.empty();
-  constexpr std::size_t kNotDense = std::numeric_limits<std::size_t>::max();
-  auto denseSlot = [&](const Node& m) {
-    return dense && field.contains(m.x, m.y, m.z) ? field.index(m.x, m.y, m.z) * params_.yaw_bins + m.yaw : kNotDense;
-  };
-  std::vector<double> dense_g(dense ? field.dist.size() * std::size_t(params_.yaw_bins) : 0,
-                              std::numeric_limits<double>::infinity());
-  auto bestG = [&](const Node& m) -> double {
-    if (const std::size_t slot = denseSlot(m); slot != kNotDense) return dense_g[slot];
-    const auto it = best_g.find(m);
-    return it == best_g.end() ? std::numeric_limits<double>::infinity() : it->second;
-  };
-  auto setBestG = [&](const Node& m, double g) {
-    if (const std::size_t slot = denseSlot(m); slot != kNotDense) {
-      dense_g[slot] = g;
-    } else {
-      best_g[m] = g;
-    }
-  };
-  // The parent of a node in the box as the step that reached it:
-  // direction x (2 max_dyaw + 1) + yaw change + max_dyaw, below 27 x 181 (yaw_bins <= 360).
-  constexpr std::uint16_t kNoParent = 0xFFFF;
-  std::vector<std::uint16_t> dense_parent(dense_g.size(), kNoParent);
+  // straight line around walls; and by the free-space cost of turning, its "non-holonomic
+  // without obstacles" heuristic.
+  field_ = planner_.distanceField(origin_, goal_.x, goal_.y, goal_.z, start.position);
+  if (planner_.cost_to_go_) turning_ = planner_.cost_to_go_->towards(goal_bins);
+  // Best costs and parents inside the heuristic's box (where nearly all expansions are) in
+  // dense arrays; the search looks a node up for every neighbour and yaw it tries.
+  dense_g_.assign(field_.dist.size() * std::size_t(params_.yaw_bins), std::numeric_limits<double>::infinity());
+  dense_parent_.assign(dense_g_.size(), kNoParent);
+}
+
+// A step is free when its end node (cached per node) and its midpoint are traversable: the
+// lattice step (0.2-0.35 m) is short against the 0.4 m clearance, and the ESDF is 1-Lipschitz,
+// so nothing fits between the samples. The yaw-aware search expands one position with many
+// yaws, each time testing the same step midpoints: they are cached by their place on the
+// half-step lattice.
+bool YawAwareAStar::Search::stepFree(const Node& to, const Vec3& from_position, const Vec3& to_position) {
+  const Vec3 mid = 0.5 * (from_position + to_position);
+  const Vec3 mid_rel = 2.0 * (mid - origin_) / res_;
+  constexpr std::int64_t kOffset = std::int64_t(1) << 20;  // lattice indices stay within +-2^20
+  const std::int64_t key = (std::int64_t(std::lround(mid_rel.x())) + kOffset) |
+                           (std::int64_t(std::lround(mid_rel.y())) + kOffset) << 21 |
+                           (std::int64_t(std::lround(mid_rel.z())) + kOffset) << 42;
+  const auto [it, fresh] = midpoint_free_.try_emplace(key, false);
+  if (fresh) it->second = planner_.traversableFrom(mid, start_pose_.position);
+  if (!it->second) return false;
+  if (!field_.contains(to.x, to.y, to.z)) return planner_.traversableFrom(to_position, start_pose_.position);
+  std::int8_t& c = field_.ok[field_.index(to.x, to.y, to.z)];
+  if (c < 0) c = planner_.traversableFrom(to_position, start_pose_.position) ? 1 : 0;
+  return c == 1;
+}
+
+double YawAwareAStar::Search::heuristic(const Node& n) const {
+  double dist = (position(n) - position(goal_)).norm();
+  if (!yaw_aware_) return dist;
+  dist = std::max(dist, field_.at(n.x, n.y, n.z));
+  const double dyaw = std::max(0.0, goal_yaw_gap_[n.yaw] - yaw_tolerance_);
+  // Hybrid A*'s max of "holonomic with obstacles" and "non-holonomic without".
+  return std::max(dist + params_.yaw_weight_m_per_rad * dyaw, turning_.at(n.x - goal_.x, n.y - goal_.y, n.yaw));
+}
+
+std::size_t YawAwareAStar::Search::denseSlot(const Node& m) const {
+  return !dense_g_.empty() && field_.contains(m.x, m.y, m.z) ? field_.index(m.x, m.y, m.z) * params_.yaw_bins + m.yaw
+                                                             : kNotDense;
+}
+
+double YawAwareAStar::Search::bestG(const Node& m) const {
+  if (const std::size_t slot = denseSlot(m); slot != kNotDense) return dense_g_[slot];
+  const auto it = best_g_.find(m);
+  return it == best_g_.end() ? std::numeric_limits<double>::infinity() : it->second;
+}
+
+void YawAwareAStar::Search::setBestG(const Node& m, double g) {
+  if (const std::size_t slot = denseSlot(m); slot != kNotDense) {
+    dense_g_[slot] = g;
+  } else {
+    best_g_[m] = g;
+  }
+}
+
+// The parent of a node in the box is kept as the step that reached it:
+// direction x (2 max_dyaw + 1) + yaw change + max_dyaw, below 27 x 181 (yaw_bins <= 360).
+void YawAwareAStar::Search::setParent(const Node& m, int direction, int dyaw, const Node& from) {
   const int max_dyaw = params_.max_yaw_bins_per_step;
-  auto setParent = [&](const Node& m, int direction, int dyaw, const Node& from) {
-    if (const std::size_t slot = denseSlot(m); slot != kNotDense) {
-      dense_parent[slot] = std::uint16_t(direction * (2 * max_dyaw + 1) + dyaw + max_dyaw);
-    } else {
-      parent[m] = from;
-    }
-  };
-  auto parentOf = [&](const Node& m) -> Node {
-    const std::size_t slot = denseSlot(m);
-    if (slot == kNotDense) return parent.at(m);
-    const int code = dense_parent[slot];
-    PARALLAX_CHECK(code != kNoParent);
-    const Eigen::Vector3i d = directionStep(code / (2 * max_dyaw + 1));
-    const int dyaw = code % (2 * max_dyaw + 1) - max_dyaw;
-    return Node{m.x - d.x(), m.y - d.y(), m.z - d.z(), ((m.yaw - dyaw) % params_.yaw_bins + params_.yaw_bins) % params_.yaw_bins};
-  };
-  auto heuristic = [&](const Node& n) {
-    double dist = (position(n) - position(goal_node)).norm();
-    if (!yaw_aware) return dist;
-    dist = std::max(dist, field.at(n.x, n.y, n.z));
-    const double dyaw = std::max(0.0, goal_yaw_gap[n.yaw] - yaw_tolerance);
-    return dist + params_.yaw_weight_m_per_rad * dyaw;
-  };
-  open.push({params_.heuristic_weight * heuristic(s), 0.0, s});
-  setBestG(s, 0.0);
-  while (!open.empty()) {
-    const Entry e = open.top();
-    open.pop();
-    if (e.g > bestG(e.node) + 1e-12) continue;  // stale entry
-    const Node& n = e.node;
-    if (++out.expansions > params_.max_expansions) {
-      out.status = SearchStatus::kExpansionLimit;
-      return out;
-    }
-    const bool at_goal = n.x == goal_node.x && n.y == goal_node.y && n.z == goal_node.z &&
-                         (!yaw_aware || goal_yaw_gap[n.yaw] <= yaw_tolerance + 0.5 * bin);
-    if (at_goal) {
-      std::vector<Node> chain{n};
-      while (!(chain.back() == s)) chain.push_back(parentOf(chain.back()));
-      for (auto it = chain.rbegin(); it != chain.rend(); ++it) out.waypoints.push_back({position(*it), yawOf(it->yaw)});
-      out.waypoints.front() = start;
-      out.waypoints.back() = {goal.position, out.waypoints.back().yaw_rad};
-      for (std::size_t i = 1; i < out.waypoints.size(); ++i) {
-        out.length_m += (out.waypoints[i].position - out.waypoints[i - 1].position).norm();
-      }
-      out.status = SearchStatus::kFound;
-      return out;
-    }
-    const Vec3 p = position(n);
-    for (int dz = -1; dz <= 1; ++dz) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          if (dx == 0 && dy == 0 && (yaw_aware || dz == 0)) continue;  // constraint 1: no rotation on the spot, no pure climbs
-          const int direction = directionIndex(dx, dy, dz);
-          const double horizontal = horizontal_of[direction];
-          if (yaw_aware && std::abs(dz) > params_.max_climb_ratio * horizontal) continue;
-          const auto inView = [&](int yaw_bin) { return in_view[direction * params_.yaw_bins + yaw_bin] != 0; };
-          // Constraint 2 at the start of the step, before any collision check.
-          if (yaw_aware && !inView(n.yaw)) continue;
-          const Vec3 q = position(Node{n.x + dx, n.y + dy, n.z + dz, 0});
-          int free = -1;  // the segment test does not depend on the yaw: once per direction, lazily
-          const double step = (q - p).norm();
-          for (int dyaw = yaw_aware ? -params_.max_yaw_bins_per_step : 0; dyaw <= (yaw_aware ? params_.max_yaw_bins_per_step : 0); ++dyaw) {
-            const int yb = (n.yaw + dyaw + params_.yaw_bins) % params_.yaw_bins;
-            // Constraint 2: the step's velocity direction inside the FoV at both ends.
-            if (yaw_aware && !inView(yb)) continue;
-            const Node m{n.x + dx, n.y + dy, n.z + dz, yb};
-            const double g = e.g + step + params_.yaw_weight_m_per_rad * std::abs(dyaw) * bin;
-            if (bestG(m) <= g) continue;
-            if (free < 0) free = stepFree(n.x + dx, n.y + dy, n.z + dz, p, q) ? 1 : 0;
-            if (free == 0) break;
-            setBestG(m, g);
-            setParent(m, direction, dyaw, n);
-            open.push({g + params_.heuristic_weight * heuristic(m), g, m});
-          }
+  if (const std::size_t slot = denseSlot(m); slot != kNotDense) {
+    dense_parent_[slot] = std::uint16_t(direction * (2 * max_dyaw + 1) + dyaw + max_dyaw);
+  } else {
+    parent_[m] = from;
+  }
+}
+
+Node YawAwareAStar::Search::parentOf(const Node& m) const {
+  const std::size_t slot = denseSlot(m);
+  if (slot == kNotDense) return parent_.at(m);
+  const int code = dense_parent_[slot];
+  PARALLAX_CHECK(code != kNoParent);
+  const int max_dyaw = params_.max_yaw_bins_per_step;
+  const auto [dx, dy, dz] = YawLattice::directionStep(code / (2 * max_dyaw + 1));
+  const int dyaw = code % (2 * max_dyaw + 1) - max_dyaw;
+  return Node{m.x - dx, m.y - dy, m.z - dz, lattice_.wrapBin(m.yaw - dyaw)};
+}
+
+void YawAwareAStar::Search::expand(const Entry& e) {
+  const Node& n = e.node;
+  const Vec3 p = position(n);
+  const int max_dyaw = yaw_aware_ ? params_.max_yaw_bins_per_step : 0;
+  for (int dz = -1; dz <= 1; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0 && (yaw_aware_ || dz == 0)) continue;  // constraint 1: no rotation on the spot, no pure climbs
+        const int direction = YawLattice::directionIndex(dx, dy, dz);
+        if (yaw_aware_ && std::abs(dz) > params_.max_climb_ratio * lattice_.horizontalCells(direction)) continue;
+        // Constraint 2 at the start of the step, before any collision check.
+        if (yaw_aware_ && !lattice_.inView(direction, n.yaw)) continue;
+        const Node cell{n.x + dx, n.y + dy, n.z + dz, 0};
+        const Vec3 q = position(cell);
+        int free = -1;  // the segment test does not depend on the yaw: once per direction, lazily
+        const double step = (q - p).norm();
+        for (int dyaw = -max_dyaw; dyaw <= max_dyaw; ++dyaw) {
+          const Node m{cell.x, cell.y, cell.z, lattice_.wrapBin(n.yaw + dyaw)};
+          // Constraint 2: the step's velocity direction inside the FoV at both ends.
+          if (yaw_aware_ && !lattice_.inView(direction, m.yaw)) continue;
+          const double g = e.g + stepCost(step, dyaw);
+          if (bestG(m) <= g) continue;
+          if (free < 0) free = stepFree(m, p, q) ? 1 : 0;
+          if (free == 0) break;
+          setBestG(m, g);
+          setParent(m, direction, dyaw, n);
+          push(m, g);
         }
       }
     }
   }
-  out.status = SearchStatus::kNoPath;
+}
+
+// A goal that no in-view path reaches makes the forward search flood every state it can reach,
+// the whole known map, before it gives up. The set of states that can reach the goal is often
+// small (a goal whose approach from behind is blocked by a wall or unknown space), so once the
+// forward search has spent a few expansions that set is enumerated backwards from the goal
+// states with the same step rules, up to a budget: a set that closes without the start proves
+// that no path exists. (Letting the backward costs guide the forward search, as perimeter
+// search does, cut the expansions further but flew the drone into places with no way on in
+// view: three of fifteen warehouse missions failed; docs/benchmarks.md.)
+bool YawAwareAStar::Search::provenUnreachable() {
+  std::unordered_set<Node, NodeHash> reached;
+  std::vector<Node> pending;
+  for (int b = 0; b < params_.yaw_bins; ++b) {
+    if (!acceptsArrivalYaw(b)) continue;
+    pending.push_back(Node{goal_.x, goal_.y, goal_.z, b});
+    reached.insert(pending.back());
+  }
+  const int max_dyaw = params_.max_yaw_bins_per_step;
+  while (!pending.empty()) {
+    const Node m = pending.back();
+    pending.pop_back();
+    if (m == start_) return false;
+    const Vec3 q = position(m);
+    for (int direction = 0; direction < YawLattice::kDirections; ++direction) {
+      const auto [dx, dy, dz] = YawLattice::directionStep(direction);
+      if (dx == 0 && dy == 0) continue;
+      if (std::abs(dz) > params_.max_climb_ratio * lattice_.horizontalCells(direction)) continue;
+      if (!lattice_.inView(direction, m.yaw)) continue;
+      const Node cell{m.x - dx, m.y - dy, m.z - dz, 0};
+      int free = -1;
+      for (int dyaw = -max_dyaw; dyaw <= max_dyaw; ++dyaw) {
+        const Node n{cell.x, cell.y, cell.z, lattice_.wrapBin(m.yaw - dyaw)};
+        if (!lattice_.inView(direction, n.yaw) || reached.contains(n)) continue;
+        // The forward step n -> m's test: its midpoint and n itself free (the start cell passed
+        // it before the search began).
+        if (free < 0) free = stepFree(n, q, position(cell)) ? 1 : 0;
+        if (free == 0) break;
+        if (int(reached.size()) >= params_.unreachable_probe_states) return false;  // too many to tell
+        reached.insert(n);
+        pending.push_back(n);
+      }
+    }
+  }
+  return true;
+}
+
+YawPath YawAwareAStar::Search::path(const Node& last) {
+  YawPath out;
+  std::vector<Node> chain{last};
+  while (!(chain.back() == start_)) chain.push_back(parentOf(chain.back()));
+  std::reverse(chain.begin(), chain.end());
+  for (const Node& n : chain) out.waypoints.push_back({position(n), lattice_.yawOf(n.yaw)});
+  out.waypoints.front() = start_pose_;
+  out.waypoints.back() = {goal_pose_.position, out.waypoints.back().yaw_rad};
+  for (std::size_t i = 1; i < out.waypoints.size(); ++i) {
+    out.length_m += (out.waypoints[i].position - out.waypoints[i - 1].position).norm();
+  }
+  out.status = SearchStatus::kFound;
   return out;
+}
+
+YawPath YawAwareAStar::Search::run() {
+  setBestG(start_, 0.0);
+  push(start_, 0.0);
+  int expansions = 0;
+  auto finish = [&](YawPath out) {
+    out.expansions = expansions;
+    return out;
+  };
+  auto failed = [&](SearchStatus status) {
+    YawPath out;
+    out.status = status;
+    return finish(out);
+  };
+  while (!open_.empty()) {
+    const Entry e = open_.top();
+    open_.pop();
+    if (e.g > bestG(e.node) + 1e-12) continue;  // stale entry
+    if (++expansions > params_.max_expansions) return failed(SearchStatus::kExpansionLimit);
+    if (atGoal(e.node)) return finish(path(e.node));
+    if (yaw_aware_ && expansions == params_.unreachable_probe_after && params_.unreachable_probe_states > 0 &&
+        provenUnreachable()) {
+      return failed(SearchStatus::kNoPath);
+    }
+    expand(e);
+  }
+  return failed(SearchStatus::kNoPath);
+}
+
+YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware, double yaw_tolerance) const {
+  if (!traversableFrom(start.position, start.position)) {
+    YawPath out;
+    out.status = SearchStatus::kStartInCollision;
+    return out;
+  }
+  if (!traversable(goal.position)) {
+    YawPath out;
+    out.status = SearchStatus::kGoalInCollision;
+    return out;
+  }
+  return Search(*this, start, goal, yaw_aware, yaw_tolerance).run();
 }
 
 }  // namespace parallax::trajectory

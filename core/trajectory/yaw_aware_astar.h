@@ -14,6 +14,7 @@
 // Thread contract: thread-compatible; a search allocates its own open/closed sets.
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -21,6 +22,7 @@
 #include "core/common/pose.h"
 #include "core/map/esdf.h"
 #include "core/map/occupancy_map.h"
+#include "core/trajectory/yaw_lattice.h"
 
 namespace parallax::trajectory {
 
@@ -41,6 +43,15 @@ struct YawAwareAStarParams {
   double heuristic_weight = 2.0;      // weighted A*: paths within 2x of optimal, far fewer expansions
   double heuristic_margin_m = 1.5;    // the distance-field box: start and goal plus this margin
   int heuristic_max_cells = 300000;   // larger boxes fall back to the straight-line heuristic
+  // The free-space cost-to-go (turning costs distance) is exact within this radius of the
+  // goal, solved in a box wider by the margin; 0 turns it off.
+  double free_space_radius_m = 2.0;
+  double free_space_margin_m = 1.0;
+  // A search still running after `unreachable_probe_after` expansions enumerates the states
+  // that can reach the goal backwards, up to `unreachable_probe_states` (0: never); a set that
+  // closes without the start proves the goal unreachable.
+  int unreachable_probe_after = 2000;
+  int unreachable_probe_states = 30000;
   double max_climb_ratio = 1.0;       // |dz| / |dxy| allowed per step
 
   void visit(ParamVisitor& v);
@@ -84,12 +95,15 @@ class YawAwareAStar {
     bool contains(int x, int y, int z) const;
     std::size_t index(int x, int y, int z) const;
   };
+  class Search;
   DistanceField distanceField(const Vec3& origin, int gx, int gy, int gz, const Vec3& start) const;
   YawPath searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware, double yaw_tolerance) const;
   bool traversableFrom(const Vec3& p, const Vec3& start) const;
   const map::OccupancyMap& map_;
   const map::Esdf& esdf_;
   YawAwareAStarParams params_;
+  YawLattice lattice_;
+  std::shared_ptr<const FreeSpaceCostToGo> cost_to_go_;  // shared by copies; null when off
 };
 
 }  // namespace parallax::trajectory

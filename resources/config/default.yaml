@@ -46,6 +46,7 @@ exploration:
     seen_tolerance_m: 0.05       # ... an octant centre up to 0.05 m + 2 % of the depth behind the surface counts as seen
     seen_tolerance_relative: 0.02
     seen_window_px: 2            # ... behind the farthest depth within 2 px (the rays' spacing)
+    hit_nudge_m: 0.001           # a hit on a voxel face counts in the voxel behind it (the surface's)
     clamp_min: 0.12
     clamp_max: 0.90
     prob_occupied: 0.80
@@ -192,6 +193,10 @@ agent:
         heuristic_weight: 2
         heuristic_margin_m: 1.5
         heuristic_max_cells: 300000
+        free_space_radius_m: 2.0    # turning's free-space cost-to-go, exact this close to the goal
+        free_space_margin_m: 1.0
+        unreachable_probe_after: 2000   # expansions before the states that reach the goal are enumerated ...
+        unreachable_probe_states: 30000 # ... up to this many: a closed set without the start proves no path
         max_climb_ratio: 1
     check:
       min_clearance_m: 0.4        # body 0.2 + one voxel + 0.1 tracking

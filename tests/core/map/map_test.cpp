@@ -128,6 +128,7 @@ double plateLeftAfterGrazingViews(const OccupancyMapParams& p, int grazing_frame
 
 TEST(OccupancyMapTest, AThinPlateSeenEdgeOnStaysInTheMap) {
   OccupancyMapParams p;
+  p.hit_nudge_m = 0.0;  // the plate's top on a voxel face: hits in the voxel above it, which grazing rays cross
   const double seen_from_above = plateLeftAfterGrazingViews(p, 0);
   const double kept = plateLeftAfterGrazingViews(p, 8);
   OccupancyMapParams sticky_only = p;  // the rule for voxels once occupied on its own
@@ -244,6 +245,22 @@ TEST(OccupancyMapTest, SavesBtAndPly) {
   EXPECT_EQ(first, "ply");
   EXPECT_THROW(f.map.saveBinary("/nonexistent/dir/map.bt"), FileError);
   std::filesystem::remove_all(dir);
+}
+
+// A one-voxel unknown layer nearer than the probe radius (a wall face on a voxel boundary
+// whose voxel was never seen whole) must count: probing only at the radius steps over it.
+TEST(OccupancyMapTest, UnknownWithinSeesAThinUnknownLayerInsideTheRadius) {
+  OccupancyMap map(Vec3(0, 0, 0), Vec3(10, 6, 3), OccupancyMapParams{.max_ray_length_m = 20.0});
+  for (double y = 0.05; y < 6; y += 0.1) {
+    if (std::abs(y - 2.05) < 0.01) continue;  // the layer y in [2.0, 2.1) stays unknown
+    for (double z = 0.05; z < 3; z += 0.1) map.insertPointCloud(std::vector<Vec3>{Vec3(30, y, z)}, Vec3(0.01, y, z));
+  }
+  ASSERT_EQ(map.stateAt(Vec3(5, 2.05, 1.5)), VoxelState::kUnknown);
+  ASSERT_EQ(map.stateAt(Vec3(5, 1.95, 1.5)), VoxelState::kFree);
+  EXPECT_TRUE(map.unknownWithin(Vec3(5, 2.25, 1.55), 0.3)) << "the layer 0.15-0.25 m away";
+  EXPECT_TRUE(map.unknownWithin(Vec3(5.02, 2.27, 1.55), 0.3)) << "and off the voxel centres";
+  EXPECT_FALSE(map.unknownWithin(Vec3(5, 2.45, 1.55), 0.3)) << "the layer 0.35 m away is beyond the radius";
+  EXPECT_TRUE(map.unknownWithin(Vec3(5, 2.45, 1.55), 0.4));
 }
 
 TEST(OccupancyMapTest, InvalidParamsAreRejected) {

@@ -135,6 +135,28 @@ TEST(TrajectoryOptimizerTest, TwoDronesOnCrossingPathsKeepTheirSeparation) {
   EXPECT_GE(aware_check.min_separation_m, check_params.min_separation_m);
 }
 
+// Two drones that already stand closer than the minimum separation: a way apart is allowed,
+// a way closer is not (before the relief each rejected everything and both hovered for good).
+TEST(TrajectoryOptimizerTest, DronesAlreadyTooCloseMayMoveApartButNotCloser) {
+  test::KnownRoom room(false);
+  const TrajectoryOptimizer opt(room.map, *room.esdf, paramsFor(TrajectoryMode::kAStar));
+  const PredictedPaths others{{.uav = 1, .trajectory = {}, .rest_position = Vec3(5.0, 3.0, 1.5)}};
+  CheckScope scope;
+  scope.neighbours = &others;
+  const TrajectoryCheckParams check_params;
+  const StartState start{Vec3(3.9, 3.0, 1.5), Vec3::Zero(), std::numbers::pi, 0.0};  // 1.1 m away
+  const TrajectoryPlan away = opt.plan(TimePoint{}, start, {Vec3(2.0, 3.0, 1.5), std::numbers::pi});
+  ASSERT_EQ(away.status, PlanStatus::kOk) << away.detail;
+  const TrajectoryCheck away_check = checkTrajectory(away.trajectory, room.map, *room.esdf, DynamicLimits{}, check_params, scope);
+  EXPECT_TRUE(away_check.ok) << away_check.reason;
+  const StartState facing{Vec3(3.9, 3.0, 1.5), Vec3::Zero(), 0.0, 0.0};
+  const TrajectoryPlan closer = opt.plan(TimePoint{}, facing, {Vec3(4.3, 3.0, 1.5), 0.0});
+  ASSERT_EQ(closer.status, PlanStatus::kOk) << closer.detail;
+  const TrajectoryCheck closer_check = checkTrajectory(closer.trajectory, room.map, *room.esdf, DynamicLimits{}, check_params, scope);
+  EXPECT_FALSE(closer_check.ok);
+  EXPECT_EQ(closer_check.conflict_uav, 1);
+}
+
 // Largest distance of the trajectory from the polyline it was built on.
 double deviationFromPath(const Trajectory& t, const std::vector<PoseWaypoint>& path) {
   double worst = 0.0;

@@ -91,5 +91,22 @@ TEST(YawAwareAStarTest, ReportsBlockedStartAndGoal) {
   EXPECT_EQ(limited.search({Vec3(2, 2, 1.5), 0.0}, {Vec3(8, 2, 1.5), 0.0}).status, SearchStatus::kExpansionLimit);
 }
 
+TEST(YawAwareAStarTest, AGoalWhoseApproachIsWalledOffIsProvenUnreachable) {
+  Room room(true);
+  // Facing away from the wall 0.5 m behind it: the last step must come from 0.2 m behind
+  // the goal, inside the wall's clearance, so no in-view path arrives. Without the backward
+  // enumeration the search floods the room up to its expansion limit.
+  const PoseWaypoint start{Vec3(2, 2, 1.5), 0.0}, goal{Vec3(4.5, 2, 1.5), std::numbers::pi};
+  YawAwareAStarParams p;
+  p.unreachable_probe_states = 0;
+  EXPECT_EQ(YawAwareAStar(room.map, *room.esdf, p).search(start, goal).status, SearchStatus::kExpansionLimit);
+  const YawAwareAStar astar(room.map, *room.esdf, YawAwareAStarParams{});
+  const YawPath path = astar.search(start, goal);
+  EXPECT_EQ(path.status, SearchStatus::kNoPath);
+  EXPECT_LE(path.expansions, astar.params().unreachable_probe_after);
+  // The position search still gets there: it is the in-view rule that cannot.
+  EXPECT_EQ(astar.searchPosition(start, goal).status, SearchStatus::kFound);
+}
+
 }  // namespace
 }  // namespace parallax::trajectory
