@@ -59,7 +59,7 @@ struct OccupancyMapParams {
   // the face by rounding, mostly in the voxel in front of it: that voxel is free space, and
   // rays grazing the wall on their way farther carve it free, while the voxel behind the face,
   // which holds the surface, is never hit and stays unknown. A corridor wall was mapped that
-  // way 0.2 m behind its face, and the drone touched it (warehouse seed 1).
+  // way up to 0.2 m behind its face, and a variant of the planner flew into it (warehouse 1).
   double hit_nudge_m = 0.001;
   double clamp_min = 0.12;         // FUEL p_min
   double clamp_max = 0.90;         // FUEL p_max

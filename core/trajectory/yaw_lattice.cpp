@@ -153,11 +153,38 @@ double FreeSpaceCostToGo::lowerBound(int dx, int dy, int yaw, std::span<const in
 GoalCostToGo FreeSpaceCostToGo::towards(std::span<const int> goal_bins) const {
   GoalCostToGo out;
   out.radius_ = radius_;
-  out.bins_ = lattice_.params().yaw_bins;
-  out.cost_.reserve(std::size_t(2 * radius_ + 1) * (2 * radius_ + 1) * out.bins_);
-  for (int dy = -radius_; dy <= radius_; ++dy)
-    for (int dx = -radius_; dx <= radius_; ++dx)
-      for (int yaw = 0; yaw < out.bins_; ++yaw) out.cost_.push_back(float(lowerBound(dx, dy, yaw, goal_bins)));
+  const int bins = out.bins_ = lattice_.params().yaw_bins;
+  const int side = 2 * radius_ + 1, solved_side = 2 * half_ + 1;
+  out.cost_.assign(std::size_t(side) * side * bins, std::numeric_limits<float>::infinity());
+  // Per goal yaw, its solved table turned by its quarter turns, min'ed in: one pass per goal
+  // yaw over the radius, a search's set-up cost (the per-state lookup took 2 ms).
+  auto minIn = [&](const Table& t, int turns) {
+    for (int dy = -radius_; dy <= radius_; ++dy)
+      for (int dx = -radius_; dx <= radius_; ++dx) {
+        int x = dx, y = dy;
+        for (int k = 0; k < turns; ++k) {
+          const int tmp = x;
+          x = y;
+          y = -tmp;
+        }
+        const float* from = &t.cost[(std::size_t(y + half_) * solved_side + std::size_t(x + half_)) * bins];
+        float* to = &out.cost_[(std::size_t(dy + radius_) * side + std::size_t(dx + radius_)) * bins];
+        for (int yaw = 0; yaw < bins; ++yaw) to[yaw] = std::min(to[yaw], from[(yaw - turns * quarter_ % bins + bins) % bins]);
+      }
+  };
+  if (goal_bins.empty()) {
+    minIn(table(any_class_), 0);
+  } else {
+    for (int g : goal_bins) {
+      if (quarter_ == 0) {
+        minIn(table(g), 0);
+      } else {
+        minIn(table(g % quarter_), g / quarter_);
+      }
+    }
+  }
+  // Unreached states bound nothing; float rounding must not lift the bound above the exact cost.
+  for (float& c : out.cost_) c = std::isfinite(c) ? float(double(c) * (1.0 - 1e-6)) : 0.0f;
   return out;
 }
 
