@@ -354,14 +354,9 @@ double OccupancyMap::boundaryDistance(const Vec3& p, Vec3* gradient) const {
   return faces[best];
 }
 
-bool OccupancyMap::unknownWithin(const Vec3& p, double radius) const {
-  // Probes the point and 18 directions: the six axes and the twelve diagonals of the axis
-  // planes. Axis probes alone miss an unknown corner diagonally beside the body (a crate's
-  // edge 0.2 m away at 45 deg, measured); cube corners add little for a flat drone. Each
-  // direction is probed every voxel out to the radius: a probe at the radius alone steps over
-  // a one-voxel unknown layer nearer than it (a wall face on a voxel boundary whose voxel was
-  // never seen whole, 0.15 m from the body: a collision in the warehouse).
-  if (state(grid_.indexOf(p)) == VoxelState::kUnknown) return true;
+namespace {
+// The six axes and the twelve diagonals of the axis planes, unit length.
+std::array<Vec3, 18> probeDirections() {
   static constexpr double kDiagonal = std::numbers::sqrt2 / 2.0;
   static constexpr int kSigns[2] = {-1, 1};
   std::array<Vec3, 18> directions;
@@ -373,9 +368,22 @@ bool OccupancyMap::unknownWithin(const Vec3& p, double radius) const {
     for (int si : kSigns)
       for (int sj : kSigns) directions[k++] = kDiagonal * (double(si) * Vec3::Unit(i) + double(sj) * Vec3::Unit(j));
   }
+  return directions;
+}
+}  // namespace
+
+bool OccupancyMap::unknownWithin(const Vec3& p, double radius) const {
+  // Probes the point and 18 directions: the six axes and the twelve diagonals of the axis
+  // planes. Axis probes alone miss an unknown corner diagonally beside the body (a crate's
+  // edge 0.2 m away at 45 deg, measured); cube corners add little for a flat drone. Each
+  // direction is probed every voxel out to the radius: a probe at the radius alone steps over
+  // a one-voxel unknown layer nearer than it (the voxel behind a wall's face, never hit, that
+  // a warehouse corridor left unknown between a free and an occupied layer).
+  static const std::array<Vec3, 18> kDirections = probeDirections();
+  if (state(grid_.indexOf(p)) == VoxelState::kUnknown) return true;
   const double res = grid_.resolution();
   const int steps = std::max(1, static_cast<int>(std::ceil(radius / res - 1e-9)));
-  for (const Vec3& u : directions) {
+  for (const Vec3& u : kDirections) {
     for (int n = 1; n <= steps; ++n) {
       if (state(grid_.indexOf(p + std::min(n * res, radius) * u)) == VoxelState::kUnknown) return true;
     }

@@ -60,18 +60,14 @@ void YawAwareAStarParams::validate() const {
 }
 
 namespace {
-YawLatticeParams latticeParams(const YawAwareAStarParams& p) {
+const YawAwareAStarParams& validated(const YawAwareAStarParams& p) {
   p.validate();  // before the lattice is built from them
-  return {.resolution_m = p.resolution_m,
-          .yaw_bins = p.yaw_bins,
-          .max_yaw_bins_per_step = p.max_yaw_bins_per_step,
-          .usable_half_fov_rad = p.half_fov_rad - p.fov_margin_rad,
-          .yaw_weight_m_per_rad = p.yaw_weight_m_per_rad};
+  return p;
 }
 }  // namespace
 
 YawAwareAStar::YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf, const YawAwareAStarParams& params)
-    : map_(map), esdf_(esdf), params_(params), lattice_(latticeParams(params)) {
+    : map_(map), esdf_(esdf), params_(validated(params)), lattice_(params_.lattice()) {
   const int radius = static_cast<int>(std::lround(params_.free_space_radius_m / params_.resolution_m));
   const int margin = static_cast<int>(std::lround(params_.free_space_margin_m / params_.resolution_m));
   if (radius > 0) cost_to_go_ = std::make_shared<const FreeSpaceCostToGo>(lattice_, radius, margin);

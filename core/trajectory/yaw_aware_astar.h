@@ -56,6 +56,14 @@ struct YawAwareAStarParams {
 
   void visit(ParamVisitor& v);
   void validate() const;
+  /// The search's motion model: the lattice, the yaw steps and the usable FoV.
+  YawLatticeParams lattice() const {
+    return {.resolution_m = resolution_m,
+            .yaw_bins = yaw_bins,
+            .max_yaw_bins_per_step = max_yaw_bins_per_step,
+            .usable_half_fov_rad = half_fov_rad - fov_margin_rad,
+            .yaw_weight_m_per_rad = yaw_weight_m_per_rad};
+  }
 };
 
 struct PoseWaypoint {

@@ -11,14 +11,6 @@
 namespace parallax::trajectory {
 namespace {
 
-YawLatticeParams latticeOf(const YawAwareAStarParams& p) {
-  return {.resolution_m = p.resolution_m,
-          .yaw_bins = p.yaw_bins,
-          .max_yaw_bins_per_step = p.max_yaw_bins_per_step,
-          .usable_half_fov_rad = p.half_fov_rad - p.fov_margin_rad,
-          .yaw_weight_m_per_rad = p.yaw_weight_m_per_rad};
-}
-
 // The search's own cost of a path: its length plus the turns at the yaw weight.
 double pathCost(const YawPath& path, const YawAwareAStarParams& p) {
   double yaw = 0.0;
@@ -46,7 +38,7 @@ TEST(FreeSpaceCostToGoTest, EqualsTheOptimalSearchCostInOpenSpace) {
   p.free_space_radius_m = 0.0;  // the search under test must not use the table
   p.max_expansions = 2000000;
   const YawAwareAStar astar(room.map, *room.esdf, p);
-  const YawLattice lattice(latticeOf(p));
+  const YawLattice lattice(p.lattice());
   const FreeSpaceCostToGo table(lattice, 10, 5);
   const double bin = lattice.binWidth();
   const Vec3 goal(5.0, 3.0, 1.5);
