@@ -196,6 +196,13 @@ class YawAwareAStar::Search {
     return n.x == goal_.x && n.y == goal_.y && n.z == goal_.z && acceptsArrivalYaw(n.yaw);
   }
   bool stepFree(const Node& to, const Vec3& from_position, const Vec3& to_position);
+  // The yaw-aware step rules that do not depend on the yaw: constraint 1 (no rotation on the
+  // spot: a horizontal part in every step) and the climb ratio. Forward and backward searches
+  // share them, with the FoV test at both ends.
+  bool translationAllowed(int direction) const {
+    const auto [dx, dy, dz] = YawLattice::directionStep(direction);
+    return (dx != 0 || dy != 0) && std::abs(dz) <= params_.max_climb_ratio * lattice_.horizontalCells(direction);
+  }
   double stepCost(double length, int dyaw) const { return length + params_.yaw_weight_m_per_rad * std::abs(dyaw) * lattice_.binWidth(); }
   double heuristic(const Node& n) const;
   std::size_t denseSlot(const Node& m) const;
@@ -336,9 +343,9 @@ void YawAwareAStar::Search::expand(const Entry& e) {
   for (int dz = -1; dz <= 1; ++dz) {
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
-        if (dx == 0 && dy == 0 && (yaw_aware_ || dz == 0)) continue;  // constraint 1: no rotation on the spot, no pure climbs
+        if (dx == 0 && dy == 0 && dz == 0) continue;
         const int direction = YawLattice::directionIndex(dx, dy, dz);
-        if (yaw_aware_ && std::abs(dz) > params_.max_climb_ratio * lattice_.horizontalCells(direction)) continue;
+        if (yaw_aware_ && !translationAllowed(direction)) continue;
         // Constraint 2 at the start of the step, before any collision check.
         if (yaw_aware_ && !lattice_.inView(direction, n.yaw)) continue;
         const Node cell{n.x + dx, n.y + dy, n.z + dz, 0};
@@ -385,10 +392,8 @@ bool YawAwareAStar::Search::provenUnreachable() {
     if (m == start_) return false;
     const Vec3 q = position(m);
     for (int direction = 0; direction < YawLattice::kDirections; ++direction) {
+      if (!translationAllowed(direction) || !lattice_.inView(direction, m.yaw)) continue;
       const auto [dx, dy, dz] = YawLattice::directionStep(direction);
-      if (dx == 0 && dy == 0) continue;
-      if (std::abs(dz) > params_.max_climb_ratio * lattice_.horizontalCells(direction)) continue;
-      if (!lattice_.inView(direction, m.yaw)) continue;
       const Node cell{m.x - dx, m.y - dy, m.z - dz, 0};
       int free = -1;
       for (int dyaw = -max_dyaw; dyaw <= max_dyaw; ++dyaw) {
