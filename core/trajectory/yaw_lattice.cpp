@@ -121,70 +121,40 @@ std::vector<float> FreeSpaceCostToGo::solve(std::span<const int> goal_bins) cons
   return cost;
 }
 
-double FreeSpaceCostToGo::lookup(const Table& t, int dx, int dy, int yaw) const {
+float FreeSpaceCostToGo::solvedCost(int goal_bin, int dx, int dy, int yaw) const {
+  int goal_class = goal_bin < 0 ? any_class_ : goal_bin;
+  if (goal_bin >= 0 && quarter_ > 0) {
+    // Turn the query back by the goal's quarter turns onto the solved goal yaw.
+    const int turns = goal_bin / quarter_;
+    for (int k = 0; k < turns; ++k) {
+      const int t = dx;
+      dx = dy;
+      dy = -t;
+    }
+    yaw = lattice_.wrapBin(yaw - turns * quarter_);
+    goal_class = goal_bin % quarter_;
+  }
   const int side = 2 * half_ + 1;
-  const float c = t.cost[(std::size_t(dy + half_) * side + std::size_t(dx + half_)) * lattice_.params().yaw_bins + yaw];
-  // float rounding must not lift the bound above the search's exact cost
-  return std::isfinite(c) ? double(c) * (1.0 - 1e-6) : 0.0;
+  return table(goal_class).cost[(std::size_t(dy + half_) * side + std::size_t(dx + half_)) * lattice_.params().yaw_bins + yaw];
 }
 
 double FreeSpaceCostToGo::lowerBound(int dx, int dy, int yaw, std::span<const int> goal_bins) const {
   if (std::abs(dx) > radius_ || std::abs(dy) > radius_) return 0.0;
-  if (goal_bins.empty()) return lookup(table(any_class_), dx, dy, yaw);
-  double best = std::numeric_limits<double>::infinity();
-  for (int g : goal_bins) {
-    if (quarter_ == 0) {
-      best = std::min(best, lookup(table(g), dx, dy, yaw));
-      continue;
-    }
-    // Turn the query back by the goal's quarter turns onto the solved goal yaw.
-    int x = dx, y = dy;
-    const int turns = g / quarter_;
-    for (int k = 0; k < turns; ++k) {
-      const int t = x;
-      x = y;
-      y = -t;
-    }
-    best = std::min(best, lookup(table(g % quarter_), x, y, lattice_.wrapBin(yaw - turns * quarter_)));
-  }
-  return std::isfinite(best) ? best : 0.0;
+  float best = goal_bins.empty() ? solvedCost(-1, dx, dy, yaw) : std::numeric_limits<float>::infinity();
+  for (int g : goal_bins) best = std::min(best, solvedCost(g, dx, dy, yaw));
+  // Unreached in the box bounds nothing; float rounding must not lift the bound above the
+  // search's exact cost.
+  return std::isfinite(best) ? double(best) * (1.0 - 1e-6) : 0.0;
 }
 
 GoalCostToGo FreeSpaceCostToGo::towards(std::span<const int> goal_bins) const {
   GoalCostToGo out;
   out.radius_ = radius_;
-  const int bins = out.bins_ = lattice_.params().yaw_bins;
-  const int side = 2 * radius_ + 1, solved_side = 2 * half_ + 1;
-  out.cost_.assign(std::size_t(side) * side * bins, std::numeric_limits<float>::infinity());
-  // Per goal yaw, its solved table turned by its quarter turns, min'ed in: one pass per goal
-  // yaw over the radius, a search's set-up cost (the per-state lookup took 2 ms).
-  auto minIn = [&](const Table& t, int turns) {
-    for (int dy = -radius_; dy <= radius_; ++dy)
-      for (int dx = -radius_; dx <= radius_; ++dx) {
-        int x = dx, y = dy;
-        for (int k = 0; k < turns; ++k) {
-          const int tmp = x;
-          x = y;
-          y = -tmp;
-        }
-        const float* from = &t.cost[(std::size_t(y + half_) * solved_side + std::size_t(x + half_)) * bins];
-        float* to = &out.cost_[(std::size_t(dy + radius_) * side + std::size_t(dx + radius_)) * bins];
-        for (int yaw = 0; yaw < bins; ++yaw) to[yaw] = std::min(to[yaw], from[(yaw - turns * quarter_ % bins + bins) % bins]);
-      }
-  };
-  if (goal_bins.empty()) {
-    minIn(table(any_class_), 0);
-  } else {
-    for (int g : goal_bins) {
-      if (quarter_ == 0) {
-        minIn(table(g), 0);
-      } else {
-        minIn(table(g % quarter_), g / quarter_);
-      }
-    }
-  }
-  // Unreached states bound nothing; float rounding must not lift the bound above the exact cost.
-  for (float& c : out.cost_) c = std::isfinite(c) ? float(double(c) * (1.0 - 1e-6)) : 0.0f;
+  out.bins_ = lattice_.params().yaw_bins;
+  out.cost_.reserve(std::size_t(2 * radius_ + 1) * (2 * radius_ + 1) * out.bins_);
+  for (int dy = -radius_; dy <= radius_; ++dy)
+    for (int dx = -radius_; dx <= radius_; ++dx)
+      for (int yaw = 0; yaw < out.bins_; ++yaw) out.cost_.push_back(float(lowerBound(dx, dy, yaw, goal_bins)));
   return out;
 }
 

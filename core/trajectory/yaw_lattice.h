@@ -101,7 +101,8 @@ class FreeSpaceCostToGo {
   struct Table;
   const Table& table(int goal_class) const;  // goal_class: a canonical goal bin, or `any_class_`
   std::vector<float> solve(std::span<const int> goal_bins) const;
-  double lookup(const Table& t, int dx, int dy, int yaw) const;
+  // The solved cost (infinite where unreached) towards one goal yaw bin, -1: any yaw.
+  float solvedCost(int goal_bin, int dx, int dy, int yaw) const;
 
   YawLattice lattice_;
   int radius_, half_;  // half_: radius plus margin, the box's half side
