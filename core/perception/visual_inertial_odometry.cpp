@@ -46,7 +46,8 @@ void VioParams::visit(ParamVisitor& v) {
   v.value("keyframe_min_shared_tracks", keyframe_min_shared_tracks);
   v.value("reprojection_sigma_px", reprojection_sigma_px);
   v.value("robust_loss_px", robust_loss_px);
-  v.value("velocity_sigma_mps", velocity_sigma_mps);
+  v.value("velocity_random_walk_m_per_sqrt_s", velocity_random_walk_m_per_sqrt_s);
+  v.value("velocity_bias_mps", velocity_bias_mps);
   v.value("displacement_sigma_floor_m", displacement_sigma_floor_m);
   v.value("yaw_sigma_deg", yaw_sigma_deg);
   v.value("height_sigma_m", height_sigma_m);
@@ -75,7 +76,8 @@ void VioParams::validate() const {
   checkNonNegative("keyframe_min_shared_tracks", keyframe_min_shared_tracks);
   checkPositive("reprojection_sigma_px", reprojection_sigma_px);
   checkPositive("robust_loss_px", robust_loss_px);
-  checkPositive("velocity_sigma_mps", velocity_sigma_mps);
+  checkPositive("velocity_random_walk_m_per_sqrt_s", velocity_random_walk_m_per_sqrt_s);
+  checkNonNegative("velocity_bias_mps", velocity_bias_mps);
   checkPositive("displacement_sigma_floor_m", displacement_sigma_floor_m);
   checkPositive("yaw_sigma_deg", yaw_sigma_deg);
   checkPositive("height_sigma_m", height_sigma_m);
@@ -432,10 +434,14 @@ bool VisualInertialOdometry::refineFrame(State& s, TimePoint stamp, const std::v
     if (fixed.empty()) delete huber;  // the problem owns it only once a block uses it
     return true;
   }
-  // Loose: the readings' error since the last keyframe (the frames in between follow it).
+  // The prior is the last keyframe carried by the readings, not the previous frame: anchored
+  // on the previous frame, a run of small corrections towards a wrong set of landmarks (each
+  // within the gate) walked the pose 0.3 m off in 2 s, and the window solve that would have
+  // pulled it back was refused as too large a move.
   const TimePoint anchor = window_.empty() ? stamp : window_.back().stamp;
-  const double sigma = params_.velocity_sigma_mps * toSeconds(stamp - anchor) + params_.displacement_sigma_floor_m;
-  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PositionPrior, 3, 4>(new PositionPrior(s.position(), sigma)), nullptr, x.x);
+  const Vec3 expected = readingsPrediction(stamp, s);
+  const double sigma = readingsSigma(toSeconds(stamp - anchor));
+  problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PositionPrior, 3, 4>(new PositionPrior(expected, sigma)), nullptr, x.x);
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AttitudeHeightPrior, 2, 4>(new AttitudeHeightPrior(
                                yawAt(stamp), heightPriorAt(stamp), yawSigmaAt(stamp), params_.height_sigma_m)),
                            nullptr, x.x);
@@ -444,7 +450,7 @@ bool VisualInertialOdometry::refineFrame(State& s, TimePoint stamp, const std::v
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
   if (!summary.IsSolutionUsable()) return true;
-  if ((x.position() - s.position()).norm() > params_.consistency_gate_sigma * predictionSigma(stamp, anchor)) return false;
+  if ((x.position() - expected).norm() > params_.consistency_gate_sigma * predictionSigma(stamp, anchor)) return false;
   s = x;
   return true;
 }
@@ -565,7 +571,7 @@ void VisualInertialOdometry::solveWindow(KeyframeOutcome& outcome) {
     if (i > 0) {
       const Keyframe& prev = window_[i - 1];
       const double dt = toSeconds(kf.stamp - prev.stamp);
-      const double sigma = params_.velocity_sigma_mps * dt + params_.displacement_sigma_floor_m;
+      const double sigma = readingsSigma(dt);
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<DisplacementError, 3, 4, 4>(
                                    new DisplacementError(displacement(prev.stamp, kf.stamp), sigma)),
                                nullptr, window_[i - 1].state.x, kf.state.x);
@@ -583,9 +589,14 @@ void VisualInertialOdometry::solveWindow(KeyframeOutcome& outcome) {
     landmarks_ = landmarks_before;
     return;
   }
+  // The gate measures the newest keyframe against what the readings say from the one before
+  // (as it was before the solve), not against its initial guess: that guess is the frames'
+  // estimate, which may itself be what needs the correction.
   const Keyframe& newest = window_.back();
-  const double sigma = predictionSigma(newest.stamp, window_[window_.size() - 2].stamp);
-  if ((newest.state.position() - before.back().state.position()).norm() > params_.consistency_gate_sigma * sigma) {
+  const Keyframe& previous = before[before.size() - 2];
+  const Vec3 expected = previous.state.position() + displacement(previous.stamp, newest.stamp);
+  const double sigma = predictionSigma(newest.stamp, previous.stamp);
+  if ((newest.state.position() - expected).norm() > params_.consistency_gate_sigma * sigma) {
     window_ = before;
     landmarks_ = landmarks_before;
     for (const std::uint64_t id : fresh_) landmarks_.erase(id);
@@ -656,7 +667,20 @@ double VisualInertialOdometry::predictionSigma(TimePoint stamp, TimePoint keyfra
   } else if (!window_.empty()) {
     since = std::min(since, window_.front().stamp);
   }
-  return params_.velocity_sigma_mps * std::max(0.0, toSeconds(stamp - since)) + params_.displacement_sigma_floor_m;
+  return readingsSigma(toSeconds(stamp - since));
+}
+
+Vec3 VisualInertialOdometry::readingsPrediction(TimePoint stamp, const State& fallback) const {
+  if (window_.empty()) return fallback.position();
+  const Keyframe& kf = window_.back();
+  return kf.state.position() + displacement(kf.stamp, stamp);
+}
+
+double VisualInertialOdometry::readingsSigma(double dt_s) const {
+  const double dt = std::max(0.0, dt_s);
+  const double random_walk = params_.velocity_random_walk_m_per_sqrt_s * std::sqrt(dt);
+  const double bias = params_.velocity_bias_mps * dt;
+  return std::hypot(random_walk, bias) + params_.displacement_sigma_floor_m;
 }
 
 int VisualInertialOdometry::relocate(std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors) {

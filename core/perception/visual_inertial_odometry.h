@@ -71,10 +71,15 @@ struct VioParams {
   int keyframe_min_shared_tracks = 50;     // fewer tracks shared with the last keyframe: a new one
   double reprojection_sigma_px = 1.0;
   double robust_loss_px = 2.0;             // Huber threshold on the whitened reprojection error
-  // The readings come in 0.1 m/s steps plus noise: integrated between keyframes their error
-  // grows about linearly with the interval (a step error is a bias while the velocity holds).
-  double velocity_sigma_mps = 0.05;
-  double displacement_sigma_floor_m = 0.005;
+  // The readings' integrated error over Δt (readingsSigma): each 10 Hz reading is off by its
+  // noise and its 0.1 m/s rounding, independently, so the sum grows as a random walk,
+  // σ_rw·√Δt, plus what stays correlated (a residual bias of the rounding, σ_b·Δt), plus a
+  // floor for interpolating between readings. Sim defaults: 0.03 m/s noise and the rounding
+  // give ≈ 0.042 m/s per reading, i.e. σ_rw = 0.042·√0.1 s ≈ 0.013 m/√s; the rounding's bias
+  // under that noise is ≤ 0.005 m/s. A real drone: fit them to its readings (docs/perception.md).
+  double velocity_random_walk_m_per_sqrt_s = 0.015;
+  double velocity_bias_mps = 0.005;
+  double displacement_sigma_floor_m = 0.003;
   double yaw_sigma_deg = 0.2;              // 0.1 deg steps plus noise (compass-fused on DJI)
   double height_sigma_m = 0.1;             // barometer: 0.1 m steps plus noise
   double min_triangulation_angle_deg = 1.5;
@@ -197,6 +202,11 @@ class VisualInertialOdometry final : public Odometry {
   double yawSigmaAt(TimePoint t) const;
   double yawRate() const;  // from the last two readings
   double heightPriorAt(TimePoint t) const;
+  /// σ of the readings' displacement integrated over `dt_s` (VioParams, random walk + bias).
+  double readingsSigma(double dt_s) const;
+  /// Where the readings put the camera at `stamp`, carried from the newest keyframe
+  /// (`fallback` before the first).
+  Vec3 readingsPrediction(TimePoint stamp, const State& fallback) const;
   State predict(TimePoint stamp) const;
   Pose cameraPose(const State& s) const;
 

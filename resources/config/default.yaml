@@ -306,8 +306,10 @@ perception:
     keyframe_min_shared_tracks: 50
     reprojection_sigma_px: 1
     robust_loss_px: 2
-    velocity_sigma_mps: 0.05   # integrated readings between keyframes (0.03 measured: no clear win, docs/benchmarks.md)
-    displacement_sigma_floor_m: 0.005
+    # the readings integrated over dt: sqrt((rw*sqrt(dt))^2 + (bias*dt)^2) + floor (docs/perception.md)
+    velocity_random_walk_m_per_sqrt_s: 0.015
+    velocity_bias_mps: 0.005
+    displacement_sigma_floor_m: 0.003
     yaw_sigma_deg: 0.2
     height_sigma_m: 0.1
     min_triangulation_angle_deg: 1.5

@@ -112,7 +112,9 @@ TEST(VisualInertialOdometryTest, CircleFlownAlongTheHeadingStaysAccurate) {
               r.final_error_m, r.rms_error_m, r.dead_reckoning_error_m, r.stats.keyframes, r.max_visible, r.degraded_frames, r.frames);
   EXPECT_GT(r.frames, 150);
   EXPECT_LT(r.final_error_m, 0.1);
-  EXPECT_LT(r.rms_error_m, 0.08);
+  // 0.044 m with the frame prior carried from the last keyframe; 0.062 m when it was carried
+  // from the previous frame (small corrections accumulated along the circle).
+  EXPECT_LT(r.rms_error_m, 0.055);
   EXPECT_LE(r.final_error_m, r.dead_reckoning_error_m) << "the tracks must not make it worse than the readings alone";
 }
 
@@ -162,6 +164,12 @@ TEST(VisualInertialOdometryTest, BadParametersAreRejected) {
   EXPECT_THROW(p.validate(), ConfigError);
   p = {};
   p.relocalisation.ratio = 1.5;
+  EXPECT_THROW(p.validate(), ConfigError);
+  p = {};
+  p.velocity_random_walk_m_per_sqrt_s = 0.0;  // readings without error would outvote every landmark
+  EXPECT_THROW(p.validate(), ConfigError);
+  p = {};
+  p.velocity_bias_mps = -0.01;
   EXPECT_THROW(p.validate(), ConfigError);
 }
 
