@@ -4,16 +4,35 @@
 #include <opencv2/video/tracking.hpp>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <chrono>
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <thread>
 
 #include "core/common/stopwatch.h"
 #include "core/perception/grey_image.h"
 
 namespace parallax::perception {
+
+void BaselineRefinementParams::visit(ParamVisitor& v) {
+  v.value("enabled", enabled);
+  v.value("sample_step_px", sample_step_px);
+  v.value("min_correspondences", min_correspondences);
+  v.value("iterations", iterations);
+  v.value("robust_px", robust_px);
+  v.value("max_correction_deg", max_correction_deg);
+}
+
+void BaselineRefinementParams::validate() const {
+  checkRange("sample_step_px", sample_step_px, 1, 64);
+  checkRange("min_correspondences", min_correspondences, 8, 10000000);
+  checkRange("iterations", iterations, 1, 50);
+  checkPositive("robust_px", robust_px);
+  checkRange("max_correction_deg", max_correction_deg, 0.0, 90.0);
+}
 
 void PairDepthParams::visit(ParamVisitor& v) {
   visitEnum(v, "preset", preset, {{"ultrafast", FlowPreset::kUltraFast}, {"fast", FlowPreset::kFast}, {"medium", FlowPreset::kMedium}});
@@ -31,6 +50,7 @@ void PairDepthParams::visit(ParamVisitor& v) {
   v.value("far_parallax_margin_px", far_parallax_margin_px);
   v.value("far_min_baseline_m", far_min_baseline_m);
   v.value("far_min_gradient", far_min_gradient);
+  visitGroup(v, "baseline", baseline);
 }
 
 void PairDepthParams::validate() const {
@@ -47,6 +67,45 @@ void PairDepthParams::validate() const {
   checkPositive("far_parallax_margin_px", far_parallax_margin_px);
   checkPositive("far_min_baseline_m", far_min_baseline_m);
   checkNonNegative("far_min_gradient", far_min_gradient);
+  validateGroup("baseline", baseline);
+}
+
+std::optional<Vec3> refineBaselineDirection(std::span<const Correspondence> correspondences, const Mat3& R_other_ref,
+                                            const Vec3& t_prior, double focal_px, const BaselineRefinementParams& params) {
+  const double length = t_prior.norm();
+  if (static_cast<int>(correspondences.size()) < params.min_correspondences || length < 1e-9) return std::nullopt;
+  // x_otherᵀ (t × R x_ref) = t · a with a = R x_ref × x_other: each correspondence asks t to be
+  // perpendicular to its a. The epipolar line l = t × R x_ref turns the algebraic residual
+  // into the distance of x_other from the line, |l · x_other| / |l_xy|.
+  std::vector<Vec3> a(correspondences.size()), r(correspondences.size());
+  for (std::size_t i = 0; i < correspondences.size(); ++i) {
+    r[i] = R_other_ref * Vec3(correspondences[i].ref.x(), correspondences[i].ref.y(), 1.0);
+    a[i] = r[i].cross(Vec3(correspondences[i].other.x(), correspondences[i].other.y(), 1.0));
+  }
+  const Vec3 prior = t_prior / length;
+  Vec3 t = prior;
+  for (int it = 0; it < params.iterations; ++it) {
+    Mat3 M = Mat3::Zero();
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const Vec3 l = t.cross(r[i]);
+      const double den2 = l.x() * l.x() + l.y() * l.y();
+      if (den2 < 1e-18) continue;
+      const double distance_px = std::abs(t.dot(a[i])) / std::sqrt(den2) * focal_px;
+      const double huber = distance_px <= params.robust_px ? 1.0 : params.robust_px / distance_px;
+      M += (huber / den2) * a[i] * a[i].transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Mat3> eig(M);
+    if (eig.info() != Eigen::Success) return std::nullopt;
+    const Eigen::Vector3d lambda = eig.eigenvalues();  // ascending
+    // Without parallax every a is noise and no direction stands out.
+    if (!(lambda(1) > 0.0) || lambda(0) > 0.1 * lambda(1)) return std::nullopt;
+    Vec3 next = eig.eigenvectors().col(0);
+    if (next.dot(t) < 0.0) next = -next;
+    t = next;
+  }
+  const double turned = std::acos(std::clamp(t.dot(prior), -1.0, 1.0));
+  if (turned > params.max_correction_deg * std::numbers::pi / 180.0) return std::nullopt;
+  return t;
 }
 
 std::optional<Triangulation> triangulate(const Eigen::Vector2d& x_ref, const Eigen::Vector2d& x_other, const Pose& T_other_ref,
@@ -115,6 +174,24 @@ cv::Mat seedFlow(const geometry::PinholeCamera& cam, const Pose& T_to_from, cons
   return flow;
 }
 
+// Correspondences on a grid of every `sample_step_px`-th pixel that pass the forward-backward check.
+std::vector<Correspondence> consistentSamples(const geometry::PinholeCamera& cam, const cv::Mat& forward, const cv::Mat& backward,
+                                              int step, double max_px) {
+  std::vector<Correspondence> out;
+  for (int v = 0; v < forward.rows; v += step) {
+    for (int u = 0; u < forward.cols; u += step) {
+      const cv::Vec2f fw = forward.at<cv::Vec2f>(v, u);
+      const double u2 = u + fw[0], v2 = v + fw[1];
+      const int iu = static_cast<int>(std::lround(u2)), iv = static_cast<int>(std::lround(v2));
+      if (iu < 0 || iv < 0 || iu >= forward.cols || iv >= forward.rows) continue;
+      const cv::Vec2f bw = backward.at<cv::Vec2f>(iv, iu);
+      if (std::hypot(fw[0] + bw[0], fw[1] + bw[1]) > max_px) continue;
+      out.push_back({cam.rayThrough(u, v).head<2>(), cam.rayThrough(u2, v2).head<2>()});
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 PairDepthEstimator::PairDepthEstimator(const geometry::CameraIntrinsics& intrinsics, const PairDepthParams& params)
@@ -128,8 +205,8 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
   out.depth = DepthImage(k_.width, k_.height, 1, 0.0f);
   out.confidence = Image<float>(k_.width, k_.height, 1, 0.0f);
   const geometry::PinholeCamera cam(k_);
-  const Pose T_other_ref = T_W_other.inverse() * T_W_ref;
-  const Pose T_ref_other = T_other_ref.inverse();
+  Pose T_other_ref = T_W_other.inverse() * T_W_ref;
+  Pose T_ref_other = T_other_ref.inverse();
 
   const auto t0 = SteadyClock::now();
   const cv::Mat g_ref = greyImage(reference), g_other = greyImage(other);
@@ -143,6 +220,17 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
   dis->calc(g_ref, g_other, forward);
   dis->calc(g_other, g_ref, backward);
   out.flow_ms = msSince(t0);
+  if (params_.baseline.enabled) {
+    if (const auto direction = refineBaselineDirection(consistentSamples(cam, forward, backward, params_.baseline.sample_step_px,
+                                                                         params_.forward_backward_max_px),
+                                                       T_other_ref.linear(),
+                                                       T_other_ref.translation(), 0.5 * (k_.fx + k_.fy), params_.baseline)) {
+      const Vec3 before = T_other_ref.translation();
+      out.baseline_correction_deg = std::acos(std::clamp(direction->dot(before.normalized()), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+      T_other_ref.translation() = *direction * before.norm();  // the odometry's length: the scale
+      T_ref_other = T_other_ref.inverse();
+    }
+  }
 
   const auto t1 = SteadyClock::now();
   const double f = 0.5 * (k_.fx + k_.fy);

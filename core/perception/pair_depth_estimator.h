@@ -7,15 +7,19 @@
 //      depth prior (the map's depth for the view, or a plane at the planned viewing distance),
 //      so that wide baselines still match;
 //   2. a forward-backward consistency check;
-//   3. iteratively re-weighted linear triangulation (Hartley & Sturm 1997) per pixel;
-//   4. gates: positive depth in both views, reprojection error in both views, triangulation
+//   3. the direction of the baseline re-estimated from the correspondences (the rotation and
+//      the baseline's length stay the odometry's; refineBaselineDirection), because over a
+//      pair's 10-25 s hop the odometry's relative error (5-8 cm) bends and scales the depth;
+//   4. iteratively re-weighted linear triangulation (Hartley & Sturm 1997) per pixel;
+//   5. gates: positive depth in both views, reprojection error in both views, triangulation
 //      angle, depth range; a confidence per pixel;
-//   5. the sky (SkyMask) and far textured pixels become free rays: no surface within range.
+//   6. the sky (SkyMask) and far textured pixels become free rays: no surface within range.
 // A learned estimator replaces this class behind the same DepthEstimator interface.
 //
 // Thread contract: estimate() is const and reentrant; submit()/takeResults() from one thread.
 
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "core/common/image.h"
@@ -28,6 +32,37 @@
 namespace parallax::perception {
 
 enum class FlowPreset : std::uint8_t { kUltraFast, kFast, kMedium };
+
+/// The baseline's direction from the correspondences (refineBaselineDirection).
+struct BaselineRefinementParams {
+  // Off by default: it recovers the direction (room mission: 6.0 -> 1.3 deg, 3.2 -> ~0.3 deg
+  // off the truth), but whole missions on it were not better (docs/benchmarks.md).
+  bool enabled = false;
+  int sample_step_px = 4;            // every n-th pixel in both directions votes
+  int min_correspondences = 500;     // fewer: the odometry's direction stays
+  int iterations = 5;                // re-weighting rounds
+  double robust_px = 1.0;            // Huber threshold on the distance to the epipolar line
+  // Larger corrections are taken for a failure (a repeated texture, a moving object), not
+  // for the odometry's error: atan(0.25 m / 1 m) is four times its rms relative error.
+  double max_correction_deg = 15.0;
+
+  void visit(ParamVisitor& v);
+  void validate() const;
+};
+
+/// A correspondence in normalised coordinates (z = 1) of the reference and the other view.
+struct Correspondence {
+  Eigen::Vector2d ref = Eigen::Vector2d::Zero();
+  Eigen::Vector2d other = Eigen::Vector2d::Zero();
+};
+
+/// The unit baseline direction t/|t| of X_other = R X_ref + t that best fits the epipolar
+/// constraint x_otherᵀ [t]ₓ R x_ref = 0 for the given rotation (iteratively re-weighted least
+/// squares on the distance to the epipolar line, Huber-weighted, started from `t_prior`).
+/// None when there are too few correspondences or the answer is ill-conditioned (no
+/// parallax: every point far away) or turns by more than `max_correction_deg` from the prior.
+std::optional<Vec3> refineBaselineDirection(std::span<const Correspondence> correspondences, const Mat3& R_other_ref,
+                                            const Vec3& t_prior, double focal_px, const BaselineRefinementParams& params);
 
 struct PairDepthParams {
   FlowPreset preset = FlowPreset::kMedium;
@@ -49,6 +84,7 @@ struct PairDepthParams {
   double far_parallax_margin_px = 1.0;
   double far_min_baseline_m = 0.1;     // across the ray
   double far_min_gradient = 2.0;       // grey levels per pixel after a 5 x 5 blur: textured
+  BaselineRefinementParams baseline;
 
   void visit(ParamVisitor& v);
   void validate() const;
@@ -75,6 +111,7 @@ struct PairDepth {
   std::size_t far = 0;     // pixels beyond far_free_min_m (depth +inf)
   double flow_ms = 0.0;
   double triangulation_ms = 0.0;
+  std::optional<double> baseline_correction_deg;  // how far the baseline's direction was turned
 };
 
 class PairDepthEstimator final : public DepthEstimator {

@@ -273,6 +273,13 @@ perception:
     far_parallax_margin_px: 1
     far_min_baseline_m: 0.1
     far_min_gradient: 2        # grey levels per pixel: only where the flow follows texture
+    baseline:                  # the baseline's direction from the correspondences (docs/perception.md)
+      enabled: false           # off: missions on it were not better yet (docs/benchmarks.md)
+      sample_step_px: 4
+      min_correspondences: 500
+      iterations: 5
+      robust_px: 1             # Huber, distance to the epipolar line
+      max_correction_deg: 15   # larger: a failure, the odometry's direction stays
   depth_pool:                  # every drone's depth requests run here (pairs of several drones at once)
     threads: 2
     result_latency_s: 0        # > 0: results come this much mission time later (the work overlaps the flight)

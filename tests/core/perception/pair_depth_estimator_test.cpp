@@ -110,6 +110,81 @@ TEST(PairDepthEstimatorTest, DepthOfABoxInFrontOfTheWall) {
   EXPECT_GT(double(good) / on_box, 0.9);
 }
 
+TEST(BaselineRefinementTest, RecoversTheDirectionFromNoisyCorrespondences) {
+  // Points 1.5-6 m away, a 0.8 m baseline; the odometry's direction is 6 degrees off.
+  const Pose T_other_ref = Pose(Eigen::Translation3d(-0.8, 0.05, 0.1) * Eigen::AngleAxisd(0.2, Vec3::UnitY()));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> coord(-1.0, 1.0), depth(1.5, 6.0);
+  std::normal_distribution<double> px(0.0, 0.3 / 459.0);
+  std::vector<Correspondence> c;
+  for (int i = 0; i < 3000; ++i) {
+    const double z = depth(rng);
+    const Vec3 X(coord(rng) * 0.6 * z, coord(rng) * 0.45 * z, z);
+    const Vec3 Xo = T_other_ref * X;
+    c.push_back({X.head<2>() / X.z() + Eigen::Vector2d(px(rng), px(rng)), Xo.head<2>() / Xo.z() + Eigen::Vector2d(px(rng), px(rng))});
+  }
+  // A tenth of the flow is wrong (repeated texture): the Huber weights must hold.
+  std::uniform_real_distribution<double> wrong(-0.05, 0.05);
+  for (std::size_t i = 0; i < c.size(); i += 10) c[i].other += Eigen::Vector2d(wrong(rng), wrong(rng));
+  const Vec3 truth = T_other_ref.translation().normalized();
+  const Vec3 prior = Eigen::AngleAxisd(6.0 * std::numbers::pi / 180.0, Vec3::UnitZ()) * T_other_ref.translation();
+  const auto refined = refineBaselineDirection(c, T_other_ref.linear(), prior, 459.0, BaselineRefinementParams{});
+  ASSERT_TRUE(refined);
+  const double error_deg = std::acos(std::clamp(refined->dot(truth), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+  EXPECT_LT(error_deg, 0.3);
+}
+
+TEST(BaselineRefinementTest, NoParallaxLeavesTheOdometrysDirection) {
+  // Every point at infinity: the correspondences say nothing about the baseline.
+  const Pose T_other_ref = Pose(Eigen::Translation3d(-0.5, 0.0, 0.0));
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> coord(-0.5, 0.5);
+  std::normal_distribution<double> px(0.0, 0.3 / 459.0);
+  std::vector<Correspondence> c;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector2d x(coord(rng), coord(rng));
+    c.push_back({x, x + Eigen::Vector2d(px(rng), px(rng))});
+  }
+  EXPECT_FALSE(refineBaselineDirection(c, Mat3::Identity(), T_other_ref.translation(), 459.0, BaselineRefinementParams{}));
+  EXPECT_FALSE(refineBaselineDirection(std::span(c).first(100), Mat3::Identity(), T_other_ref.translation(), 459.0,
+                                       BaselineRefinementParams{}))
+      << "too few correspondences";
+}
+
+TEST(PairDepthEstimatorTest, AnOdometryErrorInThePairsBaselineIsCorrectedFromTheImages) {
+  // The box of the test above, but the second view's pose is 6 cm off along the optical axis
+  // and 4 cm vertically (a pair's hop of 10-25 s drifts that much), a 0.6 m baseline.
+  const Vec3 box_min(3.5, -0.4, 1.0), box_max(4.0, 0.4, 2.0);
+  sim::Scene scene = test::wallScene(6.0);
+  sim::MeshBuilder box;
+  box.box(box_min, box_max);
+  scene.meshes.push_back(box.build("box"));
+  const auto p = renderPair(scene, cameraPoseFromBody(Vec3(1.5, 0.2, 1.5), 0.0, 0.0),
+                            cameraPoseFromBody(Vec3(1.5, -0.4, 1.5), 0.0, 0.0));
+  const Pose T_b_odometry = cameraPoseFromBody(Vec3(1.56, -0.4, 1.54), 0.0, 0.0);
+  auto boxShare = [&](const PairDepth& d) {
+    int on_box = 0, good = 0;
+    for (int v = 0; v < d.depth.height(); v += 4)
+      for (int u = 0; u < d.depth.width(); u += 4) {
+        if (std::abs(p.truth.at(u, v) - 2.0f) > 1e-3 || d.depth.at(u, v) <= 0.0f) continue;
+        ++on_box;
+        good += std::abs(d.depth.at(u, v) - 2.0f) < 0.05f;
+      }
+    return on_box > 0 ? double(good) / on_box : 0.0;
+  };
+  PairDepthParams off, on;
+  off.baseline.enabled = false;
+  on.baseline.enabled = true;
+  const PairDepth without = PairDepthEstimator(camera(), off).estimate(p.a, p.T_a, p.b, T_b_odometry);
+  const PairDepth with = PairDepthEstimator(camera(), on).estimate(p.a, p.T_a, p.b, T_b_odometry);
+  std::printf("box at 2 m, baseline 6 cm + 4 cm off: within 5 cm %.1f %% without, %.1f %% with the refinement (turned %.1f deg)\n",
+              100.0 * boxShare(without), 100.0 * boxShare(with), with.baseline_correction_deg.value_or(-1.0));
+  ASSERT_TRUE(with.baseline_correction_deg);
+  EXPECT_GT(*with.baseline_correction_deg, 3.0);
+  EXPECT_GT(boxShare(with), 0.9);
+  EXPECT_LT(boxShare(without), 0.5) << "the error must matter, or the test shows nothing";
+}
+
 TEST(PairDepthEstimatorTest, APairWithoutParallaxGivesNoDepth) {
   // Pure rotation: no baseline, nothing to triangulate; the angle gate rejects every pixel.
   const auto p = renderPair(test::wallScene(5.0), cameraPoseFromBody(Vec3(2.0, 0.0, 1.5), 0.0, 0.0),
