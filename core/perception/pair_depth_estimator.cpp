@@ -24,6 +24,7 @@ void BaselineRefinementParams::visit(ParamVisitor& v) {
   v.value("iterations", iterations);
   v.value("robust_px", robust_px);
   v.value("max_correction_deg", max_correction_deg);
+  v.value("max_eigenvalue_ratio", max_eigenvalue_ratio);
 }
 
 void BaselineRefinementParams::validate() const {
@@ -32,6 +33,7 @@ void BaselineRefinementParams::validate() const {
   checkRange("iterations", iterations, 1, 50);
   checkPositive("robust_px", robust_px);
   checkRange("max_correction_deg", max_correction_deg, 0.0, 90.0);
+  checkRange("max_eigenvalue_ratio", max_eigenvalue_ratio, 0.0, 1.0);
 }
 
 void PairDepthParams::visit(ParamVisitor& v) {
@@ -98,7 +100,7 @@ std::optional<Vec3> refineBaselineDirection(std::span<const Correspondence> corr
     if (eig.info() != Eigen::Success) return std::nullopt;
     const Eigen::Vector3d lambda = eig.eigenvalues();  // ascending
     // Without parallax every a is noise and no direction stands out.
-    if (!(lambda(1) > 0.0) || lambda(0) > 0.1 * lambda(1)) return std::nullopt;
+    if (!(lambda(1) > 0.0) || lambda(0) > params.max_eigenvalue_ratio * lambda(1)) return std::nullopt;
     Vec3 next = eig.eigenvectors().col(0);
     if (next.dot(t) < 0.0) next = -next;
     t = next;
@@ -221,13 +223,14 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
   dis->calc(g_other, g_ref, backward);
   out.flow_ms = msSince(t0);
   if (params_.baseline.enabled) {
-    if (const auto direction = refineBaselineDirection(consistentSamples(cam, forward, backward, params_.baseline.sample_step_px,
-                                                                         params_.forward_backward_max_px),
-                                                       T_other_ref.linear(),
-                                                       T_other_ref.translation(), 0.5 * (k_.fx + k_.fy), params_.baseline)) {
-      const Vec3 before = T_other_ref.translation();
-      out.baseline_correction_deg = std::acos(std::clamp(direction->dot(before.normalized()), -1.0, 1.0)) * 180.0 / std::numbers::pi;
-      T_other_ref.translation() = *direction * before.norm();  // the odometry's length: the scale
+    const std::vector<Correspondence> votes =
+        consistentSamples(cam, forward, backward, params_.baseline.sample_step_px, params_.forward_backward_max_px);
+    const Vec3 odometry_t = T_other_ref.translation();
+    if (const auto direction =
+            refineBaselineDirection(votes, T_other_ref.linear(), odometry_t, 0.5 * (k_.fx + k_.fy), params_.baseline)) {
+      const double turned = std::acos(std::clamp(direction->dot(odometry_t.normalized()), -1.0, 1.0));
+      out.baseline_correction_deg = turned * 180.0 / std::numbers::pi;
+      T_other_ref.translation() = *direction * odometry_t.norm();  // the images have no scale: the odometry's length
       T_ref_other = T_other_ref.inverse();
     }
   }

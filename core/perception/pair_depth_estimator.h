@@ -7,9 +7,10 @@
 //      depth prior (the map's depth for the view, or a plane at the planned viewing distance),
 //      so that wide baselines still match;
 //   2. a forward-backward consistency check;
-//   3. the direction of the baseline re-estimated from the correspondences (the rotation and
-//      the baseline's length stay the odometry's; refineBaselineDirection), because over a
-//      pair's 10-25 s hop the odometry's relative error (5-8 cm) bends and scales the depth;
+//   3. optionally (baseline.enabled, off by default), the direction of the baseline
+//      re-estimated from the correspondences (the rotation and the baseline's length stay the
+//      odometry's; refineBaselineDirection): over a pair's 10-25 s hop the odometry's relative
+//      error (5-8 cm) bends the depth;
 //   4. iteratively re-weighted linear triangulation (Hartley & Sturm 1997) per pixel;
 //   5. gates: positive depth in both views, reprojection error in both views, triangulation
 //      angle, depth range; a confidence per pixel;
@@ -45,6 +46,9 @@ struct BaselineRefinementParams {
   // Larger corrections are taken for a failure (a repeated texture, a moving object), not
   // for the odometry's error: atan(0.25 m / 1 m) is four times its rms relative error.
   double max_correction_deg = 15.0;
+  // The smallest eigenvalue of the normal matrix against the middle one: above this no
+  // direction stands out (every point far away, or the flow is noise).
+  double max_eigenvalue_ratio = 0.1;
 
   void visit(ParamVisitor& v);
   void validate() const;
