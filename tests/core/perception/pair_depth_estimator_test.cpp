@@ -89,25 +89,41 @@ TEST(PairDepthEstimatorTest, DepthOfARenderedWallFromALateralPair) {
   EXPECT_LT(double(bad) / double(rel.size()), 0.05) << "share of pixels off by more than 10 %";
 }
 
-TEST(PairDepthEstimatorTest, DepthOfABoxInFrontOfTheWall) {
-  const Vec3 box_min(3.5, -0.4, 1.0), box_max(4.0, 0.4, 2.0);
+// A box whose front face is 2 m in front of cameras at x = 1.5, before a wall at x = 6.
+sim::Scene boxBeforeTheWall() {
   sim::Scene scene = test::wallScene(6.0);
   sim::MeshBuilder box;
-  box.box(box_min, box_max);
+  box.box(Vec3(3.5, -0.4, 1.0), Vec3(4.0, 0.4, 2.0));
   scene.meshes.push_back(box.build("box"));
-  const auto p = renderPair(scene, cameraPoseFromBody(Vec3(1.5, 0.2, 1.5), 0.0, 0.0),
-                            cameraPoseFromBody(Vec3(1.5, -0.4, 1.6), 0.05, 0.0));
-  const PairDepth d = PairDepthEstimator(camera(), PairDepthParams{}).estimate(p.a, p.T_a, p.b, p.T_b);
-  // The box's front face is 2 m away: check the pixels that see it.
-  int on_box = 0, good = 0;
+  return scene;
+}
+
+struct FaceAccuracy {
+  int pixels = 0;      // sampled pixels that see the face and got a depth
+  double share = 0.0;  // of those, within the tolerance
+};
+
+// Every 4th pixel whose true depth is `face_m` (the box's front face).
+FaceAccuracy faceAccuracy(const PairDepth& d, const DepthImage& truth, float face_m, float tolerance_m) {
+  FaceAccuracy a;
+  int good = 0;
   for (int v = 0; v < d.depth.height(); v += 4)
     for (int u = 0; u < d.depth.width(); u += 4) {
-      if (std::abs(p.truth.at(u, v) - 2.0f) > 1e-3 || d.depth.at(u, v) <= 0.0f) continue;
-      ++on_box;
-      good += std::abs(d.depth.at(u, v) - 2.0f) < 0.05f;
+      if (std::abs(truth.at(u, v) - face_m) > 1e-3f || d.depth.at(u, v) <= 0.0f) continue;
+      ++a.pixels;
+      good += std::abs(d.depth.at(u, v) - face_m) < tolerance_m;
     }
-  ASSERT_GT(on_box, 200);
-  EXPECT_GT(double(good) / on_box, 0.9);
+  a.share = a.pixels > 0 ? double(good) / a.pixels : 0.0;
+  return a;
+}
+
+TEST(PairDepthEstimatorTest, DepthOfABoxInFrontOfTheWall) {
+  const auto p = renderPair(boxBeforeTheWall(), cameraPoseFromBody(Vec3(1.5, 0.2, 1.5), 0.0, 0.0),
+                            cameraPoseFromBody(Vec3(1.5, -0.4, 1.6), 0.05, 0.0));
+  const PairDepth d = PairDepthEstimator(camera(), PairDepthParams{}).estimate(p.a, p.T_a, p.b, p.T_b);
+  const FaceAccuracy a = faceAccuracy(d, p.truth, 2.0f, 0.05f);
+  ASSERT_GT(a.pixels, 200);
+  EXPECT_GT(a.share, 0.9);
 }
 
 TEST(BaselineRefinementTest, RecoversTheDirectionFromNoisyCorrespondences) {
@@ -154,24 +170,10 @@ TEST(BaselineRefinementTest, NoParallaxLeavesTheOdometrysDirection) {
 TEST(PairDepthEstimatorTest, AnOdometryErrorInThePairsBaselineIsCorrectedFromTheImages) {
   // The box of the test above, but the second view's pose is 6 cm off along the optical axis
   // and 4 cm vertically (a pair's hop of 10-25 s drifts that much), a 0.6 m baseline.
-  const Vec3 box_min(3.5, -0.4, 1.0), box_max(4.0, 0.4, 2.0);
-  sim::Scene scene = test::wallScene(6.0);
-  sim::MeshBuilder box;
-  box.box(box_min, box_max);
-  scene.meshes.push_back(box.build("box"));
-  const auto p = renderPair(scene, cameraPoseFromBody(Vec3(1.5, 0.2, 1.5), 0.0, 0.0),
+  const auto p = renderPair(boxBeforeTheWall(), cameraPoseFromBody(Vec3(1.5, 0.2, 1.5), 0.0, 0.0),
                             cameraPoseFromBody(Vec3(1.5, -0.4, 1.5), 0.0, 0.0));
   const Pose T_b_odometry = cameraPoseFromBody(Vec3(1.56, -0.4, 1.54), 0.0, 0.0);
-  auto boxShare = [&](const PairDepth& d) {
-    int on_box = 0, good = 0;
-    for (int v = 0; v < d.depth.height(); v += 4)
-      for (int u = 0; u < d.depth.width(); u += 4) {
-        if (std::abs(p.truth.at(u, v) - 2.0f) > 1e-3 || d.depth.at(u, v) <= 0.0f) continue;
-        ++on_box;
-        good += std::abs(d.depth.at(u, v) - 2.0f) < 0.05f;
-      }
-    return on_box > 0 ? double(good) / on_box : 0.0;
-  };
+  auto boxShare = [&](const PairDepth& d) { return faceAccuracy(d, p.truth, 2.0f, 0.05f).share; };
   PairDepthParams off, on;
   off.baseline.enabled = false;
   on.baseline.enabled = true;
