@@ -176,19 +176,26 @@ cv::Mat seedFlow(const geometry::PinholeCamera& cam, const Pose& T_to_from, cons
   return flow;
 }
 
-// Correspondences on a grid of every `sample_step_px`-th pixel that pass the forward-backward check.
+// Where pixel (u, v) of the reference lands in the other view, when the backward flow from
+// there comes back within `max_px` (the forward-backward check); none otherwise.
+std::optional<Eigen::Vector2d> consistentMatch(const cv::Mat& forward, const cv::Mat& backward, int u, int v, double max_px) {
+  const cv::Vec2f fw = forward.at<cv::Vec2f>(v, u);
+  const double u2 = u + fw[0], v2 = v + fw[1];
+  const int iu = static_cast<int>(std::lround(u2)), iv = static_cast<int>(std::lround(v2));
+  if (iu < 0 || iv < 0 || iu >= forward.cols || iv >= forward.rows) return std::nullopt;
+  const cv::Vec2f bw = backward.at<cv::Vec2f>(iv, iu);
+  if (std::hypot(fw[0] + bw[0], fw[1] + bw[1]) > max_px) return std::nullopt;
+  return Eigen::Vector2d(u2, v2);
+}
+
+// Correspondences on a grid of every `step`-th pixel that pass the forward-backward check.
 std::vector<Correspondence> consistentSamples(const geometry::PinholeCamera& cam, const cv::Mat& forward, const cv::Mat& backward,
                                               int step, double max_px) {
   std::vector<Correspondence> out;
   for (int v = 0; v < forward.rows; v += step) {
     for (int u = 0; u < forward.cols; u += step) {
-      const cv::Vec2f fw = forward.at<cv::Vec2f>(v, u);
-      const double u2 = u + fw[0], v2 = v + fw[1];
-      const int iu = static_cast<int>(std::lround(u2)), iv = static_cast<int>(std::lround(v2));
-      if (iu < 0 || iv < 0 || iu >= forward.cols || iv >= forward.rows) continue;
-      const cv::Vec2f bw = backward.at<cv::Vec2f>(iv, iu);
-      if (std::hypot(fw[0] + bw[0], fw[1] + bw[1]) > max_px) continue;
-      out.push_back({cam.rayThrough(u, v).head<2>(), cam.rayThrough(u2, v2).head<2>()});
+      const auto m = consistentMatch(forward, backward, u, v, max_px);
+      if (m) out.push_back({cam.rayThrough(u, v).head<2>(), cam.rayThrough(m->x(), m->y()).head<2>()});
     }
   }
   return out;
@@ -264,13 +271,10 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
   // their number.
   auto triangulateRows = [&](int v0, int v1, std::size_t& valid, std::size_t& far) {
     for (int v = v0; v < v1; ++v) {
-      const auto* fw = forward.ptr<cv::Vec2f>(v);
       for (int u = 0; u < k_.width; ++u) {
-        const double u2 = u + fw[u][0], v2 = v + fw[u][1];
-        const int iu = static_cast<int>(std::lround(u2)), iv = static_cast<int>(std::lround(v2));
-        if (iu < 0 || iv < 0 || iu >= k_.width || iv >= k_.height) continue;
-        const cv::Vec2f bw = backward.at<cv::Vec2f>(iv, iu);
-        if (std::hypot(fw[u][0] + bw[0], fw[u][1] + bw[1]) > params_.forward_backward_max_px) continue;
+        const auto match = consistentMatch(forward, backward, u, v, params_.forward_backward_max_px);
+        if (!match) continue;
+        const double u2 = match->x(), v2 = match->y();
         const Vec3 r1 = cam.rayThrough(u, v), r2 = cam.rayThrough(u2, v2);
         const auto tri = triangulate(r1.head<2>(), r2.head<2>(), T_other_ref, params_.reweighting_iterations, f);
         const bool gated = !tri || tri->point_ref.z() < params_.min_depth_m || tri->point_ref.z() > params_.max_depth_m ||
