@@ -410,6 +410,7 @@ int VisualInertialOdometry::visibleLandmarks(const std::vector<FeatureTrack>& tr
 }
 
 bool VisualInertialOdometry::refineFrame(State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const {
+  if (window_.empty()) return true;  // no keyframe yet, hence no landmark to solve against
   ceres::Problem problem;
   State x = s;
   problem.AddParameterBlock(x.x, 4);
@@ -438,8 +439,9 @@ bool VisualInertialOdometry::refineFrame(State& s, TimePoint stamp, const std::v
   // on the previous frame, a run of small corrections towards a wrong set of landmarks (each
   // within the gate) walked the pose 0.3 m off in 2 s, and the window solve that would have
   // pulled it back was refused as too large a move.
-  const TimePoint anchor = window_.empty() ? stamp : window_.back().stamp;
-  const Vec3 expected = readingsPrediction(stamp, s);
+  const Keyframe& anchor_keyframe = window_.back();
+  const TimePoint anchor = anchor_keyframe.stamp;
+  const Vec3 expected = carriedByReadings(anchor_keyframe, stamp);
   const double sigma = readingsSigma(toSeconds(stamp - anchor));
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PositionPrior, 3, 4>(new PositionPrior(expected, sigma)), nullptr, x.x);
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AttitudeHeightPrior, 2, 4>(new AttitudeHeightPrior(
@@ -594,7 +596,7 @@ void VisualInertialOdometry::solveWindow(KeyframeOutcome& outcome) {
   // estimate, which may itself be what needs the correction.
   const Keyframe& newest = window_.back();
   const Keyframe& previous = before[before.size() - 2];
-  const Vec3 expected = previous.state.position() + displacement(previous.stamp, newest.stamp);
+  const Vec3 expected = carriedByReadings(previous, newest.stamp);
   const double sigma = predictionSigma(newest.stamp, previous.stamp);
   if ((newest.state.position() - expected).norm() > params_.consistency_gate_sigma * sigma) {
     window_ = before;
@@ -670,9 +672,7 @@ double VisualInertialOdometry::predictionSigma(TimePoint stamp, TimePoint keyfra
   return readingsSigma(toSeconds(stamp - since));
 }
 
-Vec3 VisualInertialOdometry::readingsPrediction(TimePoint stamp, const State& fallback) const {
-  if (window_.empty()) return fallback.position();
-  const Keyframe& kf = window_.back();
+Vec3 VisualInertialOdometry::carriedByReadings(const Keyframe& kf, TimePoint stamp) const {
   return kf.state.position() + displacement(kf.stamp, stamp);
 }
 

@@ -204,10 +204,9 @@ class VisualInertialOdometry final : public Odometry {
   double heightPriorAt(TimePoint t) const;
   /// σ of the readings' displacement integrated over `dt_s` (VioParams, random walk + bias).
   double readingsSigma(double dt_s) const;
-  /// Where the readings put the camera at `stamp`, carried from the newest keyframe
-  /// (`fallback` before the first).
-  Vec3 readingsPrediction(TimePoint stamp, const State& fallback) const;
   State predict(TimePoint stamp) const;
+  /// Where the readings put the camera at `stamp`, carried from keyframe `kf`.
+  Vec3 carriedByReadings(const Keyframe& kf, TimePoint stamp) const;
   Pose cameraPose(const State& s) const;
 
   /// The motion-only solve of a frame between keyframes; false when the consistency gate refused it.
