@@ -60,8 +60,8 @@ parallax_add_tests(parallax_perception_tests
 
 parallax_add_tests(parallax_trajectory_tests
   SOURCES core/trajectory/yaw_aware_astar_test.cpp core/trajectory/yaw_lattice_test.cpp core/trajectory/controller_test.cpp
-          core/trajectory/trajectory_optimizer_test.cpp
-  LIBS parallax::trajectory)
+          core/trajectory/trajectory_optimizer_test.cpp core/trajectory/closed_loop_tracking_test.cpp
+  LIBS parallax::trajectory parallax::sim)
 
 # GUI: QtTest under Xvfb with the xcb platform and Mesa's software renderer (QOpenGLWidget
 # cannot run on the offscreen platform).

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numbers>
 
 #include "core/trajectory/trajectory_check.h"
@@ -19,6 +20,7 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("body_mark_spacing_m", body_mark_spacing_m);
   v.value("replan_period_s", replan_period_s);
   v.value("safety_check_rate_hz", safety_check_rate_hz);
+  v.value("separation_yield_horizon_s", separation_yield_horizon_s);
   v.value("max_failures_per_frontier", max_failures_per_frontier);
   v.value("max_pairs_per_frontier", max_pairs_per_frontier);
   v.value("retry_delay_s", retry_delay_s);
@@ -44,6 +46,7 @@ void AgentParams::validate() const {
   checkPositive("body_mark_spacing_m", body_mark_spacing_m);
   checkPositive("replan_period_s", replan_period_s);
   checkRange("safety_check_rate_hz", safety_check_rate_hz, 10.0, 200.0);  // the issue: at least 10 Hz
+  checkRange("separation_yield_horizon_s", separation_yield_horizon_s, 0.5, 60.0);
   checkRange("max_failures_per_frontier", max_failures_per_frontier, 1, 100);
   checkRange("max_pairs_per_frontier", max_pairs_per_frontier, 1, 100);
   checkPositive("retry_delay_s", retry_delay_s);
@@ -241,6 +244,7 @@ void ExplorationAgent::follow(const trajectory::Trajectory& t) {
   trajectory_ = t;
   following_ = true;
   hold_.reset();
+  path_since_ = t.start();
   if (path_listener_) path_listener_(predictedPath());
 }
 
@@ -262,6 +266,7 @@ trajectory::PlanOptions ExplorationAgent::options(trajectory::PlanOptions base) 
 void ExplorationAgent::hover(const perception::OdometryEstimate& est) {
   hold_ = Hold{est.position_W, est.yaw_rad};
   following_ = false;
+  path_since_ = est.stamp;
   controller_.reset();
   if (path_listener_) path_listener_(predictedPath());
 }
@@ -647,17 +652,26 @@ void ExplorationAgent::safetyCheck(TimePoint now, const perception::OdometryEsti
   if (now < next_safety_) return;
   next_safety_ = now + periodFromHz(params_.safety_check_rate_hz);
   if (!following_ || trajectory_.empty() || now >= trajectory_.end()) return;
-  trajectory::CheckScope scope;
-  scope.limits = false;
-  scope.field_of_view = false;
   // The planning margin to unknown space is not a hazard by itself: checking it on shifted
   // samples would stop trajectories the pre-flight check accepted on the same map.
-  scope.unknown_margin = false;
-  scope.from_s = toSeconds(now - trajectory_.start());
-  scope.neighbours = &neighbours_;
-  const trajectory::TrajectoryCheck c = trajectory::checkTrajectory(trajectory_, map_.map(), map_.esdf(),
-                                                                    params_.planner.trajectory.limits,
-                                                                    params_.planner.check, scope);
+  auto check = [&](const trajectory::PredictedPaths& neighbours, double horizon_s) {
+    trajectory::CheckScope scope;
+    scope.limits = false;
+    scope.field_of_view = false;
+    scope.unknown_margin = false;
+    scope.from_s = toSeconds(now - trajectory_.start());
+    scope.to_s = scope.from_s + horizon_s;
+    scope.neighbours = &neighbours;
+    return trajectory::checkTrajectory(trajectory_, map_.map(), map_.esdf(), params_.planner.trajectory.limits,
+                                       params_.planner.check, scope);
+  };
+  const trajectory::PredictedPath own = predictedPath();
+  trajectory::PredictedPaths earlier, later;
+  for (const trajectory::PredictedPath& other : neighbours_) {
+    (trajectory::committedBefore(other, own) ? earlier : later).push_back(other);
+  }
+  trajectory::TrajectoryCheck c = check(earlier, std::numeric_limits<double>::infinity());
+  if (c.ok && !later.empty()) c = check(later, params_.separation_yield_horizon_s);
   if (c.ok) return;
   ++record_.safety_stops;
   note(now, "safety stop: " + c.reason);
@@ -679,7 +693,7 @@ void ExplorationAgent::control(TimePoint now, const perception::OdometryEstimate
   Vec3 jerk = Vec3::Zero();
   if (following_ && !hold_ && !paused_) {
     const trajectory::TrajectoryState s = trajectory_.at(now);
-    ref = {s.position, s.velocity, s.yaw_rad, s.yaw_rate_radps};
+    ref = {s.position, s.velocity, s.yaw_rad, s.yaw_rate_radps, s.acceleration};
     jerk = s.jerk;
   } else {
     if (!hold_) hold_ = Hold{est.position_W, est.yaw_rad};
@@ -734,6 +748,7 @@ trajectory::PredictedPath ExplorationAgent::predictedPath() const {
   p.uav = static_cast<int>(link_.uavId());
   if (const auto est = odometry_.latest()) p.rest_position = est->position_W;
   if (following_ && !hold_ && !paused_) p.trajectory = trajectory_;
+  p.since = path_since_;
   return p;
 }
 

@@ -15,7 +15,11 @@
 // Recovery: a frontier whose planning failed is skipped, and excluded after
 // `max_failures_per_frontier` failures, so the mission never retries one target forever.
 // Safety: at `safety_check_rate_hz` the rest of the flown trajectory is checked against the
-// map and ESDF; on failure the drone hovers at once and a new plan is made.
+// map and ESDF; on failure the drone hovers at once and a new plan is made. Against the other
+// drones' paths it checks those committed before its own in full, and later ones only over
+// the next `separation_yield_horizon_s`: a later path was planned around this one and its
+// drone yields. Without that rule two drones 1.25 m apart stopped each other's every new plan
+// at 10 Hz for 500 s (the three-drone room test).
 //
 // Thread contract: thread-compatible; the mission thread owns it (and the map it writes).
 
@@ -52,6 +56,7 @@ struct AgentParams {
   double body_mark_spacing_m = 0.2;        // ... every this much flight
   double replan_period_s = 1.5;            // FUEL thresh_replan3
   double safety_check_rate_hz = 10.0;
+  double separation_yield_horizon_s = 2.0;  // a later path's conflict stops this drone only this soon
   int max_failures_per_frontier = 3;
   int max_pairs_per_frontier = 3;          // pairs flown at one unchanged frontier before it is given up
   double retry_delay_s = 0.5;
@@ -217,6 +222,7 @@ class ExplorationAgent final : public Component {
   TimePoint next_plan_{};
   TimePoint next_control_{};
   TimePoint next_safety_{};
+  TimePoint path_since_{};  // when the current trajectory or hover began (PredictedPath::since)
   TimePoint last_control_{};
   bool need_plan_ = false;
   bool target_changed_ = false;

@@ -24,6 +24,10 @@ void PlannerParams::validate() const {
   checkRange("max_targets_tried", max_targets_tried, 1, 100);
   validateGroup("trajectory", trajectory);
   validateGroup("check", check);
+  // A relaxed plan comes from the position search: a check stricter than the search refuses
+  // every path it finds (industrial seed 2 hovered stranded with a way home in sight).
+  checkThat(check.relaxed_unknown_clearance_m <= trajectory.astar.unknown_clearance_m + 1e-9,
+            "check.relaxed_unknown_clearance_m", "must not exceed trajectory.astar.unknown_clearance_m");
 }
 
 namespace {

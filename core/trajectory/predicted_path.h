@@ -16,6 +16,7 @@ struct PredictedPath {
   int uav = -1;
   Trajectory trajectory;            // may be empty: the drone hovers at rest_position
   Vec3 rest_position = Vec3::Zero();  // where it is now (before the trajectory, or without one)
+  TimePoint since{};                  // when the drone committed to this path (a plan or a hover)
 
   Vec3 positionAt(TimePoint t) const {
     if (trajectory.empty() || t < trajectory.start()) return rest_position;
@@ -24,5 +25,11 @@ struct PredictedPath {
 };
 
 using PredictedPaths = std::vector<PredictedPath>;
+
+/// Of two drones' paths, the one committed to first (ties: the lower id) has the right of way:
+/// the later was planned around it and yields when they conflict.
+inline bool committedBefore(const PredictedPath& a, const PredictedPath& b) {
+  return a.since < b.since || (a.since == b.since && a.uav < b.uav);
+}
 
 }  // namespace parallax::trajectory

@@ -47,7 +47,7 @@ TrajectoryStats Trajectory::stats(double sample_s) const {
 
 TrackingReference Trajectory::reference(TimePoint t) const {
   const TrajectoryState s = at(t);
-  return TrackingReference{s.position, s.velocity, s.yaw_rad, s.yaw_rate_radps};
+  return TrackingReference{s.position, s.velocity, s.yaw_rad, s.yaw_rate_radps, s.acceleration};
 }
 
 }  // namespace parallax::trajectory

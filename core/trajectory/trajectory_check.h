@@ -29,8 +29,10 @@ struct TrajectoryCheckParams {
   double start_relief_floor_m = 0.25;
   double unknown_clearance_m = 0.2;  // no unknown space this close (18 probes): it may hide a surface
   // ... when the flight direction is not in view (relaxed recovery plans): the body radius,
-  // 0.2 m, plus a margin, since nothing the camera sees on the way can be in the flight path.
-  double relaxed_unknown_clearance_m = 0.3;
+  // 0.2 m, plus the tracking error. No more than the position search keeps (the planner checks
+  // it): 0.3 against the search's 0.25 refused every relaxed path and stranded a drone. The map
+  // changes only at pairs, so what the camera faces in flight does not make a plan safer.
+  double relaxed_unknown_clearance_m = 0.25;
   double sample_period_s = 0.05;
   double limit_tolerance = 1.05;     // soft optimisation constraints may overshoot by this factor
   double fov_min_speed_mps = 0.15;   // below, the flight direction is undefined (readings: 0.1 m/s)

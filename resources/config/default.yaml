@@ -110,6 +110,7 @@ agent:
   body_mark_spacing_m: 0.2
   replan_period_s: 1.5
   safety_check_rate_hz: 10
+  separation_yield_horizon_s: 2   # a path committed later than this drone's stops it only this soon
   max_failures_per_frontier: 3
   max_pairs_per_frontier: 3
   retry_delay_s: 0.5
@@ -125,6 +126,8 @@ agent:
     position_gain: 1
     velocity_integral_gain: 1
     integral_limit_mps: 0.3
+    response_time_s: 0.35      # the drone's velocity response: lag and delay (docs/exploration.md)
+    response_delay_s: 0.1      # command latency 0.05 + the readings' age
     yaw_gain: 1.5
     max_horizontal_speed_mps: 1
     max_vertical_speed_mps: 0.5
@@ -204,7 +207,7 @@ agent:
       start_relief_tolerance_m: 0.02
       start_relief_floor_m: 0.25  # ... but never less than the body 0.2 + 0.05
       unknown_clearance_m: 0.2
-      relaxed_unknown_clearance_m: 0.3
+      relaxed_unknown_clearance_m: 0.25  # <= astar.unknown_clearance_m: the relaxed search's margin
       sample_period_s: 0.05
       limit_tolerance: 1.05
       fov_min_speed_mps: 0.15

@@ -70,6 +70,11 @@ endif()
 expect_exit(1 run --out ${OUT}/run --uavs 2 --fleet swarm)
 expect_exit(1 run --out ${OUT}/run --depth lidar)
 expect_exit(1 run --out ${OUT}/run --scene atlantis)
+# Margins that contradict each other are refused before the mission starts.
+expect_exit(1 run --out ${OUT}/run --set agent.planner.check.relaxed_unknown_clearance_m=0.4)
+if(NOT LAST_ERR MATCHES "relaxed_unknown_clearance_m.*must not exceed trajectory.astar.unknown_clearance_m")
+  message(FATAL_ERROR "unexpected message: ${LAST_ERR}")
+endif()
 # A short mission writes its summary (the time limit ends it before the exploration does).
 expect_exit(0 run --scene industrial --max-sim-time 8 --out ${OUT}/run)
 foreach(f summary.json estimate.tum groundtruth.tum map.bt map.ply explored.csv log.txt)

@@ -63,7 +63,7 @@ TEST(ControllerTest, FeedbackCompensatesADroneThatExecutesLessThanCommanded) {
   const TrackingReference ref{Vec3::Zero(), Vec3(0.8, 0, 0), 0, 0};
   Vec3 executed = Vec3::Zero();
   for (int k = 0; k < 200; ++k) {
-    const VelocityCommand cmd = c.update(TimePoint{}, ref, Vec3::Zero(), 0.0, executed, 0.1);
+    const VelocityCommand cmd = c.update(TimePoint{} + fromSeconds(0.1 * k), ref, Vec3::Zero(), 0.0, executed, 0.1);
     executed = 0.8 * cmd.velocity_W_mps;
   }
   EXPECT_NEAR(executed.x(), 0.8, 0.081) << "within one command resolution step after feedback";
