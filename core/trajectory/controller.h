@@ -16,8 +16,9 @@
 // barely moves), the feedback terms must not push the drone sideways or backwards faster than
 // `in_view_free_speed_mps`: the part of v_cmd outside the cone of half-angle
 // `in_view_half_angle_rad` around the yaw is cut to what keeps it in the cone, or the whole
-// horizontal command to the free speed. This is the paper's rule for the planner carried into
-// the tracking loop: at low speed the position feedback was 30 s of a 70 s FoV violation time.
+// horizontal command to the free speed; a brake backwards may add the drone's own forward
+// speed (it stops in view). This is the paper's rule for the planner carried into the tracking
+// loop: at low speed the position feedback was 30 s of a 70 s FoV violation time.
 //
 // Thread contract: thread-compatible (one per drone).
 
