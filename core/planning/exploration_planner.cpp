@@ -12,6 +12,7 @@ void PlannerParams::visit(ParamVisitor& v) {
   v.value("window_frontiers", window_frontiers);
   v.value("window_radius_m", window_radius_m);
   v.value("max_targets_tried", max_targets_tried);
+  v.value("step_expansion_budget", step_expansion_budget);
   visitGroup(v, "trajectory", trajectory);
   visitGroup(v, "check", check);
 }
@@ -22,6 +23,7 @@ void PlannerParams::validate() const {
   checkRange("window_frontiers", window_frontiers, 1, 50);
   checkPositive("window_radius_m", window_radius_m);
   checkRange("max_targets_tried", max_targets_tried, 1, 100);
+  checkRange("step_expansion_budget", step_expansion_budget, 0, 100000000);
   validateGroup("trajectory", trajectory);
   validateGroup("check", check);
   // A relaxed plan comes from the position search: a check stricter than the search refuses
@@ -151,7 +153,9 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
   };
   // 2-3. Refine the window at the head of the tour, plan to the entry; on failure move on.
   const int attempts = std::min<int>(params_.max_targets_tried, static_cast<int>(ordered.size()));
+  int budget_left = params_.step_expansion_budget;
   for (int a = 0; a < attempts; ++a) {
+    if (params_.step_expansion_budget > 0 && budget_left <= 0) break;  // on to the relaxed plans
     const auto t_refine = SteadyClock::now();
     std::vector<std::vector<exploration::ViewpointPair>> window;
     for (std::size_t k = a; k < ordered.size() && static_cast<int>(window.size()) < params_.window_frontiers; ++k) {
@@ -174,8 +178,12 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
       out.timing.total_ms = msSince(t_total);
       return out;
     }
-    const CheckedTrajectory t = planTo(now, start, {out.entry().position, out.entry().yaw_rad},
-                                       trajectory::PlanOptions{.neighbours = scope.neighbours}, &out.timing);
+    const CheckedTrajectory t =
+        planTo(now, start, {out.entry().position, out.entry().yaw_rad},
+               trajectory::PlanOptions{.neighbours = scope.neighbours,
+                                       .max_expansions = params_.step_expansion_budget > 0 ? budget_left : 0},
+               &out.timing);
+    budget_left -= t.plan.expansions;
     if (t.ok) return accept(t);
     out.failed_frontiers.push_back(target->id);
     out.detail = "frontier " + std::to_string(target->id) + ": " + t.detail;

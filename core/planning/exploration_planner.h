@@ -32,6 +32,10 @@ struct PlannerParams {
   int window_frontiers = 7;         // FUEL refined_num
   double window_radius_m = 5.0;     // FUEL refined_radius
   int max_targets_tried = 4;
+  // A* expansions one planning step may spend on in-view searches, over all the targets it
+  // tries (0: no budget, each search has the A*'s own limit). Spent, the step goes on to the
+  // relaxed plans: it bounds the step's time, at the price of flying those out of view.
+  int step_expansion_budget = 0;
   trajectory::TrajectoryOptimizerParams trajectory;
   trajectory::TrajectoryCheckParams check;
 

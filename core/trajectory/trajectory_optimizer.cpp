@@ -417,18 +417,31 @@ TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, 
   const TrajectoryMode search_mode =
       options.relax_heading && params_.mode == TrajectoryMode::kAStar ? TrajectoryMode::kBaseline : params_.mode;
   switch (search_mode) {
-    case TrajectoryMode::kAStar:
+    case TrajectoryMode::kAStar: {
       // The position search first: an unreachable goal is found out 32 yaw bins cheaper.
-      path = astar_.searchPosition(from, goal);
-      if (path.status == SearchStatus::kFound) path = astar_.search(from, goal, options.free_goal_yaw ? std::numbers::pi : -1.0);
+      path = astar_.searchPosition(from, goal, options.max_expansions);
+      const int spent = path.expansions;
+      if (path.status == SearchStatus::kFound) {
+        // A budget the position search used up leaves the yaw search none: report the limit.
+        const int left = options.max_expansions > 0 ? options.max_expansions - spent : 0;
+        if (options.max_expansions > 0 && left <= 0) {
+          path = YawPath{};
+          path.status = SearchStatus::kExpansionLimit;
+        } else {
+          path = astar_.search(from, goal, options.free_goal_yaw ? std::numbers::pi : -1.0, left);
+        }
+        path.expansions += spent;
+      }
       break;
-    case TrajectoryMode::kBaseline: path = astar_.searchPosition(from, goal); break;
+    }
+    case TrajectoryMode::kBaseline: path = astar_.searchPosition(from, goal, options.max_expansions); break;
     case TrajectoryMode::kConstrained:
       path.status = SearchStatus::kFound;
       path.waypoints = {from, goal};
       break;
   }
   out.timing.search_ms = msSince(t_search);
+  out.expansions = path.expansions;
   switch (path.status) {
     case SearchStatus::kFound: break;
     case SearchStatus::kStartInCollision: out.status = PlanStatus::kStartBlocked; out.detail = "start not traversable"; return out;

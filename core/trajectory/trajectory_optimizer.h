@@ -108,6 +108,7 @@ struct PlanOptions {
   // A fallback: no optimisation, a B-spline with control points dense_spacing_m apart through
   // the search path, which hugs the path's clearance instead of cutting its corners.
   bool follow_search_path = false;
+  int max_expansions = 0;       // > 0: at most this many A* expansions (both searches together)
 };
 
 /// The separation term's inputs: control point i is at time t0 + (i - 1) Δt.
@@ -129,6 +130,7 @@ struct TrajectoryPlan {
   Trajectory unoptimised;                  // the initial B-spline (time-scaled): a fallback
   std::vector<PoseWaypoint> initial_path;  // the path the optimisation started from
   int iterations = 0;
+  int expansions = 0;                      // A* expansions spent, the position search included
   double cost = 0.0;
   PlanTiming timing;
   std::string detail;

@@ -100,16 +100,18 @@ struct NodeHash {
 };
 }  // namespace
 
-YawPath YawAwareAStar::search(const PoseWaypoint& start, const PoseWaypoint& goal, double goal_yaw_tolerance_rad) const {
-  YawPath path = searchImpl(start, goal, true, goal_yaw_tolerance_rad < 0.0 ? params_.goal_yaw_tolerance_rad : goal_yaw_tolerance_rad);
+YawPath YawAwareAStar::search(const PoseWaypoint& start, const PoseWaypoint& goal, double goal_yaw_tolerance_rad,
+                              int max_expansions) const {
+  YawPath path = searchImpl(start, goal, true, goal_yaw_tolerance_rad < 0.0 ? params_.goal_yaw_tolerance_rad : goal_yaw_tolerance_rad,
+                            max_expansions);
   if (goal_yaw_tolerance_rad >= std::numbers::pi && path.waypoints.size() >= 2) {
     path.waypoints.back().yaw_rad = path.waypoints[path.waypoints.size() - 2].yaw_rad;  // arrive as it flew
   }
   return path;
 }
 
-YawPath YawAwareAStar::searchPosition(const PoseWaypoint& start, const PoseWaypoint& goal) const {
-  YawPath path = searchImpl(start, goal, false, params_.goal_yaw_tolerance_rad);
+YawPath YawAwareAStar::searchPosition(const PoseWaypoint& start, const PoseWaypoint& goal, int max_expansions) const {
+  YawPath path = searchImpl(start, goal, false, params_.goal_yaw_tolerance_rad, max_expansions);
   for (std::size_t i = 1; i + 1 < path.waypoints.size(); ++i) path.waypoints[i].yaw_rad = start.yaw_rad;
   if (!path.waypoints.empty()) path.waypoints.back().yaw_rad = goal.yaw_rad;
   return path;
@@ -177,7 +179,7 @@ double YawAwareAStar::DistanceField::at(int x, int y, int z) const {
 class YawAwareAStar::Search {
  public:
   Search(const YawAwareAStar& planner, const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware,
-         double yaw_tolerance);
+         double yaw_tolerance, int max_expansions);
   YawPath run();
 
  private:
@@ -220,6 +222,7 @@ class YawAwareAStar::Search {
   const YawLattice& lattice_;
   const PoseWaypoint start_pose_, goal_pose_;
   const bool yaw_aware_;
+  const int max_expansions_;
   const double yaw_tolerance_, res_;
   const Vec3 origin_;  // lattice anchored at the start
   std::vector<double> goal_yaw_gap_;
@@ -235,9 +238,11 @@ class YawAwareAStar::Search {
 };
 
 YawAwareAStar::Search::Search(const YawAwareAStar& planner, const PoseWaypoint& start, const PoseWaypoint& goal,
-                              bool yaw_aware, double yaw_tolerance)
+                              bool yaw_aware, double yaw_tolerance, int max_expansions)
     : planner_(planner), params_(planner.params_), lattice_(planner.lattice_), start_pose_(start), goal_pose_(goal),
-      yaw_aware_(yaw_aware), yaw_tolerance_(yaw_tolerance), res_(params_.resolution_m), origin_(start.position),
+      yaw_aware_(yaw_aware),
+      max_expansions_(max_expansions > 0 ? std::min(max_expansions, planner.params_.max_expansions) : planner.params_.max_expansions),
+      yaw_tolerance_(yaw_tolerance), res_(params_.resolution_m), origin_(start.position),
       goal_yaw_gap_(params_.yaw_bins) {
   // The angles the inner loop needs come from the lattice's tables (std::remainder and atan2
   // were a quarter of a mission's CPU time when computed per neighbour).
@@ -444,7 +449,7 @@ YawPath YawAwareAStar::Search::run() {
     const Entry e = open_.top();
     open_.pop();
     if (e.g > bestG(e.node) + 1e-12) continue;  // stale entry
-    if (++expansions > params_.max_expansions) return failed(SearchStatus::kExpansionLimit);
+    if (++expansions > max_expansions_) return failed(SearchStatus::kExpansionLimit);
     if (atGoal(e.node)) return finish(path(e.node));
     if (yaw_aware_ && expansions == params_.unreachable_probe_after && params_.unreachable_probe_states > 0 &&
         provenUnreachable()) {
@@ -455,7 +460,8 @@ YawPath YawAwareAStar::Search::run() {
   return failed(SearchStatus::kNoPath);
 }
 
-YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware, double yaw_tolerance) const {
+YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware, double yaw_tolerance,
+                                  int max_expansions) const {
   if (!traversableFrom(start.position, start.position)) {
     YawPath out;
     out.status = SearchStatus::kStartInCollision;
@@ -466,7 +472,7 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
     out.status = SearchStatus::kGoalInCollision;
     return out;
   }
-  return Search(*this, start, goal, yaw_aware, yaw_tolerance).run();
+  return Search(*this, start, goal, yaw_aware, yaw_tolerance, max_expansions).run();
 }
 
 }  // namespace parallax::trajectory

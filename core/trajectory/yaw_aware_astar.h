@@ -85,11 +85,13 @@ class YawAwareAStar {
   YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf, const YawAwareAStarParams& params);
   /// `goal_yaw_tolerance_rad` < 0: the configured tolerance; pi accepts any arrival yaw (and
   /// the path ends with the yaw it arrived with).
-  YawPath search(const PoseWaypoint& start, const PoseWaypoint& goal, double goal_yaw_tolerance_rad = -1.0) const;
+  /// `max_expansions` > 0 lowers the configured limit for this call (a planning step's budget).
+  YawPath search(const PoseWaypoint& start, const PoseWaypoint& goal, double goal_yaw_tolerance_rad = -1.0,
+                 int max_expansions = 0) const;
   /// FUEL's geometric search for the baseline: the same lattice and clearance without the yaw
   /// dimension and its two constraints (26-connected, vertical steps allowed); the waypoints
   /// keep the start yaw and end at the goal yaw.
-  YawPath searchPosition(const PoseWaypoint& start, const PoseWaypoint& goal) const;
+  YawPath searchPosition(const PoseWaypoint& start, const PoseWaypoint& goal, int max_expansions = 0) const;
   bool traversable(const Vec3& p) const;
   const YawAwareAStarParams& params() const { return params_; }
 
@@ -105,7 +107,8 @@ class YawAwareAStar {
   };
   class Search;
   DistanceField distanceField(const Vec3& origin, int gx, int gy, int gz, const Vec3& start) const;
-  YawPath searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware, double yaw_tolerance) const;
+  YawPath searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware, double yaw_tolerance,
+                     int max_expansions) const;
   bool traversableFrom(const Vec3& p, const Vec3& start) const;
   const map::OccupancyMap& map_;
   const map::Esdf& esdf_;

@@ -152,6 +152,7 @@ agent:
     window_frontiers: 7
     window_radius_m: 5
     max_targets_tried: 4
+    step_expansion_budget: 0     # A* expansions per planning step over all targets (0: none; docs/benchmarks.md)
     trajectory:
       mode: astar                # astar (the paper), constrained, baseline (FUEL)
       limits:

@@ -91,6 +91,25 @@ TEST(YawAwareAStarTest, ReportsBlockedStartAndGoal) {
   EXPECT_EQ(limited.search({Vec3(2, 2, 1.5), 0.0}, {Vec3(8, 2, 1.5), 0.0}).status, SearchStatus::kExpansionLimit);
 }
 
+TEST(YawAwareAStarTest, ACallsBudgetLowersTheLimitButNeverRaisesIt) {
+  // The planning step's budget: the same search, found with the configured limit, stops at a
+  // smaller one given per call; a per-call number above the configured limit changes nothing.
+  Room room(false);
+  const YawAwareAStar astar(room.map, *room.esdf, YawAwareAStarParams{});
+  const double up = std::numbers::pi / 2;
+  const PoseWaypoint from{Vec3(4, 3, 1.5), up}, to{Vec3(5.2, 3, 1.5), up};
+  const YawPath full = astar.search(from, to);
+  ASSERT_EQ(full.status, SearchStatus::kFound);
+  ASSERT_GT(full.expansions, 2);
+  const YawPath cut = astar.search(from, to, -1.0, full.expansions / 2);
+  EXPECT_EQ(cut.status, SearchStatus::kExpansionLimit);
+  EXPECT_LE(cut.expansions, full.expansions / 2 + 1);
+  YawAwareAStarParams tiny;
+  tiny.max_expansions = full.expansions / 2;
+  const YawAwareAStar limited(room.map, *room.esdf, tiny);
+  EXPECT_EQ(limited.search(from, to, -1.0, 10 * full.expansions).status, SearchStatus::kExpansionLimit);
+}
+
 TEST(YawAwareAStarTest, AGoalWhoseApproachIsWalledOffIsProvenUnreachable) {
   Room room(true);
   // Facing away from the wall 0.5 m behind it: the last step must come from 0.2 m behind
