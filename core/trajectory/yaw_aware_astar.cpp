@@ -23,6 +23,7 @@ void YawAwareAStarParams::visit(ParamVisitor& v) {
   v.value("start_clearance_m", start_clearance_m);
   v.value("unknown_clearance_m", unknown_clearance_m);
   v.value("start_relief_radius_m", start_relief_radius_m);
+  v.value("start_relief_tolerance_m", start_relief_tolerance_m);
   v.value("yaw_weight_m_per_rad", yaw_weight_m_per_rad);
   v.value("goal_yaw_tolerance_rad", goal_yaw_tolerance_rad);
   v.value("max_expansions", max_expansions);
@@ -46,6 +47,7 @@ void YawAwareAStarParams::validate() const {
   checkRange("start_clearance_m", start_clearance_m, 0.0, clearance_m);
   checkNonNegative("unknown_clearance_m", unknown_clearance_m);
   checkNonNegative("start_relief_radius_m", start_relief_radius_m);
+  checkNonNegative("start_relief_tolerance_m", start_relief_tolerance_m);
   checkNonNegative("yaw_weight_m_per_rad", yaw_weight_m_per_rad);
   checkPositive("goal_yaw_tolerance_rad", goal_yaw_tolerance_rad);
   checkRange("max_expansions", max_expansions, 1, 100000000);
@@ -82,8 +84,14 @@ bool YawAwareAStar::traversable(const Vec3& p) const {
 
 bool YawAwareAStar::traversableFrom(const Vec3& p, const Vec3& start) const {
   if ((p - start).norm() > params_.start_relief_radius_m) return traversable(p);
-  return map_.grid().containsPoint(p) && map_.stateAt(p) == map::VoxelState::kFree &&
-         std::min(esdf_.distance(p), map_.boundaryDistance(p)) >= params_.start_clearance_m;
+  if (!map_.grid().containsPoint(p) || map_.stateAt(p) != map::VoxelState::kFree) return false;
+  // Near the start the clearance may be the start's own, never less than start_clearance_m:
+  // the trajectory check's relief. An absolute 0.25 m let the search creep towards a wall the
+  // drone hovered 0.42 m from, which the check then refused (a way home lost at 0.3999 m).
+  auto clearance = [&](const Vec3& q) { return std::min(esdf_.distance(q), map_.boundaryDistance(q)); };
+  const double relief = std::clamp(clearance(start) - params_.start_relief_tolerance_m, params_.start_clearance_m,
+                                   params_.clearance_m);
+  return clearance(p) >= relief;
 }
 
 

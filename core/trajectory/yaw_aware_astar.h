@@ -35,8 +35,9 @@ struct YawAwareAStarParams {
   double fov_margin_rad = 0.087;      // 5 deg
   double clearance_m = 0.4;           // ESDF distance kept from obstacles
   double unknown_clearance_m = 0.25;  // probed along the axes: unknown space may hide surfaces
-  double start_clearance_m = 0.25;    // near the start: a drone that hovers closer can still leave
-  double start_relief_radius_m = 0.6;
+  double start_clearance_m = 0.25;    // near the start: a drone that hovers closer can still leave,
+  double start_relief_radius_m = 0.6;  // keeping its own clearance less the tolerance (the check's rule)
+  double start_relief_tolerance_m = 0.02;
   double yaw_weight_m_per_rad = 0.3;  // cost of turning, in metres of path per radian
   double goal_yaw_tolerance_rad = 0.2;
   int max_expansions = 100000;

@@ -191,6 +191,7 @@ agent:
         unknown_clearance_m: 0.25
         start_clearance_m: 0.25
         start_relief_radius_m: 0.6
+        start_relief_tolerance_m: 0.02
         yaw_weight_m_per_rad: 0.3
         goal_yaw_tolerance_rad: 0.2
         max_expansions: 100000
