@@ -665,7 +665,10 @@ void ExplorationAgent::safetyCheck(TimePoint now, const perception::OdometryEsti
     return trajectory::checkTrajectory(trajectory_, map_.map(), map_.esdf(), params_.planner.trajectory.limits,
                                        params_.planner.check, scope);
   };
-  const trajectory::PredictedPath own = predictedPath();
+  // Only who and since matter for the right of way: no copy of the own trajectory.
+  trajectory::PredictedPath own;
+  own.uav = static_cast<int>(link_.uavId());
+  own.since = path_since_;
   trajectory::PredictedPaths earlier, later;
   for (const trajectory::PredictedPath& other : neighbours_) {
     (trajectory::committedBefore(other, own) ? earlier : later).push_back(other);
@@ -693,7 +696,7 @@ void ExplorationAgent::control(TimePoint now, const perception::OdometryEstimate
   Vec3 jerk = Vec3::Zero();
   if (following_ && !hold_ && !paused_) {
     const trajectory::TrajectoryState s = trajectory_.at(now);
-    ref = {s.position, s.velocity, s.yaw_rad, s.yaw_rate_radps, s.acceleration};
+    ref = trajectory::trackingReference(s);
     jerk = s.jerk;
   } else {
     if (!hold_) hold_ = Hold{est.position_W, est.yaw_rad};

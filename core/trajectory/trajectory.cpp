@@ -45,9 +45,12 @@ TrajectoryStats Trajectory::stats(double sample_s) const {
   return out;
 }
 
-TrackingReference Trajectory::reference(TimePoint t) const {
-  const TrajectoryState s = at(t);
+TrackingReference trackingReference(const TrajectoryState& s) {
   return TrackingReference{s.position, s.velocity, s.yaw_rad, s.yaw_rate_radps, s.acceleration};
+}
+
+TrackingReference Trajectory::reference(TimePoint t) const {
+  return trackingReference(at(t));
 }
 
 }  // namespace parallax::trajectory

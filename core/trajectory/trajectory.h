@@ -17,6 +17,9 @@ struct TrajectoryState {
   double yaw_rate_radps = 0.0;
 };
 
+/// What the controller tracks of a state.
+TrackingReference trackingReference(const TrajectoryState& s);
+
 /// How a trajectory spends its time: what an operator asks of a slow plan.
 struct TrajectoryStats {
   double duration_s = 0.0;

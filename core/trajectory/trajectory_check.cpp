@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/trajectory/clearance.h"
+
 namespace parallax::trajectory {
 
 void TrajectoryCheckParams::visit(ParamVisitor& v) {
@@ -47,9 +49,6 @@ std::string describe(const char* what, double t, const Eigen::Vector3d& p) {
   std::snprintf(buf, sizeof buf, "%s at t = %.2f s (%.2f, %.2f, %.2f)", what, t, p.x(), p.y(), p.z());
   return buf;
 }
-double clearanceAt(const Eigen::Vector3d& p, const map::OccupancyMap& map, const map::Esdf& esdf) {
-  return std::min(esdf.distance(p), map.boundaryDistance(p));
-}
 }  // namespace
 
 TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::OccupancyMap& map, const map::Esdf& esdf,
@@ -74,9 +73,8 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
   const double tol = params.limit_tolerance;
   // The relief is measured from the trajectory's start even when checking its rest (monitor).
   const Eigen::Vector3d start = trajectory.at(0.0).position;
-  const double relief_clearance =
-      std::clamp(clearanceAt(start, map, esdf) - params.start_relief_tolerance_m, params.start_relief_floor_m,
-                 params.min_clearance_m);
+  const double relief_clearance = startReliefClearance(clearanceAt(start, map, esdf), params.start_relief_tolerance_m,
+                                                      params.start_relief_floor_m, params.min_clearance_m);
   // Two drones already closer than min_separation_m (one stopped beside another's path) may
   // fly anything that does not bring them closer: without this relief each rejected every
   // trajectory, itself included, and both hovered until the mission ended.

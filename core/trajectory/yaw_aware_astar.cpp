@@ -10,6 +10,7 @@
 #include <unordered_set>
 
 #include "core/common/check.h"
+#include "core/trajectory/clearance.h"
 
 namespace parallax::trajectory {
 
@@ -77,21 +78,23 @@ YawAwareAStar::YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf
 
 bool YawAwareAStar::traversable(const Vec3& p) const {
   if (!map_.grid().containsPoint(p) || map_.stateAt(p) != map::VoxelState::kFree) return false;
-  if (std::min(esdf_.distance(p), map_.boundaryDistance(p)) < params_.clearance_m) return false;
+  if (clearanceAt(p, map_, esdf_) < params_.clearance_m) return false;
   // Unknown space may hide a surface the ESDF does not know: probe the body's extent.
   return !map_.unknownWithin(p, params_.unknown_clearance_m);
 }
 
-bool YawAwareAStar::traversableFrom(const Vec3& p, const Vec3& start) const {
+double YawAwareAStar::startRelief(const Vec3& start) const {
+  return startReliefClearance(clearanceAt(start, map_, esdf_), params_.start_relief_tolerance_m, params_.start_clearance_m,
+                              params_.clearance_m);
+}
+
+bool YawAwareAStar::traversableFrom(const Vec3& p, const Vec3& start, double relief) const {
   if ((p - start).norm() > params_.start_relief_radius_m) return traversable(p);
-  if (!map_.grid().containsPoint(p) || map_.stateAt(p) != map::VoxelState::kFree) return false;
-  // Near the start the clearance may be the start's own, never less than start_clearance_m:
-  // the trajectory check's relief. An absolute 0.25 m let the search creep towards a wall the
-  // drone hovered 0.42 m from, which the check then refused (a way home lost at 0.3999 m).
-  auto clearance = [&](const Vec3& q) { return std::min(esdf_.distance(q), map_.boundaryDistance(q)); };
-  const double relief = std::clamp(clearance(start) - params_.start_relief_tolerance_m, params_.start_clearance_m,
-                                   params_.clearance_m);
-  return clearance(p) >= relief;
+  // Near the start the clearance may be the start's own (startRelief), the trajectory check's
+  // rule: an absolute 0.25 m let the search creep towards a wall the drone hovered 0.42 m
+  // from, which the check then refused (a way home lost at 0.3999 m).
+  return map_.grid().containsPoint(p) && map_.stateAt(p) == map::VoxelState::kFree &&
+         clearanceAt(p, map_, esdf_) >= relief;
 }
 
 
@@ -125,7 +128,8 @@ YawPath YawAwareAStar::searchPosition(const PoseWaypoint& start, const PoseWaypo
   return path;
 }
 
-YawAwareAStar::DistanceField YawAwareAStar::distanceField(const Vec3& origin, int gx, int gy, int gz, const Vec3& start) const {
+YawAwareAStar::DistanceField YawAwareAStar::distanceField(const Vec3& origin, int gx, int gy, int gz, const Vec3& start,
+                                                          double relief) const {
   DistanceField f;
   const double res = params_.resolution_m;
   const int margin = static_cast<int>(std::ceil(params_.heuristic_margin_m / res));
@@ -159,7 +163,7 @@ YawAwareAStar::DistanceField YawAwareAStar::distanceField(const Vec3& origin, in
           const std::size_t j = index(nx, ny, nz);
           const double nd = d + res * std::sqrt(double(dx * dx + dy * dy + dz * dz));
           if (nd >= f.dist[j]) continue;
-          if (ok[j] < 0) ok[j] = traversableFrom(origin + Vec3(nx, ny, nz) * res, start) ? 1 : 0;
+          if (ok[j] < 0) ok[j] = traversableFrom(origin + Vec3(nx, ny, nz) * res, start, relief) ? 1 : 0;
           if (!ok[j]) continue;
           f.dist[j] = nd;
           queue.push({nd, j});
@@ -233,6 +237,7 @@ class YawAwareAStar::Search {
   const int max_expansions_;
   const double yaw_tolerance_, res_;
   const Vec3 origin_;  // lattice anchored at the start
+  const double start_relief_;  // the clearance required near the start (startRelief)
   std::vector<double> goal_yaw_gap_;
   Node start_{}, goal_{};
   DistanceField field_;
@@ -251,6 +256,7 @@ YawAwareAStar::Search::Search(const YawAwareAStar& planner, const PoseWaypoint& 
       yaw_aware_(yaw_aware),
       max_expansions_(max_expansions > 0 ? std::min(max_expansions, planner.params_.max_expansions) : planner.params_.max_expansions),
       yaw_tolerance_(yaw_tolerance), res_(params_.resolution_m), origin_(start.position),
+      start_relief_(planner.startRelief(start.position)),
       goal_yaw_gap_(params_.yaw_bins) {
   // The angles the inner loop needs come from the lattice's tables (std::remainder and atan2
   // were a quarter of a mission's CPU time when computed per neighbour).
@@ -270,7 +276,7 @@ YawAwareAStar::Search::Search(const YawAwareAStar& planner, const PoseWaypoint& 
   // "holonomic with obstacles" heuristic of hybrid A*: still a lower bound, far better than the
   // straight line around walls; and by the free-space cost of turning, its "non-holonomic
   // without obstacles" heuristic.
-  field_ = planner_.distanceField(origin_, goal_.x, goal_.y, goal_.z, start.position);
+  field_ = planner_.distanceField(origin_, goal_.x, goal_.y, goal_.z, start.position, start_relief_);
   if (planner_.cost_to_go_) turning_ = planner_.cost_to_go_->towards(goal_bins);
   // Best costs and parents inside the heuristic's box (where nearly all expansions are) in
   // dense arrays; the search looks a node up for every neighbour and yaw it tries.
@@ -291,11 +297,11 @@ bool YawAwareAStar::Search::stepFree(const Node& to, const Vec3& from_position, 
                            (std::int64_t(std::lround(mid_rel.y())) + kOffset) << 21 |
                            (std::int64_t(std::lround(mid_rel.z())) + kOffset) << 42;
   const auto [it, fresh] = midpoint_free_.try_emplace(key, false);
-  if (fresh) it->second = planner_.traversableFrom(mid, start_pose_.position);
+  if (fresh) it->second = planner_.traversableFrom(mid, start_pose_.position, start_relief_);
   if (!it->second) return false;
-  if (!field_.contains(to.x, to.y, to.z)) return planner_.traversableFrom(to_position, start_pose_.position);
+  if (!field_.contains(to.x, to.y, to.z)) return planner_.traversableFrom(to_position, start_pose_.position, start_relief_);
   std::int8_t& c = field_.ok[field_.index(to.x, to.y, to.z)];
-  if (c < 0) c = planner_.traversableFrom(to_position, start_pose_.position) ? 1 : 0;
+  if (c < 0) c = planner_.traversableFrom(to_position, start_pose_.position, start_relief_) ? 1 : 0;
   return c == 1;
 }
 
@@ -470,7 +476,7 @@ YawPath YawAwareAStar::Search::run() {
 
 YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware, double yaw_tolerance,
                                   int max_expansions) const {
-  if (!traversableFrom(start.position, start.position)) {
+  if (!traversableFrom(start.position, start.position, startRelief(start.position))) {
     YawPath out;
     out.status = SearchStatus::kStartInCollision;
     return out;

@@ -107,10 +107,13 @@ class YawAwareAStar {
     std::size_t index(int x, int y, int z) const;
   };
   class Search;
-  DistanceField distanceField(const Vec3& origin, int gx, int gy, int gz, const Vec3& start) const;
+  DistanceField distanceField(const Vec3& origin, int gx, int gy, int gz, const Vec3& start, double relief) const;
   YawPath searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware, double yaw_tolerance,
                      int max_expansions) const;
-  bool traversableFrom(const Vec3& p, const Vec3& start) const;
+  // The clearance required within start_relief_radius_m of `start`: the check's relief.
+  double startRelief(const Vec3& start) const;
+  // traversable(), but within start_relief_radius_m of `start` the clearance is `relief`.
+  bool traversableFrom(const Vec3& p, const Vec3& start, double relief) const;
   const map::OccupancyMap& map_;
   const map::Esdf& esdf_;
   YawAwareAStarParams params_;
