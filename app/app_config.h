@@ -2,6 +2,10 @@
 // The whole configuration of a `parallax` run, as one strict parameter tree. Grows with the
 // modules: each adds its group here.
 
+#include <array>
+#include <string_view>
+#include <utility>
+
 #include "core/common/params.h"
 #include "core/exploration/exploration_map.h"
 #include "core/fleet/base_node.h"
@@ -46,20 +50,49 @@ struct PerceptionParams {
   }
 };
 
+/// Where a shadow depth image's poses come from (`--depth shadow`): the odometry's estimates,
+/// or the truth, which takes one of the two errors a pose makes in a map away.
+enum class ShadowPoses { kEstimated, kTruth };
+inline constexpr std::array<std::pair<std::string_view, ShadowPoses>, 2> kShadowPosesNames{
+    {{"estimated", ShadowPoses::kEstimated}, {"truth", ShadowPoses::kTruth}}};
+
+/// The second, scored map of `--depth shadow` (docs/perception.md, "Comparing variants on one
+/// flight"). With both estimated it is the map the pair estimator would have built on the
+/// flight's (or the shadow VIO's) poses.
+struct ShadowDepthParams {
+  // The relative pose of the pair's two views that the depth is triangulated with: its error
+  // scales and bends the depth.
+  ShadowPoses pair_geometry = ShadowPoses::kEstimated;
+  // The reference view's pose the depth is inserted with: its error moves the whole image.
+  ShadowPoses insertion = ShadowPoses::kEstimated;
+  // Fit each image to the shadow map before inserting it, with exploration.alignment's
+  // parameters (whatever exploration.alignment.enabled says for the flight's map).
+  bool align_to_map = false;
+  void visit(ParamVisitor& v) {
+    visitEnum<ShadowPoses>(v, "pair_geometry", pair_geometry, kShadowPosesNames);
+    visitEnum<ShadowPoses>(v, "insertion", insertion, kShadowPosesNames);
+    v.value("align_to_map", align_to_map);
+  }
+  void validate() const {}
+};
+
 /// How a mission is scored against the scene (docs/metrics.md).
 struct EvaluationParams {
   double surface_points_per_m2 = 400.0;  // >= 1 per (tau/2)^2 at tau = 0.1 m
   double fov_min_speed_mps = 0.15;       // slower: no flight direction to keep in view
   double explored_curve_period_s = 5.0;
+  ShadowDepthParams shadow_depth;
   void visit(ParamVisitor& v) {
     v.value("surface_points_per_m2", surface_points_per_m2);
     v.value("fov_min_speed_mps", fov_min_speed_mps);
     v.value("explored_curve_period_s", explored_curve_period_s);
+    visitGroup(v, "shadow_depth", shadow_depth);
   }
   void validate() const {
     checkRange("surface_points_per_m2", surface_points_per_m2, 1.0, 1e5);
     checkNonNegative("fov_min_speed_mps", fov_min_speed_mps);
     checkPositive("explored_curve_period_s", explored_curve_period_s);
+    validateGroup("shadow_depth", shadow_depth);
   }
 };
 

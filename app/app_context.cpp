@@ -21,7 +21,9 @@ void addMissionOptions(CLI::App& cmd, MissionOptions& mission) {
                  "Fleet coordination with several drones: base (the paper's base node) or racer (distributed baseline)")
       ->capture_default_str();
   cmd.add_option("--depth", mission.depth,
-                 "Depth source: oracle (rendered depth at the pairs) or pairs (DIS flow + triangulation from the pair's images)")
+                 "Depth source: oracle (rendered depth at the pairs), pairs (DIS flow + triangulation from the pair's images), or "
+                 "shadow (the oracle flies, the pairs' depth on the estimated poses builds a second map that is scored: "
+                 "map_shadow in summary.json)")
       ->capture_default_str();
   cmd.add_option("--odometry", mission.odometry,
                  "Odometry source: oracle (ground truth), vio (KLT tracks + sliding-window BA with the DJI readings), or "

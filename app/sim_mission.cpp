@@ -10,6 +10,7 @@
 #include "core/eval/metrics.h"
 #include "core/mission/lockstep_executor.h"
 #include "core/perception/pair_depth_estimator.h"
+#include "core/perception/shadow_depth.h"
 #include "drivers/sim/ground_truth.h"
 
 namespace parallax::app {
@@ -23,6 +24,22 @@ double percentile(std::vector<double> v, double q) {
   const std::size_t i = static_cast<std::size_t>(pos);
   const double f = pos - double(i);
   return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v.back();
+}
+
+// Map quality at τ = 0.1 m at the top level (docs/metrics.md) and at every τ under "at".
+nlohmann::json mapQualityJson(const eval::MapQuality& mq) {
+  nlohmann::json out = {{"ahd_m", mq.ahd_m}, {"mean_map_to_mesh_m", mq.mean_r_to_g_m}, {"mean_mesh_to_map_m", mq.mean_g_to_r_m},
+                        {"occupied_voxels", mq.reconstruction_points}, {"mesh_points", mq.reference_points}};
+  for (const auto& at : mq.at) {
+    if (std::abs(at.tau_m - 0.1) < 1e-9) {
+      out["acc"] = at.acc;
+      out["cov"] = at.cov;
+    }
+    char key[16];
+    std::snprintf(key, sizeof key, "tau_%.2f", at.tau_m);
+    out["at"][key] = {{"acc", at.acc}, {"cov", at.cov}};
+  }
+  return out;
 }
 
 void writeVioTrace(const std::vector<perception::VioFrameTrace>& trace, const std::filesystem::path& path) {
@@ -50,8 +67,8 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
   if (options_.fleet != "base" && options_.fleet != "racer") {
     throw InputError("--fleet " + options_.fleet + ": expected 'base' (the paper's base node) or 'racer' (distributed baseline)");
   }
-  if (options_.depth != "oracle" && options_.depth != "pairs") {
-    throw InputError("--depth " + options_.depth + ": expected 'oracle' or 'pairs'");
+  if (options_.depth != "oracle" && options_.depth != "pairs" && options_.depth != "shadow") {
+    throw InputError("--depth " + options_.depth + ": expected 'oracle', 'pairs' or 'shadow'");
   }
   if (options_.odometry != "oracle" && options_.odometry != "vio" && options_.odometry != "shadow") {
     throw InputError("--odometry " + options_.odometry + ": expected 'oracle', 'vio' or 'shadow'");
@@ -69,11 +86,16 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
   // One global map for the whole fleet: every drone's depth goes into it (the base node's map).
   // The distributed baseline has none: each drone keeps its own, and this one, fed with every
   // drone's depth, only scores the mission.
-  auto newMap = [&] {
+  auto newMap = [&](const exploration::ExplorationMapParams& params) {
     return std::make_unique<exploration::ExplorationMap>(box_min, box_max, world_->cameraIntrinsics(),
-                                                         world_->gimbalPitchDownRad(), config_.exploration);
+                                                         world_->gimbalPitchDownRad(), params);
   };
-  map_ = newMap();
+  map_ = newMap(config_.exploration);
+  if (options_.depth == "shadow") {
+    exploration::ExplorationMapParams shadow = config_.exploration;
+    shadow.alignment.enabled = config_.evaluation.shadow_depth.align_to_map;
+    shadow_map_ = newMap(shadow);
+  }
   depth_pool_ = std::make_unique<perception::DepthWorkerPool>(clock_, config_.perception.depth_pool);
   const bool distributed = options_.uavs > 1 && options_.fleet == "racer";
   for (int k = 0; k < options_.uavs; ++k) {
@@ -96,14 +118,23 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
     } else {
       d.odometry = std::make_unique<sim::OracleOdometry>(*world_, k, config_.oracle.odometry);
     }
-    if (options_.depth == "oracle") {
-      d.source = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
-    } else {
+    if (options_.depth == "pairs") {
       d.estimator = std::make_unique<perception::PairDepthEstimator>(world_->cameraIntrinsics(), config_.perception.pair_depth);
       d.source = std::make_unique<sim::SimFrameImages>(*world_, *d.estimator);
+    } else {
+      d.source = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
     }
     d.depth = depth_pool_->wrap(*d.source);
-    if (distributed) d.own_map = newMap();
+    if (options_.depth == "shadow") {
+      // On the mission thread, synchronously: the shadow's cost is the run's wall time only.
+      d.shadow_estimator = std::make_unique<perception::PairDepthEstimator>(world_->cameraIntrinsics(), config_.perception.pair_depth);
+      d.shadow_images = std::make_unique<sim::SimFrameImages>(*world_, *d.shadow_estimator);
+      d.flight_depth = std::move(d.depth);
+      d.depth = std::make_unique<perception::ShadowedDepth>(
+          *d.flight_depth, *d.shadow_images, [this, k](const perception::DepthRequest& r) { return shadowRequest(k, r); },
+          [this, k](const perception::DepthResult& r, const perception::DepthRequest& q) { insertShadowDepth(k, r, q); });
+    }
+    if (distributed) d.own_map = newMap(config_.exploration);
     d.agent = std::make_unique<mission::ExplorationAgent>(*d.link, *d.odometry, *d.depth, distributed ? *d.own_map : *map_,
                                                           world_->cameraIntrinsics(), config_.agent);
     drones_.push_back(std::move(d));
@@ -135,6 +166,49 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
 }
 
 SimMission::~SimMission() = default;
+
+std::optional<perception::DepthRequest> SimMission::shadowRequest(int uav, const perception::DepthRequest& request) const {
+  const Drone& d = drones_[static_cast<std::size_t>(uav)];
+  const perception::Odometry& odometry = d.shadow ? d.shadow->shadow() : *d.odometry;
+  const auto reference = odometry.cameraPoseOfFrame(request.reference.frame.sequence);
+  auto other = odometry.cameraPoseOfFrame(request.other.frame.sequence);
+  if (!reference || !other) return std::nullopt;
+  if (config_.evaluation.shadow_depth.pair_geometry == ShadowPoses::kTruth) {
+    // The true relative pose, hung on the estimated reference view.
+    const auto true_reference = world_->frameCameraPose(uav, request.reference.frame.sequence);
+    const auto true_other = world_->frameCameraPose(uav, request.other.frame.sequence);
+    if (!true_reference || !true_other) return std::nullopt;
+    other = *reference * true_reference->inverse() * *true_other;
+  }
+  perception::DepthRequest shadowed = request;
+  shadowed.reference.T_W_C_estimate = *reference;
+  shadowed.other.T_W_C_estimate = *other;
+  return shadowed;
+}
+
+void SimMission::insertShadowDepth(int uav, const perception::DepthResult& result, const perception::DepthRequest& request) {
+  Drone& d = drones_[static_cast<std::size_t>(uav)];
+  if (!result.ok) {
+    ++d.shadow_depth_failures;
+    return;
+  }
+  Pose T_W_C = result.T_W_C;
+  if (config_.evaluation.shadow_depth.insertion == ShadowPoses::kTruth) {
+    const auto truth = world_->frameCameraPose(uav, request.reference.frame.sequence);
+    if (!truth) {
+      ++d.shadow_depth_failures;
+      return;
+    }
+    T_W_C = *truth;
+  }
+  const exploration::IntegrationTiming t = shadow_map_->integrateDepth(result.depth, T_W_C, world_->cameraIntrinsics());
+  ++d.shadow_depth_images;
+  if (t.alignment.applied) {
+    ++shadow_aligned_;
+    shadow_alignment_m_.push_back(t.alignment.translation_m.norm());
+    shadow_scale_.push_back(t.alignment.scale);
+  }
+}
 
 double SimMission::exploredFraction() const { return eval::exploredFraction(map_->map(), reference_free_); }
 
@@ -366,6 +440,18 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
       {"odometry", {{"ate_m", odo.ate_rmse_m}, {"ate_unaligned_m", odo.ate_unaligned_rmse_m}, {"rpe_m", odo.rpe_rmse_m},
                     {"rpe_deg", odo.rpe_rot_rmse_deg}}},
   };
+  if (config_.exploration.alignment.enabled) {
+    int applied = 0;
+    std::vector<double> moved, scale_change;
+    for (const auto& t : r.integration) {
+      if (!t.alignment.applied) continue;
+      ++applied;
+      moved.push_back(t.alignment.translation_m.norm());
+      scale_change.push_back(std::abs(t.alignment.scale - 1.0));
+    }
+    out["alignment"] = {{"applied", applied}, {"translation_m", {{"median", percentile(moved, 0.5)}, {"p95", percentile(moved, 0.95)}}},
+                        {"scale_change", {{"median", percentile(scale_change, 0.5)}, {"p95", percentile(scale_change, 0.95)}}}};
+  }
   if (const auto* shadow = drone.shadow) {
     std::vector<eval::StampedPose> track;
     for (const perception::OdometryEstimate& e : shadow->shadowTrack()) {
@@ -435,17 +521,7 @@ const nlohmann::json& SimMission::summary() {
     velocity += u["avg_velocity_mps"].get<double>() / double(uavs());
     collisions += u["collisions"].get<int>();
   }
-  nlohmann::json map_json = {{"ahd_m", mq.ahd_m}, {"mean_map_to_mesh_m", mq.mean_r_to_g_m}, {"mean_mesh_to_map_m", mq.mean_g_to_r_m},
-                             {"occupied_voxels", mq.reconstruction_points}, {"mesh_points", mq.reference_points}};
-  for (const auto& at : mq.at) {
-    if (std::abs(at.tau_m - 0.1) < 1e-9) {
-      map_json["acc"] = at.acc;
-      map_json["cov"] = at.cov;
-    }
-    char key[16];
-    std::snprintf(key, sizeof key, "tau_%.2f", at.tau_m);
-    map_json["at"][key] = {{"acc", at.acc}, {"cov", at.cov}};
-  }
+  nlohmann::json map_json = mapQualityJson(mq);
   const auto& agent_params = config_.agent;
   summary_ = {
       {"scene", world_->scene().name},
@@ -478,6 +554,28 @@ const nlohmann::json& SimMission::summary() {
       {"odometry", uavs_json[0]["odometry"]},
       {"uavs", uavs_json},
   };
+  if (shadow_map_) {
+    nlohmann::json shadow = mapQualityJson(eval::mapQuality(shadow_map_->map().occupiedCenters(), reference, taus));
+    const ShadowDepthParams& p = config_.evaluation.shadow_depth;
+    shadow["pair_geometry"] = enumName<ShadowPoses>(p.pair_geometry, kShadowPosesNames);
+    shadow["insertion"] = enumName<ShadowPoses>(p.insertion, kShadowPosesNames);
+    shadow["odometry"] = drones_.front().shadow ? "shadow VIO" : std::string(drones_.front().odometry->name());
+    int images = 0, failures = 0;
+    for (const Drone& d : drones_) {
+      images += d.shadow_depth_images;
+      failures += d.shadow_depth_failures;
+    }
+    shadow["depth_images"] = images;
+    shadow["failed_pairs"] = failures;
+    shadow["known_volume_m3"] = shadow_map_->map().knownVolume();
+    if (config_.evaluation.shadow_depth.align_to_map) {
+      std::vector<double> scale_change;
+      for (const double s : shadow_scale_) scale_change.push_back(std::abs(s - 1.0));
+      shadow["alignment"] = {{"applied", shadow_aligned_}, {"translation_m", stats(shadow_alignment_m_)},
+                             {"scale_change", stats(scale_change)}};
+    }
+    summary_["map_shadow"] = shadow;
+  }
   if (uavs() > 1) summary_["min_separation_m"] = minSeparation();
   if (base_) {
     std::vector<double> solve_ms;
@@ -512,6 +610,10 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
   }
   map_->map().saveBinary(dir / "map.bt");
   map_->map().saveOccupiedPly(dir / "map.ply");
+  if (shadow_map_) {
+    shadow_map_->map().saveBinary(dir / "map_shadow.bt");
+    shadow_map_->map().saveOccupiedPly(dir / "map_shadow.ply");
+  }
   std::ofstream curve(dir / "explored.csv");
   curve << "sim_time_s,known_volume_m3,explored_fraction\n";
   for (const auto& c : explored_curve_) curve << c[0] << ',' << c[1] << ',' << c[2] << '\n';

@@ -29,7 +29,7 @@ namespace parallax::app {
 
 struct MissionOptions {
   std::string scene = "industrial";  // built-in name or path to a scene YAML
-  std::string depth = "oracle";      // oracle | pairs
+  std::string depth = "oracle";      // oracle | pairs | shadow (the oracle flies, the pairs' depth is scored beside it)
   std::string odometry = "oracle";   // oracle | vio | shadow (the oracle flies, a VIO is scored beside it)
   int uavs = 1;
   std::string fleet = "base";        // base (the paper's base node) | racer (distributed baseline)
@@ -83,7 +83,8 @@ class SimMission {
   std::shared_ptr<const mission::MissionSnapshot> snapshot() const;
   /// The summary (docs/metrics.md); computes the map metrics against the scene on first call.
   const nlohmann::json& summary();
-  /// summary.json, estimate.tum, groundtruth.tum, map.bt, map.ply, explored.csv, log.txt.
+  /// summary.json, estimate.tum, groundtruth.tum, map.bt, map.ply, explored.csv, log.txt (and
+  /// map_shadow.bt/.ply with --depth shadow).
   void writeOutputs(const std::filesystem::path& dir);
 
   const mission::ExplorationAgent& agent(int uav = 0) const { return *drones_.at(static_cast<std::size_t>(uav)).agent; }
@@ -107,6 +108,10 @@ class SimMission {
     std::unique_ptr<perception::DepthEstimator> estimator;  // the pair estimator (depth = pairs)
     std::unique_ptr<perception::DepthEstimator> source;     // the oracle, or the images for the pair estimator
     std::unique_ptr<perception::DepthEstimator> depth;      // what the agent talks to: `source` on the pool
+    // --depth shadow: the pair estimator beside the flight, its images, and the flight's pool
+    // client (`depth` then wraps both).
+    std::unique_ptr<perception::DepthEstimator> shadow_estimator, shadow_images, flight_depth;
+    int shadow_depth_images = 0, shadow_depth_failures = 0;
     std::unique_ptr<exploration::ExplorationMap> own_map;   // racer: the map this drone alone keeps
     std::unique_ptr<mission::ExplorationAgent> agent;
   };
@@ -114,6 +119,10 @@ class SimMission {
   Drone& droneFor(int uav);
   mission::ExplorationAgent& agentFor(int uav);
   bool allDone() const;
+  /// The shadow's version of drone `uav`'s depth request: the shadow odometry's poses (or the
+  /// truth, evaluation.shadow_depth); nullopt when a pose is no longer known.
+  std::optional<perception::DepthRequest> shadowRequest(int uav, const perception::DepthRequest& request) const;
+  void insertShadowDepth(int uav, const perception::DepthResult& result, const perception::DepthRequest& request);
   nlohmann::json droneSummary(int uav, double half_fov);
   /// Every agent's log and the base node's, in time order (one drone: its log unchanged).
   std::vector<std::string> mergedLog() const;
@@ -123,6 +132,9 @@ class SimMission {
   MissionOptions options_;
   std::unique_ptr<sim::SimWorld> world_;
   std::unique_ptr<exploration::ExplorationMap> map_;
+  std::unique_ptr<exploration::ExplorationMap> shadow_map_;  // --depth shadow: the scored second map
+  int shadow_aligned_ = 0;                                   // its images the alignment moved
+  std::vector<double> shadow_alignment_m_, shadow_scale_;
   SimClock clock_;
   std::unique_ptr<perception::DepthWorkerPool> depth_pool_;  // outlives the drones' clients
   std::vector<Drone> drones_;

@@ -47,7 +47,7 @@ if(PARALLAX_BUILD_BENCHMARKS)
 endif()
 
 parallax_add_tests(parallax_map_tests
-  SOURCES core/map/map_test.cpp
+  SOURCES core/map/map_test.cpp core/map/depth_alignment_test.cpp
   LIBS parallax::map parallax::sim)
 parallax_add_tests(parallax_exploration_tests
   SOURCES core/exploration/reconstructability_test.cpp core/exploration/frontier_structure_test.cpp

@@ -1,5 +1,7 @@
 #include "core/exploration/exploration_map.h"
 
+#include <span>
+
 #include <algorithm>
 
 #include <chrono>
@@ -11,6 +13,7 @@ namespace parallax::exploration {
 void ExplorationMapParams::visit(ParamVisitor& v) {
   visitGroup(v, "map", map);
   visitGroup(v, "esdf", esdf);
+  visitGroup(v, "alignment", alignment);
   visitGroup(v, "hgrid", hgrid);
   visitGroup(v, "frontier", frontier);
   visitGroup(v, "pairs", pairs);
@@ -19,6 +22,7 @@ void ExplorationMapParams::visit(ParamVisitor& v) {
 void ExplorationMapParams::validate() const {
   validateGroup("map", map);
   validateGroup("esdf", esdf);
+  validateGroup("alignment", alignment);
   validateGroup("hgrid", hgrid);
   validateGroup("frontier", frontier);
   validateGroup("pairs", pairs);
@@ -39,8 +43,25 @@ IntegrationTiming ExplorationMap::integrateDepth(const DepthImage& depth, const 
                                                  const geometry::CameraIntrinsics& intrinsics) {
   ++depth_integrations_;
   IntegrationTiming t;
+  const auto ta = SteadyClock::now();
+  const DepthImage* inserted = &depth;
+  Pose T_insert = T_W_C;
+  DepthImage scaled;
+  if (params_.alignment.enabled) {
+    t.alignment = map::alignDepthToMap(depth, T_W_C, intrinsics, *map_, *esdf_, params_.alignment);
+    if (t.alignment.applied) {
+      T_insert = t.alignment.T_W_C;
+      if (t.alignment.scale != 1.0) {
+        scaled = depth;
+        const float s = static_cast<float>(t.alignment.scale);
+        for (float& z : std::span(scaled.data(), scaled.size())) z *= s;  // 0 and +inf stay
+        inserted = &scaled;
+      }
+    }
+  }
   const auto t0 = SteadyClock::now();
-  const map::MapChanges changes = map_->insertDepth(depth, T_W_C, intrinsics);
+  t.align_ms = msBetween(ta, t0);
+  const map::MapChanges changes = map_->insertDepth(*inserted, T_insert, intrinsics);
   t.insert_ms = msBetween(t0, SteadyClock::now());
   propagate(changes, t);
   return t;

@@ -10,6 +10,7 @@
 #include "core/common/params.h"
 #include "core/exploration/frontier_structure.h"
 #include "core/exploration/pair_sampler.h"
+#include "core/map/depth_alignment.h"
 #include "core/map/esdf.h"
 #include "core/map/hgrid.h"
 #include "core/map/occupancy_map.h"
@@ -19,6 +20,7 @@ namespace parallax::exploration {
 struct ExplorationMapParams {
   map::OccupancyMapParams map;
   map::EsdfParams esdf;
+  map::DepthAlignmentParams alignment;  // fit each image to the map before inserting it
   map::HGridParams hgrid;
   FrontierParams frontier;
   PairSamplerParams pairs;
@@ -34,6 +36,8 @@ struct IntegrationTiming {
   double hgrid_ms = 0.0;
   double frontier_ms = 0.0;  // detection + pair sampling and scoring
   double sample_ms = 0.0;    // of which pair sampling and scoring
+  double align_ms = 0.0;
+  map::DepthAlignment alignment;  // the correction the image was inserted with (alignment.enabled)
   std::size_t changed_voxels = 0;
   std::size_t newly_known = 0;  // of which unknown before: the explored volume the image added
   FrontierUpdateStats frontiers;

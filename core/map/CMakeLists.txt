@@ -1,6 +1,7 @@
 find_package(octomap REQUIRED)
 
 parallax_add_module(NAME map SOURCES
+  depth_alignment.cpp
   esdf.cpp
   hgrid.cpp
   occupancy_map.cpp

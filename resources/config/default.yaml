@@ -54,6 +54,24 @@ exploration:
   esdf:
     max_distance_m: 2.0
     unknown_is_occupied: false   # optimistic, as FUEL's optimiser
+  # Fit each depth image to the map's surfaces before inserting it (core/map/depth_alignment.h):
+  # on estimated poses, the odometry's drift and the pair's scale error put surfaces seen
+  # again beside their first mapping.
+  alignment:
+    enabled: false
+    estimate_scale: true         # the pair's baseline length is the odometry's
+    pixel_stride: 8              # every 8th pixel in both directions
+    max_depth_m: 4.5             # the map's ray length
+    match_distance_m: 0.3        # farther from every mapped surface: a new surface, not a match
+    huber_m: 0.05
+    point_sigma_m: 0.05          # a point's error against the map: voxels, depth noise
+    effective_points: 50         # the fit weighs as this many independent points (neighbours share errors)
+    iterations: 8
+    prior_position_sigma_m: 0.1  # the odometry's error the fit may take out
+    prior_yaw_sigma_rad: 0.01   # the yaw is read
+    prior_scale_sigma: 0.03
+    min_matches: 400             # less overlap with the map: inserted as estimated
+    max_correction_m: 0.3        # a larger move is refused
   hgrid:
     cell_size_m: 5.0             # RACER grid_size
     split_free_volume_m3: 3.0
@@ -343,3 +361,9 @@ evaluation:
   surface_points_per_m2: 400
   fov_min_speed_mps: 0.15
   explored_curve_period_s: 5
+  # --depth shadow: the oracle's depth flies, the pair estimator's builds a second, scored map
+  # (map_shadow in summary.json). Each pose source: estimated | truth.
+  shadow_depth:
+    pair_geometry: estimated   # the pair's relative pose it is triangulated with
+    insertion: estimated       # the reference view's pose it is inserted with
+    align_to_map: false        # fit each image to the shadow map first (exploration.alignment's parameters)

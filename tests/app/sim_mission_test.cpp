@@ -103,24 +103,31 @@ TEST(SimMissionTest, TheFullPipelineExploresTheRoomOnEstimatedDepthAndPoses) {
   if (HasFailure()) printSummaryAndLog(mission);
 }
 
+// The room flown for `options.max_sim_time_s` with `config`.
+std::unique_ptr<SimMission> flyRoom(const AppConfig& config, const MissionOptions& options) {
+  auto mission = std::make_unique<SimMission>(config, test::roomScene(), options);
+  mission->run();
+  return mission;
+}
+
+// Two missions sent the drone the same commands, to the last one.
+void expectTheSameFlight(const SimMission& a, const SimMission& b) {
+  const auto& x = a.agent().record().commanded;
+  const auto& y = b.agent().record().commanded;
+  ASSERT_EQ(x.size(), y.size());
+  for (std::size_t i = 0; i < x.size(); ++i) ASSERT_EQ(x[i].position, y[i].position) << "command " << i;
+}
+
 TEST(SimMissionTest, AVioInTheShadowIsScoredWithoutChangingTheFlight) {
   // `--odometry shadow`: the oracle flies, the VIO gets the same stream and readings. Its
   // estimates must not reach the planner or the controller (the flight is the oracle's, to the
   // command), and the summary scores it against the truth.
   MissionOptions options;
   options.max_sim_time_s = 30.0;
-  auto fly = [&](const std::string& odometry) {
-    options.odometry = odometry;
-    auto mission = std::make_unique<SimMission>(defaults(), test::roomScene(), options);
-    mission->run();
-    return mission;
-  };
-  const auto oracle = fly("oracle");
-  const auto shadow = fly("shadow");
-  const auto& a = oracle->agent().record().commanded;
-  const auto& b = shadow->agent().record().commanded;
-  ASSERT_EQ(a.size(), b.size());
-  for (std::size_t i = 0; i < a.size(); ++i) ASSERT_EQ(a[i].position, b[i].position) << "command " << i;
+  const auto oracle = flyRoom(defaults(), options);
+  options.odometry = "shadow";
+  const auto shadow = flyRoom(defaults(), options);
+  expectTheSameFlight(*oracle, *shadow);
   const auto& odo = shadow->summary()["uavs"][0]["odometry"];
   ASSERT_TRUE(odo.contains("shadow_vio"));
   std::printf("shadow VIO, room, 30 s: ATE %.3f m (unaligned %.3f), %d frames\n", odo["shadow_vio"]["ate_m"].get<double>(),
@@ -129,6 +136,53 @@ TEST(SimMissionTest, AVioInTheShadowIsScoredWithoutChangingTheFlight) {
   EXPECT_GT(odo["shadow_vio"]["ate_m"].get<double>(), odo["ate_m"].get<double>());
   EXPECT_LT(odo["shadow_vio"]["ate_m"].get<double>(), 0.15);
   EXPECT_GT(odo["vio"]["frames"].get<int>(), 300);
+}
+
+TEST(SimMissionTest, PairDepthInTheShadowIsScoredWithoutChangingTheFlight) {
+  // `--depth shadow`: the oracle's depth flies; every request also goes, with the estimated
+  // poses, to the pair estimator, whose depth builds a second map that is scored. The flight
+  // and its map must be the oracle's, to the command and the voxel.
+  MissionOptions options;
+  options.max_sim_time_s = 40.0;
+  const auto oracle = flyRoom(defaults(), options);
+  options.depth = "shadow";
+  const auto shadow = flyRoom(defaults(), options);
+  expectTheSameFlight(*oracle, *shadow);
+  EXPECT_EQ(oracle->map().map().occupiedCenters(), shadow->map().map().occupiedCenters());
+  const auto& s = shadow->summary();
+  EXPECT_FALSE(oracle->summary().contains("map_shadow"));
+  ASSERT_TRUE(s.contains("map_shadow"));
+  const auto& m = s["map_shadow"];
+  std::printf("shadow pair depth, room, 40 s: %d images, ACC %.3f, COV %.3f, AHD %.3f m (flight's map ACC %.3f, COV %.3f)\n",
+              m["depth_images"].get<int>(), m["acc"].get<double>(), m["cov"].get<double>(), m["ahd_m"].get<double>(),
+              s["map"]["acc"].get<double>(), s["map"]["cov"].get<double>());
+  EXPECT_EQ(m["depth_images"].get<int>(), s["uavs"][0]["depth_images"].get<int>()) << "every request has its shadow";
+  EXPECT_GT(m["occupied_voxels"].get<int>(), 500);
+  EXPECT_GT(m["acc"].get<double>(), 0.9) << "oracle poses: the pairs' depth lies on the walls";
+}
+
+TEST(SimMissionTest, TheShadowDepthSeparatesThePairsGeometryFromTheInsertionPose) {
+  // Odometry 5 cm off per frame, independently: a pair's relative pose is off by ~7 cm, which
+  // bends its depth, and its reference pose moves the image. The truth for either takes that
+  // error away: the map gets better with each, best with both.
+  AppConfig config = defaults();
+  config.oracle.odometry.position_noise_m = 0.05;
+  MissionOptions options;
+  options.max_sim_time_s = 40.0;
+  options.depth = "shadow";
+  auto acc = [&](ShadowPoses geometry, ShadowPoses insertion) {
+    config.evaluation.shadow_depth.pair_geometry = geometry;
+    config.evaluation.shadow_depth.insertion = insertion;
+    return flyRoom(config, options)->summary()["map_shadow"]["acc"].get<double>();
+  };
+  const double estimated = acc(ShadowPoses::kEstimated, ShadowPoses::kEstimated);
+  const double true_geometry = acc(ShadowPoses::kTruth, ShadowPoses::kEstimated);
+  const double truth = acc(ShadowPoses::kTruth, ShadowPoses::kTruth);
+  std::printf("shadow ACC with 5 cm odometry noise: estimated %.3f, true pair geometry %.3f, truth %.3f\n", estimated,
+              true_geometry, truth);
+  EXPECT_GT(true_geometry, estimated + 0.05);
+  EXPECT_GT(truth, true_geometry + 0.05);
+  EXPECT_GT(truth, 0.9);
 }
 
 TEST(SimMissionTest, ThePaperNoneAblationTriangulatesConsecutiveFramesHalfAMetreApart) {
