@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <numbers>
 
 #include "app/app_context.h"
 #include "app/trajectory_io.h"
@@ -131,7 +132,11 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
       d.shadow_images = std::make_unique<sim::SimFrameImages>(*world_, *d.shadow_estimator);
       d.flight_depth = std::move(d.depth);
       d.depth = std::make_unique<perception::ShadowedDepth>(
-          *d.flight_depth, *d.shadow_images, [this, k](const perception::DepthRequest& r) { return shadowRequest(k, r); },
+          *d.flight_depth, *d.shadow_images, [this, k](const perception::DepthRequest& r) {
+            auto shadowed = shadowRequest(k, r);
+            if (shadowed) recordPairGeometryError(k, r, shadowed->reference.T_W_C_estimate, shadowed->other.T_W_C_estimate);
+            return shadowed;
+          },
           [this, k](const perception::DepthResult& r, const perception::DepthRequest& q) { insertShadowDepth(k, r, q); });
     }
     if (distributed) d.own_map = newMap(config_.exploration);
@@ -184,6 +189,20 @@ std::optional<perception::DepthRequest> SimMission::shadowRequest(int uav, const
   shadowed.reference.T_W_C_estimate = *reference;
   shadowed.other.T_W_C_estimate = *other;
   return shadowed;
+}
+
+void SimMission::recordPairGeometryError(int uav, const perception::DepthRequest& request, const Pose& T_W_ref,
+                                         const Pose& T_W_other) {
+  const auto true_ref = world_->frameCameraPose(uav, request.reference.frame.sequence);
+  const auto true_other = world_->frameCameraPose(uav, request.other.frame.sequence);
+  if (!true_ref || !true_other || request.reference.frame.sequence == request.other.frame.sequence) return;
+  const Pose estimated = T_W_other.inverse() * T_W_ref, truth = true_other->inverse() * *true_ref;
+  const double length = truth.translation().norm();
+  if (length < 1e-6) return;
+  const double direction = std::acos(std::clamp(estimated.translation().normalized().dot(truth.translation() / length), -1.0, 1.0));
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  pair_geometry_errors_.push_back({Eigen::AngleAxisd(estimated.linear() * truth.linear().transpose()).angle() * kDeg,
+                                   direction * kDeg, 100.0 * (estimated.translation().norm() / length - 1.0)});
 }
 
 void SimMission::insertShadowDepth(int uav, const perception::DepthResult& result, const perception::DepthRequest& request) {
@@ -568,6 +587,17 @@ const nlohmann::json& SimMission::summary() {
     shadow["depth_images"] = images;
     shadow["failed_pairs"] = failures;
     shadow["known_volume_m3"] = shadow_map_->map().knownVolume();
+    // How far the poses it was triangulated with were from the truth, pair by pair.
+    std::vector<double> rotation, direction, length;
+    for (const auto& e : pair_geometry_errors_) {
+      rotation.push_back(e[0]);
+      direction.push_back(e[1]);
+      length.push_back(std::abs(e[2]));
+    }
+    shadow["pair_geometry_error"] = {{"pairs", pair_geometry_errors_.size()},
+                                     {"rotation_deg", stats(rotation)},
+                                     {"baseline_direction_deg", stats(direction)},
+                                     {"baseline_length_percent", stats(length)}};
     if (config_.evaluation.shadow_depth.align_to_map) {
       std::vector<double> scale_change;
       for (const double s : shadow_scale_) scale_change.push_back(std::abs(s - 1.0));

@@ -122,6 +122,9 @@ class SimMission {
   /// The shadow's version of drone `uav`'s depth request: the shadow odometry's poses (or the
   /// truth, evaluation.shadow_depth); nullopt when a pose is no longer known.
   std::optional<perception::DepthRequest> shadowRequest(int uav, const perception::DepthRequest& request) const;
+  /// The error of the relative pose a shadow request is triangulated with (rotation,
+  /// baseline direction in degrees, baseline length in per cent), kept for the summary.
+  void recordPairGeometryError(int uav, const perception::DepthRequest& request, const Pose& T_W_ref, const Pose& T_W_other);
   void insertShadowDepth(int uav, const perception::DepthResult& result, const perception::DepthRequest& request);
   nlohmann::json droneSummary(int uav, double half_fov);
   /// Every agent's log and the base node's, in time order (one drone: its log unchanged).
@@ -135,6 +138,7 @@ class SimMission {
   std::unique_ptr<exploration::ExplorationMap> shadow_map_;  // --depth shadow: the scored second map
   int shadow_aligned_ = 0;                                   // its images the alignment moved
   std::vector<double> shadow_alignment_m_, shadow_scale_;
+  std::vector<std::array<double, 3>> pair_geometry_errors_;  // rotation [deg], direction [deg], length [%]
   SimClock clock_;
   std::unique_ptr<perception::DepthWorkerPool> depth_pool_;  // outlives the drones' clients
   std::vector<Drone> drones_;

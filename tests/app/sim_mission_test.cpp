@@ -159,6 +159,8 @@ TEST(SimMissionTest, PairDepthInTheShadowIsScoredWithoutChangingTheFlight) {
   EXPECT_EQ(m["depth_images"].get<int>(), s["uavs"][0]["depth_images"].get<int>()) << "every request has its shadow";
   EXPECT_GT(m["occupied_voxels"].get<int>(), 500);
   EXPECT_GT(m["acc"].get<double>(), 0.9) << "oracle poses: the pairs' depth lies on the walls";
+  EXPECT_GT(m["pair_geometry_error"]["pairs"].get<int>(), 0);
+  EXPECT_LT(m["pair_geometry_error"]["baseline_length_percent"]["p95"].get<double>(), 1e-6) << "oracle poses are the truth";
 }
 
 TEST(SimMissionTest, TheShadowDepthSeparatesThePairsGeometryFromTheInsertionPose) {
@@ -170,14 +172,19 @@ TEST(SimMissionTest, TheShadowDepthSeparatesThePairsGeometryFromTheInsertionPose
   MissionOptions options;
   options.max_sim_time_s = 40.0;
   options.depth = "shadow";
-  auto acc = [&](ShadowPoses geometry, ShadowPoses insertion) {
+  auto shadowMap = [&](ShadowPoses geometry, ShadowPoses insertion) {
     config.evaluation.shadow_depth.pair_geometry = geometry;
     config.evaluation.shadow_depth.insertion = insertion;
-    return flyRoom(config, options)->summary()["map_shadow"]["acc"].get<double>();
+    return flyRoom(config, options)->summary()["map_shadow"];
   };
-  const double estimated = acc(ShadowPoses::kEstimated, ShadowPoses::kEstimated);
-  const double true_geometry = acc(ShadowPoses::kTruth, ShadowPoses::kEstimated);
-  const double truth = acc(ShadowPoses::kTruth, ShadowPoses::kTruth);
+  const nlohmann::json estimated_map = shadowMap(ShadowPoses::kEstimated, ShadowPoses::kEstimated);
+  const nlohmann::json true_geometry_map = shadowMap(ShadowPoses::kTruth, ShadowPoses::kEstimated);
+  const double estimated = estimated_map["acc"].get<double>();
+  const double true_geometry = true_geometry_map["acc"].get<double>();
+  const double truth = shadowMap(ShadowPoses::kTruth, ShadowPoses::kTruth)["acc"].get<double>();
+  // The pairs' relative pose as triangulated: ~7 cm off on baselines of about a metre.
+  EXPECT_GT(estimated_map["pair_geometry_error"]["baseline_length_percent"]["p95"].get<double>(), 1.0);
+  EXPECT_LT(true_geometry_map["pair_geometry_error"]["baseline_length_percent"]["p95"].get<double>(), 1e-6);
   std::printf("shadow ACC with 5 cm odometry noise: estimated %.3f, true pair geometry %.3f, truth %.3f\n", estimated,
               true_geometry, truth);
   EXPECT_GT(true_geometry, estimated + 0.05);
