@@ -25,6 +25,8 @@ void BaselineRefinementParams::visit(ParamVisitor& v) {
   v.value("robust_px", robust_px);
   v.value("max_correction_deg", max_correction_deg);
   v.value("max_eigenvalue_ratio", max_eigenvalue_ratio);
+  v.value("rotation_sigma_deg", rotation_sigma_deg);
+  v.value("effective_votes", effective_votes);
 }
 
 void BaselineRefinementParams::validate() const {
@@ -32,6 +34,8 @@ void BaselineRefinementParams::validate() const {
   checkRange("min_correspondences", min_correspondences, 8, 10000000);
   checkRange("iterations", iterations, 1, 50);
   checkPositive("robust_px", robust_px);
+  checkRange("rotation_sigma_deg", rotation_sigma_deg, 0.0, 10.0);
+  checkPositive("effective_votes", effective_votes);
   checkRange("max_correction_deg", max_correction_deg, 0.0, 90.0);
   checkRange("max_eigenvalue_ratio", max_eigenvalue_ratio, 0.0, 1.0);
 }
@@ -72,30 +76,43 @@ void PairDepthParams::validate() const {
   validateGroup("baseline", baseline);
 }
 
-std::optional<Vec3> refineBaselineDirection(std::span<const Correspondence> correspondences, const Mat3& R_other_ref,
-                                            const Vec3& t_prior, double focal_px, const BaselineRefinementParams& params) {
+std::optional<RefinedRelativePose> refineBaselineDirection(std::span<const Correspondence> correspondences, const Mat3& R_other_ref,
+                                                           const Vec3& t_prior, double focal_px,
+                                                           const BaselineRefinementParams& params) {
   const double length = t_prior.norm();
   if (static_cast<int>(correspondences.size()) < params.min_correspondences || length < 1e-9) return std::nullopt;
   // x_otherᵀ (t × R x_ref) = t · a with a = R x_ref × x_other: each correspondence asks t to be
   // perpendicular to its a. The epipolar line l = t × R x_ref turns the algebraic residual
   // into the distance of x_other from the line, |l · x_other| / |l_xy|.
-  std::vector<Vec3> a(correspondences.size()), r(correspondences.size());
-  for (std::size_t i = 0; i < correspondences.size(); ++i) {
-    r[i] = R_other_ref * Vec3(correspondences[i].ref.x(), correspondences[i].ref.y(), 1.0);
-    a[i] = r[i].cross(Vec3(correspondences[i].other.x(), correspondences[i].other.y(), 1.0));
-  }
+  std::vector<Vec3> a(correspondences.size()), r(correspondences.size()), x_other(correspondences.size());
+  Mat3 R = R_other_ref;
+  auto rotateRays = [&] {
+    for (std::size_t i = 0; i < correspondences.size(); ++i) {
+      r[i] = R * Vec3(correspondences[i].ref.x(), correspondences[i].ref.y(), 1.0);
+      x_other[i] = Vec3(correspondences[i].other.x(), correspondences[i].other.y(), 1.0);
+      a[i] = r[i].cross(x_other[i]);
+    }
+  };
+  rotateRays();
+  // Huber weight over the squared line normalisation, at the current t.
+  auto weight = [&](std::size_t i, const Vec3& t) {
+    const Vec3 l = t.cross(r[i]);
+    const double den2 = l.x() * l.x() + l.y() * l.y();
+    if (den2 < 1e-18) return 0.0;
+    const double distance_px = std::abs(t.dot(a[i])) / std::sqrt(den2) * focal_px;
+    return (distance_px <= params.robust_px ? 1.0 : params.robust_px / distance_px) / den2;
+  };
+  // The rotation's prior in the residuals' units (normalised image coordinates, 1 px = 1/f),
+  // against votes weighed as `effective_votes` independent ones.
+  const double sigma_rad = params.rotation_sigma_deg * std::numbers::pi / 180.0;
+  const double rotation_information =
+      sigma_rad > 0.0 ? double(correspondences.size()) / params.effective_votes / (focal_px * focal_px * sigma_rad * sigma_rad) : 0.0;
+  Vec3 rotation_correction = Vec3::Zero();  // accumulated, against the odometry's R
   const Vec3 prior = t_prior / length;
   Vec3 t = prior;
   for (int it = 0; it < params.iterations; ++it) {
     Mat3 M = Mat3::Zero();
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      const Vec3 l = t.cross(r[i]);
-      const double den2 = l.x() * l.x() + l.y() * l.y();
-      if (den2 < 1e-18) continue;
-      const double distance_px = std::abs(t.dot(a[i])) / std::sqrt(den2) * focal_px;
-      const double huber = distance_px <= params.robust_px ? 1.0 : params.robust_px / distance_px;
-      M += (huber / den2) * a[i] * a[i].transpose();
-    }
+    for (std::size_t i = 0; i < a.size(); ++i) M += weight(i, t) * a[i] * a[i].transpose();
     const Eigen::SelfAdjointEigenSolver<Mat3> eig(M);
     if (eig.info() != Eigen::Success) return std::nullopt;
     const Eigen::Vector3d lambda = eig.eigenvalues();  // ascending
@@ -104,10 +121,26 @@ std::optional<Vec3> refineBaselineDirection(std::span<const Correspondence> corr
     Vec3 next = eig.eigenvectors().col(0);
     if (next.dot(t) < 0.0) next = -next;
     t = next;
+    if (sigma_rad <= 0.0) continue;
+    // R ← exp([δθ]ₓ) R: the residual x_other · (t × (r + δθ × r)) = t·a + δθ · (r × (x_other × t)),
+    // linear in δθ; solved with the prior pulling the total correction back to the odometry's R.
+    Mat3 H = rotation_information * Mat3::Identity();
+    Vec3 g = rotation_information * rotation_correction;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const double w = weight(i, t);
+      const Vec3 c = r[i].cross(x_other[i].cross(t));
+      H += w * c * c.transpose();
+      g += w * c * t.dot(a[i]);
+    }
+    const Vec3 delta = -H.ldlt().solve(g);
+    if (!delta.allFinite()) return std::nullopt;
+    rotation_correction += delta;
+    R = Eigen::AngleAxisd(delta.norm(), delta.norm() > 0.0 ? Vec3(delta.normalized()) : Vec3::UnitZ()).toRotationMatrix() * R;
+    rotateRays();
   }
   const double turned = std::acos(std::clamp(t.dot(prior), -1.0, 1.0));
   if (turned > params.max_correction_deg * std::numbers::pi / 180.0) return std::nullopt;
-  return t;
+  return RefinedRelativePose{t, R};
 }
 
 std::optional<Triangulation> triangulate(const Eigen::Vector2d& x_ref, const Eigen::Vector2d& x_other, const Pose& T_other_ref,
@@ -233,11 +266,12 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
     const std::vector<Correspondence> votes =
         consistentSamples(cam, forward, backward, params_.baseline.sample_step_px, params_.forward_backward_max_px);
     const Vec3 odometry_t = T_other_ref.translation();
-    if (const auto direction =
+    if (const auto refined =
             refineBaselineDirection(votes, T_other_ref.linear(), odometry_t, 0.5 * (k_.fx + k_.fy), params_.baseline)) {
-      const double turned = std::acos(std::clamp(direction->dot(odometry_t.normalized()), -1.0, 1.0));
+      const double turned = std::acos(std::clamp(refined->direction.dot(odometry_t.normalized()), -1.0, 1.0));
       out.baseline_correction_deg = turned * 180.0 / std::numbers::pi;
-      T_other_ref.translation() = *direction * odometry_t.norm();  // the images have no scale: the odometry's length
+      T_other_ref.linear() = refined->R_other_ref;
+      T_other_ref.translation() = refined->direction * odometry_t.norm();  // the images have no scale: the odometry's length
       T_ref_other = T_other_ref.inverse();
     }
   }

@@ -49,6 +49,12 @@ struct BaselineRefinementParams {
   // The smallest eigenvalue of the normal matrix against the middle one: above this no
   // direction stands out (every point far away, or the flow is noise).
   double max_eigenvalue_ratio = 0.1;
+  // The rotation between the views is read (yaw) and the gimbal levelled, but the VIO's
+  // relative rotation over a pair's hop is still 0.15° off (median; up to 0.9°, industrial):
+  // 1–7 px, which a direction-only fit turns into a wrong baseline. > 0: R is refined too,
+  // under a prior of this σ. 0: R is held.
+  double rotation_sigma_deg = 0.5;
+  double effective_votes = 200.0;    // the votes weigh as this many independent ones against that prior
 
   void visit(ParamVisitor& v);
   void validate() const;
@@ -60,13 +66,20 @@ struct Correspondence {
   Eigen::Vector2d other = Eigen::Vector2d::Zero();
 };
 
-/// The unit baseline direction t/|t| of X_other = R X_ref + t that best fits the epipolar
-/// constraint x_otherᵀ [t]ₓ R x_ref = 0 for the given rotation (iteratively re-weighted least
-/// squares on the distance to the epipolar line, Huber-weighted, started from `t_prior`).
-/// None when there are too few correspondences or the answer is ill-conditioned (no
-/// parallax: every point far away) or turns by more than `max_correction_deg` from the prior.
-std::optional<Vec3> refineBaselineDirection(std::span<const Correspondence> correspondences, const Mat3& R_other_ref,
-                                            const Vec3& t_prior, double focal_px, const BaselineRefinementParams& params);
+/// The relative pose of a pair's two views as the images see it: the unit baseline direction
+/// t/|t| of X_other = R X_ref + t and, with `rotation_sigma_deg` > 0, a small correction of R,
+/// fitted to the epipolar constraint x_otherᵀ [t]ₓ R x_ref = 0 (iteratively re-weighted least
+/// squares on the distance to the epipolar line, Huber-weighted, started from the odometry's R
+/// and `t_prior`; R and t alternate, R under a prior of `rotation_sigma_deg`). None when there
+/// are too few correspondences or the answer is ill-conditioned (no parallax: every point far
+/// away) or turns by more than `max_correction_deg` from the prior.
+struct RefinedRelativePose {
+  Vec3 direction = Vec3::UnitX();
+  Mat3 R_other_ref = Mat3::Identity();
+};
+std::optional<RefinedRelativePose> refineBaselineDirection(std::span<const Correspondence> correspondences, const Mat3& R_other_ref,
+                                                           const Vec3& t_prior, double focal_px,
+                                                           const BaselineRefinementParams& params);
 
 struct PairDepthParams {
   FlowPreset preset = FlowPreset::kMedium;

@@ -144,10 +144,50 @@ TEST(BaselineRefinementTest, RecoversTheDirectionFromNoisyCorrespondences) {
   for (std::size_t i = 0; i < c.size(); i += 10) c[i].other += Eigen::Vector2d(wrong(rng), wrong(rng));
   const Vec3 truth = T_other_ref.translation().normalized();
   const Vec3 prior = Eigen::AngleAxisd(6.0 * std::numbers::pi / 180.0, Vec3::UnitZ()) * T_other_ref.translation();
-  const auto refined = refineBaselineDirection(c, T_other_ref.linear(), prior, 459.0, BaselineRefinementParams{});
-  ASSERT_TRUE(refined);
-  const double error_deg = std::acos(std::clamp(refined->dot(truth), -1.0, 1.0)) * 180.0 / std::numbers::pi;
-  EXPECT_LT(error_deg, 0.3);
+  // The rotation exact, as the test builds it: held, the direction comes back to 0.3°; refined
+  // along (the default), it has three more unknowns and comes back nearly as far.
+  BaselineRefinementParams hold_rotation;
+  hold_rotation.rotation_sigma_deg = 0.0;
+  for (const auto& [params, tolerance_deg] : {std::pair{hold_rotation, 0.3}, std::pair{BaselineRefinementParams{}, 0.4}}) {
+    const auto refined = refineBaselineDirection(c, T_other_ref.linear(), prior, 459.0, params);
+    ASSERT_TRUE(refined);
+    const double error_deg = std::acos(std::clamp(refined->direction.dot(truth), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+    EXPECT_LT(error_deg, tolerance_deg) << "rotation_sigma_deg " << params.rotation_sigma_deg;
+  }
+}
+
+TEST(BaselineRefinementTest, ARotationErrorIsRefinedInsteadOfBendingTheDirection) {
+  // The odometry's relative rotation 0.5° off (the VIO's is up to 0.9° over a hop), its
+  // direction right: held fixed, the rotation error turns the fitted direction; refined under
+  // its prior, both come out right.
+  const Pose T_other_ref = Pose(Eigen::Translation3d(-0.8, 0.05, 0.1) * Eigen::AngleAxisd(0.2, Vec3::UnitY()));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> coord(-1.0, 1.0), depth(1.5, 6.0);
+  std::normal_distribution<double> px(0.0, 0.3 / 459.0);
+  std::vector<Correspondence> c;
+  for (int i = 0; i < 3000; ++i) {
+    const double z = depth(rng);
+    const Vec3 X(coord(rng) * 0.6 * z, coord(rng) * 0.45 * z, z);
+    const Vec3 Xo = T_other_ref * X;
+    c.push_back({X.head<2>() / X.z() + Eigen::Vector2d(px(rng), px(rng)), Xo.head<2>() / Xo.z() + Eigen::Vector2d(px(rng), px(rng))});
+  }
+  const Mat3 R_odometry = Eigen::AngleAxisd(0.5 * std::numbers::pi / 180.0, Vec3(0.3, 1.0, 0.2).normalized()) * T_other_ref.linear();
+  const Vec3 truth = T_other_ref.translation().normalized();
+  auto degrees = [](double rad) { return rad * 180.0 / std::numbers::pi; };
+  auto directionError = [&](const RefinedRelativePose& p) { return degrees(std::acos(std::clamp(p.direction.dot(truth), -1.0, 1.0))); };
+
+  BaselineRefinementParams hold_rotation;
+  hold_rotation.rotation_sigma_deg = 0.0;
+  const auto held = refineBaselineDirection(c, R_odometry, T_other_ref.translation(), 459.0, hold_rotation);
+  BaselineRefinementParams refine_rotation;  // the default: σ 0.5°
+  const auto refined = refineBaselineDirection(c, R_odometry, T_other_ref.translation(), 459.0, refine_rotation);
+  ASSERT_TRUE(held && refined);
+  const double rotation_error = degrees(Eigen::AngleAxisd(refined->R_other_ref * T_other_ref.linear().transpose()).angle());
+  std::printf("rotation 0.5 deg off: direction %.2f deg off with R held, %.2f deg with R refined (R %.3f deg off)\n",
+              directionError(*held), directionError(*refined), rotation_error);
+  EXPECT_GT(directionError(*held), 0.3);
+  EXPECT_LT(directionError(*refined), 0.5 * directionError(*held));
+  EXPECT_LT(rotation_error, 0.1);
 }
 
 TEST(BaselineRefinementTest, NoParallaxLeavesTheOdometrysDirection) {
