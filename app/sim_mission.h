@@ -122,7 +122,7 @@ class SimMission {
   /// The shadow's version of drone `uav`'s depth request: the shadow odometry's poses (or the
   /// truth, evaluation.shadow_depth); nullopt when a pose is no longer known.
   std::optional<perception::DepthRequest> shadowRequest(int uav, const perception::DepthRequest& request) const;
-  /// The error of the relative pose a shadow request is triangulated with (rotation,
+  /// The error of the relative pose a shadow request hands the estimator (rotation,
   /// baseline direction in degrees, baseline length in per cent), kept for the summary.
   void recordPairGeometryError(int uav, const perception::DepthRequest& request, const Pose& T_W_ref, const Pose& T_W_other);
   void insertShadowDepth(int uav, const perception::DepthResult& result, const perception::DepthRequest& request);

@@ -126,10 +126,8 @@ TEST(PairDepthEstimatorTest, DepthOfABoxInFrontOfTheWall) {
   EXPECT_GT(a.share, 0.9);
 }
 
-TEST(BaselineRefinementTest, RecoversTheDirectionFromNoisyCorrespondences) {
-  // Points 1.5-6 m away, a 0.8 m baseline; the odometry's direction is 6 degrees off.
-  const Pose T_other_ref = Pose(Eigen::Translation3d(-0.8, 0.05, 0.1) * Eigen::AngleAxisd(0.2, Vec3::UnitY()));
-  std::mt19937 rng(5);
+// 3000 points 1.5-6 m away seen in both views, 0.3 px of noise (f = 459 px), normalised.
+std::vector<Correspondence> noisyCorrespondences(const Pose& T_other_ref, std::mt19937& rng) {
   std::uniform_real_distribution<double> coord(-1.0, 1.0), depth(1.5, 6.0);
   std::normal_distribution<double> px(0.0, 0.3 / 459.0);
   std::vector<Correspondence> c;
@@ -139,6 +137,14 @@ TEST(BaselineRefinementTest, RecoversTheDirectionFromNoisyCorrespondences) {
     const Vec3 Xo = T_other_ref * X;
     c.push_back({X.head<2>() / X.z() + Eigen::Vector2d(px(rng), px(rng)), Xo.head<2>() / Xo.z() + Eigen::Vector2d(px(rng), px(rng))});
   }
+  return c;
+}
+
+TEST(BaselineRefinementTest, RecoversTheDirectionFromNoisyCorrespondences) {
+  // Points 1.5-6 m away, a 0.8 m baseline; the odometry's direction is 6 degrees off.
+  const Pose T_other_ref = Pose(Eigen::Translation3d(-0.8, 0.05, 0.1) * Eigen::AngleAxisd(0.2, Vec3::UnitY()));
+  std::mt19937 rng(5);
+  std::vector<Correspondence> c = noisyCorrespondences(T_other_ref, rng);
   // A tenth of the flow is wrong (repeated texture): the Huber weights must hold.
   std::uniform_real_distribution<double> wrong(-0.05, 0.05);
   for (std::size_t i = 0; i < c.size(); i += 10) c[i].other += Eigen::Vector2d(wrong(rng), wrong(rng));
@@ -162,15 +168,7 @@ TEST(BaselineRefinementTest, ARotationErrorIsRefinedInsteadOfBendingTheDirection
   // its prior, both come out right.
   const Pose T_other_ref = Pose(Eigen::Translation3d(-0.8, 0.05, 0.1) * Eigen::AngleAxisd(0.2, Vec3::UnitY()));
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> coord(-1.0, 1.0), depth(1.5, 6.0);
-  std::normal_distribution<double> px(0.0, 0.3 / 459.0);
-  std::vector<Correspondence> c;
-  for (int i = 0; i < 3000; ++i) {
-    const double z = depth(rng);
-    const Vec3 X(coord(rng) * 0.6 * z, coord(rng) * 0.45 * z, z);
-    const Vec3 Xo = T_other_ref * X;
-    c.push_back({X.head<2>() / X.z() + Eigen::Vector2d(px(rng), px(rng)), Xo.head<2>() / Xo.z() + Eigen::Vector2d(px(rng), px(rng))});
-  }
+  const std::vector<Correspondence> c = noisyCorrespondences(T_other_ref, rng);
   const Mat3 R_odometry = Eigen::AngleAxisd(0.5 * std::numbers::pi / 180.0, Vec3(0.3, 1.0, 0.2).normalized()) * T_other_ref.linear();
   const Vec3 truth = T_other_ref.translation().normalized();
   auto degrees = [](double rad) { return rad * 180.0 / std::numbers::pi; };
