@@ -52,8 +52,9 @@ struct BaselineRefinementParams {
   // The rotation between the views is read (yaw) and the gimbal levelled, but the VIO's
   // relative rotation over a pair's hop is still 0.15° off (median; up to 0.9°, industrial):
   // 1–7 px, which a direction-only fit turns into a wrong baseline. > 0: R is refined too,
-  // under a prior of this σ. 0: R is held.
-  double rotation_sigma_deg = 0.5;
+  // under a prior of this σ. 0 (default): R is held; 0.5 helped on one industrial shadow
+  // flight and hurt on another (docs/benchmarks.md).
+  double rotation_sigma_deg = 0.0;
   double effective_votes = 200.0;    // the votes weigh as this many independent ones against that prior
 
   void visit(ParamVisitor& v);

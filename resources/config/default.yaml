@@ -304,7 +304,7 @@ perception:
       robust_px: 1             # Huber, distance to the epipolar line
       max_correction_deg: 15   # larger: a failure, the odometry's direction stays
       max_eigenvalue_ratio: 0.1  # smallest / middle eigenvalue above this: no direction stands out
-      rotation_sigma_deg: 0.5  # > 0: the relative rotation is refined too, under a prior of this sigma (0: held)
+      rotation_sigma_deg: 0    # > 0: the relative rotation is refined too, under a prior of this sigma (0: held)
       effective_votes: 200     # the votes weigh as this many independent ones against that prior
   depth_pool:                  # every drone's depth requests run here (pairs of several drones at once)
     threads: 2

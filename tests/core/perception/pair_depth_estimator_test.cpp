@@ -150,11 +150,11 @@ TEST(BaselineRefinementTest, RecoversTheDirectionFromNoisyCorrespondences) {
   for (std::size_t i = 0; i < c.size(); i += 10) c[i].other += Eigen::Vector2d(wrong(rng), wrong(rng));
   const Vec3 truth = T_other_ref.translation().normalized();
   const Vec3 prior = Eigen::AngleAxisd(6.0 * std::numbers::pi / 180.0, Vec3::UnitZ()) * T_other_ref.translation();
-  // The rotation exact, as the test builds it: held, the direction comes back to 0.3°; refined
-  // along (the default), it has three more unknowns and comes back nearly as far.
-  BaselineRefinementParams hold_rotation;
-  hold_rotation.rotation_sigma_deg = 0.0;
-  for (const auto& [params, tolerance_deg] : {std::pair{hold_rotation, 0.3}, std::pair{BaselineRefinementParams{}, 0.4}}) {
+  // The rotation exact, as the test builds it: held (the default), the direction comes back to
+  // 0.3°; refined along, it has three more unknowns and comes back nearly as far.
+  BaselineRefinementParams refine_rotation;
+  refine_rotation.rotation_sigma_deg = 0.5;
+  for (const auto& [params, tolerance_deg] : {std::pair{BaselineRefinementParams{}, 0.3}, std::pair{refine_rotation, 0.4}}) {
     const auto refined = refineBaselineDirection(c, T_other_ref.linear(), prior, 459.0, params);
     ASSERT_TRUE(refined);
     const double error_deg = std::acos(std::clamp(refined->direction.dot(truth), -1.0, 1.0)) * 180.0 / std::numbers::pi;
@@ -174,10 +174,9 @@ TEST(BaselineRefinementTest, ARotationErrorIsRefinedInsteadOfBendingTheDirection
   auto degrees = [](double rad) { return rad * 180.0 / std::numbers::pi; };
   auto directionError = [&](const RefinedRelativePose& p) { return degrees(std::acos(std::clamp(p.direction.dot(truth), -1.0, 1.0))); };
 
-  BaselineRefinementParams hold_rotation;
-  hold_rotation.rotation_sigma_deg = 0.0;
-  const auto held = refineBaselineDirection(c, R_odometry, T_other_ref.translation(), 459.0, hold_rotation);
-  BaselineRefinementParams refine_rotation;  // the default: σ 0.5°
+  const auto held = refineBaselineDirection(c, R_odometry, T_other_ref.translation(), 459.0, BaselineRefinementParams{});
+  BaselineRefinementParams refine_rotation;
+  refine_rotation.rotation_sigma_deg = 0.5;
   const auto refined = refineBaselineDirection(c, R_odometry, T_other_ref.translation(), 459.0, refine_rotation);
   ASSERT_TRUE(held && refined);
   const double rotation_error = degrees(Eigen::AngleAxisd(refined->R_other_ref * T_other_ref.linear().transpose()).angle());
