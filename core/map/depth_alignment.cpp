@@ -112,13 +112,9 @@ Fit evaluate(const std::vector<Vec3>& points, const Vec3& c, const Vec5& delta, 
   return fit;
 }
 
-}  // namespace
-
-DepthAlignment alignDepthToMap(const DepthImage& depth, const Pose& T_W_C, const geometry::CameraIntrinsics& intrinsics,
-                               const OccupancyMap& map, const Esdf& esdf, const DepthAlignmentParams& params) {
-  const VoxelGrid& grid = map.grid();
-  DepthAlignment out;
-  out.T_W_C = T_W_C;
+// Every `pixel_stride`-th pixel's surface point in the world, within range.
+std::vector<Vec3> surfacePoints(const DepthImage& depth, const Pose& T_W_C, const geometry::CameraIntrinsics& intrinsics,
+                                const DepthAlignmentParams& params) {
   const geometry::PinholeCamera camera(intrinsics);
   std::vector<Vec3> points;
   for (int v = params.pixel_stride / 2; v < depth.height(); v += params.pixel_stride) {
@@ -128,6 +124,17 @@ DepthAlignment alignDepthToMap(const DepthImage& depth, const Pose& T_W_C, const
       points.push_back(T_W_C * camera.backProject(u, v, z));
     }
   }
+  return points;
+}
+
+}  // namespace
+
+DepthAlignment alignDepthToMap(const DepthImage& depth, const Pose& T_W_C, const geometry::CameraIntrinsics& intrinsics,
+                               const OccupancyMap& map, const Esdf& esdf, const DepthAlignmentParams& params) {
+  const VoxelGrid& grid = map.grid();
+  DepthAlignment out;
+  out.T_W_C = T_W_C;
+  const std::vector<Vec3> points = surfacePoints(depth, T_W_C, intrinsics, params);
   const Vec3 c = T_W_C.translation();
   const double h = 0.5 * grid.resolution();
   Vec5 delta = Vec5::Zero();
@@ -144,7 +151,7 @@ DepthAlignment alignDepthToMap(const DepthImage& depth, const Pose& T_W_C, const
   prior_information << Vec3::Constant(1.0 / (params.prior_position_sigma_m * params.prior_position_sigma_m)),
       1.0 / (params.prior_yaw_sigma_rad * params.prior_yaw_sigma_rad), 1.0 / (params.prior_scale_sigma * params.prior_scale_sigma);
   prior_information *= params.point_sigma_m * params.point_sigma_m * double(before.matches) / params.effective_points;
-  double total = before.cost, matched_cost = before.matched_cost;
+  Fit fit = before;
   // Levenberg–Marquardt: Gauss–Newton on a clamped, interpolated field can overshoot, so a
   // step that does not lower the whole cost is retried with more damping.
   double lambda = kInitialDamping;
@@ -161,7 +168,7 @@ DepthAlignment alignDepthToMap(const DepthImage& depth, const Pose& T_W_C, const
       H(4, 4) = 1.0;
       b[4] = 0.0;
     }
-    const double current = total + delta.dot(prior_information.cwiseProduct(delta));
+    const double current = objective(fit, delta);
     bool accepted = false;
     Vec5 step = Vec5::Zero();
     for (int attempt = 0; attempt < kDampingAttempts && !accepted; ++attempt) {
@@ -174,9 +181,7 @@ DepthAlignment alignDepthToMap(const DepthImage& depth, const Pose& T_W_C, const
       if (f.matches >= params.min_matches && objective(f, next) < current) {
         accepted = true;
         delta = next;
-        total = f.cost;
-        matched_cost = f.matched_cost;
-        out.matches = f.matches;
+        fit = f;
         lambda = std::max(kMinDamping, 0.1 * lambda);
       } else {
         lambda *= 10.0;
@@ -185,7 +190,8 @@ DepthAlignment alignDepthToMap(const DepthImage& depth, const Pose& T_W_C, const
     if (!accepted) break;
     if (step.head<3>().norm() < 1e-4 && std::abs(step[3]) < 1e-5 && std::abs(step[4]) < 1e-5) break;
   }
-  out.rms_after_m = out.matches > 0 ? std::sqrt(matched_cost / out.matches) : 0.0;
+  out.matches = fit.matches;
+  out.rms_after_m = fit.matches > 0 ? std::sqrt(fit.matched_cost / fit.matches) : 0.0;
   // The largest move of a point in range: the camera centre's, plus yaw and scale at the far end.
   const double move = delta.head<3>().norm() + params.max_depth_m * (std::abs(delta[3]) + std::abs(delta[4]));
   if (move > params.max_correction_m) {
