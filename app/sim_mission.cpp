@@ -27,6 +27,23 @@ double percentile(std::vector<double> v, double q) {
   return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v.back();
 }
 
+nlohmann::json medianAndP95(const std::vector<double>& v) {
+  return nlohmann::json{{"median", percentile(v, 0.5)}, {"p95", percentile(v, 0.95)}};
+}
+
+// What the alignment to the map did over a map's integrations (exploration.alignment).
+nlohmann::json alignmentJson(const std::vector<exploration::IntegrationTiming>& integrations) {
+  int applied = 0;
+  std::vector<double> moved, scale_change;
+  for (const auto& t : integrations) {
+    if (!t.alignment.applied) continue;
+    ++applied;
+    moved.push_back(t.alignment.translation_m.norm());
+    scale_change.push_back(std::abs(t.alignment.scale - 1.0));
+  }
+  return {{"applied", applied}, {"translation_m", medianAndP95(moved)}, {"scale_change", medianAndP95(scale_change)}};
+}
+
 // Map quality at τ = 0.1 m at the top level (docs/metrics.md) and at every τ under "at".
 nlohmann::json mapQualityJson(const eval::MapQuality& mq) {
   nlohmann::json out = {{"ahd_m", mq.ahd_m}, {"mean_map_to_mesh_m", mq.mean_r_to_g_m}, {"mean_mesh_to_map_m", mq.mean_g_to_r_m},
@@ -220,13 +237,8 @@ void SimMission::insertShadowDepth(int uav, const perception::DepthResult& resul
     }
     T_W_C = *truth;
   }
-  const exploration::IntegrationTiming t = shadow_map_->integrateDepth(result.depth, T_W_C, world_->cameraIntrinsics());
+  shadow_integration_.push_back(shadow_map_->integrateDepth(result.depth, T_W_C, world_->cameraIntrinsics()));
   ++d.shadow_depth_images;
-  if (t.alignment.applied) {
-    ++shadow_aligned_;
-    shadow_alignment_m_.push_back(t.alignment.translation_m.norm());
-    shadow_scale_.push_back(t.alignment.scale);
-  }
 }
 
 double SimMission::exploredFraction() const { return eval::exploredFraction(map_->map(), reference_free_); }
@@ -459,18 +471,7 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
       {"odometry", {{"ate_m", odo.ate_rmse_m}, {"ate_unaligned_m", odo.ate_unaligned_rmse_m}, {"rpe_m", odo.rpe_rmse_m},
                     {"rpe_deg", odo.rpe_rot_rmse_deg}}},
   };
-  if (config_.exploration.alignment.enabled) {
-    int applied = 0;
-    std::vector<double> moved, scale_change;
-    for (const auto& t : r.integration) {
-      if (!t.alignment.applied) continue;
-      ++applied;
-      moved.push_back(t.alignment.translation_m.norm());
-      scale_change.push_back(std::abs(t.alignment.scale - 1.0));
-    }
-    out["alignment"] = {{"applied", applied}, {"translation_m", {{"median", percentile(moved, 0.5)}, {"p95", percentile(moved, 0.95)}}},
-                        {"scale_change", {{"median", percentile(scale_change, 0.5)}, {"p95", percentile(scale_change, 0.95)}}}};
-  }
+  if (config_.exploration.alignment.enabled) out["alignment"] = alignmentJson(r.integration);
   if (const auto* shadow = drone.shadow) {
     std::vector<eval::StampedPose> track;
     for (const perception::OdometryEstimate& e : shadow->shadowTrack()) {
@@ -526,7 +527,6 @@ const nlohmann::json& SimMission::summary() {
     }
     for (const auto& t : d.agent->record().integration) frontier_update.push_back(t.frontier_ms);
   }
-  auto stats = [](const std::vector<double>& v) { return nlohmann::json{{"median", percentile(v, 0.5)}, {"p95", percentile(v, 0.95)}}; };
   // Fleet totals: the mission ends with its last drone; distances and energy add up.
   bool completed = true;
   double exploration_time = 0.0, path_length = 0.0, energy = 0.0, fov_violation = 0.0, velocity = 0.0;
@@ -566,9 +566,9 @@ const nlohmann::json& SimMission::summary() {
       {"fov_violation_s", fov_violation},
       {"planning_ms", {{"median", percentile(planning, 0.5)}, {"p95", percentile(planning, 0.95)}, {"max", percentile(planning, 1.0)},
                        {"count", planning.size()},
-                       {"stages", {{"frontier_update_per_depth_image", stats(frontier_update)}, {"tour", stats(tour)},
-                                   {"refinement", stats(refine)}, {"astar", stats(search)}, {"optimisation", stats(optimise)},
-                                   {"check", stats(check)}}}}},
+                       {"stages", {{"frontier_update_per_depth_image", medianAndP95(frontier_update)}, {"tour", medianAndP95(tour)},
+                                   {"refinement", medianAndP95(refine)}, {"astar", medianAndP95(search)}, {"optimisation", medianAndP95(optimise)},
+                                   {"check", medianAndP95(check)}}}}},
       {"map", map_json},
       {"odometry", uavs_json[0]["odometry"]},
       {"uavs", uavs_json},
@@ -595,26 +595,21 @@ const nlohmann::json& SimMission::summary() {
       length.push_back(std::abs(e[2]));
     }
     shadow["pair_geometry_error"] = {{"pairs", pair_geometry_errors_.size()},
-                                     {"rotation_deg", stats(rotation)},
-                                     {"baseline_direction_deg", stats(direction)},
-                                     {"baseline_length_percent", stats(length)}};
-    if (config_.evaluation.shadow_depth.align_to_map) {
-      std::vector<double> scale_change;
-      for (const double s : shadow_scale_) scale_change.push_back(std::abs(s - 1.0));
-      shadow["alignment"] = {{"applied", shadow_aligned_}, {"translation_m", stats(shadow_alignment_m_)},
-                             {"scale_change", stats(scale_change)}};
-    }
+                                     {"rotation_deg", medianAndP95(rotation)},
+                                     {"baseline_direction_deg", medianAndP95(direction)},
+                                     {"baseline_length_percent", medianAndP95(length)}};
+    if (config_.evaluation.shadow_depth.align_to_map) shadow["alignment"] = alignmentJson(shadow_integration_);
     summary_["map_shadow"] = shadow;
   }
   if (uavs() > 1) summary_["min_separation_m"] = minSeparation();
   if (base_) {
     std::vector<double> solve_ms;
     for (const auto& a : base_->assignments()) solve_ms.push_back(a.solve_ms);
-    summary_["base_node"] = {{"assignments", solve_ms.size()}, {"assignment_ms", stats(solve_ms)}};
+    summary_["base_node"] = {{"assignments", solve_ms.size()}, {"assignment_ms", medianAndP95(solve_ms)}};
   }
   if (racer_) {
     const fleet::ChannelStats& c = racer_->channelStats();
-    summary_["racer"] = {{"interactions", racer_->interactions()}, {"assignment_ms", stats(racer_->solveTimesMs())},
+    summary_["racer"] = {{"interactions", racer_->interactions()}, {"assignment_ms", medianAndP95(racer_->solveTimesMs())},
                          {"messages_sent", c.sent}, {"messages_lost", c.lost}, {"megabytes_sent", c.bytes_sent / 1e6}};
   }
   return summary_;

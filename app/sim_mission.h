@@ -136,8 +136,7 @@ class SimMission {
   std::unique_ptr<sim::SimWorld> world_;
   std::unique_ptr<exploration::ExplorationMap> map_;
   std::unique_ptr<exploration::ExplorationMap> shadow_map_;  // --depth shadow: the scored second map
-  int shadow_aligned_ = 0;                                   // its images the alignment moved
-  std::vector<double> shadow_alignment_m_, shadow_scale_;
+  std::vector<exploration::IntegrationTiming> shadow_integration_;  // one per image it took
   std::vector<std::array<double, 3>> pair_geometry_errors_;  // rotation [deg], direction [deg], length [%]
   SimClock clock_;
   std::unique_ptr<perception::DepthWorkerPool> depth_pool_;  // outlives the drones' clients

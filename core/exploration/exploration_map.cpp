@@ -1,8 +1,7 @@
 #include "core/exploration/exploration_map.h"
 
-#include <span>
-
 #include <algorithm>
+#include <span>
 
 #include <chrono>
 

@@ -85,11 +85,12 @@ std::optional<RefinedRelativePose> refineBaselineDirection(std::span<const Corre
   // perpendicular to its a. The epipolar line l = t × R x_ref turns the algebraic residual
   // into the distance of x_other from the line, |l · x_other| / |l_xy|.
   std::vector<Vec3> a(correspondences.size()), r(correspondences.size()), x_other(correspondences.size());
+  for (std::size_t i = 0; i < correspondences.size(); ++i)
+    x_other[i] = Vec3(correspondences[i].other.x(), correspondences[i].other.y(), 1.0);
   Mat3 R = R_other_ref;
   auto rotateRays = [&] {
     for (std::size_t i = 0; i < correspondences.size(); ++i) {
       r[i] = R * Vec3(correspondences[i].ref.x(), correspondences[i].ref.y(), 1.0);
-      x_other[i] = Vec3(correspondences[i].other.x(), correspondences[i].other.y(), 1.0);
       a[i] = r[i].cross(x_other[i]);
     }
   };
