@@ -60,6 +60,7 @@ parallax_add_tests(parallax_perception_tests
 
 parallax_add_tests(parallax_trajectory_tests
   SOURCES core/trajectory/yaw_aware_astar_test.cpp core/trajectory/yaw_lattice_test.cpp core/trajectory/controller_test.cpp
+          core/trajectory/paged_array_test.cpp
           core/trajectory/trajectory_optimizer_test.cpp core/trajectory/closed_loop_tracking_test.cpp
   LIBS parallax::trajectory parallax::sim)
 

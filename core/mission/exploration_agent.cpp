@@ -91,6 +91,7 @@ ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odom
     : link_(link), odometry_(odometry), depth_(depth), map_(map), intrinsics_(intrinsics), params_(params),
       planner_(map, params.planner), controller_(params.controller) {
   params_.validate();
+  planner_.prepare();
 }
 
 namespace {

@@ -118,6 +118,9 @@ class ExplorationPlanner {
                            const trajectory::PlanOptions& options = {}, PlanningTiming* timing = nullptr) const;
 
   const PlannerParams& params() const { return params_; }
+  /// Does the one-time work of the first searches now (TrajectoryOptimizer::prepare): a
+  /// mission calls it before it flies, so that planning steps are timed for what they do.
+  void prepare() const { optimizer_.prepare(); }
 
  private:
   const exploration::ExplorationMap& map_;

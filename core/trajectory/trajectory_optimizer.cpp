@@ -418,7 +418,13 @@ TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, 
       options.relax_heading && params_.mode == TrajectoryMode::kAStar ? TrajectoryMode::kBaseline : params_.mode;
   switch (search_mode) {
     case TrajectoryMode::kAStar: {
-      // The position search first: an unreachable goal is found out 32 yaw bins cheaper.
+      // A goal whose in-view approach is closed in costs no search at all; then the position
+      // search: an unreachable goal is found out 32 yaw bins cheaper.
+      const double tolerance = options.free_goal_yaw ? std::numbers::pi : -1.0;
+      if (astar_.approachProvenBlocked(from, goal, tolerance)) {
+        path.status = SearchStatus::kNoPath;
+        break;
+      }
       path = astar_.searchPosition(from, goal, options.max_expansions);
       const int spent = path.expansions;
       if (path.status == SearchStatus::kFound) {
@@ -428,7 +434,7 @@ TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, 
           path = YawPath{};
           path.status = SearchStatus::kExpansionLimit;
         } else {
-          path = astar_.search(from, goal, options.free_goal_yaw ? std::numbers::pi : -1.0, left);
+          path = astar_.search(from, goal, tolerance, left);
         }
         path.expansions += spent;
       }

@@ -142,6 +142,8 @@ class TrajectoryOptimizer {
 
   /// Plans from `start` (at time `t0`) to the goal pose in the configured mode.
   TrajectoryPlan plan(TimePoint t0, const StartState& start, const PoseWaypoint& goal, const PlanOptions& options = {}) const;
+  /// See YawAwareAStar::prepare.
+  void prepare() const { astar_.prepare(); }
 
   /// The B-spline control points sampled along `path` (initial time allocation, boundary
   /// control points from `start` and the goal at rest). Exposed for tests.

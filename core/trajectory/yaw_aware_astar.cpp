@@ -11,6 +11,7 @@
 
 #include "core/common/check.h"
 #include "core/trajectory/clearance.h"
+#include "core/trajectory/paged_array.h"
 
 namespace parallax::trajectory {
 
@@ -34,6 +35,7 @@ void YawAwareAStarParams::visit(ParamVisitor& v) {
   v.value("free_space_radius_m", free_space_radius_m);
   v.value("unreachable_probe_after", unreachable_probe_after);
   v.value("unreachable_probe_states", unreachable_probe_states);
+  v.value("approach_probe_states", approach_probe_states);
   v.value("free_space_margin_m", free_space_margin_m);
   v.value("max_climb_ratio", max_climb_ratio);
 }
@@ -58,6 +60,7 @@ void YawAwareAStarParams::validate() const {
   checkRange("free_space_radius_m", free_space_radius_m, 0.0, 100.0 * resolution_m);
   checkRange("unreachable_probe_after", unreachable_probe_after, 1, 100000000);
   checkRange("unreachable_probe_states", unreachable_probe_states, 0, 100000000);
+  checkRange("approach_probe_states", approach_probe_states, 0, 100000000);
   checkRange("free_space_margin_m", free_space_margin_m, 0.0, 50.0 * resolution_m);
   checkNonNegative("max_climb_ratio", max_climb_ratio);
 }
@@ -74,6 +77,10 @@ YawAwareAStar::YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf
   const int radius = static_cast<int>(std::lround(params_.free_space_radius_m / params_.resolution_m));
   const int margin = static_cast<int>(std::lround(params_.free_space_margin_m / params_.resolution_m));
   if (radius > 0) cost_to_go_ = std::make_shared<const FreeSpaceCostToGo>(lattice_, radius, margin);
+}
+
+void YawAwareAStar::prepare() const {
+  if (cost_to_go_) cost_to_go_->solveAll();
 }
 
 bool YawAwareAStar::traversable(const Vec3& p) const {
@@ -190,9 +197,11 @@ double YawAwareAStar::DistanceField::at(int x, int y, int z) const {
 // One search: the lattice anchored at the start, the caches and the open and closed sets.
 class YawAwareAStar::Search {
  public:
+  // `guided`: builds the heuristic (a search); without it the object can only probe.
   Search(const YawAwareAStar& planner, const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware,
-         double yaw_tolerance, int max_expansions);
+         double yaw_tolerance, int max_expansions, bool guided = true);
   YawPath run();
+  bool provenUnreachable(int max_states);
 
  private:
   struct Entry {
@@ -226,7 +235,6 @@ class YawAwareAStar::Search {
   Node parentOf(const Node& m) const;
   void push(const Node& m, double g) { open_.push({g + params_.heuristic_weight * heuristic(m), g, m}); }
   void expand(const Entry& e);
-  bool provenUnreachable();
   YawPath path(const Node& last);
 
   const YawAwareAStar& planner_;
@@ -243,15 +251,24 @@ class YawAwareAStar::Search {
   DistanceField field_;
   GoalCostToGo turning_;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
-  std::vector<double> dense_g_;
-  std::vector<std::uint16_t> dense_parent_;
+  PagedArray<double> dense_g_;
+  PagedArray<std::uint16_t> dense_parent_;
   std::unordered_map<Node, double, NodeHash> best_g_;
   std::unordered_map<Node, Node, NodeHash> parent_;
   std::unordered_map<std::int64_t, bool> midpoint_free_;
+  // The states known to reach the goal (provenUnreachable), kept between probes.
+  struct BackwardSet {
+    bool started = false;
+    PagedArray<std::uint8_t> in_box;  // per dense slot
+    std::unordered_set<Node, NodeHash> outside;
+    std::vector<Node> pending;         // reached, predecessors not enumerated yet
+    int size = 0;
+  };
+  BackwardSet backward_;
 };
 
 YawAwareAStar::Search::Search(const YawAwareAStar& planner, const PoseWaypoint& start, const PoseWaypoint& goal,
-                              bool yaw_aware, double yaw_tolerance, int max_expansions)
+                              bool yaw_aware, double yaw_tolerance, int max_expansions, bool guided)
     : planner_(planner), params_(planner.params_), lattice_(planner.lattice_), start_pose_(start), goal_pose_(goal),
       yaw_aware_(yaw_aware),
       max_expansions_(max_expansions > 0 ? std::min(max_expansions, planner.params_.max_expansions) : planner.params_.max_expansions),
@@ -270,7 +287,7 @@ YawAwareAStar::Search::Search(const YawAwareAStar& planner, const PoseWaypoint& 
   goal_ = Node{int(std::lround(goal_rel.x())), int(std::lround(goal_rel.y())), int(std::lround(goal_rel.z())),
                lattice_.binOf(goal.yaw_rad)};
   start_ = Node{0, 0, 0, lattice_.binOf(start.yaw_rad)};
-  if (!yaw_aware_) return;
+  if (!yaw_aware_ || !guided) return;
   // The yaw-aware search is guided by the exact obstacle-aware distance to the goal, ignoring
   // yaw (a backward Dijkstra over the position lattice in a box around start and goal), the
   // "holonomic with obstacles" heuristic of hybrid A*: still a lower bound, far better than the
@@ -280,8 +297,8 @@ YawAwareAStar::Search::Search(const YawAwareAStar& planner, const PoseWaypoint& 
   if (planner_.cost_to_go_) turning_ = planner_.cost_to_go_->towards(goal_bins);
   // Best costs and parents inside the heuristic's box (where nearly all expansions are) in
   // dense arrays; the search looks a node up for every neighbour and yaw it tries.
-  dense_g_.assign(field_.dist.size() * std::size_t(params_.yaw_bins), std::numeric_limits<double>::infinity());
-  dense_parent_.assign(dense_g_.size(), kNoParent);
+  dense_g_ = PagedArray<double>(field_.dist.size() * std::size_t(params_.yaw_bins), std::numeric_limits<double>::infinity());
+  dense_parent_ = PagedArray<std::uint16_t>(dense_g_.size(), kNoParent);
 }
 
 // A step is free when its end node (cached per node) and its midpoint are traversable: the
@@ -320,14 +337,14 @@ std::size_t YawAwareAStar::Search::denseSlot(const Node& m) const {
 }
 
 double YawAwareAStar::Search::bestG(const Node& m) const {
-  if (const std::size_t slot = denseSlot(m); slot != kNotDense) return dense_g_[slot];
+  if (const std::size_t slot = denseSlot(m); slot != kNotDense) return dense_g_.get(slot);
   const auto it = best_g_.find(m);
   return it == best_g_.end() ? std::numeric_limits<double>::infinity() : it->second;
 }
 
 void YawAwareAStar::Search::setBestG(const Node& m, double g) {
   if (const std::size_t slot = denseSlot(m); slot != kNotDense) {
-    dense_g_[slot] = g;
+    dense_g_.at(slot) = g;
   } else {
     best_g_[m] = g;
   }
@@ -338,7 +355,7 @@ void YawAwareAStar::Search::setBestG(const Node& m, double g) {
 void YawAwareAStar::Search::setParent(const Node& m, int direction, int dyaw, const Node& from) {
   const int max_dyaw = params_.max_yaw_bins_per_step;
   if (const std::size_t slot = denseSlot(m); slot != kNotDense) {
-    dense_parent_[slot] = std::uint16_t(direction * (2 * max_dyaw + 1) + dyaw + max_dyaw);
+    dense_parent_.at(slot) = std::uint16_t(direction * (2 * max_dyaw + 1) + dyaw + max_dyaw);
   } else {
     parent_[m] = from;
   }
@@ -347,7 +364,7 @@ void YawAwareAStar::Search::setParent(const Node& m, int direction, int dyaw, co
 Node YawAwareAStar::Search::parentOf(const Node& m) const {
   const std::size_t slot = denseSlot(m);
   if (slot == kNotDense) return parent_.at(m);
-  const int code = dense_parent_[slot];
+  const int code = dense_parent_.get(slot);
   PARALLAX_CHECK(code != kNoParent);
   const int max_dyaw = params_.max_yaw_bins_per_step;
   const auto [dx, dy, dz] = YawLattice::directionStep(code / (2 * max_dyaw + 1));
@@ -390,25 +407,39 @@ void YawAwareAStar::Search::expand(const Entry& e) {
 
 // A goal that no in-view path reaches makes the forward search flood every state it can reach,
 // the whole known map, before it gives up. The set of states that can reach the goal is often
-// small (a goal whose approach from behind is blocked by a wall or unknown space), so once the
-// forward search has spent a few expansions that set is enumerated backwards from the goal
-// states with the same step rules, up to a budget: a set that closes without the start proves
-// that no path exists. (Letting the backward costs guide the forward search, as perimeter
-// search does, cut the expansions further but flew the drone into places with no way on in
-// view: three of fifteen warehouse missions failed; docs/benchmarks.md.)
-bool YawAwareAStar::Search::provenUnreachable() {
-  std::unordered_set<Node, NodeHash> reached;
-  std::vector<Node> pending;
-  for (int b = 0; b < params_.yaw_bins; ++b) {
-    if (!acceptsArrivalYaw(b)) continue;
-    pending.push_back(Node{goal_.x, goal_.y, goal_.z, b});
-    reached.insert(pending.back());
+// small (a goal whose approach from behind is blocked by a wall or unknown space), so the
+// forward search now and then extends an enumeration of that set, backwards from the goal
+// states with the same step rules, up to `max_states` in all: a set that closes without the
+// start proves that no path exists. (Letting the backward costs guide the forward search, as
+// perimeter search does, cut the expansions further but flew the drone into places with no way
+// on in view: three of fifteen warehouse missions failed; docs/benchmarks.md.)
+bool YawAwareAStar::Search::provenUnreachable(int max_states) {
+  BackwardSet& set = backward_;
+  auto reach = [&](const Node& n) {  // false: reached before
+    if (const std::size_t slot = denseSlot(n); slot != kNotDense) {
+      if (set.in_box.get(slot)) return false;
+      set.in_box.at(slot) = 1;
+    } else if (!set.outside.insert(n).second) {
+      return false;
+    }
+    ++set.size;
+    set.pending.push_back(n);
+    return true;
+  };
+  if (!set.started) {
+    set.started = true;
+    set.in_box = PagedArray<std::uint8_t>(dense_g_.size(), 0);
+    for (int b = 0; b < params_.yaw_bins; ++b)
+      if (acceptsArrivalYaw(b)) reach(Node{goal_.x, goal_.y, goal_.z, b});
   }
   const int max_dyaw = params_.max_yaw_bins_per_step;
-  while (!pending.empty()) {
-    const Node m = pending.back();
-    pending.pop_back();
+  while (!set.pending.empty()) {
+    const Node m = set.pending.back();
     if (m == start_) return false;
+    // A state is expanded whole or not at all, so that the enumeration can resume with it (the
+    // last one may take the set a little past `max_states`).
+    if (set.size >= max_states) return false;  // too many to tell yet
+    set.pending.pop_back();
     const Vec3 q = position(m);
     for (int direction = 0; direction < YawLattice::kDirections; ++direction) {
       if (!translationAllowed(direction) || !lattice_.inView(direction, m.yaw)) continue;
@@ -417,14 +448,12 @@ bool YawAwareAStar::Search::provenUnreachable() {
       int free = -1;
       for (int dyaw = -max_dyaw; dyaw <= max_dyaw; ++dyaw) {
         const Node n{cell.x, cell.y, cell.z, lattice_.wrapBin(m.yaw - dyaw)};
-        if (!lattice_.inView(direction, n.yaw) || reached.contains(n)) continue;
+        if (!lattice_.inView(direction, n.yaw)) continue;
         // The forward step n -> m's test: its midpoint and n itself free (the start cell passed
         // it before the search began).
         if (free < 0) free = stepFree(n, q, position(cell)) ? 1 : 0;
         if (free == 0) break;
-        if (int(reached.size()) >= params_.unreachable_probe_states) return false;  // too many to tell
-        reached.insert(n);
-        pending.push_back(n);
+        reach(n);
       }
     }
   }
@@ -450,6 +479,8 @@ YawPath YawAwareAStar::Search::run() {
   setBestG(start_, 0.0);
   push(start_, 0.0);
   int expansions = 0;
+  constexpr int kNever = -1;
+  int next_probe = yaw_aware_ && params_.unreachable_probe_states > 0 ? params_.unreachable_probe_after : kNever;
   auto finish = [&](YawPath out) {
     out.expansions = expansions;
     return out;
@@ -465,9 +496,13 @@ YawPath YawAwareAStar::Search::run() {
     if (e.g > bestG(e.node) + 1e-12) continue;  // stale entry
     if (++expansions > max_expansions_) return failed(SearchStatus::kExpansionLimit);
     if (atGoal(e.node)) return finish(path(e.node));
-    if (yaw_aware_ && expansions == params_.unreachable_probe_after && params_.unreachable_probe_states > 0 &&
-        provenUnreachable()) {
-      return failed(SearchStatus::kNoPath);
+    // Probes at 1, 2, 4, ... times `unreachable_probe_after` expansions, each allowed as many
+    // states as the forward search has expanded: an unproven probe costs about what the search
+    // spent so far, and a proof that needs a larger set comes once the search has earned it.
+    if (expansions == next_probe) {
+      const int states = std::min(expansions, params_.unreachable_probe_states);
+      if (provenUnreachable(states)) return failed(SearchStatus::kNoPath);
+      next_probe = states < params_.unreachable_probe_states ? 2 * expansions : kNever;
     }
     expand(e);
   }
@@ -487,6 +522,18 @@ YawPath YawAwareAStar::searchImpl(const PoseWaypoint& start, const PoseWaypoint&
     return out;
   }
   return Search(*this, start, goal, yaw_aware, yaw_tolerance, max_expansions).run();
+}
+
+bool YawAwareAStar::approachProvenBlocked(const PoseWaypoint& start, const PoseWaypoint& goal,
+                                          double goal_yaw_tolerance_rad) const {
+  // A blocked start or goal is the search's to report.
+  if (params_.approach_probe_states <= 0 || !traversable(goal.position) ||
+      !traversableFrom(start.position, start.position, startRelief(start.position))) {
+    return false;
+  }
+  const double tolerance = goal_yaw_tolerance_rad < 0.0 ? params_.goal_yaw_tolerance_rad : goal_yaw_tolerance_rad;
+  Search probe(*this, start, goal, true, tolerance, 0, false);
+  return probe.provenUnreachable(params_.approach_probe_states);
 }
 
 }  // namespace parallax::trajectory

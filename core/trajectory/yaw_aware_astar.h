@@ -46,13 +46,18 @@ struct YawAwareAStarParams {
   int heuristic_max_cells = 300000;   // larger boxes fall back to the straight-line heuristic
   // The free-space cost-to-go (turning costs distance) is exact within this radius of the
   // goal, solved in a box wider by the margin; 0 turns it off.
-  double free_space_radius_m = 2.0;
+  double free_space_radius_m = 6.0;
   double free_space_margin_m = 1.0;
-  // A search still running after `unreachable_probe_after` expansions enumerates the states
-  // that can reach the goal backwards, up to `unreachable_probe_states` (0: never); a set that
-  // closes without the start proves the goal unreachable.
+  // A search still running after `unreachable_probe_after` expansions, and again after twice,
+  // four times as many, ..., enumerates the states that can reach the goal backwards, each
+  // time up to as many states as it has expanded and at most `unreachable_probe_states` (0:
+  // never; the probe with that many is the last); a set that closes without the start proves
+  // the goal unreachable.
   int unreachable_probe_after = 2000;
   int unreachable_probe_states = 30000;
+  // approachProvenBlocked's set, enumerated before any search (0: never). Most goals that no
+  // in-view path reaches are closed in by a few states (a wall right behind the viewpoint).
+  int approach_probe_states = 2000;
   double max_climb_ratio = 1.0;       // |dz| / |dxy| allowed per step
 
   void visit(ParamVisitor& v);
@@ -93,7 +98,15 @@ class YawAwareAStar {
   /// dimension and its two constraints (26-connected, vertical steps allowed); the waypoints
   /// keep the start yaw and end at the goal yaw.
   YawPath searchPosition(const PoseWaypoint& start, const PoseWaypoint& goal, int max_expansions = 0) const;
+  /// True when no in-view path from `start` can arrive at `goal`: the states that reach the
+  /// goal (with the yaw tolerance as in `search`) close, within `approach_probe_states`,
+  /// without the start. Exact and cheap (no heuristic is built); false means "not proven".
+  bool approachProvenBlocked(const PoseWaypoint& start, const PoseWaypoint& goal,
+                             double goal_yaw_tolerance_rad = -1.0) const;
   bool traversable(const Vec3& p) const;
+  /// Computes now what the searches would otherwise compute on first use (the turning
+  /// cost-to-go tables, tens of ms each), so that no planning step pays for it.
+  void prepare() const;
   const YawAwareAStarParams& params() const { return params_; }
 
  private:

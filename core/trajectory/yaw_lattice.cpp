@@ -149,13 +149,18 @@ double FreeSpaceCostToGo::lowerBound(int dx, int dy, int yaw, std::span<const in
 
 GoalCostToGo FreeSpaceCostToGo::towards(std::span<const int> goal_bins) const {
   GoalCostToGo out;
+  out.source_ = this;
+  out.goal_bins_.assign(goal_bins.begin(), goal_bins.end());
   out.radius_ = radius_;
   out.bins_ = lattice_.params().yaw_bins;
-  out.cost_.reserve(std::size_t(2 * radius_ + 1) * (2 * radius_ + 1) * out.bins_);
-  for (int dy = -radius_; dy <= radius_; ++dy)
-    for (int dx = -radius_; dx <= radius_; ++dx)
-      for (int yaw = 0; yaw < out.bins_; ++yaw) out.cost_.push_back(float(lowerBound(dx, dy, yaw, goal_bins)));
+  out.cost_.assign(std::size_t(2 * radius_ + 1) * (2 * radius_ + 1) * out.bins_, -1.0f);
   return out;
 }
+
+void FreeSpaceCostToGo::solveAll() const {
+  for (int c = 0; c <= any_class_; ++c) table(c);
+}
+
+float GoalCostToGo::fill(int dx, int dy, int yaw) const { return float(source_->lowerBound(dx, dy, yaw, goal_bins_)); }
 
 }  // namespace parallax::trajectory

@@ -65,20 +65,29 @@ class YawLattice {
   std::array<double, kDirections> horizontal_of_{};
 };
 
+class FreeSpaceCostToGo;
+
 /// The cost-to-go of one search's goal (its accepted arrival yaws), as a flat table over the
-/// exact radius: one load per heuristic evaluation.
+/// exact radius, filled as the search asks: a search visits a small part of a wide radius, and
+/// filling it all cost more than the search itself. One load per evaluation after the first.
+/// Thread contract: thread-compatible (one search's).
 class GoalCostToGo {
  public:
   GoalCostToGo() = default;
   double at(int dx, int dy, int yaw) const {
     if (std::abs(dx) > radius_ || std::abs(dy) > radius_) return 0.0;
-    return cost_[(std::size_t(dy + radius_) * (2 * radius_ + 1) + std::size_t(dx + radius_)) * bins_ + yaw];
+    float& c = cost_[(std::size_t(dy + radius_) * (2 * radius_ + 1) + std::size_t(dx + radius_)) * bins_ + yaw];
+    if (c < 0.0f) c = fill(dx, dy, yaw);
+    return c;
   }
 
  private:
   friend class FreeSpaceCostToGo;
+  float fill(int dx, int dy, int yaw) const;
+  const FreeSpaceCostToGo* source_ = nullptr;
+  std::vector<int> goal_bins_;
   int radius_ = -1, bins_ = 0;
-  std::vector<float> cost_;
+  mutable std::vector<float> cost_;  // < 0: not asked yet
 };
 
 class FreeSpaceCostToGo {
@@ -93,8 +102,10 @@ class FreeSpaceCostToGo {
   /// Lower bound of the cost (m) from yaw bin `yaw` at (dx, dy) cells from the goal to the goal,
   /// arriving in one of `goal_bins` (empty: any yaw). 0 beyond the table's radius.
   double lowerBound(int dx, int dy, int yaw, std::span<const int> goal_bins) const;
-  /// `lowerBound` for every state within the radius, for one goal.
+  /// `lowerBound` within the radius, for one goal (filled on demand; keeps a pointer to this).
   GoalCostToGo towards(std::span<const int> goal_bins) const;
+  /// Solves every goal yaw class now instead of on first use (a few tens of ms each).
+  void solveAll() const;
   int radiusCells() const { return radius_; }
 
  private:

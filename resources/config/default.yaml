@@ -216,10 +216,11 @@ agent:
         heuristic_weight: 2
         heuristic_margin_m: 1.5
         heuristic_max_cells: 300000
-        free_space_radius_m: 2.0    # turning's free-space cost-to-go, exact this close to the goal
+        free_space_radius_m: 6.0    # turning's free-space cost-to-go, exact this close to the goal
         free_space_margin_m: 1.0
-        unreachable_probe_after: 2000   # expansions before the states that reach the goal are enumerated ...
-        unreachable_probe_states: 30000 # ... up to this many: a closed set without the start proves no path
+        unreachable_probe_after: 2000   # expansions before the states that reach the goal are enumerated (again at 2x, 4x, ...) ...
+        unreachable_probe_states: 30000 # ... up to as many as expanded, at most this: a closed set without the start proves no path
+        approach_probe_states: 2000     # the same enumeration before any search, up to this many
         max_climb_ratio: 1
     check:
       min_clearance_m: 0.4        # body 0.2 + one voxel + 0.1 tracking

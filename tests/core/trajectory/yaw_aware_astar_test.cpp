@@ -127,5 +127,34 @@ TEST(YawAwareAStarTest, AGoalWhoseApproachIsWalledOffIsProvenUnreachable) {
   EXPECT_EQ(astar.searchPosition(start, goal).status, SearchStatus::kFound);
 }
 
+TEST(YawAwareAStarTest, TheBackwardEnumerationResumesUntilItCloses) {
+  Room room(true);
+  const PoseWaypoint start{Vec3(2, 2, 1.5), 0.0}, goal{Vec3(4.5, 2, 1.5), std::numbers::pi};
+  // Probes after 1, 2, 4, ... expansions with as many states: the first ones are too small to
+  // close the set, a later one resumes the same enumeration and closes it.
+  YawAwareAStarParams p;
+  p.unreachable_probe_after = 1;
+  const YawPath path = YawAwareAStar(room.map, *room.esdf, p).search(start, goal);
+  EXPECT_EQ(path.status, SearchStatus::kNoPath);
+  EXPECT_GT(path.expansions, 1);
+  EXPECT_LE(path.expansions, 2 * YawAwareAStarParams{}.unreachable_probe_after);
+}
+
+TEST(YawAwareAStarTest, AWalledOffApproachIsProvenBeforeAnySearch) {
+  Room room(true);
+  const YawAwareAStar astar(room.map, *room.esdf, YawAwareAStarParams{});
+  const PoseWaypoint start{Vec3(2, 2, 1.5), 0.0};
+  // Facing away from the wall 0.5 m behind it (the test above): closed in.
+  EXPECT_TRUE(astar.approachProvenBlocked(start, {Vec3(4.5, 2, 1.5), std::numbers::pi}));
+  // Facing the wall, the same goal is approached head on; and any arrival yaw is fine.
+  EXPECT_FALSE(astar.approachProvenBlocked(start, {Vec3(4.5, 2, 1.5), 0.0}));
+  EXPECT_FALSE(astar.approachProvenBlocked(start, {Vec3(4.5, 2, 1.5), std::numbers::pi}, std::numbers::pi));
+  // Too small a set proves nothing; a goal in the wall is the search's to report.
+  YawAwareAStarParams tiny;
+  tiny.approach_probe_states = 2;
+  EXPECT_FALSE(YawAwareAStar(room.map, *room.esdf, tiny).approachProvenBlocked(start, {Vec3(4.5, 2, 1.5), std::numbers::pi}));
+  EXPECT_FALSE(astar.approachProvenBlocked(start, {Vec3(5.0, 2, 1.5), std::numbers::pi}));
+}
+
 }  // namespace
 }  // namespace parallax::trajectory

@@ -85,5 +85,21 @@ TEST(FreeSpaceCostToGoTest, TurningAroundCostsALoopAndBeyondTheRadiusNothing) {
   EXPECT_EQ(table.lowerBound(-9, 0, 16, east), 0.0);
 }
 
+TEST(FreeSpaceCostToGoTest, AGoalsTableFilledOnDemandEqualsTheLowerBound) {
+  const YawLattice lattice(YawLatticeParams{});
+  const FreeSpaceCostToGo table(lattice, 8, 4);
+  const int goal_bins[] = {7, 8, 9};
+  const GoalCostToGo goal = table.towards(goal_bins);
+  for (int dy = -9; dy <= 9; dy += 3)
+    for (int dx = -9; dx <= 9; dx += 2)
+      for (int yaw = 0; yaw < 32; yaw += 5) {
+        const double expected = float(table.lowerBound(dx, dy, yaw, goal_bins));
+        EXPECT_EQ(goal.at(dx, dy, yaw), expected) << dx << " " << dy << " " << yaw;
+        EXPECT_EQ(goal.at(dx, dy, yaw), expected);  // the second ask reads the filled entry
+      }
+  table.solveAll();  // solving ahead changes no value
+  EXPECT_EQ(table.towards(goal_bins).at(-5, 2, 16), float(table.lowerBound(-5, 2, 16, goal_bins)));
+}
+
 }  // namespace
 }  // namespace parallax::trajectory
