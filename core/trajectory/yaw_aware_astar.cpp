@@ -188,12 +188,6 @@ std::size_t YawAwareAStar::DistanceField::index(int x, int y, int z) const {
   return (std::size_t(z - lo.z()) * dims.y() + std::size_t(y - lo.y())) * dims.x() + std::size_t(x - lo.x());
 }
 
-double YawAwareAStar::DistanceField::at(int x, int y, int z) const {
-  if (!contains(x, y, z)) return 0.0;
-  const double d = dist[index(x, y, z)];
-  return std::isfinite(d) ? d : 0.0;
-}
-
 // One search: the lattice anchored at the start, the caches and the open and closed sets.
 class YawAwareAStar::Search {
  public:
@@ -227,11 +221,20 @@ class YawAwareAStar::Search {
     return (dx != 0 || dy != 0) && std::abs(dz) <= params_.max_climb_ratio * lattice_.horizontalCells(direction);
   }
   double stepCost(double length, int dyaw) const { return length + params_.yaw_weight_m_per_rad * std::abs(dyaw) * lattice_.binWidth(); }
-  double heuristic(const Node& n) const;
-  std::size_t denseSlot(const Node& m) const;
-  double bestG(const Node& m) const;
-  void setBestG(const Node& m, double g);
-  void setParent(const Node& m, int direction, int dyaw, const Node& from);
+  // The heuristic's parts that do not depend on the yaw, for one cell.
+  struct CellTerms {
+    std::size_t slot0;  // dense slot of yaw bin 0, or kNotDense
+    double distance;    // max of the straight line and the obstacle-aware distance
+  };
+  CellTerms cellTerms(const Node& cell) const;
+  double heuristic(const CellTerms& c, const Node& n) const;
+  double heuristic(const Node& n) const { return heuristic(cellTerms(n), n); }
+  static std::size_t slotOf(const CellTerms& c, int yaw) { return c.slot0 == kNotDense ? kNotDense : c.slot0 + yaw; }
+  std::size_t denseSlot(const Node& m) const { return slotOf(cellTerms(m), m.yaw); }
+  double bestG(const Node& m, std::size_t slot) const;
+  double bestG(const Node& m) const { return bestG(m, denseSlot(m)); }
+  void setBestG(const Node& m, std::size_t slot, double g);
+  void setParent(const Node& m, std::size_t slot, int direction, int dyaw, const Node& from);
   Node parentOf(const Node& m) const;
   void push(const Node& m, double g) { open_.push({g + params_.heuristic_weight * heuristic(m), g, m}); }
   void expand(const Entry& e);
@@ -322,28 +325,30 @@ bool YawAwareAStar::Search::stepFree(const Node& to, const Vec3& from_position, 
   return c == 1;
 }
 
-double YawAwareAStar::Search::heuristic(const Node& n) const {
-  double dist = (position(n) - position(goal_)).norm();
-  if (!yaw_aware_) return dist;
-  dist = std::max(dist, field_.at(n.x, n.y, n.z));
+YawAwareAStar::Search::CellTerms YawAwareAStar::Search::cellTerms(const Node& cell) const {
+  CellTerms c{kNotDense, (position(cell) - position(goal_)).norm()};
+  if (!yaw_aware_ || !field_.contains(cell.x, cell.y, cell.z)) return c;
+  const std::size_t index = field_.index(cell.x, cell.y, cell.z);
+  if (!dense_g_.empty()) c.slot0 = index * params_.yaw_bins;
+  if (const double d = field_.dist[index]; std::isfinite(d)) c.distance = std::max(c.distance, d);
+  return c;
+}
+
+double YawAwareAStar::Search::heuristic(const CellTerms& c, const Node& n) const {
+  if (!yaw_aware_) return c.distance;
   const double dyaw = std::max(0.0, goal_yaw_gap_[n.yaw] - yaw_tolerance_);
   // Hybrid A*'s max of "holonomic with obstacles" and "non-holonomic without".
-  return std::max(dist + params_.yaw_weight_m_per_rad * dyaw, turning_.at(n.x - goal_.x, n.y - goal_.y, n.yaw));
+  return std::max(c.distance + params_.yaw_weight_m_per_rad * dyaw, turning_.at(n.x - goal_.x, n.y - goal_.y, n.yaw));
 }
 
-std::size_t YawAwareAStar::Search::denseSlot(const Node& m) const {
-  return !dense_g_.empty() && field_.contains(m.x, m.y, m.z) ? field_.index(m.x, m.y, m.z) * params_.yaw_bins + m.yaw
-                                                             : kNotDense;
-}
-
-double YawAwareAStar::Search::bestG(const Node& m) const {
-  if (const std::size_t slot = denseSlot(m); slot != kNotDense) return dense_g_.get(slot);
+double YawAwareAStar::Search::bestG(const Node& m, std::size_t slot) const {
+  if (slot != kNotDense) return dense_g_.get(slot);
   const auto it = best_g_.find(m);
   return it == best_g_.end() ? std::numeric_limits<double>::infinity() : it->second;
 }
 
-void YawAwareAStar::Search::setBestG(const Node& m, double g) {
-  if (const std::size_t slot = denseSlot(m); slot != kNotDense) {
+void YawAwareAStar::Search::setBestG(const Node& m, std::size_t slot, double g) {
+  if (slot != kNotDense) {
     dense_g_.at(slot) = g;
   } else {
     best_g_[m] = g;
@@ -352,9 +357,9 @@ void YawAwareAStar::Search::setBestG(const Node& m, double g) {
 
 // The parent of a node in the box is kept as the step that reached it:
 // direction x (2 max_dyaw + 1) + yaw change + max_dyaw, below 27 x 181 (yaw_bins <= 360).
-void YawAwareAStar::Search::setParent(const Node& m, int direction, int dyaw, const Node& from) {
+void YawAwareAStar::Search::setParent(const Node& m, std::size_t slot, int direction, int dyaw, const Node& from) {
   const int max_dyaw = params_.max_yaw_bins_per_step;
-  if (const std::size_t slot = denseSlot(m); slot != kNotDense) {
+  if (slot != kNotDense) {
     dense_parent_.at(slot) = std::uint16_t(direction * (2 * max_dyaw + 1) + dyaw + max_dyaw);
   } else {
     parent_[m] = from;
@@ -386,19 +391,23 @@ void YawAwareAStar::Search::expand(const Entry& e) {
         if (yaw_aware_ && !lattice_.inView(direction, n.yaw)) continue;
         const Node cell{n.x + dx, n.y + dy, n.z + dz, 0};
         const Vec3 q = position(cell);
-        int free = -1;  // the segment test does not depend on the yaw: once per direction, lazily
+        // The segment test and the heuristic's distance do not depend on the yaw: once per
+        // direction (the test lazily).
+        int free = -1;
         const double step = (q - p).norm();
+        const CellTerms terms = cellTerms(cell);
         for (int dyaw = -max_dyaw; dyaw <= max_dyaw; ++dyaw) {
           const Node m{cell.x, cell.y, cell.z, lattice_.wrapBin(n.yaw + dyaw)};
           // Constraint 2: the step's velocity direction inside the FoV at both ends.
           if (yaw_aware_ && !lattice_.inView(direction, m.yaw)) continue;
           const double g = e.g + stepCost(step, dyaw);
-          if (bestG(m) <= g) continue;
+          const std::size_t slot = slotOf(terms, m.yaw);
+          if (bestG(m, slot) <= g) continue;
           if (free < 0) free = stepFree(m, p, q) ? 1 : 0;
           if (free == 0) break;
-          setBestG(m, g);
-          setParent(m, direction, dyaw, n);
-          push(m, g);
+          setBestG(m, slot, g);
+          setParent(m, slot, direction, dyaw, n);
+          open_.push({g + params_.heuristic_weight * heuristic(terms, m), g, m});
         }
       }
     }
@@ -476,7 +485,7 @@ YawPath YawAwareAStar::Search::path(const Node& last) {
 }
 
 YawPath YawAwareAStar::Search::run() {
-  setBestG(start_, 0.0);
+  setBestG(start_, denseSlot(start_), 0.0);
   push(start_, 0.0);
   int expansions = 0;
   constexpr int kNever = -1;

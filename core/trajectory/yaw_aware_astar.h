@@ -115,7 +115,6 @@ class YawAwareAStar {
     Eigen::Vector3i lo = Eigen::Vector3i::Zero(), dims = Eigen::Vector3i::Zero();
     std::vector<double> dist;
     mutable std::vector<std::int8_t> ok;  // node traversability, -1 = not computed yet
-    double at(int x, int y, int z) const;
     bool contains(int x, int y, int z) const;
     std::size_t index(int x, int y, int z) const;
   };
