@@ -109,6 +109,27 @@ void BM_YawAwareAStar(benchmark::State& state) {
 }
 BENCHMARK(BM_YawAwareAStar)->Unit(benchmark::kMillisecond);
 
+// The A*'s unknown-space test (18 rays of 0.25 m), on a lattice of points over the flight's map.
+void BM_UnknownWithin(benchmark::State& state) {
+  const Flight& f = flight();
+  map::OccupancyMap m(f.scene.box.min, f.scene.box.max, map::OccupancyMapParams{});
+  for (std::size_t i = 0; i < f.poses.size(); ++i) m.insertDepth(f.depths[i], f.poses[i], f.K);
+  std::vector<Vec3> points;
+  for (double x = 0.53; x < 5.5; x += 0.2)
+    for (double y = 0.53; y < 5.5; y += 0.2)
+      for (double z = 0.33; z < 2.0; z += 0.2) points.emplace_back(x, y, z);
+  int unknown = 0;
+  for (auto _ : state) {
+    unknown = 0;
+    for (const Vec3& p : points) unknown += m.unknownWithin(p, 0.25);
+    benchmark::DoNotOptimize(unknown);
+  }
+  state.counters["points"] = double(points.size());
+  state.counters["unknown"] = unknown;
+  state.SetItemsProcessed(state.iterations() * std::int64_t(points.size()));
+}
+BENCHMARK(BM_UnknownWithin)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace parallax
 
