@@ -130,6 +130,16 @@ OccupancyMap::OccupancyMap(const Vec3& box_min, const Vec3& box_max, const Occup
   once_occupied_.assign(n, 0);
   seen_octants_.assign(n, 0);
   counts_[0] = grid_.size();
+  const Eigen::Vector3i block = Eigen::Vector3i::Constant(1 << kBlockBits);
+  block_dims_ = (grid_.dims() + block - Eigen::Vector3i::Ones()).cwiseQuotient(block);
+  unknown_per_block_.resize(std::size_t(block_dims_.prod()));
+  // Everything starts unknown: a block counts its voxels inside the grid.
+  auto extent = [&](int axis, int b) { return std::min(1 << kBlockBits, grid_.dims()[axis] - (b << kBlockBits)); };
+  for (int z = 0; z < block_dims_.z(); ++z)
+    for (int y = 0; y < block_dims_.y(); ++y)
+      for (int x = 0; x < block_dims_.x(); ++x)
+        unknown_per_block_[(std::size_t(z) * block_dims_.y() + y) * block_dims_.x() + x] =
+            std::uint8_t(extent(0, x) * extent(1, y) * extent(2, z));
   l_hit_ = logit(params_.prob_hit);
   l_miss_ = logit(params_.prob_miss);
   l_miss_occupied_ = logit(params_.prob_miss_occupied);
@@ -333,9 +343,7 @@ MapChanges OccupancyMap::integrate(const Vec3& origin, std::span<const Ray> rays
     const VoxelState after = updated > l_occ_ ? VoxelState::kOccupied : VoxelState::kFree;
     if (after == VoxelState::kOccupied) once_occupied_[addr] = 1;
     if (after != before) {
-      state_[addr] = after;
-      --counts_[static_cast<int>(before)];
-      ++counts_[static_cast<int>(after)];
+      setState(addr, after);
       changes.changed.push_back(MapChanges::Change{addr, before, after});
     }
   }
@@ -372,6 +380,31 @@ std::array<Vec3, 18> probeDirections() {
 }
 }  // namespace
 
+void OccupancyMap::setState(std::int64_t address, VoxelState after) {
+  const VoxelState before = state_[address];
+  if (before == after) return;
+  state_[address] = after;
+  --counts_[static_cast<int>(before)];
+  ++counts_[static_cast<int>(after)];
+  if (before == VoxelState::kUnknown || after == VoxelState::kUnknown) {
+    const VoxelIndex v = grid_.fromAddress(address);
+    std::uint8_t& n = unknown_per_block_[(std::size_t(v.z() >> kBlockBits) * block_dims_.y() + (v.y() >> kBlockBits)) *
+                                             block_dims_.x() +
+                                         (v.x() >> kBlockBits)];
+    n = before == VoxelState::kUnknown ? n - 1 : n + 1;
+  }
+}
+
+bool OccupancyMap::knownByBlocks(const VoxelIndex& a, const VoxelIndex& b) const {
+  const VoxelIndex lo = a.unaryExpr([](int i) { return i >> kBlockBits; });
+  const VoxelIndex hi = b.unaryExpr([](int i) { return i >> kBlockBits; });
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int x = lo.x(); x <= hi.x(); ++x)
+        if (unknown_per_block_[(std::size_t(z) * block_dims_.y() + y) * block_dims_.x() + x] != 0) return false;
+  return true;
+}
+
 bool OccupancyMap::unknownWithin(const Vec3& p, double radius) const {
   // Probes the point and 18 directions: the six axes and the twelve diagonals of the axis
   // planes. Axis probes alone miss an unknown corner diagonally beside the body (a crate's
@@ -380,6 +413,10 @@ bool OccupancyMap::unknownWithin(const Vec3& p, double radius) const {
   // a one-voxel unknown layer nearer than it (the voxel behind a wall's face, never hit, that
   // a warehouse corridor left unknown between a free and an occupied layer).
   static const std::array<Vec3, 18> kDirections = probeDirections();
+  // Every probe is p + d u with d <= radius and |u_i| <= 1: in the cube of the radius around p.
+  // When the blocks holding that cube are all known, so is every probe.
+  const VoxelIndex a = grid_.indexOf(p - Vec3::Constant(radius)), b = grid_.indexOf(p + Vec3::Constant(radius));
+  if (grid_.contains(a) && grid_.contains(b) && knownByBlocks(a, b)) return false;
   if (state(grid_.indexOf(p)) == VoxelState::kUnknown) return true;
   const double res = grid_.resolution();
   const int steps = std::max(1, static_cast<int>(std::ceil(radius / res - 1e-9)));
@@ -412,9 +449,7 @@ MapChanges OccupancyMap::markTraversed(const Vec3& bottom, const Vec3& top, doub
         seen_octants_[addr] = kAllOctants;
         log_odds_[addr] = l;
         octree.setNodeValue(octomap::point3d(float(c.x()), float(c.y()), float(c.z())), l, true);
-        state_[addr] = VoxelState::kFree;
-        --counts_[static_cast<int>(VoxelState::kUnknown)];
-        ++counts_[static_cast<int>(VoxelState::kFree)];
+        setState(addr, VoxelState::kFree);
         changes.changed.push_back(MapChanges::Change{addr, VoxelState::kUnknown, VoxelState::kFree});
         changes.touched.extend(v);
       }

@@ -154,6 +154,11 @@ class OccupancyMap {
   /// Whether this frame shows part of voxel `address` and hides no part of it that was never seen free.
   bool wholeVoxelSeen(std::int64_t address, const View& view);
   void castRay(const Vec3& origin, const Vec3& end, bool hit, std::vector<std::int64_t>& touched);
+  /// Writes a voxel's state and keeps the counts (per state, per block) in step.
+  void setState(std::int64_t address, VoxelState after);
+  /// Whether every voxel in [a, b] (inside the grid) is known, from the block counts; false
+  /// when a block touching the box holds an unknown voxel (the box itself may not).
+  bool knownByBlocks(const VoxelIndex& a, const VoxelIndex& b) const;
 
   struct Tree;
   OccupancyMapParams params_;
@@ -166,6 +171,11 @@ class OccupancyMap {
   std::vector<std::uint32_t> hit_stamp_;
   std::uint32_t frame_ = 0;
   std::int64_t counts_[3] = {0, 0, 0};
+  // Unknown voxels per block of 4 x 4 x 4: the searches test unknownWithin for every node and
+  // step midpoint (most of their time, in voxel reads), and most tests lie in known blocks.
+  static constexpr int kBlockBits = 2;
+  Eigen::Vector3i block_dims_ = Eigen::Vector3i::Zero();
+  std::vector<std::uint8_t> unknown_per_block_;
   float l_hit_, l_miss_, l_miss_occupied_, l_min_, l_max_, l_occ_;
   std::unique_ptr<Tree> tree_;
 };

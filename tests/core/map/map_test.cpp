@@ -263,6 +263,43 @@ TEST(OccupancyMapTest, UnknownWithinSeesAThinUnknownLayerInsideTheRadius) {
   EXPECT_TRUE(map.unknownWithin(Vec3(5, 2.45, 1.55), 0.4));
 }
 
+// unknownWithin answers "none" from per-block counts of unknown voxels when it can: the same
+// answer as its rays, on a map whose states changed through hits, misses and a traversal.
+TEST(OccupancyMapTest, UnknownWithinFromTheBlockCountsEqualsTheRays) {
+  OccupancyMap map(Vec3(0, 0, 0), Vec3(10, 6, 3), OccupancyMapParams{.max_ray_length_m = 20.0});
+  for (double y = 0.05; y < 4.0; y += 0.1)
+    for (double z = 0.05; z < 3; z += 0.1) map.insertPointCloud(std::vector<Vec3>{Vec3(6.05, y, z)}, Vec3(0.01, y, z));
+  map.markTraversed(Vec3(8, 5, 0.5), Vec3(8, 5, 1.5), 0.3);
+  const std::array<Vec3, 18> directions = [] {
+    std::array<Vec3, 18> d;
+    int k = 0;
+    for (int axis = 0; axis < 3; ++axis)
+      for (int s : {-1, 1}) d[k++] = double(s) * Vec3::Unit(axis);
+    for (int i = 0; i < 3; ++i)
+      for (int si : {-1, 1})
+        for (int sj : {-1, 1}) d[k++] = std::sqrt(0.5) * (double(si) * Vec3::Unit(i) + double(sj) * Vec3::Unit((i + 1) % 3));
+    return d;
+  }();
+  auto rays = [&](const Vec3& p, double radius) {  // the definition, voxel by voxel
+    if (map.isUnknown(p)) return true;
+    for (const Vec3& u : directions)
+      for (int n = 1; n <= int(std::ceil(radius / 0.1 - 1e-9)); ++n)
+        if (map.isUnknown(p + std::min(n * 0.1, radius) * u)) return true;
+    return false;
+  };
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> x(0.0, 10.0), y(0.0, 6.0), z(0.0, 3.0);
+  int unknown = 0, known = 0;
+  for (int trial = 0; trial < 5000; ++trial) {
+    const Vec3 p(x(rng), y(rng), z(rng));
+    const bool expected = rays(p, 0.25);
+    ASSERT_EQ(map.unknownWithin(p, 0.25), expected) << p.transpose();
+    (expected ? unknown : known)++;
+  }
+  EXPECT_GT(unknown, 500);  // both answers were asked
+  EXPECT_GT(known, 500);
+}
+
 TEST(OccupancyMapTest, InvalidParamsAreRejected) {
   OccupancyMapParams p;
   p.prob_hit = 0.4;
