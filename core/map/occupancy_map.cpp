@@ -138,8 +138,7 @@ OccupancyMap::OccupancyMap(const Vec3& box_min, const Vec3& box_max, const Occup
   for (int z = 0; z < block_dims_.z(); ++z)
     for (int y = 0; y < block_dims_.y(); ++y)
       for (int x = 0; x < block_dims_.x(); ++x)
-        unknown_per_block_[(std::size_t(z) * block_dims_.y() + y) * block_dims_.x() + x] =
-            std::uint8_t(extent(0, x) * extent(1, y) * extent(2, z));
+        unknown_per_block_[blockAddress(VoxelIndex(x, y, z))] = std::uint8_t(extent(0, x) * extent(1, y) * extent(2, z));
   l_hit_ = logit(params_.prob_hit);
   l_miss_ = logit(params_.prob_miss);
   l_miss_occupied_ = logit(params_.prob_miss_occupied);
@@ -387,21 +386,17 @@ void OccupancyMap::setState(std::int64_t address, VoxelState after) {
   --counts_[static_cast<int>(before)];
   ++counts_[static_cast<int>(after)];
   if (before == VoxelState::kUnknown || after == VoxelState::kUnknown) {
-    const VoxelIndex v = grid_.fromAddress(address);
-    std::uint8_t& n = unknown_per_block_[(std::size_t(v.z() >> kBlockBits) * block_dims_.y() + (v.y() >> kBlockBits)) *
-                                             block_dims_.x() +
-                                         (v.x() >> kBlockBits)];
+    std::uint8_t& n = unknown_per_block_[blockAddress(blockOf(grid_.fromAddress(address)))];
     n = before == VoxelState::kUnknown ? n - 1 : n + 1;
   }
 }
 
 bool OccupancyMap::knownByBlocks(const VoxelIndex& a, const VoxelIndex& b) const {
-  const VoxelIndex lo = a.unaryExpr([](int i) { return i >> kBlockBits; });
-  const VoxelIndex hi = b.unaryExpr([](int i) { return i >> kBlockBits; });
+  const VoxelIndex lo = blockOf(a), hi = blockOf(b);
   for (int z = lo.z(); z <= hi.z(); ++z)
     for (int y = lo.y(); y <= hi.y(); ++y)
       for (int x = lo.x(); x <= hi.x(); ++x)
-        if (unknown_per_block_[(std::size_t(z) * block_dims_.y() + y) * block_dims_.x() + x] != 0) return false;
+        if (unknown_per_block_[blockAddress(VoxelIndex(x, y, z))] != 0) return false;
   return true;
 }
 

@@ -159,6 +159,10 @@ class OccupancyMap {
   /// Whether every voxel in [a, b] (inside the grid) is known, from the block counts; false
   /// when a block touching the box holds an unknown voxel (the box itself may not).
   bool knownByBlocks(const VoxelIndex& a, const VoxelIndex& b) const;
+  static VoxelIndex blockOf(const VoxelIndex& v) { return v.unaryExpr([](int i) { return i >> kBlockBits; }); }
+  std::size_t blockAddress(const VoxelIndex& block) const {
+    return (std::size_t(block.z()) * block_dims_.y() + std::size_t(block.y())) * block_dims_.x() + std::size_t(block.x());
+  }
 
   struct Tree;
   OccupancyMapParams params_;
