@@ -6,8 +6,6 @@
 #include <limits>
 #include <numbers>
 #include <queue>
-#include <unordered_map>
-#include <unordered_set>
 
 #include "core/common/check.h"
 #include "core/trajectory/clearance.h"
@@ -110,12 +108,6 @@ struct Node {
   int x, y, z, yaw;
   bool operator==(const Node&) const = default;
 };
-struct NodeHash {
-  std::size_t operator()(const Node& n) const {
-    return (std::size_t(n.x) * 73856093u) ^ (std::size_t(n.y) * 19349663u) ^ (std::size_t(n.z) * 83492791u) ^
-           (std::size_t(n.yaw) * 2654435761u);
-  }
-};
 }  // namespace
 
 YawPath YawAwareAStar::search(const PoseWaypoint& start, const PoseWaypoint& goal, double goal_yaw_tolerance_rad,
@@ -135,20 +127,34 @@ YawPath YawAwareAStar::searchPosition(const PoseWaypoint& start, const PoseWaypo
   return path;
 }
 
+YawAwareAStar::LatticeBox YawAwareAStar::mapBox(const Vec3& origin) const {
+  // A cell more on each side than the grid's extent: rounding never puts a point of the grid
+  // outside the box.
+  const map::VoxelGrid& grid = map_.grid();
+  const double res = params_.resolution_m;
+  const Vec3 lo = ((grid.origin() - origin) / res).array().floor() - 1.0;
+  const Vec3 hi = ((grid.maxCorner() - origin) / res).array().ceil() + 1.0;
+  LatticeBox box;
+  box.lo = lo.cast<int>();
+  box.dims = (hi - lo).cast<int>() + Eigen::Vector3i::Ones();
+  return box;
+}
+
 YawAwareAStar::DistanceField YawAwareAStar::distanceField(const Vec3& origin, int gx, int gy, int gz, const Vec3& start,
                                                           double relief) const {
   DistanceField f;
   const double res = params_.resolution_m;
   const int margin = static_cast<int>(std::ceil(params_.heuristic_margin_m / res));
-  f.lo = Eigen::Vector3i(std::min(0, gx), std::min(0, gy), std::min(0, gz)) - Eigen::Vector3i::Constant(margin);
+  LatticeBox& box = f.box;
+  box.lo = Eigen::Vector3i(std::min(0, gx), std::min(0, gy), std::min(0, gz)) - Eigen::Vector3i::Constant(margin);
   const Eigen::Vector3i hi = Eigen::Vector3i(std::max(0, gx), std::max(0, gy), std::max(0, gz)) + Eigen::Vector3i::Constant(margin);
-  f.dims = hi - f.lo + Eigen::Vector3i::Ones();
-  const std::size_t size = std::size_t(f.dims.x()) * f.dims.y() * f.dims.z();
+  box.dims = hi - box.lo + Eigen::Vector3i::Ones();
+  const std::size_t size = box.size();
   if (size > static_cast<std::size_t>(params_.heuristic_max_cells)) return DistanceField{};  // too large: straight line
   f.dist.assign(size, std::numeric_limits<double>::infinity());
   f.ok.assign(size, -1);
   std::vector<std::int8_t>& ok = f.ok;
-  auto index = [&](int x, int y, int z) { return f.index(x, y, z); };
+  auto index = [&](int x, int y, int z) { return box.index(x, y, z); };
   using Item = std::pair<double, std::size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
   const std::size_t g = index(gx, gy, gz);
@@ -158,15 +164,15 @@ YawAwareAStar::DistanceField YawAwareAStar::distanceField(const Vec3& origin, in
     const auto [d, i] = queue.top();
     queue.pop();
     if (d > f.dist[i]) continue;
-    const int x = int(i % f.dims.x()) + f.lo.x();
-    const int y = int((i / f.dims.x()) % f.dims.y()) + f.lo.y();
-    const int z = int(i / (std::size_t(f.dims.x()) * f.dims.y())) + f.lo.z();
+    const int x = int(i % box.dims.x()) + box.lo.x();
+    const int y = int((i / box.dims.x()) % box.dims.y()) + box.lo.y();
+    const int z = int(i / (std::size_t(box.dims.x()) * box.dims.y())) + box.lo.z();
     for (int dz = -1; dz <= 1; ++dz)
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           if (dx == 0 && dy == 0 && dz == 0) continue;
           const int nx = x + dx, ny = y + dy, nz = z + dz;
-          if (nx < f.lo.x() || ny < f.lo.y() || nz < f.lo.z() || nx > hi.x() || ny > hi.y() || nz > hi.z()) continue;
+          if (!box.contains(nx, ny, nz)) continue;
           const std::size_t j = index(nx, ny, nz);
           const double nd = d + res * std::sqrt(double(dx * dx + dy * dy + dz * dz));
           if (nd >= f.dist[j]) continue;
@@ -179,12 +185,11 @@ YawAwareAStar::DistanceField YawAwareAStar::distanceField(const Vec3& origin, in
   return f;
 }
 
-bool YawAwareAStar::DistanceField::contains(int x, int y, int z) const {
-  return !dist.empty() && x >= lo.x() && y >= lo.y() && z >= lo.z() && x < lo.x() + dims.x() && y < lo.y() + dims.y() &&
-         z < lo.z() + dims.z();
+bool YawAwareAStar::LatticeBox::contains(int x, int y, int z) const {
+  return x >= lo.x() && y >= lo.y() && z >= lo.z() && x < lo.x() + dims.x() && y < lo.y() + dims.y() && z < lo.z() + dims.z();
 }
 
-std::size_t YawAwareAStar::DistanceField::index(int x, int y, int z) const {
+std::size_t YawAwareAStar::LatticeBox::index(int x, int y, int z) const {
   return (std::size_t(z - lo.z()) * dims.y() + std::size_t(y - lo.y())) * dims.x() + std::size_t(x - lo.x());
 }
 
@@ -212,7 +217,9 @@ class YawAwareAStar::Search {
   bool atGoal(const Node& n) const {
     return n.x == goal_.x && n.y == goal_.y && n.z == goal_.z && acceptsArrivalYaw(n.yaw);
   }
-  bool stepFree(const Node& to, const Vec3& from_position, const Vec3& to_position);
+  // The step from -> to: its midpoint and its end node traversable (both cached).
+  bool stepFree(const Node& from, const Node& to);
+  bool nodeFree(const Node& n, const Vec3& position);
   // The yaw-aware step rules that do not depend on the yaw: constraint 1 (no rotation on the
   // spot: a horizontal part in every step) and the climb ratio. Forward and backward searches
   // share them, with the FoV test at both ends.
@@ -223,18 +230,20 @@ class YawAwareAStar::Search {
   double stepCost(double length, int dyaw) const { return length + params_.yaw_weight_m_per_rad * std::abs(dyaw) * lattice_.binWidth(); }
   // The heuristic's parts that do not depend on the yaw, for one cell.
   struct CellTerms {
-    std::size_t slot0;  // dense slot of yaw bin 0, or kNotDense
+    std::size_t slot0;  // the slot of yaw bin 0, or kNotDense outside the map
     double distance;    // max of the straight line and the obstacle-aware distance
   };
   CellTerms cellTerms(const Node& cell) const;
   double heuristic(const CellTerms& c, const Node& n) const;
   double heuristic(const Node& n) const { return heuristic(cellTerms(n), n); }
-  static std::size_t slotOf(const CellTerms& c, int yaw) { return c.slot0 == kNotDense ? kNotDense : c.slot0 + yaw; }
+  std::size_t slotOf(const CellTerms& c, int yaw) const {
+    return c.slot0 == kNotDense ? kNotDense : c.slot0 + (yaw_aware_ ? yaw : 0);
+  }
   std::size_t denseSlot(const Node& m) const { return slotOf(cellTerms(m), m.yaw); }
   double bestG(const Node& m, std::size_t slot) const;
   double bestG(const Node& m) const { return bestG(m, denseSlot(m)); }
   void setBestG(const Node& m, std::size_t slot, double g);
-  void setParent(const Node& m, std::size_t slot, int direction, int dyaw, const Node& from);
+  void setParent(std::size_t slot, int direction, int dyaw);
   Node parentOf(const Node& m) const;
   void push(const Node& m, double g) { open_.push({g + params_.heuristic_weight * heuristic(m), g, m}); }
   void expand(const Entry& e);
@@ -249,21 +258,23 @@ class YawAwareAStar::Search {
   const double yaw_tolerance_, res_;
   const Vec3 origin_;  // lattice anchored at the start
   const double start_relief_;  // the clearance required near the start (startRelief)
+  // Every traversable node lies in the map's box: the best costs, parents and caches are dense
+  // arrays over it (hash maps were half a position search's time), one slot per yaw bin in
+  // the yaw-aware search. Midpoints live on the half-step lattice, a box twice as fine.
+  const LatticeBox map_box_, midpoint_box_;
+  const std::size_t states_per_cell_;
   std::vector<double> goal_yaw_gap_;
   Node start_{}, goal_{};
   DistanceField field_;
   GoalCostToGo turning_;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open_;
-  PagedArray<double> dense_g_;
-  PagedArray<std::uint16_t> dense_parent_;
-  std::unordered_map<Node, double, NodeHash> best_g_;
-  std::unordered_map<Node, Node, NodeHash> parent_;
-  std::unordered_map<std::int64_t, bool> midpoint_free_;
+  PagedArray<double> best_g_;
+  PagedArray<std::uint16_t> parent_;
+  PagedArray<std::int8_t> node_free_, midpoint_free_;  // -1: not tested yet
   // The states known to reach the goal (provenUnreachable), kept between probes.
   struct BackwardSet {
     bool started = false;
-    PagedArray<std::uint8_t> in_box;  // per dense slot
-    std::unordered_set<Node, NodeHash> outside;
+    PagedArray<std::uint8_t> reached;  // per slot
     std::vector<Node> pending;         // reached, predecessors not enumerated yet
     int size = 0;
   };
@@ -277,7 +288,14 @@ YawAwareAStar::Search::Search(const YawAwareAStar& planner, const PoseWaypoint& 
       max_expansions_(max_expansions > 0 ? std::min(max_expansions, planner.params_.max_expansions) : planner.params_.max_expansions),
       yaw_tolerance_(yaw_tolerance), res_(params_.resolution_m), origin_(start.position),
       start_relief_(planner.startRelief(start.position)),
-      goal_yaw_gap_(params_.yaw_bins) {
+      map_box_(planner.mapBox(origin_)),
+      midpoint_box_{2 * map_box_.lo - Eigen::Vector3i::Ones(), 2 * map_box_.dims + Eigen::Vector3i::Ones()},
+      states_per_cell_(yaw_aware ? std::size_t(params_.yaw_bins) : 1),
+      goal_yaw_gap_(params_.yaw_bins),
+      best_g_(map_box_.size() * states_per_cell_, std::numeric_limits<double>::infinity()),
+      parent_(best_g_.size(), kNoParent),
+      node_free_(map_box_.size(), -1),
+      midpoint_free_(midpoint_box_.size(), -1) {
   // The angles the inner loop needs come from the lattice's tables (std::remainder and atan2
   // were a quarter of a mission's CPU time when computed per neighbour).
   std::vector<int> goal_bins;  // the arrival yaws the goal test accepts; empty: any
@@ -298,39 +316,36 @@ YawAwareAStar::Search::Search(const YawAwareAStar& planner, const PoseWaypoint& 
   // without obstacles" heuristic.
   field_ = planner_.distanceField(origin_, goal_.x, goal_.y, goal_.z, start.position, start_relief_);
   if (planner_.cost_to_go_) turning_ = planner_.cost_to_go_->towards(goal_bins);
-  // Best costs and parents inside the heuristic's box (where nearly all expansions are) in
-  // dense arrays; the search looks a node up for every neighbour and yaw it tries.
-  dense_g_ = PagedArray<double>(field_.dist.size() * std::size_t(params_.yaw_bins), std::numeric_limits<double>::infinity());
-  dense_parent_ = PagedArray<std::uint16_t>(dense_g_.size(), kNoParent);
 }
 
-// A step is free when its end node (cached per node) and its midpoint are traversable: the
-// lattice step (0.2-0.35 m) is short against the 0.4 m clearance, and the ESDF is 1-Lipschitz,
-// so nothing fits between the samples. The yaw-aware search expands one position with many
-// yaws, each time testing the same step midpoints: they are cached by their place on the
-// half-step lattice.
-bool YawAwareAStar::Search::stepFree(const Node& to, const Vec3& from_position, const Vec3& to_position) {
-  const Vec3 mid = 0.5 * (from_position + to_position);
-  const Vec3 mid_rel = 2.0 * (mid - origin_) / res_;
-  constexpr std::int64_t kOffset = std::int64_t(1) << 20;  // lattice indices stay within +-2^20
-  const std::int64_t key = (std::int64_t(std::lround(mid_rel.x())) + kOffset) |
-                           (std::int64_t(std::lround(mid_rel.y())) + kOffset) << 21 |
-                           (std::int64_t(std::lround(mid_rel.z())) + kOffset) << 42;
-  const auto [it, fresh] = midpoint_free_.try_emplace(key, false);
-  if (fresh) it->second = planner_.traversableFrom(mid, start_pose_.position, start_relief_);
-  if (!it->second) return false;
-  if (!field_.contains(to.x, to.y, to.z)) return planner_.traversableFrom(to_position, start_pose_.position, start_relief_);
-  std::int8_t& c = field_.ok[field_.index(to.x, to.y, to.z)];
-  if (c < 0) c = planner_.traversableFrom(to_position, start_pose_.position, start_relief_) ? 1 : 0;
+// A step is free when its end node and its midpoint are traversable: the lattice step
+// (0.2-0.35 m) is short against the 0.4 m clearance, and the ESDF is 1-Lipschitz, so nothing
+// fits between the samples. The yaw-aware search expands one position with many yaws, each
+// time testing the same step midpoints and end nodes: both are cached.
+bool YawAwareAStar::Search::stepFree(const Node& from, const Node& to) {
+  // On the half-step lattice the midpoint's index is the sum of the ends'.
+  const int mx = from.x + to.x, my = from.y + to.y, mz = from.z + to.z;
+  const Vec3 mid = 0.5 * (position(from) + position(to));
+  if (!midpoint_box_.contains(mx, my, mz)) return false;  // an end outside the map
+  std::int8_t& m = midpoint_free_.at(midpoint_box_.index(mx, my, mz));
+  if (m < 0) m = planner_.traversableFrom(mid, start_pose_.position, start_relief_) ? 1 : 0;
+  return m == 1 && nodeFree(to, position(to));
+}
+
+bool YawAwareAStar::Search::nodeFree(const Node& n, const Vec3& p) {
+  if (!map_box_.contains(n.x, n.y, n.z)) return false;  // outside the map: not traversable
+  const bool in_field = field_.box.contains(n.x, n.y, n.z);
+  // The distance field has tested its cells already.
+  std::int8_t& c = in_field ? field_.ok[field_.box.index(n.x, n.y, n.z)] : node_free_.at(map_box_.index(n.x, n.y, n.z));
+  if (c < 0) c = planner_.traversableFrom(p, start_pose_.position, start_relief_) ? 1 : 0;
   return c == 1;
 }
 
 YawAwareAStar::Search::CellTerms YawAwareAStar::Search::cellTerms(const Node& cell) const {
   CellTerms c{kNotDense, (position(cell) - position(goal_)).norm()};
-  if (!yaw_aware_ || !field_.contains(cell.x, cell.y, cell.z)) return c;
-  const std::size_t index = field_.index(cell.x, cell.y, cell.z);
-  if (!dense_g_.empty()) c.slot0 = index * params_.yaw_bins;
-  if (const double d = field_.dist[index]; std::isfinite(d)) c.distance = std::max(c.distance, d);
+  if (map_box_.contains(cell.x, cell.y, cell.z)) c.slot0 = map_box_.index(cell.x, cell.y, cell.z) * states_per_cell_;
+  if (!field_.box.contains(cell.x, cell.y, cell.z)) return c;
+  if (const double d = field_.dist[field_.box.index(cell.x, cell.y, cell.z)]; std::isfinite(d)) c.distance = std::max(c.distance, d);
   return c;
 }
 
@@ -341,35 +356,27 @@ double YawAwareAStar::Search::heuristic(const CellTerms& c, const Node& n) const
   return std::max(c.distance + params_.yaw_weight_m_per_rad * dyaw, turning_.at(n.x - goal_.x, n.y - goal_.y, n.yaw));
 }
 
-double YawAwareAStar::Search::bestG(const Node& m, std::size_t slot) const {
-  if (slot != kNotDense) return dense_g_.get(slot);
-  const auto it = best_g_.find(m);
-  return it == best_g_.end() ? std::numeric_limits<double>::infinity() : it->second;
+double YawAwareAStar::Search::bestG(const Node&, std::size_t slot) const {
+  return slot == kNotDense ? std::numeric_limits<double>::infinity() : best_g_.get(slot);
 }
 
-void YawAwareAStar::Search::setBestG(const Node& m, std::size_t slot, double g) {
-  if (slot != kNotDense) {
-    dense_g_.at(slot) = g;
-  } else {
-    best_g_[m] = g;
-  }
+void YawAwareAStar::Search::setBestG(const Node&, std::size_t slot, double g) {
+  PARALLAX_CHECK(slot != kNotDense);  // only traversable nodes are reached, all in the map
+  best_g_.at(slot) = g;
 }
 
-// The parent of a node in the box is kept as the step that reached it:
+// The parent of a node is kept as the step that reached it:
 // direction x (2 max_dyaw + 1) + yaw change + max_dyaw, below 27 x 181 (yaw_bins <= 360).
-void YawAwareAStar::Search::setParent(const Node& m, std::size_t slot, int direction, int dyaw, const Node& from) {
+void YawAwareAStar::Search::setParent(std::size_t slot, int direction, int dyaw) {
+  PARALLAX_CHECK(slot != kNotDense);
   const int max_dyaw = params_.max_yaw_bins_per_step;
-  if (slot != kNotDense) {
-    dense_parent_.at(slot) = std::uint16_t(direction * (2 * max_dyaw + 1) + dyaw + max_dyaw);
-  } else {
-    parent_[m] = from;
-  }
+  parent_.at(slot) = std::uint16_t(direction * (2 * max_dyaw + 1) + dyaw + max_dyaw);
 }
 
 Node YawAwareAStar::Search::parentOf(const Node& m) const {
   const std::size_t slot = denseSlot(m);
-  if (slot == kNotDense) return parent_.at(m);
-  const int code = dense_parent_.get(slot);
+  PARALLAX_CHECK(slot != kNotDense);
+  const int code = parent_.get(slot);
   PARALLAX_CHECK(code != kNoParent);
   const int max_dyaw = params_.max_yaw_bins_per_step;
   const auto [dx, dy, dz] = YawLattice::directionStep(code / (2 * max_dyaw + 1));
@@ -403,10 +410,10 @@ void YawAwareAStar::Search::expand(const Entry& e) {
           const double g = e.g + stepCost(step, dyaw);
           const std::size_t slot = slotOf(terms, m.yaw);
           if (bestG(m, slot) <= g) continue;
-          if (free < 0) free = stepFree(m, p, q) ? 1 : 0;
+          if (free < 0) free = stepFree(n, m) ? 1 : 0;
           if (free == 0) break;
           setBestG(m, slot, g);
-          setParent(m, slot, direction, dyaw, n);
+          setParent(slot, direction, dyaw);
           open_.push({g + params_.heuristic_weight * heuristic(terms, m), g, m});
         }
       }
@@ -424,20 +431,17 @@ void YawAwareAStar::Search::expand(const Entry& e) {
 // on in view: three of fifteen warehouse missions failed; docs/benchmarks.md.)
 bool YawAwareAStar::Search::provenUnreachable(int max_states) {
   BackwardSet& set = backward_;
-  auto reach = [&](const Node& n) {  // false: reached before
-    if (const std::size_t slot = denseSlot(n); slot != kNotDense) {
-      if (set.in_box.get(slot)) return false;
-      set.in_box.at(slot) = 1;
-    } else if (!set.outside.insert(n).second) {
-      return false;
-    }
+  auto reach = [&](const Node& n) {
+    const std::size_t slot = denseSlot(n);
+    PARALLAX_CHECK(slot != kNotDense);  // the goal, or a node a free step starts from
+    if (set.reached.get(slot)) return;
+    set.reached.at(slot) = 1;
     ++set.size;
     set.pending.push_back(n);
-    return true;
   };
   if (!set.started) {
     set.started = true;
-    set.in_box = PagedArray<std::uint8_t>(dense_g_.size(), 0);
+    set.reached = PagedArray<std::uint8_t>(best_g_.size(), 0);
     for (int b = 0; b < params_.yaw_bins; ++b)
       if (acceptsArrivalYaw(b)) reach(Node{goal_.x, goal_.y, goal_.z, b});
   }
@@ -449,7 +453,6 @@ bool YawAwareAStar::Search::provenUnreachable(int max_states) {
     // last one may take the set a little past `max_states`).
     if (set.size >= max_states) return false;  // too many to tell yet
     set.pending.pop_back();
-    const Vec3 q = position(m);
     for (int direction = 0; direction < YawLattice::kDirections; ++direction) {
       if (!translationAllowed(direction) || !lattice_.inView(direction, m.yaw)) continue;
       const auto [dx, dy, dz] = YawLattice::directionStep(direction);
@@ -460,7 +463,7 @@ bool YawAwareAStar::Search::provenUnreachable(int max_states) {
         if (!lattice_.inView(direction, n.yaw)) continue;
         // The forward step n -> m's test: its midpoint and n itself free (the start cell passed
         // it before the search began).
-        if (free < 0) free = stepFree(n, q, position(cell)) ? 1 : 0;
+        if (free < 0) free = stepFree(m, n) ? 1 : 0;
         if (free == 0) break;
         reach(n);
       }

@@ -110,15 +110,22 @@ class YawAwareAStar {
   const YawAwareAStarParams& params() const { return params_; }
 
  private:
-  // Obstacle-aware distances to the goal on the position lattice (0 where unknown).
-  struct DistanceField {
+  // A box of lattice cells, x fastest; the default box is empty.
+  struct LatticeBox {
     Eigen::Vector3i lo = Eigen::Vector3i::Zero(), dims = Eigen::Vector3i::Zero();
-    std::vector<double> dist;
-    mutable std::vector<std::int8_t> ok;  // node traversability, -1 = not computed yet
+    std::size_t size() const { return std::size_t(dims.x()) * dims.y() * dims.z(); }
     bool contains(int x, int y, int z) const;
     std::size_t index(int x, int y, int z) const;
   };
+  // Obstacle-aware distances to the goal on the position lattice (0 where unknown).
+  struct DistanceField {
+    LatticeBox box;
+    std::vector<double> dist;
+    mutable std::vector<std::int8_t> ok;  // node traversability, -1 = not computed yet
+  };
   class Search;
+  // The lattice anchored at `origin` (a search's start) over the map's grid.
+  LatticeBox mapBox(const Vec3& origin) const;
   DistanceField distanceField(const Vec3& origin, int gx, int gy, int gz, const Vec3& start, double relief) const;
   YawPath searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware, double yaw_tolerance,
                      int max_expansions) const;

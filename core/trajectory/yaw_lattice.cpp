@@ -153,7 +153,7 @@ GoalCostToGo FreeSpaceCostToGo::towards(std::span<const int> goal_bins) const {
   out.goal_bins_.assign(goal_bins.begin(), goal_bins.end());
   out.radius_ = radius_;
   out.bins_ = lattice_.params().yaw_bins;
-  out.cost_.assign(std::size_t(2 * radius_ + 1) * (2 * radius_ + 1) * out.bins_, -1.0f);
+  out.cost_ = PagedArray<float>(std::size_t(2 * radius_ + 1) * (2 * radius_ + 1) * out.bins_, -1.0f);
   return out;
 }
 

@@ -27,6 +27,8 @@
 #include <span>
 #include <vector>
 
+#include "core/trajectory/paged_array.h"
+
 namespace parallax::trajectory {
 
 struct YawLatticeParams {
@@ -76,7 +78,7 @@ class GoalCostToGo {
   GoalCostToGo() = default;
   double at(int dx, int dy, int yaw) const {
     if (std::abs(dx) > radius_ || std::abs(dy) > radius_) return 0.0;
-    float& c = cost_[(std::size_t(dy + radius_) * (2 * radius_ + 1) + std::size_t(dx + radius_)) * bins_ + yaw];
+    float& c = cost_.at((std::size_t(dy + radius_) * (2 * radius_ + 1) + std::size_t(dx + radius_)) * bins_ + yaw);
     if (c < 0.0f) c = fill(dx, dy, yaw);
     return c;
   }
@@ -87,7 +89,8 @@ class GoalCostToGo {
   const FreeSpaceCostToGo* source_ = nullptr;
   std::vector<int> goal_bins_;
   int radius_ = -1, bins_ = 0;
-  mutable std::vector<float> cost_;  // < 0: not asked yet
+  // < 0: not asked yet. Paged: a search asks for a few per cent of the 476 KB (r = 6 m).
+  mutable PagedArray<float> cost_;
 };
 
 class FreeSpaceCostToGo {

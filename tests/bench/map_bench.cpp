@@ -109,6 +109,24 @@ void BM_YawAwareAStar(benchmark::State& state) {
 }
 BENCHMARK(BM_YawAwareAStar)->Unit(benchmark::kMillisecond);
 
+// The position search (no yaw) that runs before the yaw-aware one in `astar` mode, between
+// the same corners.
+void BM_PositionSearch(benchmark::State& state) {
+  const Flight& f = flight();
+  map::OccupancyMap m(f.scene.box.min, f.scene.box.max, map::OccupancyMapParams{});
+  for (std::size_t i = 0; i < f.poses.size(); ++i) m.insertDepth(f.depths[i], f.poses[i], f.K);
+  const map::Esdf esdf(m, map::EsdfParams{});
+  const trajectory::YawAwareAStar astar(m, esdf, trajectory::YawAwareAStarParams{});
+  trajectory::YawPath path;
+  for (auto _ : state) {
+    path = astar.searchPosition({Vec3(1.5, 1.2, 1.0), 0.0}, {Vec3(4.3, 4.0, 1.0), 1.5708});
+    benchmark::DoNotOptimize(path.waypoints.data());
+  }
+  state.counters["found"] = path.status == trajectory::SearchStatus::kFound;
+  state.counters["expansions"] = path.expansions;
+}
+BENCHMARK(BM_PositionSearch)->Unit(benchmark::kMillisecond);
+
 // The A*'s unknown-space test (18 rays of 0.25 m), on a lattice of points over the flight's map.
 void BM_UnknownWithin(benchmark::State& state) {
   const Flight& f = flight();
