@@ -50,6 +50,7 @@ void TrajectoryOptimizerParams::visit(ParamVisitor& v) {
   v.value("relax_time_s", relax_time_s);
   v.value("max_iterations", max_iterations);
   v.value("max_time_ms", max_time_ms);
+  v.value("lbfgs_memory", lbfgs_memory);
   visitGroup(v, "astar", astar);
 }
 
@@ -76,6 +77,7 @@ void TrajectoryOptimizerParams::validate() const {
   checkNonNegative("relax_time_s", relax_time_s);
   checkRange("max_iterations", max_iterations, 0, 100000);
   checkPositive("max_time_ms", max_time_ms);
+  checkRange("lbfgs_memory", lbfgs_memory, 0, 100000);
   validateGroup("astar", astar);
 }
 
@@ -87,9 +89,9 @@ constexpr int kFixed = 3;  // control points fixed at each end by the boundary c
 // Runs L-BFGS over the inner control points in the dimensions `dims`. The best point seen is
 // kept, because NLopt's time-limit and round-off returns still carry a usable result.
 template <typename CostFn>
-int minimise(Eigen::MatrixXd& q, const std::vector<int>& dims, int max_iterations, double max_time_ms, CostFn&& cost) {
+int minimise(Eigen::MatrixXd& q, const std::vector<int>& dims, const TrajectoryOptimizerParams& params, CostFn&& cost) {
   const int n_inner = static_cast<int>(q.rows()) - 2 * kFixed;
-  if (n_inner <= 0 || max_iterations == 0) return 0;
+  if (n_inner <= 0 || params.max_iterations == 0) return 0;
   const int n = n_inner * static_cast<int>(dims.size());
   auto unpack = [&](const double* x, Eigen::MatrixXd& out) {
     for (int i = 0; i < n_inner; ++i)
@@ -126,8 +128,12 @@ int minimise(Eigen::MatrixXd& q, const std::vector<int>& dims, int max_iteration
   opt.set_min_objective(
       [](unsigned nn, const double* xv, double* g, void* data) -> double { return (*static_cast<Objective*>(data))(nn, xv, g); },
       &objective);
-  opt.set_maxeval(max_iterations);
-  opt.set_maxtime(max_time_ms * 1e-3);
+  opt.set_maxeval(params.max_iterations);
+  opt.set_maxtime(params.max_time_ms * 1e-3);
+  // NLopt's default keeps as many correction pairs as evaluations (its memory heuristic),
+  // which made an iteration cost O(k n): 85 % of the optimisation's time was L-BFGS's own
+  // vector products, not the cost function.
+  if (params.lbfgs_memory > 0) opt.set_vector_storage(static_cast<unsigned>(params.lbfgs_memory));
   opt.set_xtol_rel(1e-5);
   double value = 0.0;
   try {
@@ -368,7 +374,7 @@ double TrajectoryOptimizer::yawWaypointCost(const Eigen::MatrixXd& q, const std:
 
 int TrajectoryOptimizer::optimise(Eigen::MatrixXd& q, double dt, bool joint, const SeparationTerm& separation) const {
   const std::vector<int> dims = joint ? std::vector<int>{0, 1, 2, 3} : std::vector<int>{0, 1, 2};
-  return minimise(q, dims, params_.max_iterations, params_.max_time_ms,
+  return minimise(q, dims, params_,
                   [&](const Eigen::MatrixXd& x, Eigen::MatrixXd* g) { return cost(x, dt, true, joint, joint, g, separation); });
 }
 
@@ -388,7 +394,7 @@ int TrajectoryOptimizer::optimiseYawSeparately(Eigen::MatrixXd& q, double dt) co
     const double heading = std::atan2(ahead.y(), ahead.x());
     targets[i] = q(i, 3) + angleDiff(heading, wrapAngle(q(i, 3)));
   }
-  return minimise(q, {3}, params_.max_iterations, params_.max_time_ms, [&](const Eigen::MatrixXd& x, Eigen::MatrixXd* g) {
+  return minimise(q, {3}, params_, [&](const Eigen::MatrixXd& x, Eigen::MatrixXd* g) {
     return cost(x, dt, false, true, false, g) + yawWaypointCost(x, targets, g);
   });
 }

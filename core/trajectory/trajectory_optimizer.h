@@ -81,11 +81,14 @@ struct TrajectoryOptimizerParams {
   double yaw_waypoint_weight = 0.3;        // baseline: FUEL ld_waypt
   double look_ahead_s = 2.0;               // baseline: FUEL look-forward time
   double relax_time_s = 1.0;               // baseline: no look-forward waypoint in the last second
-  int max_iterations = 300;
+  int max_iterations = 600;  // cost evaluations
   // A guard against a hang only: the evaluation cap binds (reproducible runs). At 100 ms it can
   // bind on a loaded machine (optimisation p95 30-55 ms with two missions on two cores); runs
   // of the same seed under different load differed (docs/benchmarks.md), likely from this.
   double max_time_ms = 1000.0;
+  // L-BFGS correction pairs kept; 0: NLopt's default, as many as evaluations, whose vector
+  // products cost more than the cost function (docs/benchmarks.md, "L-BFGS memory").
+  int lbfgs_memory = 20;
   YawAwareAStarParams astar;
 
   void visit(ParamVisitor& v);

@@ -197,7 +197,8 @@ agent:
       yaw_waypoint_weight: 0.3
       look_ahead_s: 2
       relax_time_s: 1
-      max_iterations: 300
+      max_iterations: 600         # cost evaluations
+      lbfgs_memory: 20            # correction pairs (0: NLopt's default, one per evaluation: slow)
       max_time_ms: 1000           # a guard against a hang only: the evaluation cap binds
       astar:
         resolution_m: 0.2

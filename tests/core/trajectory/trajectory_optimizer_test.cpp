@@ -6,6 +6,7 @@
 
 #include "core/trajectory/trajectory_check.h"
 #include "core/trajectory/trajectory_optimizer.h"
+#include "core/trajectory/yaw_aware_astar.h"
 #include "tests/support/test_maps.h"
 
 namespace parallax::trajectory {
@@ -213,6 +214,29 @@ TEST(TrajectoryOptimizerTest, AStarModeKeepsClearanceLimitsAndTheFieldOfView) {
   EXPECT_LE(check.max_yaw_rate_radps, 1.05 * p.limits.max_yaw_rate_radps);
   EXPECT_EQ(check.fov_violation_s, 0.0);
   EXPECT_LT((plan.trajectory.at(plan.trajectory.duration()).position - Vec3(8, 2, 1.5)).norm(), 1e-6);
+}
+
+// NLopt's default L-BFGS memory (one correction pair per evaluation) spent most of the
+// optimisation in its own vector products. The configured 20 pairs need more evaluations for
+// the same descent; with them the optimum must stay as good as the old setting's.
+TEST(TrajectoryOptimizerTest, TwentyCorrectionPairsReachTheOptimumOfAFullMemory) {
+  test::KnownRoom room(true);
+  const TrajectoryOptimizerParams bounded = paramsFor(TrajectoryMode::kAStar);
+  TrajectoryOptimizerParams full = bounded;
+  full.lbfgs_memory = 0;
+  full.max_iterations = 300;
+  const TrajectoryOptimizer opt(room.map, *room.esdf, bounded), opt_full(room.map, *room.esdf, full);
+  const YawPath path = YawAwareAStar(room.map, *room.esdf, bounded.astar)
+                           .search({Vec3(2, 2, 1.5), 0.0}, {Vec3(8, 2, 1.5), -std::numbers::pi / 2});
+  ASSERT_EQ(path.status, SearchStatus::kFound);
+  const UniformBspline init = opt.initialise(StartState{Vec3(2, 2, 1.5), Vec3::Zero(), 0.0, 0.0}, path.waypoints);
+  const double dt = init.knotSpan();
+  auto joint = [&](const Eigen::MatrixXd& q) { return opt.cost(q, dt, true, true, true, nullptr); };
+  Eigen::MatrixXd q = init.controlPoints(), q_full = init.controlPoints();
+  opt.optimise(q, dt, true);
+  opt_full.optimise(q_full, dt, true);
+  EXPECT_LT(joint(q_full), 0.5 * joint(init.controlPoints())) << "the reference did not optimise";
+  EXPECT_LE(joint(q), 1.05 * joint(q_full)) << "initial " << joint(init.controlPoints());
 }
 
 TEST(TrajectoryOptimizerTest, BaselineYawIsPlannedSeparatelyAndLeavesTheFieldOfView) {
