@@ -428,7 +428,9 @@ void YawAwareAStar::Search::expand(const Entry& e) {
 // states with the same step rules, up to `max_states` in all: a set that closes without the
 // start proves that no path exists. (Letting the backward costs guide the forward search, as
 // perimeter search does, cut the expansions further but flew the drone into places with no way
-// on in view: three of fifteen warehouse missions failed; docs/benchmarks.md.)
+// on in view: three of fifteen warehouse missions failed; docs/benchmarks.md.) The position
+// search enumerates cells the same way: a goal in a pocket cut off by unknown space made it
+// flood the known map (60 000 cells, 60 ms) for a relaxed plan that could not exist.
 bool YawAwareAStar::Search::provenUnreachable(int max_states) {
   BackwardSet& set = backward_;
   auto reach = [&](const Node& n) {
@@ -442,10 +444,11 @@ bool YawAwareAStar::Search::provenUnreachable(int max_states) {
   if (!set.started) {
     set.started = true;
     set.reached = PagedArray<std::uint8_t>(best_g_.size(), 0);
-    for (int b = 0; b < params_.yaw_bins; ++b)
+    if (!yaw_aware_) reach(Node{goal_.x, goal_.y, goal_.z, start_.yaw});  // the position search keeps one yaw
+    for (int b = 0; b < params_.yaw_bins && yaw_aware_; ++b)
       if (acceptsArrivalYaw(b)) reach(Node{goal_.x, goal_.y, goal_.z, b});
   }
-  const int max_dyaw = params_.max_yaw_bins_per_step;
+  const int max_dyaw = yaw_aware_ ? params_.max_yaw_bins_per_step : 0;
   while (!set.pending.empty()) {
     const Node m = set.pending.back();
     if (m == start_) return false;
@@ -454,13 +457,14 @@ bool YawAwareAStar::Search::provenUnreachable(int max_states) {
     if (set.size >= max_states) return false;  // too many to tell yet
     set.pending.pop_back();
     for (int direction = 0; direction < YawLattice::kDirections; ++direction) {
-      if (!translationAllowed(direction) || !lattice_.inView(direction, m.yaw)) continue;
+      if (yaw_aware_ && (!translationAllowed(direction) || !lattice_.inView(direction, m.yaw))) continue;
       const auto [dx, dy, dz] = YawLattice::directionStep(direction);
+      if (dx == 0 && dy == 0 && dz == 0) continue;
       const Node cell{m.x - dx, m.y - dy, m.z - dz, 0};
       int free = -1;
       for (int dyaw = -max_dyaw; dyaw <= max_dyaw; ++dyaw) {
         const Node n{cell.x, cell.y, cell.z, lattice_.wrapBin(m.yaw - dyaw)};
-        if (!lattice_.inView(direction, n.yaw)) continue;
+        if (yaw_aware_ && !lattice_.inView(direction, n.yaw)) continue;
         // The forward step n -> m's test: its midpoint and n itself free (the start cell passed
         // it before the search began).
         if (free < 0) free = stepFree(m, n) ? 1 : 0;
@@ -492,7 +496,7 @@ YawPath YawAwareAStar::Search::run() {
   push(start_, 0.0);
   int expansions = 0;
   constexpr int kNever = -1;
-  int next_probe = yaw_aware_ && params_.unreachable_probe_states > 0 ? params_.unreachable_probe_after : kNever;
+  int next_probe = params_.unreachable_probe_states > 0 ? params_.unreachable_probe_after : kNever;
   auto finish = [&](YawPath out) {
     out.expansions = expansions;
     return out;

@@ -156,5 +156,32 @@ TEST(YawAwareAStarTest, AWalledOffApproachIsProvenBeforeAnySearch) {
   EXPECT_FALSE(astar.approachProvenBlocked(start, {Vec3(5.0, 2, 1.5), std::numbers::pi}));
 }
 
+TEST(YawAwareAStarTest, ThePositionSearchProvesAGoalInAClosedPocketUnreachable) {
+  // A closed box of surfaces around (8, 3, 1.5): free inside, no way in.
+  Room room(false);
+  std::vector<Vec3> shell;
+  const Vec3 centre(8, 3, 1.5);
+  for (double u = -0.85; u <= 0.85 + 1e-9; u += 0.1)
+    for (double v = -0.85; v <= 0.85 + 1e-9; v += 0.1)
+      for (double side : {-0.85, 0.85}) {
+        shell.push_back(centre + Vec3(side, u, v));
+        shell.push_back(centre + Vec3(u, side, v));
+        shell.push_back(centre + Vec3(u, v, side));
+      }
+  for (int k = 0; k < 2; ++k) room.map.insertPointCloud(shell, centre);
+  room.esdf = std::make_unique<map::Esdf>(room.map, map::EsdfParams{});
+  const PoseWaypoint start{Vec3(2, 2, 1.5), 0.0}, goal{centre, 0.0};
+  YawAwareAStarParams p;
+  ASSERT_TRUE(YawAwareAStar(room.map, *room.esdf, p).traversable(centre));
+  const YawPath proven = YawAwareAStar(room.map, *room.esdf, p).searchPosition(start, goal);
+  EXPECT_EQ(proven.status, SearchStatus::kNoPath);
+  EXPECT_LE(proven.expansions, p.unreachable_probe_after) << "the first probe closes the pocket";
+  // Without the probe the search floods the room before it gives up.
+  p.unreachable_probe_states = 0;
+  const YawPath flooded = YawAwareAStar(room.map, *room.esdf, p).searchPosition(start, goal);
+  EXPECT_EQ(flooded.status, SearchStatus::kNoPath);
+  EXPECT_GT(flooded.expansions, 2 * p.unreachable_probe_after);
+}
+
 }  // namespace
 }  // namespace parallax::trajectory
