@@ -74,6 +74,19 @@ void writeVioTrace(const std::vector<perception::VioFrameTrace>& trace, const st
   }
 }
 
+// One row per planning step: where a slow step's time went and what it tried (docs/metrics.md).
+void writePlanningSteps(const std::vector<mission::PlanningStep>& steps, const std::filesystem::path& path) {
+  std::ofstream f(path);
+  if (!f) throw FileError(path.string() + ": cannot write file");
+  f << "sim_time_s,total_ms,tour_ms,refine_ms,search_ms,optimise_ms,check_ms,plans,expansions,outcome,frontier\n";
+  for (const auto& s : steps) {
+    const planning::PlanningTiming& t = s.timing;
+    f << s.sim_time_s << ',' << t.total_ms << ',' << t.tour_ms << ',' << t.refine_ms << ',' << t.search_ms << ','
+      << t.optimise_ms << ',' << t.check_ms << ',' << t.plans << ',' << t.expansions << ',' << s.outcome << ','
+      << s.frontier_id << '\n';
+  }
+}
+
 }  // namespace
 
 SimMission::SimMission(const AppConfig& config, const MissionOptions& options)
@@ -517,7 +530,8 @@ const nlohmann::json& SimMission::summary() {
 
   std::vector<double> planning, tour, refine, search, optimise, check, frontier_update;
   for (const Drone& d : drones_) {
-    for (const auto& p : d.agent->record().planning) {
+    for (const auto& step : d.agent->record().planning) {
+      const planning::PlanningTiming& p = step.timing;
       planning.push_back(p.total_ms);
       tour.push_back(p.tour_ms);
       refine.push_back(p.refine_ms);
@@ -629,6 +643,7 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
     const std::string suffix = k == 0 ? "" : "_uav" + std::to_string(k);
     writeGroundTruthTum(world_->groundTruth(k), dir / ("groundtruth" + suffix + ".tum"));
     writeEstimateTum(drones_[static_cast<std::size_t>(k)].agent->record().estimated, dir / ("estimate" + suffix + ".tum"));
+    writePlanningSteps(drones_[static_cast<std::size_t>(k)].agent->record().planning, dir / ("planning" + suffix + ".csv"));
     if (const auto* vio = drones_[static_cast<std::size_t>(k)].vio; vio && !vio->trace().empty()) {
       writeVioTrace(vio->trace(), dir / ("vio_trace" + suffix + ".csv"));
     }

@@ -503,7 +503,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
   planning::TaskScope scope = scope_;
   scope.neighbours = &neighbours_;
   const planning::ExplorationPlan plan = planner_.planNext(now, startState(now, est), excluded, flying_to, scope);
-  record_.planning.push_back(plan.timing);
+  record_.planning.push_back({toSeconds(now), plan.timing, std::string(planning::planningOutcome(plan)), plan.frontier_id});
   need_plan_ = false;
   target_changed_ = false;
   map_changed_ = false;

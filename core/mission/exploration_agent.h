@@ -79,10 +79,18 @@ enum class AgentPhase : std::uint8_t { kWaitLink, kTakingOff, kExploring, kRetur
 std::string_view phaseName(AgentPhase p);
 
 /// What the agent did, for the metrics, the logs and the GUI.
+/// One planning step (ExplorationPlanner::planNext) as planning.csv reports it.
+struct PlanningStep {
+  double sim_time_s = 0.0;
+  planning::PlanningTiming timing;
+  std::string outcome;    // see planningOutcome()
+  int frontier_id = -1;   // the target, or the last one tried
+};
+
 struct AgentRecord {
   std::vector<eval::CommandSample> commanded;   // at every control tick while flying a trajectory
   std::vector<eval::StampedPose> estimated;     // body pose estimates at every tick in the air
-  std::vector<planning::PlanningTiming> planning;
+  std::vector<PlanningStep> planning;
   std::vector<exploration::IntegrationTiming> integration;
   int pairs_completed = 0;
   int depth_images = 0;

@@ -32,6 +32,16 @@ void PlannerParams::validate() const {
             "check.relaxed_unknown_clearance_m", "must not exceed trajectory.astar.unknown_clearance_m");
 }
 
+std::string_view planningOutcome(const ExplorationPlan& plan) {
+  switch (plan.status) {
+    case ExplorationPlan::Status::kOk: return plan.unchanged ? "unchanged" : plan.relaxed ? "relaxed" : "ok";
+    case ExplorationPlan::Status::kNoFrontier: return "no_frontier";
+    case ExplorationPlan::Status::kNoReachableTarget: return "no_reachable_target";
+    case ExplorationPlan::Status::kAllTaken: return "all_taken";
+  }
+  return "unknown";
+}
+
 namespace {
 double straightLength(const Vec3& a, const Vec3& b) { return (b - a).norm(); }
 }  // namespace
@@ -49,6 +59,8 @@ CheckedTrajectory ExplorationPlanner::planTo(TimePoint now, const trajectory::St
   if (timing) {
     timing->search_ms += out.plan.timing.search_ms;
     timing->optimise_ms += out.plan.timing.optimise_ms;
+    ++timing->plans;
+    timing->expansions += out.plan.expansions;
   }
   if (out.plan.status != trajectory::PlanStatus::kOk) {
     out.detail = out.plan.detail;

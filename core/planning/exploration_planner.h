@@ -69,6 +69,8 @@ struct PlanningTiming {
   double optimise_ms = 0.0;  // B-spline optimisation (all attempts)
   double check_ms = 0.0;
   double total_ms = 0.0;
+  int plans = 0;        // trajectories planned (targets tried, in view and relaxed)
+  int expansions = 0;   // A* expansions over all of them
 };
 
 /// A checked trajectory, or why there is none.
@@ -102,6 +104,10 @@ struct ExplorationPlan {
   const exploration::Viewpoint& entry() const { return reversed ? pair.second : pair.first; }
   const exploration::Viewpoint& exit() const { return reversed ? pair.first : pair.second; }
 };
+
+/// A step's result in one word (planning.csv): ok, unchanged (keep flying), relaxed (planned
+/// without the in-view rule), no_frontier, no_reachable_target, all_taken.
+std::string_view planningOutcome(const ExplorationPlan& plan);
 
 class ExplorationPlanner {
  public:

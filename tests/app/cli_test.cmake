@@ -81,7 +81,7 @@ if(NOT LAST_ERR MATCHES "relaxed_unknown_clearance_m.*must not exceed trajectory
 endif()
 # A short mission writes its summary (the time limit ends it before the exploration does).
 expect_exit(0 run --scene industrial --max-sim-time 8 --out ${OUT}/run)
-foreach(f summary.json estimate.tum groundtruth.tum map.bt map.ply explored.csv log.txt)
+foreach(f summary.json estimate.tum groundtruth.tum map.bt map.ply explored.csv planning.csv log.txt)
   if(NOT EXISTS ${OUT}/run/${f})
     message(FATAL_ERROR "parallax run did not write ${f}")
   endif()

@@ -2,6 +2,10 @@
 // oracle estimators together, seconds long.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <sstream>
 
 #include "app/sim_mission.h"
 #include "core/common/errors.h"
@@ -37,6 +41,46 @@ TEST(SimMissionTest, ExploresASmallRoomReturnsAndLandsWithoutCollision) {
   // Oracle odometry: the estimate is the truth up to the 20 ms ground-truth sampling.
   EXPECT_LT(s["odometry"]["ate_m"].get<double>(), 0.02);
   if (HasFailure()) printSummaryAndLog(mission);
+}
+
+TEST(SimMissionTest, PlanningCsvHasOneRowPerStepWithItsStagesAndEffort) {
+  MissionOptions options;
+  options.max_sim_time_s = 60.0;
+  SimMission mission(defaults(), test::roomScene(), options);
+  mission.run();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("parallax_planning_csv_" + std::to_string(::getpid()));
+  mission.writeOutputs(dir);
+  std::ifstream f(dir / "planning.csv");
+  ASSERT_TRUE(f.good());
+  std::string line;
+  std::getline(f, line);
+  EXPECT_EQ(line, "sim_time_s,total_ms,tour_ms,refine_ms,search_ms,optimise_ms,check_ms,plans,expansions,outcome,frontier");
+  int rows = 0, planned = 0;
+  double last_time = -1.0;
+  while (std::getline(f, line)) {
+    std::stringstream row(line);
+    std::vector<std::string> cells;
+    for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+    ASSERT_EQ(cells.size(), 11u) << line;
+    const double t = std::stod(cells[0]), total = std::stod(cells[1]);
+    double stages = 0.0;
+    for (int k = 2; k <= 6; ++k) stages += std::stod(cells[k]);
+    EXPECT_GE(t, last_time) << line;
+    EXPECT_LE(stages, total + 0.01) << "stages outside the step's time: " << line;
+    const std::string& outcome = cells[9];
+    EXPECT_TRUE(outcome == "ok" || outcome == "unchanged" || outcome == "relaxed" || outcome == "no_frontier" ||
+                outcome == "no_reachable_target" || outcome == "all_taken")
+        << line;
+    if (outcome == "ok" || outcome == "relaxed") {
+      EXPECT_GE(std::stoi(cells[7]), 1) << "a trajectory without a plan: " << line;
+      ++planned;
+    }
+    last_time = t;
+    ++rows;
+  }
+  EXPECT_EQ(rows, mission.summary()["planning_ms"]["count"].get<int>());
+  EXPECT_GT(planned, 0);
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SimMissionTest, SkyInTheOracleDepthIsFreeSpaceUpToTheRayLength) {
