@@ -90,41 +90,30 @@ void BM_EsdfFullRecompute(benchmark::State& state) {
 }
 BENCHMARK(BM_EsdfFullRecompute)->Unit(benchmark::kMillisecond);
 
-// Yaw-aware A* across the mapped square: from the start corner, facing +x, to the opposite
-// corner facing +y (a 90 deg turn that must be flown, not spun).
-void BM_YawAwareAStar(benchmark::State& state) {
+// Across the mapped square: from the start corner, facing +x, to the opposite corner facing +y
+// (a 90 deg turn that the yaw-aware search must fly, not spin).
+void searchAcrossTheSquare(benchmark::State& state, bool yaw_aware) {
   const Flight& f = flight();
   map::OccupancyMap m(f.scene.box.min, f.scene.box.max, map::OccupancyMapParams{});
   for (std::size_t i = 0; i < f.poses.size(); ++i) m.insertDepth(f.depths[i], f.poses[i], f.K);
   const map::Esdf esdf(m, map::EsdfParams{});
   const trajectory::YawAwareAStar astar(m, esdf, trajectory::YawAwareAStarParams{});
+  const trajectory::PoseWaypoint start{Vec3(1.5, 1.2, 1.0), 0.0}, goal{Vec3(4.3, 4.0, 1.0), 1.5708};
   trajectory::YawPath path;
   for (auto _ : state) {
-    path = astar.search({Vec3(1.5, 1.2, 1.0), 0.0}, {Vec3(4.3, 4.0, 1.0), 1.5708});
+    path = yaw_aware ? astar.search(start, goal) : astar.searchPosition(start, goal);
     benchmark::DoNotOptimize(path.waypoints.data());
   }
   state.counters["found"] = path.status == trajectory::SearchStatus::kFound;
   state.counters["expansions"] = path.expansions;
   state.counters["length_m"] = path.length_m;
 }
+
+void BM_YawAwareAStar(benchmark::State& state) { searchAcrossTheSquare(state, true); }
 BENCHMARK(BM_YawAwareAStar)->Unit(benchmark::kMillisecond);
 
-// The position search (no yaw) that runs before the yaw-aware one in `astar` mode, between
-// the same corners.
-void BM_PositionSearch(benchmark::State& state) {
-  const Flight& f = flight();
-  map::OccupancyMap m(f.scene.box.min, f.scene.box.max, map::OccupancyMapParams{});
-  for (std::size_t i = 0; i < f.poses.size(); ++i) m.insertDepth(f.depths[i], f.poses[i], f.K);
-  const map::Esdf esdf(m, map::EsdfParams{});
-  const trajectory::YawAwareAStar astar(m, esdf, trajectory::YawAwareAStarParams{});
-  trajectory::YawPath path;
-  for (auto _ : state) {
-    path = astar.searchPosition({Vec3(1.5, 1.2, 1.0), 0.0}, {Vec3(4.3, 4.0, 1.0), 1.5708});
-    benchmark::DoNotOptimize(path.waypoints.data());
-  }
-  state.counters["found"] = path.status == trajectory::SearchStatus::kFound;
-  state.counters["expansions"] = path.expansions;
-}
+// The position search (no yaw) that runs before the yaw-aware one in `astar` mode.
+void BM_PositionSearch(benchmark::State& state) { searchAcrossTheSquare(state, false); }
 BENCHMARK(BM_PositionSearch)->Unit(benchmark::kMillisecond);
 
 // The A*'s unknown-space test (18 rays of 0.25 m), on a lattice of points over the flight's map.
