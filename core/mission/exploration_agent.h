@@ -78,15 +78,15 @@ struct AgentParams {
 enum class AgentPhase : std::uint8_t { kWaitLink, kTakingOff, kExploring, kReturning, kLanding, kDone };
 std::string_view phaseName(AgentPhase p);
 
-/// What the agent did, for the metrics, the logs and the GUI.
 /// One planning step (ExplorationPlanner::planNext) as planning.csv reports it.
 struct PlanningStep {
   double sim_time_s = 0.0;
   planning::PlanningTiming timing;
-  std::string outcome;    // see planningOutcome()
+  std::string outcome;    // planning::planningOutcome
   int frontier_id = -1;   // the target, or the last one tried
 };
 
+/// What the agent did, for the metrics, the logs and the GUI.
 struct AgentRecord {
   std::vector<eval::CommandSample> commanded;   // at every control tick while flying a trajectory
   std::vector<eval::StampedPose> estimated;     // body pose estimates at every tick in the air

@@ -240,9 +240,8 @@ class YawAwareAStar::Search {
     return c.slot0 == kNotDense ? kNotDense : c.slot0 + (yaw_aware_ ? yaw : 0);
   }
   std::size_t denseSlot(const Node& m) const { return slotOf(cellTerms(m), m.yaw); }
-  double bestG(const Node& m, std::size_t slot) const;
-  double bestG(const Node& m) const { return bestG(m, denseSlot(m)); }
-  void setBestG(const Node& m, std::size_t slot, double g);
+  double bestG(std::size_t slot) const;
+  void setBestG(std::size_t slot, double g);
   void setParent(std::size_t slot, int direction, int dyaw);
   Node parentOf(const Node& m) const;
   void push(const Node& m, double g) { open_.push({g + params_.heuristic_weight * heuristic(m), g, m}); }
@@ -356,11 +355,11 @@ double YawAwareAStar::Search::heuristic(const CellTerms& c, const Node& n) const
   return std::max(c.distance + params_.yaw_weight_m_per_rad * dyaw, turning_.at(n.x - goal_.x, n.y - goal_.y, n.yaw));
 }
 
-double YawAwareAStar::Search::bestG(const Node&, std::size_t slot) const {
+double YawAwareAStar::Search::bestG(std::size_t slot) const {
   return slot == kNotDense ? std::numeric_limits<double>::infinity() : best_g_.get(slot);
 }
 
-void YawAwareAStar::Search::setBestG(const Node&, std::size_t slot, double g) {
+void YawAwareAStar::Search::setBestG(std::size_t slot, double g) {
   PARALLAX_CHECK(slot != kNotDense);  // only traversable nodes are reached, all in the map
   best_g_.at(slot) = g;
 }
@@ -409,10 +408,10 @@ void YawAwareAStar::Search::expand(const Entry& e) {
           if (yaw_aware_ && !lattice_.inView(direction, m.yaw)) continue;
           const double g = e.g + stepCost(step, dyaw);
           const std::size_t slot = slotOf(terms, m.yaw);
-          if (bestG(m, slot) <= g) continue;
+          if (bestG(slot) <= g) continue;
           if (free < 0) free = stepFree(n, m) ? 1 : 0;
           if (free == 0) break;
-          setBestG(m, slot, g);
+          setBestG(slot, g);
           setParent(slot, direction, dyaw);
           open_.push({g + params_.heuristic_weight * heuristic(terms, m), g, m});
         }
@@ -444,9 +443,12 @@ bool YawAwareAStar::Search::provenUnreachable(int max_states) {
   if (!set.started) {
     set.started = true;
     set.reached = PagedArray<std::uint8_t>(best_g_.size(), 0);
-    if (!yaw_aware_) reach(Node{goal_.x, goal_.y, goal_.z, start_.yaw});  // the position search keeps one yaw
-    for (int b = 0; b < params_.yaw_bins && yaw_aware_; ++b)
-      if (acceptsArrivalYaw(b)) reach(Node{goal_.x, goal_.y, goal_.z, b});
+    if (yaw_aware_) {
+      for (int b = 0; b < params_.yaw_bins; ++b)
+        if (acceptsArrivalYaw(b)) reach(Node{goal_.x, goal_.y, goal_.z, b});
+    } else {
+      reach(Node{goal_.x, goal_.y, goal_.z, start_.yaw});  // the position search keeps the start's yaw
+    }
   }
   const int max_dyaw = yaw_aware_ ? params_.max_yaw_bins_per_step : 0;
   while (!set.pending.empty()) {
@@ -492,7 +494,7 @@ YawPath YawAwareAStar::Search::path(const Node& last) {
 }
 
 YawPath YawAwareAStar::Search::run() {
-  setBestG(start_, denseSlot(start_), 0.0);
+  setBestG(denseSlot(start_), 0.0);
   push(start_, 0.0);
   int expansions = 0;
   constexpr int kNever = -1;
@@ -509,7 +511,7 @@ YawPath YawAwareAStar::Search::run() {
   while (!open_.empty()) {
     const Entry e = open_.top();
     open_.pop();
-    if (e.g > bestG(e.node) + 1e-12) continue;  // stale entry
+    if (e.g > bestG(denseSlot(e.node)) + 1e-12) continue;  // stale entry
     if (++expansions > max_expansions_) return failed(SearchStatus::kExpansionLimit);
     if (atGoal(e.node)) return finish(path(e.node));
     // Probes at 1, 2, 4, ... times `unreachable_probe_after` expansions, each allowed as many
