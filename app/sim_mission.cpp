@@ -641,10 +641,11 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
   // Drone 0 keeps the single-drone names; the others get their index.
   for (int k = 0; k < uavs(); ++k) {
     const std::string suffix = k == 0 ? "" : "_uav" + std::to_string(k);
+    const Drone& drone = drones_[static_cast<std::size_t>(k)];
     writeGroundTruthTum(world_->groundTruth(k), dir / ("groundtruth" + suffix + ".tum"));
-    writeEstimateTum(drones_[static_cast<std::size_t>(k)].agent->record().estimated, dir / ("estimate" + suffix + ".tum"));
-    writePlanningSteps(drones_[static_cast<std::size_t>(k)].agent->record().planning, dir / ("planning" + suffix + ".csv"));
-    if (const auto* vio = drones_[static_cast<std::size_t>(k)].vio; vio && !vio->trace().empty()) {
+    writeEstimateTum(drone.agent->record().estimated, dir / ("estimate" + suffix + ".tum"));
+    writePlanningSteps(drone.agent->record().planning, dir / ("planning" + suffix + ".csv"));
+    if (const auto* vio = drone.vio; vio && !vio->trace().empty()) {
       writeVioTrace(vio->trace(), dir / ("vio_trace" + suffix + ".csv"));
     }
   }

@@ -1,8 +1,8 @@
 #pragma once
 // A fixed-size array whose memory is allocated in pages on the first write into them.
 //
-// The yaw-aware A* keeps a best cost and a parent per (cell, yaw) of its heuristic's box: the
-// box can hold 300 000 cells, 9.6 million states, of which a search touches a few per cent.
+// The yaw-aware A* keeps a best cost and a parent per (cell, yaw) of the map's box on its
+// lattice: millions of states, of which a search touches a few per cent.
 // Filling the whole array up front cost more than the search itself (a 16-expansion search
 // spent 66 ms allocating); a page is filled only when a state in it is first written.
 //

@@ -140,51 +140,6 @@ YawAwareAStar::LatticeBox YawAwareAStar::mapBox(const Vec3& origin) const {
   return box;
 }
 
-YawAwareAStar::DistanceField YawAwareAStar::distanceField(const Vec3& origin, int gx, int gy, int gz, const Vec3& start,
-                                                          double relief) const {
-  DistanceField f;
-  const double res = params_.resolution_m;
-  const int margin = static_cast<int>(std::ceil(params_.heuristic_margin_m / res));
-  LatticeBox& box = f.box;
-  box.lo = Eigen::Vector3i(std::min(0, gx), std::min(0, gy), std::min(0, gz)) - Eigen::Vector3i::Constant(margin);
-  const Eigen::Vector3i hi = Eigen::Vector3i(std::max(0, gx), std::max(0, gy), std::max(0, gz)) + Eigen::Vector3i::Constant(margin);
-  box.dims = hi - box.lo + Eigen::Vector3i::Ones();
-  const std::size_t size = box.size();
-  if (size > static_cast<std::size_t>(params_.heuristic_max_cells)) return DistanceField{};  // too large: straight line
-  f.dist.assign(size, std::numeric_limits<double>::infinity());
-  f.ok.assign(size, -1);
-  std::vector<std::int8_t>& ok = f.ok;
-  auto index = [&](int x, int y, int z) { return box.index(x, y, z); };
-  using Item = std::pair<double, std::size_t>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-  const std::size_t g = index(gx, gy, gz);
-  f.dist[g] = 0.0;
-  queue.push({0.0, g});
-  while (!queue.empty()) {
-    const auto [d, i] = queue.top();
-    queue.pop();
-    if (d > f.dist[i]) continue;
-    const int x = int(i % box.dims.x()) + box.lo.x();
-    const int y = int((i / box.dims.x()) % box.dims.y()) + box.lo.y();
-    const int z = int(i / (std::size_t(box.dims.x()) * box.dims.y())) + box.lo.z();
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          if (dx == 0 && dy == 0 && dz == 0) continue;
-          const int nx = x + dx, ny = y + dy, nz = z + dz;
-          if (!box.contains(nx, ny, nz)) continue;
-          const std::size_t j = index(nx, ny, nz);
-          const double nd = d + res * std::sqrt(double(dx * dx + dy * dy + dz * dz));
-          if (nd >= f.dist[j]) continue;
-          if (ok[j] < 0) ok[j] = traversableFrom(origin + Vec3(nx, ny, nz) * res, start, relief) ? 1 : 0;
-          if (!ok[j]) continue;
-          f.dist[j] = nd;
-          queue.push({nd, j});
-        }
-  }
-  return f;
-}
-
 bool YawAwareAStar::LatticeBox::contains(int x, int y, int z) const {
   return x >= lo.x() && y >= lo.y() && z >= lo.z() && x < lo.x() + dims.x() && y < lo.y() + dims.y() && z < lo.z() + dims.z();
 }
@@ -209,7 +164,7 @@ class YawAwareAStar::Search {
     Node node;
     bool operator>(const Entry& o) const { return f > o.f; }
   };
-  static constexpr std::size_t kNotDense = std::numeric_limits<std::size_t>::max();
+  static constexpr std::size_t kOutsideMap = std::numeric_limits<std::size_t>::max();
   static constexpr std::uint16_t kNoParent = 0xFFFF;
 
   Vec3 position(const Node& n) const { return origin_ + Vec3(n.x, n.y, n.z) * res_; }
@@ -219,7 +174,8 @@ class YawAwareAStar::Search {
   }
   // The step from -> to: its midpoint and its end node traversable (both cached).
   bool stepFree(const Node& from, const Node& to);
-  bool nodeFree(const Node& n, const Vec3& position);
+  bool nodeFree(const Node& n);
+  DistanceField distanceField();
   // The yaw-aware step rules that do not depend on the yaw: constraint 1 (no rotation on the
   // spot: a horizontal part in every step) and the climb ratio. Forward and backward searches
   // share them, with the FoV test at both ends.
@@ -230,16 +186,16 @@ class YawAwareAStar::Search {
   double stepCost(double length, int dyaw) const { return length + params_.yaw_weight_m_per_rad * std::abs(dyaw) * lattice_.binWidth(); }
   // The heuristic's parts that do not depend on the yaw, for one cell.
   struct CellTerms {
-    std::size_t slot0;  // the slot of yaw bin 0, or kNotDense outside the map
+    std::size_t slot0;  // the slot of yaw bin 0, or kOutsideMap
     double distance;    // max of the straight line and the obstacle-aware distance
   };
   CellTerms cellTerms(const Node& cell) const;
   double heuristic(const CellTerms& c, const Node& n) const;
   double heuristic(const Node& n) const { return heuristic(cellTerms(n), n); }
   std::size_t slotOf(const CellTerms& c, int yaw) const {
-    return c.slot0 == kNotDense ? kNotDense : c.slot0 + (yaw_aware_ ? yaw : 0);
+    return c.slot0 == kOutsideMap ? kOutsideMap : c.slot0 + (yaw_aware_ ? yaw : 0);
   }
-  std::size_t denseSlot(const Node& m) const { return slotOf(cellTerms(m), m.yaw); }
+  std::size_t slotOf(const Node& m) const { return slotOf(cellTerms(m), m.yaw); }
   double bestG(std::size_t slot) const;
   void setBestG(std::size_t slot, double g);
   void setParent(std::size_t slot, int direction, int dyaw);
@@ -272,8 +228,7 @@ class YawAwareAStar::Search {
   PagedArray<std::int8_t> node_free_, midpoint_free_;  // -1: not tested yet
   // The states known to reach the goal (provenUnreachable), kept between probes.
   struct BackwardSet {
-    bool started = false;
-    PagedArray<std::uint8_t> reached;  // per slot
+    PagedArray<std::uint8_t> reached;  // per slot; empty until the first probe
     std::vector<Node> pending;         // reached, predecessors not enumerated yet
     int size = 0;
   };
@@ -313,7 +268,7 @@ YawAwareAStar::Search::Search(const YawAwareAStar& planner, const PoseWaypoint& 
   // "holonomic with obstacles" heuristic of hybrid A*: still a lower bound, far better than the
   // straight line around walls; and by the free-space cost of turning, its "non-holonomic
   // without obstacles" heuristic.
-  field_ = planner_.distanceField(origin_, goal_.x, goal_.y, goal_.z, start.position, start_relief_);
+  field_ = distanceField();
   if (planner_.cost_to_go_) turning_ = planner_.cost_to_go_->towards(goal_bins);
 }
 
@@ -328,20 +283,63 @@ bool YawAwareAStar::Search::stepFree(const Node& from, const Node& to) {
   if (!midpoint_box_.contains(mx, my, mz)) return false;  // an end outside the map
   std::int8_t& m = midpoint_free_.at(midpoint_box_.index(mx, my, mz));
   if (m < 0) m = planner_.traversableFrom(mid, start_pose_.position, start_relief_) ? 1 : 0;
-  return m == 1 && nodeFree(to, position(to));
+  return m == 1 && nodeFree(to);
 }
 
-bool YawAwareAStar::Search::nodeFree(const Node& n, const Vec3& p) {
+// Per cell, whatever the yaw; the distance field's Dijkstra fills the same cache.
+bool YawAwareAStar::Search::nodeFree(const Node& n) {
   if (!map_box_.contains(n.x, n.y, n.z)) return false;  // outside the map: not traversable
-  const bool in_field = field_.box.contains(n.x, n.y, n.z);
-  // The distance field has tested its cells already.
-  std::int8_t& c = in_field ? field_.ok[field_.box.index(n.x, n.y, n.z)] : node_free_.at(map_box_.index(n.x, n.y, n.z));
-  if (c < 0) c = planner_.traversableFrom(p, start_pose_.position, start_relief_) ? 1 : 0;
+  std::int8_t& c = node_free_.at(map_box_.index(n.x, n.y, n.z));
+  if (c < 0) c = planner_.traversableFrom(position(n), start_pose_.position, start_relief_) ? 1 : 0;
   return c == 1;
 }
 
+// The heuristic's "holonomic with obstacles" part: a backward Dijkstra from the goal over the
+// position lattice, in a box around start and goal, on the search's node tests.
+YawAwareAStar::DistanceField YawAwareAStar::Search::distanceField() {
+  const int gx = goal_.x, gy = goal_.y, gz = goal_.z;
+  DistanceField f;
+  const double res = params_.resolution_m;
+  const int margin = static_cast<int>(std::ceil(params_.heuristic_margin_m / res));
+  LatticeBox& box = f.box;
+  box.lo = Eigen::Vector3i(std::min(0, gx), std::min(0, gy), std::min(0, gz)) - Eigen::Vector3i::Constant(margin);
+  const Eigen::Vector3i hi = Eigen::Vector3i(std::max(0, gx), std::max(0, gy), std::max(0, gz)) + Eigen::Vector3i::Constant(margin);
+  box.dims = hi - box.lo + Eigen::Vector3i::Ones();
+  const std::size_t size = box.size();
+  if (size > static_cast<std::size_t>(params_.heuristic_max_cells)) return DistanceField{};  // too large: straight line
+  f.dist.assign(size, std::numeric_limits<double>::infinity());
+  auto index = [&](int x, int y, int z) { return box.index(x, y, z); };
+  using Item = std::pair<double, std::size_t>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  const std::size_t g = index(gx, gy, gz);
+  f.dist[g] = 0.0;
+  queue.push({0.0, g});
+  while (!queue.empty()) {
+    const auto [d, i] = queue.top();
+    queue.pop();
+    if (d > f.dist[i]) continue;
+    const int x = int(i % box.dims.x()) + box.lo.x();
+    const int y = int((i / box.dims.x()) % box.dims.y()) + box.lo.y();
+    const int z = int(i / (std::size_t(box.dims.x()) * box.dims.y())) + box.lo.z();
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          const int nx = x + dx, ny = y + dy, nz = z + dz;
+          if (!box.contains(nx, ny, nz)) continue;
+          const std::size_t j = index(nx, ny, nz);
+          const double nd = d + res * std::sqrt(double(dx * dx + dy * dy + dz * dz));
+          if (nd >= f.dist[j]) continue;
+          if (!nodeFree(Node{nx, ny, nz, 0})) continue;
+          f.dist[j] = nd;
+          queue.push({nd, j});
+        }
+  }
+  return f;
+}
+
 YawAwareAStar::Search::CellTerms YawAwareAStar::Search::cellTerms(const Node& cell) const {
-  CellTerms c{kNotDense, (position(cell) - position(goal_)).norm()};
+  CellTerms c{kOutsideMap, (position(cell) - position(goal_)).norm()};
   if (map_box_.contains(cell.x, cell.y, cell.z)) c.slot0 = map_box_.index(cell.x, cell.y, cell.z) * states_per_cell_;
   if (!field_.box.contains(cell.x, cell.y, cell.z)) return c;
   if (const double d = field_.dist[field_.box.index(cell.x, cell.y, cell.z)]; std::isfinite(d)) c.distance = std::max(c.distance, d);
@@ -356,25 +354,25 @@ double YawAwareAStar::Search::heuristic(const CellTerms& c, const Node& n) const
 }
 
 double YawAwareAStar::Search::bestG(std::size_t slot) const {
-  return slot == kNotDense ? std::numeric_limits<double>::infinity() : best_g_.get(slot);
+  return slot == kOutsideMap ? std::numeric_limits<double>::infinity() : best_g_.get(slot);
 }
 
 void YawAwareAStar::Search::setBestG(std::size_t slot, double g) {
-  PARALLAX_CHECK(slot != kNotDense);  // only traversable nodes are reached, all in the map
+  PARALLAX_CHECK(slot != kOutsideMap);  // only traversable nodes are reached, all in the map
   best_g_.at(slot) = g;
 }
 
 // The parent of a node is kept as the step that reached it:
 // direction x (2 max_dyaw + 1) + yaw change + max_dyaw, below 27 x 181 (yaw_bins <= 360).
 void YawAwareAStar::Search::setParent(std::size_t slot, int direction, int dyaw) {
-  PARALLAX_CHECK(slot != kNotDense);
+  PARALLAX_CHECK(slot != kOutsideMap);
   const int max_dyaw = params_.max_yaw_bins_per_step;
   parent_.at(slot) = std::uint16_t(direction * (2 * max_dyaw + 1) + dyaw + max_dyaw);
 }
 
 Node YawAwareAStar::Search::parentOf(const Node& m) const {
-  const std::size_t slot = denseSlot(m);
-  PARALLAX_CHECK(slot != kNotDense);
+  const std::size_t slot = slotOf(m);
+  PARALLAX_CHECK(slot != kOutsideMap);
   const int code = parent_.get(slot);
   PARALLAX_CHECK(code != kNoParent);
   const int max_dyaw = params_.max_yaw_bins_per_step;
@@ -433,15 +431,14 @@ void YawAwareAStar::Search::expand(const Entry& e) {
 bool YawAwareAStar::Search::provenUnreachable(int max_states) {
   BackwardSet& set = backward_;
   auto reach = [&](const Node& n) {
-    const std::size_t slot = denseSlot(n);
-    PARALLAX_CHECK(slot != kNotDense);  // the goal, or a node a free step starts from
+    const std::size_t slot = slotOf(n);
+    PARALLAX_CHECK(slot != kOutsideMap);  // the goal, or a node a free step starts from
     if (set.reached.get(slot)) return;
     set.reached.at(slot) = 1;
     ++set.size;
     set.pending.push_back(n);
   };
-  if (!set.started) {
-    set.started = true;
+  if (set.reached.empty()) {
     set.reached = PagedArray<std::uint8_t>(best_g_.size(), 0);
     if (yaw_aware_) {
       for (int b = 0; b < params_.yaw_bins; ++b)
@@ -494,7 +491,7 @@ YawPath YawAwareAStar::Search::path(const Node& last) {
 }
 
 YawPath YawAwareAStar::Search::run() {
-  setBestG(denseSlot(start_), 0.0);
+  setBestG(slotOf(start_), 0.0);
   push(start_, 0.0);
   int expansions = 0;
   constexpr int kNever = -1;
@@ -511,7 +508,7 @@ YawPath YawAwareAStar::Search::run() {
   while (!open_.empty()) {
     const Entry e = open_.top();
     open_.pop();
-    if (e.g > bestG(denseSlot(e.node)) + 1e-12) continue;  // stale entry
+    if (e.g > bestG(slotOf(e.node)) + 1e-12) continue;  // stale entry
     if (++expansions > max_expansions_) return failed(SearchStatus::kExpansionLimit);
     if (atGoal(e.node)) return finish(path(e.node));
     // Probes at 1, 2, 4, ... times `unreachable_probe_after` expansions, each allowed as many

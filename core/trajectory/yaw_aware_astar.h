@@ -121,12 +121,10 @@ class YawAwareAStar {
   struct DistanceField {
     LatticeBox box;
     std::vector<double> dist;
-    mutable std::vector<std::int8_t> ok;  // node traversability, -1 = not computed yet
   };
   class Search;
   // The lattice anchored at `origin` (a search's start) over the map's grid.
   LatticeBox mapBox(const Vec3& origin) const;
-  DistanceField distanceField(const Vec3& origin, int gx, int gy, int gz, const Vec3& start, double relief) const;
   YawPath searchImpl(const PoseWaypoint& start, const PoseWaypoint& goal, bool yaw_aware, double yaw_tolerance,
                      int max_expansions) const;
   // The clearance required within start_relief_radius_m of `start`: the check's relief.
