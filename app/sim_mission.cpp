@@ -9,6 +9,7 @@
 #include "app/trajectory_io.h"
 #include "core/common/errors.h"
 #include "core/eval/metrics.h"
+#include "core/map/point_cloud_ply.h"
 #include "core/mission/lockstep_executor.h"
 #include "core/perception/pair_depth_estimator.h"
 #include "core/perception/shadow_depth.h"
@@ -651,6 +652,9 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
   }
   map_->map().saveBinary(dir / "map.bt");
   map_->map().saveOccupiedPly(dir / "map.ply");
+  const auto& grid = map_->map().grid();
+  map::writePointCloudPly(dir / "unexplored.ply", eval::unexploredCenters(map_->map(), reference_free_),
+                          "reachable free voxels the map does not know", grid.origin().z(), grid.maxCorner().z());
   if (shadow_map_) {
     shadow_map_->map().saveBinary(dir / "map_shadow.bt");
     shadow_map_->map().saveOccupiedPly(dir / "map_shadow.ply");

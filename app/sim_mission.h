@@ -83,7 +83,7 @@ class SimMission {
   std::shared_ptr<const mission::MissionSnapshot> snapshot() const;
   /// The summary (docs/metrics.md); computes the map metrics against the scene on first call.
   const nlohmann::json& summary();
-  /// summary.json, estimate.tum, groundtruth.tum, map.bt, map.ply, explored.csv, planning.csv,
+  /// summary.json, estimate.tum, groundtruth.tum, map.bt, map.ply, unexplored.ply, explored.csv, planning.csv,
   /// log.txt (and map_shadow.bt/.ply with --depth shadow).
   void writeOutputs(const std::filesystem::path& dir);
 

@@ -46,6 +46,9 @@ if(PARALLAX_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
+parallax_add_tests(parallax_eval_tests
+  SOURCES core/eval/metrics_test.cpp
+  LIBS parallax::eval)
 parallax_add_tests(parallax_map_tests
   SOURCES core/map/map_test.cpp core/map/depth_alignment_test.cpp
   LIBS parallax::map parallax::sim)

@@ -52,6 +52,17 @@ double exploredFraction(const map::OccupancyMap& map, std::span<const std::uint8
   return total > 0 ? double(known) / double(total) : 0.0;
 }
 
+std::vector<Vec3> unexploredCenters(const map::OccupancyMap& map, std::span<const std::uint8_t> reference_free) {
+  std::vector<Vec3> out;
+  const std::int64_t n = std::min<std::int64_t>(map.grid().size(), static_cast<std::int64_t>(reference_free.size()));
+  for (std::int64_t a = 0; a < n; ++a) {
+    if (reference_free[a] && map.stateAtAddress(a) == map::VoxelState::kUnknown) {
+      out.push_back(map.grid().center(map.grid().fromAddress(a)));
+    }
+  }
+  return out;
+}
+
 namespace {
 
 struct PointCloud {

@@ -51,6 +51,8 @@ double fovViolationSeconds(std::span<const MotionSample> motion, double half_fov
 
 /// |known ∩ reference| / |reference|, `reference` a mask over the map's voxel addresses.
 double exploredFraction(const map::OccupancyMap& map, std::span<const std::uint8_t> reference_free);
+/// Centres of the reference voxels the map does not know: what keeps `exploredFraction` below 1.
+std::vector<Vec3> unexploredCenters(const map::OccupancyMap& map, std::span<const std::uint8_t> reference_free);
 
 struct MapQualityAt {
   double tau_m = 0.0;

@@ -10,6 +10,7 @@
 #include <numbers>
 
 #include "core/common/errors.h"
+#include "core/map/point_cloud_ply.h"
 
 namespace parallax::map {
 namespace {
@@ -466,23 +467,9 @@ std::vector<Vec3> OccupancyMap::occupiedCenters() const {
 }
 
 void OccupancyMap::saveOccupiedPly(const std::filesystem::path& path) const {
-  const auto points = occupiedCenters();
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  if (!f) throw FileError(path.string() + ": cannot write file");
-  std::fprintf(f, "ply\nformat ascii 1.0\ncomment occupied voxel centres, resolution %.3f m\n"
-                  "element vertex %zu\nproperty float x\nproperty float y\nproperty float z\n"
-                  "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n",
-               grid_.resolution(), points.size());
-  const double z0 = grid_.origin().z(), z1 = grid_.maxCorner().z();
-  for (const Vec3& p : points) {
-    const double t = std::clamp((p.z() - z0) / std::max(1e-6, z1 - z0), 0.0, 1.0);
-    // Height colour ramp: blue (low) to red (high).
-    const int r = int(255 * t), g = int(255 * (1 - std::abs(2 * t - 1))), b = int(255 * (1 - t));
-    std::fprintf(f, "%.3f %.3f %.3f %d %d %d\n", p.x(), p.y(), p.z(), r, g, b);
-  }
-  const bool ok = std::ferror(f) == 0;
-  std::fclose(f);
-  if (!ok) throw FileError(path.string() + ": write failed");
+  char comment[64];
+  std::snprintf(comment, sizeof comment, "occupied voxel centres, resolution %.3f m", grid_.resolution());
+  writePointCloudPly(path, occupiedCenters(), comment, grid_.origin().z(), grid_.maxCorner().z());
 }
 
 std::size_t OccupancyMap::treeLeafCount() const { return tree_->octree.getNumLeafNodes(); }

@@ -80,6 +80,15 @@ TEST(SimMissionTest, PlanningCsvHasOneRowPerStepWithItsStagesAndEffort) {
   }
   EXPECT_EQ(rows, mission.summary()["planning_ms"]["count"].get<int>());
   EXPECT_GT(planned, 0);
+
+  // 60 s do not explore the room: unexplored.ply lists what is left.
+  ASSERT_LT(mission.summary()["explored_fraction"].get<double>(), 1.0);
+  std::ifstream ply(dir / "unexplored.ply");
+  int vertices = -1;
+  for (std::string header; std::getline(ply, header) && header != "end_header";) {
+    if (header.starts_with("element vertex ")) vertices = std::stoi(header.substr(15));
+  }
+  EXPECT_GT(vertices, 0);
   std::filesystem::remove_all(dir);
 }
 
