@@ -84,7 +84,7 @@ void addExperimentsCommand(CLI::App& app) {
   struct Options {
     std::string scene = "industrial";
     int seeds = 5;
-    double max_sim_time_s = 3600.0;
+    double max_sim_time_s = MissionOptions{}.max_sim_time_s;
     int jobs = 2;
     std::vector<std::string> only;
     std::string out;

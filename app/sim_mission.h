@@ -33,7 +33,7 @@ struct MissionOptions {
   std::string odometry = "oracle";   // oracle | vio | shadow (the oracle flies, a VIO is scored beside it)
   int uavs = 1;
   std::string fleet = "base";        // base (the paper's base node) | racer (distributed baseline)
-  double max_sim_time_s = 3600.0;   // an hour: the built-in scenes take 35-50 simulated minutes
+  double max_sim_time_s = 5400.0;   // 90 min: the built-in scenes take 35-62 simulated minutes
   double progress_period_s = 10.0;   // simulated seconds between progress callbacks
 };
 

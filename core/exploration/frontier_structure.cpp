@@ -306,11 +306,30 @@ void FrontierStructure::resampleDormantNear(const VoxelBox& changed, int first_n
     const auto t = SteadyClock::now();
     f.pairs = sampler_.sample(f.geometry());
     stats.sample_ms += msSince(t);
+    f.lattice_tried = false;  // the space around it changed: the lattice may find pairs now
     if (!f.pairs.empty()) {
       f.dormant = false;
       ++stats.revived;
     }
   }
+}
+
+FrontierUpdateStats FrontierStructure::reviveByLattice() {
+  FrontierUpdateStats stats;
+  const auto t = SteadyClock::now();
+  for (auto& [id, f] : frontiers_) {
+    if (!f.dormant || f.lattice_tried || static_cast<int>(f.cells.size()) < params_.min_cluster_cells) continue;
+    f.lattice_tried = true;
+    f.pairs = sampler_.sampleLattice(f.geometry());
+    if (!f.pairs.empty()) {
+      f.dormant = false;
+      ++stats.revived;
+      ++stats.lattice_revived;
+    }
+  }
+  stats.sample_ms = msSince(t);
+  for (const auto& [id, f] : frontiers_) (f.dormant ? stats.dormant : stats.active)++;
+  return stats;
 }
 
 FrontierUpdateStats FrontierStructure::rebuild() {

@@ -9,7 +9,8 @@
 // clusters wider than `max_extent_xy_m` are split along their principal axis (recursively).
 // Each frontier gets its statistics (mean, box, principal axes, the PCA normal oriented
 // towards unknown space) and its viewpoint pairs; a frontier no pair can reconstruct is
-// dormant and does not block exploration.
+// dormant and does not block exploration. Before exploration ends, a second pass samples the
+// dormant frontiers again on the pair sampler's denser lattice (a corridor's frontiers).
 //
 // Thread contract: thread-compatible.
 
@@ -47,6 +48,7 @@ struct Frontier {
   Vec3 normal = Vec3::UnitX();       // PCA normal, oriented towards unknown space
   std::vector<ViewpointPair> pairs;  // best first
   bool dormant = false;
+  bool lattice_tried = false;        // the second pass sampled it since the space around it last changed
   FrontierGeometry geometry() const;
 };
 
@@ -56,6 +58,7 @@ struct FrontierUpdateStats {
   int active = 0;
   int dormant = 0;
   int revived = 0;  // dormant frontiers that found a pair after new space became known
+  int lattice_revived = 0;  // of those, by the second pass (reviveByLattice)
   double detect_ms = 0.0;
   double sample_ms = 0.0;
 };
@@ -81,6 +84,11 @@ class FrontierStructure {
   /// Removes a pair the planner could not fly (matched by its viewpoint positions); the
   /// frontier turns dormant when no pair is left.
   void removePair(int id, const ViewpointPair& pair);
+  /// The second pass, for when no active frontier is left: every dormant frontier (not a
+  /// fragment) not yet tried is sampled on the lattice (PairSampler::sampleLattice), and those
+  /// that get pairs are active again. A frontier is tried once until the space within
+  /// `resample_reach_m` of it changes.
+  FrontierUpdateStats reviveByLattice();
 
  private:
   /// Removes invalidated frontiers overlapping `changed` and detects new ones around it.

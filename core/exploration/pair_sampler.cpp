@@ -19,6 +19,8 @@ void PairSamplerParams::visit(ParamVisitor& v) {
   v.value("ring_step_deg", ring_step_deg);
   v.value("height_offsets_m", height_offsets_m);
   v.value("yaw_offsets_deg", yaw_offsets_deg);
+  v.value("lattice_step_m", lattice_step_m);
+  v.value("lattice_height_offsets_m", lattice_height_offsets_m);
   v.value("line_offsets_m", line_offsets_m);
   v.value("line_step_m", line_step_m);
   v.value("line_extension_m", line_extension_m);
@@ -45,6 +47,9 @@ void PairSamplerParams::validate() const {
   checkRange("ring_step_deg", ring_step_deg, 1.0, 180.0);
   checkThat(!yaw_offsets_deg.empty(), "yaw_offsets_deg", "needs at least one offset");
   checkThat(!height_offsets_m.empty(), "height_offsets_m", "needs at least one offset");
+  checkThat(lattice_step_m == 0.0 || lattice_step_m >= 0.05, "lattice_step_m", "0 (off) or at least 0.05 m");
+  checkThat(lattice_step_m == 0.0 || !lattice_height_offsets_m.empty(), "lattice_height_offsets_m",
+            "needs at least one offset when the lattice is on");
   checkThat(!line_offsets_m.empty(), "line_offsets_m", "needs at least one offset");
   checkPositive("line_step_m", line_step_m);
   checkNonNegative("line_extension_m", line_extension_m);
@@ -123,6 +128,10 @@ std::vector<std::uint16_t> PairSampler::visibleCells(const FrontierGeometry& f, 
   return out;
 }
 
+bool PairSampler::latticeEnabled() const {
+  return params_.mode == SamplingMode::kCombined && params_.evaluation != PairEvaluation::kNone && params_.lattice_step_m > 0.0;
+}
+
 bool PairSampler::enoughCoverage(const FrontierGeometry& f, std::size_t visible) const {
   return visible >= static_cast<std::size_t>(params_.min_visible_cells) &&
          double(visible) >= params_.min_visible_fraction * double(f.cells.size());
@@ -135,7 +144,18 @@ std::vector<ViewpointPair> PairSampler::best(std::vector<ViewpointPair> pairs) c
   return pairs;
 }
 
-std::vector<ViewpointPair> PairSampler::sampleUniform(const FrontierGeometry& f) const {
+void PairSampler::addCandidate(const FrontierGeometry& f, const Vec3& p, std::vector<Viewpoint>& candidates) const {
+  if (!validPosition(p)) return;
+  const Vec3 to = f.mean - p;
+  const double centre_yaw = std::atan2(to.y(), to.x());
+  for (double off : params_.yaw_offsets_deg) {
+    Viewpoint vp{p, wrapAngle(centre_yaw + off * kDeg), {}};
+    vp.visible = visibleCells(f, p, vp.yaw_rad);
+    if (enoughCoverage(f, vp.visible.size())) candidates.push_back(std::move(vp));
+  }
+}
+
+std::vector<Viewpoint> PairSampler::ringCandidates(const FrontierGeometry& f) const {
   std::vector<Viewpoint> candidates;
   const int angles = std::max(1, static_cast<int>(std::round(360.0 / params_.ring_step_deg)));
   for (int ri = 0; ri < params_.ring_count; ++ri) {
@@ -145,19 +165,30 @@ std::vector<ViewpointPair> PairSampler::sampleUniform(const FrontierGeometry& f)
                                                            (params_.ring_count - 1);
     for (int ai = 0; ai < angles; ++ai) {
       const double phi = -std::numbers::pi + 2.0 * std::numbers::pi * ai / angles;
-      for (double dz : params_.height_offsets_m) {
-        const Vec3 p = f.mean + Vec3(r * std::cos(phi), r * std::sin(phi), dz);
-        if (!validPosition(p)) continue;
-        const Vec3 to = f.mean - p;
-        const double centre_yaw = std::atan2(to.y(), to.x());
-        for (double off : params_.yaw_offsets_deg) {
-          Viewpoint vp{p, wrapAngle(centre_yaw + off * kDeg), {}};
-          vp.visible = visibleCells(f, p, vp.yaw_rad);
-          if (enoughCoverage(f, vp.visible.size())) candidates.push_back(std::move(vp));
-        }
-      }
+      for (double dz : params_.height_offsets_m) addCandidate(f, f.mean + Vec3(r * std::cos(phi), r * std::sin(phi), dz), candidates);
     }
   }
+  return candidates;
+}
+
+std::vector<Viewpoint> PairSampler::latticeCandidates(const FrontierGeometry& f) const {
+  // World-aligned, so that the lattice's rows run along the axis-aligned walls of a corridor.
+  std::vector<Viewpoint> candidates;
+  const double step = params_.lattice_step_m, r_max = params_.ring_max_radius_m;
+  const auto lo = [&](double c) { return static_cast<int>(std::ceil((c - r_max) / step)); };
+  const auto hi = [&](double c) { return static_cast<int>(std::floor((c + r_max) / step)); };
+  for (int i = lo(f.mean.x()); i <= hi(f.mean.x()); ++i) {
+    for (int j = lo(f.mean.y()); j <= hi(f.mean.y()); ++j) {
+      const double x = i * step, y = j * step;
+      const double r = std::hypot(x - f.mean.x(), y - f.mean.y());
+      if (r < params_.ring_min_radius_m || r > r_max) continue;
+      for (double dz : params_.lattice_height_offsets_m) addCandidate(f, Vec3(x, y, f.mean.z() + dz), candidates);
+    }
+  }
+  return candidates;
+}
+
+std::vector<ViewpointPair> PairSampler::pairCandidates(std::vector<Viewpoint> candidates, const FrontierGeometry& f) const {
   std::stable_sort(candidates.begin(), candidates.end(),
                    [](const Viewpoint& a, const Viewpoint& b) { return a.visible.size() > b.visible.size(); });
   if (candidates.size() > static_cast<std::size_t>(params_.max_candidates)) candidates.resize(params_.max_candidates);
@@ -182,6 +213,17 @@ std::vector<ViewpointPair> PairSampler::sampleUniform(const FrontierGeometry& f)
     }
   }
   return best(std::move(pairs));
+}
+
+std::vector<ViewpointPair> PairSampler::sampleUniform(const FrontierGeometry& f) const {
+  return pairCandidates(ringCandidates(f), f);
+}
+
+std::vector<ViewpointPair> PairSampler::sampleLattice(const FrontierGeometry& f) const {
+  if (f.cells.empty() || !latticeEnabled()) return {};
+  std::vector<ViewpointPair> pairs = pairCandidates(latticeCandidates(f), f);
+  std::erase_if(pairs, [&](const ViewpointPair& p) { return p.score.h < params_.min_score; });
+  return pairs;
 }
 
 std::vector<ViewpointPair> PairSampler::sampleLine(const FrontierGeometry& f) const {

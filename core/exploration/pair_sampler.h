@@ -8,6 +8,12 @@
 //           is the bisector of the line direction and the direction to the frontier, so both
 //           stay in the field of view and the pair is flown without rotating on the spot.
 // combined: line first, uniform when no line pair reaches `min_score` (the paper's choice).
+// lattice:  our extension, for the frontiers the other modes leave without a pair (the
+//           frontier structure's second pass, when exploration would otherwise end): the
+//           candidates lie on a world-aligned horizontal lattice over the rings' annulus, at
+//           more heights. The rings' rays 15 degrees apart miss a corridor's narrow free band,
+//           and its width leaves no room for sideways parallax: the lattice finds the band and
+//           its heights give vertical pairs.
 //
 // Every candidate is inside the box, clear of obstacles (ESDF), not next to unknown space,
 // and sees at least `min_visible_fraction` of the frontier's downsampled cells (in the field
@@ -35,6 +41,10 @@ struct PairSamplerParams {
   double ring_step_deg = 15.0;
   std::vector<double> height_offsets_m = {0.0, 0.4};
   std::vector<double> yaw_offsets_deg = {-15.0, 0.0, 15.0};
+  // lattice sampling (the second pass, in combined mode; 0 = off): horizontal spacing, and
+  // heights relative to the frontier's centre
+  double lattice_step_m = 0.25;
+  std::vector<double> lattice_height_offsets_m = {-0.4, 0.0, 0.4, 0.8};
   // line sampling
   std::vector<double> line_offsets_m = {1.0, 1.5, 2.0, 2.5};
   double line_step_m = 0.3;
@@ -78,6 +88,9 @@ class PairSampler {
   /// The combined mode's fallback once every line pair of a frontier proved unflyable: the
   /// uniform pairs (empty in the other modes, which have no fallback).
   std::vector<ViewpointPair> sampleFallback(const FrontierGeometry& frontier) const;
+  /// The second pass: pairs from the lattice's candidates that reach `min_score` (empty when
+  /// the lattice is off or the mode is not combined).
+  std::vector<ViewpointPair> sampleLattice(const FrontierGeometry& frontier) const;
 
   /// Candidate validity and coverage, exposed for tests and the inspector.
   bool validPosition(const Vec3& p) const;
@@ -86,6 +99,14 @@ class PairSampler {
 
  private:
   std::vector<ViewpointPair> sampleUniform(const FrontierGeometry& f) const;
+  bool latticeEnabled() const;
+  // Appends the candidates at `p` (one per yaw offset around the direction to the frontier's
+  // centre) that are valid and cover enough of the frontier.
+  void addCandidate(const FrontierGeometry& f, const Vec3& p, std::vector<Viewpoint>& candidates) const;
+  std::vector<Viewpoint> ringCandidates(const FrontierGeometry& f) const;
+  std::vector<Viewpoint> latticeCandidates(const FrontierGeometry& f) const;
+  // The best-covering candidates paired with each other (or kept single in `none` mode).
+  std::vector<ViewpointPair> pairCandidates(std::vector<Viewpoint> candidates, const FrontierGeometry& f) const;
   std::vector<ViewpointPair> sampleLine(const FrontierGeometry& f) const;
   bool lineOfSight(const Vec3& from, const Vec3& to) const;
   bool enoughCoverage(const FrontierGeometry& f, std::size_t visible) const;

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "core/common/stopwatch.h"
 #include "core/trajectory/trajectory_check.h"
 
 namespace parallax::mission {
@@ -502,7 +503,20 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
   if (task_ == Task::kToFirst && following_ && !hold_) flying_to = trajectory::PoseWaypoint{current_.entry().position, current_.entry().yaw_rad};
   planning::TaskScope scope = scope_;
   scope.neighbours = &neighbours_;
-  const planning::ExplorationPlan plan = planner_.planNext(now, startState(now, est), excluded, flying_to, scope);
+  planning::ExplorationPlan plan = planner_.planNext(now, startState(now, est), excluded, flying_to, scope);
+  if (plan.status == planning::ExplorationPlan::Status::kNoFrontier) {
+    // Before exploration ends, the frontiers no line or ring pair could reconstruct get a
+    // second chance on the sampler's lattice; the step's time includes that pass.
+    const auto t_pass = SteadyClock::now();
+    const exploration::FrontierUpdateStats pass = map_.frontiers().reviveByLattice();
+    if (pass.lattice_revived > 0) {
+      note(now, std::to_string(pass.lattice_revived) + " frontiers without a pair got lattice pairs (of " +
+                    std::to_string(pass.lattice_revived + pass.dormant) + " dormant)");
+      const double spent_ms = plan.timing.total_ms + msSince(t_pass);
+      plan = planner_.planNext(now, startState(now, est), excluded, flying_to, scope);
+      plan.timing.total_ms += spent_ms;
+    }
+  }
   record_.planning.push_back({toSeconds(now), plan.timing, std::string(planning::planningOutcome(plan)), plan.frontier_id});
   need_plan_ = false;
   target_changed_ = false;

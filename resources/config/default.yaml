@@ -99,6 +99,8 @@ exploration:
     ring_step_deg: 15
     height_offsets_m: [0.0, 0.4]
     yaw_offsets_deg: [-15, 0, 15]
+    lattice_step_m: 0.25           # combined mode: lattice fallback when the rings find no pair (0 = off)
+    lattice_height_offsets_m: [-0.4, 0.0, 0.4, 0.8]
     line_offsets_m: [1.0, 1.5, 2.0, 2.5]
     line_step_m: 0.3
     line_extension_m: 2.5

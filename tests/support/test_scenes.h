@@ -60,4 +60,22 @@ inline sim::Scene roomScene() {
   return s;
 }
 
+/// A corridor 1.2 m wide (y in [-0.6, 0.6]) and 3 m high from x = 0 to 10, its walls solid to
+/// the box's sides, opening at x = 0 onto a hall x in [-4, 0]. Box [-4, 10] x [-3, 3] x [0, 3].
+inline sim::Scene corridorScene() {
+  sim::Scene s;
+  s.name = "corridor";
+  sim::MeshBuilder walls;
+  walls.box(Vec3(0, 0.6, 0), Vec3(10, 3.5, 3.0));
+  walls.box(Vec3(0, -3.5, 0), Vec3(10, -0.6, 3.0));
+  walls.box(Vec3(10, -3.5, 0), Vec3(10.5, 3.5, 3.0));  // the corridor's far end
+  s.meshes.push_back(walls.build("walls"));
+  sim::MeshBuilder ground;
+  ground.groundQuad(-5, -4, 11, 4, 0.0);
+  s.meshes.push_back(ground.build("ground"));
+  s.box = sim::AxisAlignedBox{Vec3(-4, -3, 0), Vec3(10, 3, 3)};
+  s.starts = {{Vec3(-2.5, 0, 1.5), 0.0}};
+  return s;
+}
+
 }  // namespace parallax::test

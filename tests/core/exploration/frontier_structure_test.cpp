@@ -172,6 +172,87 @@ TEST(PairSamplerTest, UniformCandidatesAreValidAndCoverTheFrontier) { checkInvar
 TEST(PairSamplerTest, LinePairsKeepBothFlightDirectionAndFrontierInView) { checkInvariants(SamplingMode::kLine); }
 TEST(PairSamplerTest, CombinedModeSatisfiesBoth) { checkInvariants(SamplingMode::kCombined); }
 
+// The corridor scene seen from its mouth: the corridor is known up to the ray length.
+struct CorridorWorld {
+  map::OccupancyMap map{Vec3(-4, -3, 0), Vec3(10, 3, 3), map::OccupancyMapParams{}};
+  map::Esdf esdf{map, map::EsdfParams{}};
+  CorridorWorld() {
+    sim::Scene scene = test::corridorScene();
+    sim::EmbreeRenderer r(scene, sim::RenderParams{});
+    const auto K = geometry::CameraParams{}.intrinsics();
+    for (double z : {1.0, 1.5, 2.0}) {
+      for (double yaw : {0.0, 0.6, -0.6}) {
+        const Pose T = cameraPoseFromBody(Vec3(-2.0, 0, z), yaw, 0.0);
+        DepthImage depth;
+        r.render(T, K, nullptr, &depth, 0);
+        esdf.update(map.insertDepth(depth, T, K));
+      }
+    }
+  }
+};
+
+bool insideCorridor(const Vec3& p) { return p.x() > 0.0 && std::abs(p.y()) < 0.6; }
+
+std::vector<int> dormantInsideCorridor(const FrontierStructure& fs) {
+  std::vector<int> ids;
+  for (const Frontier* f : fs.dormant()) {
+    if (f->cells.size() >= std::size_t(FrontierParams{}.min_cluster_cells) && insideCorridor(f->mean)) ids.push_back(f->id);
+  }
+  return ids;
+}
+
+// The corridor's width leaves the rings' 15-degree rays no room for a pair; the second pass's
+// lattice finds the narrow free band and pairs in it.
+TEST(FrontierStructureTest, TheLatticePassGivesACorridorsFrontierThePairsTheRingsMiss) {
+  CorridorWorld w;
+  const auto K = geometry::CameraParams{}.intrinsics();
+  const PairSamplerParams params;
+  PairSampler sampler(w.map, w.esdf, K, 0.0, params);
+  FrontierStructure fs(w.map, sampler, FrontierParams{});
+  fs.rebuild();
+  const std::vector<int> dormant = dormantInsideCorridor(fs);
+  ASSERT_FALSE(dormant.empty()) << "no frontier in the corridor left without a pair";
+
+  const FrontierUpdateStats pass = fs.reviveByLattice();
+  EXPECT_GE(pass.lattice_revived, 1);
+  int revived_inside = 0;
+  for (int id : dormant) {
+    const Frontier* f = fs.find(id);
+    ASSERT_NE(f, nullptr);
+    if (f->dormant) continue;
+    ++revived_inside;
+    for (const ViewpointPair& p : f->pairs) {
+      EXPECT_GE(p.score.h, params.min_score);
+      for (const Viewpoint* v : {&p.first, &p.second}) {
+        EXPECT_TRUE(sampler.validPosition(v->position));
+        if (v->position.x() > 0.0) {
+          // One voxel of slack: the ESDF measures between voxel centres.
+          EXPECT_LT(std::abs(v->position.y()), 0.6 - params.clearance_m + 0.1) << "outside the corridor's free band";
+        }
+        EXPECT_EQ(sampler.visibleCells(f->geometry(), v->position, v->yaw_rad), v->visible);
+      }
+    }
+  }
+  EXPECT_GE(revived_inside, 1);
+  EXPECT_EQ(fs.reviveByLattice().lattice_revived, 0) << "each frontier is tried once until the space around it changes";
+}
+
+TEST(FrontierStructureTest, TheLatticePassBelongsToTheCombinedModeOnly) {
+  CorridorWorld w;
+  const auto K = geometry::CameraParams{}.intrinsics();
+  PairSamplerParams uniform;
+  uniform.mode = SamplingMode::kUniform;
+  PairSamplerParams off;
+  off.lattice_step_m = 0.0;
+  for (const PairSamplerParams& params : {uniform, off}) {
+    PairSampler sampler(w.map, w.esdf, K, 0.0, params);
+    FrontierStructure fs(w.map, sampler, FrontierParams{});
+    fs.rebuild();
+    ASSERT_FALSE(dormantInsideCorridor(fs).empty());
+    EXPECT_EQ(fs.reviveByLattice().lattice_revived, 0);
+  }
+}
+
 TEST(PairSamplerTest, NoneModeGivesSingleViewpoints) {
   WallWorld w;
   PairSamplerParams params;
