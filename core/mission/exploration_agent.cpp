@@ -25,6 +25,7 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("max_failures_per_frontier", max_failures_per_frontier);
   v.value("max_pairs_per_frontier", max_pairs_per_frontier);
   v.value("retry_delay_s", retry_delay_s);
+  v.value("retry_min_move_m", retry_min_move_m);
   v.value("max_return_attempts", max_return_attempts);
   v.value("max_return_waits", max_return_waits);
   v.value("return_goal_radius_m", return_goal_radius_m);
@@ -51,6 +52,7 @@ void AgentParams::validate() const {
   checkRange("max_failures_per_frontier", max_failures_per_frontier, 1, 100);
   checkRange("max_pairs_per_frontier", max_pairs_per_frontier, 1, 100);
   checkPositive("retry_delay_s", retry_delay_s);
+  checkNonNegative("retry_min_move_m", retry_min_move_m);
   checkRange("max_return_attempts", max_return_attempts, 1, 100);
   checkRange("max_return_waits", max_return_waits, 0, 100000);
   checkNonNegative("return_goal_radius_m", return_goal_radius_m);
@@ -562,8 +564,20 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       need_plan_ = true;
       next_plan_ = now + fromSeconds(params_.wait_for_work_s);
       break;
-    case planning::ExplorationPlan::Status::kNoReachableTarget:
-      for (int id : plan.failed_frontiers) ++failures_[id];
+    case planning::ExplorationPlan::Status::kNoReachableTarget: {
+      // Planning is deterministic: the same map and nearly the same start fail the same
+      // targets again, so a drone alone gives them up at once instead of searching again when
+      // it is at rest (a retry would start where it is) or where its last failed step started.
+      // In a fleet the other drones' paths change between attempts.
+      const FailedStep step{map_.depthIntegrations(), est.position_W};
+      const bool at_rest = est.velocity_W.norm() < params_.capture_speed_tolerance_mps;
+      const bool same_start = last_failed_step_ && last_failed_step_->depth == step.depth &&
+                              (last_failed_step_->start - step.start).norm() < params_.retry_min_move_m;
+      const bool same_problem = params_.retry_min_move_m > 0.0 && neighbours_.empty() && (at_rest || same_start);
+      last_failed_step_ = step;
+      for (int id : plan.failed_frontiers) {
+        failures_[id] = same_problem ? std::max(failures_[id] + 1, params_.max_failures_per_frontier) : failures_[id] + 1;
+      }
       ++record_.plan_failures;
       if (flying_to) {  // a replan found nothing: the checked flight to the current target stands
         note(now, "replanning found no reachable target (" + plan.detail + "); keeping the current one");
@@ -575,6 +589,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       need_plan_ = true;
       next_plan_ = now + fromSeconds(params_.retry_delay_s);
       break;
+    }
   }
 }
 

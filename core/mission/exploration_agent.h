@@ -60,6 +60,8 @@ struct AgentParams {
   int max_failures_per_frontier = 3;
   int max_pairs_per_frontier = 3;          // pairs flown at one unchanged frontier before it is given up
   double retry_delay_s = 0.5;
+  double retry_min_move_m = 0.2;           // a drone alone retries a failed plan only on a changed map or from a
+                                           // start this far away (and not at rest); 0: always retry
   int max_return_attempts = 3;            // retried retry_delay_s apart
   double return_goal_radius_m = 0.6;       // no way home: land this close to the take-off spot instead
   int max_return_waits = 60;              // fleet: times the way home may wait for another drone (wait_for_work_s each)
@@ -226,6 +228,13 @@ class ExplorationAgent final : public Component {
   bool waiting_for_work_ = false;
   std::optional<TimePoint> stranded_since_;
   std::uint64_t stranded_depth_ = 0;
+  // The last step that found no reachable target: its map and start. The same problem again
+  // (no new depth, the drone where it was) would fail the same way.
+  struct FailedStep {
+    std::uint64_t depth = 0;
+    Vec3 start = Vec3::Zero();
+  };
+  std::optional<FailedStep> last_failed_step_;
   TimePoint plan_time_{};
   TimePoint next_plan_{};
   TimePoint next_control_{};

@@ -35,7 +35,7 @@ struct PlannerParams {
   // A* expansions one planning step may spend on in-view searches, over all the targets it
   // tries (0: no budget, each search has the A*'s own limit). Spent, the step goes on to the
   // relaxed plans: it bounds the step's time, at the price of flying those out of view.
-  int step_expansion_budget = 0;
+  int step_expansion_budget = 15000;
   trajectory::TrajectoryOptimizerParams trajectory;
   trajectory::TrajectoryCheckParams check;
 

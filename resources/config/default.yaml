@@ -134,6 +134,7 @@ agent:
   max_failures_per_frontier: 3
   max_pairs_per_frontier: 3
   retry_delay_s: 0.5
+  retry_min_move_m: 0.2          # alone, a failed plan is retried only on new depth or from a start this far away (0: always)
   max_return_attempts: 3
   max_return_waits: 60
   return_goal_radius_m: 0.6
@@ -172,7 +173,7 @@ agent:
     window_frontiers: 7
     window_radius_m: 5
     max_targets_tried: 4
-    step_expansion_budget: 0     # A* expansions per planning step over all targets (0: none; docs/benchmarks.md)
+    step_expansion_budget: 15000 # in-view A* expansions per planning step over all targets (0: none; docs/benchmarks.md)
     trajectory:
       mode: astar                # astar (the paper), constrained, baseline (FUEL)
       limits:

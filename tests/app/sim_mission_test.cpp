@@ -286,6 +286,30 @@ TEST(SimMissionTest, TheSameSeedGivesTheSameMission) {
   EXPECT_EQ(a.second, b.second);
 }
 
+// A search clearance the room has no space for fails every plan: the missions then show how
+// often a drone that found no reachable target searches again.
+TEST(SimMissionTest, ADroneAtRestDoesNotSearchAFailedProblemAgain) {
+  MissionOptions options;
+  options.max_sim_time_s = 40.0;
+  auto failedSteps = [&](double retry_min_move_m) {
+    AppConfig config = defaults();
+    config.agent.planner.trajectory.astar.clearance_m = 1.3;  // no room in the room
+    config.agent.retry_min_move_m = retry_min_move_m;
+    SimMission mission(config, test::roomScene(), options);
+    mission.run();
+    int failed = 0;
+    for (const auto& step : mission.agent().record().planning) failed += step.outcome == "no_reachable_target";
+    EXPECT_EQ(mission.summary()["collisions"].get<int>(), 0);
+    return failed;
+  };
+  const int retrying = failedSteps(0.0);  // 0: every failed target gets its three attempts
+  const int giving_up = failedSteps(mission::AgentParams{}.retry_min_move_m);
+  std::printf("failed planning steps: %d retrying, %d giving up\n", retrying, giving_up);
+  ASSERT_GT(retrying, 0) << "the clearance should make every plan fail";
+  EXPECT_GT(giving_up, 0);
+  EXPECT_LE(3 * giving_up, retrying + 2) << "each failed target searched once instead of three times";
+}
+
 // A whole fleet mission on the room with the given coordination.
 std::unique_ptr<SimMission> roomFleetMission(const std::string& fleet) {
   MissionOptions options;
