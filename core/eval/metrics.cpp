@@ -41,10 +41,16 @@ double fovViolationSeconds(std::span<const MotionSample> m, double half_fov_rad,
   return total;
 }
 
+namespace {
+// Voxel addresses both the map and the reference mask cover.
+std::int64_t sharedAddresses(const map::OccupancyMap& map, std::span<const std::uint8_t> reference_free) {
+  return std::min<std::int64_t>(map.grid().size(), static_cast<std::int64_t>(reference_free.size()));
+}
+}  // namespace
+
 double exploredFraction(const map::OccupancyMap& map, std::span<const std::uint8_t> reference_free) {
   std::int64_t total = 0, known = 0;
-  const std::int64_t n = std::min<std::int64_t>(map.grid().size(), static_cast<std::int64_t>(reference_free.size()));
-  for (std::int64_t a = 0; a < n; ++a) {
+  for (std::int64_t a = 0, n = sharedAddresses(map, reference_free); a < n; ++a) {
     if (!reference_free[a]) continue;
     ++total;
     known += map.stateAtAddress(a) != map::VoxelState::kUnknown;
@@ -54,8 +60,7 @@ double exploredFraction(const map::OccupancyMap& map, std::span<const std::uint8
 
 std::vector<Vec3> unexploredCenters(const map::OccupancyMap& map, std::span<const std::uint8_t> reference_free) {
   std::vector<Vec3> out;
-  const std::int64_t n = std::min<std::int64_t>(map.grid().size(), static_cast<std::int64_t>(reference_free.size()));
-  for (std::int64_t a = 0; a < n; ++a) {
+  for (std::int64_t a = 0, n = sharedAddresses(map, reference_free); a < n; ++a) {
     if (reference_free[a] && map.stateAtAddress(a) == map::VoxelState::kUnknown) {
       out.push_back(map.grid().center(map.grid().fromAddress(a)));
     }

@@ -505,20 +505,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
   if (task_ == Task::kToFirst && following_ && !hold_) flying_to = trajectory::PoseWaypoint{current_.entry().position, current_.entry().yaw_rad};
   planning::TaskScope scope = scope_;
   scope.neighbours = &neighbours_;
-  planning::ExplorationPlan plan = planner_.planNext(now, startState(now, est), excluded, flying_to, scope);
-  if (plan.status == planning::ExplorationPlan::Status::kNoFrontier) {
-    // Before exploration ends, the frontiers no line or ring pair could reconstruct get a
-    // second chance on the sampler's lattice; the step's time includes that pass.
-    const auto t_pass = SteadyClock::now();
-    const exploration::FrontierUpdateStats pass = map_.frontiers().reviveByLattice();
-    if (pass.lattice_revived > 0) {
-      note(now, std::to_string(pass.lattice_revived) + " frontiers without a pair got lattice pairs (of " +
-                    std::to_string(pass.lattice_revived + pass.dormant) + " dormant)");
-      const double spent_ms = plan.timing.total_ms + msSince(t_pass);
-      plan = planner_.planNext(now, startState(now, est), excluded, flying_to, scope);
-      plan.timing.total_ms += spent_ms;
-    }
-  }
+  const planning::ExplorationPlan plan = planWithLatticePass(now, est, excluded, flying_to, scope);
   record_.planning.push_back({toSeconds(now), plan.timing, std::string(planning::planningOutcome(plan)), plan.frontier_id});
   need_plan_ = false;
   target_changed_ = false;
@@ -564,21 +551,8 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       need_plan_ = true;
       next_plan_ = now + fromSeconds(params_.wait_for_work_s);
       break;
-    case planning::ExplorationPlan::Status::kNoReachableTarget: {
-      // Planning is deterministic: the same map and nearly the same start fail the same
-      // targets again, so a drone alone gives them up at once instead of searching again when
-      // it is at rest (a retry would start where it is) or where its last failed step started.
-      // In a fleet the other drones' paths change between attempts.
-      const FailedStep step{map_.depthIntegrations(), est.position_W};
-      const bool at_rest = est.velocity_W.norm() < params_.capture_speed_tolerance_mps;
-      const bool same_start = last_failed_step_ && last_failed_step_->depth == step.depth &&
-                              (last_failed_step_->start - step.start).norm() < params_.retry_min_move_m;
-      const bool same_problem = params_.retry_min_move_m > 0.0 && neighbours_.empty() && (at_rest || same_start);
-      last_failed_step_ = step;
-      for (int id : plan.failed_frontiers) {
-        failures_[id] = same_problem ? std::max(failures_[id] + 1, params_.max_failures_per_frontier) : failures_[id] + 1;
-      }
-      ++record_.plan_failures;
+    case planning::ExplorationPlan::Status::kNoReachableTarget:
+      countFailedStep(plan, est);
       if (flying_to) {  // a replan found nothing: the checked flight to the current target stands
         note(now, "replanning found no reachable target (" + plan.detail + "); keeping the current one");
         break;
@@ -589,8 +563,43 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       need_plan_ = true;
       next_plan_ = now + fromSeconds(params_.retry_delay_s);
       break;
-    }
   }
+}
+
+planning::ExplorationPlan ExplorationAgent::planWithLatticePass(TimePoint now, const perception::OdometryEstimate& est,
+                                                                const std::set<int>& excluded,
+                                                                const std::optional<trajectory::PoseWaypoint>& flying_to,
+                                                                const planning::TaskScope& scope) {
+  planning::ExplorationPlan plan = planner_.planNext(now, startState(now, est), excluded, flying_to, scope);
+  if (plan.status != planning::ExplorationPlan::Status::kNoFrontier) return plan;
+  // Before exploration ends, the frontiers no line or ring pair could reconstruct get a second
+  // chance on the sampler's lattice; the step's time includes the pass and the first attempt.
+  const auto t_pass = SteadyClock::now();
+  const exploration::FrontierUpdateStats pass = map_.frontiers().reviveByLattice();
+  if (pass.lattice_revived == 0) return plan;
+  note(now, std::to_string(pass.lattice_revived) + " frontiers without a pair got lattice pairs (of " +
+                std::to_string(pass.lattice_revived + pass.dormant) + " dormant)");
+  const double spent_ms = plan.timing.total_ms + msSince(t_pass);
+  plan = planner_.planNext(now, startState(now, est), excluded, flying_to, scope);
+  plan.timing.total_ms += spent_ms;
+  return plan;
+}
+
+void ExplorationAgent::countFailedStep(const planning::ExplorationPlan& plan, const perception::OdometryEstimate& est) {
+  // Planning is deterministic: the same map and nearly the same start fail the same targets
+  // again. So a drone alone gives them up at once, instead of searching again, when it is at
+  // rest (a retry would start where it is) or where its last failed step started. In a fleet
+  // the other drones' paths change between attempts.
+  const FailedStep step{map_.depthIntegrations(), est.position_W};
+  const bool at_rest = est.velocity_W.norm() < params_.capture_speed_tolerance_mps;
+  const bool same_start = last_failed_step_ && last_failed_step_->depth == step.depth &&
+                          (last_failed_step_->start - step.start).norm() < params_.retry_min_move_m;
+  const bool same_problem = params_.retry_min_move_m > 0.0 && neighbours_.empty() && (at_rest || same_start);
+  last_failed_step_ = step;
+  for (int id : plan.failed_frontiers) {
+    failures_[id] = same_problem ? std::max(failures_[id] + 1, params_.max_failures_per_frontier) : failures_[id] + 1;
+  }
+  ++record_.plan_failures;
 }
 
 bool ExplorationAgent::waitForNewDepth(TimePoint now, const perception::OdometryEstimate& est, const std::string& detail) {

@@ -180,6 +180,14 @@ class ExplorationAgent final : public Component {
   /// frontier is left alone while it stays unchanged.
   void countVisit(TimePoint now);
   void planNext(TimePoint now, const perception::OdometryEstimate& est);
+  // The planner's step, with the frontier structure's lattice pass when no frontier is left.
+  planning::ExplorationPlan planWithLatticePass(TimePoint now, const perception::OdometryEstimate& est,
+                                                const std::set<int>& excluded,
+                                                const std::optional<trajectory::PoseWaypoint>& flying_to,
+                                                const planning::TaskScope& scope);
+  // A step that found no reachable target: its targets' failures, given up at once when a
+  // retry would solve the same problem.
+  void countFailedStep(const planning::ExplorationPlan& plan, const perception::OdometryEstimate& est);
   void startReturn(TimePoint now, const perception::OdometryEstimate& est);
   /// Every frontier left failed: hover while new depth may still open a way (true), or give up.
   bool waitForNewDepth(TimePoint now, const perception::OdometryEstimate& est, const std::string& detail);
