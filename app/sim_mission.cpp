@@ -171,8 +171,10 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
           [this, k](const perception::DepthResult& r, const perception::DepthRequest& q) { insertShadowDepth(k, r, q); });
     }
     if (distributed) d.own_map = newMap(config_.exploration);
+    // The drones share the search's free-space table: it depends on the parameters only.
+    auto tables = drones_.empty() ? nullptr : drones_.front().agent->planningTables();
     d.agent = std::make_unique<mission::ExplorationAgent>(*d.link, *d.odometry, *d.depth, distributed ? *d.own_map : *map_,
-                                                          world_->cameraIntrinsics(), config_.agent);
+                                                          world_->cameraIntrinsics(), config_.agent, std::move(tables));
     drones_.push_back(std::move(d));
   }
   const auto& start = world_->scene().starts.front();

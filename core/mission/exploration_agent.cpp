@@ -90,9 +90,10 @@ std::string_view ExplorationAgent::taskName() const {
 
 ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odometry, perception::DepthEstimator& depth,
                                    exploration::ExplorationMap& map, const geometry::CameraIntrinsics& intrinsics,
-                                   const AgentParams& params)
+                                   const AgentParams& params,
+                                   std::shared_ptr<const trajectory::FreeSpaceCostToGo> planning_tables)
     : link_(link), odometry_(odometry), depth_(depth), map_(map), intrinsics_(intrinsics), params_(params),
-      planner_(map, params.planner), controller_(params.controller) {
+      planner_(map, params.planner, std::move(planning_tables)), controller_(params.controller) {
   params_.validate();
   planner_.prepare();
 }

@@ -112,8 +112,12 @@ struct AgentRecord {
 
 class ExplorationAgent final : public Component {
  public:
+  /// `planning_tables`: another agent's (`planningTables()`), so that a mission's drones solve
+  /// the search's free-space table once; without it the agent solves its own (about 0.4 s).
   ExplorationAgent(VehicleLink& link, perception::Odometry& odometry, perception::DepthEstimator& depth,
-                   exploration::ExplorationMap& map, const geometry::CameraIntrinsics& intrinsics, const AgentParams& params);
+                   exploration::ExplorationMap& map, const geometry::CameraIntrinsics& intrinsics, const AgentParams& params,
+                   std::shared_ptr<const trajectory::FreeSpaceCostToGo> planning_tables = nullptr);
+  const std::shared_ptr<const trajectory::FreeSpaceCostToGo>& planningTables() const { return planner_.costToGo(); }
 
   std::string_view name() const override { return "explorer"; }
   void tick(TimePoint now) override;

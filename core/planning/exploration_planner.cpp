@@ -46,8 +46,9 @@ namespace {
 double straightLength(const Vec3& a, const Vec3& b) { return (b - a).norm(); }
 }  // namespace
 
-ExplorationPlanner::ExplorationPlanner(const exploration::ExplorationMap& map, const PlannerParams& params)
-    : map_(map), params_(params), optimizer_(map.map(), map.esdf(), params.trajectory) {
+ExplorationPlanner::ExplorationPlanner(const exploration::ExplorationMap& map, const PlannerParams& params,
+                                       std::shared_ptr<const trajectory::FreeSpaceCostToGo> shared_cost_to_go)
+    : map_(map), params_(params), optimizer_(map.map(), map.esdf(), params.trajectory, std::move(shared_cost_to_go)) {
   params_.validate();
 }
 

@@ -12,6 +12,7 @@
 //
 // Thread contract: thread-compatible; reads the exploration map only.
 
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -111,7 +112,9 @@ std::string_view planningOutcome(const ExplorationPlan& plan);
 
 class ExplorationPlanner {
  public:
-  ExplorationPlanner(const exploration::ExplorationMap& map, const PlannerParams& params);
+  /// `shared_cost_to_go`: another planner's free-space table (trajectory::YawAwareAStar).
+  ExplorationPlanner(const exploration::ExplorationMap& map, const PlannerParams& params,
+                     std::shared_ptr<const trajectory::FreeSpaceCostToGo> shared_cost_to_go = nullptr);
 
   /// The next pair to visit and the trajectory to its entry viewpoint, skipping `excluded`.
   /// When the chosen entry viewpoint equals `current_entry` (the one being flown to), no
@@ -127,6 +130,8 @@ class ExplorationPlanner {
   /// Does the one-time work of the first searches now (TrajectoryOptimizer::prepare): a
   /// mission calls it before it flies, so that planning steps are timed for what they do.
   void prepare() const { optimizer_.prepare(); }
+  /// The search's free-space table, for the planners of a mission's other drones.
+  const std::shared_ptr<const trajectory::FreeSpaceCostToGo>& costToGo() const { return optimizer_.costToGo(); }
 
  private:
   const exploration::ExplorationMap& map_;

@@ -182,8 +182,9 @@ std::vector<PoseWaypoint> facingTheMotion(const std::vector<PoseWaypoint>& path,
 }  // namespace
 
 TrajectoryOptimizer::TrajectoryOptimizer(const map::OccupancyMap& map, const map::Esdf& esdf,
-                                         const TrajectoryOptimizerParams& params)
-    : map_(map), esdf_(esdf), params_(params), astar_(map, esdf, params.astar) {
+                                         const TrajectoryOptimizerParams& params,
+                                         std::shared_ptr<const FreeSpaceCostToGo> shared_cost_to_go)
+    : map_(map), esdf_(esdf), params_(params), astar_(map, esdf, params.astar, std::move(shared_cost_to_go)) {
   params_.validate();
 }
 

@@ -28,6 +28,7 @@
 //
 // Thread contract: thread-compatible; the optimiser reads the ESDF only.
 
+#include <memory>
 #include <array>
 #include <string>
 #include <string_view>
@@ -141,12 +142,15 @@ struct TrajectoryPlan {
 
 class TrajectoryOptimizer {
  public:
-  TrajectoryOptimizer(const map::OccupancyMap& map, const map::Esdf& esdf, const TrajectoryOptimizerParams& params);
+  /// `shared_cost_to_go`: see YawAwareAStar.
+  TrajectoryOptimizer(const map::OccupancyMap& map, const map::Esdf& esdf, const TrajectoryOptimizerParams& params,
+                      std::shared_ptr<const FreeSpaceCostToGo> shared_cost_to_go = nullptr);
 
   /// Plans from `start` (at time `t0`) to the goal pose in the configured mode.
   TrajectoryPlan plan(TimePoint t0, const StartState& start, const PoseWaypoint& goal, const PlanOptions& options = {}) const;
   /// See YawAwareAStar::prepare.
   void prepare() const { astar_.prepare(); }
+  const std::shared_ptr<const FreeSpaceCostToGo>& costToGo() const { return astar_.costToGo(); }
 
   /// The B-spline control points sampled along `path` (initial time allocation, boundary
   /// control points from `start` and the goal at rest). Exposed for tests.

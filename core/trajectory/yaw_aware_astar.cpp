@@ -70,11 +70,17 @@ const YawAwareAStarParams& validated(const YawAwareAStarParams& p) {
 }
 }  // namespace
 
-YawAwareAStar::YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf, const YawAwareAStarParams& params)
+YawAwareAStar::YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf, const YawAwareAStarParams& params,
+                             std::shared_ptr<const FreeSpaceCostToGo> shared_cost_to_go)
     : map_(map), esdf_(esdf), params_(validated(params)), lattice_(params_.lattice()) {
   const int radius = static_cast<int>(std::lround(params_.free_space_radius_m / params_.resolution_m));
   const int margin = static_cast<int>(std::lround(params_.free_space_margin_m / params_.resolution_m));
-  if (radius > 0) cost_to_go_ = std::make_shared<const FreeSpaceCostToGo>(lattice_, radius, margin);
+  if (radius <= 0) return;
+  if (shared_cost_to_go && shared_cost_to_go->solves(lattice_.params(), radius, margin)) {
+    cost_to_go_ = std::move(shared_cost_to_go);
+  } else {
+    cost_to_go_ = std::make_shared<const FreeSpaceCostToGo>(lattice_, radius, margin);
+  }
 }
 
 void YawAwareAStar::prepare() const {

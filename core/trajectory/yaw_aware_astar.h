@@ -88,7 +88,10 @@ struct YawPath {
 
 class YawAwareAStar {
  public:
-  YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf, const YawAwareAStarParams& params);
+  /// `shared_cost_to_go`: another search's free-space table (another drone's, a mission's),
+  /// used when it is the one these parameters need; else the search builds its own.
+  YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf, const YawAwareAStarParams& params,
+                std::shared_ptr<const FreeSpaceCostToGo> shared_cost_to_go = nullptr);
   /// `goal_yaw_tolerance_rad` < 0: the configured tolerance; pi accepts any arrival yaw (and
   /// the path ends with the yaw it arrived with).
   /// `max_expansions` > 0 lowers the configured limit for this call (a planning step's budget).
@@ -107,6 +110,8 @@ class YawAwareAStar {
   /// Computes now what the searches would otherwise compute on first use (the turning
   /// cost-to-go tables, tens of ms each), so that no planning step pays for it.
   void prepare() const;
+  /// The free-space table (null when off), to share with the searches of other drones.
+  const std::shared_ptr<const FreeSpaceCostToGo>& costToGo() const { return cost_to_go_; }
   const YawAwareAStarParams& params() const { return params_; }
 
  private:

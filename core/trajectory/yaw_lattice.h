@@ -37,6 +37,7 @@ struct YawLatticeParams {
   int max_yaw_bins_per_step = 3;
   double usable_half_fov_rad = 0.521;  // half FoV minus margin
   double yaw_weight_m_per_rad = 0.3;
+  bool operator==(const YawLatticeParams&) const = default;
 };
 
 /// Per lattice direction and yaw bin, what the search's inner loop asks.
@@ -110,6 +111,10 @@ class FreeSpaceCostToGo {
   /// Solves every goal yaw class now instead of on first use (a few tens of ms each).
   void solveAll() const;
   int radiusCells() const { return radius_; }
+  /// The table a search with this lattice, radius and margin would build (so it can be shared).
+  bool solves(const YawLatticeParams& lattice, int radius_cells, int margin_cells) const {
+    return lattice_.params() == lattice && radius_ == radius_cells && half_ == radius_cells + margin_cells;
+  }
 
  private:
   struct Table;

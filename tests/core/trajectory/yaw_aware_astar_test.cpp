@@ -64,6 +64,31 @@ TEST(YawAwareAStarTest, ASidewaysHopFliesOneLoopAndNoMore) {
   EXPECT_LT(path.length_m, 6.0);
 }
 
+// A mission's drones share one free-space table; a search with other lattice parameters
+// cannot use it and builds its own.
+TEST(YawAwareAStarTest, SearchesShareTheFreeSpaceTableOnlyWhenItIsTheirs) {
+  Room room(false);
+  const YawAwareAStar first(room.map, *room.esdf, YawAwareAStarParams{});
+  const YawAwareAStar second(room.map, *room.esdf, YawAwareAStarParams{}, first.costToGo());
+  ASSERT_NE(first.costToGo(), nullptr);
+  EXPECT_EQ(second.costToGo(), first.costToGo());
+  const double up = std::numbers::pi / 2;
+  const YawPath a = first.search({Vec3(4, 3, 1.5), up}, {Vec3(5.2, 3, 1.5), up});
+  const YawPath b = second.search({Vec3(4, 3, 1.5), up}, {Vec3(5.2, 3, 1.5), up});
+  ASSERT_EQ(a.status, SearchStatus::kFound);
+  ASSERT_EQ(a.waypoints.size(), b.waypoints.size());
+  for (std::size_t i = 0; i < a.waypoints.size(); ++i) EXPECT_EQ(a.waypoints[i].position, b.waypoints[i].position);
+
+  YawAwareAStarParams other;
+  other.yaw_bins = 24;
+  const YawAwareAStar third(room.map, *room.esdf, other, first.costToGo());
+  EXPECT_NE(third.costToGo(), first.costToGo());
+  other = YawAwareAStarParams{};
+  other.free_space_radius_m = 4.0;
+  const YawAwareAStar fourth(room.map, *room.esdf, other, first.costToGo());
+  EXPECT_NE(fourth.costToGo(), first.costToGo());
+}
+
 TEST(YawAwareAStarTest, GoesThroughTheGapAndKeepsClearance) {
   Room room(true);
   YawAwareAStarParams p;
