@@ -128,8 +128,16 @@ std::vector<std::uint16_t> PairSampler::visibleCells(const FrontierGeometry& f, 
   return out;
 }
 
-bool PairSampler::latticeEnabled() const {
-  return params_.mode == SamplingMode::kCombined && params_.evaluation != PairEvaluation::kNone && params_.lattice_step_m > 0.0;
+bool PairSampler::hasFallbacks() const {
+  return params_.mode == SamplingMode::kCombined && params_.evaluation != PairEvaluation::kNone;
+}
+
+bool PairSampler::latticeEnabled() const { return hasFallbacks() && params_.lattice_step_m > 0.0; }
+
+std::vector<ViewpointPair> PairSampler::reconstructable(std::vector<ViewpointPair> pairs) const {
+  // Pairs below the minimum score do not make the frontier reconstructable.
+  std::erase_if(pairs, [&](const ViewpointPair& p) { return p.score.h < params_.min_score; });
+  return pairs;
 }
 
 bool PairSampler::enoughCoverage(const FrontierGeometry& f, std::size_t visible) const {
@@ -221,9 +229,7 @@ std::vector<ViewpointPair> PairSampler::sampleUniform(const FrontierGeometry& f)
 
 std::vector<ViewpointPair> PairSampler::sampleLattice(const FrontierGeometry& f) const {
   if (f.cells.empty() || !latticeEnabled()) return {};
-  std::vector<ViewpointPair> pairs = pairCandidates(latticeCandidates(f), f);
-  std::erase_if(pairs, [&](const ViewpointPair& p) { return p.score.h < params_.min_score; });
-  return pairs;
+  return reconstructable(pairCandidates(latticeCandidates(f), f));
 }
 
 std::vector<ViewpointPair> PairSampler::sampleLine(const FrontierGeometry& f) const {
@@ -270,10 +276,8 @@ std::vector<ViewpointPair> PairSampler::sampleLine(const FrontierGeometry& f) co
 }
 
 std::vector<ViewpointPair> PairSampler::sampleFallback(const FrontierGeometry& f) const {
-  if (f.cells.empty() || params_.mode != SamplingMode::kCombined || params_.evaluation == PairEvaluation::kNone) return {};
-  std::vector<ViewpointPair> pairs = sampleUniform(f);
-  std::erase_if(pairs, [&](const ViewpointPair& p) { return p.score.h < params_.min_score; });
-  return pairs;
+  if (f.cells.empty() || !hasFallbacks()) return {};
+  return reconstructable(sampleUniform(f));
 }
 
 std::vector<ViewpointPair> PairSampler::sample(const FrontierGeometry& f) const {
@@ -288,9 +292,7 @@ std::vector<ViewpointPair> PairSampler::sample(const FrontierGeometry& f) const 
       (params_.mode == SamplingMode::kCombined && !line_good)) {
     pairs = sampleUniform(f);
   }
-  // Pairs below the minimum score do not make the frontier reconstructable.
-  std::erase_if(pairs, [&](const ViewpointPair& p) { return p.score.h < params_.min_score; });
-  return pairs;
+  return reconstructable(std::move(pairs));
 }
 
 }  // namespace parallax::exploration

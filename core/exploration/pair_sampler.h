@@ -99,7 +99,11 @@ class PairSampler {
 
  private:
   std::vector<ViewpointPair> sampleUniform(const FrontierGeometry& f) const;
+  // The combined mode's extra samplings (the fallback, the lattice) apply: they serve pairs.
+  bool hasFallbacks() const;
   bool latticeEnabled() const;
+  // The pairs that reach `min_score`.
+  std::vector<ViewpointPair> reconstructable(std::vector<ViewpointPair> pairs) const;
   // Appends the candidates at `p` (one per yaw offset around the direction to the frontier's
   // centre) that are valid and cover enough of the frontier.
   void addCandidate(const FrontierGeometry& f, const Vec3& p, std::vector<Viewpoint>& candidates) const;

@@ -28,8 +28,8 @@
 //
 // Thread contract: thread-compatible; the optimiser reads the ESDF only.
 
-#include <memory>
 #include <array>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>

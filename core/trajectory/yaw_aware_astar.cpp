@@ -305,8 +305,7 @@ bool YawAwareAStar::Search::nodeFree(const Node& n) {
 YawAwareAStar::DistanceField YawAwareAStar::Search::distanceField() {
   const int gx = goal_.x, gy = goal_.y, gz = goal_.z;
   DistanceField f;
-  const double res = params_.resolution_m;
-  const int margin = static_cast<int>(std::ceil(params_.heuristic_margin_m / res));
+  const int margin = static_cast<int>(std::ceil(params_.heuristic_margin_m / res_));
   LatticeBox& box = f.box;
   box.lo = Eigen::Vector3i(std::min(0, gx), std::min(0, gy), std::min(0, gz)) - Eigen::Vector3i::Constant(margin);
   const Eigen::Vector3i hi = Eigen::Vector3i(std::max(0, gx), std::max(0, gy), std::max(0, gz)) + Eigen::Vector3i::Constant(margin);
@@ -314,10 +313,9 @@ YawAwareAStar::DistanceField YawAwareAStar::Search::distanceField() {
   const std::size_t size = box.size();
   if (size > static_cast<std::size_t>(params_.heuristic_max_cells)) return DistanceField{};  // too large: straight line
   f.dist.assign(size, std::numeric_limits<double>::infinity());
-  auto index = [&](int x, int y, int z) { return box.index(x, y, z); };
   using Item = std::pair<double, std::size_t>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-  const std::size_t g = index(gx, gy, gz);
+  const std::size_t g = box.index(gx, gy, gz);
   f.dist[g] = 0.0;
   queue.push({0.0, g});
   while (!queue.empty()) {
@@ -333,8 +331,8 @@ YawAwareAStar::DistanceField YawAwareAStar::Search::distanceField() {
           if (dx == 0 && dy == 0 && dz == 0) continue;
           const int nx = x + dx, ny = y + dy, nz = z + dz;
           if (!box.contains(nx, ny, nz)) continue;
-          const std::size_t j = index(nx, ny, nz);
-          const double nd = d + res * std::sqrt(double(dx * dx + dy * dy + dz * dz));
+          const std::size_t j = box.index(nx, ny, nz);
+          const double nd = d + res_ * std::sqrt(double(dx * dx + dy * dy + dz * dz));
           if (nd >= f.dist[j]) continue;
           if (!nodeFree(Node{nx, ny, nz, 0})) continue;
           f.dist[j] = nd;
