@@ -11,6 +11,7 @@
 #include "core/fleet/base_node.h"
 #include "core/fleet/distributed_fleet.h"
 #include "core/mission/exploration_agent.h"
+#include "core/mission/map_anchored_odometry.h"
 #include "core/perception/depth_worker_pool.h"
 #include "core/perception/pair_depth_estimator.h"
 #include "core/perception/visual_inertial_odometry.h"
@@ -38,15 +39,24 @@ struct PerceptionParams {
   perception::PairDepthParams pair_depth;
   perception::DepthPoolParams depth_pool;  // every drone's depth requests run on this pool
   perception::VioParams vio;               // --odometry vio
+  mission::MapAnchorParams map_anchor;     // --odometry vio: the VIO held to the map it builds
+  // --odometry vio: added to every clearance kept from mapped surfaces (the sampler's, the
+  // searches', the optimiser's and the safety check's): the VIO drifts against surfaces mapped
+  // minutes earlier (docs/perception.md, "Margins for estimated poses").
+  double pose_error_margin_m = 0.15;
   void visit(ParamVisitor& v) {
+    v.value("pose_error_margin_m", pose_error_margin_m);
     visitGroup(v, "pair_depth", pair_depth);
     visitGroup(v, "depth_pool", depth_pool);
     visitGroup(v, "vio", vio);
+    visitGroup(v, "map_anchor", map_anchor);
   }
   void validate() const {
+    checkRange("pose_error_margin_m", pose_error_margin_m, 0.0, 1.0);
     validateGroup("pair_depth", pair_depth);
     validateGroup("depth_pool", depth_pool);
     validateGroup("vio", vio);
+    validateGroup("map_anchor", map_anchor);
   }
 };
 
@@ -127,5 +137,14 @@ struct AppConfig {
     validateGroup("evaluation", evaluation);
   }
 };
+
+/// Every clearance the planners and the safety check keep from mapped surfaces, widened by
+/// `margin_m` (estimated poses: PerceptionParams::pose_error_margin_m).
+inline void widenClearances(AppConfig& config, double margin_m) {
+  config.exploration.pairs.clearance_m += margin_m;
+  config.agent.planner.trajectory.clearance_m += margin_m;
+  config.agent.planner.trajectory.astar.clearance_m += margin_m;
+  config.agent.planner.check.min_clearance_m += margin_m;
+}
 
 }  // namespace parallax::app

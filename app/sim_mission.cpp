@@ -75,6 +75,17 @@ void writeVioTrace(const std::vector<perception::VioFrameTrace>& trace, const st
   }
 }
 
+void writeMapAnchorTrace(const std::vector<mission::MapAnchorRecord>& trace, const std::filesystem::path& path) {
+  std::ofstream f(path);
+  if (!f) throw FileError(path.string() + ": cannot write file");
+  f << "stamp_s,points,matches,applied,fit_x,fit_y,offset_x,offset_y,sigma_m\n";
+  f.precision(9);
+  for (const auto& r : trace) {
+    f << r.stamp_s << ',' << r.points << ',' << r.matches << ',' << int(r.applied) << ',' << r.fit.x() << ',' << r.fit.y()
+      << ',' << r.offset.x() << ',' << r.offset.y() << ',' << r.sigma_m << '\n';
+  }
+}
+
 // One row per planning step: where a slow step's time went and what it tried (docs/metrics.md).
 void writePlanningSteps(const std::vector<mission::PlanningStep>& steps, const std::filesystem::path& path) {
   std::ofstream f(path);
@@ -110,6 +121,9 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
     throw InputError("--uavs " + std::to_string(options_.uavs) + ": scene '" + scene.name + "' has " +
                      std::to_string(scene.starts.size()) + " start poses");
   }
+  // The VIO drifts against surfaces mapped minutes earlier: the margins grow (the shadow mode
+  // flies on the oracle, as the oracle mission does).
+  if (options_.odometry == "vio") widenClearances(config_, config_.perception.pose_error_margin_m);
   // The oracle needs no pixels; the VIO tracks the video stream (depth pairs render their
   // full-size stills on demand either way).
   config_.sim.sensors.stream_images = options_.odometry != "oracle";
@@ -133,17 +147,22 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
   for (int k = 0; k < options_.uavs; ++k) {
     Drone d;
     d.link = std::make_unique<sim::SimLink>(*world_, k);
+    if (distributed) d.own_map = newMap(config_.exploration);
+    const exploration::ExplorationMap& drone_map = distributed ? *d.own_map : *map_;
     if (options_.odometry != "oracle") {
       // The operator places the drone: its start is known, everything after is estimated.
       auto vio = std::make_unique<perception::VisualInertialOdometry>(
           world_->streamIntrinsics(), world_->gimbalPitchDownRad(), perception::VioStart{world_->droneState(k).position_W},
           config_.perception.vio);
       d.vio = vio.get();
+      auto anchored = std::make_unique<mission::MapAnchoredOdometry>(std::move(vio), drone_map.map(), drone_map.esdf(),
+                                                                     config_.perception.map_anchor);
+      d.anchor = anchored.get();
       if (options_.odometry == "vio") {
-        d.odometry = std::move(vio);
-      } else {  // shadow: the oracle flies, the VIO estimates beside it from the same inputs
+        d.odometry = std::move(anchored);
+      } else {  // shadow: the oracle flies, the VIO estimates beside it from the same inputs (held to the oracle's map)
         auto shadowed = std::make_unique<perception::ShadowedOdometry>(
-            std::make_unique<sim::OracleOdometry>(*world_, k, config_.oracle.odometry), std::move(vio));
+            std::make_unique<sim::OracleOdometry>(*world_, k, config_.oracle.odometry), std::move(anchored));
         d.shadow = shadowed.get();
         d.odometry = std::move(shadowed);
       }
@@ -170,7 +189,6 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
           },
           [this, k](const perception::DepthResult& r, const perception::DepthRequest& q) { insertShadowDepth(k, r, q); });
     }
-    if (distributed) d.own_map = newMap(config_.exploration);
     // The drones share the search's free-space table: it depends on the parameters only.
     auto tables = drones_.empty() ? nullptr : drones_.front().agent->planningTables();
     d.agent = std::make_unique<mission::ExplorationAgent>(*d.link, *d.odometry, *d.depth, distributed ? *d.own_map : *map_,
@@ -511,6 +529,13 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
                               {"relocated_landmarks", v.relocated},
                               {"recovered_landmarks", v.recovered}};
   }
+  if (const auto* anchor = drones_[static_cast<std::size_t>(k)].anchor) {
+    const mission::MapAnchorStats& a = anchor->stats();
+    out["odometry"]["map_anchor"] = {{"registrations", a.registrations}, {"applied", a.applied},
+                                     {"too_few", a.too_few},             {"gated", a.gated},
+                                     {"points", a.points},               {"matched", a.matched},
+                                     {"offset_m", {a.offset_x_m, a.offset_y_m}}, {"max_offset_m", a.max_offset_m}};
+  }
   return out;
 }
 
@@ -650,6 +675,9 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
     writePlanningSteps(drone.agent->record().planning, dir / ("planning" + suffix + ".csv"));
     if (const auto* vio = drone.vio; vio && !vio->trace().empty()) {
       writeVioTrace(vio->trace(), dir / ("vio_trace" + suffix + ".csv"));
+    }
+    if (const auto* anchor = drone.anchor; anchor && !anchor->trace().empty()) {
+      writeMapAnchorTrace(anchor->trace(), dir / ("map_anchor" + suffix + ".csv"));
     }
   }
   map_->map().saveBinary(dir / "map.bt");

@@ -75,6 +75,15 @@ IntegrationTiming ExplorationMap::integrateTraversed(const Vec3& bottom, const V
   return t;
 }
 
+IntegrationTiming ExplorationMap::clearBodySpace(const Vec3& centre, double radius) {
+  IntegrationTiming t;
+  const auto t0 = SteadyClock::now();
+  const map::MapChanges changes = map_->clearOccupied(centre, radius);
+  t.insert_ms = msBetween(t0, SteadyClock::now());
+  if (!changes.changed.empty()) propagate(changes, t);
+  return t;
+}
+
 void ExplorationMap::propagate(const map::MapChanges& changes, IntegrationTiming& t) {
   const auto t1 = SteadyClock::now();
   esdf_->update(changes);

@@ -52,6 +52,8 @@ class ExplorationMap {
                                    const geometry::CameraIntrinsics& intrinsics);
   /// Space the drone's body flew through, seen by no camera (OccupancyMap::markTraversed).
   IntegrationTiming integrateTraversed(const Vec3& bottom, const Vec3& top, double radius);
+  /// Occupied voxels within `radius` of a body that is there become free (OccupancyMap::clearOccupied).
+  IntegrationTiming clearBodySpace(const Vec3& centre, double radius);
 
   /// Depth images integrated so far: lets a planner tell whether the map changed since.
   std::uint64_t depthIntegrations() const { return depth_integrations_; }

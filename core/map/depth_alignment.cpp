@@ -10,6 +10,8 @@ namespace parallax::map {
 void DepthAlignmentParams::visit(ParamVisitor& v) {
   v.value("enabled", enabled);
   v.value("estimate_scale", estimate_scale);
+  v.value("estimate_height", estimate_height);
+  v.value("estimate_yaw", estimate_yaw);
   v.value("pixel_stride", pixel_stride);
   v.value("max_depth_m", max_depth_m);
   v.value("match_distance_m", match_distance_m);
@@ -127,15 +129,25 @@ std::vector<Vec3> surfacePoints(const DepthImage& depth, const Pose& T_W_C, cons
   return points;
 }
 
+// Fixed directions: their rows and columns of the normal equations become the identity's.
+void holdFixed(const DepthAlignmentParams& params, Mat5& H, Vec5& b) {
+  const bool fixed[5] = {false, false, !params.estimate_height, !params.estimate_yaw, !params.estimate_scale};
+  for (int i = 0; i < 5; ++i) {
+    if (!fixed[i]) continue;
+    H.row(i).setZero();
+    H.col(i).setZero();
+    H(i, i) = 1.0;
+    b[i] = 0.0;
+  }
+}
+
 }  // namespace
 
-DepthAlignment alignDepthToMap(const DepthImage& depth, const Pose& T_W_C, const geometry::CameraIntrinsics& intrinsics,
-                               const OccupancyMap& map, const Esdf& esdf, const DepthAlignmentParams& params) {
+DepthAlignment alignPointsToMap(const std::vector<Vec3>& points, const Vec3& c, const OccupancyMap& map, const Esdf& esdf,
+                                const DepthAlignmentParams& params) {
   const VoxelGrid& grid = map.grid();
   DepthAlignment out;
-  out.T_W_C = T_W_C;
-  const std::vector<Vec3> points = surfacePoints(depth, T_W_C, intrinsics, params);
-  const Vec3 c = T_W_C.translation();
+  out.T_W_C = Pose::Identity();
   const double h = 0.5 * grid.resolution();
   Vec5 delta = Vec5::Zero();
   const Fit before = evaluate(points, c, delta, grid, esdf, h, params, nullptr, nullptr);
@@ -162,12 +174,7 @@ DepthAlignment alignDepthToMap(const DepthImage& depth, const Pose& T_W_C, const
     evaluate(points, c, delta, grid, esdf, h, params, &H, &b);
     H.diagonal() += prior_information;
     b += prior_information.cwiseProduct(delta);
-    if (!params.estimate_scale) {
-      H.row(4).setZero();
-      H.col(4).setZero();
-      H(4, 4) = 1.0;
-      b[4] = 0.0;
-    }
+    holdFixed(params, H, b);
     const double current = objective(fit, delta);
     bool accepted = false;
     Vec5 step = Vec5::Zero();
@@ -192,6 +199,18 @@ DepthAlignment alignDepthToMap(const DepthImage& depth, const Pose& T_W_C, const
   }
   out.matches = fit.matches;
   out.rms_after_m = fit.matches > 0 ? std::sqrt(fit.matched_cost / fit.matches) : 0.0;
+  {
+    Mat5 H = Mat5::Zero();
+    Vec5 b = Vec5::Zero();
+    evaluate(points, c, delta, grid, esdf, h, params, &H, &b);
+    Mat3 info = H.topLeftCorner<3, 3>() * (params.effective_points / std::max(1, fit.matches)) /
+                (params.point_sigma_m * params.point_sigma_m);
+    if (!params.estimate_height) {
+      info.row(2).setZero();
+      info.col(2).setZero();
+    }
+    out.translation_information = info;
+  }
   // The largest move of a point in range: the camera centre's, plus yaw and scale at the far end.
   const double move = delta.head<3>().norm() + params.max_depth_m * (std::abs(delta[3]) + std::abs(delta[4]));
   if (move > params.max_correction_m) {
@@ -206,12 +225,21 @@ DepthAlignment alignDepthToMap(const DepthImage& depth, const Pose& T_W_C, const
   out.translation_m = delta.head<3>();
   out.yaw_rad = delta[3];
   out.scale = 1.0 + delta[4];
-  // The camera's new pose: centre c + δx, rotated by δψ about the vertical; the scale is the
-  // depth's (applied to the image), so that the same rays meet the corrected points.
-  Pose T = T_W_C;
-  T.linear() = Eigen::AngleAxisd(delta[3], Vec3::UnitZ()).toRotationMatrix() * T_W_C.linear();
-  T.translation() = c + delta.head<3>();
+  // A pose hanging on the points, T, becomes: centre c + δx + R_z(δψ)(t − c), rotated by δψ.
+  Pose T = Pose::Identity();
+  T.linear() = Eigen::AngleAxisd(delta[3], Vec3::UnitZ()).toRotationMatrix();
+  T.translation() = c + delta.head<3>() - T.linear() * c;
   out.T_W_C = T;
+  return out;
+}
+
+DepthAlignment alignDepthToMap(const DepthImage& depth, const Pose& T_W_C, const geometry::CameraIntrinsics& intrinsics,
+                               const OccupancyMap& map, const Esdf& esdf, const DepthAlignmentParams& params) {
+  DepthAlignment out =
+      alignPointsToMap(surfacePoints(depth, T_W_C, intrinsics, params), T_W_C.translation(), map, esdf, params);
+  // The scale is the depth's (applied to the image), so that the same rays meet the corrected
+  // points: the camera moves with the correction of its centre, unscaled.
+  out.T_W_C = out.T_W_C * T_W_C;
   return out;
 }
 

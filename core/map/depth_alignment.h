@@ -22,6 +22,7 @@
 // Thread contract: a pure function of its arguments.
 
 #include <string>
+#include <vector>
 
 #include "core/common/image.h"
 #include "core/common/params.h"
@@ -34,6 +35,8 @@ namespace parallax::map {
 struct DepthAlignmentParams {
   bool enabled = false;                   // off: images go in at the odometry's pose
   bool estimate_scale = true;             // δs: the pair's baseline length is the odometry's guess
+  bool estimate_height = true;            // δz (off where a barometer holds the height)
+  bool estimate_yaw = true;               // δψ (off where the compass holds the yaw)
   int pixel_stride = 8;                   // every 8th pixel in both directions (4800 of 640 x 480)
   double max_depth_m = 4.5;               // the map's ray length: farther points are not inserted either
   double match_distance_m = 0.3;          // a point farther from a mapped surface is new, not a match
@@ -62,7 +65,17 @@ struct DepthAlignment {
   int matches = 0;               // points within match_distance_m of a mapped surface at the end
   double rms_before_m = 0.0;     // robust fit of the matched points before and after
   double rms_after_m = 0.0;
+  // What the matched points alone say about the translation (the prior left out), in 1/m²:
+  // (N_eff / N) Σ w_i J_i J_iᵀ / σ_p² over (δx, δy, δz). Zero rows for fixed directions.
+  Mat3 translation_information = Mat3::Zero();
 };
+
+/// The correction that fits surface points seen from `viewpoint` (in the world, at the
+/// estimated pose) to the map's surfaces: the same cost and gates as alignDepthToMap, for
+/// points of any origin (a depth image's pixels, a visual odometry's landmarks). `T_W_C` of the
+/// result is the identity moved by the correction (apply it to any pose the points hang on).
+DepthAlignment alignPointsToMap(const std::vector<Vec3>& points, const Vec3& viewpoint, const OccupancyMap& map,
+                                const Esdf& esdf, const DepthAlignmentParams& params);
 
 /// The correction of `T_W_C` (and of the depth's scale) that fits `depth` to the map's
 /// surfaces (`esdf` of `map`); `applied` false leaves the input pose and scale 1.

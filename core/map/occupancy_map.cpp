@@ -452,6 +452,30 @@ MapChanges OccupancyMap::markTraversed(const Vec3& bottom, const Vec3& top, doub
   return changes;
 }
 
+MapChanges OccupancyMap::clearOccupied(const Vec3& centre, double radius) {
+  MapChanges changes;
+  const Vec3 r = Vec3::Constant(radius);
+  const VoxelIndex lo = grid_.indexOf(centre - r).cwiseMax(VoxelIndex::Zero());
+  const VoxelIndex hi = grid_.indexOf(centre + r).cwiseMin(grid_.dims() - VoxelIndex::Ones());
+  auto& octree = tree_->octree;
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int x = lo.x(); x <= hi.x(); ++x) {
+        const VoxelIndex v(x, y, z);
+        const Vec3 c = grid_.center(v);
+        if ((c - centre).norm() > radius) continue;
+        const std::int64_t addr = grid_.address(v);
+        if (state_[addr] != VoxelState::kOccupied) continue;
+        const float l = l_occ_ + l_miss_;  // as markTraversed: one free observation from the prior
+        log_odds_[addr] = l;
+        octree.setNodeValue(octomap::point3d(float(c.x()), float(c.y()), float(c.z())), l, true);
+        setState(addr, VoxelState::kFree);
+        changes.changed.push_back(MapChanges::Change{addr, VoxelState::kOccupied, VoxelState::kFree});
+        changes.touched.extend(v);
+      }
+  return changes;
+}
+
 void OccupancyMap::saveBinary(const std::filesystem::path& path) const {
   tree_->octree.updateInnerOccupancy();
   if (!tree_->octree.writeBinaryConst(path.string())) throw FileError(path.string() + ": cannot write OctoMap");

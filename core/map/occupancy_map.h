@@ -103,6 +103,10 @@ class OccupancyMap {
   /// `top` with `radius` as free, as if seen free once, whole: the drone's body has been there
   /// (the take-off column, which no camera sees). Known voxels keep their state.
   MapChanges markTraversed(const Vec3& bottom, const Vec3& top, double radius);
+  /// Marks the occupied voxels whose centres lie within `radius` of `centre` as free: a body
+  /// is there, so what a depth image put there is an outlier (a stray match). Other voxels
+  /// keep their state.
+  MapChanges clearOccupied(const Vec3& centre, double radius);
 
   VoxelState state(const VoxelIndex& v) const {
     return grid_.contains(v) ? state_[grid_.address(v)] : VoxelState::kUnknown;

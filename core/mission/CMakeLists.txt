@@ -1,6 +1,7 @@
 parallax_add_module(NAME mission SOURCES
   exploration_agent.cpp
   lockstep_executor.cpp
+  map_anchored_odometry.cpp
   threaded_executor.cpp
 )
 target_link_libraries(parallax_mission PUBLIC parallax::common parallax::planning parallax::eval parallax::perception)

@@ -19,6 +19,7 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("traversed_radius_m", traversed_radius_m);
   v.value("body_clearance_radius_m", body_clearance_radius_m);
   v.value("body_mark_spacing_m", body_mark_spacing_m);
+  v.value("body_solid_radius_m", body_solid_radius_m);
   v.value("replan_period_s", replan_period_s);
   v.value("safety_check_rate_hz", safety_check_rate_hz);
   v.value("separation_yield_horizon_s", separation_yield_horizon_s);
@@ -46,6 +47,7 @@ void AgentParams::validate() const {
   checkNonNegative("traversed_radius_m", traversed_radius_m);
   checkNonNegative("body_clearance_radius_m", body_clearance_radius_m);
   checkPositive("body_mark_spacing_m", body_mark_spacing_m);
+  checkNonNegative("body_solid_radius_m", body_solid_radius_m);
   checkPositive("replan_period_s", replan_period_s);
   checkRange("safety_check_rate_hz", safety_check_rate_hz, 10.0, 200.0);  // the issue: at least 10 Hz
   checkRange("separation_yield_horizon_s", separation_yield_horizon_s, 0.5, 60.0);
@@ -163,13 +165,22 @@ void ExplorationAgent::onFrame(const CameraFrame& frame) {
   }
 }
 
+perception::PairView ExplorationAgent::withLatestPose(const perception::PairView& view) const {
+  // The odometry may have refined the frame's pose since the capture (a window solve, a
+  // correction of its frame): both views are asked now, so that their relative pose is the
+  // odometry's own and not split by a correction between the two captures.
+  perception::PairView out = view;
+  if (const auto pose = odometry_.cameraPoseOfFrame(view.frame.sequence)) out.T_W_C_estimate = *pose;
+  return out;
+}
+
 void ExplorationAgent::submitPair(TimePoint now, const perception::PairView& reference, const perception::PairView& other,
                                   std::string_view kind) {
   perception::DepthRequest r;
   r.id = next_request_++;
   r.uav = link_.uavId();
-  r.reference = reference;
-  r.other = other;
+  r.reference = withLatestPose(reference);
+  r.other = withLatestPose(other);
   depth_.submit(r);
   auto flown = std::make_shared<FlownPair>();
   flown->uav = static_cast<int>(r.uav);
@@ -179,8 +190,8 @@ void ExplorationAgent::submitPair(TimePoint now, const perception::PairView& ref
     flown->pair = current_.pair;
   }
   flown->time_s = toSeconds(now);
-  flown->T_W_C_reference = reference.T_W_C_estimate;
-  flown->T_W_C_other = other.T_W_C_estimate;
+  flown->T_W_C_reference = r.reference.T_W_C_estimate;
+  flown->T_W_C_other = r.other.T_W_C_estimate;
   flown->request_id = r.id;
   record_.flown_pairs.push_back(std::move(flown));
   if (params_.depth_for_both_views && reference.frame.sequence != other.frame.sequence) {
@@ -229,6 +240,7 @@ void ExplorationAgent::integrateDepth(TimePoint now) {
     if (depth_listener_) depth_listener_(r);
     ++record_.depth_images;
     map_changed_ = true;
+    clear_body_pending_ = true;
     failures_.clear();  // new depth may open the way: every frontier gets its attempts back
     if (current_.frontier_id >= 0) {
       const exploration::Frontier* f = map_.frontiers().find(current_.frontier_id);
@@ -682,9 +694,14 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
 void ExplorationAgent::markBodySpace(const perception::OdometryEstimate& est) {
   // Where the drone's body is, there is no obstacle: depth from pairs carves free space only
   // along the rays of matched pixels, so the space around the drone itself may stay unknown.
+  // A pair's depth may also put a stray surface where the drone now hovers (its second view
+  // is in the first one's image): left there, the drone cannot plan away from it.
+  if (clear_body_pending_ && params_.body_solid_radius_m > 0.0) map_.clearBodySpace(est.position_W, params_.body_solid_radius_m);
+  clear_body_pending_ = false;
   if (params_.body_clearance_radius_m <= 0.0) return;
   if (last_body_mark_ && (est.position_W - *last_body_mark_).norm() < params_.body_mark_spacing_m) return;
   map_.integrateTraversed(est.position_W, est.position_W, params_.body_clearance_radius_m);  // not a depth image: no timing record
+  if (params_.body_solid_radius_m > 0.0) map_.clearBodySpace(est.position_W, params_.body_solid_radius_m);
   last_body_mark_ = est.position_W;
 }
 

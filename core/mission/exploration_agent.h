@@ -54,6 +54,10 @@ struct AgentParams {
   double traversed_radius_m = 0.5;         // the take-off column marked free (the operator checks the take-off spot is clear)
   double body_clearance_radius_m = 0.3;    // in flight, the space around the body is marked free as it goes
   double body_mark_spacing_m = 0.2;        // ... every this much flight
+  // Within this radius of the body even occupied voxels become free (the drone is there: a
+  // voxel a depth image put there is a stray match), after every depth image and mark; 0: off.
+  // Below the body's 0.2 m so that a drifted estimate does not carve into a real wall.
+  double body_solid_radius_m = 0.15;
   double replan_period_s = 1.5;            // FUEL thresh_replan3
   double safety_check_rate_hz = 10.0;
   double separation_yield_horizon_s = 2.0;  // a later path's conflict stops this drone only this soon
@@ -203,6 +207,7 @@ class ExplorationAgent final : public Component {
   void follow(const trajectory::Trajectory& t);
   /// Plan options with the neighbours to keep away from.
   trajectory::PlanOptions options(trajectory::PlanOptions base = {}) const;
+  perception::PairView withLatestPose(const perception::PairView& view) const;
   void submitPair(TimePoint now, const perception::PairView& reference, const perception::PairView& other, std::string_view kind);
   void recordDepth(const perception::DepthResult& r, const exploration::IntegrationTiming* integration);
   planning::CheckedTrajectory planHop(TimePoint now, const perception::OdometryEstimate& est);
@@ -251,6 +256,7 @@ class ExplorationAgent final : public Component {
   TimePoint next_plan_{};
   TimePoint next_control_{};
   TimePoint next_safety_{};
+  bool clear_body_pending_ = false;  // a depth image came in since the body space was last cleared
   TimePoint path_since_{};  // when the current trajectory or hover began (PredictedPath::since)
   TimePoint last_control_{};
   bool need_plan_ = false;

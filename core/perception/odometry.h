@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string_view>
+#include <vector>
 
 #include "core/common/messages.h"
 #include "core/common/pose.h"
@@ -34,6 +35,15 @@ struct OdometryEstimate {
   OdometryQuality quality = OdometryQuality::kGood;
 };
 
+/// The 3-D points an estimate rests on at one keyframe (a VIO's landmarks seen from it), in
+/// the estimate's world frame: what registering the estimate to a map needs.
+struct TrackedStructure {
+  std::uint64_t keyframe_sequence = 0;  // the frame the points were seen from
+  TimePoint stamp;
+  Vec3 camera_centre_W = Vec3::Zero();
+  std::vector<Vec3> points_W;
+};
+
 class Odometry {
  public:
   virtual ~Odometry() = default;
@@ -47,6 +57,8 @@ class Odometry {
   virtual std::optional<OdometryEstimate> predicted(TimePoint /*now*/) const { return latest(); }
   /// The estimated camera pose of a frame already added, none if unknown or too old.
   virtual std::optional<Pose> cameraPoseOfFrame(std::uint64_t sequence) const = 0;
+  /// The structure of the latest keyframe; none for estimators that keep none (the oracle).
+  virtual std::optional<TrackedStructure> trackedStructure() const { return std::nullopt; }
 };
 
 }  // namespace parallax::perception

@@ -376,6 +376,7 @@ void VisualInertialOdometry::addFrame(const CameraFrame& frame) {
       record.relocated = outcome.relocated;
       record.rejected = record.rejected || outcome.rejected;
       record.window_shift_m = outcome.window_shift_m;
+      if (!outcome.rejected) rememberStructure();
     }
     if (accepted && visible >= params_.good_min_landmarks) anchor_stamp_ = frame.stamp;
   } else {
@@ -503,6 +504,26 @@ VisualInertialOdometry::KeyframeOutcome VisualInertialOdometry::addKeyframe(std:
     if (it != frames_.end() && it->sequence == w.sequence) it->state = w.state;
   }
   return outcome;
+}
+
+void VisualInertialOdometry::rememberStructure() {
+  const Keyframe& newest = window_.back();
+  TrackedStructure st;
+  st.keyframe_sequence = newest.sequence;
+  st.stamp = newest.stamp;
+  st.camera_centre_W = newest.state.position();
+  for (const auto& [id, uv] : newest.observations) {
+    const auto found = landmarks_.find(id);
+    if (found == landmarks_.end()) continue;
+    const Landmark& l = found->second;
+    // A landmark the solve refined from several views, or one that carries an older pose:
+    // a point fresh from two views has its depth error still in it.
+    int views = 0;
+    for (const Keyframe& kf : window_) views += kf.observations.contains(id) ? 1 : 0;
+    if (!l.mature && !l.anchored && views < params_.mature_observations) continue;
+    st.points_W.emplace_back(l.X[0], l.X[1], l.X[2]);
+  }
+  structure_ = std::move(st);
 }
 
 void VisualInertialOdometry::triangulateNew() {

@@ -158,6 +158,9 @@ class VisualInertialOdometry final : public Odometry {
   std::optional<OdometryEstimate> latest() const override;
   std::optional<OdometryEstimate> predicted(TimePoint now) const override;
   std::optional<Pose> cameraPoseOfFrame(std::uint64_t sequence) const override;
+  /// The landmarks the newest keyframe saw that a solve refined from `mature_observations` views
+  /// (or that carry an older pose): new points from two views keep their depth error.
+  std::optional<TrackedStructure> trackedStructure() const override { return structure_; }
 
   const VioStats& stats() const { return stats_; }
   const std::vector<VioFrameTrace>& trace() const { return trace_; }
@@ -230,6 +233,7 @@ class VisualInertialOdometry final : public Odometry {
   /// last frame that saw enough landmarks when that is older: blind stretches make the drift.
   double predictionSigma(TimePoint stamp, TimePoint keyframe) const;
   void triangulateNew();
+  void rememberStructure();  // of the newest keyframe, after its window solve
   /// Fills the outcome's `rejected` and `window_shift_m`.
   void solveWindow(KeyframeOutcome& outcome);
   // `alive`: the tracks in the current frame (a mature landmark outlives its views while tracked).
@@ -257,6 +261,7 @@ class VisualInertialOdometry final : public Odometry {
   std::optional<FrameRecord> last_frame_;
   std::optional<TimePoint> last_visual_;
   OdometryQuality quality_ = OdometryQuality::kDegraded;
+  std::optional<TrackedStructure> structure_;
   VioStats stats_;
   std::vector<VioFrameTrace> trace_;
 };

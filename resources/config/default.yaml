@@ -60,6 +60,8 @@ exploration:
   alignment:
     enabled: false
     estimate_scale: true         # the pair's baseline length is the odometry's
+    estimate_height: true
+    estimate_yaw: true
     pixel_stride: 8              # every 8th pixel in both directions
     max_depth_m: 4.5             # the map's ray length
     match_distance_m: 0.3        # farther from every mapped surface: a new surface, not a match
@@ -128,6 +130,7 @@ agent:
   traversed_radius_m: 0.5
   body_clearance_radius_m: 0.3
   body_mark_spacing_m: 0.2
+  body_solid_radius_m: 0.15        # even occupied voxels this close to the body become free (stray depth)
   replan_period_s: 1.5
   safety_check_rate_hz: 10
   separation_yield_horizon_s: 2   # a path committed later than this drone's stops it only this soon
@@ -279,6 +282,9 @@ oracle:
     yaw_noise_rad: 0
 # The real estimators (core/perception): depth from viewpoint pairs (--depth pairs).
 perception:
+  # --odometry vio: added to every clearance from mapped surfaces (pairs, searches, optimiser,
+  # safety check): the VIO drifts against surfaces mapped minutes earlier (docs/perception.md)
+  pose_error_margin_m: 0.15
   pair_depth:
     preset: medium               # DIS optical flow preset: ultrafast, fast, medium
     forward_backward_max_px: 1
@@ -363,6 +369,33 @@ perception:
     consistency_gate_sigma: 4  # a solve moving the newest pose more than 4 sigma of the readings is refused
     frame_history: 1024        # frames whose poses a pair can still ask for (68 s)
     keep_trace: false          # true: the mission writes vio_trace.csv (per frame: prediction, solve, landmarks)
+  # --odometry vio: each keyframe's landmarks registered to the map, the horizontal offset that
+  # fits them carried as a correction of every estimate (docs/perception.md, "Held to the map")
+  map_anchor:
+    enabled: false                   # measured: helps against a true map, hurts on its own (docs/perception.md)
+    drift_sigma_m_per_sqrt_s: 0.02   # how fast the VIO's horizontal drift may grow
+    min_interval_s: 1                # between registrations
+    max_range_m: 6                   # farther landmarks are left out (their depth error)
+    gate_sigma: 3                    # innovation gate
+    max_step_m: 0.05                 # the largest change of the offset in one update
+    keep_trace: false                # true: the mission writes map_anchor.csv (one row per registration)
+    fit:                             # map::alignPointsToMap on the landmarks
+      enabled: true
+      estimate_scale: false
+      estimate_height: false         # the barometer holds it
+      estimate_yaw: false            # the compass holds it
+      pixel_stride: 8                # (images only)
+      max_depth_m: 6
+      match_distance_m: 0.4
+      huber_m: 0.1
+      point_sigma_m: 0.1
+      effective_points: 10
+      iterations: 8
+      prior_position_sigma_m: 0.5
+      prior_yaw_sigma_rad: 0.01
+      prior_scale_sigma: 0.03
+      min_matches: 12
+      max_correction_m: 0.5
 # How a mission is scored against the scene (docs/metrics.md).
 evaluation:
   surface_points_per_m2: 400

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "app/app_config.h"
+#include "core/common/errors.h"
 #include "core/common/yaml_params.h"
 
 namespace parallax::app {
@@ -30,6 +31,21 @@ TEST(ConfigFilesTest, DefaultsMatchTheStructDefaults) {
       ParamDocument::fromFile(std::filesystem::path(PARALLAX_TEST_RESOURCE_DIR) / "config" / "default.yaml"));
   EXPECT_EQ(writeParams(from_file), writeParams(AppConfig{}))
       << "resources/config/default.yaml and the parameter structs disagree";
+}
+
+TEST(ConfigFilesTest, APoseErrorMarginWidensEveryClearanceFromMappedSurfaces) {
+  AppConfig config;
+  const AppConfig before = config;
+  widenClearances(config, 0.15);
+  EXPECT_DOUBLE_EQ(config.exploration.pairs.clearance_m, before.exploration.pairs.clearance_m + 0.15);
+  EXPECT_DOUBLE_EQ(config.agent.planner.trajectory.clearance_m, before.agent.planner.trajectory.clearance_m + 0.15);
+  EXPECT_DOUBLE_EQ(config.agent.planner.trajectory.astar.clearance_m, before.agent.planner.trajectory.astar.clearance_m + 0.15);
+  EXPECT_DOUBLE_EQ(config.agent.planner.check.min_clearance_m, before.agent.planner.check.min_clearance_m + 0.15);
+  // The margins to unknown space are not a pose error's: they stay.
+  EXPECT_DOUBLE_EQ(config.agent.planner.check.unknown_clearance_m, before.agent.planner.check.unknown_clearance_m);
+  EXPECT_NO_THROW(config.validate());
+  config.perception.pose_error_margin_m = -0.1;
+  EXPECT_THROW(config.validate(), ConfigError);
 }
 
 }  // namespace

@@ -43,6 +43,27 @@ TEST(OccupancyMapTest, RenderedWallIsOccupiedTheSpaceBeforeItFreeAndBehindItUnkn
             f.map.grid().size());
 }
 
+TEST(OccupancyMapTest, ABodyClearsTheOccupiedVoxelsAroundItOnly) {
+  // A stray match put a surface where the drone hovers: the occupied voxels within the radius
+  // become free; unknown space behind the wall and the wall beyond the radius stay.
+  WallFixture f;
+  const Vec3 body(5.05, 0.05, 1.55);  // a voxel centre on the wall
+  const std::int64_t occupied_before = f.map.count(VoxelState::kOccupied);
+  const MapChanges changes = f.map.clearOccupied(body, 0.15);
+  EXPECT_EQ(f.map.stateAt(body), VoxelState::kFree);
+  EXPECT_EQ(f.map.stateAt(body + Vec3(0.0, 0.1, 0.0)), VoxelState::kFree);
+  EXPECT_EQ(f.map.stateAt(body + Vec3(0.0, 0.2, 0.0)), VoxelState::kOccupied);
+  EXPECT_EQ(f.map.stateAt(body + Vec3(0.2, 0.0, 0.0)), VoxelState::kUnknown);
+  // In the wall's plane the voxel centres within 0.15 m: the centre, 4 neighbours, 4 diagonals.
+  EXPECT_EQ(occupied_before - f.map.count(VoxelState::kOccupied), 9);
+  ASSERT_EQ(changes.changed.size(), 9u);
+  for (const MapChanges::Change& c : changes.changed) {
+    EXPECT_EQ(c.before, VoxelState::kOccupied);
+    EXPECT_EQ(c.after, VoxelState::kFree);
+  }
+  EXPECT_TRUE(f.map.clearOccupied(body, 0.15).changed.empty());  // nothing left to clear
+}
+
 TEST(OccupancyMapTest, GroundPixelsBeyondTheRangeAreFreeRaysWithoutHits) {
   OccupancyMap map(Vec3(-2, -3, 0), Vec3(12, 3, 3), OccupancyMapParams{});
   sim::Scene scene = test::wallScene(11.0);
