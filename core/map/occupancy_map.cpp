@@ -425,6 +425,14 @@ bool OccupancyMap::unknownWithin(const Vec3& p, double radius) const {
 }
 
 MapChanges OccupancyMap::markTraversed(const Vec3& bottom, const Vec3& top, double radius) {
+  return freeCapsule(bottom, top, radius, VoxelState::kUnknown);
+}
+
+MapChanges OccupancyMap::clearOccupied(const Vec3& centre, double radius) {
+  return freeCapsule(centre, centre, radius, VoxelState::kOccupied);
+}
+
+MapChanges OccupancyMap::freeCapsule(const Vec3& bottom, const Vec3& top, double radius, VoxelState from) {
   MapChanges changes;
   const Vec3 r = Vec3::Constant(radius);
   const VoxelIndex lo = grid_.indexOf(bottom.cwiseMin(top) - r).cwiseMax(VoxelIndex::Zero());
@@ -440,37 +448,13 @@ MapChanges OccupancyMap::markTraversed(const Vec3& bottom, const Vec3& top, doub
         const double s = std::clamp((c - bottom).dot(axis) / len2, 0.0, 1.0);
         if ((c - (bottom + s * axis)).norm() > radius) continue;
         const std::int64_t addr = grid_.address(v);
-        if (state_[addr] != VoxelState::kUnknown) continue;
+        if (state_[addr] != from) continue;
         const float l = l_occ_ + l_miss_;  // one free observation from the FUEL prior
         seen_octants_[addr] = kAllOctants;
         log_odds_[addr] = l;
         octree.setNodeValue(octomap::point3d(float(c.x()), float(c.y()), float(c.z())), l, true);
         setState(addr, VoxelState::kFree);
-        changes.changed.push_back(MapChanges::Change{addr, VoxelState::kUnknown, VoxelState::kFree});
-        changes.touched.extend(v);
-      }
-  return changes;
-}
-
-MapChanges OccupancyMap::clearOccupied(const Vec3& centre, double radius) {
-  MapChanges changes;
-  const Vec3 r = Vec3::Constant(radius);
-  const VoxelIndex lo = grid_.indexOf(centre - r).cwiseMax(VoxelIndex::Zero());
-  const VoxelIndex hi = grid_.indexOf(centre + r).cwiseMin(grid_.dims() - VoxelIndex::Ones());
-  auto& octree = tree_->octree;
-  for (int z = lo.z(); z <= hi.z(); ++z)
-    for (int y = lo.y(); y <= hi.y(); ++y)
-      for (int x = lo.x(); x <= hi.x(); ++x) {
-        const VoxelIndex v(x, y, z);
-        const Vec3 c = grid_.center(v);
-        if ((c - centre).norm() > radius) continue;
-        const std::int64_t addr = grid_.address(v);
-        if (state_[addr] != VoxelState::kOccupied) continue;
-        const float l = l_occ_ + l_miss_;  // as markTraversed: one free observation from the prior
-        log_odds_[addr] = l;
-        octree.setNodeValue(octomap::point3d(float(c.x()), float(c.y()), float(c.z())), l, true);
-        setState(addr, VoxelState::kFree);
-        changes.changed.push_back(MapChanges::Change{addr, VoxelState::kOccupied, VoxelState::kFree});
+        changes.changed.push_back(MapChanges::Change{addr, from, VoxelState::kFree});
         changes.touched.extend(v);
       }
   return changes;

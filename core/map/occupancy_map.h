@@ -160,6 +160,8 @@ class OccupancyMap {
   void castRay(const Vec3& origin, const Vec3& end, bool hit, std::vector<std::int64_t>& touched);
   /// Writes a voxel's state and keeps the counts (per state, per block) in step.
   void setState(std::int64_t address, VoxelState after);
+  // The voxels in state `from` whose centres lie in the capsule become free, as seen free once.
+  MapChanges freeCapsule(const Vec3& bottom, const Vec3& top, double radius, VoxelState from);
   /// Whether every voxel in [a, b] (inside the grid) is known, from the block counts; false
   /// when a block touching the box holds an unknown voxel (the box itself may not).
   bool knownByBlocks(const VoxelIndex& a, const VoxelIndex& b) const;

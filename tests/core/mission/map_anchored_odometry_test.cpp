@@ -91,6 +91,11 @@ class DriftedOdometry final : public perception::Odometry {
   CameraFrame last_;
 };
 
+// The VIO seeing the corner from `T` with its frame off by `drift`, held to the corner's map.
+MapAnchoredOdometry anchored(MappedCorner& f, const Pose& T, const Vec3& drift, const MapAnchorParams& params) {
+  return MapAnchoredOdometry(std::make_unique<DriftedOdometry>(T, f.landmarks(T), drift), f.map, *f.esdf, params);
+}
+
 MapAnchorParams enabled() {
   MapAnchorParams p;
   p.enabled = true;
@@ -104,12 +109,17 @@ CameraFrame frameAt(double t_s, std::uint64_t sequence) {
   return f;
 }
 
+// The start (the offset's uncertainty grows from it), then one keyframe `t_s` later.
+void startThenRegisterAt(MapAnchoredOdometry& odometry, double t_s) {
+  odometry.addFrame(frameAt(0.0, 1));
+  odometry.addFrame(frameAt(t_s, 2));
+}
+
 TEST(MapAnchoredOdometryTest, ADriftedVioIsPulledBackOntoTheMappedSurfaces) {
   MappedCorner f;
   const Pose truth = cameraPoseFromBody(kBody, kYaw, kPitch);
   const Vec3 drift(0.15, -0.12, 0.0);
-  MapAnchoredOdometry odometry(std::make_unique<DriftedOdometry>(truth, f.landmarks(truth), drift), f.map, *f.esdf,
-                               enabled());
+  MapAnchoredOdometry odometry = anchored(f, truth, drift, enabled());
   odometry.addFrame(frameAt(0.0, 1));  // the start: the offset's uncertainty grows from here
   for (int k = 1; k <= 20; ++k) odometry.addFrame(frameAt(60.0 + 2.0 * k, 1 + k));
   EXPECT_GT(odometry.stats().applied, 3);
@@ -126,10 +136,8 @@ TEST(MapAnchoredOdometryTest, NoStepMovesTheEstimateMoreThanItsLimit) {
   const Pose truth = cameraPoseFromBody(kBody, kYaw, kPitch);
   MapAnchorParams params = enabled();
   params.max_step_m = 0.02;
-  MapAnchoredOdometry odometry(std::make_unique<DriftedOdometry>(truth, f.landmarks(truth), Vec3(0.2, 0.0, 0.0)), f.map,
-                               *f.esdf, params);
-  odometry.addFrame(frameAt(0.0, 1));
-  odometry.addFrame(frameAt(100.0, 2));
+  MapAnchoredOdometry odometry = anchored(f, truth, Vec3(0.2, 0.0, 0.0), params);
+  startThenRegisterAt(odometry, 100.0);
   EXPECT_EQ(odometry.stats().applied, 1);
   EXPECT_NEAR(odometry.offset().norm(), 0.02, 1e-9);
 }
@@ -139,10 +147,8 @@ TEST(MapAnchoredOdometryTest, AnEarlyLargeMismatchIsNotBelievedButALateOneIs) {
   // innovation gate). After minutes of flight it can.
   MappedCorner f;
   const Pose truth = cameraPoseFromBody(kBody, kYaw, kPitch);
-  MapAnchoredOdometry odometry(std::make_unique<DriftedOdometry>(truth, f.landmarks(truth), Vec3(0.0, 0.25, 0.0)), f.map,
-                               *f.esdf, enabled());
-  odometry.addFrame(frameAt(0.0, 1));
-  odometry.addFrame(frameAt(2.0, 2));
+  MapAnchoredOdometry odometry = anchored(f, truth, Vec3(0.0, 0.25, 0.0), enabled());
+  startThenRegisterAt(odometry, 2.0);
   EXPECT_EQ(odometry.stats().gated, 2);  // at the start and 2 s later
   EXPECT_EQ(odometry.offset().norm(), 0.0);
   odometry.addFrame(frameAt(400.0, 3));
@@ -154,10 +160,8 @@ TEST(MapAnchoredOdometryTest, LandmarksInUnmappedSpaceChangeNothing) {
   MappedCorner f;
   // The opposite corner: nothing mapped there.
   const Pose elsewhere = cameraPoseFromBody(Vec3(3.0, 2.5, 1.25), kYaw + M_PI, kPitch);
-  MapAnchoredOdometry odometry(std::make_unique<DriftedOdometry>(elsewhere, f.landmarks(elsewhere), Vec3(0.1, 0.1, 0.0)),
-                               f.map, *f.esdf, enabled());
-  odometry.addFrame(frameAt(0.0, 1));
-  odometry.addFrame(frameAt(100.0, 2));
+  MapAnchoredOdometry odometry = anchored(f, elsewhere, Vec3(0.1, 0.1, 0.0), enabled());
+  startThenRegisterAt(odometry, 100.0);
   EXPECT_EQ(odometry.stats().too_few, 2);
   EXPECT_EQ(odometry.offset().norm(), 0.0);
 }
@@ -165,10 +169,8 @@ TEST(MapAnchoredOdometryTest, LandmarksInUnmappedSpaceChangeNothing) {
 TEST(MapAnchoredOdometryTest, OffByDefaultItPassesTheEstimatesThrough) {
   MappedCorner f;
   const Pose truth = cameraPoseFromBody(kBody, kYaw, kPitch);
-  MapAnchoredOdometry odometry(std::make_unique<DriftedOdometry>(truth, f.landmarks(truth), Vec3(0.15, 0.0, 0.0)), f.map,
-                               *f.esdf, MapAnchorParams{});
-  odometry.addFrame(frameAt(0.0, 1));
-  odometry.addFrame(frameAt(100.0, 2));
+  MapAnchoredOdometry odometry = anchored(f, truth, Vec3(0.15, 0.0, 0.0), MapAnchorParams{});
+  startThenRegisterAt(odometry, 100.0);
   EXPECT_EQ(odometry.stats().registrations, 0);
   EXPECT_NEAR(odometry.latest()->position_W.x(), kBody.x() + 0.15, 1e-12);
 }
