@@ -148,7 +148,7 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
     Drone d;
     d.link = std::make_unique<sim::SimLink>(*world_, k);
     if (distributed) d.own_map = newMap(config_.exploration);
-    const exploration::ExplorationMap& drone_map = distributed ? *d.own_map : *map_;
+    exploration::ExplorationMap& drone_map = distributed ? *d.own_map : *map_;
     if (options_.odometry != "oracle") {
       // The operator places the drone: its start is known, everything after is estimated.
       auto vio = std::make_unique<perception::VisualInertialOdometry>(
@@ -191,7 +191,7 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
     }
     // The drones share the search's free-space table: it depends on the parameters only.
     auto tables = drones_.empty() ? nullptr : drones_.front().agent->planningTables();
-    d.agent = std::make_unique<mission::ExplorationAgent>(*d.link, *d.odometry, *d.depth, distributed ? *d.own_map : *map_,
+    d.agent = std::make_unique<mission::ExplorationAgent>(*d.link, *d.odometry, *d.depth, drone_map,
                                                           world_->cameraIntrinsics(), config_.agent, std::move(tables));
     drones_.push_back(std::move(d));
   }
@@ -531,10 +531,11 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
   }
   if (const auto* anchor = drones_[static_cast<std::size_t>(k)].anchor) {
     const mission::MapAnchorStats& a = anchor->stats();
+    const Vec3 offset = anchor->offset();
     out["odometry"]["map_anchor"] = {{"registrations", a.registrations}, {"applied", a.applied},
                                      {"too_few", a.too_few},             {"gated", a.gated},
                                      {"points", a.points},               {"matched", a.matched},
-                                     {"offset_m", {a.offset_x_m, a.offset_y_m}}, {"max_offset_m", a.max_offset_m}};
+                                     {"offset_m", {offset.x(), offset.y()}}, {"max_offset_m", a.max_offset_m}};
   }
   return out;
 }

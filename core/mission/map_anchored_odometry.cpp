@@ -64,11 +64,9 @@ void MapAnchoredOdometry::addFrame(const CameraFrame& frame) {
 }
 
 void MapAnchoredOdometry::registerToMap(const perception::TrackedStructure& structure) {
-  // Predict: the drift since the last registration may have moved the offset.
-  if (last_predict_) {
-    const double dt = std::max(0.0, toSeconds(structure.stamp - *last_predict_));
-    covariance_ += params_.drift_sigma_m_per_sqrt_s * params_.drift_sigma_m_per_sqrt_s * dt * Eigen::Matrix2d::Identity();
-  }
+  // Predict: the drift since the last registration (or the start) may have moved the offset.
+  const double dt = std::max(0.0, toSeconds(structure.stamp - *last_predict_));
+  covariance_ += params_.drift_sigma_m_per_sqrt_s * params_.drift_sigma_m_per_sqrt_s * dt * Eigen::Matrix2d::Identity();
   last_predict_ = structure.stamp;
 
   const Vec3 shift = offset();
@@ -116,8 +114,6 @@ bool MapAnchoredOdometry::update(const map::DepthAlignment& fit) {
   offset_ += step;
   covariance_ = (Eigen::Matrix2d::Identity() - K) * covariance_;
   ++stats_.applied;
-  stats_.offset_x_m = offset_.x();
-  stats_.offset_y_m = offset_.y();
   stats_.max_offset_m = std::max(stats_.max_offset_m, offset_.norm());
   return true;
 }

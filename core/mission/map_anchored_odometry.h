@@ -58,8 +58,7 @@ struct MapAnchorStats {
   int gated = 0;          // refused by the innovation gate or the fit's own limits
   long points = 0;        // landmarks offered, over all registrations
   long matched = 0;       // ... of them near a mapped surface
-  double offset_x_m = 0.0, offset_y_m = 0.0;  // the current correction
-  double max_offset_m = 0.0;
+  double max_offset_m = 0.0;  // the largest correction so far (the current one: offset())
 };
 
 /// One registration, for studying what the correction did after a mission.
@@ -91,7 +90,7 @@ class MapAnchoredOdometry final : public perception::Odometry {
   Vec3 offset() const { return Vec3(offset_.x(), offset_.y(), 0.0); }
 
  private:
-  void registerToMap(const perception::TrackedStructure& structure);
+  void registerToMap(const perception::TrackedStructure& structure);  // after the start's frame (last_predict_ set)
   bool update(const map::DepthAlignment& fit);  // the Kalman update; false when gated
 
   std::unique_ptr<perception::Odometry> inner_;
