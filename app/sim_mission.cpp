@@ -65,13 +65,13 @@ void writeVioTrace(const std::vector<perception::VioFrameTrace>& trace, const st
   std::ofstream f(path);
   if (!f) throw FileError(path.string() + ": cannot write file");
   f << "sequence,stamp_s,predicted_x,predicted_y,predicted_z,refined_x,refined_y,refined_z,x,y,z,yaw_rad,"
-       "tracks,visible,keyframe,rejected,window_shift_m,landmarks,relocated\n";
+       "tracks,visible,keyframe,rejected,window_shift_m,landmarks,relocated,loop_shift_m\n";
   f.precision(9);
   for (const auto& r : trace) {
     f << r.sequence << ',' << r.stamp_s;
     for (const Vec3* v : {&r.predicted, &r.refined, &r.estimate}) f << ',' << v->x() << ',' << v->y() << ',' << v->z();
     f << ',' << r.yaw_rad << ',' << r.tracks << ',' << r.visible << ',' << int(r.keyframe) << ',' << int(r.rejected) << ','
-      << r.window_shift_m << ',' << r.landmarks << ',' << r.relocated << '\n';
+      << r.window_shift_m << ',' << r.landmarks << ',' << r.relocated << ',' << r.loop_shift_m << '\n';
   }
 }
 
@@ -527,7 +527,10 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
                               {"max_frame_ms", v.max_frame_ms},
                               {"rejected_solves", v.rejected_solves},
                               {"relocated_landmarks", v.relocated},
-                              {"recovered_landmarks", v.recovered}};
+                              {"recovered_landmarks", v.recovered},
+                              {"loop_closures", v.loop_closures},
+                              {"loops_refused", v.loops_refused},
+                              {"max_loop_shift_m", v.max_loop_shift_m}};
   }
   if (const auto* anchor = drones_[static_cast<std::size_t>(k)].anchor) {
     const mission::MapAnchorStats& a = anchor->stats();

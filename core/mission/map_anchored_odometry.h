@@ -84,6 +84,7 @@ class MapAnchoredOdometry final : public perception::Odometry {
   std::optional<perception::OdometryEstimate> predicted(TimePoint now) const override;
   std::optional<Pose> cameraPoseOfFrame(std::uint64_t sequence) const override;
   std::optional<perception::TrackedStructure> trackedStructure() const override;
+  std::span<const perception::LoopClosure> loopClosures() const override { return inner_->loopClosures(); }
 
   const MapAnchorStats& stats() const { return stats_; }
   const std::vector<MapAnchorRecord>& trace() const { return trace_; }

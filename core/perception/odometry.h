@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -44,6 +45,26 @@ struct TrackedStructure {
   std::vector<Vec3> points_W;
 };
 
+/// A correction of the estimator's past: a place seen long ago was recognised, and the drift
+/// since is taken out. Estimates up to `from` stay, estimates from `to` on move by `shift_W`,
+/// and those in between by a share that grows linearly in time. That is what a
+/// translation-only pose graph with one loop gives when the odometry's error grows as a random
+/// walk (its variance in proportion to time): the loop's error spreads over the edges in
+/// proportion to their variances. Yaw is not corrected (the compass holds it).
+struct LoopClosure {
+  TimePoint from;
+  TimePoint to;
+  Vec3 shift_W = Vec3::Zero();
+  int inliers = 0;  // the recognised landmarks that agreed on it
+
+  /// How far an estimate of time `t`, made before the closure, moves.
+  Vec3 correctionAt(TimePoint t) const {
+    if (t >= to) return shift_W;
+    if (t <= from) return Vec3::Zero();
+    return shift_W * (toSeconds(t - from) / toSeconds(to - from));
+  }
+};
+
 class Odometry {
  public:
   virtual ~Odometry() = default;
@@ -59,6 +80,10 @@ class Odometry {
   virtual std::optional<Pose> cameraPoseOfFrame(std::uint64_t sequence) const = 0;
   /// The structure of the latest keyframe; none for estimators that keep none (the oracle).
   virtual std::optional<TrackedStructure> trackedStructure() const { return std::nullopt; }
+  /// Every loop closure so far, oldest first. After one, latest() and cameraPoseOfFrame() are in
+  /// the corrected frame; what a caller kept from before (a map's inputs) is corrected with
+  /// LoopClosure::correctionAt. Empty for estimators without loop closure.
+  virtual std::span<const LoopClosure> loopClosures() const { return {}; }
 };
 
 }  // namespace parallax::perception

@@ -36,9 +36,31 @@ void RelocalisationParams::validate() const {
   checkRange("min_dormant_parallax_deg", min_dormant_parallax_deg, 0.0, 90.0);
 }
 
+void LoopClosureParams::visit(ParamVisitor& v) {
+  v.value("enabled", enabled);
+  v.value("min_age_s", min_age_s);
+  v.value("search_radius_px", search_radius_px);
+  v.value("min_inliers", min_inliers);
+  v.value("min_inlier_share", min_inlier_share);
+  v.value("min_shift_m", min_shift_m);
+  v.value("max_shift_m", max_shift_m);
+  v.value("min_interval_s", min_interval_s);
+}
+
+void LoopClosureParams::validate() const {
+  checkNonNegative("min_age_s", min_age_s);
+  checkPositive("search_radius_px", search_radius_px);
+  checkRange("min_inliers", min_inliers, 3, 10000);
+  checkRange("min_inlier_share", min_inlier_share, 0.0, 1.0);
+  checkNonNegative("min_shift_m", min_shift_m);
+  checkRange("max_shift_m", max_shift_m, min_shift_m, 100.0);
+  checkNonNegative("min_interval_s", min_interval_s);
+}
+
 void VioParams::visit(ParamVisitor& v) {
   visitGroup(v, "tracker", tracker);
   visitGroup(v, "relocalisation", relocalisation);
+  visitGroup(v, "loop_closure", loop_closure);
   v.value("window_keyframes", window_keyframes);
   v.value("keyframe_parallax_px", keyframe_parallax_px);
   v.value("keyframe_max_interval_s", keyframe_max_interval_s);
@@ -69,6 +91,7 @@ void VioParams::visit(ParamVisitor& v) {
 void VioParams::validate() const {
   validateGroup("tracker", tracker);
   validateGroup("relocalisation", relocalisation);
+  validateGroup("loop_closure", loop_closure);
   checkRange("window_keyframes", window_keyframes, 2, 50);
   checkPositive("keyframe_parallax_px", keyframe_parallax_px);
   checkPositive("keyframe_max_interval_s", keyframe_max_interval_s);
@@ -374,6 +397,7 @@ void VisualInertialOdometry::addFrame(const CameraFrame& frame) {
       visible = visibleLandmarks(tracks);
       record.keyframe = true;
       record.relocated = outcome.relocated;
+      record.loop_shift_m = outcome.loop_shift_m;
       record.rejected = record.rejected || outcome.rejected;
       record.window_shift_m = outcome.window_shift_m;
       if (!outcome.rejected) rememberStructure();
@@ -491,6 +515,7 @@ VisualInertialOdometry::KeyframeOutcome VisualInertialOdometry::addKeyframe(std:
   const std::vector<std::optional<Descriptor>> descriptors =
       params_.relocalisation.enabled ? tracker_.describe() : std::vector<std::optional<Descriptor>>(tracks.size());
   outcome.relocated = relocate(tracks, descriptors);
+  if (outcome.relocated == 0) outcome.loop_shift_m = closeLoop(tracks, descriptors);
   triangulateNew();
   solveWindow(outcome);
   const std::unordered_set<std::uint64_t> alive = idsOf(tracks);
@@ -704,10 +729,11 @@ double VisualInertialOdometry::readingsSigma(double dt_s) const {
   return std::hypot(random_walk, bias) + params_.displacement_sigma_floor_m;
 }
 
-int VisualInertialOdometry::relocate(std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors) {
+std::vector<VisualInertialOdometry::Match> VisualInertialOdometry::matchLandmarks(
+    const std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors, double radius_px,
+    bool window_too, TimePoint dormant_before) const {
   const RelocalisationParams& p = params_.relocalisation;
-  if (!p.enabled || window_.empty()) return 0;
-  Keyframe& newest = window_.back();
+  const Keyframe& newest = window_.back();
   const Pose T_C_W = cameraPose(newest.state).inverse();
   const Vec3 centre = newest.state.position();
   const geometry::PinholeCamera cam(k_);
@@ -717,14 +743,9 @@ int VisualInertialOdometry::relocate(std::vector<FeatureTrack>& tracks, const st
   for (std::size_t i = 0; i < tracks.size(); ++i) {
     if (descriptors[i] && !landmarks_.contains(tracks[i].id)) young.push_back(i);
   }
-  if (young.empty()) return 0;
-  const double cos_view = std::cos(p.max_view_angle_deg * kDeg);
-  struct Match {
-    std::uint64_t landmark;
-    std::size_t track;
-    int distance;
-  };
   std::vector<Match> matches;
+  if (young.empty()) return matches;
+  const double cos_view = std::cos(p.max_view_angle_deg * kDeg);
   auto consider = [&](std::uint64_t id, const Landmark& l) {
     if (!l.descriptor || tracked.contains(id)) return;
     const Vec3 X(l.X[0], l.X[1], l.X[2]);
@@ -739,7 +760,7 @@ int VisualInertialOdometry::relocate(std::vector<FeatureTrack>& tracks, const st
     int best = 257, second = 257;
     std::size_t best_track = 0;
     for (const std::size_t i : young) {
-      if ((tracks[i].pixel - uv).norm() > p.search_radius_px) continue;
+      if ((tracks[i].pixel - uv).norm() > radius_px) continue;
       const int d = hammingDistance(*l.descriptor, *descriptors[i]);
       if (d < best) {
         second = best;
@@ -752,8 +773,12 @@ int VisualInertialOdometry::relocate(std::vector<FeatureTrack>& tracks, const st
     if (best > p.max_hamming || (second <= 256 && best >= p.ratio * second)) return;
     matches.push_back({id, best_track, best});
   };
-  for (const auto& [id, l] : landmarks_) consider(id, l);
-  for (const auto& [id, l] : dormant_) consider(id, l);
+  if (window_too) {
+    for (const auto& [id, l] : landmarks_) consider(id, l);
+  }
+  for (const auto& [id, l] : dormant_) {
+    if (l.dormant_since < dormant_before) consider(id, l);
+  }
   // One landmark per track and one track per landmark, the closest descriptors first.
   std::sort(matches.begin(), matches.end(), [](const Match& a, const Match& b) {
     return a.distance != b.distance ? a.distance < b.distance : a.landmark < b.landmark;
@@ -763,29 +788,99 @@ int VisualInertialOdometry::relocate(std::vector<FeatureTrack>& tracks, const st
   for (const Match& m : matches) {
     if (used_tracks.insert(m.track).second) accepted.push_back(m);
   }
+  return accepted;
+}
+
+const VisualInertialOdometry::Landmark& VisualInertialOdometry::landmarkOf(std::uint64_t id) const {
+  const auto it = landmarks_.find(id);
+  return it != landmarks_.end() ? it->second : dormant_.at(id);
+}
+
+std::pair<std::vector<VisualInertialOdometry::Match>, Vec3> VisualInertialOdometry::agreeOnCentre(
+    const std::vector<Match>& matches, const std::vector<FeatureTrack>& tracks) const {
+  std::vector<Vec3> X;
+  std::vector<Eigen::Vector2d> uv;
+  for (const Match& m : matches) {
+    const Landmark& l = landmarkOf(m.landmark);
+    X.emplace_back(l.X[0], l.X[1], l.X[2]);
+    uv.push_back(tracks[m.track].pixel);
+  }
+  const Consensus consensus = consensusByCentre(X, uv, cameraPose(window_.back().state).linear(), geometry::PinholeCamera(k_),
+                                                params_.max_reprojection_px, kConsensusSeeds);
+  std::vector<Match> agreed;
+  for (const std::size_t i : consensus.inliers) agreed.push_back(matches[i]);
+  return {std::move(agreed), consensus.centre};
+}
+
+int VisualInertialOdometry::relocate(std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors) {
+  const RelocalisationParams& p = params_.relocalisation;
+  if (!p.enabled || window_.empty()) return 0;
+  const std::vector<Match> accepted =
+      matchLandmarks(tracks, descriptors, p.search_radius_px, /*window_too=*/true, TimePoint::max());
   if (static_cast<int>(accepted.size()) < p.min_matches) return 0;
   // Descriptors alone are not enough: the matches must agree on one camera centre, near the
   // prediction (a wrong set agrees with the readings no better than chance).
-  {
-    std::vector<Vec3> X;
-    std::vector<Eigen::Vector2d> uv;
-    for (const Match& m : accepted) {
-      const auto it = landmarks_.find(m.landmark);
-      const Landmark& l = it != landmarks_.end() ? it->second : dormant_.at(m.landmark);
-      X.emplace_back(l.X[0], l.X[1], l.X[2]);
-      uv.push_back(tracks[m.track].pixel);
-    }
-    const Consensus consensus = consensusByCentre(X, uv, cameraPose(newest.state).linear(), cam, params_.max_reprojection_px,
-                                                        kConsensusSeeds);
-    const TimePoint reference = window_.size() >= 2 ? window_[window_.size() - 2].stamp : newest.stamp;
-    const double gate = params_.consistency_gate_sigma * predictionSigma(newest.stamp, reference);
-    if (static_cast<int>(consensus.inliers.size()) < p.min_matches || (consensus.centre - centre).norm() > gate) return 0;
-    std::vector<Match> agreed;
-    for (const std::size_t i : consensus.inliers) agreed.push_back(accepted[i]);
-    accepted = std::move(agreed);
+  const Keyframe& newest = window_.back();
+  const auto [agreed, centre] = agreeOnCentre(accepted, tracks);
+  const TimePoint reference = window_.size() >= 2 ? window_[window_.size() - 2].stamp : newest.stamp;
+  const double gate = params_.consistency_gate_sigma * predictionSigma(newest.stamp, reference);
+  if (static_cast<int>(agreed.size()) < p.min_matches || (centre - newest.state.position()).norm() > gate) return 0;
+  adopt(agreed, tracks);
+  return static_cast<int>(agreed.size());
+}
+
+double VisualInertialOdometry::closeLoop(std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors) {
+  const LoopClosureParams& p = params_.loop_closure;
+  if (!p.enabled || !params_.relocalisation.enabled || window_.empty() || dormant_.empty()) return 0.0;
+  const Keyframe& newest = window_.back();
+  if (!loops_.empty() && toSeconds(newest.stamp - loops_.back().to) < p.min_interval_s) return 0.0;
+  const std::vector<Match> matches =
+      matchLandmarks(tracks, descriptors, p.search_radius_px, /*window_too=*/false, newest.stamp - fromSeconds(p.min_age_s));
+  if (static_cast<int>(matches.size()) < p.min_inliers) return 0.0;
+  const auto [agreed, centre] = agreeOnCentre(matches, tracks);
+  if (static_cast<int>(agreed.size()) < p.min_inliers ||
+      static_cast<double>(agreed.size()) < p.min_inlier_share * static_cast<double>(matches.size())) {
+    return 0.0;
   }
+  const Vec3 shift = centre - newest.state.position();
+  if (shift.norm() > p.max_shift_m) {
+    ++stats_.loops_refused;
+    return 0.0;
+  }
+  if (shift.norm() >= p.min_shift_m) {
+    // The landmarks carry the frame of when they left the window: the drift grew from there.
+    std::vector<TimePoint> since;
+    for (const Match& m : agreed) since.push_back(landmarkOf(m.landmark).dormant_since);
+    std::nth_element(since.begin(), since.begin() + since.size() / 2, since.end());
+    LoopClosure loop;
+    loop.to = window_.front().stamp;  // the whole window moves with the newest keyframe
+    loop.from = std::min(since[since.size() / 2], loop.to);
+    loop.shift_W = shift;
+    loop.inliers = static_cast<int>(agreed.size());
+    applyLoop(loop);
+  }
+  adopt(agreed, tracks);
+  return shift.norm() >= p.min_shift_m ? shift.norm() : 0.0;
+}
+
+void VisualInertialOdometry::applyLoop(const LoopClosure& loop) {
+  auto move = [](double* x, const Vec3& d) {
+    for (int a = 0; a < 3; ++a) x[a] += d[a];
+  };
+  for (Keyframe& kf : window_) move(kf.state.x, loop.shift_W);
+  for (auto& [id, l] : landmarks_) move(l.X, loop.shift_W);
+  for (auto& [id, l] : dormant_) move(l.X, loop.correctionAt(l.dormant_since));
+  for (FrameRecord& f : frames_) move(f.state.x, loop.correctionAt(f.stamp));
+  if (last_frame_) move(last_frame_->state.x, loop.correctionAt(last_frame_->stamp));
+  structure_.reset();  // in the old frame
+  loops_.push_back(loop);
+  ++stats_.loop_closures;
+  stats_.max_loop_shift_m = std::max(stats_.max_loop_shift_m, loop.shift_W.norm());
+}
+
+void VisualInertialOdometry::adopt(const std::vector<Match>& matches, std::vector<FeatureTrack>& tracks) {
   const std::vector<FeatureTrack>& raw = tracker_.tracks();  // same order as `tracks`
-  for (const Match& m : accepted) {
+  for (const Match& m : matches) {
     const std::uint64_t young_id = tracks[m.track].id;
     // The young track's views in the window become views of the landmark.
     for (Keyframe& kf : window_) {
@@ -806,7 +901,6 @@ int VisualInertialOdometry::relocate(std::vector<FeatureTrack>& tracks, const st
     }
     ++stats_.relocated;
   }
-  return static_cast<int>(accepted.size());
 }
 
 void VisualInertialOdometry::rememberAppearance(const std::vector<FeatureTrack>& tracks,
@@ -829,7 +923,8 @@ void VisualInertialOdometry::makeDormant(std::uint64_t id, const Landmark& l) {
   const Vec3 a = X - l.first_seen_from, b = X - l.seen_from;
   const double parallax = std::atan2(a.cross(b).norm(), a.dot(b));
   if (parallax < p.min_dormant_parallax_deg * kDeg) return;
-  dormant_[id] = l;
+  Landmark& kept = dormant_[id] = l;
+  kept.dormant_since = window_.empty() ? TimePoint{} : window_.back().stamp;
   dormant_order_.push_back(id);
   while (static_cast<int>(dormant_.size()) > p.max_dormant && !dormant_order_.empty()) {
     dormant_.erase(dormant_order_.front());

@@ -59,9 +59,32 @@ struct RelocalisationParams {
   void validate() const;
 };
 
+/// Recognising a place seen long ago, after the drift has grown past what relocalisation's
+/// search radius and innovation gate allow: the landmarks kept outside the window are searched
+/// in a wide radius, the matches must agree on one camera centre (a hypothesis from every two,
+/// the yaw known), and the estimate jumps to that centre. The drift since the landmarks were
+/// mapped is spread over the estimates in between (LoopClosure), so that a map built with
+/// them can be rebuilt in the corrected frame.
+struct LoopClosureParams {
+  bool enabled = true;
+  // Landmarks out of the window for less than this are relocalisation's (within its gate):
+  // a loop is a return to a place, with the drift of the flight away from it.
+  double min_age_s = 30.0;
+  double search_radius_px = 60.0;  // 0.6 m of drift at 3 m in the 320 x 240 stream
+  int min_inliers = 12;            // agreeing on one centre within max_reprojection_px
+  double min_inlier_share = 0.5;   // of the descriptor matches
+  double min_shift_m = 0.05;       // a smaller correction is left to the window solve
+  double max_shift_m = 2.0;        // more than the drift a flight can have: a wrong place
+  double min_interval_s = 5.0;     // between two closures
+
+  void visit(ParamVisitor& v);
+  void validate() const;
+};
+
 struct VioParams {
   FeatureTrackerParams tracker;
   RelocalisationParams relocalisation;
+  LoopClosureParams loop_closure;
   int window_keyframes = 12;
   double keyframe_parallax_px = 5.0;       // median track displacement since the last keyframe
   // A hovering drone adds no keyframe until this long: keyframes without parallax would push
@@ -118,6 +141,9 @@ struct VioStats {
   std::size_t rejected_solves = 0;  // window or frame solves the consistency gate refused
   std::size_t relocated = 0;        // landmarks recognised again by their descriptors
   std::size_t recovered = 0;        // ... of them from the dormant store (out of the window)
+  std::size_t loop_closures = 0;    // applied (LoopClosure)
+  std::size_t loops_refused = 0;    // places recognised whose centre was too far from the estimate
+  double max_loop_shift_m = 0.0;
   int dormant = 0;                  // landmarks kept for recognition outside the window
   int landmarks = 0;            // in the window
   int visible_landmarks = 0;    // seen in the latest frame
@@ -144,6 +170,7 @@ struct VioFrameTrace {
   double window_shift_m = 0.0;       // keyframes: the largest move of a window keyframe by the solve
   int landmarks = 0;
   int relocated = 0;                 // landmarks recognised again in this keyframe
+  double loop_shift_m = 0.0;         // a loop closure's jump at this keyframe
 };
 
 class VisualInertialOdometry final : public Odometry {
@@ -161,6 +188,7 @@ class VisualInertialOdometry final : public Odometry {
   /// The landmarks the newest keyframe saw that a solve refined from `mature_observations` views
   /// (or that carry an older pose): new points from two views keep their depth error.
   std::optional<TrackedStructure> trackedStructure() const override { return structure_; }
+  std::span<const LoopClosure> loopClosures() const override { return loops_; }
 
   const VioStats& stats() const { return stats_; }
   const std::vector<VioFrameTrace>& trace() const { return trace_; }
@@ -189,6 +217,13 @@ class VisualInertialOdometry final : public Odometry {
     std::optional<Descriptor> descriptor;  // its appearance in the last keyframe that saw it
     Vec3 seen_from = Vec3::Zero();         // that keyframe's camera centre
     Vec3 first_seen_from = Vec3::Zero();   // the camera centre of the first keyframe that saw it
+    TimePoint dormant_since{};             // when it left the window (dormant landmarks)
+  };
+  // A landmark whose descriptor matches a young track near its projection.
+  struct Match {
+    std::uint64_t landmark;
+    std::size_t track;
+    int distance;
   };
   struct FrameRecord {
     std::uint64_t sequence = 0;
@@ -218,6 +253,7 @@ class VisualInertialOdometry final : public Odometry {
   // What a keyframe did, for the trace.
   struct KeyframeOutcome {
     int relocated = 0;           // landmarks recognised again
+    double loop_shift_m = 0.0;   // a loop closure's jump
     bool rejected = false;       // the window solve was refused by the consistency gate
     double window_shift_m = 0.0; // the largest move of a window keyframe by the solve
   };
@@ -227,6 +263,21 @@ class VisualInertialOdometry final : public Odometry {
   /// carries that landmark's id.
   std::vector<FeatureTrack> relabel(const std::vector<FeatureTrack>& raw);
   int relocate(std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors);
+  /// Recognises a place seen more than min_age_s ago; returns the jump applied (0: none).
+  double closeLoop(std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors);
+  /// Matches of young tracks to landmarks by descriptor within `radius_px` of the landmarks'
+  /// projections into the newest keyframe: the window's (when `window_too`) and the dormant
+  /// ones that left before `dormant_before`. One landmark per track, the closest first.
+  std::vector<Match> matchLandmarks(const std::vector<FeatureTrack>& tracks,
+                                    const std::vector<std::optional<Descriptor>>& descriptors, double radius_px,
+                                    bool window_too, TimePoint dormant_before) const;
+  const Landmark& landmarkOf(std::uint64_t id) const;  // in the window or dormant
+  /// The matches that agree on one camera centre (consensusByCentre), and that centre.
+  std::pair<std::vector<Match>, Vec3> agreeOnCentre(const std::vector<Match>& matches, const std::vector<FeatureTrack>& tracks) const;
+  /// The young tracks become the landmarks they matched (a dormant one comes back anchored).
+  void adopt(const std::vector<Match>& matches, std::vector<FeatureTrack>& tracks);
+  /// Moves the window, its landmarks and the recent frames by the loop's correction.
+  void applyLoop(const LoopClosure& loop);
   void rememberAppearance(const std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors);
   void makeDormant(std::uint64_t id, const Landmark& l);
   /// σ of the readings' prediction at `stamp` flown from the keyframe at `keyframe`, or from the
@@ -262,6 +313,7 @@ class VisualInertialOdometry final : public Odometry {
   std::optional<TimePoint> last_visual_;
   OdometryQuality quality_ = OdometryQuality::kDegraded;
   std::optional<TrackedStructure> structure_;
+  std::vector<LoopClosure> loops_;
   VioStats stats_;
   std::vector<VioFrameTrace> trace_;
 };

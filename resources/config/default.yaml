@@ -343,6 +343,15 @@ perception:
       max_dormant: 3000        # landmarks kept outside the window for recognition (0: none)
       min_dormant_parallax_deg: 5  # ... only when seen under this angle (depth known well)
       anchor_recovered: true   # a recovered landmark stays fixed
+    loop_closure:              # a place seen long ago recognised: the drift since taken out (docs/perception.md)
+      enabled: true
+      min_age_s: 30            # landmarks out of the window this long (younger: relocalisation's)
+      search_radius_px: 60     # around the landmark's projection
+      min_inliers: 12          # agreeing on one camera centre
+      min_inlier_share: 0.5    # of the descriptor matches
+      min_shift_m: 0.05        # smaller: left to the window solve
+      max_shift_m: 2           # larger: a wrong place
+      min_interval_s: 5
     window_keyframes: 12
     keyframe_parallax_px: 5      # median, rotation taken out
     keyframe_max_interval_s: 3    # hovering adds no keyframes without parallax before this

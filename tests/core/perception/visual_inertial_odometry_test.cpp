@@ -23,10 +23,12 @@ struct ScriptedVioFlight {
     int frames = 0;
     int max_visible = 0;
     VioStats stats;
+    std::vector<LoopClosure> loops;
+    double error_before_first_loop_m = 0.0;  // the estimate's error on the frame before the first closure
   };
 
   static Result fly(const Vec3& start, double seconds, const std::function<VelocityCommand(double)>& command,
-                    VioParams params = {}, double velocity_noise = 0.03) {
+                    VioParams params = {}, double velocity_noise = 0.03, const Vec3& reading_bias = Vec3::Zero()) {
     sim::Scene scene = test::roomScene();
     scene.starts = {{start, 0.0}};
     sim::SimParams sp;
@@ -52,10 +54,17 @@ struct ScriptedVioFlight {
       for (const Telemetry& t : inbox.telemetry) {
         if (previous) dead += 0.5 * (previous->velocity_W_mps + t.velocity_W_mps) * toSeconds(t.stamp - previous->stamp);
         previous = t;
-        vio.addTelemetry(t);
+        Telemetry biased = t;  // a velocity sensor off by a constant: the drift a loop must take out
+        biased.velocity_W_mps += reading_bias;
+        vio.addTelemetry(biased);
       }
       for (const CameraFrame& f : inbox.frames) {
+        const std::size_t loops_before = vio.loopClosures().size();
+        const auto before = vio.latest();
         vio.addFrame(f);
+        if (loops_before == 0 && !vio.loopClosures().empty() && before) {
+          out.error_before_first_loop_m = (before->position_W - world.droneState(0).position_W).norm();
+        }
         const auto pose = vio.cameraPoseOfFrame(f.sequence);
         const auto truth = world.frameCameraPose(0, f.sequence);
         if (!pose || !truth) continue;
@@ -74,6 +83,7 @@ struct ScriptedVioFlight {
     out.dead_reckoning_error_m = (dead - truth).norm();
     out.rms_error_m = std::sqrt(sum2 / std::max(1, out.frames));
     out.stats = vio.stats();
+    out.loops.assign(vio.loopClosures().begin(), vio.loopClosures().end());
     return out;
   }
 };
@@ -155,6 +165,47 @@ TEST(VisualInertialOdometryTest, LandmarksAreRecognisedAfterATurnAndTheDriftIsTa
   EXPECT_LT(r.final_error_m, b.final_error_m);
 }
 
+TEST(VisualInertialOdometryTest, AReturnToAPlaceSeenBeforeClosesTheLoopAndTakesTheDriftOut) {
+  // The far wall is mapped on a sideways leg (parallax: its landmarks are well placed and
+  // kept when they leave the window); the drone turns round, flies back sideways facing the
+  // other wall and turns again. Its velocity readings are off by 0.05 m/s sideways, so by the time it faces
+  // the wall again the estimate has drifted further than relocalisation's search and gate
+  // allow. The wall's landmarks, out of the window for more than min_age_s, close the loop.
+  auto command = [](double t) {
+    VelocityCommand c;
+    const double turn = std::numbers::pi;  // at 1 rad/s
+    if (t < 3.0) c.velocity_W_mps = Vec3(0.0, 0.4, 0.0);
+    else if (t < 3.0 + turn) c.yaw_rate_radps = 1.0;
+    else if (t < 6.0 + turn) c.velocity_W_mps = Vec3(0.0, -0.4, 0.0);
+    else if (t < 6.0 + 2 * turn) c.yaw_rate_radps = 1.0;
+    return c;
+  };
+  const double seconds = 6.0 + 2 * std::numbers::pi + 5.0;
+  const Vec3 bias(0.0, 0.05, 0.0);
+  VioParams with;
+  with.loop_closure.min_age_s = 5.0;
+  VioParams without = with;
+  without.loop_closure.enabled = false;
+  const auto r = ScriptedVioFlight::fly(Vec3(2.5, 1.4, 1.2), seconds, command, with, 0.03, bias);
+  const auto b = ScriptedVioFlight::fly(Vec3(2.5, 1.4, 1.2), seconds, command, without, 0.03, bias);
+  std::printf("loop: closures %zu, first shift %.3f m (error before it %.3f m), final %.3f m; without %.3f m\n",
+              r.loops.size(), r.loops.empty() ? 0.0 : r.loops.front().shift_W.norm(), r.error_before_first_loop_m,
+              r.final_error_m, b.final_error_m);
+  ASSERT_FALSE(r.loops.empty()) << "the wall's landmarks must be recognised";
+  EXPECT_TRUE(b.loops.empty());
+  EXPECT_GT(b.final_error_m, 0.3) << "the scene must make a drift that needs a loop";
+  EXPECT_LT(r.final_error_m, 0.5 * b.final_error_m);
+  const LoopClosure& loop = r.loops.front();
+  EXPECT_LT(loop.from, loop.to);
+  EXPECT_GE(loop.inliers, with.loop_closure.min_inliers);
+  EXPECT_NEAR(loop.shift_W.norm(), r.error_before_first_loop_m, 0.5 * r.error_before_first_loop_m)
+      << "the jump is the drift the loop found";
+  // Spread in time: nothing before `from`, all of it from `to` on.
+  EXPECT_EQ(loop.correctionAt(loop.from - fromSeconds(1.0)), Vec3::Zero());
+  EXPECT_EQ(loop.correctionAt(loop.to), loop.shift_W);
+  EXPECT_NEAR((loop.correctionAt(loop.from + (loop.to - loop.from) / 2) - 0.5 * loop.shift_W).norm(), 0.0, 1e-9);
+}
+
 TEST(VisualInertialOdometryTest, BadParametersAreRejected) {
   VioParams p;
   p.window_keyframes = 1;
@@ -170,6 +221,9 @@ TEST(VisualInertialOdometryTest, BadParametersAreRejected) {
   EXPECT_THROW(p.validate(), ConfigError);
   p = {};
   p.velocity_bias_mps = -0.01;
+  EXPECT_THROW(p.validate(), ConfigError);
+  p = {};
+  p.loop_closure.min_inliers = 2;  // two matches always agree on a centre
   EXPECT_THROW(p.validate(), ConfigError);
 }
 
