@@ -191,8 +191,11 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
     }
     // The drones share the search's free-space table: it depends on the parameters only.
     auto tables = drones_.empty() ? nullptr : drones_.front().agent->planningTables();
+    mission::AgentParams agent = config_.agent;
+    // Only a drone flying on the VIO has loop closures, and only a drone alone writes its map.
+    if (options_.odometry != "vio" || options_.uavs > 1) agent.rebuild_map_on_loop_closure = false;
     d.agent = std::make_unique<mission::ExplorationAgent>(*d.link, *d.odometry, *d.depth, drone_map,
-                                                          world_->cameraIntrinsics(), config_.agent, std::move(tables));
+                                                          world_->cameraIntrinsics(), agent, std::move(tables));
     drones_.push_back(std::move(d));
   }
   const auto& start = world_->scene().starts.front();
@@ -501,6 +504,9 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
       {"plan_failures", r.plan_failures},
       {"safety_stops", r.safety_stops},
       {"relaxed_hops", r.relaxed_hops},
+      {"loop_closures", r.loop_closures},
+      {"map_rebuilds", r.map_rebuilds},
+      {"rebuild_ms", r.rebuild_ms},
       {"returned_home", r.returned_home},
       {"odometry", {{"ate_m", odo.ate_rmse_m}, {"ate_unaligned_m", odo.ate_unaligned_rmse_m}, {"rpe_m", odo.rpe_rmse_m},
                     {"rpe_deg", odo.rpe_rot_rmse_deg}}},

@@ -8,6 +8,18 @@
 #include "core/common/stopwatch.h"
 
 namespace parallax::exploration {
+namespace {
+
+// `depth` with every depth times `scale` (in `buffer`), or `depth` itself when the scale is 1.
+const DepthImage& scaledDepth(const DepthImage& depth, double scale, DepthImage& buffer) {
+  if (scale == 1.0) return depth;
+  buffer = depth;
+  const float s = static_cast<float>(scale);
+  for (float& z : std::span(buffer.data(), buffer.size())) z *= s;  // 0 and +inf stay
+  return buffer;
+}
+
+}  // namespace
 
 void ExplorationMapParams::visit(ParamVisitor& v) {
   visitGroup(v, "map", map);
@@ -29,7 +41,7 @@ void ExplorationMapParams::validate() const {
 
 ExplorationMap::ExplorationMap(const Vec3& box_min, const Vec3& box_max, const geometry::CameraIntrinsics& camera,
                                double gimbal_pitch_down_rad, const ExplorationMapParams& params)
-    : params_(params) {
+    : params_(params), box_min_(box_min), box_max_(box_max) {
   params_.validate();
   map_ = std::make_unique<map::OccupancyMap>(box_min, box_max, params_.map);
   esdf_ = std::make_unique<map::Esdf>(*map_, params_.esdf);
@@ -50,17 +62,42 @@ IntegrationTiming ExplorationMap::integrateDepth(const DepthImage& depth, const 
     t.alignment = map::alignDepthToMap(depth, T_W_C, intrinsics, *map_, *esdf_, params_.alignment);
     if (t.alignment.applied) {
       T_insert = t.alignment.T_W_C;
-      if (t.alignment.scale != 1.0) {
-        scaled = depth;
-        const float s = static_cast<float>(t.alignment.scale);
-        for (float& z : std::span(scaled.data(), scaled.size())) z *= s;  // 0 and +inf stay
-        inserted = &scaled;
-      }
+      inserted = &scaledDepth(depth, t.alignment.scale, scaled);
     }
   }
   const auto t0 = SteadyClock::now();
   t.align_ms = msBetween(ta, t0);
   const map::MapChanges changes = map_->insertDepth(*inserted, T_insert, intrinsics);
+  t.insert_ms = msBetween(t0, SteadyClock::now());
+  propagate(changes, t);
+  return t;
+}
+
+void MapInput::shift(const Vec3& d_W) {
+  T_W_C.translation() += d_W;
+  bottom += d_W;
+  top += d_W;
+}
+
+IntegrationTiming ExplorationMap::rebuild(std::span<const MapInput> inputs, const geometry::CameraIntrinsics& intrinsics) {
+  ++depth_integrations_;
+  IntegrationTiming t;
+  const auto t0 = SteadyClock::now();
+  map::OccupancyMap fresh(box_min_, box_max_, params_.map);
+  DepthImage scaled;
+  for (const MapInput& in : inputs) {
+    switch (in.kind) {
+      case MapInput::Kind::kDepth: {
+        if (!in.depth) break;
+        fresh.insertDepth(scaledDepth(*in.depth, in.depth_scale, scaled), in.T_W_C, intrinsics);
+        break;
+      }
+      case MapInput::Kind::kTraversed: fresh.markTraversed(in.bottom, in.top, in.radius_m); break;
+      case MapInput::Kind::kBodyClear: fresh.clearOccupied(in.bottom, in.radius_m); break;
+    }
+  }
+  const map::MapChanges changes = map_->differenceTo(fresh);
+  *map_ = std::move(fresh);  // in place: the ESDF, the planners and the frontiers keep their reference
   t.insert_ms = msBetween(t0, SteadyClock::now());
   propagate(changes, t);
   return t;

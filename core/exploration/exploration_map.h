@@ -6,8 +6,10 @@
 // Thread contract: thread-compatible.
 
 #include <memory>
+#include <span>
 
 #include "core/common/params.h"
+#include "core/common/time.h"
 #include "core/exploration/frontier_structure.h"
 #include "core/exploration/pair_sampler.h"
 #include "core/map/depth_alignment.h"
@@ -43,6 +45,22 @@ struct IntegrationTiming {
   FrontierUpdateStats frontiers;
 };
 
+/// One input of the map as it was inserted, kept so that the map can be rebuilt when the
+/// poses are corrected (a loop closure of the odometry).
+struct MapInput {
+  enum class Kind : std::uint8_t { kDepth, kTraversed, kBodyClear };
+  Kind kind = Kind::kDepth;
+  std::shared_ptr<const DepthImage> depth;   // kDepth
+  Pose T_W_C = Pose::Identity();             // kDepth: the pose it went in with (after alignment)
+  double depth_scale = 1.0;                  // kDepth: the alignment's scale
+  Vec3 bottom = Vec3::Zero();                // kTraversed: the capsule; kBodyClear: the body's centre
+  Vec3 top = Vec3::Zero();
+  double radius_m = 0.0;
+  TimePoint stamp;                           // when the pose was estimated for (the camera frame, the body)
+
+  void shift(const Vec3& d_W);
+};
+
 class ExplorationMap {
  public:
   ExplorationMap(const Vec3& box_min, const Vec3& box_max, const geometry::CameraIntrinsics& camera,
@@ -54,6 +72,12 @@ class ExplorationMap {
   IntegrationTiming integrateTraversed(const Vec3& bottom, const Vec3& top, double radius);
   /// Occupied voxels within `radius` of a body that is there become free (OccupancyMap::clearOccupied).
   IntegrationTiming clearBodySpace(const Vec3& centre, double radius);
+
+  /// Replaces the occupancy map by one built from `inputs`, in their order and with their poses
+  /// (no alignment is run again: each image goes in as it did, with the pose it had plus any
+  /// correction since), and updates the ESDF, hgrid and frontiers where the two maps differ.
+  /// Frontiers in changed space get new ids. Counts as a depth integration.
+  IntegrationTiming rebuild(std::span<const MapInput> inputs, const geometry::CameraIntrinsics& intrinsics);
 
   /// Depth images integrated so far: lets a planner tell whether the map changed since.
   std::uint64_t depthIntegrations() const { return depth_integrations_; }
@@ -69,6 +93,7 @@ class ExplorationMap {
   // ESDF, hgrid and frontiers after a map change; fills the timing of those stages.
   void propagate(const map::MapChanges& changes, IntegrationTiming& timing);
   ExplorationMapParams params_;
+  Vec3 box_min_, box_max_;
   std::unique_ptr<map::OccupancyMap> map_;
   std::unique_ptr<map::Esdf> esdf_;
   std::unique_ptr<map::HGrid> hgrid_;

@@ -159,6 +159,20 @@ OccupancyMap::~OccupancyMap() = default;
 OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
 OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 
+MapChanges OccupancyMap::differenceTo(const OccupancyMap& other) const {
+  if (other.grid_.dims() != grid_.dims() || (other.grid_.origin() - grid_.origin()).norm() > 1e-9 ||
+      other.grid_.resolution() != grid_.resolution()) {
+    throw ConfigError("OccupancyMap::differenceTo: the maps cover different boxes");
+  }
+  MapChanges out;
+  for (std::int64_t a = 0; a < static_cast<std::int64_t>(state_.size()); ++a) {
+    if (state_[a] == other.state_[a]) continue;
+    out.changed.push_back({a, state_[a], other.state_[a]});
+    out.touched.extend(grid_.fromAddress(a));
+  }
+  return out;
+}
+
 double OccupancyMap::probability(const VoxelIndex& v) const {
   if (!grid_.contains(v)) return 0.5;
   const float l = log_odds_[grid_.address(v)];

@@ -108,6 +108,10 @@ class OccupancyMap {
   /// keep their state.
   MapChanges clearOccupied(const Vec3& centre, double radius);
 
+  /// What would change were this map's voxel states replaced by `other`'s (a map of the same
+  /// box and resolution, else ConfigError): the changes to propagate after a rebuild.
+  MapChanges differenceTo(const OccupancyMap& other) const;
+
   VoxelState state(const VoxelIndex& v) const {
     return grid_.contains(v) ? state_[grid_.address(v)] : VoxelState::kUnknown;
   }

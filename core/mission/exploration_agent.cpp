@@ -3,7 +3,9 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <iomanip>
 #include <numbers>
+#include <sstream>
 
 #include "core/common/stopwatch.h"
 #include "core/trajectory/trajectory_check.h"
@@ -20,6 +22,7 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("body_clearance_radius_m", body_clearance_radius_m);
   v.value("body_mark_spacing_m", body_mark_spacing_m);
   v.value("body_solid_radius_m", body_solid_radius_m);
+  v.value("rebuild_map_on_loop_closure", rebuild_map_on_loop_closure);
   v.value("replan_period_s", replan_period_s);
   v.value("safety_check_rate_hz", safety_check_rate_hz);
   v.value("separation_yield_horizon_s", separation_yield_horizon_s);
@@ -181,7 +184,11 @@ void ExplorationAgent::submitPair(TimePoint now, const perception::PairView& ref
   r.uav = link_.uavId();
   r.reference = withLatestPose(reference);
   r.other = withLatestPose(other);
-  depth_.submit(r);
+  auto send = [&] {
+    pending_poses_[r.id] = {odometry_.loopClosures().size(), r.reference.frame.stamp};
+    depth_.submit(r);
+  };
+  send();
   auto flown = std::make_shared<FlownPair>();
   flown->uav = static_cast<int>(r.uav);
   flown->kind = std::string(kind);
@@ -197,7 +204,7 @@ void ExplorationAgent::submitPair(TimePoint now, const perception::PairView& ref
   if (params_.depth_for_both_views && reference.frame.sequence != other.frame.sequence) {
     r.id = next_request_++;
     std::swap(r.reference, r.other);
-    depth_.submit(r);
+    send();
   }
 }
 
@@ -226,14 +233,109 @@ void ExplorationAgent::recordDepth(const perception::DepthResult& r, const explo
   }
 }
 
+Vec3 ExplorationAgent::correctionSince(std::size_t loops_known, TimePoint stamp) const {
+  const std::span<const perception::LoopClosure> loops = odometry_.loopClosures();
+  Vec3 d = Vec3::Zero();
+  for (std::size_t i = loops_known; i < loops.size(); ++i) d += loops[i].correctionAt(stamp);
+  return d;
+}
+
+void ExplorationAgent::keep(const exploration::MapInput& input) {
+  if (params_.rebuild_map_on_loop_closure) kept_inputs_.push_back({input, odometry_.loopClosures().size()});
+}
+
+exploration::IntegrationTiming ExplorationAgent::writeDepth(const perception::DepthResult& r) {
+  exploration::MapInput in;
+  in.T_W_C = r.T_W_C;
+  if (const auto p = pending_poses_.find(r.request_id); p != pending_poses_.end()) {
+    in.T_W_C.translation() += correctionSince(p->second.loops_known, p->second.stamp);
+    in.stamp = p->second.stamp;
+    pending_poses_.erase(p);
+  }
+  exploration::IntegrationTiming t = map_.integrateDepth(r.depth, in.T_W_C, intrinsics_);
+  if (t.alignment.applied) {
+    in.T_W_C = t.alignment.T_W_C;
+    in.depth_scale = t.alignment.scale;
+  }
+  if (params_.rebuild_map_on_loop_closure) {
+    in.depth = std::make_shared<const DepthImage>(r.depth);
+    keep(in);
+  }
+  return t;
+}
+
+exploration::IntegrationTiming ExplorationAgent::writeTraversed(const Vec3& bottom, const Vec3& top, double radius,
+                                                                TimePoint stamp) {
+  exploration::MapInput in;
+  in.kind = exploration::MapInput::Kind::kTraversed;
+  in.bottom = bottom;
+  in.top = top;
+  in.radius_m = radius;
+  in.stamp = stamp;
+  keep(in);
+  return map_.integrateTraversed(bottom, top, radius);
+}
+
+void ExplorationAgent::writeBodyClear(const Vec3& centre, double radius, TimePoint stamp) {
+  exploration::MapInput in;
+  in.kind = exploration::MapInput::Kind::kBodyClear;
+  in.bottom = centre;
+  in.radius_m = radius;
+  in.stamp = stamp;
+  keep(in);
+  map_.clearBodySpace(centre, radius);
+}
+
+void ExplorationAgent::followLoopClosures(TimePoint now, const perception::OdometryEstimate& est) {
+  const std::span<const perception::LoopClosure> loops = odometry_.loopClosures();
+  if (loops.size() <= loops_seen_) return;
+  const Vec3 jump = loops.back().shift_W;
+  record_.loop_closures += static_cast<int>(loops.size() - loops_seen_);
+  loops_seen_ = loops.size();
+  std::ostringstream text;
+  text << "loop closure: the estimate moved " << std::fixed << std::setprecision(2) << jump.norm() << " m";
+  if (params_.rebuild_map_on_loop_closure && !kept_inputs_.empty()) {
+    std::vector<exploration::MapInput> inputs;
+    inputs.reserve(kept_inputs_.size());
+    for (KeptInput& k : kept_inputs_) {
+      k.input.shift(correctionSince(k.loops_known, k.input.stamp));
+      k.loops_known = loops.size();
+      inputs.push_back(k.input);
+    }
+    const auto t0 = SteadyClock::now();
+    const exploration::IntegrationTiming t = map_.rebuild(inputs, intrinsics_);
+    const double ms = msSince(t0);
+    ++record_.map_rebuilds;
+    record_.rebuild_ms += ms;
+    text << "; map rebuilt from " << inputs.size() << " inputs (" << t.changed_voxels << " voxels changed, "
+         << std::setprecision(0) << ms << " ms)";
+    map_changed_ = true;
+    failures_.clear();
+    last_failed_step_.reset();
+    target_changed_ = true;
+  }
+  note(now, text.str());
+  last_body_mark_.reset();
+  // The trajectory was planned in the old frame: stop where the drone is and plan again.
+  if (phase_ == AgentPhase::kExploring && (following_ || hold_)) {
+    hover(est);
+    replanAfterStop(now);
+  } else if (phase_ == AgentPhase::kReturning && following_) {
+    hover(est);
+    return_attempts_ = 0;
+    startReturn(now, est);
+  }
+}
+
 void ExplorationAgent::integrateDepth(TimePoint now) {
   for (const perception::DepthResult& r : depth_.takeResults()) {
     if (!r.ok) {
       note(now, "depth request " + std::to_string(r.request_id) + " failed: " + r.detail);
+      pending_poses_.erase(r.request_id);
       recordDepth(r, nullptr);
       continue;
     }
-    record_.integration.push_back(map_.integrateDepth(r.depth, r.T_W_C, intrinsics_));
+    record_.integration.push_back(writeDepth(r));
     recordDepth(r, &record_.integration.back());
     const double res = map_.map().grid().resolution();
     record_.explored_m3 += double(record_.integration.back().newly_known) * res * res * res;
@@ -303,6 +405,7 @@ void ExplorationAgent::tick(TimePoint now) {
   if (phase_ == AgentPhase::kDone) return;
   const auto est = odometry_.predicted(now);
   if (!est) return;
+  followLoopClosures(now, *est);
   integrateDepth(now);
   if (!watchLink(now, *est)) return;
   switch (phase_) {
@@ -377,8 +480,8 @@ void ExplorationAgent::takeOff(TimePoint now, const perception::OdometryEstimate
   // The column the drone climbed through is free, though no camera looked at it.
   // The take-off volume, which the operator checks is clear: a capsule of the traversed radius
   // from the ground up to that radius above the flight height.
-  record_.integration.push_back(map_.integrateTraversed(
-      home_, est.position_W + Vec3(0, 0, params_.traversed_radius_m), params_.traversed_radius_m));
+  record_.integration.push_back(
+      writeTraversed(home_, est.position_W + Vec3(0, 0, params_.traversed_radius_m), params_.traversed_radius_m, est.stamp));
   flight_height_ = est.position_W.z();
   if (takeoff_view_) {
     submitPair(now, *captured_, *takeoff_view_, "take-off pair");
@@ -696,12 +799,12 @@ void ExplorationAgent::markBodySpace(const perception::OdometryEstimate& est) {
   // along the rays of matched pixels, so the space around the drone itself may stay unknown.
   // A pair's depth may also put a stray surface where the drone now hovers (its second view
   // is in the first one's image): left there, the drone cannot plan away from it.
-  if (clear_body_pending_ && params_.body_solid_radius_m > 0.0) map_.clearBodySpace(est.position_W, params_.body_solid_radius_m);
+  if (clear_body_pending_ && params_.body_solid_radius_m > 0.0) writeBodyClear(est.position_W, params_.body_solid_radius_m, est.stamp);
   clear_body_pending_ = false;
   if (params_.body_clearance_radius_m <= 0.0) return;
   if (last_body_mark_ && (est.position_W - *last_body_mark_).norm() < params_.body_mark_spacing_m) return;
-  map_.integrateTraversed(est.position_W, est.position_W, params_.body_clearance_radius_m);  // not a depth image: no timing record
-  if (params_.body_solid_radius_m > 0.0) map_.clearBodySpace(est.position_W, params_.body_solid_radius_m);
+  writeTraversed(est.position_W, est.position_W, params_.body_clearance_radius_m, est.stamp);  // not a depth image: no timing record
+  if (params_.body_solid_radius_m > 0.0) writeBodyClear(est.position_W, params_.body_solid_radius_m, est.stamp);
   last_body_mark_ = est.position_W;
 }
 

@@ -74,6 +74,12 @@ struct AgentParams {
   double periodic_pair_spacing_m = 0.0;    // > 0: consecutive frames this far apart also form pairs
   bool depth_for_both_views = false;       // a pair gives a depth image for each of its views
                                            // (as MASt3R's two pointmaps); false: the first only
+  // A loop closure of the odometry (perception::LoopClosure) rebuilds the map from its inputs,
+  // each moved by the correction of its time, so that surfaces mapped during the drift join
+  // the corrected frame. The inputs are kept for it (a depth image is 1.2 MB). Only for a map
+  // this drone alone writes: a fleet's maps take other drones' depth, which the agent does not
+  // keep (the mission turns it off for fleets).
+  bool rebuild_map_on_loop_closure = true;
   trajectory::ControllerParams controller;
   planning::PlannerParams planner;
 
@@ -105,6 +111,9 @@ struct AgentRecord {
   int safety_stops = 0;
   int relaxed_hops = 0;               // trajectories planned without the in-view rule (recovery)
   int collisions = 0;
+  int loop_closures = 0;              // of the odometry, seen by the agent
+  int map_rebuilds = 0;               // after loop closures
+  double rebuild_ms = 0.0;            // their total wall time
   bool exploration_finished = false;  // no frontier left
   double exploration_time_s = 0.0;    // take-off to no frontier left
   bool returned_home = false;
@@ -179,6 +188,16 @@ class ExplorationAgent final : public Component {
   void pollLink(TimePoint now);
   void onFrame(const CameraFrame& frame);
   void integrateDepth(TimePoint now);
+  // The map's inputs, kept for a rebuild (rebuild_map_on_loop_closure) with the pose's time.
+  exploration::IntegrationTiming writeDepth(const perception::DepthResult& r);
+  exploration::IntegrationTiming writeTraversed(const Vec3& bottom, const Vec3& top, double radius, TimePoint stamp);
+  void writeBodyClear(const Vec3& centre, double radius, TimePoint stamp);
+  void keep(const exploration::MapInput& input);
+  /// The odometry's loop closures since the last call: the kept inputs corrected, the map
+  /// rebuilt, and the drone stopped to plan again in the corrected frame.
+  void followLoopClosures(TimePoint now, const perception::OdometryEstimate& est);
+  /// How far a pose estimated for `stamp`, when the odometry had made `loops_known` closures, moves since.
+  Vec3 correctionSince(std::size_t loops_known, TimePoint stamp) const;
   bool watchLink(TimePoint now, const perception::OdometryEstimate& est);
   /// After a pause or a link outage: plan again at once from where the drone hovers.
   void replanAfterStop(TimePoint now);
@@ -266,6 +285,20 @@ class ExplorationAgent final : public Component {
   int return_waits_ = 0;
   std::optional<TimePoint> return_retry_;
   std::optional<Vec3> last_body_mark_;
+  // What went into the map, for a rebuild, with the odometry's closures its pose already has.
+  struct KeptInput {
+    exploration::MapInput input;
+    std::size_t loops_known = 0;
+  };
+  std::vector<KeptInput> kept_inputs_;
+  std::size_t loops_seen_ = 0;
+  // Depth requests in flight: the closures known when the poses were taken, and the reference
+  // frame's time (the pose a result comes back with is corrected by what came since).
+  struct PendingPose {
+    std::size_t loops_known = 0;
+    TimePoint stamp;
+  };
+  std::map<std::uint64_t, PendingPose> pending_poses_;
 
   planning::ExplorationPlan current_;
   std::optional<TimePoint> capture_after_;

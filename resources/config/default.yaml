@@ -131,6 +131,7 @@ agent:
   body_clearance_radius_m: 0.3
   body_mark_spacing_m: 0.2
   body_solid_radius_m: 0.15        # even occupied voxels this close to the body become free (stray depth)
+  rebuild_map_on_loop_closure: true  # an odometry loop closure rebuilds the map with corrected poses (single drone)
   replan_period_s: 1.5
   safety_check_rate_hz: 10
   separation_yield_horizon_s: 2   # a path committed later than this drone's stops it only this soon
