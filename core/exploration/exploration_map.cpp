@@ -28,6 +28,7 @@ void ExplorationMapParams::visit(ParamVisitor& v) {
   visitGroup(v, "hgrid", hgrid);
   visitGroup(v, "frontier", frontier);
   visitGroup(v, "pairs", pairs);
+  v.value("rebuild_region_m", rebuild_region_m);
 }
 
 void ExplorationMapParams::validate() const {
@@ -37,6 +38,7 @@ void ExplorationMapParams::validate() const {
   validateGroup("hgrid", hgrid);
   validateGroup("frontier", frontier);
   validateGroup("pairs", pairs);
+  checkPositive("rebuild_region_m", rebuild_region_m);
 }
 
 ExplorationMap::ExplorationMap(const Vec3& box_min, const Vec3& box_max, const geometry::CameraIntrinsics& camera,
@@ -99,7 +101,8 @@ IntegrationTiming ExplorationMap::rebuild(std::span<const MapInput> inputs, cons
   const map::MapChanges changes = map_->differenceTo(fresh);
   *map_ = std::move(fresh);  // in place: the ESDF, the planners and the frontiers keep their reference
   t.insert_ms = msBetween(t0, SteadyClock::now());
-  propagate(changes, t);
+  const int block = std::max(1, static_cast<int>(std::lround(params_.rebuild_region_m / map_->grid().resolution())));
+  for (const map::MapChanges& region : map::splitByRegion(changes, map_->grid(), block)) propagate(region, t);
   return t;
 }
 
@@ -127,19 +130,28 @@ void ExplorationMap::propagate(const map::MapChanges& changes, IntegrationTiming
   const auto t2 = SteadyClock::now();
   hgrid_->update(changes);
   const auto t3 = SteadyClock::now();
-  t.frontiers = frontiers_->update(changes);
+  const FrontierUpdateStats frontiers = frontiers_->update(changes);
   std::vector<std::pair<int, Vec3>> means;
   for (const auto& [id, f] : frontiers_->frontiers()) {
     if (!f.dormant) means.emplace_back(id, f.mean);
   }
   hgrid_->assignFrontiers(means);
   const auto t4 = SteadyClock::now();
-  t.esdf_ms = msBetween(t1, t2);
-  t.hgrid_ms = msBetween(t2, t3);
-  t.frontier_ms = msBetween(t3, t4);
-  t.sample_ms = t.frontiers.sample_ms;
-  t.changed_voxels = changes.changed.size();
-  t.newly_known = static_cast<std::size_t>(std::count_if(changes.changed.begin(), changes.changed.end(), [](const auto& c) {
+  // Accumulated: a rebuild propagates its changes region by region into one timing.
+  t.esdf_ms += msBetween(t1, t2);
+  t.hgrid_ms += msBetween(t2, t3);
+  t.frontier_ms += msBetween(t3, t4);
+  t.sample_ms += frontiers.sample_ms;
+  t.frontiers.removed += frontiers.removed;
+  t.frontiers.added += frontiers.added;
+  t.frontiers.revived += frontiers.revived;
+  t.frontiers.lattice_revived += frontiers.lattice_revived;
+  t.frontiers.detect_ms += frontiers.detect_ms;
+  t.frontiers.sample_ms += frontiers.sample_ms;
+  t.frontiers.active = frontiers.active;  // counts of the structure, not of the change
+  t.frontiers.dormant = frontiers.dormant;
+  t.changed_voxels += changes.changed.size();
+  t.newly_known += static_cast<std::size_t>(std::count_if(changes.changed.begin(), changes.changed.end(), [](const auto& c) {
     return c.before == map::VoxelState::kUnknown && c.after != map::VoxelState::kUnknown;
   }));
 }

@@ -26,6 +26,9 @@ struct ExplorationMapParams {
   map::HGridParams hgrid;
   FrontierParams frontier;
   PairSamplerParams pairs;
+  // A rebuild's changes closer than this are propagated together: one box around all of them
+  // (they lie along the corrected flight) would re-detect and re-sample every frontier in it.
+  double rebuild_region_m = 1.0;
 
   void visit(ParamVisitor& v);
   void validate() const;

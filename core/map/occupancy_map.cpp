@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <limits>
 #include <numbers>
+#include <unordered_map>
 
 #include "core/common/errors.h"
 #include "core/map/point_cloud_ply.h"
@@ -158,6 +159,57 @@ OccupancyMap::OccupancyMap(const Vec3& box_min, const Vec3& box_max, const Occup
 OccupancyMap::~OccupancyMap() = default;
 OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
 OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
+
+std::vector<MapChanges> splitByRegion(const MapChanges& changes, const VoxelGrid& grid, int block_voxels) {
+  if (block_voxels < 1) throw ConfigError("splitByRegion: block_voxels must be at least 1");
+  const VoxelIndex blocks = (grid.dims().array() + block_voxels - 1) / block_voxels;
+  auto blockAddress = [&](const VoxelIndex& b) {
+    return (std::int64_t(b.z()) * blocks.y() + b.y()) * blocks.x() + b.x();
+  };
+  // The changes of each block, in the order they come.
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> in_block;
+  std::vector<std::int64_t> block_order;
+  for (std::size_t i = 0; i < changes.changed.size(); ++i) {
+    const VoxelIndex b = grid.fromAddress(changes.changed[i].address) / block_voxels;
+    auto [it, fresh] = in_block.try_emplace(blockAddress(b));
+    if (fresh) block_order.push_back(it->first);
+    it->second.push_back(i);
+  }
+  std::unordered_map<std::int64_t, int> group_of;
+  std::vector<MapChanges> groups;
+  for (const std::int64_t seed : block_order) {
+    if (group_of.contains(seed)) continue;
+    const int g = static_cast<int>(groups.size());
+    groups.emplace_back();
+    std::vector<std::int64_t> stack{seed};
+    group_of[seed] = g;
+    std::vector<std::size_t> members;
+    while (!stack.empty()) {
+      const std::int64_t a = stack.back();
+      stack.pop_back();
+      const auto& mine = in_block.at(a);
+      members.insert(members.end(), mine.begin(), mine.end());
+      const VoxelIndex b(static_cast<int>(a % blocks.x()), static_cast<int>((a / blocks.x()) % blocks.y()),
+                         static_cast<int>(a / (std::int64_t(blocks.x()) * blocks.y())));
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const VoxelIndex n = b + VoxelIndex(dx, dy, dz);
+            if ((n.array() < 0).any() || (n.array() >= blocks.array()).any()) continue;
+            const std::int64_t na = blockAddress(n);
+            if (!in_block.contains(na) || group_of.contains(na)) continue;
+            group_of[na] = g;
+            stack.push_back(na);
+          }
+    }
+    std::sort(members.begin(), members.end());  // the changes' own order
+    for (const std::size_t i : members) {
+      groups[g].changed.push_back(changes.changed[i]);
+      groups[g].touched.extend(grid.fromAddress(changes.changed[i].address));
+    }
+  }
+  return groups;
+}
 
 MapChanges OccupancyMap::differenceTo(const OccupancyMap& other) const {
   if (other.grid_.dims() != grid_.dims() || (other.grid_.origin() - grid_.origin()).norm() > 1e-9 ||

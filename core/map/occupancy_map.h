@@ -84,6 +84,11 @@ struct MapChanges {
   void clear();
 };
 
+/// `changes` split into groups that lie apart: blocks of `block_voxels` voxels holding a change,
+/// connected through faces, edges or corners, form one group. Each group's `touched` box is
+/// the box around its changes. Groups come in the order of their first change.
+std::vector<MapChanges> splitByRegion(const MapChanges& changes, const VoxelGrid& grid, int block_voxels);
+
 class OccupancyMap {
  public:
   /// The map covers the box [box_min, box_max] (snapped outwards to the resolution).

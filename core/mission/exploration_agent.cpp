@@ -286,10 +286,11 @@ void ExplorationAgent::writeBodyClear(const Vec3& centre, double radius, TimePoi
   map_.clearBodySpace(centre, radius);
 }
 
-void ExplorationAgent::followLoopClosures(TimePoint now, const perception::OdometryEstimate& est) {
+void ExplorationAgent::followLoopClosures(TimePoint now) {
   const std::span<const perception::LoopClosure> loops = odometry_.loopClosures();
   if (loops.size() <= loops_seen_) return;
-  const Vec3 jump = loops.back().shift_W;
+  Vec3 jump = Vec3::Zero();  // of the current estimate
+  for (std::size_t i = loops_seen_; i < loops.size(); ++i) jump += loops[i].shift_W;
   record_.loop_closures += static_cast<int>(loops.size() - loops_seen_);
   loops_seen_ = loops.size();
   std::ostringstream text;
@@ -316,15 +317,14 @@ void ExplorationAgent::followLoopClosures(TimePoint now, const perception::Odome
   }
   note(now, text.str());
   last_body_mark_.reset();
-  // The trajectory was planned in the old frame: stop where the drone is and plan again.
-  if (phase_ == AgentPhase::kExploring && (following_ || hold_)) {
-    hover(est);
-    replanAfterStop(now);
-  } else if (phase_ == AgentPhase::kReturning && following_) {
-    hover(est);
-    return_attempts_ = 0;
-    startReturn(now, est);
+  // The trajectory and the hover point were planned in the old frame, next to surfaces that the
+  // rebuild moved with the drone's estimate: they move with it, so the flight goes on, and the
+  // next plan and the safety check use the rebuilt map.
+  if (following_ && !trajectory_.empty()) {
+    trajectory_ = trajectory_.translated(jump);
+    if (path_listener_) path_listener_(predictedPath());
   }
+  if (hold_) hold_->position += jump;
 }
 
 void ExplorationAgent::integrateDepth(TimePoint now) {
@@ -405,7 +405,7 @@ void ExplorationAgent::tick(TimePoint now) {
   if (phase_ == AgentPhase::kDone) return;
   const auto est = odometry_.predicted(now);
   if (!est) return;
-  followLoopClosures(now, *est);
+  followLoopClosures(now);
   integrateDepth(now);
   if (!watchLink(now, *est)) return;
   switch (phase_) {

@@ -194,8 +194,8 @@ class ExplorationAgent final : public Component {
   void writeBodyClear(const Vec3& centre, double radius, TimePoint stamp);
   void keep(const exploration::MapInput& input);
   /// The odometry's loop closures since the last call: the kept inputs corrected, the map
-  /// rebuilt, and the drone stopped to plan again in the corrected frame.
-  void followLoopClosures(TimePoint now, const perception::OdometryEstimate& est);
+  /// rebuilt, the trajectory moved with the estimate.
+  void followLoopClosures(TimePoint now);
   /// How far a pose estimated for `stamp`, when the odometry had made `loops_known` closures, moves since.
   Vec3 correctionSince(std::size_t loops_known, TimePoint stamp) const;
   bool watchLink(TimePoint now, const perception::OdometryEstimate& est);

@@ -10,6 +10,13 @@ Trajectory::Trajectory(TimePoint start, UniformBspline spline) : start_(start), 
   if (spline_.dimension() != 4) throw std::invalid_argument("a trajectory is a 4-D (x, y, z, yaw) B-spline");
 }
 
+Trajectory Trajectory::translated(const Vec3& d_W) const {
+  if (empty()) return *this;
+  Eigen::MatrixXd points = spline_.controlPoints();
+  points.leftCols<3>().rowwise() += d_W.transpose();  // a B-spline moves with its control points
+  return Trajectory(start_, UniformBspline(std::move(points), spline_.knotSpan()));
+}
+
 TrajectoryState Trajectory::at(double t) const {
   TrajectoryState s;
   if (empty()) return s;

@@ -45,6 +45,8 @@ class Trajectory {
   TrackingReference reference(TimePoint t) const;
   /// Length and rotation sampled every `sample_s` seconds.
   TrajectoryStats stats(double sample_s = 0.05) const;
+  /// The same motion moved by `d_W` (the frame it was planned in was corrected).
+  Trajectory translated(const Vec3& d_W) const;
 
  private:
   TimePoint start_{};

@@ -35,6 +35,7 @@ sim:
     threads: 2
     image_noise_std_dn: 1.5
 exploration:
+  rebuild_region_m: 1.0          # a map rebuild (loop closure) propagates changes closer than this together
   map:
     resolution_m: 0.1
     max_ray_length_m: 4.5        # FUEL max_ray_length

@@ -2,8 +2,10 @@
 // oracle estimators together, seconds long.
 
 #include <gtest/gtest.h>
+
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -157,6 +159,36 @@ TEST(SimMissionTest, TheFullPipelineExploresTheRoomOnEstimatedDepthAndPoses) {
   EXPECT_GE(s["explored_fraction"].get<double>(), 0.3);
   EXPECT_LT(odo["ate_m"].get<double>(), 0.15);
   EXPECT_GT(odo["vio"]["keyframes"].get<int>(), 10);
+  EXPECT_GT(s["map"]["acc"].get<double>(), 0.8);
+  if (HasFailure()) printSummaryAndLog(mission);
+}
+
+TEST(SimMissionTest, ALoopClosureOfTheVioRebuildsTheMapAndTheFlightGoesOn) {
+  // The full pipeline in the room, with places counted as "seen long ago" after 10 s instead of
+  // 30 s: the drone looks back at the room's walls often enough in 70 s to close loops.
+  MissionOptions options;
+  options.max_sim_time_s = 70.0;
+  options.depth = "pairs";
+  options.odometry = "vio";
+  AppConfig config = defaults();
+  config.perception.pose_error_margin_m = 0.0;
+  config.perception.vio.loop_closure.min_age_s = 10.0;
+  config.perception.vio.loop_closure.min_shift_m = 0.02;
+  SimMission mission(config, test::roomScene(), options);
+  mission.run();
+  const auto& s = mission.summary();
+  const auto& u = s["uavs"][0];
+  std::printf("room, full pipeline with loops after 10 s: %d closures (largest %.3f m), %d rebuilds in %.0f ms, ATE %.3f m, "
+              "ACC %.3f\n",
+              u["loop_closures"].get<int>(), u["odometry"]["vio"]["max_loop_shift_m"].get<double>(), u["map_rebuilds"].get<int>(),
+              u["rebuild_ms"].get<double>(), u["odometry"]["ate_m"].get<double>(), s["map"]["acc"].get<double>());
+  ASSERT_GE(u["loop_closures"].get<int>(), 1);
+  EXPECT_EQ(u["map_rebuilds"].get<int>(), u["loop_closures"].get<int>()) << "each closure rebuilds the map";
+  EXPECT_EQ(u["odometry"]["vio"]["loop_closures"].get<int>(), u["loop_closures"].get<int>());
+  const auto& log = mission.agent().record().log;
+  EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string& l) { return l.find("map rebuilt") != std::string::npos; }));
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  EXPECT_GE(s["explored_fraction"].get<double>(), 0.3);
   EXPECT_GT(s["map"]["acc"].get<double>(), 0.8);
   if (HasFailure()) printSummaryAndLog(mission);
 }

@@ -95,6 +95,23 @@ TEST(ExplorationMapTest, ARebuildWithCorrectedPosesMovesTheSurfacesAndUpdatesThe
   }
 }
 
+TEST(ExplorationMapTest, ChangesApartArePropagatedAsSeparateRegions) {
+  const map::VoxelGrid grid(Vec3(0, 0, 0), Vec3(10, 10, 3), 0.1);
+  map::MapChanges changes;
+  auto add = [&](const Vec3& p) {
+    changes.changed.push_back({grid.address(grid.indexOf(p)), map::VoxelState::kUnknown, map::VoxelState::kFree});
+  };
+  add(Vec3(1.05, 1.05, 1.05));
+  add(Vec3(1.55, 1.05, 1.05));  // the next block of 1 m: the same region
+  add(Vec3(8.05, 8.05, 1.05));  // far away: a region of its own
+  const std::vector<map::MapChanges> regions = map::splitByRegion(changes, grid, 10);
+  ASSERT_EQ(regions.size(), 2u);
+  EXPECT_EQ(regions[0].changed.size(), 2u);
+  EXPECT_EQ(regions[1].changed.size(), 1u);
+  EXPECT_LT(regions[0].touched.max.x(), 20) << "each region's box is its own, not the whole change's";
+  EXPECT_THROW((void)map::splitByRegion(changes, grid, 0), ConfigError);
+}
+
 TEST(ExplorationMapTest, MapsOfOtherBoxesCannotBeCompared) {
   const map::OccupancyMap a(Vec3(0, 0, 0), Vec3(2, 2, 2), map::OccupancyMapParams{});
   const map::OccupancyMap b(Vec3(0, 0, 0), Vec3(3, 2, 2), map::OccupancyMapParams{});
