@@ -29,6 +29,7 @@ void ExplorationMapParams::visit(ParamVisitor& v) {
   visitGroup(v, "frontier", frontier);
   visitGroup(v, "pairs", pairs);
   v.value("rebuild_region_m", rebuild_region_m);
+  v.value("rebuild_keeps_free", rebuild_keeps_free);
 }
 
 void ExplorationMapParams::validate() const {
@@ -98,6 +99,7 @@ IntegrationTiming ExplorationMap::rebuild(std::span<const MapInput> inputs, cons
       case MapInput::Kind::kBodyClear: fresh.clearOccupied(in.bottom, in.radius_m); break;
     }
   }
+  if (params_.rebuild_keeps_free) fresh.keepFreeFrom(*map_);
   const map::MapChanges changes = map_->differenceTo(fresh);
   *map_ = std::move(fresh);  // in place: the ESDF, the planners and the frontiers keep their reference
   t.insert_ms = msBetween(t0, SteadyClock::now());

@@ -29,6 +29,11 @@ struct ExplorationMapParams {
   // A rebuild's changes closer than this are propagated together: one box around all of them
   // (they lie along the corrected flight) would re-detect and re-sample every frontier in it.
   double rebuild_region_m = 1.0;
+  // A rebuild keeps free what was free and the corrected inputs leave unknown: the corrected
+  // rays cover the fringe of the known space a little differently, and every voxel lost there
+  // would be a new frontier (seed 1: 503 voxels from a 7 cm correction, and the drone went back
+  // to view them). Surfaces are not kept: a copy mapped with the drifted poses must go.
+  bool rebuild_keeps_free = true;
 
   void visit(ParamVisitor& v);
   void validate() const;

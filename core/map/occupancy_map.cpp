@@ -211,11 +211,29 @@ std::vector<MapChanges> splitByRegion(const MapChanges& changes, const VoxelGrid
   return groups;
 }
 
-MapChanges OccupancyMap::differenceTo(const OccupancyMap& other) const {
+void OccupancyMap::checkSameBox(const OccupancyMap& other, const char* what) const {
   if (other.grid_.dims() != grid_.dims() || (other.grid_.origin() - grid_.origin()).norm() > 1e-9 ||
       other.grid_.resolution() != grid_.resolution()) {
-    throw ConfigError("OccupancyMap::differenceTo: the maps cover different boxes");
+    throw ConfigError(std::string("OccupancyMap::") + what + ": the maps cover different boxes");
   }
+}
+
+void OccupancyMap::keepFreeFrom(const OccupancyMap& old) {
+  checkSameBox(old, "keepFreeFrom");
+  auto& octree = tree_->octree;
+  for (std::int64_t a = 0; a < static_cast<std::int64_t>(state_.size()); ++a) {
+    if (state_[a] != VoxelState::kUnknown || old.state_[a] != VoxelState::kFree) continue;
+    log_odds_[a] = old.log_odds_[a];
+    once_occupied_[a] = old.once_occupied_[a];
+    seen_octants_[a] = old.seen_octants_[a];
+    const Vec3 c = grid_.center(grid_.fromAddress(a));
+    octree.setNodeValue(octomap::point3d(float(c.x()), float(c.y()), float(c.z())), log_odds_[a], true);
+    setState(a, VoxelState::kFree);
+  }
+}
+
+MapChanges OccupancyMap::differenceTo(const OccupancyMap& other) const {
+  checkSameBox(other, "differenceTo");
   MapChanges out;
   for (std::int64_t a = 0; a < static_cast<std::int64_t>(state_.size()); ++a) {
     if (state_[a] == other.state_[a]) continue;

@@ -113,6 +113,9 @@ class OccupancyMap {
   /// keep their state.
   MapChanges clearOccupied(const Vec3& centre, double radius);
 
+  /// Voxels unknown here and free in `old` (a map of the same box) take `old`'s free state and
+  /// log-odds: after a rebuild with corrected poses, space seen free before stays free.
+  void keepFreeFrom(const OccupancyMap& old);
   /// What would change were this map's voxel states replaced by `other`'s (a map of the same
   /// box and resolution, else ConfigError): the changes to propagate after a rebuild.
   MapChanges differenceTo(const OccupancyMap& other) const;
@@ -178,6 +181,8 @@ class OccupancyMap {
   std::size_t blockAddress(const VoxelIndex& block) const {
     return (std::size_t(block.z()) * block_dims_.y() + std::size_t(block.y())) * block_dims_.x() + std::size_t(block.x());
   }
+
+  void checkSameBox(const OccupancyMap& other, const char* what) const;  // ConfigError if not
 
   struct Tree;
   OccupancyMapParams params_;

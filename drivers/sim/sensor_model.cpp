@@ -12,6 +12,8 @@ void SensorParams::visit(ParamVisitor& v) {
   v.value("height_resolution_m", height_resolution_m);
   v.value("stream_scale", stream_scale);
   v.value("velocity_noise_std_mps", velocity_noise_std_mps);
+  v.value("velocity_bias_x_mps", velocity_bias_x_mps);
+  v.value("velocity_bias_y_mps", velocity_bias_y_mps);
   v.value("attitude_noise_std_deg", attitude_noise_std_deg);
   v.value("height_noise_std_m", height_noise_std_m);
   v.value("camera_rate_hz", camera_rate_hz);
@@ -25,6 +27,8 @@ void SensorParams::validate() const {
   checkNonNegative("height_resolution_m", height_resolution_m);
   checkRange("stream_scale", stream_scale, 0.1, 1.0);
   checkNonNegative("velocity_noise_std_mps", velocity_noise_std_mps);
+  checkRange("velocity_bias_x_mps", velocity_bias_x_mps, -1.0, 1.0);
+  checkRange("velocity_bias_y_mps", velocity_bias_y_mps, -1.0, 1.0);
   checkNonNegative("attitude_noise_std_deg", attitude_noise_std_deg);
   checkNonNegative("height_noise_std_m", height_noise_std_m);
   checkRange("camera_rate_hz", camera_rate_hz, 0.5, 60.0);
@@ -41,9 +45,10 @@ Telemetry measureTelemetry(const DroneState& truth, TimePoint stamp, double take
   constexpr double kDeg = std::numbers::pi / 180.0;
   Telemetry t;
   t.stamp = stamp;
+  const Vec3 bias(p.velocity_bias_x_mps, p.velocity_bias_y_mps, 0.0);
   for (int i = 0; i < 3; ++i) {
     t.velocity_W_mps[i] =
-        quantize(truth.velocity_W[i] + p.velocity_noise_std_mps * n01(rng), p.velocity_resolution_mps);
+        quantize(truth.velocity_W[i] + bias[i] + p.velocity_noise_std_mps * n01(rng), p.velocity_resolution_mps);
   }
   auto angle = [&](double a) {
     return quantize((a / kDeg) + p.attitude_noise_std_deg * n01(rng), p.attitude_resolution_deg) * kDeg;

@@ -16,6 +16,10 @@ struct SensorParams {
   double attitude_resolution_deg = 0.1;
   double height_resolution_m = 0.1;
   double velocity_noise_std_mps = 0.03;
+  // A constant error of the drone's own velocity estimate (world x and y), before rounding:
+  // the drift a VIO's loop closure takes out (tests). 0: none.
+  double velocity_bias_x_mps = 0.0;
+  double velocity_bias_y_mps = 0.0;
   double attitude_noise_std_deg = 0.05;
   double height_noise_std_m = 0.03;
   double camera_rate_hz = 15.0;

@@ -21,6 +21,8 @@ sim:
     attitude_resolution_deg: 0.1
     height_resolution_m: 0.1
     velocity_noise_std_mps: 0.03
+    velocity_bias_x_mps: 0        # a constant error of the drone's velocity estimate (tests of loop closure)
+    velocity_bias_y_mps: 0
     attitude_noise_std_deg: 0.05
     height_noise_std_m: 0.03
     camera_rate_hz: 15
@@ -36,6 +38,7 @@ sim:
     image_noise_std_dn: 1.5
 exploration:
   rebuild_region_m: 1.0          # a map rebuild (loop closure) propagates changes closer than this together
+  rebuild_keeps_free: true       # ... and keeps free the space the corrected inputs leave unknown
   map:
     resolution_m: 0.1
     max_ray_length_m: 4.5        # FUEL max_ray_length

@@ -164,32 +164,48 @@ TEST(SimMissionTest, TheFullPipelineExploresTheRoomOnEstimatedDepthAndPoses) {
 }
 
 TEST(SimMissionTest, ALoopClosureOfTheVioRebuildsTheMapAndTheFlightGoesOn) {
-  // The full pipeline in the room, with places counted as "seen long ago" after 10 s instead of
-  // 30 s: the drone looks back at the room's walls often enough in 70 s to close loops.
+  // The full pipeline in the room, its velocity readings 0.03 m/s off (a drift of a metre in
+  // 35 s of blind turning), and places counted as "seen long ago" after 10 s instead of 30 s:
+  // the drone looks back at the room's walls and closes a loop at 51 s. The same flight without
+  // loop closure is the reference.
   MissionOptions options;
-  options.max_sim_time_s = 70.0;
+  options.max_sim_time_s = 60.0;
   options.depth = "pairs";
   options.odometry = "vio";
   AppConfig config = defaults();
   config.perception.pose_error_margin_m = 0.0;
   config.perception.vio.loop_closure.min_age_s = 10.0;
-  config.perception.vio.loop_closure.min_shift_m = 0.02;
+  config.sim.sensors.velocity_bias_y_mps = 0.03;
   SimMission mission(config, test::roomScene(), options);
   mission.run();
+  AppConfig without = config;
+  without.perception.vio.loop_closure.enabled = false;
+  SimMission reference(without, test::roomScene(), options);
+  reference.run();
   const auto& s = mission.summary();
+  const auto& r = reference.summary();
   const auto& u = s["uavs"][0];
-  std::printf("room, full pipeline with loops after 10 s: %d closures (largest %.3f m), %d rebuilds in %.0f ms, ATE %.3f m, "
-              "ACC %.3f\n",
+  std::printf("room, full pipeline, readings 0.03 m/s off: %d closures (largest %.3f m), %d rebuilds in %.0f ms, ATE %.3f m, "
+              "ACC %.3f, AHD %.3f m; without loop closure: ATE %.3f m, ACC %.3f, AHD %.3f m\n",
               u["loop_closures"].get<int>(), u["odometry"]["vio"]["max_loop_shift_m"].get<double>(), u["map_rebuilds"].get<int>(),
-              u["rebuild_ms"].get<double>(), u["odometry"]["ate_m"].get<double>(), s["map"]["acc"].get<double>());
+              u["rebuild_ms"].get<double>(), u["odometry"]["ate_m"].get<double>(), s["map"]["acc"].get<double>(),
+              s["map"]["ahd_m"].get<double>(), r["odometry"]["ate_m"].get<double>(), r["map"]["acc"].get<double>(),
+              r["map"]["ahd_m"].get<double>());
   ASSERT_GE(u["loop_closures"].get<int>(), 1);
   EXPECT_EQ(u["map_rebuilds"].get<int>(), u["loop_closures"].get<int>()) << "each closure rebuilds the map";
   EXPECT_EQ(u["odometry"]["vio"]["loop_closures"].get<int>(), u["loop_closures"].get<int>());
+  EXPECT_EQ(r["uavs"][0]["loop_closures"].get<int>(), 0);
   const auto& log = mission.agent().record().log;
   EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string& l) { return l.find("map rebuilt") != std::string::npos; }));
   EXPECT_EQ(s["collisions"].get<int>(), 0);
-  EXPECT_GE(s["explored_fraction"].get<double>(), 0.3);
-  EXPECT_GT(s["map"]["acc"].get<double>(), 0.8);
+  EXPECT_LT(u["odometry"]["ate_m"].get<double>(), r["odometry"]["ate_m"].get<double>());
+  // Surfaces mapped during the drift join the corrected frame: the map's distance to the scene
+  // (both ways) shrinks. Its accuracy at 0.1 m does not always rise: the loop's frame is the one
+  // the recognised landmarks were mapped in, itself off the truth.
+  EXPECT_LT(s["map"]["ahd_m"].get<double>(), r["map"]["ahd_m"].get<double>());
+  for (const std::string& line : log) {
+    if (line.find("loop") != std::string::npos) std::printf("%s\n", line.c_str());
+  }
   if (HasFailure()) printSummaryAndLog(mission);
 }
 

@@ -37,8 +37,10 @@ struct RoomInputs {
       inputs.push_back(body_space);
     }
   }
-  static ExplorationMap makeMap() {
-    return ExplorationMap(Vec3(-0.5, -0.5, -0.3), Vec3(6.5, 4.5, 2.8), camera(), kPitch, ExplorationMapParams{});
+  static ExplorationMap makeMap(bool keeps_free = true) {
+    ExplorationMapParams p;
+    p.rebuild_keeps_free = keeps_free;
+    return ExplorationMap(Vec3(-0.5, -0.5, -0.3), Vec3(6.5, 4.5, 2.8), camera(), kPitch, p);
   }
   void integrate(ExplorationMap& m) const {
     for (const MapInput& in : inputs) {
@@ -74,7 +76,7 @@ TEST(ExplorationMapTest, ARebuildFromTheSameInputsGivesTheSameMap) {
 
 TEST(ExplorationMapTest, ARebuildWithCorrectedPosesMovesTheSurfacesAndUpdatesTheEsdf) {
   RoomInputs room;
-  ExplorationMap m = RoomInputs::makeMap();
+  ExplorationMap m = RoomInputs::makeMap(/*keeps_free=*/false);
   room.integrate(m);
   const Vec3 mean_before = occupiedMean(m.map());
   // A loop closure found the poses 0.3 m off in x: the map is rebuilt with the corrected ones.
@@ -85,7 +87,7 @@ TEST(ExplorationMapTest, ARebuildWithCorrectedPosesMovesTheSurfacesAndUpdatesThe
   EXPECT_GT(t.changed_voxels, 1000u);
   // Not exactly the shift: the box clips the surfaces that moved out of it.
   EXPECT_NEAR(occupiedMean(m.map()).x() - mean_before.x(), 0.3, 0.1);
-  ExplorationMap direct = RoomInputs::makeMap();
+  ExplorationMap direct = RoomInputs::makeMap(false);
   for (MapInput& in : room.inputs) in.shift(shift);
   room.integrate(direct);
   EXPECT_TRUE(direct.map().differenceTo(m.map()).changed.empty()) << "as if integrated with the corrected poses";
@@ -93,6 +95,30 @@ TEST(ExplorationMapTest, ARebuildWithCorrectedPosesMovesTheSurfacesAndUpdatesThe
   for (const Vec3& p : {Vec3(1.0, 1.0, 1.0), Vec3(3.0, 2.0, 1.5), Vec3(5.0, 3.0, 1.0)}) {
     EXPECT_NEAR(m.esdf().distance(p), direct.esdf().distance(p), 1e-6) << p.transpose();
   }
+}
+
+TEST(ExplorationMapTest, ARebuildKeepsFreeWhatWasFreeButNotTheOldSurfaces) {
+  RoomInputs room;
+  ExplorationMap m = RoomInputs::makeMap(/*keeps_free=*/true);
+  room.integrate(m);
+  const map::OccupancyMap before = [&] {
+    map::OccupancyMap copy(Vec3(-0.5, -0.5, -0.3), Vec3(6.5, 4.5, 2.8), map::OccupancyMapParams{});
+    for (const MapInput& in : room.inputs) {
+      if (in.kind == MapInput::Kind::kDepth) copy.insertDepth(*in.depth, in.T_W_C, camera());
+      else copy.markTraversed(in.bottom, in.top, in.radius_m);
+    }
+    return copy;
+  }();
+  std::vector<MapInput> corrected = room.inputs;
+  for (MapInput& in : corrected) in.shift(Vec3(0.0, 0.25, -0.05));
+  m.rebuild(corrected, camera());
+  int free_lost = 0, surfaces_moved = 0;
+  for (const auto& c : before.differenceTo(m.map()).changed) {
+    free_lost += c.before == map::VoxelState::kFree && c.after == map::VoxelState::kUnknown;
+    surfaces_moved += c.before == map::VoxelState::kOccupied && c.after != map::VoxelState::kOccupied;
+  }
+  EXPECT_EQ(free_lost, 0);
+  EXPECT_GT(surfaces_moved, 100) << "the walls mapped with the old poses are gone";
 }
 
 TEST(ExplorationMapTest, ChangesApartArePropagatedAsSeparateRegions) {
