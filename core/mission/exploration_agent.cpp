@@ -2,8 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <limits>
 #include <iomanip>
+#include <limits>
 #include <numbers>
 #include <sstream>
 

@@ -66,7 +66,8 @@ struct RelocalisationParams {
 /// mapped is spread over the estimates in between (LoopClosure), so that a map built with
 /// them can be rebuilt in the corrected frame.
 struct LoopClosureParams {
-  bool enabled = true;
+  // Off by default: on identical flights it made the estimate worse (docs/perception.md).
+  bool enabled = false;
   // Landmarks out of the window for less than this are relocalisation's (within its gate):
   // a loop is a return to a place, with the drift of the flight away from it.
   double min_age_s = 30.0;

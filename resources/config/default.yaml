@@ -349,7 +349,7 @@ perception:
       min_dormant_parallax_deg: 5  # ... only when seen under this angle (depth known well)
       anchor_recovered: true   # a recovered landmark stays fixed
     loop_closure:              # a place seen long ago recognised: the drift since taken out (docs/perception.md)
-      enabled: true
+      enabled: false           # off: on identical flights it made the estimate worse (docs/benchmarks.md)
       min_age_s: 30            # landmarks out of the window this long (younger: relocalisation's)
       search_radius_px: 60     # around the landmark's projection
       min_inliers: 12          # agreeing on one camera centre

@@ -134,20 +134,27 @@ TEST(SimMissionTest, ExploresTheRoomOnDepthEstimatedFromThePairsImages) {
   if (HasFailure()) printSummaryAndLog(mission);
 }
 
+// The full pipeline for `seconds`: depth from the pairs' images, poses from the VIO. Without
+// the pose-error margin: it is for the drift of long missions (measured in
+// docs/benchmarks.md). With it the room's 70 s flight takes other viewpoints, and one of its 4
+// pairs gives stray depth (ACC 0.58): 4 images are too few to score a margin by.
+struct FullPipeline {
+  MissionOptions options;
+  AppConfig config = defaults();
+  explicit FullPipeline(double seconds) {
+    options.max_sim_time_s = seconds;
+    options.depth = "pairs";
+    options.odometry = "vio";
+    config.perception.pose_error_margin_m = 0.0;
+  }
+};
+
 TEST(SimMissionTest, TheFullPipelineExploresTheRoomOnEstimatedDepthAndPoses) {
   // What the real drone gives and nothing else: depth from the pairs' images triangulated with
   // the VIO's poses, the VIO from the stream and the readings; planner, controller and map on
   // the estimates. Cut at 70 s: the first part of the room (a test, not an experiment).
-  MissionOptions options;
-  options.max_sim_time_s = 70.0;
-  options.depth = "pairs";
-  options.odometry = "vio";
-  // Without the pose-error margin: it is for the drift of long missions (measured in
-  // docs/benchmarks.md). With it this 70 s flight takes other viewpoints, and one of its 4
-  // pairs gives stray depth (ACC 0.58): 4 images are too few to score a margin by.
-  AppConfig config = defaults();
-  config.perception.pose_error_margin_m = 0.0;
-  SimMission mission(config, test::roomScene(), options);
+  const FullPipeline run(70.0);
+  SimMission mission(run.config, test::roomScene(), run.options);
   mission.run();
   const auto& s = mission.summary();
   const auto& odo = s["uavs"][0]["odometry"];
@@ -167,15 +174,11 @@ TEST(SimMissionTest, ALoopClosureOfTheVioRebuildsTheMapAndTheFlightGoesOn) {
   // The full pipeline in the room, its velocity readings 0.03 m/s off (a drift of a metre in
   // 35 s of blind turning), and places counted as "seen long ago" after 10 s instead of 30 s:
   // the drone looks back at the room's walls and closes a loop at 51 s.
-  MissionOptions options;
-  options.max_sim_time_s = 60.0;
-  options.depth = "pairs";
-  options.odometry = "vio";
-  AppConfig config = defaults();
-  config.perception.pose_error_margin_m = 0.0;
-  config.perception.vio.loop_closure.min_age_s = 10.0;
-  config.sim.sensors.velocity_bias_y_mps = 0.03;
-  SimMission mission(config, test::roomScene(), options);
+  FullPipeline run(60.0);
+  run.config.perception.vio.loop_closure.enabled = true;
+  run.config.perception.vio.loop_closure.min_age_s = 10.0;
+  run.config.sim.sensors.velocity_bias_y_mps = 0.03;
+  SimMission mission(run.config, test::roomScene(), run.options);
   mission.run();
   const auto& s = mission.summary();
   const auto& u = s["uavs"][0];

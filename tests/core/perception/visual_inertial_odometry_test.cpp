@@ -183,6 +183,7 @@ TEST(VisualInertialOdometryTest, AReturnToAPlaceSeenBeforeClosesTheLoopAndTakesT
   const double seconds = 6.0 + 2 * std::numbers::pi + 5.0;
   const Vec3 bias(0.0, 0.05, 0.0);
   VioParams with;
+  with.loop_closure.enabled = true;
   with.loop_closure.min_age_s = 5.0;
   VioParams without = with;
   without.loop_closure.enabled = false;
