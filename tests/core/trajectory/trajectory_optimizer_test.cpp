@@ -49,6 +49,22 @@ TEST(TrajectoryTest, StatsMeasureLengthAndUnwrappedRotation) {
   EXPECT_NEAR(s.yaw_travel_rad, 3.0 * std::numbers::pi, 0.05);
 }
 
+TEST(TrajectoryTest, ATranslatedTrajectoryIsTheSameMotionMoved) {
+  Eigen::MatrixXd q(6, 4);
+  q << 0, 0, 1, 0.0, 1, 0, 1, 0.3, 2, 1, 1, 0.6, 3, 1, 2, 0.9, 4, 2, 2, 1.2, 5, 2, 2, 1.5;
+  const Trajectory t(TimePoint{} + fromSeconds(3.0), UniformBspline(q, 0.5));
+  const Vec3 d(0.2, -0.1, 0.05);
+  const Trajectory moved = t.translated(d);
+  EXPECT_EQ(moved.start(), t.start());
+  EXPECT_DOUBLE_EQ(moved.duration(), t.duration());
+  for (const double s : {0.0, 0.4, 1.1, t.duration()}) {
+    EXPECT_LT((moved.at(s).position - t.at(s).position - d).norm(), 1e-12);
+    EXPECT_LT((moved.at(s).velocity - t.at(s).velocity).norm(), 1e-12);
+    EXPECT_DOUBLE_EQ(moved.at(s).yaw_rad, t.at(s).yaw_rad);
+  }
+  EXPECT_TRUE(Trajectory().translated(d).empty());
+}
+
 TEST(TrajectoryOptimizerTest, InitialisationHoldsTheBoundaryConditions) {
   test::KnownRoom room(false);
   const TrajectoryOptimizer opt(room.map, *room.esdf, paramsFor(TrajectoryMode::kAStar));
