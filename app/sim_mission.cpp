@@ -192,8 +192,11 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
     // The drones share the search's free-space table: it depends on the parameters only.
     auto tables = drones_.empty() ? nullptr : drones_.front().agent->planningTables();
     mission::AgentParams agent = config_.agent;
-    // Only a drone flying on the VIO has loop closures, and only a drone alone writes its map.
-    if (options_.odometry != "vio" || options_.uavs > 1) agent.rebuild_map_on_loop_closure = false;
+    // Only a drone flying on the VIO with loop closure on has closures (its inputs are kept for
+    // them: 1.2 MB per depth image), and only a drone alone writes its map.
+    if (options_.odometry != "vio" || !config_.perception.vio.loop_closure.enabled || options_.uavs > 1) {
+      agent.rebuild_map_on_loop_closure = false;
+    }
     d.agent = std::make_unique<mission::ExplorationAgent>(*d.link, *d.odometry, *d.depth, drone_map,
                                                           world_->cameraIntrinsics(), agent, std::move(tables));
     drones_.push_back(std::move(d));

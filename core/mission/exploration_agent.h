@@ -78,7 +78,7 @@ struct AgentParams {
   // each moved by the correction of its time, so that surfaces mapped during the drift join
   // the corrected frame. The inputs are kept for it (a depth image is 1.2 MB). Only for a map
   // this drone alone writes: a fleet's maps take other drones' depth, which the agent does not
-  // keep (the mission turns it off for fleets).
+  // keep (the mission turns it off for fleets, and when its odometry makes no closures).
   bool rebuild_map_on_loop_closure = true;
   trajectory::ControllerParams controller;
   planning::PlannerParams planner;
