@@ -168,29 +168,27 @@ std::vector<MapChanges> splitByRegion(const MapChanges& changes, const VoxelGrid
   };
   // The changes of each block, in the order they come.
   std::unordered_map<std::int64_t, std::vector<std::size_t>> in_block;
-  std::vector<std::int64_t> block_order;
+  std::vector<VoxelIndex> block_order;
   for (std::size_t i = 0; i < changes.changed.size(); ++i) {
     const VoxelIndex b = grid.fromAddress(changes.changed[i].address) / block_voxels;
     auto [it, fresh] = in_block.try_emplace(blockAddress(b));
-    if (fresh) block_order.push_back(it->first);
+    if (fresh) block_order.push_back(b);
     it->second.push_back(i);
   }
   std::unordered_map<std::int64_t, int> group_of;
   std::vector<MapChanges> groups;
-  for (const std::int64_t seed : block_order) {
-    if (group_of.contains(seed)) continue;
+  for (const VoxelIndex& seed : block_order) {
+    if (group_of.contains(blockAddress(seed))) continue;
     const int g = static_cast<int>(groups.size());
     groups.emplace_back();
-    std::vector<std::int64_t> stack{seed};
-    group_of[seed] = g;
+    std::vector<VoxelIndex> stack{seed};
+    group_of[blockAddress(seed)] = g;
     std::vector<std::size_t> members;
     while (!stack.empty()) {
-      const std::int64_t a = stack.back();
+      const VoxelIndex b = stack.back();
       stack.pop_back();
-      const auto& mine = in_block.at(a);
+      const auto& mine = in_block.at(blockAddress(b));
       members.insert(members.end(), mine.begin(), mine.end());
-      const VoxelIndex b(static_cast<int>(a % blocks.x()), static_cast<int>((a / blocks.x()) % blocks.y()),
-                         static_cast<int>(a / (std::int64_t(blocks.x()) * blocks.y())));
       for (int dz = -1; dz <= 1; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
@@ -199,7 +197,7 @@ std::vector<MapChanges> splitByRegion(const MapChanges& changes, const VoxelGrid
             const std::int64_t na = blockAddress(n);
             if (!in_block.contains(na) || group_of.contains(na)) continue;
             group_of[na] = g;
-            stack.push_back(na);
+            stack.push_back(n);
           }
     }
     std::sort(members.begin(), members.end());  // the changes' own order

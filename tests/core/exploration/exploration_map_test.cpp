@@ -101,19 +101,13 @@ TEST(ExplorationMapTest, ARebuildKeepsFreeWhatWasFreeButNotTheOldSurfaces) {
   RoomInputs room;
   ExplorationMap m = RoomInputs::makeMap(/*keeps_free=*/true);
   room.integrate(m);
-  const map::OccupancyMap before = [&] {
-    map::OccupancyMap copy(Vec3(-0.5, -0.5, -0.3), Vec3(6.5, 4.5, 2.8), map::OccupancyMapParams{});
-    for (const MapInput& in : room.inputs) {
-      if (in.kind == MapInput::Kind::kDepth) copy.insertDepth(*in.depth, in.T_W_C, camera());
-      else copy.markTraversed(in.bottom, in.top, in.radius_m);
-    }
-    return copy;
-  }();
+  ExplorationMap before = RoomInputs::makeMap();  // the map as it was, kept to compare with
+  room.integrate(before);
   std::vector<MapInput> corrected = room.inputs;
   for (MapInput& in : corrected) in.shift(Vec3(0.0, 0.25, -0.05));
   m.rebuild(corrected, camera());
   int free_lost = 0, surfaces_moved = 0;
-  for (const auto& c : before.differenceTo(m.map()).changed) {
+  for (const auto& c : before.map().differenceTo(m.map()).changed) {
     free_lost += c.before == map::VoxelState::kFree && c.after == map::VoxelState::kUnknown;
     surfaces_moved += c.before == map::VoxelState::kOccupied && c.after != map::VoxelState::kOccupied;
   }
