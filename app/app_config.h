@@ -44,8 +44,14 @@ struct PerceptionParams {
   // searches', the optimiser's and the safety check's): the VIO drifts against surfaces mapped
   // minutes earlier (docs/perception.md, "Margins for estimated poses").
   double pose_error_margin_m = 0.15;
+  // --depth pairs: consecutive frames of the stream this far apart also form pairs (the agent's
+  // periodic pairs, when agent.periodic_pair_spacing_m is 0); 0 = only the planned viewpoint
+  // pairs, as the paper. Our extension: a planned pair's two views overlap in less than half
+  // of the reference view, and what they miss stays unknown (docs/perception.md, "Stream pairs").
+  double stream_pair_spacing_m = 0.5;
   void visit(ParamVisitor& v) {
     v.value("pose_error_margin_m", pose_error_margin_m);
+    v.value("stream_pair_spacing_m", stream_pair_spacing_m);
     visitGroup(v, "pair_depth", pair_depth);
     visitGroup(v, "depth_pool", depth_pool);
     visitGroup(v, "vio", vio);
@@ -53,6 +59,7 @@ struct PerceptionParams {
   }
   void validate() const {
     checkRange("pose_error_margin_m", pose_error_margin_m, 0.0, 1.0);
+    checkRange("stream_pair_spacing_m", stream_pair_spacing_m, 0.0, 10.0);
     validateGroup("pair_depth", pair_depth);
     validateGroup("depth_pool", depth_pool);
     validateGroup("vio", vio);

@@ -24,6 +24,9 @@ void PairSamplerParams::visit(ParamVisitor& v) {
   v.value("line_offsets_m", line_offsets_m);
   v.value("line_step_m", line_step_m);
   v.value("line_extension_m", line_extension_m);
+  v.value("line_height_offsets_m", line_height_offsets_m);
+  v.value("line_yaw_towards_frontier", line_yaw_towards_frontier);
+  v.value("line_min_score", line_min_score);
   v.value("min_baseline_m", min_baseline_m);
   v.value("max_baseline_m", max_baseline_m);
   v.value("clearance_m", clearance_m);
@@ -53,6 +56,8 @@ void PairSamplerParams::validate() const {
   checkThat(!line_offsets_m.empty(), "line_offsets_m", "needs at least one offset");
   checkPositive("line_step_m", line_step_m);
   checkNonNegative("line_extension_m", line_extension_m);
+  checkThat(!line_height_offsets_m.empty(), "line_height_offsets_m", "needs at least one offset");
+  checkRange("line_min_score", line_min_score, 0.0, 1.0);
   checkPositive("min_baseline_m", min_baseline_m);
   checkRange("max_baseline_m", max_baseline_m, min_baseline_m, 20.0);
   checkNonNegative("clearance_m", clearance_m);
@@ -136,8 +141,12 @@ bool PairSampler::latticeEnabled() const { return hasFallbacks() && params_.latt
 
 std::vector<ViewpointPair> PairSampler::reconstructable(std::vector<ViewpointPair> pairs) const {
   // Pairs below the minimum score do not make the frontier reconstructable.
-  std::erase_if(pairs, [&](const ViewpointPair& p) { return p.score.h < params_.min_score; });
+  std::erase_if(pairs, [&](const ViewpointPair& p) { return p.score.h < minScore(p.sampled_by); });
   return pairs;
+}
+
+double PairSampler::minScore(SamplingMode mode) const {
+  return mode == SamplingMode::kLine ? params_.line_min_score : params_.min_score;
 }
 
 bool PairSampler::enoughCoverage(const FrontierGeometry& f, std::size_t visible) const {
@@ -243,31 +252,35 @@ std::vector<ViewpointPair> PairSampler::sampleLine(const FrontierGeometry& f) co
   const int samples = static_cast<int>(std::floor(2.0 * reach / params_.line_step_m)) + 1;
   std::vector<ViewpointPair> pairs;
   for (double offset : params_.line_offsets_m) {
-    for (int sign : {+1, -1}) {  // the two flight directions along the line
-      const Vec3 travel = double(sign) * u;
-      const double travel_yaw = std::atan2(travel.y(), travel.x());
-      // Viewpoints in flight order along the line.
-      std::vector<std::pair<double, Viewpoint>> line;
-      for (int k = 0; k < samples; ++k) {
-        const double s = double(sign) * (-reach + k * params_.line_step_m);
-        const Vec3 p = f.mean - n_h * offset + u * s;
-        const Vec3 to = f.mean - p;
-        const double to_yaw = std::atan2(to.y(), to.x());
-        const double between = angleDiff(to_yaw, travel_yaw);
-        // Both the frontier and the flight direction in view: their angle fits in the FoV.
-        if (std::abs(between) > 2.0 * half_fov) continue;
-        if (!validPosition(p)) continue;
-        Viewpoint vp{p, wrapAngle(travel_yaw + 0.5 * between), {}};
-        vp.visible = visibleCells(f, p, vp.yaw_rad);
-        if (enoughCoverage(f, vp.visible.size())) line.emplace_back(s * sign, std::move(vp));
-      }
-      for (std::size_t i = 0; i < line.size(); ++i) {
-        for (std::size_t j = i + 1; j < line.size(); ++j) {
-          const double baseline = std::abs(line[j].first - line[i].first);
-          if (baseline < params_.min_baseline_m || baseline > params_.max_baseline_m) continue;
-          ViewpointPair pair{line[i].second, line[j].second, {}, SamplingMode::kLine, false};
-          pair.score = scorePair(pair.first, pair.second, f.mean, f.normal, params_.evaluation, params_.reconstructability);
-          if (pair.score.h > 0.0) pairs.push_back(std::move(pair));
+    for (double dz : params_.line_height_offsets_m) {
+      const Vec3 origin = f.mean - n_h * offset + Vec3(0.0, 0.0, dz);  // the line passes here
+      for (int sign : {+1, -1}) {  // the two flight directions along the line
+        const Vec3 travel = double(sign) * u;
+        const double travel_yaw = std::atan2(travel.y(), travel.x());
+        // Viewpoints in flight order along the line.
+        std::vector<std::pair<double, Viewpoint>> line;
+        for (int k = 0; k < samples; ++k) {
+          const double s = double(sign) * (-reach + k * params_.line_step_m);
+          const Vec3 p = origin + u * s;
+          const Vec3 to = f.mean - p;
+          const double to_yaw = std::atan2(to.y(), to.x());
+          const double between = angleDiff(to_yaw, travel_yaw);
+          // Both the frontier and the flight direction in view: their angle fits in the FoV.
+          if (std::abs(between) > 2.0 * half_fov) continue;
+          if (!validPosition(p)) continue;
+          const double turn = params_.line_yaw_towards_frontier ? std::clamp(between, -half_fov, half_fov) : 0.5 * between;
+          Viewpoint vp{p, wrapAngle(travel_yaw + turn), {}};
+          vp.visible = visibleCells(f, p, vp.yaw_rad);
+          if (enoughCoverage(f, vp.visible.size())) line.emplace_back(s * sign, std::move(vp));
+        }
+        for (std::size_t i = 0; i < line.size(); ++i) {
+          for (std::size_t j = i + 1; j < line.size(); ++j) {
+            const double baseline = std::abs(line[j].first - line[i].first);
+            if (baseline < params_.min_baseline_m || baseline > params_.max_baseline_m) continue;
+            ViewpointPair pair{line[i].second, line[j].second, {}, SamplingMode::kLine, false};
+            pair.score = scorePair(pair.first, pair.second, f.mean, f.normal, params_.evaluation, params_.reconstructability);
+            if (pair.score.h > 0.0) pairs.push_back(std::move(pair));
+          }
         }
       }
     }
@@ -287,7 +300,7 @@ std::vector<ViewpointPair> PairSampler::sample(const FrontierGeometry& f) const 
   const bool lines = params_.evaluation != PairEvaluation::kNone &&
                      (params_.mode == SamplingMode::kLine || params_.mode == SamplingMode::kCombined);
   if (lines) pairs = sampleLine(f);
-  const bool line_good = !pairs.empty() && pairs.front().score.h >= params_.min_score;
+  const bool line_good = !pairs.empty() && pairs.front().score.h >= params_.line_min_score;
   if (params_.mode == SamplingMode::kUniform || params_.evaluation == PairEvaluation::kNone ||
       (params_.mode == SamplingMode::kCombined && !line_good)) {
     pairs = sampleUniform(f);

@@ -49,6 +49,11 @@ struct PairSamplerParams {
   std::vector<double> line_offsets_m = {1.0, 1.5, 2.0, 2.5};
   double line_step_m = 0.3;
   double line_extension_m = 2.5;                 // beyond the frontier's extent on each side
+  std::vector<double> line_height_offsets_m = {0.0};  // line heights relative to the frontier's centre
+  // true: each line viewpoint's yaw as close to the frontier as keeping the flight direction in
+  // view allows; false: the bisector of the two
+  bool line_yaw_towards_frontier = false;
+  double line_min_score = 0.02;                  // a line pair below it sends the frontier to uniform sampling
   double min_baseline_m = 0.3;
   double max_baseline_m = 2.5;
   // validity
@@ -113,6 +118,7 @@ class PairSampler {
   std::vector<ViewpointPair> pairCandidates(std::vector<Viewpoint> candidates, const FrontierGeometry& f) const;
   std::vector<ViewpointPair> sampleLine(const FrontierGeometry& f) const;
   bool lineOfSight(const Vec3& from, const Vec3& to) const;
+  double minScore(SamplingMode mode) const;
   bool enoughCoverage(const FrontierGeometry& f, std::size_t visible) const;
   std::vector<ViewpointPair> best(std::vector<ViewpointPair> pairs) const;
 

@@ -110,6 +110,9 @@ exploration:
     line_offsets_m: [1.0, 1.5, 2.0, 2.5]
     line_step_m: 0.3
     line_extension_m: 2.5
+    line_height_offsets_m: [0.0]
+    line_yaw_towards_frontier: false
+    line_min_score: 0.02
     min_baseline_m: 0.3
     max_baseline_m: 2.5
     clearance_m: 0.45
@@ -290,6 +293,7 @@ perception:
   # --odometry vio: added to every clearance from mapped surfaces (pairs, searches, optimiser,
   # safety check): the VIO drifts against surfaces mapped minutes earlier (docs/perception.md)
   pose_error_margin_m: 0.15
+  stream_pair_spacing_m: 0.5   # --depth pairs: stream frames this far apart also form pairs (0 = planned pairs only)
   pair_depth:
     preset: medium               # DIS optical flow preset: ultrafast, fast, medium
     forward_backward_max_px: 1

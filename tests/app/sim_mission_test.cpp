@@ -112,25 +112,50 @@ TEST(SimMissionTest, SkyInTheOracleDepthIsFreeSpaceUpToTheRayLength) {
   EXPECT_GT(free_sky, 1.5 * unknown_sky) << free_sky << " m^3 against " << unknown_sky << " m^3";
 }
 
+// The stream pairs among a mission's depth requests.
+long streamPairs(const SimMission& mission) {
+  const auto snapshot = mission.snapshot();
+  return std::count_if(snapshot->flown_pairs.begin(), snapshot->flown_pairs.end(),
+                       [](const auto& p) { return p->kind == "periodic pair"; });
+}
+
 TEST(SimMissionTest, ExploresTheRoomOnDepthEstimatedFromThePairsImages) {
   // The full depth pipeline: rendered frames at the two viewpoints, DIS flow, triangulation
-  // with the (oracle) poses, gating, insertion. The room's walls are textured throughout.
-  // Gaps the matcher leaves (occlusion edges, grazing surfaces) keep small frontiers alive, so
-  // the mission is cut at 300 s rather than run to completion.
+  // with the (oracle) poses, gating, insertion; and, with estimated depth, frames of the stream
+  // 0.5 m apart as pairs too (perception.stream_pair_spacing_m). The room's walls are textured
+  // throughout. Gaps the matcher leaves (occlusion edges, grazing surfaces) keep small
+  // frontiers alive, so the mission is cut at 150 s rather than run to completion.
   MissionOptions options;
-  options.max_sim_time_s = 300.0;
+  options.max_sim_time_s = 150.0;
   options.depth = "pairs";
   SimMission mission(defaults(), test::roomScene(), options);
   mission.run();
   const auto& s = mission.summary();
   EXPECT_EQ(s["collisions"].get<int>(), 0);
-  EXPECT_GE(s["explored_fraction"].get<double>(), 0.6);
-  EXPECT_GE(s["uavs"][0]["depth_images"].get<int>(), 5);
-  EXPECT_LT(s["map"]["ahd_m"].get<double>(), 0.3);
+  EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
+  EXPECT_GE(s["uavs"][0]["pairs"].get<int>(), 2);
+  EXPECT_GE(streamPairs(mission), 20);
+  EXPECT_LT(s["map"]["ahd_m"].get<double>(), 0.15);
   EXPECT_GT(s["map"]["acc"].get<double>(), 0.9);  // estimated surfaces lie on the real ones
-  std::printf("room, depth from pairs, 300 s: explored %.1f %%, AHD %.3f m, ACC %.3f, COV %.3f\n",
+  std::printf("room, depth from pairs, 150 s: explored %.1f %%, AHD %.3f m, ACC %.3f, COV %.3f, %d planned pairs, %ld stream pairs\n",
               100.0 * s["explored_fraction"].get<double>(), s["map"]["ahd_m"].get<double>(), s["map"]["acc"].get<double>(),
-              s["map"]["cov"].get<double>());
+              s["map"]["cov"].get<double>(), s["uavs"][0]["pairs"].get<int>(), streamPairs(mission));
+  if (HasFailure()) printSummaryAndLog(mission);
+}
+
+TEST(SimMissionTest, WithoutStreamPairsOnlyThePlannedPairsGiveDepth) {
+  // The paper's configuration: depth at the viewpoint pairs (and the take-off pair) only.
+  AppConfig config = defaults();
+  config.perception.stream_pair_spacing_m = 0.0;
+  MissionOptions options;
+  options.max_sim_time_s = 40.0;
+  options.depth = "pairs";
+  SimMission mission(config, test::roomScene(), options);
+  mission.run();
+  const auto& u = mission.summary()["uavs"][0];
+  EXPECT_EQ(streamPairs(mission), 0);
+  EXPECT_GE(u["pairs"].get<int>(), 1);
+  EXPECT_LE(u["depth_images"].get<int>(), u["pairs"].get<int>() + 1) << "the planned pairs and the take-off pair";
   if (HasFailure()) printSummaryAndLog(mission);
 }
 
@@ -163,10 +188,15 @@ TEST(SimMissionTest, TheFullPipelineExploresTheRoomOnEstimatedDepthAndPoses) {
               s["map"]["acc"].get<double>(), s["map"]["cov"].get<double>(), odo["vio"]["ms_per_frame"].get<double>());
   ASSERT_TRUE(odo.contains("vio"));
   EXPECT_EQ(s["collisions"].get<int>(), 0);
-  EXPECT_GE(s["explored_fraction"].get<double>(), 0.3);
+  EXPECT_GE(streamPairs(mission), 20) << "frames of the stream 0.5 m apart";
+  // With the planned pairs alone this test asked for 30 % explored and ACC 0.8. The stream
+  // pairs see far more of the room; their surfaces carry the VIO's drift, so ACC is lower.
+  EXPECT_GE(s["explored_fraction"].get<double>(), 0.8);
   EXPECT_LT(odo["ate_m"].get<double>(), 0.15);
   EXPECT_GT(odo["vio"]["keyframes"].get<int>(), 10);
-  EXPECT_GT(s["map"]["acc"].get<double>(), 0.8);
+  EXPECT_LT(s["map"]["ahd_m"].get<double>(), 0.2);
+  EXPECT_GT(s["map"]["cov"].get<double>(), 0.5);
+  EXPECT_GT(s["map"]["acc"].get<double>(), 0.5);
   if (HasFailure()) printSummaryAndLog(mission);
 }
 
@@ -175,6 +205,7 @@ TEST(SimMissionTest, ALoopClosureOfTheVioRebuildsTheMapAndTheFlightGoesOn) {
   // 35 s of blind turning), and places counted as "seen long ago" after 10 s instead of 30 s:
   // the drone looks back at the room's walls and closes a loop at 51 s.
   FullPipeline run(60.0);
+  run.config.perception.stream_pair_spacing_m = 0.0;  // the flight the numbers below were measured on
   run.config.perception.vio.loop_closure.enabled = true;
   run.config.perception.vio.loop_closure.min_age_s = 10.0;
   run.config.sim.sensors.velocity_bias_y_mps = 0.03;
@@ -305,10 +336,7 @@ TEST(SimMissionTest, ThePaperNoneAblationTriangulatesConsecutiveFramesHalfAMetre
   const auto& s = mission.summary();
   const auto& u = s["uavs"][0];
   EXPECT_EQ(s["collisions"].get<int>(), 0);
-  const auto snapshot = mission.snapshot();
-  const auto periodic = std::count_if(snapshot->flown_pairs.begin(), snapshot->flown_pairs.end(),
-                                      [](const auto& p) { return p->kind == "periodic pair"; });
-  EXPECT_GE(periodic, 3) << "pairs every 0.5 m of flight";
+  EXPECT_GE(streamPairs(mission), 3) << "pairs every 0.5 m of flight";
   EXPECT_GT(u["depth_images"].get<int>(), u["pairs"].get<int>()) << "the periodic pairs give depth too";
   EXPECT_GT(s["explored_fraction"].get<double>(), 0.1);
   if (HasFailure()) printSummaryAndLog(mission);

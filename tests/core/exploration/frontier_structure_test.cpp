@@ -125,12 +125,13 @@ struct WallWorld {
   }
 };
 
-void checkInvariants(SamplingMode mode) {
+void checkInvariants(SamplingMode mode, bool line_yaw_towards_frontier = false) {
   WallWorld w;
   PairSamplerParams params;
   params.mode = mode;
+  params.line_yaw_towards_frontier = line_yaw_towards_frontier;
   // Keep every line pair: the invariants must hold for all, not only for the best-scoring.
-  if (mode == SamplingMode::kLine) params.min_score = 0.0;
+  if (mode == SamplingMode::kLine) params.line_min_score = 0.0;
   const auto K = geometry::CameraParams{}.intrinsics();
   PairSampler sampler(w.map, w.esdf, K, 0.0, params);
   FrontierStructure fs(w.map, sampler, FrontierParams{});
@@ -154,7 +155,14 @@ void checkInvariants(SamplingMode mode) {
         for (const Viewpoint* v : {&p.first, &p.second}) {
           const Vec3 to = f->mean - v->position;
           EXPECT_LE(std::abs(angleDiff(v->yaw_rad, travel_yaw)), half_fov) << "flight direction out of view";
-          EXPECT_LE(std::abs(angleDiff(v->yaw_rad, std::atan2(to.y(), to.x()))), half_fov) << "frontier out of view";
+          const double off_frontier = std::abs(angleDiff(v->yaw_rad, std::atan2(to.y(), to.x())));
+          EXPECT_LE(off_frontier, half_fov) << "frontier out of view";
+          if (line_yaw_towards_frontier) {
+            // Turned to the frontier as far as the flight direction, at the margin's edge, allows.
+            const double between = std::abs(angleDiff(std::atan2(to.y(), to.x()), travel_yaw));
+            const double margin = half_fov - params.fov_margin_deg * std::numbers::pi / 180.0;
+            EXPECT_NEAR(off_frontier, std::max(0.0, between - margin), 1e-9);
+          }
         }
       }
       if (mode == SamplingMode::kUniform) {
@@ -171,6 +179,65 @@ void checkInvariants(SamplingMode mode) {
 TEST(PairSamplerTest, UniformCandidatesAreValidAndCoverTheFrontier) { checkInvariants(SamplingMode::kUniform); }
 TEST(PairSamplerTest, LinePairsKeepBothFlightDirectionAndFrontierInView) { checkInvariants(SamplingMode::kLine); }
 TEST(PairSamplerTest, CombinedModeSatisfiesBoth) { checkInvariants(SamplingMode::kCombined); }
+TEST(PairSamplerTest, LineYawsTurnedToTheFrontierKeepTheFlightDirectionInView) {
+  checkInvariants(SamplingMode::kLine, true);
+}
+
+// A known ball of 4.5 m around (3, 5, 1.5) in a 3 m high box, and a frontier patch near its
+// top, facing +x: its centre (z = 2.8 m) is above the highest viewpoint (3 m less the 0.3 m
+// ceiling margin).
+struct HighFrontierWorld {
+  map::OccupancyMap map{Vec3(0, 0, 0), Vec3(14, 10, 3), map::OccupancyMapParams{}};
+  map::Esdf esdf{map, map::EsdfParams{}};
+  FrontierGeometry frontier;
+  HighFrontierWorld() {
+    esdf.update(carveBall(map, Vec3(3, 5, 1.5)));
+    for (double y = 4.0; y <= 6.0 + 1e-9; y += 0.2)
+      for (double z : {2.65, 2.75, 2.85, 2.95}) frontier.cells.emplace_back(6.8, y, z);
+    for (const Vec3& c : frontier.cells) frontier.mean += c / double(frontier.cells.size());
+    frontier.normal = Vec3::UnitX();
+    frontier.principal = Vec3::UnitY();
+    frontier.extent_m = 1.0;
+  }
+  std::vector<ViewpointPair> linePairs(const std::vector<double>& height_offsets) const {
+    PairSamplerParams params;
+    params.mode = SamplingMode::kLine;
+    params.line_min_score = 0.0;
+    params.line_height_offsets_m = height_offsets;
+    return PairSampler(map, esdf, geometry::CameraParams{}.intrinsics(), 0.0, params).sample(frontier);
+  }
+};
+
+TEST(PairSamplerTest, LinesBelowTheFrontierReachOneAboveTheHighestViewpoint) {
+  const HighFrontierWorld w;
+  EXPECT_TRUE(w.linePairs({0.0}).empty()) << "no viewpoint at the frontier's own height";
+  const std::vector<ViewpointPair> pairs = w.linePairs({0.0, -0.4});
+  ASSERT_FALSE(pairs.empty());
+  for (const ViewpointPair& p : pairs) {
+    EXPECT_EQ(p.sampled_by, SamplingMode::kLine);
+    for (const Viewpoint* v : {&p.first, &p.second}) EXPECT_NEAR(v->position.z(), w.frontier.mean.z() - 0.4, 1e-9);
+  }
+}
+
+TEST(PairSamplerTest, TheLineThresholdDecidesWhenCombinedModeFallsBackToUniform) {
+  WallWorld w;
+  const auto K = geometry::CameraParams{}.intrinsics();
+  PairSamplerParams lines_always, lines_never;
+  lines_always.line_min_score = 0.0;
+  lines_never.line_min_score = 1.0;
+  const auto pairsBy = [&](const PairSamplerParams& params, SamplingMode mode) {
+    PairSampler sampler(w.map, w.esdf, K, 0.0, params);
+    FrontierStructure fs(w.map, sampler, FrontierParams{});
+    fs.rebuild();
+    int n = 0;
+    for (const Frontier* f : fs.active())
+      for (const ViewpointPair& p : f->pairs) n += p.sampled_by == mode ? 1 : 0;
+    return n;
+  };
+  EXPECT_GT(pairsBy(lines_always, SamplingMode::kLine), 0);
+  EXPECT_EQ(pairsBy(lines_never, SamplingMode::kLine), 0);
+  EXPECT_GT(pairsBy(lines_never, SamplingMode::kUniform), 0);
+}
 
 // The corridor scene seen from its mouth: the corridor is known up to the ray length.
 struct CorridorWorld {
