@@ -112,6 +112,14 @@ TEST(SimMissionTest, SkyInTheOracleDepthIsFreeSpaceUpToTheRayLength) {
   EXPECT_GT(free_sky, 1.5 * unknown_sky) << free_sky << " m^3 against " << unknown_sky << " m^3";
 }
 
+// A room mission of `seconds` on depth estimated from the pairs' images.
+MissionOptions pairDepth(double seconds) {
+  MissionOptions options;
+  options.max_sim_time_s = seconds;
+  options.depth = "pairs";
+  return options;
+}
+
 // The stream pairs among a mission's depth requests.
 long streamPairs(const SimMission& mission) {
   const auto snapshot = mission.snapshot();
@@ -125,10 +133,7 @@ TEST(SimMissionTest, ExploresTheRoomOnDepthEstimatedFromThePairsImages) {
   // 0.5 m apart as pairs too (perception.stream_pair_spacing_m). The room's walls are textured
   // throughout. Gaps the matcher leaves (occlusion edges, grazing surfaces) keep small
   // frontiers alive, so the mission is cut at 150 s rather than run to completion.
-  MissionOptions options;
-  options.max_sim_time_s = 150.0;
-  options.depth = "pairs";
-  SimMission mission(defaults(), test::roomScene(), options);
+  SimMission mission(defaults(), test::roomScene(), pairDepth(150.0));
   mission.run();
   const auto& s = mission.summary();
   EXPECT_EQ(s["collisions"].get<int>(), 0);
@@ -147,10 +152,7 @@ TEST(SimMissionTest, WithoutStreamPairsOnlyThePlannedPairsGiveDepth) {
   // The paper's configuration: depth at the viewpoint pairs (and the take-off pair) only.
   AppConfig config = defaults();
   config.perception.stream_pair_spacing_m = 0.0;
-  MissionOptions options;
-  options.max_sim_time_s = 40.0;
-  options.depth = "pairs";
-  SimMission mission(config, test::roomScene(), options);
+  SimMission mission(config, test::roomScene(), pairDepth(40.0));
   mission.run();
   const auto& u = mission.summary()["uavs"][0];
   EXPECT_EQ(streamPairs(mission), 0);
@@ -328,10 +330,7 @@ TEST(SimMissionTest, ThePaperNoneAblationTriangulatesConsecutiveFramesHalfAMetre
   AppConfig config = defaults();
   config.exploration.pairs.evaluation = exploration::PairEvaluation::kNone;
   config.agent.periodic_pair_spacing_m = 0.5;
-  MissionOptions options;
-  options.max_sim_time_s = 40.0;
-  options.depth = "pairs";
-  SimMission mission(config, test::roomScene(), options);
+  SimMission mission(config, test::roomScene(), pairDepth(40.0));
   mission.run();
   const auto& s = mission.summary();
   const auto& u = s["uavs"][0];
