@@ -179,20 +179,22 @@ struct FullPipeline {
 TEST(SimMissionTest, TheFullPipelineExploresTheRoomOnEstimatedDepthAndPoses) {
   // What the real drone gives and nothing else: depth from the pairs' images triangulated with
   // the VIO's poses, the VIO from the stream and the readings; planner, controller and map on
-  // the estimates. Cut at 70 s: the first part of the room (a test, not an experiment).
-  const FullPipeline run(70.0);
+  // the estimates. Cut at 55 s: most of the room (a test, not an experiment).
+  const FullPipeline run(55.0);
   SimMission mission(run.config, test::roomScene(), run.options);
   mission.run();
   const auto& s = mission.summary();
   const auto& odo = s["uavs"][0]["odometry"];
-  std::printf("room, full pipeline, 70 s: explored %.1f %%, ATE %.3f m, AHD %.3f m, ACC %.3f, COV %.3f, VIO %.1f ms/frame\n",
+  std::printf("room, full pipeline, 55 s: explored %.1f %%, ATE %.3f m, AHD %.3f m, ACC %.3f, COV %.3f, VIO %.1f ms/frame\n",
               100.0 * s["explored_fraction"].get<double>(), odo["ate_m"].get<double>(), s["map"]["ahd_m"].get<double>(),
               s["map"]["acc"].get<double>(), s["map"]["cov"].get<double>(), odo["vio"]["ms_per_frame"].get<double>());
   ASSERT_TRUE(odo.contains("vio"));
   EXPECT_EQ(s["collisions"].get<int>(), 0);
   EXPECT_GE(streamPairs(mission), 20) << "frames of the stream 0.5 m apart";
-  // With the planned pairs alone this test asked for 30 % explored and ACC 0.8. The stream
-  // pairs see far more of the room; their surfaces carry the VIO's drift, so ACC is lower.
+  // With the planned pairs alone this test flew 70 s and asked for 30 % explored and ACC 0.8.
+  // The stream pairs see far more of the room in less time; their surfaces carry the VIO's
+  // drift, so ACC is lower. Measured: 90.4 % explored, ATE 0.028 m, AHD 0.169 m, ACC 0.615,
+  // COV 0.535.
   EXPECT_GE(s["explored_fraction"].get<double>(), 0.8);
   EXPECT_LT(odo["ate_m"].get<double>(), 0.15);
   EXPECT_GT(odo["vio"]["keyframes"].get<int>(), 10);
