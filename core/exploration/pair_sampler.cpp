@@ -241,6 +241,19 @@ std::vector<ViewpointPair> PairSampler::sampleLattice(const FrontierGeometry& f)
   return reconstructable(pairCandidates(latticeCandidates(f), f));
 }
 
+void PairSampler::addLinePairs(const std::vector<std::pair<double, Viewpoint>>& line, const FrontierGeometry& f,
+                               std::vector<ViewpointPair>& pairs) const {
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    for (std::size_t j = i + 1; j < line.size(); ++j) {
+      const double baseline = std::abs(line[j].first - line[i].first);
+      if (baseline < params_.min_baseline_m || baseline > params_.max_baseline_m) continue;
+      ViewpointPair pair{line[i].second, line[j].second, {}, SamplingMode::kLine, false};
+      pair.score = scorePair(pair.first, pair.second, f.mean, f.normal, params_.evaluation, params_.reconstructability);
+      if (pair.score.h > 0.0) pairs.push_back(std::move(pair));
+    }
+  }
+}
+
 std::vector<ViewpointPair> PairSampler::sampleLine(const FrontierGeometry& f) const {
   // Lines need a horizontal normal: a frontier facing up or down has no "parallel" flight line.
   Vec3 n_h(f.normal.x(), f.normal.y(), 0.0);
@@ -273,15 +286,7 @@ std::vector<ViewpointPair> PairSampler::sampleLine(const FrontierGeometry& f) co
           vp.visible = visibleCells(f, p, vp.yaw_rad);
           if (enoughCoverage(f, vp.visible.size())) line.emplace_back(s * sign, std::move(vp));
         }
-        for (std::size_t i = 0; i < line.size(); ++i) {
-          for (std::size_t j = i + 1; j < line.size(); ++j) {
-            const double baseline = std::abs(line[j].first - line[i].first);
-            if (baseline < params_.min_baseline_m || baseline > params_.max_baseline_m) continue;
-            ViewpointPair pair{line[i].second, line[j].second, {}, SamplingMode::kLine, false};
-            pair.score = scorePair(pair.first, pair.second, f.mean, f.normal, params_.evaluation, params_.reconstructability);
-            if (pair.score.h > 0.0) pairs.push_back(std::move(pair));
-          }
-        }
+        addLinePairs(line, f, pairs);
       }
     }
   }

@@ -19,6 +19,7 @@
 // and sees at least `min_visible_fraction` of the frontier's downsampled cells (in the field
 // of view, within range, with a free line of sight in the map).
 
+#include <utility>
 #include <vector>
 
 #include "core/common/params.h"
@@ -119,6 +120,10 @@ class PairSampler {
   std::vector<ViewpointPair> sampleLine(const FrontierGeometry& f) const;
   bool lineOfSight(const Vec3& from, const Vec3& to) const;
   double minScore(SamplingMode mode) const;
+  /// Every pair of `line`'s viewpoints (distance along the line, viewpoint; in flight order)
+  /// within the baseline limits, scored.
+  void addLinePairs(const std::vector<std::pair<double, Viewpoint>>& line, const FrontierGeometry& f,
+                    std::vector<ViewpointPair>& pairs) const;
   bool enoughCoverage(const FrontierGeometry& f, std::size_t visible) const;
   std::vector<ViewpointPair> best(std::vector<ViewpointPair> pairs) const;
 

@@ -110,9 +110,9 @@ exploration:
     line_offsets_m: [1.0, 1.5, 2.0, 2.5]
     line_step_m: 0.3
     line_extension_m: 2.5
-    line_height_offsets_m: [0.0]
-    line_yaw_towards_frontier: false
-    line_min_score: 0.02
+    line_height_offsets_m: [0.0]        # lines at these heights from the frontier's centre
+    line_yaw_towards_frontier: false    # true: yaw as close to the frontier as the flight direction allows (false: bisector)
+    line_min_score: 0.02                # a line pair below it sends the frontier to uniform sampling
     min_baseline_m: 0.3
     max_baseline_m: 2.5
     clearance_m: 0.45
