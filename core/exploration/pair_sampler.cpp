@@ -305,7 +305,7 @@ std::vector<ViewpointPair> PairSampler::sample(const FrontierGeometry& f) const 
   const bool lines = params_.evaluation != PairEvaluation::kNone &&
                      (params_.mode == SamplingMode::kLine || params_.mode == SamplingMode::kCombined);
   if (lines) pairs = sampleLine(f);
-  const bool line_good = !pairs.empty() && pairs.front().score.h >= params_.line_min_score;
+  const bool line_good = !pairs.empty() && pairs.front().score.h >= minScore(SamplingMode::kLine);
   if (params_.mode == SamplingMode::kUniform || params_.evaluation == PairEvaluation::kNone ||
       (params_.mode == SamplingMode::kCombined && !line_good)) {
     pairs = sampleUniform(f);

@@ -163,14 +163,12 @@ TEST(SimMissionTest, WithoutStreamPairsOnlyThePlannedPairsGiveDepth) {
 
 // The full pipeline for `seconds`: depth from the pairs' images, poses from the VIO. Without
 // the pose-error margin: it is for the drift of long missions (measured in
-// docs/benchmarks.md). With it the room's 70 s flight takes other viewpoints, and one of its 4
+// docs/benchmarks.md). With it the room's 70 s flight on planned pairs alone took other viewpoints, and one of its 4
 // pairs gives stray depth (ACC 0.58): 4 images are too few to score a margin by.
 struct FullPipeline {
   MissionOptions options;
   AppConfig config = defaults();
-  explicit FullPipeline(double seconds) {
-    options.max_sim_time_s = seconds;
-    options.depth = "pairs";
+  explicit FullPipeline(double seconds) : options(pairDepth(seconds)) {
     options.odometry = "vio";
     config.perception.pose_error_margin_m = 0.0;
   }
