@@ -62,6 +62,9 @@ parallax_add_tests(parallax_perception_tests
     core/perception/visual_inertial_odometry_test.cpp core/perception/feature_tracker_test.cpp
   LIBS parallax::perception parallax::sim)
 
+parallax_add_tests(parallax_planning_tests
+  SOURCES core/planning/exploration_planner_test.cpp
+  LIBS parallax::planning parallax::sim)
 parallax_add_tests(parallax_trajectory_tests
   SOURCES core/trajectory/yaw_aware_astar_test.cpp core/trajectory/yaw_lattice_test.cpp core/trajectory/controller_test.cpp
           core/trajectory/paged_array_test.cpp

@@ -513,6 +513,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       if (following_ && arrived(now, est)) {
         capture_after_ = now;
         task_ = Task::kCaptureFirst;
+        left_in_flight_.clear();
       }
       break;
     case Task::kCaptureFirst: {
@@ -632,6 +633,21 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
   switch (plan.status) {
     case planning::ExplorationPlan::Status::kOk:
       if (plan.unchanged) break;  // depth arrives only at pairs: a periodic replan mostly confirms the target
+      if (flying_to && plan.frontier_id != current_.frontier_id) {
+        // A relaxed plan goes to the head of the tour; when the way to it keeps failing in view,
+        // the drone would switch between it and a target it reaches in view at every new image
+        // (measured: industrial 3 for 180 s, until a relaxed hop hit a wall). So a relaxed
+        // replan may not take the drone back to a target it left in flight; the flight stands.
+        if (plan.relaxed && left_in_flight_.contains(plan.frontier_id)) {
+          if (kept_flight_noted_ != path_since_) {
+            note(now, "no in-view path to any target; not switching back to frontier " +
+                          std::to_string(plan.frontier_id) + " without the in-view rule");
+            kept_flight_noted_ = path_since_;
+          }
+          break;
+        }
+        left_in_flight_.insert(current_.frontier_id);
+      }
       if (plan.frontier_id != current_.frontier_id) {
         char text[160];
         std::snprintf(text, sizeof text, "target frontier %d (%s pair): viewpoint (%.2f, %.2f, %.2f) yaw %.2f; ", plan.frontier_id,

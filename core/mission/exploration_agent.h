@@ -308,6 +308,8 @@ class ExplorationAgent final : public Component {
   std::optional<perception::PairView> last_periodic_;
   std::uint64_t next_request_ = 1;
   std::map<int, int> failures_;
+  std::set<int> left_in_flight_;  // targets a replan switched away from since the last viewpoint reached
+  std::optional<TimePoint> kept_flight_noted_;  // start of the flight a refused switch last kept (noted once)
   std::map<int, int> visits_;  // pairs completed per frontier id (an id lives while the frontier is unchanged)
   AgentRecord record_;
 };

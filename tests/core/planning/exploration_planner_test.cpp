@@ -1,0 +1,93 @@
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <set>
+
+#include "core/exploration/exploration_map.h"
+#include "core/planning/exploration_planner.h"
+#include "drivers/sim/renderer.h"
+#include "tests/support/test_scenes.h"
+
+namespace parallax::planning {
+namespace {
+
+constexpr double kPitch = 0.3;
+const Vec3 kBody(2.5, 2.0, 1.2);
+
+geometry::CameraIntrinsics camera() { return geometry::CameraParams{}.intrinsics(); }
+
+// The room after two turns on the spot in its middle, at 1.2 m and 2.2 m: frontiers with
+// pairs where the tilted camera saw neither the floor nor the walls.
+exploration::ExplorationMap lookedAroundRoom() {
+  const sim::Scene scene = test::roomScene();
+  sim::EmbreeRenderer renderer(scene, sim::RenderParams{});
+  exploration::ExplorationMap map(Vec3(-0.5, -0.5, -0.3), Vec3(6.5, 4.5, 2.8), camera(), kPitch, {});
+  for (const double height : {1.2, 2.2}) {
+    for (const double yaw : {0.0, 1.0, 2.0, 3.0, 4.0, 5.0}) {
+      const Pose T_W_C = cameraPoseFromBody(Vec3(kBody.x(), kBody.y(), height), yaw, kPitch);
+      DepthImage depth;
+      renderer.render(T_W_C, camera(), nullptr, &depth, 0);
+      map.integrateDepth(depth, T_W_C, camera());
+    }
+  }
+  // The blind space under the tilted camera, as the take-off and the flight would have known it.
+  map.integrateTraversed(kBody, Vec3(kBody.x(), kBody.y(), 2.2), 1.0);
+  return map;
+}
+
+// The map takes a dozen renders: the suite builds it once.
+class ExplorationPlannerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { room_ = std::make_unique<exploration::ExplorationMap>(lookedAroundRoom()); }
+  static void TearDownTestSuite() { room_.reset(); }
+  static inline std::unique_ptr<exploration::ExplorationMap> room_;
+};
+
+// An expansion budget of one spends the in-view searches at once: the step goes on to the
+// relaxed plans, as a step that finds no in-view path does.
+PlannerParams noBudgetForInView() {
+  PlannerParams p;
+  p.step_expansion_budget = 1;
+  return p;
+}
+
+const trajectory::StartState kAtRest{kBody, Vec3::Zero(), 0.0, 0.0};
+
+TEST_F(ExplorationPlannerTest, FindsAnInViewTrajectoryToAFrontiersPair) {
+  const exploration::ExplorationMap& map = *room_;
+  ASSERT_FALSE(map.frontiers().active().empty());
+  const ExplorationPlanner planner(map, PlannerParams{});
+  const ExplorationPlan plan = planner.planNext(TimePoint{}, kAtRest, {});
+  ASSERT_EQ(plan.status, ExplorationPlan::Status::kOk) << plan.detail;
+  EXPECT_FALSE(plan.relaxed);
+  EXPECT_FALSE(plan.tour.empty());
+  EXPECT_EQ(plan.tour.front(), plan.frontier_id);
+  EXPECT_LT((plan.trajectory.at(plan.trajectory.end()).position - plan.entry().position).norm(), 0.05);
+}
+
+TEST_F(ExplorationPlannerTest, WithNoInViewPathADroneAtRestGetsARelaxedPlan) {
+  const exploration::ExplorationMap& map = *room_;
+  const ExplorationPlanner planner(map, noBudgetForInView());
+  const ExplorationPlan plan = planner.planNext(TimePoint{}, kAtRest, {});
+  ASSERT_EQ(plan.status, ExplorationPlan::Status::kOk) << plan.detail;
+  EXPECT_TRUE(plan.relaxed);
+  EXPECT_EQ(planningOutcome(plan), "relaxed");
+}
+
+TEST_F(ExplorationPlannerTest, ExcludedFrontiersAreLeftOutOfTheTour) {
+  const exploration::ExplorationMap& map = *room_;
+  const ExplorationPlanner planner(map, PlannerParams{});
+  const ExplorationPlan first = planner.planNext(TimePoint{}, kAtRest, {});
+  ASSERT_EQ(first.status, ExplorationPlan::Status::kOk) << first.detail;
+  const ExplorationPlan second = planner.planNext(TimePoint{}, kAtRest, {first.frontier_id});
+  for (int id : second.tour) EXPECT_NE(id, first.frontier_id);
+  std::set<int> all;
+  for (const exploration::Frontier* f : map.frontiers().active())
+    if (!f->pairs.empty()) all.insert(f->id);
+  const ExplorationPlan none = planner.planNext(TimePoint{}, kAtRest, all);
+  EXPECT_EQ(none.status, ExplorationPlan::Status::kNoFrontier);
+  EXPECT_EQ(none.excluded_left, static_cast<int>(all.size()));
+}
+
+}  // namespace
+}  // namespace parallax::planning
