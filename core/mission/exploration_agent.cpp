@@ -28,6 +28,8 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("separation_yield_horizon_s", separation_yield_horizon_s);
   v.value("max_failures_per_frontier", max_failures_per_frontier);
   v.value("max_pairs_per_frontier", max_pairs_per_frontier);
+  v.value("revisit_radius_m", revisit_radius_m);
+  v.value("revisit_max_normal_angle_deg", revisit_max_normal_angle_deg);
   v.value("retry_delay_s", retry_delay_s);
   v.value("retry_min_move_m", retry_min_move_m);
   v.value("max_return_attempts", max_return_attempts);
@@ -56,6 +58,8 @@ void AgentParams::validate() const {
   checkRange("separation_yield_horizon_s", separation_yield_horizon_s, 0.5, 60.0);
   checkRange("max_failures_per_frontier", max_failures_per_frontier, 1, 100);
   checkRange("max_pairs_per_frontier", max_pairs_per_frontier, 1, 100);
+  checkRange("revisit_radius_m", revisit_radius_m, 0.0, 5.0);
+  checkRange("revisit_max_normal_angle_deg", revisit_max_normal_angle_deg, 0.0, 180.0);
   checkPositive("retry_delay_s", retry_delay_s);
   checkNonNegative("retry_min_move_m", retry_min_move_m);
   checkRange("max_return_attempts", max_return_attempts, 1, 100);
@@ -606,6 +610,24 @@ void ExplorationAgent::countVisit(TimePoint now) {
     note(now, "frontier " + std::to_string(current_.frontier_id) + " is still there after " +
                   std::to_string(params_.max_pairs_per_frontier) + " pairs: no more pairs for it");
   }
+  if (!current_place_) return;
+  visited_places_.push_back(*current_place_);
+  if (pairsFlownAt(*current_place_) == params_.max_pairs_per_frontier) {
+    char text[160];
+    std::snprintf(text, sizeof text, "%d pairs flown at the frontiers around (%.2f, %.2f, %.2f): no more pairs there",
+                  params_.max_pairs_per_frontier, current_place_->mean.x(), current_place_->mean.y(), current_place_->mean.z());
+    note(now, text);
+  }
+}
+
+int ExplorationAgent::pairsFlownAt(const VisitedPlace& place) const {
+  if (params_.revisit_radius_m <= 0.0) return 0;
+  const double min_cos = std::cos(params_.revisit_max_normal_angle_deg * std::numbers::pi / 180.0);
+  int n = 0;
+  for (const VisitedPlace& p : visited_places_) {
+    if ((p.mean - place.mean).norm() <= params_.revisit_radius_m && p.normal.dot(place.normal) >= min_cos) ++n;
+  }
+  return n;
 }
 
 void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimate& est) {
@@ -617,6 +639,12 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
   // flown again and again (measured: one drone flew the same pair 60 times in the warehouse).
   for (const auto& [id, n] : visits_) {
     if (n >= params_.max_pairs_per_frontier) excluded.insert(id);
+  }
+  // Each pair may change such a frontier a little, and a changed frontier gets a new id: the
+  // place counts too (measured: industrial 4 flew 33 pairs in 485 s in one corner, 1 m by
+  // 4 m, at frontiers 2063–2188).
+  for (const exploration::Frontier* f : map_.frontiers().active()) {
+    if (pairsFlownAt({f->mean, f->normal}) >= params_.max_pairs_per_frontier) excluded.insert(f->id);
   }
   std::optional<trajectory::PoseWaypoint> flying_to;
   if (task_ == Task::kToFirst && following_ && !hold_) flying_to = trajectory::PoseWaypoint{current_.entry().position, current_.entry().yaw_rad};
@@ -660,6 +688,13 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
         note(now, "no in-view path to any target: planned without the in-view rule");
       }
       current_ = plan;
+      // The frontier's place as planned: the stream's depth may change it, and its id, before
+      // the pair is flown.
+      if (const exploration::Frontier* f = map_.frontiers().find(plan.frontier_id)) {
+        current_place_ = VisitedPlace{f->mean, f->normal};
+      } else {
+        current_place_.reset();
+      }
       follow(plan.trajectory);
       task_ = Task::kToFirst;
       for (int id : plan.failed_frontiers) ++failures_[id];

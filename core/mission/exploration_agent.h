@@ -63,6 +63,10 @@ struct AgentParams {
   double separation_yield_horizon_s = 2.0;  // a later path's conflict stops this drone only this soon
   int max_failures_per_frontier = 3;
   int max_pairs_per_frontier = 3;          // pairs flown at one unchanged frontier before it is given up
+  // ... or at frontiers this close that face the same way (0: by frontier id only). A frontier
+  // that each pair changes a little gets a new id each time and would be flown forever.
+  double revisit_radius_m = 0.5;
+  double revisit_max_normal_angle_deg = 45.0;
   double retry_delay_s = 0.5;
   double retry_min_move_m = 0.2;           // a drone alone retries a failed plan only on a changed map or from a
                                            // start this far away (and not at rest); 0: always retry
@@ -204,8 +208,14 @@ class ExplorationAgent final : public Component {
   void takeOff(TimePoint now, const perception::OdometryEstimate& est);
   void explore(TimePoint now, const perception::OdometryEstimate& est);
   /// A pair (or single view) flown at the current frontier: after max_pairs_per_frontier the
-  /// frontier is left alone while it stays unchanged.
+  /// frontier is left alone while it stays unchanged, and so is any frontier at that place.
   void countVisit(TimePoint now);
+  struct VisitedPlace {
+    Vec3 mean;    // of the frontier a pair was flown for
+    Vec3 normal;  // towards its unknown side
+  };
+  /// Pairs flown at frontiers within revisit_radius_m of `place` that face its way.
+  int pairsFlownAt(const VisitedPlace& place) const;
   void planNext(TimePoint now, const perception::OdometryEstimate& est);
   // The planner's step, with the frontier structure's lattice pass when no frontier is left.
   planning::ExplorationPlan planWithLatticePass(TimePoint now, const perception::OdometryEstimate& est,
@@ -311,6 +321,8 @@ class ExplorationAgent final : public Component {
   std::set<int> left_in_flight_;  // targets a replan switched away from since the last viewpoint reached
   std::optional<TimePoint> kept_flight_noted_;  // start of the flight a refused switch last kept (noted once)
   std::map<int, int> visits_;  // pairs completed per frontier id (an id lives while the frontier is unchanged)
+  std::optional<VisitedPlace> current_place_;  // of the current target, as planned
+  std::vector<VisitedPlace> visited_places_;
   AgentRecord record_;
 };
 

@@ -144,6 +144,8 @@ agent:
   separation_yield_horizon_s: 2   # a path committed later than this drone's stops it only this soon
   max_failures_per_frontier: 3
   max_pairs_per_frontier: 3
+  revisit_radius_m: 0.5           # ... or at frontiers this close facing the same way (a changed frontier gets a new id); 0: by id only
+  revisit_max_normal_angle_deg: 45
   retry_delay_s: 0.5
   retry_min_move_m: 0.2          # alone, a failed plan is retried only on new depth or from a start this far away (0: always)
   max_return_attempts: 3
