@@ -630,7 +630,7 @@ int ExplorationAgent::pairsFlownAt(const VisitedPlace& place) const {
   return n;
 }
 
-void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimate& est) {
+std::set<int> ExplorationAgent::excludedFrontiers() const {
   std::set<int> excluded;
   for (const auto& [id, n] : failures_) {
     if (n >= params_.max_failures_per_frontier) excluded.insert(id);
@@ -646,6 +646,11 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
   for (const exploration::Frontier* f : map_.frontiers().active()) {
     if (pairsFlownAt({f->mean, f->normal}) >= params_.max_pairs_per_frontier) excluded.insert(f->id);
   }
+  return excluded;
+}
+
+void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimate& est) {
+  const std::set<int> excluded = excludedFrontiers();
   std::optional<trajectory::PoseWaypoint> flying_to;
   if (task_ == Task::kToFirst && following_ && !hold_) flying_to = trajectory::PoseWaypoint{current_.entry().position, current_.entry().yaw_rad};
   planning::TaskScope scope = scope_;

@@ -216,6 +216,8 @@ class ExplorationAgent final : public Component {
   };
   /// Pairs flown at frontiers within revisit_radius_m of `place` that face its way.
   int pairsFlownAt(const VisitedPlace& place) const;
+  /// Frontiers the next plan skips: failed too often, or flown often enough (by id and by place).
+  std::set<int> excludedFrontiers() const;
   void planNext(TimePoint now, const perception::OdometryEstimate& est);
   // The planner's step, with the frontier structure's lattice pass when no frontier is left.
   planning::ExplorationPlan planWithLatticePass(TimePoint now, const perception::OdometryEstimate& est,
