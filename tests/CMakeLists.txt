@@ -22,7 +22,7 @@ parallax_add_tests(parallax_mission_tests
   SOURCES core/mission/executor_test.cpp core/mission/map_anchored_odometry_test.cpp
   LIBS parallax::mission parallax::sim)
 parallax_add_tests(parallax_sim_tests
-  SOURCES drivers/sim/scene_test.cpp drivers/sim/renderer_test.cpp
+  SOURCES drivers/sim/scene_test.cpp drivers/sim/renderer_test.cpp drivers/sim/texture_test.cpp
           drivers/sim/drone_model_test.cpp drivers/sim/sim_world_test.cpp
   LIBS parallax::sim)
 parallax_add_tests(parallax_app_tests

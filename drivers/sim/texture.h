@@ -24,7 +24,10 @@ struct SurfaceMaterial {
 /// Albedo in [0, 1] per channel at world point p.
 Eigen::Vector3f surfaceAlbedo(const SurfaceMaterial& material, const Eigen::Vector3f& p_W);
 
-/// Fractal value noise in [0, 1]: `octaves` octaves from `base_frequency` cycles per metre.
+inline constexpr int kMaxFractalOctaves = 8;
+
+/// Fractal value noise in [0, 1]: `octaves` (1 to kMaxFractalOctaves) octaves from
+/// `base_frequency` cycles per metre, each `gain` times the amplitude of the one before.
 float fractalNoise(const Eigen::Vector3f& p, float base_frequency, int octaves, float gain,
                    std::uint32_t seed);
 
