@@ -76,6 +76,23 @@ RTCRayHit makeRay(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir, flo
   return rh;
 }
 
+// Lane i of a ray packet: from origin along dir, no hit yet (as makeRay).
+void setPacketRay(RTCRayHit8* packet, int i, const Eigen::Vector3f& origin, const Eigen::Vector3f& dir) {
+  packet->ray.org_x[i] = origin.x();
+  packet->ray.org_y[i] = origin.y();
+  packet->ray.org_z[i] = origin.z();
+  packet->ray.dir_x[i] = dir.x();
+  packet->ray.dir_y[i] = dir.y();
+  packet->ray.dir_z[i] = dir.z();
+  packet->ray.tnear[i] = 0.0f;
+  packet->ray.tfar[i] = std::numeric_limits<float>::infinity();
+  packet->ray.mask[i] = 0xFFFFFFFFu;
+  packet->ray.flags[i] = 0;
+  packet->ray.time[i] = 0.0f;
+  packet->hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+  packet->hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+}
+
 }  // namespace
 
 struct EmbreeRenderer::Impl {
@@ -163,37 +180,54 @@ void EmbreeRenderer::render(const Pose& T_W_C, const geometry::CameraIntrinsics&
   const float ambient = static_cast<float>(impl_->params.ambient);
   const float diffuse = static_cast<float>(impl_->params.diffuse);
 
+  // Primary rays in packets of kPacket neighbouring pixels of a row: coherent rays share
+  // their traversal of the scene's BVH, which is faster than one ray at a time.
+  constexpr int kPacket = 8;
   auto renderRows = [&](int first_row, int row_step) {
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(32) RTCRayHit8 packet;
+    alignas(32) int valid[kPacket];
+    Eigen::Vector3f directions[kPacket];
     for (int y = first_row; y < K.height; y += row_step) {
-      for (int x = 0; x < K.width; ++x) {
-        // Direction with optical z = 1, so the hit distance tfar is the z-depth.
-        const Eigen::Vector3f d_C(float((x - K.cx) / K.fx), float((y - K.cy) / K.fy), 1.0f);
-        const Eigen::Vector3f d_W = R * d_C;
-        RTCRayHit rh = makeRay(origin, d_W, std::numeric_limits<float>::infinity());
-        rtcIntersect1(impl_->scene, &context, &rh);
-        const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
-        if (depth && hit) depth->at(x, y) = rh.ray.tfar;
-        if (!rgb) continue;
-        Eigen::Vector3f color;
-        if (hit) {
-          const Eigen::Vector3f p = origin + rh.ray.tfar * d_W;
-          const Eigen::Vector3f n = Eigen::Vector3f(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
-          const float shade = ambient + diffuse * std::abs(n.dot(impl_->sun));
-          color = surfaceAlbedo(impl_->materials[rh.hit.geomID], p) * shade;
-        } else {
-          // Sky: a smooth gradient with elevation (textureless, as a real sky).
-          const float e = std::clamp(d_W.normalized().z(), -1.0f, 1.0f);
-          color = Eigen::Vector3f(0.62f, 0.74f, 0.9f) + e * Eigen::Vector3f(-0.15f, -0.1f, 0.05f);
+      for (int x0 = 0; x0 < K.width; x0 += kPacket) {
+        const int lanes = std::min(kPacket, K.width - x0);
+        for (int i = 0; i < kPacket; ++i) {
+          // Direction with optical z = 1, so the hit distance tfar is the z-depth.
+          const int x = x0 + std::min(i, lanes - 1);
+          directions[i] = R * Eigen::Vector3f(float((x - K.cx) / K.fx), float((y - K.cy) / K.fy), 1.0f);
+          setPacketRay(&packet, i, origin, directions[i]);
+          valid[i] = i < lanes ? -1 : 0;
         }
-        const std::uint64_t pixel_hash =
-            mix64(noise_seed ^ (static_cast<std::uint64_t>(y) * 100003u + static_cast<std::uint64_t>(x)));
-        std::uint8_t* px = &rgb->at(x, y, 0);
-        for (int c = 0; c < 3; ++c) {
-          float value = color[c] * 255.0f;
-          if (noise_std > 0.0f) value += noise_std * hashToApproxGaussian(pixel_hash + std::uint64_t(c));
-          px[c] = static_cast<std::uint8_t>(std::clamp(value + 0.5f, 0.0f, 255.0f));
+        rtcIntersect8(valid, impl_->scene, &context, &packet);
+        for (int i = 0; i < lanes; ++i) {
+          const int x = x0 + i;
+          const Eigen::Vector3f& d_W = directions[i];
+          const bool hit = packet.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+          const float t = packet.ray.tfar[i];
+          if (depth && hit) depth->at(x, y) = t;
+          if (!rgb) continue;
+          Eigen::Vector3f color;
+          if (hit) {
+            const Eigen::Vector3f p = origin + t * d_W;
+            const Eigen::Vector3f n =
+                Eigen::Vector3f(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]).normalized();
+            const float shade = ambient + diffuse * std::abs(n.dot(impl_->sun));
+            color = surfaceAlbedo(impl_->materials[packet.hit.geomID[i]], p) * shade;
+          } else {
+            // Sky: a smooth gradient with elevation (textureless, as a real sky).
+            const float e = std::clamp(d_W.normalized().z(), -1.0f, 1.0f);
+            color = Eigen::Vector3f(0.62f, 0.74f, 0.9f) + e * Eigen::Vector3f(-0.15f, -0.1f, 0.05f);
+          }
+          const std::uint64_t pixel_hash =
+              mix64(noise_seed ^ (static_cast<std::uint64_t>(y) * 100003u + static_cast<std::uint64_t>(x)));
+          std::uint8_t* px = &rgb->at(x, y, 0);
+          for (int c = 0; c < 3; ++c) {
+            float value = color[c] * 255.0f;
+            if (noise_std > 0.0f) value += noise_std * hashToApproxGaussian(pixel_hash + std::uint64_t(c));
+            px[c] = static_cast<std::uint8_t>(std::clamp(value + 0.5f, 0.0f, 255.0f));
+          }
         }
       }
     }

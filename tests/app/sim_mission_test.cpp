@@ -227,11 +227,13 @@ TEST(SimMissionTest, ALoopClosureOfTheVioRebuildsTheMapAndTheFlightGoesOn) {
   EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string& l) { return l.find("map rebuilt") != std::string::npos; }));
   EXPECT_EQ(s["collisions"].get<int>(), 0);
   // The same flight without loop closure (perception.vio.loop_closure.enabled = false; two
-  // missions are too long for one test): ATE 0.153 m, AHD 0.493 m, ACC 0.454. With it: ATE
-  // 0.132 m, AHD 0.444 m (surfaces mapped during the drift join the corrected frame), ACC 0.407
+  // missions are too long for one test): ATE 0.151 m, AHD 0.487 m, ACC 0.419. With it: ATE
+  // 0.127 m, AHD 0.475 m (surfaces mapped during the drift join the corrected frame), ACC 0.415
   // (the loop's frame is the one the recognised landmarks were mapped in, itself off the truth).
-  EXPECT_LT(u["odometry"]["ate_m"].get<double>(), 0.145);
-  EXPECT_LT(s["map"]["ahd_m"].get<double>(), 0.47);
+  // Measured on the renderer with ray packets (91064d5); before it, 0.153 / 0.493 m without and
+  // 0.132 / 0.444 m with.
+  EXPECT_LT(u["odometry"]["ate_m"].get<double>(), 0.14);
+  EXPECT_LT(s["map"]["ahd_m"].get<double>(), 0.482);
   if (HasFailure()) printSummaryAndLog(mission);
 }
 

@@ -65,6 +65,42 @@ TEST(RendererTest, SilhouetteOfABoxMatchesItsProjection) {
   EXPECT_EQ(mismatches, 0);
 }
 
+TEST(RendererTest, EveryPixelOfAnOddSizedImageIsItsOwnRay) {
+  // Rays go in packets of neighbouring pixels: a width that is no multiple of the packet leaves
+  // a short packet at the end of each row. Each pixel must still be the cast of its own ray.
+  const Scene scene = test::boxScene(Vec3(3, -0.6, 0.8), Vec3(3.8, 0.4, 1.9));
+  RenderParams params;
+  params.threads = 2;
+  const EmbreeRenderer r(scene, params);
+  geometry::CameraIntrinsics K = camera();
+  K.width = 61;
+  K.height = 23;
+  K.cx = 30.5;
+  K.cy = 11.5;
+  K.fx = K.fy = 40.0;
+  const Pose T_W_C = cameraPoseFromBody(Vec3(0.2, 0.1, 1.4), 0.15, 0.0);
+  DepthImage depth;
+  RgbImage rgb;
+  r.render(T_W_C, K, &rgb, &depth, 9);
+  ASSERT_EQ(depth.width(), 61);
+  int hits = 0, sky = 0;
+  for (int y = 0; y < K.height; ++y) {
+    for (int x = 0; x < K.width; ++x) {
+      const Vec3 d_C((x - K.cx) / K.fx, (y - K.cy) / K.fy, 1.0);
+      const auto distance = r.castRay(T_W_C.translation(), T_W_C.linear() * d_C.normalized(), 100.0);
+      if (!distance) {
+        EXPECT_EQ(depth.at(x, y), 0.0f) << x << "," << y;
+        ++sky;
+        continue;
+      }
+      EXPECT_NEAR(depth.at(x, y), *distance / d_C.norm(), 1e-4) << x << "," << y;
+      ++hits;
+    }
+  }
+  EXPECT_GT(hits, 200);  // the box and the ground
+  EXPECT_GT(sky, 200);   // and the sky above them
+}
+
 TEST(RendererTest, ImagesAreReproducibleForASeedAndNoisyAcrossSeeds) {
   const Scene scene = test::wallScene(4.0);
   const EmbreeRenderer r(scene, RenderParams{});
