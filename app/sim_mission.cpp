@@ -511,6 +511,7 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
       {"plans", r.planning.size()},
       {"plan_failures", r.plan_failures},
       {"safety_stops", r.safety_stops},
+      {"escapes", r.escapes},
       {"relaxed_hops", r.relaxed_hops},
       {"loop_closures", r.loop_closures},
       {"map_rebuilds", r.map_rebuilds},

@@ -56,6 +56,7 @@ parallax_add_tests(parallax_exploration_tests
   SOURCES core/exploration/reconstructability_test.cpp core/exploration/frontier_structure_test.cpp
           core/exploration/exploration_map_test.cpp
           core/exploration/global_tour_test.cpp core/exploration/local_refinement_test.cpp
+          core/exploration/visited_places_test.cpp
   LIBS parallax::exploration parallax::sim)
 parallax_add_tests(parallax_perception_tests
   SOURCES core/perception/pair_depth_estimator_test.cpp core/perception/depth_worker_pool_test.cpp

@@ -5,5 +5,6 @@ parallax_add_module(NAME exploration SOURCES
   local_refinement.cpp
   pair_sampler.cpp
   reconstructability.cpp
+  visited_places.cpp
 )
 target_link_libraries(parallax_exploration PUBLIC parallax::map)

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/common/stopwatch.h"
+#include "core/trajectory/clearance.h"
 #include "core/trajectory/trajectory_check.h"
 
 namespace parallax::mission {
@@ -30,6 +31,7 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("max_pairs_per_frontier", max_pairs_per_frontier);
   v.value("revisit_radius_m", revisit_radius_m);
   v.value("revisit_max_normal_angle_deg", revisit_max_normal_angle_deg);
+  v.value("max_escapes_in_a_row", max_escapes_in_a_row);
   v.value("retry_delay_s", retry_delay_s);
   v.value("retry_min_move_m", retry_min_move_m);
   v.value("max_return_attempts", max_return_attempts);
@@ -60,6 +62,7 @@ void AgentParams::validate() const {
   checkRange("max_pairs_per_frontier", max_pairs_per_frontier, 1, 100);
   checkRange("revisit_radius_m", revisit_radius_m, 0.0, 5.0);
   checkRange("revisit_max_normal_angle_deg", revisit_max_normal_angle_deg, 0.0, 180.0);
+  checkRange("max_escapes_in_a_row", max_escapes_in_a_row, 0, 100);
   checkPositive("retry_delay_s", retry_delay_s);
   checkNonNegative("retry_min_move_m", retry_min_move_m);
   checkRange("max_return_attempts", max_return_attempts, 1, 100);
@@ -93,6 +96,7 @@ std::string_view ExplorationAgent::taskName() const {
     case Task::kCaptureFirst: return "capturing the first view";
     case Task::kToSecond: return "to the second viewpoint";
     case Task::kCaptureSecond: return "capturing the second view";
+    case Task::kEscape: return "backing away from the map to plan";
   }
   return "?";
 }
@@ -102,7 +106,8 @@ ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odom
                                    const AgentParams& params,
                                    std::shared_ptr<const trajectory::FreeSpaceCostToGo> planning_tables)
     : link_(link), odometry_(odometry), depth_(depth), map_(map), intrinsics_(intrinsics), params_(params),
-      planner_(map, params.planner, std::move(planning_tables)), controller_(params.controller) {
+      planner_(map, params.planner, std::move(planning_tables)), controller_(params.controller),
+      visited_places_(params.revisit_radius_m, params.revisit_max_normal_angle_deg) {
   params_.validate();
   planner_.prepare();
 }
@@ -366,6 +371,7 @@ trajectory::StartState ExplorationAgent::startState(TimePoint now, const percept
 void ExplorationAgent::follow(const trajectory::Trajectory& t) {
   trajectory_ = t;
   following_ = true;
+  escape_check_.reset();
   hold_.reset();
   path_since_ = t.start();
   if (path_listener_) path_listener_(predictedPath());
@@ -565,6 +571,14 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
         task_ = Task::kCaptureSecond;
       }
       break;
+    case Task::kEscape:
+      // Out (or stopped by the monitor): plan from where the drone is now.
+      if (!following_ || now >= trajectory_.end()) {
+        task_ = Task::kNone;
+        need_plan_ = true;
+        next_plan_ = now;
+      }
+      break;
     case Task::kCaptureSecond:
       if (!captured_) break;
       submitPair(now, *first_view_, *captured_, "viewpoint pair");
@@ -611,23 +625,13 @@ void ExplorationAgent::countVisit(TimePoint now) {
                   std::to_string(params_.max_pairs_per_frontier) + " pairs: no more pairs for it");
   }
   if (!current_place_) return;
-  visited_places_.push_back(*current_place_);
-  if (pairsFlownAt(*current_place_) == params_.max_pairs_per_frontier) {
+  visited_places_.add(*current_place_);
+  if (visited_places_.pairsAt(*current_place_) == params_.max_pairs_per_frontier) {
     char text[160];
     std::snprintf(text, sizeof text, "%d pairs flown at the frontiers around (%.2f, %.2f, %.2f): no more pairs there",
                   params_.max_pairs_per_frontier, current_place_->mean.x(), current_place_->mean.y(), current_place_->mean.z());
     note(now, text);
   }
-}
-
-int ExplorationAgent::pairsFlownAt(const VisitedPlace& place) const {
-  if (params_.revisit_radius_m <= 0.0) return 0;
-  const double min_cos = std::cos(params_.revisit_max_normal_angle_deg * std::numbers::pi / 180.0);
-  int n = 0;
-  for (const VisitedPlace& p : visited_places_) {
-    if ((p.mean - place.mean).norm() <= params_.revisit_radius_m && p.normal.dot(place.normal) >= min_cos) ++n;
-  }
-  return n;
 }
 
 std::set<int> ExplorationAgent::excludedFrontiers() const {
@@ -644,7 +648,7 @@ std::set<int> ExplorationAgent::excludedFrontiers() const {
   // place counts too (measured: industrial 4 flew 33 pairs in 485 s in one corner, 1 m by
   // 4 m, at frontiers 2063–2188).
   for (const exploration::Frontier* f : map_.frontiers().active()) {
-    if (pairsFlownAt({f->mean, f->normal}) >= params_.max_pairs_per_frontier) excluded.insert(f->id);
+    if (visited_places_.pairsAt({f->mean, f->normal}) >= params_.max_pairs_per_frontier) excluded.insert(f->id);
   }
   return excluded;
 }
@@ -655,6 +659,11 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
   if (task_ == Task::kToFirst && following_ && !hold_) flying_to = trajectory::PoseWaypoint{current_.entry().position, current_.entry().yaw_rad};
   planning::TaskScope scope = scope_;
   scope.neighbours = &neighbours_;
+  if (!flying_to && escapeBlockedStart(now, est)) {
+    task_ = Task::kEscape;
+    need_plan_ = false;
+    return;
+  }
   const planning::ExplorationPlan plan = planWithLatticePass(now, est, excluded, flying_to, scope);
   record_.planning.push_back({toSeconds(now), plan.timing, std::string(planning::planningOutcome(plan)), plan.frontier_id});
   need_plan_ = false;
@@ -662,7 +671,10 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
   map_changed_ = false;
   plan_time_ = now;
   if (plan.status != planning::ExplorationPlan::Status::kAllTaken) waiting_for_work_ = false;
-  if (plan.status == planning::ExplorationPlan::Status::kOk) stranded_since_.reset();
+  if (plan.status == planning::ExplorationPlan::Status::kOk) {
+    stranded_since_.reset();
+    escapes_in_a_row_ = 0;
+  }
   switch (plan.status) {
     case planning::ExplorationPlan::Status::kOk:
       if (plan.unchanged) break;  // depth arrives only at pairs: a periodic replan mostly confirms the target
@@ -677,6 +689,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
                           std::to_string(plan.frontier_id) + " without the in-view rule");
             kept_flight_noted_ = path_since_;
           }
+          record_.planning.back().outcome = "kept_flight";  // planned, but not taken
           break;
         }
         left_in_flight_.insert(current_.frontier_id);
@@ -696,7 +709,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       // The frontier's place as planned: the stream's depth may change it, and its id, before
       // the pair is flown.
       if (const exploration::Frontier* f = map_.frontiers().find(plan.frontier_id)) {
-        current_place_ = VisitedPlace{f->mean, f->normal};
+        current_place_ = exploration::FrontierPlace{f->mean, f->normal};
       } else {
         current_place_.reset();
       }
@@ -736,6 +749,28 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       next_plan_ = now + fromSeconds(params_.retry_delay_s);
       break;
   }
+}
+
+bool ExplorationAgent::escapeBlockedStart(TimePoint now, const perception::OdometryEstimate& est) {
+  if (escapes_in_a_row_ >= params_.max_escapes_in_a_row || !planner_.startBlocked(est.position_W)) return false;
+  ++escapes_in_a_row_;
+  const planning::CheckedTrajectory t = planner_.planEscape(now, startState(now, est), &neighbours_);
+  const double clearance = trajectory::clearanceAt(est.position_W, map_.map(), map_.esdf());
+  char text[200];
+  if (!t.ok) {
+    std::snprintf(text, sizeof text, "too close to the map to plan from (clearance %.2f m), and no way out: %s", clearance,
+                  t.detail.c_str());
+    note(now, text);
+    return false;
+  }
+  const Vec3 to = t.plan.trajectory.at(t.plan.trajectory.duration()).position;
+  std::snprintf(text, sizeof text, "too close to the map to plan from (clearance %.2f m): backing away %.2f m to (%.2f, %.2f, %.2f)",
+                clearance, (to - est.position_W).norm(), to.x(), to.y(), to.z());
+  note(now, text);
+  follow(t.plan.trajectory);
+  escape_check_ = planner_.escapeCheck();
+  ++record_.escapes;
+  return true;
 }
 
 planning::ExplorationPlan ExplorationAgent::planWithLatticePass(TimePoint now, const perception::OdometryEstimate& est,
@@ -802,6 +837,10 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
   current_ = planning::ExplorationPlan{};
   phase_ = AgentPhase::kReturning;
   return_retry_.reset();
+  if (escapeBlockedStart(now, est)) {  // then the way home, from where it got out to
+    return_retry_ = trajectory_.end();
+    return;
+  }
   // Home at the flight height first; when the checks reject every way there (a corner the
   // optimiser cuts, a margin missed by centimetres), the points around it within
   // return_goal_radius_m: the drone lands beside its take-off spot rather than hover forever.
@@ -879,7 +918,7 @@ void ExplorationAgent::safetyCheck(TimePoint now, const perception::OdometryEsti
     scope.to_s = scope.from_s + horizon_s;
     scope.neighbours = &neighbours;
     return trajectory::checkTrajectory(trajectory_, map_.map(), map_.esdf(), params_.planner.trajectory.limits,
-                                       params_.planner.check, scope);
+                                       escape_check_ ? *escape_check_ : params_.planner.check, scope);
   };
   // Only who and since matter for the right of way: no copy of the own trajectory.
   trajectory::PredictedPath own;

@@ -36,6 +36,7 @@
 #include "core/common/vehicle_link.h"
 #include "core/eval/metrics.h"
 #include "core/exploration/exploration_map.h"
+#include "core/exploration/visited_places.h"
 #include "core/geometry/camera_model.h"
 #include "core/perception/depth_estimator.h"
 #include "core/perception/odometry.h"
@@ -67,6 +68,9 @@ struct AgentParams {
   // that each pair changes a little gets a new id each time and would be flown forever.
   double revisit_radius_m = 0.5;
   double revisit_max_normal_angle_deg = 45.0;
+  // Ways out of a blocked start (planning::EscapeParams) flown one after another without a
+  // plan in between; then the drone hovers as before (the map around it may be wrong).
+  int max_escapes_in_a_row = 3;
   double retry_delay_s = 0.5;
   double retry_min_move_m = 0.2;           // a drone alone retries a failed plan only on a changed map or from a
                                            // start this far away (and not at rest); 0: always retry
@@ -113,6 +117,7 @@ struct AgentRecord {
   double explored_m3 = 0.0;           // volume this drone's depth made known (the first to see it)
   int plan_failures = 0;
   int safety_stops = 0;
+  int escapes = 0;                    // ways out of a blocked start (planning::EscapeParams)
   int relaxed_hops = 0;               // trajectories planned without the in-view rule (recovery)
   int collisions = 0;
   int loop_closures = 0;              // of the odometry, seen by the agent
@@ -183,7 +188,7 @@ class ExplorationAgent final : public Component {
   const std::optional<Telemetry>& telemetry() const { return telemetry_; }
 
  private:
-  enum class Task : std::uint8_t { kNone, kToFirst, kCaptureFirst, kToSecond, kCaptureSecond };
+  enum class Task : std::uint8_t { kNone, kToFirst, kCaptureFirst, kToSecond, kCaptureSecond, kEscape };
   struct Hold {
     Vec3 position;
     double yaw;
@@ -210,15 +215,11 @@ class ExplorationAgent final : public Component {
   /// A pair (or single view) flown at the current frontier: after max_pairs_per_frontier the
   /// frontier is left alone while it stays unchanged, and so is any frontier at that place.
   void countVisit(TimePoint now);
-  struct VisitedPlace {
-    Vec3 mean;    // of the frontier a pair was flown for
-    Vec3 normal;  // towards its unknown side
-  };
-  /// Pairs flown at frontiers within revisit_radius_m of `place` that face its way.
-  int pairsFlownAt(const VisitedPlace& place) const;
   /// Frontiers the next plan skips: failed too often, or flown often enough (by id and by place).
   std::set<int> excludedFrontiers() const;
   void planNext(TimePoint now, const perception::OdometryEstimate& est);
+  /// When no search can start where the drone is, flies the planner's way out and returns true.
+  bool escapeBlockedStart(TimePoint now, const perception::OdometryEstimate& est);
   // The planner's step, with the frontier structure's lattice pass when no frontier is left.
   planning::ExplorationPlan planWithLatticePass(TimePoint now, const perception::OdometryEstimate& est,
                                                 const std::set<int>& excluded,
@@ -320,11 +321,15 @@ class ExplorationAgent final : public Component {
   std::optional<perception::PairView> last_periodic_;
   std::uint64_t next_request_ = 1;
   std::map<int, int> failures_;
+  // The check the trajectory being flown was accepted with, when not the planner's own (an
+  // escape): the safety monitor holds it to the same.
+  std::optional<trajectory::TrajectoryCheckParams> escape_check_;
+  int escapes_in_a_row_ = 0;
   std::set<int> left_in_flight_;  // targets a replan switched away from since the last viewpoint reached
   std::optional<TimePoint> kept_flight_noted_;  // start of the flight a refused switch last kept (noted once)
   std::map<int, int> visits_;  // pairs completed per frontier id (an id lives while the frontier is unchanged)
-  std::optional<VisitedPlace> current_place_;  // of the current target, as planned
-  std::vector<VisitedPlace> visited_places_;
+  std::optional<exploration::FrontierPlace> current_place_;  // of the current target, as planned
+  exploration::VisitedPlaces visited_places_;
   AgentRecord record_;
 };
 

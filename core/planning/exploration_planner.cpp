@@ -1,10 +1,30 @@
 #include "core/planning/exploration_planner.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <numbers>
 
 #include "core/common/stopwatch.h"
+#include "core/trajectory/clearance.h"
 
 namespace parallax::planning {
+
+void EscapeParams::visit(ParamVisitor& v) {
+  v.value("enabled", enabled);
+  v.value("max_distance_m", max_distance_m);
+  v.value("step_m", step_m);
+  v.value("horizontal_directions", horizontal_directions);
+  v.value("clearance_tolerance_m", clearance_tolerance_m);
+}
+
+void EscapeParams::validate() const {
+  checkRange("max_distance_m", max_distance_m, 0.1, 5.0);
+  checkRange("step_m", step_m, 0.01, 0.5);
+  checkThat(step_m <= max_distance_m, "step_m", "must not exceed max_distance_m");
+  checkRange("horizontal_directions", horizontal_directions, 4, 64);
+  checkRange("clearance_tolerance_m", clearance_tolerance_m, 0.0, 0.1);
+}
 
 void PlannerParams::visit(ParamVisitor& v) {
   visitGroup(v, "cost", cost);
@@ -15,6 +35,7 @@ void PlannerParams::visit(ParamVisitor& v) {
   v.value("step_expansion_budget", step_expansion_budget);
   visitGroup(v, "trajectory", trajectory);
   visitGroup(v, "check", check);
+  visitGroup(v, "escape", escape);
 }
 
 void PlannerParams::validate() const {
@@ -26,6 +47,7 @@ void PlannerParams::validate() const {
   checkRange("step_expansion_budget", step_expansion_budget, 0, 100000000);
   validateGroup("trajectory", trajectory);
   validateGroup("check", check);
+  validateGroup("escape", escape);
   // A relaxed plan comes from the position search: a check stricter than the search refuses
   // every path it finds (industrial seed 2 hovered stranded with a way home in sight).
   checkThat(check.relaxed_unknown_clearance_m <= trajectory.astar.unknown_clearance_m + 1e-9,
@@ -89,6 +111,89 @@ CheckedTrajectory ExplorationPlanner::planTo(TimePoint now, const trajectory::St
   if (timing) timing->check_ms += msSince(t0);
   out.ok = out.check.ok;
   if (!out.ok) out.detail = "rejected: " + out.check.reason;
+  return out;
+}
+
+trajectory::TrajectoryCheckParams ExplorationPlanner::escapeCheck() const {
+  trajectory::TrajectoryCheckParams check = params_.check;
+  // The whole way out lies within the start relief, down to the start's own clearance: the
+  // straight line is at most max_distance_m, its B-spline a little longer where it brakes.
+  check.start_relief_m = 2.0 * params_.escape.max_distance_m;
+  check.start_relief_floor_m = 0.0;
+  check.start_relief_tolerance_m = params_.escape.clearance_tolerance_m;
+  return check;
+}
+
+namespace {
+// Level directions around the drone, as many 45 deg up and down, and straight up and down.
+std::vector<Vec3> escapeDirections(int horizontal) {
+  std::vector<Vec3> out;
+  for (int k = 0; k < horizontal; ++k) {
+    const double a = 2.0 * std::numbers::pi * k / horizontal;
+    const Vec3 level(std::cos(a), std::sin(a), 0.0);
+    out.push_back(level);
+    out.push_back((level + Vec3::UnitZ()).normalized());
+    out.push_back((level - Vec3::UnitZ()).normalized());
+  }
+  out.push_back(Vec3::UnitZ());
+  out.push_back(-Vec3::UnitZ());
+  return out;
+}
+}  // namespace
+
+CheckedTrajectory ExplorationPlanner::planEscape(TimePoint now, const trajectory::StartState& start,
+                                                 const trajectory::PredictedPaths* neighbours) const {
+  CheckedTrajectory out;
+  const EscapeParams& e = params_.escape;
+  if (!e.enabled) {
+    out.detail = "escape turned off";
+    return out;
+  }
+  const map::OccupancyMap& map = map_.map();
+  const double floor = trajectory::clearanceAt(start.position, map, map_.esdf()) - e.clearance_tolerance_m;
+  // The straight line to p, sampled every step_m, stays in free space (the drone's own voxel
+  // aside: a stray surface may sit on it) and never comes closer to a surface than `floor`.
+  auto movesAway = [&](const Vec3& p) {
+    const Vec3 d = p - start.position;
+    const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / e.step_m)));
+    for (int k = 1; k <= n; ++k) {
+      const Vec3 q = start.position + d * (double(k) / n);
+      if (!map.grid().containsPoint(q) || map.stateAt(q) != map::VoxelState::kFree) return false;
+      if (trajectory::clearanceAt(q, map, map_.esdf()) < floor) return false;
+    }
+    return true;
+  };
+  const trajectory::TrajectoryCheckParams check_params = escapeCheck();
+  trajectory::CheckScope scope;
+  scope.field_of_view = false;  // it may back away from what the camera faces
+  scope.heading_relaxed = true;
+  // Only the points themselves must be free, as the safety monitor holds a flight: the planning
+  // margin to unknown space may be what blocks the start. The end point keeps the full margin.
+  scope.unknown_margin = false;
+  scope.neighbours = neighbours;
+  const std::vector<Vec3> directions = escapeDirections(e.horizontal_directions);
+  out.detail = "no point within " + std::to_string(e.max_distance_m).substr(0, 4) + " m that a search can start from";
+  // Nearest first; at one distance, the point with the most clearance first.
+  for (double r = e.step_m; r <= e.max_distance_m + 1e-9; r += e.step_m) {
+    std::vector<std::pair<double, Vec3>> candidates;
+    for (const Vec3& dir : directions) {
+      const Vec3 p = start.position + r * dir;
+      if (!optimizer_.traversable(p) || !movesAway(p)) continue;
+      candidates.emplace_back(trajectory::clearanceAt(p, map, map_.esdf()), p);
+    }
+    std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    for (const auto& [clearance, p] : candidates) {
+      out.plan = optimizer_.straight(now, start, {p, start.yaw_rad});
+      out.check = trajectory::checkTrajectory(out.plan.trajectory, map, map_.esdf(), params_.trajectory.limits,
+                                              check_params, scope);
+      if (out.check.ok) {
+        out.ok = true;
+        out.detail.clear();
+        return out;
+      }
+      out.detail = "rejected: " + out.check.reason;
+    }
+  }
   return out;
 }
 

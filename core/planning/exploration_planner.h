@@ -27,6 +27,21 @@
 
 namespace parallax::planning {
 
+/// The way out for a drone that no search can start from: closer to a mapped surface than the
+/// start relief allows (a stray voxel from a pair's depth, drift against a wall mapped before).
+/// Without it every plan fails at its start, and the drone hovers until the mission gives up
+/// (measured: industrial 1 stranded at 326 s, 0.14 m from the map; docs/benchmarks.md).
+struct EscapeParams {
+  bool enabled = true;
+  double max_distance_m = 1.0;          // how far to look for a point a search can start from
+  double step_m = 0.05;                 // along each direction, and the segment's samples
+  int horizontal_directions = 16;       // around the drone, level; and as many 45 deg up and down
+  double clearance_tolerance_m = 0.02;  // the way out may come this much closer than the start
+
+  void visit(ParamVisitor& v);
+  void validate() const;
+};
+
 struct PlannerParams {
   exploration::TourCostParams cost;
   exploration::TourSolverParams tour;
@@ -39,6 +54,7 @@ struct PlannerParams {
   int step_expansion_budget = 15000;
   trajectory::TrajectoryOptimizerParams trajectory;
   trajectory::TrajectoryCheckParams check;
+  EscapeParams escape;
 
   void visit(ParamVisitor& v);
   void validate() const;
@@ -125,6 +141,17 @@ class ExplorationPlanner {
   /// A checked trajectory to a pose (the second viewpoint of a pair, the way home).
   CheckedTrajectory planTo(TimePoint now, const trajectory::StartState& start, const trajectory::PoseWaypoint& goal,
                            const trajectory::PlanOptions& options = {}, PlanningTiming* timing = nullptr) const;
+
+  /// True when no search can start at `position` (YawAwareAStar::canStartFrom).
+  bool startBlocked(const Vec3& position) const { return !optimizer_.canStartFrom(position); }
+  /// The way out of a blocked start (EscapeParams): a straight line, flown with the yaw held, to
+  /// the nearest point a search can start from, that never comes closer to a surface than the
+  /// start (less the tolerance). !ok when there is none within max_distance_m.
+  CheckedTrajectory planEscape(TimePoint now, const trajectory::StartState& start,
+                               const trajectory::PredictedPaths* neighbours = nullptr) const;
+  /// The check a way out is held to, before and during its flight: the clearance of the
+  /// trajectory's start less the tolerance all along (the check measures it there).
+  trajectory::TrajectoryCheckParams escapeCheck() const;
 
   const PlannerParams& params() const { return params_; }
   /// Does the one-time work of the first searches now (TrajectoryOptimizer::prepare): a

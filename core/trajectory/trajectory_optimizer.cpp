@@ -504,4 +504,15 @@ TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, 
   return out;
 }
 
+TrajectoryPlan TrajectoryOptimizer::straight(TimePoint t0, const StartState& start, const PoseWaypoint& goal) const {
+  TrajectoryPlan out;
+  out.initial_path = {PoseWaypoint{start.position, start.yaw_rad}, PoseWaypoint{goal.position, start.yaw_rad}};
+  const UniformBspline init = initialise(start, out.initial_path, params_.dense_spacing_m);
+  const Eigen::MatrixXd& q = init.controlPoints();
+  out.unoptimised = Trajectory(t0, UniformBspline(q, feasibleKnotSpan(q, init.knotSpan())));
+  out.trajectory = out.unoptimised;
+  out.status = PlanStatus::kOk;
+  return out;
+}
+
 }  // namespace parallax::trajectory

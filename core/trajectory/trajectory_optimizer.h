@@ -148,6 +148,14 @@ class TrajectoryOptimizer {
 
   /// Plans from `start` (at time `t0`) to the goal pose in the configured mode.
   TrajectoryPlan plan(TimePoint t0, const StartState& start, const PoseWaypoint& goal, const PlanOptions& options = {}) const;
+  /// See YawAwareAStar::canStartFrom.
+  bool canStartFrom(const Vec3& p) const { return astar_.canStartFrom(p); }
+  /// See YawAwareAStar::traversable: a point the search may pass, with the full clearance.
+  bool traversable(const Vec3& p) const { return astar_.traversable(p); }
+  /// The B-spline along the straight segment to `goal`, not optimised, with the yaw held at the
+  /// start's (control points dense_spacing_m apart, timed by the limits): a short way out for a
+  /// drone no search can start from. Its check is the caller's.
+  TrajectoryPlan straight(TimePoint t0, const StartState& start, const PoseWaypoint& goal) const;
   /// See YawAwareAStar::prepare.
   void prepare() const { astar_.prepare(); }
   const std::shared_ptr<const FreeSpaceCostToGo>& costToGo() const { return astar_.costToGo(); }

@@ -107,6 +107,9 @@ class YawAwareAStar {
   bool approachProvenBlocked(const PoseWaypoint& start, const PoseWaypoint& goal,
                              double goal_yaw_tolerance_rad = -1.0) const;
   bool traversable(const Vec3& p) const;
+  /// True when a search may start at `p`: its voxel free and its clearance at least the start
+  /// relief (its own less the tolerance, never below start_clearance_m).
+  bool canStartFrom(const Vec3& p) const { return traversableFrom(p, p, startRelief(p)); }
   /// Computes now what the searches would otherwise compute on first use (the turning
   /// cost-to-go tables, tens of ms each), so that no planning step pays for it.
   void prepare() const;

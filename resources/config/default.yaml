@@ -146,6 +146,7 @@ agent:
   max_pairs_per_frontier: 3
   revisit_radius_m: 0.5           # ... or at frontiers this close facing the same way (a changed frontier gets a new id); 0: by id only
   revisit_max_normal_angle_deg: 45
+  max_escapes_in_a_row: 3         # ways out of a blocked start without a plan between (planner.escape)
   retry_delay_s: 0.5
   retry_min_move_m: 0.2          # alone, a failed plan is retried only on new depth or from a start this far away (0: always)
   max_return_attempts: 3
@@ -251,6 +252,12 @@ agent:
       fov_min_speed_mps: 0.15
       half_fov_rad: 0.608
       min_separation_m: 1.25     # the fleet's 1 m plus both drones' tracking error
+    escape:                      # a drone no search can start from (closer to the map than the relief) backs away
+      enabled: true
+      max_distance_m: 1          # to the nearest point with the full clearance, on a straight line ...
+      step_m: 0.05
+      horizontal_directions: 16  # ... level, 45 deg up or down, or straight up or down
+      clearance_tolerance_m: 0.02  # ... that never comes closer to the map than the start less this
 # Several drones (--uavs N): the base node (docs/fleet.md).
 fleet:
   assignment_period_s: 1

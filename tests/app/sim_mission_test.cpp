@@ -70,10 +70,10 @@ TEST(SimMissionTest, PlanningCsvHasOneRowPerStepWithItsStagesAndEffort) {
     EXPECT_GE(t, last_time) << line;
     EXPECT_LE(stages, total + 0.01) << "stages outside the step's time: " << line;
     const std::string& outcome = cells[9];
-    EXPECT_TRUE(outcome == "ok" || outcome == "unchanged" || outcome == "relaxed" || outcome == "no_frontier" ||
-                outcome == "no_reachable_target" || outcome == "all_taken")
+    EXPECT_TRUE(outcome == "ok" || outcome == "unchanged" || outcome == "relaxed" || outcome == "kept_flight" ||
+                outcome == "no_frontier" || outcome == "no_reachable_target" || outcome == "all_taken")
         << line;
-    if (outcome == "ok" || outcome == "relaxed") {
+    if (outcome == "ok" || outcome == "relaxed" || outcome == "kept_flight") {
       EXPECT_GE(std::stoi(cells[7]), 1) << "a trajectory without a plan: " << line;
       ++planned;
     }
