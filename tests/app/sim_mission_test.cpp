@@ -230,7 +230,7 @@ TEST(SimMissionTest, ALoopClosureOfTheVioRebuildsTheMapAndTheFlightGoesOn) {
   // missions are too long for one test): ATE 0.151 m, AHD 0.487 m, ACC 0.419. With it: ATE
   // 0.127 m, AHD 0.475 m (surfaces mapped during the drift join the corrected frame), ACC 0.415
   // (the loop's frame is the one the recognised landmarks were mapped in, itself off the truth).
-  // Measured on the renderer with ray packets (91064d5); before it, 0.153 / 0.493 m without and
+  // Measured on the renderer with ray packets (86de7f8); before it, 0.153 / 0.493 m without and
   // 0.132 / 0.444 m with.
   EXPECT_LT(u["odometry"]["ate_m"].get<double>(), 0.14);
   EXPECT_LT(s["map"]["ahd_m"].get<double>(), 0.482);
