@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "core/common/stopwatch.h"
@@ -151,8 +152,8 @@ CheckedTrajectory ExplorationPlanner::planEscape(TimePoint now, const trajectory
   }
   const map::OccupancyMap& map = map_.map();
   const double floor = trajectory::clearanceAt(start.position, map, map_.esdf()) - e.clearance_tolerance_m;
-  // The straight line to p, sampled every step_m, stays in free space (the drone's own voxel
-  // aside: a stray surface may sit on it) and never comes closer to a surface than `floor`.
+  // The straight line to p, sampled every step_m from the first step on, stays in free space
+  // and never comes closer to a surface than `floor`.
   auto movesAway = [&](const Vec3& p) {
     const Vec3 d = p - start.position;
     const int n = std::max(1, static_cast<int>(std::ceil(d.norm() / e.step_m)));
@@ -172,7 +173,9 @@ CheckedTrajectory ExplorationPlanner::planEscape(TimePoint now, const trajectory
   scope.unknown_margin = false;
   scope.neighbours = neighbours;
   const std::vector<Vec3> directions = escapeDirections(e.horizontal_directions);
-  out.detail = "no point within " + std::to_string(e.max_distance_m).substr(0, 4) + " m that a search can start from";
+  char none[96];
+  std::snprintf(none, sizeof none, "no point within %.2f m that a search can start from", e.max_distance_m);
+  out.detail = none;
   // Nearest first; at one distance, the point with the most clearance first.
   for (double r = e.step_m; r <= e.max_distance_m + 1e-9; r += e.step_m) {
     std::vector<std::pair<double, Vec3>> candidates;
