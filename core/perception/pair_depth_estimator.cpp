@@ -256,12 +256,21 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
   const int preset = params_.preset == FlowPreset::kMedium ? cv::DISOpticalFlow::PRESET_MEDIUM
                      : params_.preset == FlowPreset::kFast ? cv::DISOpticalFlow::PRESET_FAST
                                                             : cv::DISOpticalFlow::PRESET_ULTRAFAST;
-  cv::Ptr<cv::DISOpticalFlow> dis = cv::DISOpticalFlow::create(preset);
   // A flow of the input's size and type initialises DIS (OpenCV's use_input_flow).
   cv::Mat forward = seedFlow(cam, T_other_ref, prior, params_.prior_depth_m);
   cv::Mat backward = seedFlow(cam, T_ref_other, nullptr, params_.prior_depth_m);
-  dis->calc(g_ref, g_other, forward);
-  dis->calc(g_other, g_ref, backward);
+  // The two directions are independent: with a second thread they run at once, each with its
+  // own DIS instance (an instance keeps state between calls).
+  auto flow = [&](const cv::Mat& from, const cv::Mat& to, cv::Mat& seeded) {
+    cv::DISOpticalFlow::create(preset)->calc(from, to, seeded);
+  };
+  if (params_.threads > 1) {
+    std::jthread backward_flow(flow, std::cref(g_other), std::cref(g_ref), std::ref(backward));
+    flow(g_ref, g_other, forward);
+  } else {
+    flow(g_ref, g_other, forward);
+    flow(g_other, g_ref, backward);
+  }
   out.flow_ms = msSince(t0);
   if (params_.baseline.enabled) {
     const std::vector<Correspondence> votes =

@@ -91,7 +91,7 @@ struct PairDepthParams {
   double max_depth_m = 8.0;
   int reweighting_iterations = 3;
   double prior_depth_m = 3.0;  // the seeding plane when no depth prior is given
-  int threads = 2;             // triangulation threads (the machine's cores)
+  int threads = 2;             // flow (both directions at once) and triangulation threads (the machine's cores)
   SkyMaskParams sky;           // sky pixels become free rays (+inf): nothing within range
   // A textured pixel whose flow fits the epipolar geometry but shows too little parallax to
   // triangulate is far: when even its depth lower bound (the parallax plus

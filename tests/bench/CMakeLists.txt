@@ -17,3 +17,8 @@ target_include_directories(parallax_exploration_bench PRIVATE ${PROJECT_SOURCE_D
 add_executable(parallax_fleet_bench fleet_bench.cpp)
 target_link_libraries(parallax_fleet_bench PRIVATE parallax::fleet benchmark::benchmark parallax::warnings)
 target_include_directories(parallax_fleet_bench PRIVATE ${PROJECT_SOURCE_DIR})
+
+add_executable(parallax_perception_bench perception_bench.cpp)
+target_link_libraries(parallax_perception_bench PRIVATE parallax::perception parallax::sim benchmark::benchmark parallax::warnings)
+target_include_directories(parallax_perception_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(parallax_perception_bench PRIVATE PARALLAX_BENCH_RESOURCE_DIR="${PARALLAX_SOURCE_RESOURCE_DIR}")
