@@ -181,7 +181,8 @@ void EmbreeRenderer::render(const Pose& T_W_C, const geometry::CameraIntrinsics&
   const float diffuse = static_cast<float>(impl_->params.diffuse);
 
   // Primary rays in packets of kPacket neighbouring pixels of a row: coherent rays share
-  // their traversal of the scene's BVH, which is faster than one ray at a time.
+  // their traversal of the scene's BVH, which is faster than one ray at a time. The packet
+  // type and call (RTCRayHit8, rtcIntersect8) must match kPacket.
   constexpr int kPacket = 8;
   auto renderRows = [&](int first_row, int row_step) {
     RTCIntersectContext context;
