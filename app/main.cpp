@@ -11,9 +11,11 @@
 #ifdef PARALLAX_WITH_GUI
 #include "app/gui/gui_command.h"
 #endif
+#include "core/common/allocator.h"
 #include "core/common/errors.h"
 
 int main(int argc, char** argv) {
+  parallax::keepLargeAllocationsInHeap();
   CLI::App app{"Parallax: perception-aware exploration for consumer-grade UAVs"};
   app.require_subcommand(0, 1);
   app.fallthrough(false);

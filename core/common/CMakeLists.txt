@@ -1,6 +1,7 @@
 find_package(yaml-cpp REQUIRED)
 
 parallax_add_module(NAME common SOURCES
+  allocator.cpp
   clock.cpp
   log.cpp
   random.cpp

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "core/common/allocator.h"
 #include "core/perception/pair_depth_estimator.h"
 #include "drivers/sim/renderer.h"
 #include "drivers/sim/sim_world.h"
@@ -69,4 +70,12 @@ BENCHMARK(BM_PairDepthForwardIndustrial)->Arg(1)->Arg(2)->Unit(benchmark::kMilli
 }  // namespace
 }  // namespace parallax::perception
 
-BENCHMARK_MAIN();
+// As the app's main() does (core/common/allocator.h): the figures are the app's.
+int main(int argc, char** argv) {
+  parallax::keepLargeAllocationsInHeap();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
