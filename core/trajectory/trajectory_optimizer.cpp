@@ -474,7 +474,7 @@ TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, 
   const auto t_opt = SteadyClock::now();
   const UniformBspline init = initialise(start, path.waypoints, options.follow_search_path ? params_.dense_spacing_m : 0.0);
   Eigen::MatrixXd q = init.controlPoints();
-  out.unoptimised = Trajectory(t0, UniformBspline(q, feasibleKnotSpan(q, init.knotSpan())));
+  out.unoptimised = unoptimised(t0, init);
   if (options.follow_search_path) {
     out.trajectory = out.unoptimised;
     out.timing.optimise_ms = msSince(t_opt);
@@ -504,12 +504,15 @@ TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, 
   return out;
 }
 
+Trajectory TrajectoryOptimizer::unoptimised(TimePoint t0, const UniformBspline& init) const {
+  const Eigen::MatrixXd& q = init.controlPoints();
+  return Trajectory(t0, UniformBspline(q, feasibleKnotSpan(q, init.knotSpan())));
+}
+
 TrajectoryPlan TrajectoryOptimizer::straight(TimePoint t0, const StartState& start, const PoseWaypoint& goal) const {
   TrajectoryPlan out;
   out.initial_path = {PoseWaypoint{start.position, start.yaw_rad}, PoseWaypoint{goal.position, start.yaw_rad}};
-  const UniformBspline init = initialise(start, out.initial_path, params_.dense_spacing_m);
-  const Eigen::MatrixXd& q = init.controlPoints();
-  out.unoptimised = Trajectory(t0, UniformBspline(q, feasibleKnotSpan(q, init.knotSpan())));
+  out.unoptimised = unoptimised(t0, initialise(start, out.initial_path, params_.dense_spacing_m));
   out.trajectory = out.unoptimised;
   out.status = PlanStatus::kOk;
   return out;

@@ -180,6 +180,9 @@ class TrajectoryOptimizer {
 
  private:
   double yawWaypointCost(const Eigen::MatrixXd& q, const std::vector<double>& targets, Eigen::MatrixXd* g) const;
+  // The initial B-spline as flown without optimisation: its knot span stretched until every
+  // limit holds (plan()'s fallback and straight()).
+  Trajectory unoptimised(TimePoint t0, const UniformBspline& init) const;
   const map::OccupancyMap& map_;
   const map::Esdf& esdf_;
   TrajectoryOptimizerParams params_;
