@@ -654,16 +654,16 @@ std::set<int> ExplorationAgent::excludedFrontiers() const {
 }
 
 void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimate& est) {
-  const std::set<int> excluded = excludedFrontiers();
   std::optional<trajectory::PoseWaypoint> flying_to;
   if (task_ == Task::kToFirst && following_ && !hold_) flying_to = trajectory::PoseWaypoint{current_.entry().position, current_.entry().yaw_rad};
-  planning::TaskScope scope = scope_;
-  scope.neighbours = &neighbours_;
   if (!flying_to && escapeBlockedStart(now, est)) {
     task_ = Task::kEscape;
     need_plan_ = false;
     return;
   }
+  const std::set<int> excluded = excludedFrontiers();
+  planning::TaskScope scope = scope_;
+  scope.neighbours = &neighbours_;
   const planning::ExplorationPlan plan = planWithLatticePass(now, est, excluded, flying_to, scope);
   record_.planning.push_back({toSeconds(now), plan.timing, std::string(planning::planningOutcome(plan)), plan.frontier_id});
   need_plan_ = false;
