@@ -81,9 +81,9 @@ struct Octave {
   float amplitude;
 };
 
-// Appends the octaves of fractalNoise(p, base_frequency, octaves, gain, seed) to `out`.
-int appendOctaves(const Eigen::Vector3f& p, float base_frequency, int octaves, float gain,
-                  std::uint32_t seed, Octave* out) {
+// Writes the octaves of fractalNoise(p, base_frequency, octaves, gain, seed) to out[0, octaves).
+void appendOctaves(const Eigen::Vector3f& p, float base_frequency, int octaves, float gain,
+                   std::uint32_t seed, Octave* out) {
   float amplitude = 1.0f, f = base_frequency;
   for (int o = 0; o < octaves; ++o) {
     // Offsets per octave keep lattice points of different octaves from lining up.
@@ -92,7 +92,6 @@ int appendOctaves(const Eigen::Vector3f& p, float base_frequency, int octaves, f
     amplitude *= gain;
     f *= 2.03f;  // not exactly 2: avoids visible periodic alignment
   }
-  return octaves;
 }
 
 // The noise values of `count` octaves, four at a time (unused lanes repeat the last octave).
