@@ -45,6 +45,13 @@ nlohmann::json alignmentJson(const std::vector<exploration::IntegrationTiming>& 
   return {{"applied", applied}, {"translation_m", medianAndP95(moved)}, {"scale_change", medianAndP95(scale_change)}};
 }
 
+std::vector<eval::StampedPose> stampedTruth(const std::vector<sim::GroundTruthSample>& samples) {
+  std::vector<eval::StampedPose> out;
+  out.reserve(samples.size());
+  for (const auto& g : samples) out.push_back({toSeconds(g.stamp), g.T_W_B});
+  return out;
+}
+
 // Map quality at τ = 0.1 m at the top level (docs/metrics.md) and at every τ under "at".
 nlohmann::json mapQualityJson(const eval::MapQuality& mq) {
   nlohmann::json out = {{"ahd_m", mq.ahd_m}, {"mean_map_to_mesh_m", mq.mean_r_to_g_m}, {"mean_mesh_to_map_m", mq.mean_g_to_r_m},
@@ -482,18 +489,19 @@ std::vector<std::string> SimMission::mergedLog() const {
   return lines;
 }
 
+eval::TrajectoryError SimMission::odometryError(int k) const {
+  return eval::trajectoryError(drones_[static_cast<std::size_t>(k)].agent->record().estimated, stampedTruth(world_->groundTruth(k)));
+}
+
 nlohmann::json SimMission::droneSummary(int k, double half_fov) {
   const Drone& drone = drones_[static_cast<std::size_t>(k)];
   const mission::AgentRecord& r = drone.agent->record();
   const eval::Efficiency eff = eval::efficiency(r.commanded);
   std::vector<eval::MotionSample> motion;
-  std::vector<eval::StampedPose> truth;
-  for (const auto& g : world_->groundTruth(k)) {
-    motion.push_back({toSeconds(g.stamp), g.velocity_W, yawOf(g.T_W_B.linear())});
-    truth.push_back({toSeconds(g.stamp), g.T_W_B});
-  }
+  for (const auto& g : world_->groundTruth(k)) motion.push_back({toSeconds(g.stamp), g.velocity_W, yawOf(g.T_W_B.linear())});
+  const std::vector<eval::StampedPose> truth = stampedTruth(world_->groundTruth(k));
   const double fov_violation = eval::fovViolationSeconds(motion, half_fov, config_.evaluation.fov_min_speed_mps);
-  const eval::TrajectoryError odo = eval::trajectoryError(r.estimated, truth);
+  const eval::TrajectoryError odo = odometryError(k);
   const bool completed = r.exploration_finished && r.landed && !r.crashed && drone.agent->done();
   nlohmann::json out = {
       {"id", k},
@@ -602,6 +610,19 @@ const nlohmann::json& SimMission::summary() {
     collisions += u["collisions"].get<int>();
   }
   nlohmann::json map_json = mapQualityJson(mq);
+  // The same map carried into the ground truth's frame by the ATE's alignment: what is left is
+  // the map's inconsistency (surfaces mapped at different drifts), not its overall offset.
+  // One drone only: a fleet's map joins several estimate frames.
+  std::optional<nlohmann::json> map_aligned;
+  if (uavs() == 1 && drones_.front().odometry->name() != "oracle") {
+    const Pose T_G_E = odometryError(0).alignment;
+    std::vector<Vec3> aligned;
+    aligned.reserve(reconstruction.size());
+    for (const Vec3& p : reconstruction) aligned.push_back(T_G_E * p);
+    map_aligned = mapQualityJson(eval::mapQuality(aligned, reference, taus));
+    const double rotation_deg = Eigen::AngleAxisd(T_G_E.linear()).angle() * 180.0 / std::numbers::pi;
+    (*map_aligned)["alignment"] = {{"translation_m", T_G_E.translation().norm()}, {"rotation_deg", rotation_deg}};
+  }
   const auto& agent_params = config_.agent;
   summary_ = {
       {"scene", world_->scene().name},
@@ -634,6 +655,7 @@ const nlohmann::json& SimMission::summary() {
       {"odometry", uavs_json[0]["odometry"]},
       {"uavs", uavs_json},
   };
+  if (map_aligned) summary_["map_aligned"] = *map_aligned;
   if (shadow_map_) {
     nlohmann::json shadow = mapQualityJson(eval::mapQuality(shadow_map_->map().occupiedCenters(), reference, taus));
     const ShadowDepthParams& p = config_.evaluation.shadow_depth;

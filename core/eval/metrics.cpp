@@ -195,6 +195,7 @@ TrajectoryError trajectoryError(std::span<const StampedPose> estimate, std::span
     y.push_back(ref[i].translation());
   }
   const Pose S = alignRigid(x, y);
+  e.alignment = S;
   double sum = 0.0, sum_raw = 0.0;
   for (std::size_t i = 0; i < x.size(); ++i) {
     sum += (S * x[i] - y[i]).squaredNorm();

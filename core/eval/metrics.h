@@ -90,6 +90,9 @@ struct TrajectoryError {
   double rpe_rmse_m = 0.0;       // translation error over segments of `rpe_delta_m` travelled
   double rpe_rot_rmse_deg = 0.0;
   std::size_t matched = 0;
+  /// The rigid transform the ATE is computed after: ground-truth frame ← estimate frame. It also
+  /// carries a map built on the estimate into the ground truth's frame (`map_aligned`).
+  Pose alignment = Pose::Identity();
 };
 
 /// Estimated poses associated to the nearest ground truth within `max_dt_s`.

@@ -142,6 +142,7 @@ TEST(SimMissionTest, ExploresTheRoomOnDepthEstimatedFromThePairsImages) {
   EXPECT_GE(streamPairs(mission), 20);
   EXPECT_LT(s["map"]["ahd_m"].get<double>(), 0.15);
   EXPECT_GT(s["map"]["acc"].get<double>(), 0.9);  // estimated surfaces lie on the real ones
+  EXPECT_FALSE(s.contains("map_aligned")) << "the oracle's map is in the true frame already";
   std::printf("room, depth from pairs, 150 s: explored %.1f %%, AHD %.3f m, ACC %.3f, COV %.3f, %d planned pairs, %ld stream pairs\n",
               100.0 * s["explored_fraction"].get<double>(), s["map"]["ahd_m"].get<double>(), s["map"]["acc"].get<double>(),
               s["map"]["cov"].get<double>(), s["uavs"][0]["pairs"].get<int>(), streamPairs(mission));
@@ -199,6 +200,12 @@ TEST(SimMissionTest, TheFullPipelineExploresTheRoomOnEstimatedDepthAndPoses) {
   EXPECT_LT(s["map"]["ahd_m"].get<double>(), 0.2);
   EXPECT_GT(s["map"]["cov"].get<double>(), 0.5);
   EXPECT_GT(s["map"]["acc"].get<double>(), 0.5);
+  // The map carried by the ATE's alignment into the true frame: a small move for a 3 cm ATE.
+  ASSERT_TRUE(s.contains("map_aligned"));
+  std::printf("  aligned to the truth by the ATE's transform: AHD %.3f m, ACC %.3f, COV %.3f\n", s["map_aligned"]["ahd_m"].get<double>(),
+              s["map_aligned"]["acc"].get<double>(), s["map_aligned"]["cov"].get<double>());
+  EXPECT_LT(s["map_aligned"]["alignment"]["translation_m"].get<double>(), 0.2);
+  EXPECT_GT(s["map_aligned"]["acc"].get<double>(), 0.5);
   if (HasFailure()) printSummaryAndLog(mission);
 }
 

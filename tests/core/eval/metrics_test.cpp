@@ -144,6 +144,10 @@ TEST(TrajectoryErrorTest, ARigidlyMovedEstimateHasNoErrorAfterAlignment) {
   EXPECT_GT(e.ate_unaligned_rmse_m, 0.3);
   EXPECT_LT(e.rpe_rmse_m, 1e-9) << "relative motion is unchanged by a rigid offset";
   EXPECT_LT(e.rpe_rot_rmse_deg, 1e-4);
+  // The alignment undoes the offset, so it carries anything built on the estimate (a map)
+  // back into the ground truth's frame.
+  const Vec3 point_W(1.0, 2.0, 0.5);
+  EXPECT_LT((e.alignment * (offset * point_W) - point_W).norm(), 1e-9);
 }
 
 TEST(TrajectoryErrorTest, AScaleDriftShowsInBothAteAndRpe) {
