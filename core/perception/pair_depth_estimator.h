@@ -7,10 +7,10 @@
 //      depth prior (the map's depth for the view, or a plane at the planned viewing distance),
 //      so that wide baselines still match;
 //   2. a forward-backward consistency check;
-//   3. optionally (baseline.enabled, off by default), the direction of the baseline
-//      re-estimated from the correspondences (the rotation and the baseline's length stay the
-//      odometry's; refineBaselineDirection): over a pair's 10-25 s hop the odometry's relative
-//      error (5-8 cm) bends the depth;
+//   3. the direction of the baseline re-estimated from the correspondences (baseline.enabled,
+//      on; the rotation and the baseline's length stay the odometry's;
+//      refineBaselineDirection): the odometry's direction is 1.2° off (median) over a stream
+//      pair's 0.5 m, and along a forward baseline that bends the depth by several per cent;
 //   4. iteratively re-weighted linear triangulation (Hartley & Sturm 1997) per pixel;
 //   5. gates: positive depth in both views, reprojection error in both views, triangulation
 //      angle, depth range; a confidence per pixel;
@@ -36,9 +36,10 @@ enum class FlowPreset : std::uint8_t { kUltraFast, kFast, kMedium };
 
 /// The baseline's direction from the correspondences (refineBaselineDirection).
 struct BaselineRefinementParams {
-  // Off by default: it recovers the direction (room mission: 6.0 -> 1.3 deg, 3.2 -> ~0.3 deg
-  // off the truth), but whole missions on it were not better (docs/benchmarks.md).
-  bool enabled = false;
+  // On: the stream pairs' forward baselines make the odometry's direction error (1.2° median)
+  // a depth error of several per cent; from the images, the map on one flight gains ACC
+  // 0.518 -> 0.568 and 0.544 -> 0.562 (industrial seeds 1, 2; docs/benchmarks.md).
+  bool enabled = true;
   int sample_step_px = 4;            // every n-th pixel in both directions votes
   int min_correspondences = 500;     // fewer: the odometry's direction stays
   int iterations = 5;                // re-weighting rounds

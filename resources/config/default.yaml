@@ -326,7 +326,7 @@ perception:
     far_min_baseline_m: 0.1
     far_min_gradient: 2        # grey levels per pixel: only where the flow follows texture
     baseline:                  # the baseline's direction from the correspondences (docs/perception.md)
-      enabled: false           # off: missions on it were not better yet (docs/benchmarks.md)
+      enabled: true            # the stream pairs' direction error costs depth (docs/benchmarks.md)
       sample_step_px: 4
       min_correspondences: 500
       iterations: 5
