@@ -614,7 +614,7 @@ const nlohmann::json& SimMission::summary() {
   // the map's inconsistency (surfaces mapped at different drifts), not its overall offset.
   // One drone only: a fleet's map joins several estimate frames.
   std::optional<nlohmann::json> map_aligned;
-  if (uavs() == 1 && drones_.front().odometry->name() != "oracle") {
+  if (uavs() == 1 && options_.odometry == "vio") {  // the shadow mode flies on the oracle
     const Pose T_G_E = odometryError(0).alignment;
     std::vector<Vec3> aligned;
     aligned.reserve(reconstruction.size());
