@@ -38,7 +38,7 @@ enum class FlowPreset : std::uint8_t { kUltraFast, kFast, kMedium };
 struct BaselineRefinementParams {
   // On: the stream pairs' forward baselines make the odometry's direction error (1.2° median)
   // a depth error of several per cent; from the images, the map on one flight gains ACC
-  // 0.518 -> 0.568 and 0.544 -> 0.562 (industrial seeds 1, 2; docs/benchmarks.md).
+  // 0.518 -> 0.568, 0.544 -> 0.562, 0.551 -> 0.590 (industrial seeds 1-3; docs/benchmarks.md).
   bool enabled = true;
   int sample_step_px = 4;            // every n-th pixel in both directions votes
   int min_correspondences = 500;     // fewer: the odometry's direction stays
