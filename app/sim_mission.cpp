@@ -501,7 +501,7 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
   for (const auto& g : world_->groundTruth(k)) motion.push_back({toSeconds(g.stamp), g.velocity_W, yawOf(g.T_W_B.linear())});
   const std::vector<eval::StampedPose> truth = stampedTruth(world_->groundTruth(k));
   const double fov_violation = eval::fovViolationSeconds(motion, half_fov, config_.evaluation.fov_min_speed_mps);
-  const eval::TrajectoryError odo = odometryError(k);
+  const eval::TrajectoryError odo = eval::trajectoryError(r.estimated, truth);
   const bool completed = r.exploration_finished && r.landed && !r.crashed && drone.agent->done();
   nlohmann::json out = {
       {"id", k},

@@ -128,7 +128,8 @@ class SimMission {
   void recordPairGeometryError(int uav, const perception::DepthRequest& request, const Pose& T_W_ref, const Pose& T_W_other);
   void insertShadowDepth(int uav, const perception::DepthResult& result, const perception::DepthRequest& request);
   nlohmann::json droneSummary(int uav, double half_fov);
-  /// Drone `uav`'s estimated trajectory against its ground truth (ATE, RPE, the alignment).
+  /// Drone `uav`'s estimated trajectory against its ground truth (ATE, RPE, the alignment);
+  /// for the map's alignment (droneSummary has the ground truth at hand and asks directly).
   eval::TrajectoryError odometryError(int uav) const;
   /// Every agent's log and the base node's, in time order (one drone: its log unchanged).
   std::vector<std::string> mergedLog() const;
