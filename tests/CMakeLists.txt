@@ -23,7 +23,7 @@ parallax_add_tests(parallax_mission_tests
   LIBS parallax::mission parallax::sim)
 parallax_add_tests(parallax_sim_tests
   SOURCES drivers/sim/scene_test.cpp drivers/sim/renderer_test.cpp drivers/sim/texture_test.cpp
-          drivers/sim/drone_model_test.cpp drivers/sim/sim_world_test.cpp
+          drivers/sim/drone_model_test.cpp drivers/sim/sim_world_test.cpp drivers/sim/random_scenes_test.cpp
   LIBS parallax::sim)
 parallax_add_tests(parallax_app_tests
   SOURCES app/config_files_test.cpp app/sim_mission_test.cpp

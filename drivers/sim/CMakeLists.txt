@@ -7,8 +7,10 @@ parallax_add_module(NAME sim SOURCES
   mesh_builder.cpp
   oracle_perception.cpp
   procedural_scenes.cpp
+  random_scenes.cpp
   renderer.cpp
   scene.cpp
+  scene_writer.cpp
   sensor_model.cpp
   sim_world.cpp
   texture.cpp
