@@ -62,8 +62,8 @@ const std::vector<Metric>& metrics() {
       {"collisions", {"collisions"}},
       {"min separation [m]", {"min_separation_m"}},
       {"AHD [m]", {"map", "ahd_m"}},
-      {"ACC", {"map", "acc"}},
-      {"COV", {"map", "cov"}},
+      {"ACC@0.2m", {"map", "acc"}},
+      {"COV@0.2m", {"map", "cov"}},
       {"planning median [ms]", {"planning_ms", "median"}},
   };
   return m;

@@ -45,6 +45,21 @@ nlohmann::json alignmentJson(const std::vector<exploration::IntegrationTiming>& 
   return {{"applied", applied}, {"translation_m", medianAndP95(moved)}, {"scale_change", medianAndP95(scale_change)}};
 }
 
+// Failed depth requests by kind, every kind named (0 where none failed so).
+nlohmann::json depthFailuresJson(const std::map<perception::DepthStatus, int>& failures) {
+  nlohmann::json out = nlohmann::json::object();
+  int total = 0;
+  for (const auto& [name, status] : perception::kDepthStatusNames) {
+    if (status == perception::DepthStatus::kOk) continue;
+    const auto it = failures.find(status);
+    const int n = it == failures.end() ? 0 : it->second;
+    out[std::string(name)] = n;
+    total += n;
+  }
+  out["total"] = total;
+  return out;
+}
+
 std::vector<eval::StampedPose> stampedTruth(const std::vector<sim::GroundTruthSample>& samples) {
   std::vector<eval::StampedPose> out;
   out.reserve(samples.size());
@@ -52,12 +67,13 @@ std::vector<eval::StampedPose> stampedTruth(const std::vector<sim::GroundTruthSa
   return out;
 }
 
-// Map quality at τ = 0.1 m at the top level (docs/metrics.md) and at every τ under "at".
+// Map quality at the headline τ (eval::kHeadlineTauM) at the top level and at every τ under "at"
+// (docs/metrics.md).
 nlohmann::json mapQualityJson(const eval::MapQuality& mq) {
   nlohmann::json out = {{"ahd_m", mq.ahd_m}, {"mean_map_to_mesh_m", mq.mean_r_to_g_m}, {"mean_mesh_to_map_m", mq.mean_g_to_r_m},
                         {"occupied_voxels", mq.reconstruction_points}, {"mesh_points", mq.reference_points}};
   for (const auto& at : mq.at) {
-    if (std::abs(at.tau_m - 0.1) < 1e-9) {
+    if (std::abs(at.tau_m - eval::kHeadlineTauM) < 1e-9) {
       out["acc"] = at.acc;
       out["cov"] = at.cov;
     }
@@ -65,6 +81,7 @@ nlohmann::json mapQualityJson(const eval::MapQuality& mq) {
     std::snprintf(key, sizeof key, "tau_%.2f", at.tau_m);
     out["at"][key] = {{"acc", at.acc}, {"cov", at.cov}};
   }
+  out["tau_m"] = eval::kHeadlineTauM;
   return out;
 }
 
@@ -276,7 +293,7 @@ void SimMission::recordPairGeometryError(int uav, const perception::DepthRequest
 
 void SimMission::insertShadowDepth(int uav, const perception::DepthResult& result, const perception::DepthRequest& request) {
   Drone& d = drones_[static_cast<std::size_t>(uav)];
-  if (!result.ok) {
+  if (!result.ok()) {
     ++d.shadow_depth_failures;
     return;
   }
@@ -515,6 +532,8 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
       {"fov_violation_s", fov_violation},
       {"pairs", r.pairs_completed},
       {"depth_images", r.depth_images},
+      {"depth_failures", depthFailuresJson(r.depth_failures)},
+      {"odometry_errors", r.odometry_errors},
       {"explored_m3", r.explored_m3},
       {"plans", r.planning.size()},
       {"plan_failures", r.plan_failures},
@@ -580,7 +599,7 @@ const nlohmann::json& SimMission::summary() {
   const std::vector<Vec3> reference =
       eval::sampleSurface(triangles, box.min, box.max, config_.evaluation.surface_points_per_m2, deriveSeed(config_.sim.seed, "eval-surface"));
   const std::vector<Vec3> reconstruction = map_->map().occupiedCenters();
-  const std::vector<double> taus{0.05, 0.1, 0.2};
+  const std::span<const double> taus = eval::kMapQualityTausM;
   const eval::MapQuality mq = eval::mapQuality(reconstruction, reference, taus);
 
   std::vector<double> planning, tour, refine, search, optimise, check, frontier_update;

@@ -11,6 +11,7 @@
 //
 // Thread contract: pure functions.
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -70,6 +71,13 @@ struct MapQuality {
 };
 
 MapQuality mapQuality(std::span<const Vec3> reconstruction, std::span<const Vec3> reference, std::span<const double> taus);
+
+/// The thresholds ACC and COV are reported at (docs/metrics.md). The paper gives no tau. The
+/// headline is two voxels of the 0.1 m map: a perfect voxel map's centres already lie up to
+/// half a voxel's diagonal (0.087 m) from the surface, so at 0.1 m even exact depth and poses
+/// lose points to the grid alone.
+inline constexpr std::array<double, 3> kMapQualityTausM{0.1, 0.2, 0.3};
+inline constexpr double kHeadlineTauM = 0.2;
 
 struct Triangle {
   Vec3 a, b, c;

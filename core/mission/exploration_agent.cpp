@@ -132,10 +132,14 @@ void ExplorationAgent::pollLink(TimePoint now) {
   inbox_.clear();
   link_.poll(inbox_);
   for (const Telemetry& t : inbox_.telemetry) {
-    odometry_.addTelemetry(t);
     telemetry_ = t;
+    try {
+      odometry_.addTelemetry(t);
+    } catch (const std::exception& e) {
+      odometryError(now, "a reading", e);
+    }
   }
-  for (const CameraFrame& f : inbox_.frames) onFrame(f);
+  for (const CameraFrame& f : inbox_.frames) onFrame(now, f);
   for (const VehicleEvent& e : inbox_.events) {
     if (e.kind == VehicleEvent::Kind::kCollision) {
       ++record_.collisions;
@@ -149,8 +153,20 @@ void ExplorationAgent::pollLink(TimePoint now) {
   }
 }
 
-void ExplorationAgent::onFrame(const CameraFrame& frame) {
-  odometry_.addFrame(frame);
+void ExplorationAgent::odometryError(TimePoint now, std::string_view input, const std::exception& e) {
+  // The step is lost, not the mission: the estimate goes on from the next input, and the
+  // safety monitor and the margins judge it as they judge any estimate.
+  ++record_.odometry_errors;
+  note(now, "odometry failed on " + std::string(input) + ": " + e.what());
+}
+
+void ExplorationAgent::onFrame(TimePoint now, const CameraFrame& frame) {
+  try {
+    odometry_.addFrame(frame);
+  } catch (const std::exception& e) {
+    odometryError(now, "frame " + std::to_string(frame.sequence), e);
+    return;
+  }
   auto view = [&]() -> std::optional<perception::PairView> {
     const auto pose = odometry_.cameraPoseOfFrame(frame.sequence);
     if (!pose) return std::nullopt;
@@ -223,11 +239,11 @@ void ExplorationAgent::recordDepth(const perception::DepthResult& r, const explo
     if ((*it)->request_id != r.request_id) continue;
     auto done = std::make_shared<FlownPair>(**it);  // published states are never modified
     done->depth_ready = true;
-    done->depth_ok = r.ok;
+    done->depth_ok = r.ok();
     done->detail = r.detail;
     done->valid_fraction = r.valid_fraction;
     if (integration) done->changed_voxels = integration->changed_voxels;
-    if (r.ok) {
+    if (r.ok()) {
       const int s = done->preview_stride;
       done->depth_preview = DepthImage(r.depth.width() / s, r.depth.height() / s, 1);
       for (int y = 0; y < done->depth_preview.height(); ++y)
@@ -338,8 +354,10 @@ void ExplorationAgent::followLoopClosures(TimePoint now) {
 
 void ExplorationAgent::integrateDepth(TimePoint now) {
   for (const perception::DepthResult& r : depth_.takeResults()) {
-    if (!r.ok) {
-      note(now, "depth request " + std::to_string(r.request_id) + " failed: " + r.detail);
+    if (!r.ok()) {
+      ++record_.depth_failures[r.status];
+      note(now, "depth request " + std::to_string(r.request_id) + " failed (" +
+                    std::string(enumName<perception::DepthStatus>(r.status, perception::kDepthStatusNames)) + "): " + r.detail);
       pending_poses_.erase(r.request_id);
       recordDepth(r, nullptr);
       continue;

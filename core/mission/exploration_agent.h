@@ -23,6 +23,7 @@
 //
 // Thread contract: thread-compatible; the mission thread owns it (and the map it writes).
 
+#include <exception>
 #include <functional>
 #include <map>
 #include <memory>
@@ -114,6 +115,8 @@ struct AgentRecord {
   std::vector<exploration::IntegrationTiming> integration;
   int pairs_completed = 0;
   int depth_images = 0;
+  std::map<perception::DepthStatus, int> depth_failures;  // failed depth requests by kind
+  int odometry_errors = 0;            // odometry steps that failed (an exception): the input was dropped
   double explored_m3 = 0.0;           // volume this drone's depth made known (the first to see it)
   int plan_failures = 0;
   int safety_stops = 0;
@@ -195,7 +198,8 @@ class ExplorationAgent final : public Component {
   };
 
   void pollLink(TimePoint now);
-  void onFrame(const CameraFrame& frame);
+  void onFrame(TimePoint now, const CameraFrame& frame);
+  void odometryError(TimePoint now, std::string_view input, const std::exception& e);
   void integrateDepth(TimePoint now);
   // The map's inputs, kept for a rebuild (rebuild_map_on_loop_closure) with the pose's time.
   exploration::IntegrationTiming writeDepth(const perception::DepthResult& r);

@@ -8,8 +8,11 @@
 //
 // Thread contract: submit() and takeResults() are called from one thread (the mission's).
 
+#include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/common/ids.h"
@@ -32,15 +35,46 @@ struct DepthRequest {
   PairView other;      // equal frame sequence to `reference` for single views
 };
 
+/// How a depth request ended. A failure is that request's alone: the mission logs it, counts
+/// it by kind (summary.json `depth_failures`) and goes on.
+enum class DepthStatus : std::uint8_t {
+  kOk,            // depth for the reference view
+  kNoDepth,       // the estimator ran; no pixel passed its gates (no parallax, no texture)
+  kSingleView,    // one view alone has no depth for this estimator
+  kNoImage,       // a view carries no image (or the source no longer holds it)
+  kInvalidViews,  // the views do not fit the estimator (sizes differ, or differ from its camera)
+  kError,         // the estimator failed (an exception; the detail has its text)
+};
+inline constexpr std::array<std::pair<std::string_view, DepthStatus>, 6> kDepthStatusNames{{
+    {"ok", DepthStatus::kOk},
+    {"no_depth", DepthStatus::kNoDepth},
+    {"single_view", DepthStatus::kSingleView},
+    {"no_image", DepthStatus::kNoImage},
+    {"invalid_views", DepthStatus::kInvalidViews},
+    {"error", DepthStatus::kError},
+}};
+
 struct DepthResult {
   std::uint64_t request_id = 0;
   UavId uav = 0;
-  bool ok = false;
+  DepthStatus status = DepthStatus::kError;  // set by every estimator
   std::string detail;                   // why not ok
   DepthImage depth;                     // z-depth of the reference view: 0 = no estimate,
                                         // +inf = no surface within range (a free ray)
   Pose T_W_C = Pose::Identity();        // pose to insert with: the reference view's estimate
   double valid_fraction = 0.0;
+
+  bool ok() const { return status == DepthStatus::kOk; }
+  /// The failed result of `request`.
+  static DepthResult failed(const DepthRequest& request, DepthStatus status, std::string detail) {
+    DepthResult r;
+    r.request_id = request.id;
+    r.uav = request.uav;
+    r.T_W_C = request.reference.T_W_C_estimate;
+    r.status = status;
+    r.detail = std::move(detail);
+    return r;
+  }
 };
 
 class DepthEstimator {

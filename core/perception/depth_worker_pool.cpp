@@ -1,6 +1,7 @@
 #include "core/perception/depth_worker_pool.h"
 
 #include <algorithm>
+#include <exception>
 
 namespace parallax::perception {
 
@@ -60,8 +61,14 @@ class DepthWorkerPool::Client final : public DepthEstimator {
   /// On a worker: runs one request, then the strand's next one if any.
   void run(DepthRequest request) {
     while (true) {
-      inner_.submit(request);  // the strand guarantees one job at a time on `inner_`
-      std::vector<DepthResult> done = inner_.takeResults();
+      std::vector<DepthResult> done;
+      try {
+        inner_.submit(request);  // the strand guarantees one job at a time on `inner_`
+        done = inner_.takeResults();
+      } catch (const std::exception& e) {
+        // An estimator's error fails its request alone; the mission goes on.
+        done = {DepthResult::failed(request, DepthStatus::kError, std::string("the estimator failed: ") + e.what())};
+      }
       std::unique_lock lock(mutex_);
       for (Pending& p : pending_)
         if (p.id == request.id) p.finished = true;

@@ -6,6 +6,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <chrono>
+#include <cstdio>
+#include <exception>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -265,8 +267,19 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
     cv::DISOpticalFlow::create(preset)->calc(from, to, seeded);
   };
   if (params_.threads > 1) {
-    std::jthread backward_flow(flow, std::cref(g_other), std::cref(g_ref), std::ref(backward));
-    flow(g_ref, g_other, forward);
+    // An error on the second thread is rethrown here, after the join: it fails this pair only.
+    std::exception_ptr backward_error;
+    {
+      std::jthread backward_flow([&] {
+        try {
+          flow(g_other, g_ref, backward);
+        } catch (...) {
+          backward_error = std::current_exception();
+        }
+      });
+      flow(g_ref, g_other, forward);
+    }
+    if (backward_error) std::rethrow_exception(backward_error);
   } else {
     flow(g_ref, g_other, forward);
     flow(g_other, g_ref, backward);
@@ -370,23 +383,35 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
 }
 
 void PairDepthEstimator::submit(const DepthRequest& request) {
-  DepthResult r;
-  r.request_id = request.id;
-  r.uav = request.uav;
-  r.T_W_C = request.reference.T_W_C_estimate;
-  if (!request.reference.frame.rgb || !request.other.frame.rgb) {
-    r.detail = "the pair's frames carry no image";
-  } else if (request.reference.frame.sequence == request.other.frame.sequence) {
-    r.detail = "a single view has no depth";
-  } else {
-    PairDepth d = estimate(*request.reference.frame.rgb, request.reference.T_W_C_estimate, *request.other.frame.rgb,
-                           request.other.T_W_C_estimate);
+  done_.push_back(estimateRequest(request));
+}
+
+DepthResult PairDepthEstimator::estimateRequest(const DepthRequest& request) const {
+  const RgbImage* reference = request.reference.frame.rgb.get();
+  const RgbImage* other = request.other.frame.rgb.get();
+  if (!reference || !other) return DepthResult::failed(request, DepthStatus::kNoImage, "the pair's frames carry no image");
+  if (request.reference.frame.sequence == request.other.frame.sequence) {
+    return DepthResult::failed(request, DepthStatus::kSingleView, "a single view has no depth");
+  }
+  for (const RgbImage* view : {reference, other}) {
+    if (view->width() != k_.width || view->height() != k_.height) {
+      char text[160];
+      std::snprintf(text, sizeof text, "views of %dx%d and %dx%d px; the camera is %dx%d", reference->width(),
+                    reference->height(), other->width(), other->height(), k_.width, k_.height);
+      return DepthResult::failed(request, DepthStatus::kInvalidViews, text);
+    }
+  }
+  DepthResult r = DepthResult::failed(request, DepthStatus::kNoDepth, "");
+  try {
+    PairDepth d = estimate(*reference, request.reference.T_W_C_estimate, *other, request.other.T_W_C_estimate);
     r.valid_fraction = double(d.valid) / double(std::max<std::size_t>(1, d.depth.size()));
     r.depth = std::move(d.depth);
-    r.ok = d.valid > 0 || d.sky > 0 || d.far > 0;
-    if (!r.ok) r.detail = "no pixel passed the gates (no parallax or no texture)";
+    if (d.valid > 0 || d.sky > 0 || d.far > 0) r.status = DepthStatus::kOk;
+    else r.detail = "no pixel passed the gates (no parallax or no texture)";
+  } catch (const std::exception& e) {  // OpenCV's and Ceres' errors: this pair's alone
+    return DepthResult::failed(request, DepthStatus::kError, std::string("the estimator failed: ") + e.what());
   }
-  done_.push_back(std::move(r));
+  return r;
 }
 
 std::vector<DepthResult> PairDepthEstimator::takeResults() {

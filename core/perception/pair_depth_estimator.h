@@ -146,6 +146,7 @@ class PairDepthEstimator final : public DepthEstimator {
   std::vector<DepthResult> takeResults() override;
 
  private:
+  DepthResult estimateRequest(const DepthRequest& request) const;
   geometry::CameraIntrinsics k_;
   PairDepthParams params_;
   std::vector<DepthResult> done_;

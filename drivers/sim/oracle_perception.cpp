@@ -36,8 +36,9 @@ void OracleDepthEstimator::submit(const perception::DepthRequest& request) {
   r.T_W_C = request.reference.T_W_C_estimate;
   const auto truth = world_.frameCameraPose(request.uav, request.reference.frame.sequence);
   if (!truth) {
-    r.detail = "frame " + std::to_string(request.reference.frame.sequence) + " is too old for the oracle";
-    done_.push_back(std::move(r));
+    done_.push_back(perception::DepthResult::failed(
+        request, perception::DepthStatus::kNoImage,
+        "frame " + std::to_string(request.reference.frame.sequence) + " is too old for the oracle"));
     return;
   }
   r.depth = world_.renderDepth(*truth);  // 0 where the ray hits nothing
@@ -57,7 +58,7 @@ void OracleDepthEstimator::submit(const perception::DepthRequest& request) {
   std::size_t valid = 0;
   for (std::size_t i = 0; i < r.depth.size(); ++i) valid += r.depth.data()[i] > 0.0f;
   r.valid_fraction = double(valid) / double(std::max<std::size_t>(1, r.depth.size()));
-  r.ok = true;
+  r.status = perception::DepthStatus::kOk;
   done_.push_back(std::move(r));
 }
 
@@ -111,11 +112,27 @@ void SimFrameImages::submit(const perception::DepthRequest& request) {
     // A full-size still for each view: the stream may be smaller (sensors.stream_scale).
     const auto& k = world_.cameraIntrinsics();
     if (view->frame.rgb && view->frame.rgb->width() == k.width && view->frame.rgb->height() == k.height) continue;
-    if (auto image = world_.frameImage(r.uav, view->frame.sequence)) {
-      view->frame.rgb = std::make_shared<const RgbImage>(std::move(*image));
+    auto image = world_.frameImage(r.uav, view->frame.sequence);
+    if (!image) {
+      // The view is older than the simulator's frame history (a view kept through a long
+      // hover): its stream image is not the still the estimator needs.
+      failed_.push_back(perception::DepthResult::failed(
+          request, perception::DepthStatus::kNoImage,
+          "frame " + std::to_string(view->frame.sequence) + " is no longer in the simulator's frame history"));
+      return;
     }
+    view->frame.rgb = std::make_shared<const RgbImage>(std::move(*image));
   }
   inner_.submit(r);
+}
+
+std::vector<perception::DepthResult> SimFrameImages::takeResults() {
+  std::vector<perception::DepthResult> out = inner_.takeResults();
+  out.insert(out.end(), std::make_move_iterator(failed_.begin()), std::make_move_iterator(failed_.end()));
+  failed_.clear();
+  // In submission order: a drone's request ids grow.
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.request_id < b.request_id; });
+  return out;
 }
 
 }  // namespace parallax::sim

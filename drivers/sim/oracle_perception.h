@@ -70,11 +70,12 @@ class SimFrameImages final : public perception::DepthEstimator {
   SimFrameImages(const SimWorld& world, perception::DepthEstimator& inner) : world_(world), inner_(inner) {}
   std::string_view name() const override { return inner_.name(); }
   void submit(const perception::DepthRequest& request) override;
-  std::vector<perception::DepthResult> takeResults() override { return inner_.takeResults(); }
+  std::vector<perception::DepthResult> takeResults() override;
 
  private:
   const SimWorld& world_;
   perception::DepthEstimator& inner_;
+  std::vector<perception::DepthResult> failed_;  // requests whose stills could not be rendered
 };
 
 }  // namespace parallax::sim

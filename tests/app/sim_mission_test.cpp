@@ -141,11 +141,14 @@ TEST(SimMissionTest, ExploresTheRoomOnDepthEstimatedFromThePairsImages) {
   EXPECT_GE(s["uavs"][0]["pairs"].get<int>(), 2);
   EXPECT_GE(streamPairs(mission), 20);
   EXPECT_LT(s["map"]["ahd_m"].get<double>(), 0.15);
-  EXPECT_GT(s["map"]["acc"].get<double>(), 0.9);  // estimated surfaces lie on the real ones
+  EXPECT_GT(s["map"]["at"]["tau_0.10"]["acc"].get<double>(), 0.9);  // estimated surfaces lie on the real ones
   EXPECT_FALSE(s.contains("map_aligned")) << "the oracle's map is in the true frame already";
+  // The headline is τ = 0.2 m (docs/metrics.md); this test's thresholds were measured at 0.1 m.
+  EXPECT_EQ(s["map"]["tau_m"].get<double>(), 0.2);
+  EXPECT_GE(s["map"]["acc"].get<double>(), s["map"]["at"]["tau_0.10"]["acc"].get<double>());
   std::printf("room, depth from pairs, 150 s: explored %.1f %%, AHD %.3f m, ACC %.3f, COV %.3f, %d planned pairs, %ld stream pairs\n",
-              100.0 * s["explored_fraction"].get<double>(), s["map"]["ahd_m"].get<double>(), s["map"]["acc"].get<double>(),
-              s["map"]["cov"].get<double>(), s["uavs"][0]["pairs"].get<int>(), streamPairs(mission));
+              100.0 * s["explored_fraction"].get<double>(), s["map"]["ahd_m"].get<double>(), s["map"]["at"]["tau_0.10"]["acc"].get<double>(),
+              s["map"]["at"]["tau_0.10"]["cov"].get<double>(), s["uavs"][0]["pairs"].get<int>(), streamPairs(mission));
   if (HasFailure()) printSummaryAndLog(mission);
 }
 
@@ -186,7 +189,7 @@ TEST(SimMissionTest, TheFullPipelineExploresTheRoomOnEstimatedDepthAndPoses) {
   const auto& odo = s["uavs"][0]["odometry"];
   std::printf("room, full pipeline, 55 s: explored %.1f %%, ATE %.3f m, AHD %.3f m, ACC %.3f, COV %.3f, VIO %.1f ms/frame\n",
               100.0 * s["explored_fraction"].get<double>(), odo["ate_m"].get<double>(), s["map"]["ahd_m"].get<double>(),
-              s["map"]["acc"].get<double>(), s["map"]["cov"].get<double>(), odo["vio"]["ms_per_frame"].get<double>());
+              s["map"]["at"]["tau_0.10"]["acc"].get<double>(), s["map"]["at"]["tau_0.10"]["cov"].get<double>(), odo["vio"]["ms_per_frame"].get<double>());
   ASSERT_TRUE(odo.contains("vio"));
   EXPECT_EQ(s["collisions"].get<int>(), 0);
   EXPECT_GE(streamPairs(mission), 8) << "frames of the stream 0.5 m apart";
@@ -201,15 +204,15 @@ TEST(SimMissionTest, TheFullPipelineExploresTheRoomOnEstimatedDepthAndPoses) {
   EXPECT_LT(odo["ate_m"].get<double>(), 0.15);
   EXPECT_GT(odo["vio"]["keyframes"].get<int>(), 10);
   EXPECT_LT(s["map"]["ahd_m"].get<double>(), 0.7);
-  EXPECT_GT(s["map"]["cov"].get<double>(), 0.25);
-  EXPECT_GT(s["map"]["acc"].get<double>(), 0.65);
+  EXPECT_GT(s["map"]["at"]["tau_0.10"]["cov"].get<double>(), 0.25);
+  EXPECT_GT(s["map"]["at"]["tau_0.10"]["acc"].get<double>(), 0.65);
   // The map carried by the ATE's alignment into the true frame: a small move for a 4 cm ATE
   // (measured 0.893: what is left after it is the pairs' own error).
   ASSERT_TRUE(s.contains("map_aligned"));
   std::printf("  aligned to the truth by the ATE's transform: AHD %.3f m, ACC %.3f, COV %.3f\n", s["map_aligned"]["ahd_m"].get<double>(),
-              s["map_aligned"]["acc"].get<double>(), s["map_aligned"]["cov"].get<double>());
+              s["map_aligned"]["at"]["tau_0.10"]["acc"].get<double>(), s["map_aligned"]["at"]["tau_0.10"]["cov"].get<double>());
   EXPECT_LT(s["map_aligned"]["alignment"]["translation_m"].get<double>(), 0.2);
-  EXPECT_GT(s["map_aligned"]["acc"].get<double>(), 0.75);
+  EXPECT_GT(s["map_aligned"]["at"]["tau_0.10"]["acc"].get<double>(), 0.75);
   if (HasFailure()) printSummaryAndLog(mission);
 }
 
@@ -230,7 +233,7 @@ TEST(SimMissionTest, ALoopClosureOfTheVioRebuildsTheMapAndTheFlightGoesOn) {
   std::printf("room, full pipeline, readings 0.03 m/s off: %d closures (largest %.3f m), %d rebuilds in %.0f ms, ATE %.3f m, "
               "ACC %.3f, AHD %.3f m\n",
               u["loop_closures"].get<int>(), u["odometry"]["vio"]["max_loop_shift_m"].get<double>(), u["map_rebuilds"].get<int>(),
-              u["rebuild_ms"].get<double>(), u["odometry"]["ate_m"].get<double>(), s["map"]["acc"].get<double>(),
+              u["rebuild_ms"].get<double>(), u["odometry"]["ate_m"].get<double>(), s["map"]["at"]["tau_0.10"]["acc"].get<double>(),
               s["map"]["ahd_m"].get<double>());
   ASSERT_GE(u["loop_closures"].get<int>(), 1);
   EXPECT_EQ(u["map_rebuilds"].get<int>(), u["loop_closures"].get<int>()) << "each closure rebuilds the map";
@@ -301,10 +304,10 @@ TEST(SimMissionTest, PairDepthInTheShadowIsScoredWithoutChangingTheFlight) {
   const auto& m = s["map_shadow"];
   std::printf("shadow pair depth, room, 40 s: %d images, ACC %.3f, COV %.3f, AHD %.3f m (flight's map ACC %.3f, COV %.3f)\n",
               m["depth_images"].get<int>(), m["acc"].get<double>(), m["cov"].get<double>(), m["ahd_m"].get<double>(),
-              s["map"]["acc"].get<double>(), s["map"]["cov"].get<double>());
+              s["map"]["at"]["tau_0.10"]["acc"].get<double>(), s["map"]["at"]["tau_0.10"]["cov"].get<double>());
   EXPECT_EQ(m["depth_images"].get<int>(), s["uavs"][0]["depth_images"].get<int>()) << "every request has its shadow";
   EXPECT_GT(m["occupied_voxels"].get<int>(), 500);
-  EXPECT_GT(m["acc"].get<double>(), 0.9) << "oracle poses: the pairs' depth lies on the walls";
+  EXPECT_GT(m["at"]["tau_0.10"]["acc"].get<double>(), 0.9) << "oracle poses: the pairs' depth lies on the walls";
   EXPECT_GT(m["pair_geometry_error"]["pairs"].get<int>(), 0);
   EXPECT_LT(m["pair_geometry_error"]["baseline_length_percent"]["p95"].get<double>(), 1e-6) << "oracle poses are the truth";
 }
@@ -325,9 +328,11 @@ TEST(SimMissionTest, TheShadowDepthSeparatesThePairsGeometryFromTheInsertionPose
   };
   const nlohmann::json estimated_map = shadowMap(ShadowPoses::kEstimated, ShadowPoses::kEstimated);
   const nlohmann::json true_geometry_map = shadowMap(ShadowPoses::kTruth, ShadowPoses::kEstimated);
-  const double estimated = estimated_map["acc"].get<double>();
-  const double true_geometry = true_geometry_map["acc"].get<double>();
-  const double truth = shadowMap(ShadowPoses::kTruth, ShadowPoses::kTruth)["acc"].get<double>();
+  // At τ = 0.1 m, where the thresholds below were measured (the headline 0.2 m is lenient
+  // enough that 5 cm of noise hardly shows).
+  const double estimated = estimated_map["at"]["tau_0.10"]["acc"].get<double>();
+  const double true_geometry = true_geometry_map["at"]["tau_0.10"]["acc"].get<double>();
+  const double truth = shadowMap(ShadowPoses::kTruth, ShadowPoses::kTruth)["at"]["tau_0.10"]["acc"].get<double>();
   // The pairs' relative pose as triangulated: ~7 cm off on baselines of about a metre.
   EXPECT_GT(estimated_map["pair_geometry_error"]["baseline_length_percent"]["p95"].get<double>(), 1.0);
   EXPECT_LT(true_geometry_map["pair_geometry_error"]["baseline_length_percent"]["p95"].get<double>(), 1e-6);

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <stdexcept>
 
 namespace parallax::perception {
 namespace {
@@ -35,7 +36,7 @@ class FakeEstimator final : public DepthEstimator {
     DepthResult r;
     r.request_id = request.id;
     r.uav = request.uav;
-    r.ok = true;
+    r.status = DepthStatus::kOk;
     r.depth = DepthImage(1, 1, 1, float(request.id));
     done_.push_back(r);
   }
@@ -107,6 +108,36 @@ TEST(DepthWorkerPoolTest, OneDronesJobsNeverOverlap) {
   for (std::uint64_t id = 1; id <= 20; ++id) client->submit(request(id));
   EXPECT_EQ(client->takeResults().size(), 20u);
   EXPECT_EQ(gate.most_inside, 1) << "an estimator is thread-compatible, not thread-safe";
+}
+
+/// Throws on the requests it is told to, as OpenCV or Ceres may inside an estimator.
+class ThrowingEstimator final : public DepthEstimator {
+ public:
+  explicit ThrowingEstimator(std::uint64_t throw_on) : throw_on_(throw_on) {}
+  std::string_view name() const override { return "throwing"; }
+  void submit(const DepthRequest& request) override {
+    if (request.id == throw_on_) throw std::runtime_error("degenerate pair");
+    inner_.submit(request);
+  }
+  std::vector<DepthResult> takeResults() override { return inner_.takeResults(); }
+
+ private:
+  std::uint64_t throw_on_;
+  FakeEstimator inner_;
+};
+
+TEST(DepthWorkerPoolTest, AnEstimatorsExceptionFailsItsRequestAloneAndTheStrandGoesOn) {
+  SimClock clock;
+  DepthWorkerPool pool(clock, DepthPoolParams{.threads = 2});
+  ThrowingEstimator inner(2);
+  auto client = pool.wrap(inner);
+  for (std::uint64_t id = 1; id <= 3; ++id) client->submit(request(id));
+  const auto results = client->takeResults();
+  ASSERT_EQ(results.size(), 3u);
+  EXPECT_TRUE(results[0].ok());
+  EXPECT_EQ(results[1].status, DepthStatus::kError);
+  EXPECT_NE(results[1].detail.find("degenerate pair"), std::string::npos) << results[1].detail;
+  EXPECT_TRUE(results[2].ok());
 }
 
 }  // namespace

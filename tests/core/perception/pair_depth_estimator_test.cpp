@@ -279,9 +279,29 @@ TEST(PairDepthEstimatorTest, RequestsWithoutImagesFailWithAReason) {
   est.submit(r);
   const auto results = est.takeResults();
   ASSERT_EQ(results.size(), 1u);
-  EXPECT_FALSE(results[0].ok);
+  EXPECT_EQ(results[0].status, DepthStatus::kNoImage);
   EXPECT_EQ(results[0].request_id, 7u);
   EXPECT_FALSE(results[0].detail.empty());
+}
+
+// Measured: a three-drone mission died on `I0.sameSize(I1)` inside DIS when one view was the
+// stream's smaller image. Views that do not fit the camera fail their request with a reason.
+TEST(PairDepthEstimatorTest, ViewsOfDifferentSizesFailTheirRequestAlone) {
+  PairDepthEstimator est(camera(), PairDepthParams{});
+  const geometry::CameraIntrinsics k = camera();
+  DepthRequest r;
+  r.id = 3;
+  r.reference.frame = {TimePoint{}, 1, std::make_shared<const RgbImage>(k.width, k.height, 3)};
+  r.other.frame = {TimePoint{}, 2, std::make_shared<const RgbImage>(k.width / 2, k.height / 2, 3)};
+  est.submit(r);
+  r.id = 4;
+  r.other.frame.rgb = std::make_shared<const RgbImage>(k.width, k.height, 3);  // blank, the right size: runs
+  est.submit(r);
+  const auto results = est.takeResults();
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_EQ(results[0].status, DepthStatus::kInvalidViews);
+  EXPECT_NE(results[0].detail.find("320x240"), std::string::npos) << results[0].detail;
+  EXPECT_EQ(results[1].status, DepthStatus::kNoDepth) << "blank views have no texture to match";
 }
 
 }  // namespace
