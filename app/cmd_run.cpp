@@ -55,6 +55,7 @@ void addRunCommand(CLI::App& app) {
                 s["wall_time_s"].get<double>(), s["realtime_factor"].get<double>(), 100.0 * s["explored_fraction"].get<double>(),
                 s["path_length_m"].get<double>(), s["collisions"].get<int>(), s["fov_violation_s"].get<double>(),
                 s["planning_ms"]["median"].get<double>(), s["planning_ms"]["p95"].get<double>(), out.string().c_str());
+    std::printf("end: %s: %s\n", s["end_reason"].get<std::string>().c_str(), s["end_detail"].get<std::string>().c_str());
   });
 }
 

@@ -519,10 +519,20 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
   const std::vector<eval::StampedPose> truth = stampedTruth(world_->groundTruth(k));
   const double fov_violation = eval::fovViolationSeconds(motion, half_fov, config_.evaluation.fov_min_speed_mps);
   const eval::TrajectoryError odo = eval::trajectoryError(r.estimated, truth);
-  const bool completed = r.exploration_finished && r.landed && !r.crashed && drone.agent->done();
+  // Completed: explored with nothing reachable left, home and landed. A drone still flying at
+  // the mission's time limit has not ended.
+  const bool completed = r.end_reason == mission::EndReason::kExplored && r.landed && !r.crashed && drone.agent->done();
+  const mission::FrontiersLeft& left = r.frontiers_left;
+  const bool timed_out = !drone.agent->done() && r.end_reason == mission::EndReason::kNone;
   nlohmann::json out = {
       {"id", k},
       {"completed", completed},
+      {"end_reason", timed_out ? std::string("time_limit")
+                               : std::string(enumName<mission::EndReason>(r.end_reason, mission::kEndReasonNames))},
+      {"end_detail", timed_out ? std::string("the mission's time limit came first") : r.end_detail},
+      {"frontiers_left", {{"unreachable", left.unreachable}, {"unreachable_cells", left.unreachable_cells},
+                          {"given_up", left.given_up}, {"given_up_cells", left.given_up_cells},
+                          {"dormant", left.dormant}, {"dormant_cells", left.dormant_cells}}},
       {"exploration_time_s", r.exploration_time_s},
       {"flight_time_s", eff.flight_time_s},
       {"path_length_m", eff.path_length_m},
@@ -539,6 +549,8 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
       {"plan_failures", r.plan_failures},
       {"safety_stops", r.safety_stops},
       {"escapes", r.escapes},
+      {"look_arounds", r.look_arounds},
+      {"look_around_pairs", r.look_around_pairs},
       {"relaxed_hops", r.relaxed_hops},
       {"loop_closures", r.loop_closures},
       {"map_rebuilds", r.map_rebuilds},
@@ -617,10 +629,17 @@ const nlohmann::json& SimMission::summary() {
   }
   // Fleet totals: the mission ends with its last drone; distances and energy add up.
   bool completed = true;
+  std::string end_reason = "explored", end_detail;
   double exploration_time = 0.0, path_length = 0.0, energy = 0.0, fov_violation = 0.0, velocity = 0.0;
   int collisions = 0;
   for (const auto& u : uavs_json) {
     completed = completed && u["completed"].get<bool>();
+    // The mission's reason is its first drone's that did not end explored.
+    if (end_reason == "explored" && u["end_reason"] != "explored") {
+      end_reason = u["end_reason"];
+      end_detail = (uavs() > 1 ? "uav " + std::to_string(u["id"].get<int>()) + ": " : std::string()) +
+                   u["end_detail"].get<std::string>();
+    }
     exploration_time = std::max(exploration_time, u["exploration_time_s"].get<double>());
     path_length += u["path_length_m"].get<double>();
     energy += u["energy"].get<double>();
@@ -628,6 +647,7 @@ const nlohmann::json& SimMission::summary() {
     velocity += u["avg_velocity_mps"].get<double>() / double(uavs());
     collisions += u["collisions"].get<int>();
   }
+  if (end_reason == "explored" && !uavs_json.empty()) end_detail = uavs_json[0]["end_detail"];
   nlohmann::json map_json = mapQualityJson(mq);
   // The same map carried into the ground truth's frame by the ATE's alignment: what is left is
   // the map's inconsistency (surfaces mapped at different drifts), not its overall offset.
@@ -654,6 +674,8 @@ const nlohmann::json& SimMission::summary() {
                  {"odometry", drones_.front().odometry->name()},
                  {"fleet", uavs() > 1 ? options_.fleet : "single"}}},
       {"completed", completed},
+      {"end_reason", end_reason},
+      {"end_detail", end_detail},
       {"sim_time_s", toSeconds(clock_.now())},
       {"wall_time_s", wall_time_s_},
       {"realtime_factor", wall_time_s_ > 0.0 ? toSeconds(clock_.now()) / wall_time_s_ : 0.0},

@@ -1,5 +1,6 @@
 parallax_add_module(NAME mission SOURCES
   exploration_agent.cpp
+  look_around.cpp
   lockstep_executor.cpp
   map_anchored_odometry.cpp
   threaded_executor.cpp

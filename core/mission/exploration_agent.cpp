@@ -41,6 +41,7 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("max_stranded_s", max_stranded_s);
   v.value("periodic_pair_spacing_m", periodic_pair_spacing_m);
   v.value("depth_for_both_views", depth_for_both_views);
+  visitGroup(v, "look_around", look_around);
   visitGroup(v, "controller", controller);
   visitGroup(v, "planner", planner);
 }
@@ -71,6 +72,7 @@ void AgentParams::validate() const {
   checkPositive("wait_for_work_s", wait_for_work_s);
   checkNonNegative("max_stranded_s", max_stranded_s);
   checkNonNegative("periodic_pair_spacing_m", periodic_pair_spacing_m);
+  validateGroup("look_around", look_around);
   validateGroup("controller", controller);
   validateGroup("planner", planner);
 }
@@ -97,6 +99,7 @@ std::string_view ExplorationAgent::taskName() const {
     case Task::kToSecond: return "to the second viewpoint";
     case Task::kCaptureSecond: return "capturing the second view";
     case Task::kEscape: return "backing away from the map to plan";
+    case Task::kLookAround: return "looking around: a vertical pair on every side";
   }
   return "?";
 }
@@ -150,6 +153,7 @@ void ExplorationAgent::pollLink(TimePoint now) {
     record_.crashed = true;
     phase_ = AgentPhase::kDone;
     note(now, "the drone crashed; mission over");
+    end(now, EndReason::kCrashed, "the drone crashed");
   }
 }
 
@@ -522,6 +526,118 @@ void ExplorationAgent::takeOff(TimePoint now, const perception::OdometryEstimate
   phase_ = AgentPhase::kExploring;
   need_plan_ = true;
   next_plan_ = now;
+  if (params_.look_around.at_take_off) startLookAround(now, est, takeoff_view_.has_value(), "after the take-off pair");
+}
+
+bool ExplorationAgent::startLookAround(TimePoint now, const perception::OdometryEstimate& est, bool skip_first,
+                                       std::string_view why) {
+  for (const Vec3& p : scanned_places_)
+    if ((p - est.position_W).norm() < params_.look_around.place_radius_m) return false;
+  scanned_places_.push_back(est.position_W);
+  look_around_.emplace(est.position_W, est.yaw_rad, skip_first, home_.z(), params_.look_around);
+  if (look_around_->step() == LookAround::Step::kDone) {
+    look_around_.reset();
+    return false;
+  }
+  ++record_.look_arounds;
+  hover(est);
+  task_ = Task::kLookAround;
+  need_plan_ = false;
+  scan_step_since_ = now;
+  note(now, "looking around " + std::string(why) + ": " + std::to_string(look_around_->headingsLeft()) + " headings");
+  return true;
+}
+
+void ExplorationAgent::lookAround(TimePoint now, const perception::OdometryEstimate& est) {
+  LookAround& scan = *look_around_;
+  const auto advance = [&] {
+    scan.next();
+    scan_step_since_ = now;
+  };
+  switch (scan.step()) {
+    case LookAround::Step::kTurn: {
+      // A turn on the spot while hovering: the yaw of the hold point, which the controller turns to.
+      if (!hold_) hover(est);
+      hold_->yaw = scan.yaw();
+      const bool turned = std::abs(angleDiff(est.yaw_rad, scan.yaw())) <= params_.capture_yaw_tolerance_rad &&
+                          est.velocity_W.norm() <= params_.capture_speed_tolerance_mps;
+      if (turned || toSeconds(now - scan_step_since_) >= params_.look_around.turn_timeout_s) {
+        capture_after_ = now;
+        advance();
+      }
+      break;
+    }
+    case LookAround::Step::kCaptureFirst: {
+      if (!captured_) break;
+      first_view_ = captured_;
+      captured_.reset();
+      const planning::CheckedTrajectory t = planner_.planVertical(now, startState(now, est), scan.hopGoal(est.position_W), &neighbours_);
+      if (!t.ok) {
+        char text[200];
+        const Vec3 goal = scan.hopGoal(est.position_W);
+        std::snprintf(text, sizeof text, "look-around: no vertical hop from %.2f m to %.2f m at yaw %.2f (%s)", est.position_W.z(),
+                      goal.z(), scan.yaw(), t.detail.c_str());
+        note(now, text);
+        first_view_.reset();
+        scan.skipHeading();
+        scan_step_since_ = now;
+        break;
+      }
+      {
+        char text[120];
+        std::snprintf(text, sizeof text, "look-around: yaw %.2f, from %.2f m to %.2f m", scan.yaw(), est.position_W.z(),
+                      t.plan.trajectory.at(t.plan.trajectory.duration()).position.z());
+        note(now, text);
+      }
+      follow(t.plan.trajectory);
+      advance();
+      break;
+    }
+    case LookAround::Step::kHop:
+      if (need_plan_ || !following_) {  // stopped by the safety monitor: this heading is given up
+        need_plan_ = false;
+        first_view_.reset();
+        hover(est);
+        scan.skipHeading();
+        scan_step_since_ = now;
+        break;
+      }
+      if (arrived(now, est)) {
+        hover(est);
+        hold_->yaw = scan.yaw();
+        capture_after_ = now;
+        advance();
+      }
+      break;
+    case LookAround::Step::kCaptureSecond:
+      if (!captured_) break;
+      submitPair(now, *first_view_, *captured_, "look-around pair");
+      ++record_.look_around_pairs;
+      first_view_.reset();
+      captured_.reset();
+      advance();
+      if (scan.step() == LookAround::Step::kDone && scan.awayFromHeight(est.position_W)) {
+        scan.back();
+        const planning::CheckedTrajectory t = planner_.planVertical(now, startState(now, est), scan.backGoal(est.position_W), &neighbours_);
+        if (t.ok) follow(t.plan.trajectory);
+        else advance();  // planning starts from here
+      }
+      break;
+    case LookAround::Step::kBack:
+      if (need_plan_ || !following_ || arrived(now, est)) {
+        need_plan_ = false;
+        hover(est);
+        advance();
+      }
+      break;
+    case LookAround::Step::kDone: break;
+  }
+  if (scan.step() == LookAround::Step::kDone) {
+    look_around_.reset();
+    task_ = Task::kNone;
+    need_plan_ = true;
+    next_plan_ = now;
+  }
 }
 
 void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate& est) {
@@ -589,6 +705,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
         task_ = Task::kCaptureSecond;
       }
       break;
+    case Task::kLookAround: lookAround(now, est); break;
     case Task::kEscape:
       // Out (or stopped by the monitor): plan from where the drone is now.
       if (!following_ || now >= trajectory_.end()) {
@@ -650,6 +767,56 @@ void ExplorationAgent::countVisit(TimePoint now) {
                   params_.max_pairs_per_frontier, current_place_->mean.x(), current_place_->mean.y(), current_place_->mean.z());
     note(now, text);
   }
+}
+
+FrontiersLeft ExplorationAgent::frontiersLeft() const {
+  FrontiersLeft left;
+  std::set<int> given_up;
+  for (const auto& [id, n] : visits_)
+    if (n >= params_.max_pairs_per_frontier) given_up.insert(id);
+  for (const exploration::Frontier* f : map_.frontiers().active()) {
+    const int cells = static_cast<int>(f->cells.size());
+    const auto failed = failures_.find(f->id);
+    if (failed != failures_.end() && failed->second >= params_.max_failures_per_frontier) {
+      ++left.unreachable;
+      left.unreachable_cells += cells;
+    } else if (given_up.contains(f->id) || visited_places_.pairsAt({f->mean, f->normal}) >= params_.max_pairs_per_frontier) {
+      ++left.given_up;
+      left.given_up_cells += cells;
+    }
+  }
+  for (const exploration::Frontier* f : map_.frontiers().dormant()) {
+    ++left.dormant;
+    left.dormant_cells += static_cast<int>(f->cells.size());
+  }
+  return left;
+}
+
+void ExplorationAgent::endExploration(TimePoint now) {
+  const FrontiersLeft left = record_.frontiers_left = frontiersLeft();
+  char text[320];
+  if (left.unreachable + left.given_up == 0) {
+    std::snprintf(text, sizeof text, "no frontier left (%d dormant: no pair can reconstruct them)", left.dormant);
+    end(now, EndReason::kExplored, text);
+    return;
+  }
+  // Reachable space may still be unknown behind these: the mission says so.
+  std::snprintf(text, sizeof text,
+                "%d frontiers (%d cells) left that no trajectory reaches under the %.2f m clearance, %d (%d cells) left after "
+                "%d pairs each did not clear them, %d dormant",
+                left.unreachable, left.unreachable_cells, params_.planner.check.min_clearance_m, left.given_up,
+                left.given_up_cells, params_.max_pairs_per_frontier, left.dormant);
+  end(now, EndReason::kFrontiersLeft, text);
+}
+
+void ExplorationAgent::end(TimePoint now, EndReason reason, const std::string& detail) {
+  // The first reason stands, except that a crash or a drone left hovering outweighs how the
+  // exploration itself ended.
+  const bool overrides = reason == EndReason::kCrashed || reason == EndReason::kNoWayHome;
+  if (record_.end_reason != EndReason::kNone && !overrides) return;
+  record_.end_reason = reason;
+  record_.end_detail = detail;
+  note(now, "end: " + std::string(enumName<EndReason>(reason, kEndReasonNames)) + ": " + detail);
 }
 
 std::set<int> ExplorationAgent::excludedFrontiers() const {
@@ -742,6 +909,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       record_.exploration_time_s = toSeconds(now - start_time_);
       note(now, plan.detail.empty() ? "no frontier left: exploration finished"
                                     : "no reachable frontier left (" + plan.detail + "): exploration finished");
+      endExploration(now);
       startReturn(now, est);
       break;
     case planning::ExplorationPlan::Status::kAllTaken:
@@ -838,6 +1006,8 @@ bool ExplorationAgent::waitForNewDepth(TimePoint now, const perception::Odometry
     return true;
   }
   if (!stranded_since_) {
+    // New depth from here may open a way: a scan where none was flown comes before waiting.
+    if (params_.look_around.when_stranded && startLookAround(now, est, false, "before giving up (" + detail + ")")) return true;
     stranded_since_ = now;
     stranded_depth_ = depth;
     note(now, "every frontier left failed (" + detail + "): waiting for new depth");
@@ -905,6 +1075,7 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
   // Landing blind where the drone is could put it on an obstacle: hover and hand over.
   phase_ = AgentPhase::kDone;
   note(now, "no way home: hovering; the operator must take over");
+  end(now, EndReason::kNoWayHome, "no way home (" + t.detail + "): hovering; the operator must take over");
 }
 
 void ExplorationAgent::markBodySpace(const perception::OdometryEstimate& est) {
@@ -987,6 +1158,7 @@ void ExplorationAgent::returnHome(TimePoint now) {
   if (!est) return;
   paused_ = false;
   note(now, "operator: return home");
+  end(now, EndReason::kOperatorReturn, "the operator sent the drone home before exploration ended");
   startReturn(now, *est);
 }
 
@@ -998,6 +1170,7 @@ void ExplorationAgent::landNow(TimePoint now) {
   task_ = Task::kNone;
   phase_ = AgentPhase::kLanding;
   note(now, "operator: land here");
+  end(now, EndReason::kOperatorLand, "the operator landed the drone");
 }
 
 void ExplorationAgent::setRegion(TimePoint now, const std::optional<planning::GroundRegion>& region) {
@@ -1051,8 +1224,14 @@ void ExplorationAgent::resume(TimePoint now) {
 void ExplorationAgent::replanAfterStop(TimePoint now) {
   need_plan_ = true;
   next_plan_ = now;
-  // On the way to a first viewpoint or capturing it: the pair starts over from here.
+  // On the way to a first viewpoint or capturing it: the pair starts over from here. A scan
+  // is left where it was (its place stays scanned).
   if (task_ == Task::kToFirst || task_ == Task::kCaptureFirst) task_ = Task::kNone;
+  if (task_ == Task::kLookAround) {
+    task_ = Task::kNone;
+    look_around_.reset();
+    first_view_.reset();
+  }
 }
 
 }  // namespace parallax::mission

@@ -23,6 +23,7 @@
 //
 // Thread contract: thread-compatible; the mission thread owns it (and the map it writes).
 
+#include <array>
 #include <exception>
 #include <functional>
 #include <map>
@@ -43,6 +44,7 @@
 #include "core/perception/odometry.h"
 #include "core/planning/exploration_planner.h"
 #include "core/mission/flown_pair.h"
+#include "core/mission/look_around.h"
 #include "core/trajectory/controller.h"
 
 namespace parallax::mission {
@@ -89,6 +91,7 @@ struct AgentParams {
   // this drone alone writes: a fleet's maps take other drones' depth, which the agent does not
   // keep (the mission turns it off for fleets, and when its odometry makes no closures).
   bool rebuild_map_on_loop_closure = true;
+  LookAroundParams look_around;
   trajectory::ControllerParams controller;
   planning::PlannerParams planner;
 
@@ -98,6 +101,33 @@ struct AgentParams {
 
 enum class AgentPhase : std::uint8_t { kWaitLink, kTakingOff, kExploring, kReturning, kLanding, kDone };
 std::string_view phaseName(AgentPhase p);
+
+/// How a drone's mission ended (summary.json `end_reason`), named once for the log and the GUI.
+enum class EndReason : std::uint8_t {
+  kNone,            // still flying
+  kExplored,        // no frontier left (dormant ones, which no pair can reconstruct, aside)
+  kFrontiersLeft,   // frontiers left that no trajectory reaches, or that pairs failed to clear
+  kCrashed,
+  kNoWayHome,       // hovering where it is: the operator must take over
+  kOperatorReturn,  // the operator sent it home before exploration ended
+  kOperatorLand,    // the operator landed it
+};
+inline constexpr std::array<std::pair<std::string_view, EndReason>, 7> kEndReasonNames{{
+    {"running", EndReason::kNone},
+    {"explored", EndReason::kExplored},
+    {"frontiers_left", EndReason::kFrontiersLeft},
+    {"crashed", EndReason::kCrashed},
+    {"no_way_home", EndReason::kNoWayHome},
+    {"operator_return", EndReason::kOperatorReturn},
+    {"operator_land", EndReason::kOperatorLand},
+}};
+
+/// The frontiers a drone left when its exploration ended, by why (cells: frontier voxels).
+struct FrontiersLeft {
+  int unreachable = 0, unreachable_cells = 0;  // plans found no way to them max_failures_per_frontier times
+  int given_up = 0, given_up_cells = 0;        // max_pairs_per_frontier pairs flown there did not clear them
+  int dormant = 0, dormant_cells = 0;          // no viewpoint pair can reconstruct them
+};
 
 /// One planning step (ExplorationPlanner::planNext) as planning.csv reports it.
 struct PlanningStep {
@@ -121,12 +151,17 @@ struct AgentRecord {
   int plan_failures = 0;
   int safety_stops = 0;
   int escapes = 0;                    // ways out of a blocked start (planning::EscapeParams)
+  int look_arounds = 0;               // scans flown (LookAround)
+  int look_around_pairs = 0;          // pairs they sent for depth
   int relaxed_hops = 0;               // trajectories planned without the in-view rule (recovery)
   int collisions = 0;
   int loop_closures = 0;              // of the odometry, seen by the agent
   int map_rebuilds = 0;               // after loop closures
   double rebuild_ms = 0.0;            // their total wall time
-  bool exploration_finished = false;  // no frontier left
+  bool exploration_finished = false;  // no frontier left that the drone will still try
+  EndReason end_reason = EndReason::kNone;
+  std::string end_detail;             // what is left and why
+  FrontiersLeft frontiers_left;       // when exploration ended
   double exploration_time_s = 0.0;    // take-off to no frontier left
   bool returned_home = false;
   bool landed = false;
@@ -191,7 +226,7 @@ class ExplorationAgent final : public Component {
   const std::optional<Telemetry>& telemetry() const { return telemetry_; }
 
  private:
-  enum class Task : std::uint8_t { kNone, kToFirst, kCaptureFirst, kToSecond, kCaptureSecond, kEscape };
+  enum class Task : std::uint8_t { kNone, kToFirst, kCaptureFirst, kToSecond, kCaptureSecond, kEscape, kLookAround };
   struct Hold {
     Vec3 position;
     double yaw;
@@ -221,6 +256,10 @@ class ExplorationAgent final : public Component {
   void countVisit(TimePoint now);
   /// Frontiers the next plan skips: failed too often, or flown often enough (by id and by place).
   std::set<int> excludedFrontiers() const;
+  FrontiersLeft frontiersLeft() const;
+  /// No frontier left to try: what is left, and whether that means reachable space is unknown.
+  void endExploration(TimePoint now);
+  void end(TimePoint now, EndReason reason, const std::string& detail);
   void planNext(TimePoint now, const perception::OdometryEstimate& est);
   /// When no search can start where the drone is, flies the planner's way out and returns true.
   bool escapeBlockedStart(TimePoint now, const perception::OdometryEstimate& est);
@@ -233,6 +272,9 @@ class ExplorationAgent final : public Component {
   // retry would solve the same problem.
   void countFailedStep(const planning::ExplorationPlan& plan, const perception::OdometryEstimate& est);
   void startReturn(TimePoint now, const perception::OdometryEstimate& est);
+  /// Starts a look-around scan here (LookAround); false when one was flown at this place.
+  bool startLookAround(TimePoint now, const perception::OdometryEstimate& est, bool skip_first, std::string_view why);
+  void lookAround(TimePoint now, const perception::OdometryEstimate& est);
   /// Every frontier left failed: hover while new depth may still open a way (true), or give up.
   bool waitForNewDepth(TimePoint now, const perception::OdometryEstimate& est, const std::string& detail);
   void safetyCheck(TimePoint now, const perception::OdometryEstimate& est);
@@ -329,6 +371,9 @@ class ExplorationAgent final : public Component {
   // escape): the safety monitor holds it to the same.
   std::optional<trajectory::TrajectoryCheckParams> escape_check_;
   int escapes_in_a_row_ = 0;
+  std::optional<LookAround> look_around_;
+  std::vector<Vec3> scanned_places_;  // where look-around scans were flown
+  TimePoint scan_step_since_{};       // when the scan's current step began
   std::set<int> left_in_flight_;  // targets a replan switched away from since the last viewpoint reached
   std::optional<TimePoint> kept_flight_noted_;  // start of the flight a refused switch last kept (noted once)
   std::map<int, int> visits_;  // pairs completed per frontier id (an id lives while the frontier is unchanged)

@@ -142,6 +142,21 @@ std::vector<Vec3> escapeDirections(int horizontal) {
 }
 }  // namespace
 
+CheckedTrajectory ExplorationPlanner::planVertical(TimePoint now, const trajectory::StartState& start, const Vec3& to,
+                                                   const trajectory::PredictedPaths* neighbours) const {
+  CheckedTrajectory out;
+  const Vec3 goal(start.position.x(), start.position.y(), to.z());
+  out.plan = optimizer_.straight(now, start, {goal, start.yaw_rad});
+  trajectory::CheckScope scope;
+  scope.field_of_view = false;
+  scope.neighbours = neighbours;
+  out.check = trajectory::checkTrajectory(out.plan.trajectory, map_.map(), map_.esdf(), params_.trajectory.limits, params_.check,
+                                          scope);
+  out.ok = out.check.ok;
+  if (!out.ok) out.detail = "rejected: " + out.check.reason;
+  return out;
+}
+
 CheckedTrajectory ExplorationPlanner::planEscape(TimePoint now, const trajectory::StartState& start,
                                                  const trajectory::PredictedPaths* neighbours) const {
   CheckedTrajectory out;

@@ -152,6 +152,10 @@ class ExplorationPlanner {
   /// The check a way out is held to, before and during its flight: the clearance of the
   /// trajectory's start less the tolerance all along (the check measures it there).
   trajectory::TrajectoryCheckParams escapeCheck() const;
+  /// A straight climb or descent to `to` with the yaw held (a look-around pair's hop), held to
+  /// the full check except the field of view: vertical motion is never in the camera's view.
+  CheckedTrajectory planVertical(TimePoint now, const trajectory::StartState& start, const Vec3& to,
+                                 const trajectory::PredictedPaths* neighbours = nullptr) const;
 
   const PlannerParams& params() const { return params_; }
   /// Does the one-time work of the first searches now (TrajectoryOptimizer::prepare): a

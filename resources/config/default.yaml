@@ -156,6 +156,14 @@ agent:
   max_stranded_s: 30
   periodic_pair_spacing_m: 0
   depth_for_both_views: false
+  look_around:                 # vertical pairs on every side of the drone (docs/exploration.md)
+    at_take_off: true          # after the take-off pair
+    when_stranded: true        # where every frontier left keeps failing, once per place
+    headings: 6
+    vertical_baseline_m: 0.45  # inside the take-off column (radius traversed_radius_m)
+    min_height_m: 0.3          # above the take-off spot (the body on the ground)
+    place_radius_m: 1
+    turn_timeout_s: 6
   controller:
     rate_hz: 10
     position_gain: 1

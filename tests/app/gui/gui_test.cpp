@@ -243,13 +243,19 @@ void GuiTest::aFlownPairShowsItsImagesCorrespondencesAndDepth() {
   MainWindow& window = *owned;
   QVERIFY(QTest::qWaitForWindowExposed(&window));
   widgets::PairInspector* inspector = window.pairInspector();
-  for (int i = 0; i < 60 && inspector->flownCount() < 3; ++i) window.worker()->step(1.0);
-  QVERIFY2(inspector->flownCount() >= 3, "the take-off pair and two viewpoint pairs were flown");
+  // The take-off pair and the look-around's come first; then the viewpoint pairs.
+  auto viewpointPair = [&] {
+    const SnapshotPtr s = window.lastSnapshot();
+    int index = -1;
+    for (int i = 0; s && i < static_cast<int>(s->flown_pairs.size()); ++i)
+      if (s->flown_pairs[i]->frontier_id >= 0 && s->flown_pairs[i]->depth_ok) index = i;
+    return index;
+  };
+  for (int i = 0; i < 120 && viewpointPair() < 0; ++i) window.worker()->step(1.0);
+  const int index = viewpointPair();
+  QVERIFY2(index >= 0, "a viewpoint pair was flown and its depth came back");
   const SnapshotPtr s = window.lastSnapshot();
-  int index = -1;
-  for (int i = 0; i < static_cast<int>(s->flown_pairs.size()); ++i)
-    if (s->flown_pairs[i]->frontier_id >= 0 && s->flown_pairs[i]->depth_ok) index = i;
-  QVERIFY(index >= 0);
+  QVERIFY(inspector->flownCount() >= 3);
   inspector->selectFlown(index);  // the test's worker runs on this thread: the images are back at once
   const QString text = inspector->flownText();
   QVERIFY2(text.contains("points into the map"), qPrintable(text));
