@@ -34,15 +34,23 @@ struct OracleParams {
   }
 };
 
+/// How the planner keeps clear of mapped surfaces on estimated poses (--odometry vio).
+enum class PoseMarginMode { kFixed, kPerSurface };
+inline constexpr std::array<std::pair<std::string_view, PoseMarginMode>, 2> kPoseMarginModeNames{
+    {{"fixed", PoseMarginMode::kFixed}, {"per_surface", PoseMarginMode::kPerSurface}}};
+
 /// The real estimators (core/perception).
 struct PerceptionParams {
   perception::PairDepthParams pair_depth;
   perception::DepthPoolParams depth_pool;  // every drone's depth requests run on this pool
   perception::VioParams vio;               // --odometry vio
   mission::MapAnchorParams map_anchor;     // --odometry vio: the VIO held to the map it builds
-  // --odometry vio: added to every clearance kept from mapped surfaces (the sampler's, the
-  // searches', the optimiser's and the safety check's): the VIO drifts against surfaces mapped
-  // minutes earlier (docs/perception.md, "Margins for estimated poses").
+  // --odometry vio: `per_surface` keeps from each surface the drift since this drone saw it
+  // (agent.pose_margin, mission::PoseErrorMargin) in the searches, the optimiser and every check,
+  // and widens the viewpoint sampler's clearance by pose_error_margin_m; `fixed` adds
+  // pose_error_margin_m to every clearance (before 2026-12-19; docs/exploration.md, "Clearance
+  // on estimated poses").
+  PoseMarginMode pose_margin = PoseMarginMode::kPerSurface;
   double pose_error_margin_m = 0.15;
   // --depth pairs: consecutive frames of the stream this far apart also form pairs (the agent's
   // periodic pairs, when agent.periodic_pair_spacing_m is 0); 0 = only the planned viewpoint
@@ -50,6 +58,7 @@ struct PerceptionParams {
   // of the reference view, and what they miss stays unknown (docs/perception.md, "Stream pairs").
   double stream_pair_spacing_m = 0.5;
   void visit(ParamVisitor& v) {
+    visitEnum<PoseMarginMode>(v, "pose_margin", pose_margin, kPoseMarginModeNames);
     v.value("pose_error_margin_m", pose_error_margin_m);
     v.value("stream_pair_spacing_m", stream_pair_spacing_m);
     visitGroup(v, "pair_depth", pair_depth);
@@ -152,6 +161,16 @@ inline void widenClearances(AppConfig& config, double margin_m) {
   config.agent.planner.trajectory.clearance_m += margin_m;
   config.agent.planner.trajectory.astar.clearance_m += margin_m;
   config.agent.planner.check.min_clearance_m += margin_m;
+}
+
+/// The clearances for a drone on estimated poses (PerceptionParams::pose_margin).
+inline void keepClearOnEstimatedPoses(AppConfig& config) {
+  if (config.perception.pose_margin == PoseMarginMode::kFixed) {
+    widenClearances(config, config.perception.pose_error_margin_m);
+    return;
+  }
+  config.exploration.pairs.clearance_m += config.perception.pose_error_margin_m;
+  config.agent.pose_margin.enabled = true;
 }
 
 }  // namespace parallax::app

@@ -147,7 +147,7 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
   }
   // The VIO drifts against surfaces mapped minutes earlier: the margins grow (the shadow mode
   // flies on the oracle, as the oracle mission does).
-  if (options_.odometry == "vio") widenClearances(config_, config_.perception.pose_error_margin_m);
+  if (options_.odometry == "vio") keepClearOnEstimatedPoses(config_);
   // Estimated depth also takes pairs from the stream. Not in the shadow mode: its flight must
   // be the oracle mission's, whose depth comes from the planned pairs only.
   if (options_.depth == "pairs" && config_.agent.periodic_pair_spacing_m == 0.0) {

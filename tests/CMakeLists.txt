@@ -19,7 +19,8 @@ parallax_add_tests(parallax_geometry_tests
   SOURCES core/geometry/camera_model_test.cpp
   LIBS parallax::geometry)
 parallax_add_tests(parallax_mission_tests
-  SOURCES core/mission/executor_test.cpp core/mission/map_anchored_odometry_test.cpp
+  SOURCES core/mission/executor_test.cpp core/mission/map_anchored_odometry_test.cpp core/mission/pose_error_margin_test.cpp
+          core/mission/look_around_test.cpp
   LIBS parallax::mission parallax::sim)
 parallax_add_tests(parallax_sim_tests
   SOURCES drivers/sim/scene_test.cpp drivers/sim/renderer_test.cpp drivers/sim/texture_test.cpp

@@ -6,6 +6,7 @@ parallax_add_module(NAME map SOURCES
   hgrid.cpp
   occupancy_map.cpp
   point_cloud_ply.cpp
+  surface_stamps.cpp
 )
 target_link_libraries(parallax_map PUBLIC parallax::geometry PRIVATE ${OCTOMAP_LIBRARIES})
 target_include_directories(parallax_map SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})

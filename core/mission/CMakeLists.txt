@@ -1,6 +1,7 @@
 parallax_add_module(NAME mission SOURCES
   exploration_agent.cpp
   look_around.cpp
+  pose_error_margin.cpp
   lockstep_executor.cpp
   map_anchored_odometry.cpp
   threaded_executor.cpp

@@ -39,9 +39,12 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("return_goal_radius_m", return_goal_radius_m);
   v.value("wait_for_work_s", wait_for_work_s);
   v.value("max_stranded_s", max_stranded_s);
+  v.value("blind_turn_after_s", blind_turn_after_s);
+  v.value("max_blind_wait_s", max_blind_wait_s);
   v.value("periodic_pair_spacing_m", periodic_pair_spacing_m);
   v.value("depth_for_both_views", depth_for_both_views);
   visitGroup(v, "look_around", look_around);
+  visitGroup(v, "pose_margin", pose_margin);
   visitGroup(v, "controller", controller);
   visitGroup(v, "planner", planner);
 }
@@ -71,8 +74,11 @@ void AgentParams::validate() const {
   checkNonNegative("return_goal_radius_m", return_goal_radius_m);
   checkPositive("wait_for_work_s", wait_for_work_s);
   checkNonNegative("max_stranded_s", max_stranded_s);
+  checkPositive("blind_turn_after_s", blind_turn_after_s);
+  checkRange("max_blind_wait_s", max_blind_wait_s, 2.0 * blind_turn_after_s, 3600.0);
   checkNonNegative("periodic_pair_spacing_m", periodic_pair_spacing_m);
   validateGroup("look_around", look_around);
+  validateGroup("pose_margin", pose_margin);
   validateGroup("controller", controller);
   validateGroup("planner", planner);
 }
@@ -109,7 +115,9 @@ ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odom
                                    const AgentParams& params,
                                    std::shared_ptr<const trajectory::FreeSpaceCostToGo> planning_tables)
     : link_(link), odometry_(odometry), depth_(depth), map_(map), intrinsics_(intrinsics), params_(params),
-      planner_(map, params.planner, std::move(planning_tables)), controller_(params.controller),
+      margin_(map.map(), params.pose_margin),
+      planner_(map, params.planner, std::move(planning_tables), params.pose_margin.enabled ? &margin_ : nullptr),
+      controller_(params.controller),
       visited_places_(params.revisit_radius_m, params.revisit_max_normal_angle_deg) {
   params_.validate();
   planner_.prepare();
@@ -282,6 +290,7 @@ exploration::IntegrationTiming ExplorationAgent::writeDepth(const perception::De
     pending_poses_.erase(p);
   }
   exploration::IntegrationTiming t = map_.integrateDepth(r.depth, in.T_W_C, intrinsics_);
+  if (params_.pose_margin.enabled) margin_.stamp(r.depth, t.alignment.applied ? t.alignment.T_W_C : in.T_W_C, intrinsics_);
   if (t.alignment.applied) {
     in.T_W_C = t.alignment.T_W_C;
     in.depth_scale = t.alignment.scale;
@@ -337,6 +346,7 @@ void ExplorationAgent::followLoopClosures(TimePoint now) {
     const double ms = msSince(t0);
     ++record_.map_rebuilds;
     record_.rebuild_ms += ms;
+    margin_.forget();  // the surfaces moved: every one is old until seen again
     text << "; map rebuilt from " << inputs.size() << " inputs (" << t.changed_voxels << " voxels changed, "
          << std::setprecision(0) << ms << " ms)";
     map_changed_ = true;
@@ -437,6 +447,8 @@ void ExplorationAgent::tick(TimePoint now) {
   if (phase_ == AgentPhase::kDone) return;
   const auto est = odometry_.predicted(now);
   if (!est) return;
+  if (params_.pose_margin.enabled) margin_.update(*est);
+  if (est->quality == perception::OdometryQuality::kGood) last_good_position_ = est->position_W;
   followLoopClosures(now);
   integrateDepth(now);
   if (!watchLink(now, *est)) return;
@@ -452,8 +464,11 @@ void ExplorationAgent::tick(TimePoint now) {
       }
       break;
     case AgentPhase::kTakingOff: takeOff(now, *est); break;
-    case AgentPhase::kExploring: explore(now, *est); break;
+    case AgentPhase::kExploring:
+      if (!waitForTracking(now, *est)) explore(now, *est);
+      break;
     case AgentPhase::kReturning:
+      if (waitForTracking(now, *est)) break;
       if (return_retry_ && now >= *return_retry_) startReturn(now, *est);
       if (following_ && arrived(now, *est)) {
         link_.send(VehicleAction::kLand);
@@ -800,19 +815,35 @@ void ExplorationAgent::endExploration(TimePoint now) {
     end(now, EndReason::kExplored, text);
     return;
   }
-  // Reachable space may still be unknown behind these: the mission says so.
+  // Reachable space may still be unknown behind these: the mission says so, and where.
   std::snprintf(text, sizeof text,
-                "%d frontiers (%d cells) left that no trajectory reaches under the %.2f m clearance, %d (%d cells) left after "
+                "%d frontiers (%d cells) left that no trajectory reaches under the %.2f m clearance%s, %d (%d cells) left after "
                 "%d pairs each did not clear them, %d dormant",
-                left.unreachable, left.unreachable_cells, params_.planner.check.min_clearance_m, left.given_up,
-                left.given_up_cells, params_.max_pairs_per_frontier, left.dormant);
-  end(now, EndReason::kFrontiersLeft, text);
+                left.unreachable, left.unreachable_cells, params_.planner.check.min_clearance_m,
+                params_.pose_margin.enabled ? " and the pose-error margin" : "", left.given_up, left.given_up_cells,
+                params_.max_pairs_per_frontier, left.dormant);
+  std::string detail = text;
+  const std::set<int> excluded = excludedFrontiers();
+  int listed = 0;
+  for (const exploration::Frontier* f : map_.frontiers().active()) {
+    if (!excluded.contains(f->id) || listed == 5) continue;
+    char where[160];
+    std::snprintf(where, sizeof where, "; frontier %d at (%.2f, %.2f, %.2f)", f->id, f->mean.x(), f->mean.y(), f->mean.z());
+    detail += where;
+    if (!f->pairs.empty()) {
+      const Vec3& v = f->pairs.front().first.position;
+      std::snprintf(where, sizeof where, " seen from (%.2f, %.2f, %.2f)", v.x(), v.y(), v.z());
+      detail += where;
+    }
+    ++listed;
+  }
+  end(now, EndReason::kFrontiersLeft, detail);
 }
 
 void ExplorationAgent::end(TimePoint now, EndReason reason, const std::string& detail) {
   // The first reason stands, except that a crash or a drone left hovering outweighs how the
   // exploration itself ended.
-  const bool overrides = reason == EndReason::kCrashed || reason == EndReason::kNoWayHome;
+  const bool overrides = reason == EndReason::kCrashed || reason == EndReason::kNoWayHome || reason == EndReason::kTrackingLost;
   if (record_.end_reason != EndReason::kNone && !overrides) return;
   record_.end_reason = reason;
   record_.end_detail = detail;
@@ -941,7 +972,7 @@ bool ExplorationAgent::escapeBlockedStart(TimePoint now, const perception::Odome
   if (escapes_in_a_row_ >= params_.max_escapes_in_a_row || !planner_.startBlocked(est.position_W)) return false;
   ++escapes_in_a_row_;
   const planning::CheckedTrajectory t = planner_.planEscape(now, startState(now, est), &neighbours_);
-  const double clearance = trajectory::clearanceAt(est.position_W, map_.map(), map_.esdf());
+  const double clearance = trajectory::clearanceAt(est.position_W, map_.map(), map_.esdf(), planner_.margin());
   char text[200];
   if (!t.ok) {
     std::snprintf(text, sizeof text, "too close to the map to plan from (clearance %.2f m), and no way out: %s", clearance,
@@ -1092,6 +1123,93 @@ void ExplorationAgent::markBodySpace(const perception::OdometryEstimate& est) {
   last_body_mark_ = est.position_W;
 }
 
+namespace {
+// The heading (of 16 around `p`) whose 45-degree sector holds the most occupied voxels within
+// `radius`: where a camera finds the most mapped texture to track.
+double bearingOfMostSurfaces(const map::OccupancyMap& map, const Vec3& p, double radius) {
+  constexpr int kSectors = 16;
+  std::array<int, kSectors> count{};
+  const map::VoxelGrid& grid = map.grid();
+  const int r = static_cast<int>(std::ceil(radius / grid.resolution()));
+  const map::VoxelIndex c = grid.indexOf(p);
+  for (int dz = -r / 2; dz <= r / 2; ++dz)
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
+        const map::VoxelIndex v = c + map::VoxelIndex(dx, dy, dz);
+        if (!grid.contains(v) || map.state(v) != map::VoxelState::kOccupied) continue;
+        const Vec3 d = grid.center(v) - p;
+        if (d.head<2>().norm() > radius || d.head<2>().norm() < 0.3) continue;
+        const double bearing = std::atan2(d.y(), d.x());
+        const int sector = (static_cast<int>(std::floor(bearing / (2.0 * std::numbers::pi) * kSectors)) + kSectors) % kSectors;
+        for (int k = -1; k <= 1; ++k) ++count[static_cast<std::size_t>((sector + k + kSectors) % kSectors)];
+      }
+  const auto best = std::max_element(count.begin(), count.end()) - count.begin();
+  return wrapAngle((double(best) + 0.5) * 2.0 * std::numbers::pi / kSectors);
+}
+}  // namespace
+
+bool ExplorationAgent::waitForTracking(TimePoint now, const perception::OdometryEstimate& est) {
+  if (!params_.pose_margin.enabled) return false;
+  char text[200];
+  if (!blind_since_) {
+    if (margin_.blindDistance() < params_.pose_margin.max_blind_m) return false;
+    // Dead reckoning on the velocity readings alone: no farther.
+    blind_since_ = now;
+    blind_step_ = 0;
+    ++record_.blind_stops;
+    std::snprintf(text, sizeof text, "flew %.2f m without good tracking (%s): hovering until it is back", margin_.blindDistance(),
+                  perception::qualityName(est.quality));
+    note(now, text);
+    replanAfterStop(now);
+    task_ = Task::kNone;
+    hover(est);
+    return true;
+  }
+  const double waited = toSeconds(now - *blind_since_);
+  if (est.quality == perception::OdometryQuality::kGood) {
+    record_.blind_hover_s += waited;
+    std::snprintf(text, sizeof text, "tracking good again after %.1f s: replanning", waited);
+    note(now, text);
+    blind_since_.reset();
+    hover(est);
+    need_plan_ = true;
+    next_plan_ = now;
+    if (phase_ == AgentPhase::kReturning) {
+      return_attempts_ = 0;
+      startReturn(now, est);
+    }
+    return false;
+  }
+  if (blind_step_ == 0 && waited >= params_.blind_turn_after_s) {
+    blind_step_ = 1;
+    if (!hold_) hover(est);
+    hold_->yaw = bearingOfMostSurfaces(map_.map(), est.position_W, 4.0);
+    std::snprintf(text, sizeof text, "still no good tracking: turning to yaw %.2f, towards the most mapped surfaces", hold_->yaw);
+    note(now, text);
+  } else if (blind_step_ == 1 && waited >= 2.0 * params_.blind_turn_after_s && last_good_position_) {
+    blind_step_ = 2;
+    const planning::CheckedTrajectory t =
+        planner_.planTo(now, startState(now, est), {*last_good_position_, est.yaw_rad}, options({.free_goal_yaw = true, .relax_heading = true}));
+    if (t.ok) {
+      follow(t.plan.trajectory);
+      std::snprintf(text, sizeof text, "still no good tracking: back to (%.2f, %.2f, %.2f), where it was last good",
+                    last_good_position_->x(), last_good_position_->y(), last_good_position_->z());
+    } else {
+      std::snprintf(text, sizeof text, "still no good tracking, and no way back to where it was good (%s)", t.detail.c_str());
+    }
+    note(now, text);
+  } else if (blind_step_ == 2 && following_ && now >= trajectory_.end()) {
+    hover(est);
+  }
+  if (waited >= params_.max_blind_wait_s) {
+    phase_ = AgentPhase::kDone;
+    hover(est);
+    std::snprintf(text, sizeof text, "no good tracking for %.0f s: hovering; the operator must take over", waited);
+    end(now, EndReason::kTrackingLost, text);
+  }
+  return true;
+}
+
 void ExplorationAgent::safetyCheck(TimePoint now, const perception::OdometryEstimate& est) {
   if (now < next_safety_) return;
   next_safety_ = now + periodFromHz(params_.safety_check_rate_hz);
@@ -1106,6 +1224,7 @@ void ExplorationAgent::safetyCheck(TimePoint now, const perception::OdometryEsti
     scope.from_s = toSeconds(now - trajectory_.start());
     scope.to_s = scope.from_s + horizon_s;
     scope.neighbours = &neighbours;
+    scope.margin = planner_.margin();
     return trajectory::checkTrajectory(trajectory_, map_.map(), map_.esdf(), params_.planner.trajectory.limits,
                                        escape_check_ ? *escape_check_ : params_.planner.check, scope);
   };

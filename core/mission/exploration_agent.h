@@ -45,6 +45,7 @@
 #include "core/planning/exploration_planner.h"
 #include "core/mission/flown_pair.h"
 #include "core/mission/look_around.h"
+#include "core/mission/pose_error_margin.h"
 #include "core/trajectory/controller.h"
 
 namespace parallax::mission {
@@ -82,6 +83,11 @@ struct AgentParams {
   int max_return_waits = 60;              // fleet: times the way home may wait for another drone (wait_for_work_s each)
   double wait_for_work_s = 2.0;            // fleet: every frontier is another drone's target; ask again after this
   double max_stranded_s = 30.0;            // every frontier left failed: wait this long for new depth before ending
+  // Flown pose_margin.max_blind_m without good tracking: the drone hovers; after this long it
+  // turns to face the mapped surfaces (texture to track), after twice this long it flies back
+  // to where tracking was last good, and after max_blind_wait_s it hovers for the operator.
+  double blind_turn_after_s = 2.0;
+  double max_blind_wait_s = 60.0;
   double periodic_pair_spacing_m = 0.0;    // > 0: consecutive frames this far apart also form pairs
   bool depth_for_both_views = false;       // a pair gives a depth image for each of its views
                                            // (as MASt3R's two pointmaps); false: the first only
@@ -92,6 +98,7 @@ struct AgentParams {
   // keep (the mission turns it off for fleets, and when its odometry makes no closures).
   bool rebuild_map_on_loop_closure = true;
   LookAroundParams look_around;
+  PoseMarginParams pose_margin;
   trajectory::ControllerParams controller;
   planning::PlannerParams planner;
 
@@ -109,15 +116,17 @@ enum class EndReason : std::uint8_t {
   kFrontiersLeft,   // frontiers left that no trajectory reaches, or that pairs failed to clear
   kCrashed,
   kNoWayHome,       // hovering where it is: the operator must take over
+  kTrackingLost,    // hovering where it is: tracking did not come back (the operator must take over)
   kOperatorReturn,  // the operator sent it home before exploration ended
   kOperatorLand,    // the operator landed it
 };
-inline constexpr std::array<std::pair<std::string_view, EndReason>, 7> kEndReasonNames{{
+inline constexpr std::array<std::pair<std::string_view, EndReason>, 8> kEndReasonNames{{
     {"running", EndReason::kNone},
     {"explored", EndReason::kExplored},
     {"frontiers_left", EndReason::kFrontiersLeft},
     {"crashed", EndReason::kCrashed},
     {"no_way_home", EndReason::kNoWayHome},
+    {"tracking_lost", EndReason::kTrackingLost},
     {"operator_return", EndReason::kOperatorReturn},
     {"operator_land", EndReason::kOperatorLand},
 }};
@@ -153,6 +162,8 @@ struct AgentRecord {
   int escapes = 0;                    // ways out of a blocked start (planning::EscapeParams)
   int look_arounds = 0;               // scans flown (LookAround)
   int look_around_pairs = 0;          // pairs they sent for depth
+  int blind_stops = 0;                // stops after pose_margin.max_blind_m flown without good tracking
+  double blind_hover_s = 0.0;         // time hovering until tracking was good again
   int relaxed_hops = 0;               // trajectories planned without the in-view rule (recovery)
   int collisions = 0;
   int loop_closures = 0;              // of the odometry, seen by the agent
@@ -278,6 +289,9 @@ class ExplorationAgent final : public Component {
   /// Every frontier left failed: hover while new depth may still open a way (true), or give up.
   bool waitForNewDepth(TimePoint now, const perception::OdometryEstimate& est, const std::string& detail);
   void safetyCheck(TimePoint now, const perception::OdometryEstimate& est);
+  /// Flown too far without good tracking (pose_margin.max_blind_m): hover, turn towards the
+  /// mapped surfaces, and go on once tracking is good again. True while the drone waits.
+  bool waitForTracking(TimePoint now, const perception::OdometryEstimate& est);
   void control(TimePoint now, const perception::OdometryEstimate& est);
   void markBodySpace(const perception::OdometryEstimate& est);
   bool arrived(TimePoint now, const perception::OdometryEstimate& est) const;
@@ -299,6 +313,7 @@ class ExplorationAgent final : public Component {
   exploration::ExplorationMap& map_;
   geometry::CameraIntrinsics intrinsics_;
   AgentParams params_;
+  PoseErrorMargin margin_;  // before planner_, which keeps a pointer to it
   planning::ExplorationPlanner planner_;
   trajectory::TrajectoryController controller_;
 
@@ -371,6 +386,9 @@ class ExplorationAgent final : public Component {
   // escape): the safety monitor holds it to the same.
   std::optional<trajectory::TrajectoryCheckParams> escape_check_;
   int escapes_in_a_row_ = 0;
+  std::optional<TimePoint> blind_since_;  // hovering for tracking since
+  int blind_step_ = 0;                    // 0 hover, 1 turned to the surfaces, 2 flying back to good tracking
+  std::optional<Vec3> last_good_position_;  // the latest estimate of good quality
   std::optional<LookAround> look_around_;
   std::vector<Vec3> scanned_places_;  // where look-around scans were flown
   TimePoint scan_step_since_{};       // when the scan's current step began

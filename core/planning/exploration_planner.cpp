@@ -70,8 +70,10 @@ double straightLength(const Vec3& a, const Vec3& b) { return (b - a).norm(); }
 }  // namespace
 
 ExplorationPlanner::ExplorationPlanner(const exploration::ExplorationMap& map, const PlannerParams& params,
-                                       std::shared_ptr<const trajectory::FreeSpaceCostToGo> shared_cost_to_go)
-    : map_(map), params_(params), optimizer_(map.map(), map.esdf(), params.trajectory, std::move(shared_cost_to_go)) {
+                                       std::shared_ptr<const trajectory::FreeSpaceCostToGo> shared_cost_to_go,
+                                       const trajectory::SurfaceMargin* margin)
+    : map_(map), params_(params), margin_(margin),
+      optimizer_(map.map(), map.esdf(), params.trajectory, std::move(shared_cost_to_go), margin) {
   params_.validate();
 }
 
@@ -96,6 +98,7 @@ CheckedTrajectory ExplorationPlanner::planTo(TimePoint now, const trajectory::St
   scope.field_of_view = params_.trajectory.mode != trajectory::TrajectoryMode::kBaseline && !options.relax_heading;
   scope.heading_relaxed = options.relax_heading;
   scope.neighbours = options.neighbours;
+  scope.margin = margin_;
   out.check = trajectory::checkTrajectory(out.plan.trajectory, map_.map(), map_.esdf(), params_.trajectory.limits,
                                           params_.check, scope);
   // The optimiser knows obstacles, not unknown space: a smoothed corner may cut into it. The
@@ -150,6 +153,7 @@ CheckedTrajectory ExplorationPlanner::planVertical(TimePoint now, const trajecto
   trajectory::CheckScope scope;
   scope.field_of_view = false;
   scope.neighbours = neighbours;
+  scope.margin = margin_;
   out.check = trajectory::checkTrajectory(out.plan.trajectory, map_.map(), map_.esdf(), params_.trajectory.limits, params_.check,
                                           scope);
   out.ok = out.check.ok;
@@ -166,7 +170,7 @@ CheckedTrajectory ExplorationPlanner::planEscape(TimePoint now, const trajectory
     return out;
   }
   const map::OccupancyMap& map = map_.map();
-  const double floor = trajectory::clearanceAt(start.position, map, map_.esdf()) - e.clearance_tolerance_m;
+  const double floor = trajectory::clearanceAt(start.position, map, map_.esdf(), margin_) - e.clearance_tolerance_m;
   // The straight line to p, sampled every step_m from the first step on, stays in free space
   // and never comes closer to a surface than `floor`.
   auto movesAway = [&](const Vec3& p) {
@@ -175,7 +179,7 @@ CheckedTrajectory ExplorationPlanner::planEscape(TimePoint now, const trajectory
     for (int k = 1; k <= n; ++k) {
       const Vec3 q = start.position + d * (double(k) / n);
       if (!map.grid().containsPoint(q) || map.stateAt(q) != map::VoxelState::kFree) return false;
-      if (trajectory::clearanceAt(q, map, map_.esdf()) < floor) return false;
+      if (trajectory::clearanceAt(q, map, map_.esdf(), margin_) < floor) return false;
     }
     return true;
   };
@@ -187,6 +191,7 @@ CheckedTrajectory ExplorationPlanner::planEscape(TimePoint now, const trajectory
   // margin to unknown space may be what blocks the start. The end point keeps the full margin.
   scope.unknown_margin = false;
   scope.neighbours = neighbours;
+  scope.margin = margin_;
   const std::vector<Vec3> directions = escapeDirections(e.horizontal_directions);
   char none[96];
   std::snprintf(none, sizeof none, "no point within %.2f m that a search can start from", e.max_distance_m);
@@ -197,7 +202,7 @@ CheckedTrajectory ExplorationPlanner::planEscape(TimePoint now, const trajectory
     for (const Vec3& dir : directions) {
       const Vec3 p = start.position + r * dir;
       if (!optimizer_.traversable(p) || !movesAway(p)) continue;
-      candidates.emplace_back(trajectory::clearanceAt(p, map, map_.esdf()), p);
+      candidates.emplace_back(trajectory::clearanceAt(p, map, map_.esdf(), margin_), p);
     }
     std::stable_sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
     for (const auto& [clearance, p] : candidates) {

@@ -129,8 +129,12 @@ std::string_view planningOutcome(const ExplorationPlan& plan);
 class ExplorationPlanner {
  public:
   /// `shared_cost_to_go`: another planner's free-space table (trajectory::YawAwareAStar).
+  /// `margin` (optional, must outlive the planner): the pose error kept from mapped surfaces
+  /// by every search, optimisation and check (trajectory/clearance.h).
   ExplorationPlanner(const exploration::ExplorationMap& map, const PlannerParams& params,
-                     std::shared_ptr<const trajectory::FreeSpaceCostToGo> shared_cost_to_go = nullptr);
+                     std::shared_ptr<const trajectory::FreeSpaceCostToGo> shared_cost_to_go = nullptr,
+                     const trajectory::SurfaceMargin* margin = nullptr);
+  const trajectory::SurfaceMargin* margin() const { return margin_; }
 
   /// The next pair to visit and the trajectory to its entry viewpoint, skipping `excluded`.
   /// When the chosen entry viewpoint equals `current_entry` (the one being flown to), no
@@ -167,6 +171,7 @@ class ExplorationPlanner {
  private:
   const exploration::ExplorationMap& map_;
   PlannerParams params_;
+  const trajectory::SurfaceMargin* margin_;
   trajectory::TrajectoryOptimizer optimizer_;
 };
 

@@ -73,7 +73,7 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
   const double tol = params.limit_tolerance;
   // The relief is measured from the trajectory's start even when checking its rest (monitor).
   const Eigen::Vector3d start = trajectory.at(0.0).position;
-  const double relief_clearance = startReliefClearance(clearanceAt(start, map, esdf), params.start_relief_tolerance_m,
+  const double relief_clearance = startReliefClearance(clearanceAt(start, map, esdf, scope.margin), params.start_relief_tolerance_m,
                                                       params.start_relief_floor_m, params.min_clearance_m);
   // Two drones already closer than min_separation_m (one stopped beside another's path) may
   // fly anything that does not bring them closer: without this relief each rejected every
@@ -103,7 +103,7 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
     if (scope.unknown_margin && state == map::VoxelState::kFree && map.unknownWithin(s.position, unknown_margin)) {
       fail(describe("unknown space within (m)", unknown_margin, t, s.position), t);
     }
-    const double d = clearanceAt(s.position, map, esdf);
+    const double d = clearanceAt(s.position, map, esdf, scope.margin);
     out.min_clearance_m = std::min(out.min_clearance_m, d);
     const double required = travelled <= params.start_relief_m ? relief_clearance : params.min_clearance_m;
     if (d < required) fail(describe("clearance (m)", d, t, s.position), t);

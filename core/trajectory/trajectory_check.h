@@ -66,6 +66,7 @@ struct CheckScope {
   double from_s = 0.0;
   double to_s = std::numeric_limits<double>::infinity();
   const PredictedPaths* neighbours = nullptr;  // the other drones (fleet): keep min_separation_m
+  const SurfaceMargin* margin = nullptr;       // the pose error kept from mapped surfaces (clearance.h)
 };
 
 TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::OccupancyMap& map, const map::Esdf& esdf,

@@ -183,8 +183,8 @@ std::vector<PoseWaypoint> facingTheMotion(const std::vector<PoseWaypoint>& path,
 
 TrajectoryOptimizer::TrajectoryOptimizer(const map::OccupancyMap& map, const map::Esdf& esdf,
                                          const TrajectoryOptimizerParams& params,
-                                         std::shared_ptr<const FreeSpaceCostToGo> shared_cost_to_go)
-    : map_(map), esdf_(esdf), params_(params), astar_(map, esdf, params.astar, std::move(shared_cost_to_go)) {
+                                         std::shared_ptr<const FreeSpaceCostToGo> shared_cost_to_go, const SurfaceMargin* margin)
+    : map_(map), esdf_(esdf), margin_(margin), params_(params), astar_(map, esdf, params.astar, std::move(shared_cost_to_go), margin) {
   params_.validate();
 }
 
@@ -262,6 +262,12 @@ double TrajectoryOptimizer::cost(const Eigen::MatrixXd& q, double dt, bool posit
       Vec3 grad, boundary_grad;
       const Vec3 p = q.row(i).head<3>().transpose();
       double d = esdf_.distanceAndGradient(p, grad);
+      // The surface's pose-error margin moves it nearer; its own gradient is left out (it is
+      // flat over a surface mapped at one time).
+      if (margin_ && d < P.clearance_m + margin_->maximum()) {
+        const double gn = grad.norm();
+        d -= margin_->at(gn > 1e-9 ? Vec3(p - grad * (d / gn)) : p);
+      }
       const double b = map_.boundaryDistance(p, &boundary_grad);
       if (b < d) {
         d = b;

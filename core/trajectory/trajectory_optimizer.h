@@ -143,8 +143,9 @@ struct TrajectoryPlan {
 class TrajectoryOptimizer {
  public:
   /// `shared_cost_to_go`: see YawAwareAStar.
+  /// `margin` (optional): see YawAwareAStar; the clearance term keeps it too.
   TrajectoryOptimizer(const map::OccupancyMap& map, const map::Esdf& esdf, const TrajectoryOptimizerParams& params,
-                      std::shared_ptr<const FreeSpaceCostToGo> shared_cost_to_go = nullptr);
+                      std::shared_ptr<const FreeSpaceCostToGo> shared_cost_to_go = nullptr, const SurfaceMargin* margin = nullptr);
 
   /// Plans from `start` (at time `t0`) to the goal pose in the configured mode.
   TrajectoryPlan plan(TimePoint t0, const StartState& start, const PoseWaypoint& goal, const PlanOptions& options = {}) const;
@@ -185,6 +186,7 @@ class TrajectoryOptimizer {
   Trajectory unoptimised(TimePoint t0, const UniformBspline& init) const;
   const map::OccupancyMap& map_;
   const map::Esdf& esdf_;
+  const SurfaceMargin* margin_;
   TrajectoryOptimizerParams params_;
   YawAwareAStar astar_;
 };

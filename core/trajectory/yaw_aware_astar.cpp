@@ -71,8 +71,8 @@ const YawAwareAStarParams& validated(const YawAwareAStarParams& p) {
 }  // namespace
 
 YawAwareAStar::YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf, const YawAwareAStarParams& params,
-                             std::shared_ptr<const FreeSpaceCostToGo> shared_cost_to_go)
-    : map_(map), esdf_(esdf), params_(validated(params)), lattice_(params_.lattice()) {
+                             std::shared_ptr<const FreeSpaceCostToGo> shared_cost_to_go, const SurfaceMargin* surface_margin)
+    : map_(map), esdf_(esdf), margin_(surface_margin), params_(validated(params)), lattice_(params_.lattice()) {
   const int radius = static_cast<int>(std::lround(params_.free_space_radius_m / params_.resolution_m));
   const int margin = static_cast<int>(std::lround(params_.free_space_margin_m / params_.resolution_m));
   if (radius <= 0) return;
@@ -89,13 +89,13 @@ void YawAwareAStar::prepare() const {
 
 bool YawAwareAStar::traversable(const Vec3& p) const {
   if (!map_.grid().containsPoint(p) || map_.stateAt(p) != map::VoxelState::kFree) return false;
-  if (clearanceAt(p, map_, esdf_) < params_.clearance_m) return false;
+  if (clearanceAt(p, map_, esdf_, margin_) < params_.clearance_m) return false;
   // Unknown space may hide a surface the ESDF does not know: probe the body's extent.
   return !map_.unknownWithin(p, params_.unknown_clearance_m);
 }
 
 double YawAwareAStar::startRelief(const Vec3& start) const {
-  return startReliefClearance(clearanceAt(start, map_, esdf_), params_.start_relief_tolerance_m, params_.start_clearance_m,
+  return startReliefClearance(clearanceAt(start, map_, esdf_, margin_), params_.start_relief_tolerance_m, params_.start_clearance_m,
                               params_.clearance_m);
 }
 
@@ -105,7 +105,7 @@ bool YawAwareAStar::traversableFrom(const Vec3& p, const Vec3& start, double rel
   // rule: an absolute 0.25 m let the search creep towards a wall the drone hovered 0.42 m
   // from, which the check then refused (a way home lost at 0.3999 m).
   return map_.grid().containsPoint(p) && map_.stateAt(p) == map::VoxelState::kFree &&
-         clearanceAt(p, map_, esdf_) >= relief;
+         clearanceAt(p, map_, esdf_, margin_) >= relief;
 }
 
 

@@ -21,6 +21,7 @@
 #include "core/common/params.h"
 #include "core/common/pose.h"
 #include "core/map/esdf.h"
+#include "core/trajectory/clearance.h"
 #include "core/map/occupancy_map.h"
 #include "core/trajectory/yaw_lattice.h"
 
@@ -90,8 +91,10 @@ class YawAwareAStar {
  public:
   /// `shared_cost_to_go`: another search's free-space table (another drone's, a mission's),
   /// used when it is the one these parameters need; else the search builds its own.
+  /// `margin` (optional): the pose error kept from mapped surfaces on top of the clearance
+  /// (clearance.h); it must outlive the search.
   YawAwareAStar(const map::OccupancyMap& map, const map::Esdf& esdf, const YawAwareAStarParams& params,
-                std::shared_ptr<const FreeSpaceCostToGo> shared_cost_to_go = nullptr);
+                std::shared_ptr<const FreeSpaceCostToGo> shared_cost_to_go = nullptr, const SurfaceMargin* margin = nullptr);
   /// `goal_yaw_tolerance_rad` < 0: the configured tolerance; pi accepts any arrival yaw (and
   /// the path ends with the yaw it arrived with).
   /// `max_expansions` > 0 lowers the configured limit for this call (a planning step's budget).
@@ -141,6 +144,7 @@ class YawAwareAStar {
   bool traversableFrom(const Vec3& p, const Vec3& start, double relief) const;
   const map::OccupancyMap& map_;
   const map::Esdf& esdf_;
+  const SurfaceMargin* margin_;
   YawAwareAStarParams params_;
   YawLattice lattice_;
   std::shared_ptr<const FreeSpaceCostToGo> cost_to_go_;  // shared by copies; null when off

@@ -156,6 +156,8 @@ agent:
   max_stranded_s: 30
   periodic_pair_spacing_m: 0
   depth_for_both_views: false
+  blind_turn_after_s: 2          # flown pose_margin.max_blind_m without good tracking: hover, then turn to the surfaces
+  max_blind_wait_s: 60           # ... fly back to good tracking after twice the turn's wait; hover for the operator after this
   look_around:                 # vertical pairs on every side of the drone (docs/exploration.md)
     at_take_off: true          # after the take-off pair
     when_stranded: true        # where every frontier left keeps failing, once per place
@@ -164,6 +166,14 @@ agent:
     min_height_m: 0.3          # above the take-off spot (the body on the ground)
     place_radius_m: 1
     turn_timeout_s: 6
+  pose_margin:                 # on estimated poses: the drift since each surface was seen (docs/exploration.md)
+    enabled: false             # the mission turns it on for --odometry vio (perception.pose_margin: per_surface)
+    fresh_m: 0.05              # a surface seen just now
+    growth_per_m: 0.02         # per metre flown since it was seen
+    growth_per_s: 0.0005       # ... and per second
+    max_m: 0.25                # the cap, and surfaces this drone has no stamp for
+    blind_growth_per_m: 0.1    # per metre flown without good tracking, on every surface
+    max_blind_m: 1             # then the drone stops and recovers
   controller:
     rate_hz: 10
     position_gain: 1
@@ -307,8 +317,9 @@ oracle:
     yaw_noise_rad: 0
 # The real estimators (core/perception): depth from viewpoint pairs (--depth pairs).
 perception:
-  # --odometry vio: added to every clearance from mapped surfaces (pairs, searches, optimiser,
-  # safety check): the VIO drifts against surfaces mapped minutes earlier (docs/perception.md)
+  # --odometry vio: the VIO drifts against surfaces mapped minutes earlier (docs/exploration.md,
+  # "Clearance on estimated poses")
+  pose_margin: per_surface     # per_surface: agent.pose_margin in the planner, pose_error_margin_m in the sampler; fixed: pose_error_margin_m everywhere
   pose_error_margin_m: 0.15
   stream_pair_spacing_m: 0.5   # --depth pairs: stream frames this far apart also form pairs (0 = planned pairs only)
   pair_depth:

@@ -48,5 +48,21 @@ TEST(ConfigFilesTest, APoseErrorMarginWidensEveryClearanceFromMappedSurfaces) {
   EXPECT_THROW(config.validate(), ConfigError);
 }
 
+TEST(ConfigFilesTest, PerSurfaceMarginsLeaveTheTrajectoryClearancesToTheAgent) {
+  AppConfig config;
+  const AppConfig before = config;
+  ASSERT_EQ(config.perception.pose_margin, PoseMarginMode::kPerSurface);
+  keepClearOnEstimatedPoses(config);
+  EXPECT_TRUE(config.agent.pose_margin.enabled);
+  EXPECT_DOUBLE_EQ(config.exploration.pairs.clearance_m, before.exploration.pairs.clearance_m + config.perception.pose_error_margin_m);
+  EXPECT_DOUBLE_EQ(config.agent.planner.check.min_clearance_m, before.agent.planner.check.min_clearance_m);
+  EXPECT_DOUBLE_EQ(config.agent.planner.trajectory.astar.clearance_m, before.agent.planner.trajectory.astar.clearance_m);
+  config = before;
+  config.perception.pose_margin = PoseMarginMode::kFixed;
+  keepClearOnEstimatedPoses(config);
+  EXPECT_FALSE(config.agent.pose_margin.enabled);
+  EXPECT_DOUBLE_EQ(config.agent.planner.check.min_clearance_m, before.agent.planner.check.min_clearance_m + config.perception.pose_error_margin_m);
+}
+
 }  // namespace
 }  // namespace parallax::app
