@@ -57,10 +57,14 @@ struct PerceptionParams {
   // pairs, as the paper. Our extension: a planned pair's two views overlap in less than half
   // of the reference view, and what they miss stays unknown (docs/perception.md, "Stream pairs").
   double stream_pair_spacing_m = 0.5;
+  // --depth pairs: exploration.esdf.min_occupied_neighbours (when that is 0): a stray point of
+  // the pairs' depth is a speckle to the planner, not an obstacle.
+  int min_occupied_neighbours = 2;
   void visit(ParamVisitor& v) {
     visitEnum<PoseMarginMode>(v, "pose_margin", pose_margin, kPoseMarginModeNames);
     v.value("pose_error_margin_m", pose_error_margin_m);
     v.value("stream_pair_spacing_m", stream_pair_spacing_m);
+    v.value("min_occupied_neighbours", min_occupied_neighbours);
     visitGroup(v, "pair_depth", pair_depth);
     visitGroup(v, "depth_pool", depth_pool);
     visitGroup(v, "vio", vio);
@@ -69,6 +73,7 @@ struct PerceptionParams {
   void validate() const {
     checkRange("pose_error_margin_m", pose_error_margin_m, 0.0, 1.0);
     checkRange("stream_pair_spacing_m", stream_pair_spacing_m, 0.0, 10.0);
+    checkRange("min_occupied_neighbours", min_occupied_neighbours, 0, 26);
     validateGroup("pair_depth", pair_depth);
     validateGroup("depth_pool", depth_pool);
     validateGroup("vio", vio);

@@ -153,6 +153,9 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
   if (options_.depth == "pairs" && config_.agent.periodic_pair_spacing_m == 0.0) {
     config_.agent.periodic_pair_spacing_m = config_.perception.stream_pair_spacing_m;
   }
+  if (options_.depth == "pairs" && config_.exploration.esdf.min_occupied_neighbours == 0) {
+    config_.exploration.esdf.min_occupied_neighbours = config_.perception.min_occupied_neighbours;
+  }
   // The oracle needs no pixels; the VIO tracks the video stream (depth pairs render their
   // full-size stills on demand either way).
   config_.sim.sensors.stream_images = options_.odometry != "oracle";
@@ -532,7 +535,9 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
       {"end_detail", timed_out ? std::string("the mission's time limit came first") : r.end_detail},
       {"frontiers_left", {{"unreachable", left.unreachable}, {"unreachable_cells", left.unreachable_cells},
                           {"given_up", left.given_up}, {"given_up_cells", left.given_up_cells},
-                          {"dormant", left.dormant}, {"dormant_cells", left.dormant_cells}}},
+                          {"dormant", left.dormant}, {"dormant_cells", left.dormant_cells},
+                          {"dormant_open", left.dormant_open}, {"dormant_open_cells", left.dormant_open_cells},
+                          {"largest_dormant_open_cells", left.largest_dormant_open_cells}}},
       {"exploration_time_s", r.exploration_time_s},
       {"flight_time_s", eff.flight_time_s},
       {"path_length_m", eff.path_length_m},
@@ -551,6 +556,9 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
       {"escapes", r.escapes},
       {"look_arounds", r.look_arounds},
       {"look_around_pairs", r.look_around_pairs},
+      {"approaches", r.approaches},
+      {"blind_stops", r.blind_stops},
+      {"blind_hover_s", r.blind_hover_s},
       {"relaxed_hops", r.relaxed_hops},
       {"loop_closures", r.loop_closures},
       {"map_rebuilds", r.map_rebuilds},

@@ -9,9 +9,13 @@ namespace parallax::map {
 void EsdfParams::visit(ParamVisitor& v) {
   v.value("max_distance_m", max_distance_m);
   v.value("unknown_is_occupied", unknown_is_occupied);
+  v.value("min_occupied_neighbours", min_occupied_neighbours);
 }
 
-void EsdfParams::validate() const { checkRange("max_distance_m", max_distance_m, 0.1, 20.0); }
+void EsdfParams::validate() const {
+  checkRange("max_distance_m", max_distance_m, 0.1, 20.0);
+  checkRange("min_occupied_neighbours", min_occupied_neighbours, 0, 26);
+}
 
 namespace {
 // A finite "infinity" in squared cells: 1e20 breaks the lower-envelope arithmetic in float.
@@ -57,6 +61,22 @@ bool Esdf::isObstacle(VoxelState s) const {
   return s == VoxelState::kOccupied || (params_.unknown_is_occupied && s == VoxelState::kUnknown);
 }
 
+bool Esdf::isObstacleAt(const VoxelIndex& v) const {
+  const VoxelState s = map_.state(v);
+  if (!isObstacle(s)) return false;
+  if (s != VoxelState::kOccupied || params_.min_occupied_neighbours == 0) return true;
+  int neighbours = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx | dy | dz) == 0) continue;
+        if (map_.state(v + VoxelIndex(dx, dy, dz)) == VoxelState::kOccupied && ++neighbours >= params_.min_occupied_neighbours) {
+          return true;
+        }
+      }
+  return false;
+}
+
 void Esdf::recomputeAll() {
   VoxelBox all;
   all.extend(VoxelIndex::Zero());
@@ -92,7 +112,7 @@ void Esdf::recompute(const VoxelBox& box, const VoxelBox& write) {
   for (int z = 0; z < size.z(); ++z) {
     for (int y = 0; y < size.y(); ++y) {
       for (int x = 0; x < size.x(); ++x) {
-        const bool obstacle = isObstacle(map_.stateAtAddress(g.address(box.min + VoxelIndex(x, y, z))));
+        const bool obstacle = isObstacleAt(box.min + VoxelIndex(x, y, z));
         pos_[local(x, y, z)] = obstacle ? 0.0f : kInf;  // distance to obstacles
         neg_[local(x, y, z)] = obstacle ? kInf : 0.0f;  // distance to free space
       }

@@ -22,6 +22,11 @@ namespace parallax::map {
 struct EsdfParams {
   double max_distance_m = 2.0;       // distances beyond are clamped; also the update margin
   bool unknown_is_occupied = false;  // FUEL optimistic = true <=> this false
+  // An occupied voxel with fewer occupied voxels among its 26 neighbours is a speckle, not an
+  // obstacle (0: every occupied voxel is one). Estimated depth puts stray points in mid-air
+  // (a doorway seen through); a real surface, even a 5 cm post, has at least two occupied
+  // neighbours along it. The mission sets 2 for depth from pairs; the oracle's depth keeps 0.
+  int min_occupied_neighbours = 0;
 
   void visit(ParamVisitor& v);
   void validate() const;
@@ -51,6 +56,8 @@ class Esdf {
  private:
   void recompute(const VoxelBox& compute, const VoxelBox& write);
   bool isObstacle(map::VoxelState s) const;
+  /// isObstacle, and for an occupied voxel at least min_occupied_neighbours occupied neighbours.
+  bool isObstacleAt(const VoxelIndex& v) const;
 
   const OccupancyMap& map_;
   EsdfParams params_;

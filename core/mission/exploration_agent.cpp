@@ -39,6 +39,8 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("return_goal_radius_m", return_goal_radius_m);
   v.value("wait_for_work_s", wait_for_work_s);
   v.value("max_stranded_s", max_stranded_s);
+  v.value("approach_back_s", approach_back_s);
+  v.value("max_open_dormant_cells", max_open_dormant_cells);
   v.value("blind_turn_after_s", blind_turn_after_s);
   v.value("max_blind_wait_s", max_blind_wait_s);
   v.value("periodic_pair_spacing_m", periodic_pair_spacing_m);
@@ -74,6 +76,8 @@ void AgentParams::validate() const {
   checkNonNegative("return_goal_radius_m", return_goal_radius_m);
   checkPositive("wait_for_work_s", wait_for_work_s);
   checkNonNegative("max_stranded_s", max_stranded_s);
+  checkRange("approach_back_s", approach_back_s, 0.0, 60.0);
+  checkRange("max_open_dormant_cells", max_open_dormant_cells, 0, 1000000);
   checkPositive("blind_turn_after_s", blind_turn_after_s);
   checkRange("max_blind_wait_s", max_blind_wait_s, 2.0 * blind_turn_after_s, 3600.0);
   checkNonNegative("periodic_pair_spacing_m", periodic_pair_spacing_m);
@@ -106,6 +110,7 @@ std::string_view ExplorationAgent::taskName() const {
     case Task::kCaptureSecond: return "capturing the second view";
     case Task::kEscape: return "backing away from the map to plan";
     case Task::kLookAround: return "looking around: a vertical pair on every side";
+    case Task::kApproach: return "approaching a narrow way to see it again";
   }
   return "?";
 }
@@ -721,6 +726,15 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       }
       break;
     case Task::kLookAround: lookAround(now, est); break;
+    case Task::kApproach:
+      // There (or stopped by the monitor): the way was seen on the approach; plan again.
+      if (!following_ || arrived(now, est)) {
+        hover(est);
+        task_ = Task::kNone;
+        need_plan_ = true;
+        next_plan_ = now;
+      }
+      break;
     case Task::kEscape:
       // Out (or stopped by the monitor): plan from where the drone is now.
       if (!following_ || now >= trajectory_.end()) {
@@ -800,9 +814,18 @@ FrontiersLeft ExplorationAgent::frontiersLeft() const {
       left.given_up_cells += cells;
     }
   }
+  const map::VoxelGrid& grid = map_.map().grid();
   for (const exploration::Frontier* f : map_.frontiers().dormant()) {
     ++left.dormant;
     left.dormant_cells += static_cast<int>(f->cells.size());
+    int open = 0;
+    for (const std::int64_t a : f->cells) {
+      const Vec3 p = grid.center(grid.fromAddress(a));
+      if (trajectory::clearanceAt(p, map_.map(), map_.esdf(), planner_.margin()) >= params_.planner.check.min_clearance_m) ++open;
+    }
+    left.dormant_open_cells += open;
+    left.dormant_open += open > 0;
+    left.largest_dormant_open_cells = std::max(left.largest_dormant_open_cells, open);
   }
   return left;
 }
@@ -810,6 +833,15 @@ FrontiersLeft ExplorationAgent::frontiersLeft() const {
 void ExplorationAgent::endExploration(TimePoint now) {
   const FrontiersLeft left = record_.frontiers_left = frontiersLeft();
   char text[320];
+  if (left.unreachable + left.given_up == 0 && left.largest_dormant_open_cells > params_.max_open_dormant_cells &&
+      params_.max_open_dormant_cells > 0) {
+    std::snprintf(text, sizeof text,
+                  "%d dormant frontiers with %d cells where a drone could be (the largest %d): unknown space a drone could reach "
+                  "may lie behind them, seen through a gap no plan passed",
+                  left.dormant_open, left.dormant_open_cells, left.largest_dormant_open_cells);
+    end(now, EndReason::kFrontiersLeft, text);
+    return;
+  }
   if (left.unreachable + left.given_up == 0) {
     std::snprintf(text, sizeof text, "no frontier left (%d dormant: no pair can reconstruct them)", left.dormant);
     end(now, EndReason::kExplored, text);
@@ -935,6 +967,8 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       break;
     case planning::ExplorationPlan::Status::kNoFrontier:
       // Only frontiers still active count: `excluded` keeps the ids of frontiers long gone.
+      if (plan.excluded_left > 0 && approachToSeeAgain(now, est, {})) break;
+      if (visitOpenDormantFrontier(now, est)) break;
       if (plan.excluded_left > 0 && waitForNewDepth(now, est, plan.detail)) break;
       record_.exploration_finished = true;
       record_.exploration_time_s = toSeconds(now - start_time_);
@@ -959,6 +993,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
         note(now, "replanning found no reachable target (" + plan.detail + "); keeping the current one");
         break;
       }
+      if (approachToSeeAgain(now, est, excluded)) break;
       note(now, "no reachable target (" + plan.detail + "); hovering");
       hover(est);
       task_ = Task::kNone;
@@ -966,6 +1001,102 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       next_plan_ = now + fromSeconds(params_.retry_delay_s);
       break;
   }
+}
+
+bool ExplorationAgent::flyUpToMargin(TimePoint now, const perception::OdometryEstimate& est, const trajectory::Trajectory& fresh,
+                                     const std::string& why) {
+  // The way as it would be flown, checked under the real margin: where it first comes too
+  // close, the surfaces are older than the way needs.
+  trajectory::CheckScope check_scope;
+  check_scope.field_of_view = false;
+  check_scope.margin = planner_.margin();
+  const trajectory::TrajectoryCheck c = trajectory::checkTrajectory(fresh, map_.map(), map_.esdf(), params_.planner.trajectory.limits,
+                                                                    params_.planner.check, check_scope);
+  const double t_stage = c.ok ? fresh.duration() : std::max(0.0, c.first_failure_s - params_.approach_back_s);
+  const trajectory::TrajectoryState stage = fresh.at(t_stage);
+  if ((stage.position - est.position_W).norm() < 0.3) return false;  // as near as it gets: new depth from here did not help
+  const planning::CheckedTrajectory t = planner_.planTo(now, startState(now, est), {stage.position, stage.yaw_rad}, options());
+  if (!t.ok) return false;
+  char text[320];
+  std::snprintf(text, sizeof text, "%s%s%s: flying to (%.2f, %.2f, %.2f)", why.c_str(), c.ok ? "" : ", reachable only if its way is seen again: ",
+                c.ok ? "" : c.reason.c_str(), stage.position.x(), stage.position.y(), stage.position.z());
+  note(now, text);
+  follow(t.plan.trajectory);
+  task_ = Task::kApproach;
+  need_plan_ = false;
+  ++record_.approaches;
+  return true;
+}
+
+bool ExplorationAgent::approachToSeeAgain(TimePoint now, const perception::OdometryEstimate& est, const std::set<int>& excluded) {
+  if (!params_.pose_margin.enabled || params_.approach_back_s <= 0.0 || !neighbours_.empty()) return false;
+  // Frontiers flown often enough stay out; those that failed get their chance under the
+  // assumption, except the ones already approached.
+  std::set<int> skip = approached_;
+  for (const auto& [id, n] : visits_)
+    if (n >= params_.max_pairs_per_frontier) skip.insert(id);
+  for (int id : excluded)
+    if (!failures_.contains(id)) skip.insert(id);
+  planning::TaskScope scope = scope_;
+  margin_.assumeFresh(true);
+  const planning::ExplorationPlan fresh = planner_.planNext(now, startState(now, est), skip, std::nullopt, scope);
+  margin_.assumeFresh(false);
+  if (fresh.status != planning::ExplorationPlan::Status::kOk) return false;
+  approached_.insert(fresh.frontier_id);
+  trajectory::CheckScope check_scope;
+  check_scope.field_of_view = false;
+  check_scope.margin = planner_.margin();
+  if (trajectory::checkTrajectory(fresh.trajectory, map_.map(), map_.esdf(), params_.planner.trajectory.limits, params_.planner.check,
+                                  check_scope).ok) {
+    return false;  // not the margin: the plan failed for another reason
+  }
+  return flyUpToMargin(now, est, fresh.trajectory, "frontier " + std::to_string(fresh.frontier_id));
+}
+
+bool ExplorationAgent::visitOpenDormantFrontier(TimePoint now, const perception::OdometryEstimate& est) {
+  if (params_.max_open_dormant_cells <= 0 || !neighbours_.empty()) return false;
+  // The largest dormant frontier in the open not visited yet: unknown space seen through a
+  // gap (a doorway) whose pairs are out of reach from here.
+  const map::VoxelGrid& grid = map_.map().grid();
+  const exploration::Frontier* best = nullptr;
+  std::vector<Vec3> best_open;
+  for (const exploration::Frontier* f : map_.frontiers().dormant()) {
+    bool seen = false;
+    for (const Vec3& p : dormant_visited_) seen = seen || (p - f->mean).norm() < params_.revisit_radius_m * 2.0;
+    if (seen) continue;
+    std::vector<Vec3> open;
+    for (const std::int64_t a : f->cells) {
+      const Vec3 p = grid.center(grid.fromAddress(a));
+      if (trajectory::clearanceAt(p, map_.map(), map_.esdf(), planner_.margin()) >= params_.planner.check.min_clearance_m) open.push_back(p);
+    }
+    if (static_cast<int>(open.size()) > params_.max_open_dormant_cells && (!best || open.size() > best_open.size())) {
+      best = f;
+      best_open = std::move(open);
+    }
+  }
+  if (!best) return false;
+  dormant_visited_.push_back(best->mean);
+  // Look at it from a metre back into the known free space, facing the unknown.
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& p : best_open) centre += p / double(best_open.size());
+  const Vec3 normal(best->normal.x(), best->normal.y(), 0.0);
+  const double yaw = normal.norm() > 1e-6 ? std::atan2(normal.y(), normal.x()) : est.yaw_rad;
+  std::vector<Vec3> goals;
+  for (const double back : {1.0, 0.5, 0.0}) goals.push_back(centre - back * (normal.norm() > 1e-6 ? Vec3(normal.normalized()) : Vec3::Zero()));
+  char why[160];
+  std::snprintf(why, sizeof why, "dormant frontier %d has %zu cells in the open (unknown space a drone could reach may lie behind it)",
+                best->id, best_open.size());
+  for (const Vec3& goal : goals) {
+    const planning::CheckedTrajectory t = planner_.planTo(now, startState(now, est), {goal, yaw}, options({.relax_heading = true}));
+    if (t.ok) return flyUpToMargin(now, est, t.plan.trajectory, why);
+    if (!params_.pose_margin.enabled) continue;
+    margin_.assumeFresh(true);
+    const planning::CheckedTrajectory fresh = planner_.planTo(now, startState(now, est), {goal, yaw}, options({.relax_heading = true}));
+    margin_.assumeFresh(false);
+    if (fresh.ok && flyUpToMargin(now, est, fresh.plan.trajectory, why)) return true;
+  }
+  note(now, std::string(why) + ": no way to look at it");
+  return false;
 }
 
 bool ExplorationAgent::escapeBlockedStart(TimePoint now, const perception::OdometryEstimate& est) {
@@ -1345,7 +1476,7 @@ void ExplorationAgent::replanAfterStop(TimePoint now) {
   next_plan_ = now;
   // On the way to a first viewpoint or capturing it: the pair starts over from here. A scan
   // is left where it was (its place stays scanned).
-  if (task_ == Task::kToFirst || task_ == Task::kCaptureFirst) task_ = Task::kNone;
+  if (task_ == Task::kToFirst || task_ == Task::kCaptureFirst || task_ == Task::kApproach) task_ = Task::kNone;
   if (task_ == Task::kLookAround) {
     task_ = Task::kNone;
     look_around_.reset();

@@ -83,6 +83,16 @@ struct AgentParams {
   int max_return_waits = 60;              // fleet: times the way home may wait for another drone (wait_for_work_s each)
   double wait_for_work_s = 2.0;            // fleet: every frontier is another drone's target; ask again after this
   double max_stranded_s = 30.0;            // every frontier left failed: wait this long for new depth before ending
+  // A target no plan reaches under the pose-error margin, which one would reach were its way
+  // seen again (a doorway seen from afar): the drone flies the way up to this long before the
+  // first point that is too close, to see it there. 0: off.
+  double approach_back_s = 2.0;
+  // Before exploration ends, a dormant frontier with more cells than this where a drone could
+  // be (free, the planner's clearance) is flown to and looked at; one left says the mission
+  // is not complete (FrontiersLeft::largest_dormant_open_cells). Measured: oracle missions that
+  // explored 98-99 % ended with at most 264 such cells in one frontier; a random hall whose
+  // other half was seen only through a doorway, with 933. 0: off.
+  int max_open_dormant_cells = 400;
   // Flown pose_margin.max_blind_m without good tracking: the drone hovers; after this long it
   // turns to face the mapped surfaces (texture to track), after twice this long it flies back
   // to where tracking was last good, and after max_blind_wait_s it hovers for the operator.
@@ -136,6 +146,10 @@ struct FrontiersLeft {
   int unreachable = 0, unreachable_cells = 0;  // plans found no way to them max_failures_per_frontier times
   int given_up = 0, given_up_cells = 0;        // max_pairs_per_frontier pairs flown there did not clear them
   int dormant = 0, dormant_cells = 0;          // no viewpoint pair can reconstruct them
+  // ... of them, the cells where a drone could be: free with the planner's clearance (not the
+  // inside of a pipe). Unknown space there may be open to a drone, seen through a gap.
+  int dormant_open = 0, dormant_open_cells = 0;
+  int largest_dormant_open_cells = 0;          // of one frontier
 };
 
 /// One planning step (ExplorationPlanner::planNext) as planning.csv reports it.
@@ -162,6 +176,7 @@ struct AgentRecord {
   int escapes = 0;                    // ways out of a blocked start (planning::EscapeParams)
   int look_arounds = 0;               // scans flown (LookAround)
   int look_around_pairs = 0;          // pairs they sent for depth
+  int approaches = 0;                 // flights to see a narrow way again at close range
   int blind_stops = 0;                // stops after pose_margin.max_blind_m flown without good tracking
   double blind_hover_s = 0.0;         // time hovering until tracking was good again
   int relaxed_hops = 0;               // trajectories planned without the in-view rule (recovery)
@@ -237,7 +252,7 @@ class ExplorationAgent final : public Component {
   const std::optional<Telemetry>& telemetry() const { return telemetry_; }
 
  private:
-  enum class Task : std::uint8_t { kNone, kToFirst, kCaptureFirst, kToSecond, kCaptureSecond, kEscape, kLookAround };
+  enum class Task : std::uint8_t { kNone, kToFirst, kCaptureFirst, kToSecond, kCaptureSecond, kEscape, kLookAround, kApproach };
   struct Hold {
     Vec3 position;
     double yaw;
@@ -286,6 +301,17 @@ class ExplorationAgent final : public Component {
   /// Starts a look-around scan here (LookAround); false when one was flown at this place.
   bool startLookAround(TimePoint now, const perception::OdometryEstimate& est, bool skip_first, std::string_view why);
   void lookAround(TimePoint now, const perception::OdometryEstimate& est);
+  /// No target is reachable under the pose-error margin: when one would be with its way seen
+  /// just now, flies towards it up to approach_back_s before the part that is too narrow, and
+  /// returns true (once per frontier; then it plans again from there).
+  bool approachToSeeAgain(TimePoint now, const perception::OdometryEstimate& est, const std::set<int>& excluded);
+  /// Flies `fresh` (planned as if every surface were seen just now) up to approach_back_s
+  /// before where it is too close under the real margin, or whole when it is not; false when
+  /// that gets the drone nowhere.
+  bool flyUpToMargin(TimePoint now, const perception::OdometryEstimate& est, const trajectory::Trajectory& fresh, const std::string& why);
+  /// Before exploration ends: flies to look at the largest dormant frontier in the open
+  /// (max_open_dormant_cells) not looked at yet; true when on the way.
+  bool visitOpenDormantFrontier(TimePoint now, const perception::OdometryEstimate& est);
   /// Every frontier left failed: hover while new depth may still open a way (true), or give up.
   bool waitForNewDepth(TimePoint now, const perception::OdometryEstimate& est, const std::string& detail);
   void safetyCheck(TimePoint now, const perception::OdometryEstimate& est);
@@ -389,6 +415,8 @@ class ExplorationAgent final : public Component {
   std::optional<TimePoint> blind_since_;  // hovering for tracking since
   int blind_step_ = 0;                    // 0 hover, 1 turned to the surfaces, 2 flying back to good tracking
   std::optional<Vec3> last_good_position_;  // the latest estimate of good quality
+  std::set<int> approached_;  // frontiers an approach was flown for
+  std::vector<Vec3> dormant_visited_;  // dormant frontiers in the open looked at (their means)
   std::optional<LookAround> look_around_;
   std::vector<Vec3> scanned_places_;  // where look-around scans were flown
   TimePoint scan_step_since_{};       // when the scan's current step began

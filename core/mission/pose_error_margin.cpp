@@ -42,6 +42,7 @@ void PoseErrorMargin::stamp(const DepthImage& depth, const Pose& T_W_C, const ge
 }
 
 double PoseErrorMargin::at(const Vec3& surface) const {
+  if (assume_fresh_) return params_.fresh_m + blindTerm();
   const std::optional<double> seen = stamps_.latestNear(surface);
   const double drifted = seen ? std::min(params_.max_m, params_.fresh_m + std::max(0.0, drift_m_ - *seen)) : params_.max_m;
   return drifted + blindTerm();

@@ -53,6 +53,9 @@ class PoseErrorMargin final : public trajectory::SurfaceMargin {
   void stamp(const DepthImage& depth, const Pose& T_W_C, const geometry::CameraIntrinsics& intrinsics);
   /// Every surface becomes old (a rebuild moved them).
   void forget() { stamps_.clear(); }
+  /// While set, every surface counts as seen just now: what the planner could reach were the
+  /// way seen again at close range (the agent's approach to a narrow passage).
+  void assumeFresh(bool fresh) { assume_fresh_ = fresh; }
 
   double at(const Vec3& surface) const override;
   double maximum() const override;
@@ -69,6 +72,7 @@ class PoseErrorMargin final : public trajectory::SurfaceMargin {
   std::optional<perception::OdometryEstimate> last_;
   double drift_m_ = 0.0;  // D above
   double blind_m_ = 0.0;
+  bool assume_fresh_ = false;
 };
 
 }  // namespace parallax::mission

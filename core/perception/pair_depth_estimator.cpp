@@ -58,6 +58,8 @@ void PairDepthParams::visit(ParamVisitor& v) {
   v.value("far_parallax_margin_px", far_parallax_margin_px);
   v.value("far_min_baseline_m", far_min_baseline_m);
   v.value("far_min_gradient", far_min_gradient);
+  v.value("edge_window_px", edge_window_px);
+  v.value("edge_max_relative_range", edge_max_relative_range);
   visitGroup(v, "baseline", baseline);
 }
 
@@ -75,6 +77,8 @@ void PairDepthParams::validate() const {
   checkPositive("far_parallax_margin_px", far_parallax_margin_px);
   checkPositive("far_min_baseline_m", far_min_baseline_m);
   checkNonNegative("far_min_gradient", far_min_gradient);
+  checkRange("edge_window_px", edge_window_px, 0, 16);
+  checkPositive("edge_max_relative_range", edge_max_relative_range);
   validateGroup("baseline", baseline);
 }
 
@@ -363,6 +367,12 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
   for (auto& th : pool) th.join();
   for (std::size_t n : valid) out.valid += n;
   for (std::size_t n : far) out.far += n;
+  if (params_.edge_window_px > 0) {
+    out.edges = dropDepthEdges(out.depth, params_.edge_window_px, params_.edge_max_relative_range);
+    out.valid -= out.edges;
+    for (std::size_t i = 0; i < out.depth.size(); ++i)
+      if (out.depth.data()[i] == 0.0f) out.confidence.data()[i] = 0.0f;
+  }
   // The sky has no texture to match, but it is where nothing is within range: free rays.
   if (params_.sky.enabled) {
     const GrayImage sky = skyMask(reference, k_, T_W_ref.linear(), params_.sky);
@@ -380,6 +390,46 @@ PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_
   }
   out.triangulation_ms = msSince(t1);
   return out;
+}
+
+std::size_t dropDepthEdges(DepthImage& depth, int window_px, double max_relative_range) {
+  const int w = depth.width(), h = depth.height();
+  constexpr float kInf = std::numeric_limits<float>::infinity();
+  // Separable running min and max over the window: no estimate is neutral in both, a free ray
+  // (+inf) is the farthest depth there is.
+  std::vector<float> lo(depth.size()), hi(depth.size()), row_lo(depth.size()), row_hi(depth.size());
+  for (std::size_t i = 0; i < depth.size(); ++i) {
+    const float z = depth.data()[i];
+    const bool none = !(z > 0.0f);
+    lo[i] = none || std::isinf(z) ? kInf : z;
+    hi[i] = none ? -kInf : z;
+  }
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      float a = kInf, b = -kInf;
+      for (int k = std::max(0, u - window_px); k <= std::min(w - 1, u + window_px); ++k) {
+        a = std::min(a, lo[std::size_t(v) * w + k]);
+        b = std::max(b, hi[std::size_t(v) * w + k]);
+      }
+      row_lo[std::size_t(v) * w + u] = a;
+      row_hi[std::size_t(v) * w + u] = b;
+    }
+  std::size_t dropped = 0;
+  for (int v = 0; v < h; ++v)
+    for (int u = 0; u < w; ++u) {
+      float& z = depth.at(u, v);
+      if (!(z > 0.0f) || std::isinf(z)) continue;
+      float a = kInf, b = -kInf;
+      for (int k = std::max(0, v - window_px); k <= std::min(h - 1, v + window_px); ++k) {
+        a = std::min(a, row_lo[std::size_t(k) * w + u]);
+        b = std::max(b, row_hi[std::size_t(k) * w + u]);
+      }
+      if (double(b) - double(a) > max_relative_range * double(z)) {
+        z = 0.0f;
+        ++dropped;
+      }
+    }
+  return dropped;
 }
 
 void PairDepthEstimator::submit(const DepthRequest& request) {

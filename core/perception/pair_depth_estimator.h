@@ -103,6 +103,14 @@ struct PairDepthParams {
   double far_parallax_margin_px = 1.0;
   double far_min_baseline_m = 0.1;     // across the ray
   double far_min_gradient = 2.0;       // grey levels per pixel after a 5 x 5 blur: textured
+  // Depth edges: the flow blends a near surface's edge with what lies behind it, so pixels at a
+  // depth discontinuity triangulate in mid-air between the two ("flying pixels"). Measured:
+  // on a random hall's 1.1 m doorways (indoor-1, oracle poses) they filled the opening with
+  // occupied voxels and no plan passed. A pixel whose depths within `edge_window_px` (a
+  // free ray counts as infinitely far) span more than `edge_max_relative_range` of its own
+  // depth gives no estimate (0: off).
+  int edge_window_px = 2;
+  double edge_max_relative_range = 0.1;
   BaselineRefinementParams baseline;
 
   void visit(ParamVisitor& v);
@@ -128,10 +136,15 @@ struct PairDepth {
   std::size_t valid = 0;
   std::size_t sky = 0;     // pixels masked as sky (depth +inf)
   std::size_t far = 0;     // pixels beyond far_free_min_m (depth +inf)
+  std::size_t edges = 0;   // pixels dropped at depth discontinuities (edge_window_px)
   double flow_ms = 0.0;
   double triangulation_ms = 0.0;
   std::optional<double> baseline_correction_deg;  // how far the baseline's direction was turned
 };
+
+/// Sets to 0 (no estimate) every finite depth whose window of +-`window_px` spans more than
+/// `max_relative_range` of it (PairDepthParams::edge_window_px); returns how many.
+std::size_t dropDepthEdges(DepthImage& depth, int window_px, double max_relative_range);
 
 class PairDepthEstimator final : public DepthEstimator {
  public:

@@ -58,6 +58,7 @@ exploration:
   esdf:
     max_distance_m: 2.0
     unknown_is_occupied: false   # optimistic, as FUEL's optimiser
+    min_occupied_neighbours: 0   # fewer occupied neighbours: a speckle, no obstacle (--depth pairs sets perception.min_occupied_neighbours)
   # Fit each depth image to the map's surfaces before inserting it (core/map/depth_alignment.h):
   # on estimated poses, the odometry's drift and the pair's scale error put surfaces seen
   # again beside their first mapping.
@@ -156,6 +157,8 @@ agent:
   max_stranded_s: 30
   periodic_pair_spacing_m: 0
   depth_for_both_views: false
+  max_open_dormant_cells: 400    # before ending, a dormant frontier with more cells in the open is looked at; one left: not complete
+  approach_back_s: 2             # a way reachable only if seen again (pose_margin): fly to this long before its narrow part
   blind_turn_after_s: 2          # flown pose_margin.max_blind_m without good tracking: hover, then turn to the surfaces
   max_blind_wait_s: 60           # ... fly back to good tracking after twice the turn's wait; hover for the operator after this
   look_around:                 # vertical pairs on every side of the drone (docs/exploration.md)
@@ -322,6 +325,7 @@ perception:
   pose_margin: per_surface     # per_surface: agent.pose_margin in the planner, pose_error_margin_m in the sampler; fixed: pose_error_margin_m everywhere
   pose_error_margin_m: 0.15
   stream_pair_spacing_m: 0.5   # --depth pairs: stream frames this far apart also form pairs (0 = planned pairs only)
+  min_occupied_neighbours: 2   # --depth pairs: exploration.esdf.min_occupied_neighbours (a stray point is a speckle, no obstacle)
   pair_depth:
     preset: medium               # DIS optical flow preset: ultrafast, fast, medium
     forward_backward_max_px: 1
@@ -344,6 +348,8 @@ perception:
     far_parallax_margin_px: 1
     far_min_baseline_m: 0.1
     far_min_gradient: 2        # grey levels per pixel: only where the flow follows texture
+    edge_window_px: 2          # depth discontinuities: no estimate where the +-2 px window spans ...
+    edge_max_relative_range: 0.1  # ... more than 10 % of the depth (flying pixels between a jamb and the wall behind)
     baseline:                  # the baseline's direction from the correspondences (docs/perception.md)
       enabled: true            # the stream pairs' direction error costs depth (docs/benchmarks.md)
       sample_step_px: 4

@@ -352,9 +352,13 @@ TEST(EsdfTest, MatchesBruteForceDistancesInFreeSpace) {
   EXPECT_GE(checked, 100);
 }
 
-TEST(EsdfTest, IncrementalUpdateEqualsFullRecompute) {
+class EsdfIncrementalTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(EsdfIncrementalTest, IncrementalUpdateEqualsFullRecompute) {
   OccupancyMap map(Vec3(-6, -8, 0), Vec3(12, 8, 3), OccupancyMapParams{});
-  Esdf incremental(map, EsdfParams{});
+  EsdfParams params;
+  params.min_occupied_neighbours = GetParam();  // a voxel's speckle state follows its neighbours' changes
+  Esdf incremental(map, params);
   sim::Scene scene = test::boxScene(Vec3(3, -0.5, 0), Vec3(3.6, 0.5, 1.8));
   sim::EmbreeRenderer r(scene, sim::RenderParams{});
   for (double yaw : {0.0, 0.6, -0.6}) {
@@ -363,13 +367,15 @@ TEST(EsdfTest, IncrementalUpdateEqualsFullRecompute) {
     r.render(T, camera(), nullptr, &depth, 0);
     incremental.update(map.insertDepth(depth, T, camera()));
   }
-  Esdf full(map, EsdfParams{});
+  Esdf full(map, params);
   for (std::int64_t a = 0; a < map.grid().size(); a += 7) {
     const VoxelIndex v = map.grid().fromAddress(a);
     ASSERT_NEAR(incremental.voxelDistance(v), full.voxelDistance(v), 1e-5) << v.transpose();
   }
   EXPECT_LT(incremental.lastUpdateVolume(), map.grid().size());
 }
+
+INSTANTIATE_TEST_SUITE_P(SpeckleRule, EsdfIncrementalTest, ::testing::Values(0, 2));
 
 TEST(EsdfTest, IsNegativeInsideObstaclesAndUnknownCanCountAsObstacle) {
   WallFixture f;
@@ -440,6 +446,27 @@ TEST(HGridTest, FrontiersMakeACellRelevant) {
   grid.assignFrontiers({{7, Vec3(7.5, 2.5, 1.0)}});
   ASSERT_EQ(grid.relevantCells().size(), 1u);
   EXPECT_EQ(grid.cell(grid.relevantCells()[0]).frontier_ids, std::vector<int>{7});
+}
+
+}  // namespace
+}  // namespace parallax::map
+
+namespace parallax::map {
+namespace {
+
+TEST(EsdfTest, ASpeckleIsNoObstacleWhenNeighboursAreRequiredAndAWallStillIs) {
+  OccupancyMap map(Vec3(-2, -2, 0), Vec3(4, 2, 2), OccupancyMapParams{});
+  std::vector<Vec3> points{Vec3(1.05, 0.05, 1.05)};  // one stray point in mid-air
+  for (double y = -1.0; y <= 1.0; y += 0.05)
+    for (double z = 0.3; z <= 1.7; z += 0.05) points.push_back(Vec3(3.05, y, z));  // a wall
+  map.insertPointCloud(points, Vec3(-1.0, 0.0, 1.0));
+  ASSERT_TRUE(map.isOccupied(Vec3(1.05, 0.05, 1.05)));
+  EsdfParams all, speckles;
+  speckles.min_occupied_neighbours = 2;
+  const Esdf plain(map, all), filtered(map, speckles);
+  EXPECT_LT(plain.distance(Vec3(1.05, 0.35, 1.05)), 0.35) << "next to the stray voxel";
+  EXPECT_GT(filtered.distance(Vec3(1.05, 0.35, 1.05)), 1.5) << "a speckle: the wall 2 m away is the nearest obstacle";
+  EXPECT_NEAR(filtered.distance(Vec3(2.55, 0.05, 1.05)), plain.distance(Vec3(2.55, 0.05, 1.05)), 1e-6) << "the wall stays";
 }
 
 }  // namespace

@@ -272,6 +272,28 @@ TEST(PairDepthEstimatorTest, TheSkyAndFarSurfacesBecomeFreeRaysAndNothingNearDoe
   EXPECT_EQ(none.sky + none.far, 0u);
 }
 
+TEST(DepthEdgesTest, PixelsAtADepthStepAreDroppedAndASlantedSurfaceIsKept) {
+  // Left half a jamb at 2 m, right half a wall at 5 m; below, a floor whose depth grows 1 % per row.
+  DepthImage d(40, 40, 1, 0.0f);
+  for (int v = 0; v < 20; ++v)
+    for (int u = 0; u < 40; ++u) d.at(u, v) = u < 20 ? 2.0f : 5.0f;
+  for (int v = 20; v < 40; ++v)
+    for (int u = 0; u < 40; ++u) d.at(u, v) = 3.0f * (1.0f + 0.01f * float(v - 20));
+  d.at(5, 5) = std::numeric_limits<float>::infinity();  // a free ray beside the jamb
+  const std::size_t dropped = dropDepthEdges(d, 2, 0.1);
+  EXPECT_EQ(d.at(18, 5), 0.0f) << "2 px from the step";
+  EXPECT_EQ(d.at(21, 5), 0.0f);
+  EXPECT_GT(d.at(22, 5), 0.0f) << "3 px from the step";
+  EXPECT_EQ(d.at(7, 5), 0.0f) << "beside a free ray";
+  EXPECT_TRUE(std::isinf(d.at(5, 5))) << "free rays stay";
+  EXPECT_GT(d.at(12, 5), 0.0f) << "the jamb's face stays";
+  EXPECT_GT(d.at(30, 10), 0.0f) << "the wall's face stays";
+  EXPECT_GT(d.at(10, 30), 0.0f) << "the slanted floor stays";
+  // Columns 18-21 of rows 0-17, rows 18-21 where jamb and wall meet the floor (all 40
+  // columns), and the 24 pixels around the free ray.
+  EXPECT_EQ(dropped, 4u * 18u + 4u * 40u + 24u);
+}
+
 TEST(PairDepthEstimatorTest, RequestsWithoutImagesFailWithAReason) {
   PairDepthEstimator est(camera(), PairDepthParams{});
   DepthRequest r;
