@@ -557,6 +557,7 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
       {"look_arounds", r.look_arounds},
       {"look_around_pairs", r.look_around_pairs},
       {"approaches", r.approaches},
+      {"narrow_passages", r.narrow_passages},
       {"blind_stops", r.blind_stops},
       {"blind_hover_s", r.blind_hover_s},
       {"relaxed_hops", r.relaxed_hops},

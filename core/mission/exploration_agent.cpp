@@ -47,6 +47,7 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("depth_for_both_views", depth_for_both_views);
   visitGroup(v, "look_around", look_around);
   visitGroup(v, "pose_margin", pose_margin);
+  visitGroup(v, "narrow_passage", narrow_passage);
   visitGroup(v, "controller", controller);
   visitGroup(v, "planner", planner);
 }
@@ -83,9 +84,36 @@ void AgentParams::validate() const {
   checkNonNegative("periodic_pair_spacing_m", periodic_pair_spacing_m);
   validateGroup("look_around", look_around);
   validateGroup("pose_margin", pose_margin);
+  validateGroup("narrow_passage", narrow_passage);
   validateGroup("controller", controller);
   validateGroup("planner", planner);
 }
+
+void NarrowPassageParams::visit(ParamVisitor& v) {
+  v.value("enabled", enabled);
+  v.value("max_speed_mps", max_speed_mps);
+  v.value("clearance_reduction_m", clearance_reduction_m);
+}
+
+void NarrowPassageParams::validate() const {
+  checkRange("max_speed_mps", max_speed_mps, 0.05, 1.0);
+  checkRange("clearance_reduction_m", clearance_reduction_m, 0.0, 0.15);
+}
+
+namespace {
+// The planner for narrow ways: every clearance from mapped surfaces less the reduction, the
+// speed at the passage's.
+planning::PlannerParams narrowPlannerParams(const AgentParams& agent) {
+  planning::PlannerParams p = agent.planner;
+  const NarrowPassageParams& n = agent.narrow_passage;
+  p.trajectory.astar.clearance_m = std::max(p.trajectory.astar.start_clearance_m, p.trajectory.astar.clearance_m - n.clearance_reduction_m);
+  p.trajectory.clearance_m -= n.clearance_reduction_m;
+  p.check.min_clearance_m = std::max(p.check.start_relief_floor_m, p.check.min_clearance_m - n.clearance_reduction_m);
+  p.trajectory.limits.max_velocity_mps = std::min(p.trajectory.limits.max_velocity_mps, n.max_speed_mps);
+  p.trajectory.limits.max_vertical_velocity_mps = std::min(p.trajectory.limits.max_vertical_velocity_mps, n.max_speed_mps);
+  return p;
+}
+}  // namespace
 
 std::string_view phaseName(AgentPhase p) {
   switch (p) {
@@ -111,6 +139,7 @@ std::string_view ExplorationAgent::taskName() const {
     case Task::kEscape: return "backing away from the map to plan";
     case Task::kLookAround: return "looking around: a vertical pair on every side";
     case Task::kApproach: return "approaching a narrow way to see it again";
+    case Task::kPassage: return "through a narrow way, slowly";
   }
   return "?";
 }
@@ -122,6 +151,7 @@ ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odom
     : link_(link), odometry_(odometry), depth_(depth), map_(map), intrinsics_(intrinsics), params_(params),
       margin_(map.map(), params.pose_margin),
       planner_(map, params.planner, std::move(planning_tables), params.pose_margin.enabled ? &margin_ : nullptr),
+      narrow_planner_(map, narrowPlannerParams(params), planner_.costToGo(), params.pose_margin.enabled ? &margin_ : nullptr),
       controller_(params.controller),
       visited_places_(params.revisit_radius_m, params.revisit_max_normal_angle_deg) {
   params_.validate();
@@ -727,7 +757,8 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       break;
     case Task::kLookAround: lookAround(now, est); break;
     case Task::kApproach:
-      // There (or stopped by the monitor): the way was seen on the approach; plan again.
+    case Task::kPassage:
+      // There (or stopped by the monitor): the way was seen on the approach, or flown; plan again.
       if (!following_ || arrived(now, est)) {
         hover(est);
         task_ = Task::kNone;
@@ -1032,11 +1063,17 @@ bool ExplorationAgent::approachToSeeAgain(TimePoint now, const perception::Odome
   if (!params_.pose_margin.enabled || params_.approach_back_s <= 0.0 || !neighbours_.empty()) return false;
   // Frontiers flown often enough stay out; those that failed get their chance under the
   // assumption, except the ones already approached.
-  std::set<int> skip = approached_;
+  std::set<int> skip;
   for (const auto& [id, n] : visits_)
     if (n >= params_.max_pairs_per_frontier) skip.insert(id);
   for (int id : excluded)
     if (!failures_.contains(id)) skip.insert(id);
+  // Seen again at close range and still out of reach: slowly, closer, if the way allows it.
+  std::set<int> narrow_skip = skip;
+  for (const auto& [id, n] : failures_)
+    if (!approached_.contains(id)) narrow_skip.insert(id);
+  if (!approached_.empty() && flyNarrowPassage(now, est, narrow_skip, "a frontier seen again from close by")) return true;
+  skip.insert(approached_.begin(), approached_.end());
   planning::TaskScope scope = scope_;
   margin_.assumeFresh(true);
   const planning::ExplorationPlan fresh = planner_.planNext(now, startState(now, est), skip, std::nullopt, scope);
@@ -1051,6 +1088,28 @@ bool ExplorationAgent::approachToSeeAgain(TimePoint now, const perception::Odome
     return false;  // not the margin: the plan failed for another reason
   }
   return flyUpToMargin(now, est, fresh.trajectory, "frontier " + std::to_string(fresh.frontier_id));
+}
+
+bool ExplorationAgent::flyNarrowPassage(TimePoint now, const perception::OdometryEstimate& est, const std::set<int>& skip,
+                                        const std::string& why) {
+  if (!params_.narrow_passage.enabled || !neighbours_.empty() || margin_.blindDistance() > 0.0 ||
+      est.quality != perception::OdometryQuality::kGood) {
+    return false;
+  }
+  planning::TaskScope scope = scope_;
+  const planning::ExplorationPlan plan = narrow_planner_.planNext(now, startState(now, est), skip, std::nullopt, scope);
+  if (plan.status != planning::ExplorationPlan::Status::kOk) return false;
+  char text[240];
+  std::snprintf(text, sizeof text, "%s: a narrow way to frontier %d, flown at %.1f m/s with %.2f m less clearance (%s)", why.c_str(),
+                plan.frontier_id, params_.narrow_passage.max_speed_mps, params_.narrow_passage.clearance_reduction_m,
+                describe(plan.trajectory, plan.used_unoptimised).c_str());
+  note(now, text);
+  follow(plan.trajectory);
+  escape_check_ = narrow_planner_.params().check;  // the safety monitor holds it to the check it passed
+  task_ = Task::kPassage;
+  need_plan_ = false;
+  ++record_.narrow_passages;
+  return true;
 }
 
 bool ExplorationAgent::visitOpenDormantFrontier(TimePoint now, const perception::OdometryEstimate& est) {
@@ -1081,21 +1140,59 @@ bool ExplorationAgent::visitOpenDormantFrontier(TimePoint now, const perception:
   for (const Vec3& p : best_open) centre += p / double(best_open.size());
   const Vec3 normal(best->normal.x(), best->normal.y(), 0.0);
   const double yaw = normal.norm() > 1e-6 ? std::atan2(normal.y(), normal.x()) : est.yaw_rad;
+  // Where a drone can be near it, on the known side, nearest first (the narrow planner's
+  // clearance: the way there may be narrow, the place need not be).
+  std::vector<std::pair<double, Vec3>> places;
+  const Vec3 n = normal.norm() > 1e-6 ? Vec3(normal.normalized()) : Vec3::Zero();
+  for (double dx = -2.0; dx <= 2.0 + 1e-9; dx += 0.2)
+    for (double dy = -2.0; dy <= 2.0 + 1e-9; dy += 0.2)
+      for (const double dz : {0.0, -0.3, 0.3}) {
+        const Vec3 p = centre + Vec3(dx, dy, dz);
+        const double r = (p - centre).norm();
+        if (r < 0.5 || r > 2.0 || (p - centre).dot(n) > -0.3 * r || !narrow_planner_.traversable(p)) continue;
+        places.emplace_back(r, p);
+      }
+  std::sort(places.begin(), places.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<Vec3> goals;
-  for (const double back : {1.0, 0.5, 0.0}) goals.push_back(centre - back * (normal.norm() > 1e-6 ? Vec3(normal.normalized()) : Vec3::Zero()));
+  for (const auto& [r, p] : places) {
+    if (goals.size() == 3) break;
+    goals.push_back(p);
+  }
+  if (goals.empty()) goals.push_back(centre - n);
   char why[160];
   std::snprintf(why, sizeof why, "dormant frontier %d has %zu cells in the open (unknown space a drone could reach may lie behind it)",
                 best->id, best_open.size());
+  const bool narrow_allowed = params_.narrow_passage.enabled && neighbours_.empty() && margin_.blindDistance() == 0.0 &&
+                              est.quality == perception::OdometryQuality::kGood;
+  std::string last_failure;
   for (const Vec3& goal : goals) {
     const planning::CheckedTrajectory t = planner_.planTo(now, startState(now, est), {goal, yaw}, options({.relax_heading = true}));
     if (t.ok) return flyUpToMargin(now, est, t.plan.trajectory, why);
+    last_failure = t.detail;
     if (!params_.pose_margin.enabled) continue;
     margin_.assumeFresh(true);
     const planning::CheckedTrajectory fresh = planner_.planTo(now, startState(now, est), {goal, yaw}, options({.relax_heading = true}));
     margin_.assumeFresh(false);
     if (fresh.ok && flyUpToMargin(now, est, fresh.plan.trajectory, why)) return true;
+    last_failure = t.detail;
+    if (!narrow_allowed) continue;
+    // Seen from as close as the normal clearances allow: slowly and closer, where the way allows it.
+    const planning::CheckedTrajectory narrow = narrow_planner_.planTo(now, startState(now, est), {goal, yaw}, options({.relax_heading = true}));
+    if (!narrow.ok) {
+      last_failure = "narrow: " + narrow.detail;
+      continue;
+    }
+    note(now, std::string(why) + ": a narrow way, flown slowly (" + describe(narrow.plan.trajectory, narrow.used_unoptimised) + ")");
+    follow(narrow.plan.trajectory);
+    escape_check_ = narrow_planner_.params().check;
+    task_ = Task::kPassage;
+    need_plan_ = false;
+    ++record_.narrow_passages;
+    return true;
   }
-  note(now, std::string(why) + ": no way to look at it");
+  char look[120];
+  std::snprintf(look, sizeof look, ": no way to look at it from (%.2f, %.2f, %.2f) (", goals.front().x(), goals.front().y(), goals.front().z());
+  note(now, std::string(why) + look + last_failure + ")");
   return false;
 }
 
@@ -1302,13 +1399,7 @@ bool ExplorationAgent::waitForTracking(TimePoint now, const perception::Odometry
     std::snprintf(text, sizeof text, "tracking good again after %.1f s: replanning", waited);
     note(now, text);
     blind_since_.reset();
-    hover(est);
-    need_plan_ = true;
-    next_plan_ = now;
-    if (phase_ == AgentPhase::kReturning) {
-      return_attempts_ = 0;
-      startReturn(now, est);
-    }
+    replanFromHover(now, est);
     return false;
   }
   if (blind_step_ == 0 && waited >= params_.blind_turn_after_s) {
@@ -1372,6 +1463,10 @@ void ExplorationAgent::safetyCheck(TimePoint now, const perception::OdometryEsti
   if (c.ok) return;
   ++record_.safety_stops;
   note(now, "safety stop: " + c.reason);
+  replanFromHover(now, est);
+}
+
+void ExplorationAgent::replanFromHover(TimePoint now, const perception::OdometryEstimate& est) {
   hover(est);
   need_plan_ = true;
   next_plan_ = now;
@@ -1476,7 +1571,7 @@ void ExplorationAgent::replanAfterStop(TimePoint now) {
   next_plan_ = now;
   // On the way to a first viewpoint or capturing it: the pair starts over from here. A scan
   // is left where it was (its place stays scanned).
-  if (task_ == Task::kToFirst || task_ == Task::kCaptureFirst || task_ == Task::kApproach) task_ = Task::kNone;
+  if (task_ == Task::kToFirst || task_ == Task::kCaptureFirst || task_ == Task::kApproach || task_ == Task::kPassage) task_ = Task::kNone;
   if (task_ == Task::kLookAround) {
     task_ = Task::kNone;
     look_around_.reset();

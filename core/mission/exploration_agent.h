@@ -50,6 +50,19 @@
 
 namespace parallax::mission {
 
+/// A narrow way (a 1.0 m doorway) on estimated poses: flown slowly, where tracking errors are
+/// small, with the clearances that leaves (docs/exploration.md, "Narrow passages").
+struct NarrowPassageParams {
+  bool enabled = true;
+  double max_speed_mps = 0.3;          // horizontal and vertical, for the whole way
+  // Taken off the searches', the optimiser's and the checks' clearances: the tracking share of
+  // the 0.4 m (body 0.2 + a voxel + 0.1 tracking at full speed).
+  double clearance_reduction_m = 0.08;
+
+  void visit(ParamVisitor& v);
+  void validate() const;
+};
+
 struct AgentParams {
   double capture_position_tolerance_m = 0.15;
   double capture_yaw_tolerance_rad = 0.1;
@@ -109,6 +122,7 @@ struct AgentParams {
   bool rebuild_map_on_loop_closure = true;
   LookAroundParams look_around;
   PoseMarginParams pose_margin;
+  NarrowPassageParams narrow_passage;
   trajectory::ControllerParams controller;
   planning::PlannerParams planner;
 
@@ -177,6 +191,7 @@ struct AgentRecord {
   int look_arounds = 0;               // scans flown (LookAround)
   int look_around_pairs = 0;          // pairs they sent for depth
   int approaches = 0;                 // flights to see a narrow way again at close range
+  int narrow_passages = 0;            // narrow ways flown slowly (NarrowPassageParams)
   int blind_stops = 0;                // stops after pose_margin.max_blind_m flown without good tracking
   double blind_hover_s = 0.0;         // time hovering until tracking was good again
   int relaxed_hops = 0;               // trajectories planned without the in-view rule (recovery)
@@ -252,7 +267,7 @@ class ExplorationAgent final : public Component {
   const std::optional<Telemetry>& telemetry() const { return telemetry_; }
 
  private:
-  enum class Task : std::uint8_t { kNone, kToFirst, kCaptureFirst, kToSecond, kCaptureSecond, kEscape, kLookAround, kApproach };
+  enum class Task : std::uint8_t { kNone, kToFirst, kCaptureFirst, kToSecond, kCaptureSecond, kEscape, kLookAround, kApproach, kPassage };
   struct Hold {
     Vec3 position;
     double yaw;
@@ -309,12 +324,17 @@ class ExplorationAgent final : public Component {
   /// before where it is too close under the real margin, or whole when it is not; false when
   /// that gets the drone nowhere.
   bool flyUpToMargin(TimePoint now, const perception::OdometryEstimate& est, const trajectory::Trajectory& fresh, const std::string& why);
+  /// With good tracking, the narrow-passage planner's way to the next target (slow, closer):
+  /// true when the drone is on it.
+  bool flyNarrowPassage(TimePoint now, const perception::OdometryEstimate& est, const std::set<int>& skip, const std::string& why);
   /// Before exploration ends: flies to look at the largest dormant frontier in the open
   /// (max_open_dormant_cells) not looked at yet; true when on the way.
   bool visitOpenDormantFrontier(TimePoint now, const perception::OdometryEstimate& est);
   /// Every frontier left failed: hover while new depth may still open a way (true), or give up.
   bool waitForNewDepth(TimePoint now, const perception::OdometryEstimate& est, const std::string& detail);
   void safetyCheck(TimePoint now, const perception::OdometryEstimate& est);
+  /// Hovers here and plans again at once (on the way home: the way home again).
+  void replanFromHover(TimePoint now, const perception::OdometryEstimate& est);
   /// Flown too far without good tracking (pose_margin.max_blind_m): hover, turn towards the
   /// mapped surfaces, and go on once tracking is good again. True while the drone waits.
   bool waitForTracking(TimePoint now, const perception::OdometryEstimate& est);
@@ -341,6 +361,7 @@ class ExplorationAgent final : public Component {
   AgentParams params_;
   PoseErrorMargin margin_;  // before planner_, which keeps a pointer to it
   planning::ExplorationPlanner planner_;
+  planning::ExplorationPlanner narrow_planner_;  // slow and closer (NarrowPassageParams), the same search tables
   trajectory::TrajectoryController controller_;
 
   AgentPhase phase_ = AgentPhase::kWaitLink;

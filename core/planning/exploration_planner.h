@@ -146,6 +146,8 @@ class ExplorationPlanner {
   CheckedTrajectory planTo(TimePoint now, const trajectory::StartState& start, const trajectory::PoseWaypoint& goal,
                            const trajectory::PlanOptions& options = {}, PlanningTiming* timing = nullptr) const;
 
+  /// True when a search may pass `position` with the full clearance (YawAwareAStar::traversable).
+  bool traversable(const Vec3& position) const { return optimizer_.traversable(position); }
   /// True when no search can start at `position` (YawAwareAStar::canStartFrom).
   bool startBlocked(const Vec3& position) const { return !optimizer_.canStartFrom(position); }
   /// The way out of a blocked start (EscapeParams): a straight line, flown with the yaw held, to

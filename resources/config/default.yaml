@@ -169,6 +169,10 @@ agent:
     min_height_m: 0.3          # above the take-off spot (the body on the ground)
     place_radius_m: 1
     turn_timeout_s: 6
+  narrow_passage:              # a way the normal clearances close, seen again from close by (docs/exploration.md)
+    enabled: true
+    max_speed_mps: 0.3
+    clearance_reduction_m: 0.08  # of the 0.4 m: the tracking share at full speed
   pose_margin:                 # on estimated poses: the drift since each surface was seen (docs/exploration.md)
     enabled: false             # the mission turns it on for --odometry vio (perception.pose_margin: per_surface)
     fresh_m: 0.05              # a surface seen just now

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -150,6 +152,31 @@ TEST(SimMissionTest, ExploresTheRoomOnDepthEstimatedFromThePairsImages) {
               100.0 * s["explored_fraction"].get<double>(), s["map"]["ahd_m"].get<double>(), s["map"]["at"]["tau_0.10"]["acc"].get<double>(),
               s["map"]["at"]["tau_0.10"]["cov"].get<double>(), s["uavs"][0]["pairs"].get<int>(), streamPairs(mission));
   if (HasFailure()) printSummaryAndLog(mission);
+}
+
+TEST(SimMissionTest, AStartFacingAWallExploresAfterTheLookAround) {
+  // The room with the drone facing its west wall 1 m away: the take-off pair sees only that.
+  sim::Scene scene = test::roomScene();
+  scene.starts.front().yaw_rad = std::numbers::pi;
+  MissionOptions options;
+  options.max_sim_time_s = 600.0;
+  AppConfig without = defaults();
+  without.agent.look_around.at_take_off = false;
+  without.agent.look_around.when_stranded = false;
+  SimMission blind(without, scene, options);
+  blind.run();
+  SimMission scanned(defaults(), scene, options);
+  scanned.run();
+  const auto& b = blind.summary();
+  const auto& s = scanned.summary();
+  std::printf("start facing a wall: explored %.1f %% without the look-around (%s), %.1f %% with it\n",
+              100.0 * b["explored_fraction"].get<double>(), b["end_reason"].get<std::string>().c_str(),
+              100.0 * s["explored_fraction"].get<double>());
+  EXPECT_EQ(s["uavs"][0]["look_around_pairs"].get<int>(), 5);
+  EXPECT_GE(s["explored_fraction"].get<double>(), 0.85);
+  EXPECT_GT(s["explored_fraction"].get<double>(), b["explored_fraction"].get<double>());
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  if (HasFailure()) printSummaryAndLog(scanned);
 }
 
 TEST(SimMissionTest, WithoutStreamPairsOnlyThePlannedPairsGiveDepth) {
