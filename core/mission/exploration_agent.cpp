@@ -80,7 +80,7 @@ void AgentParams::validate() const {
   checkRange("approach_back_s", approach_back_s, 0.0, 60.0);
   checkRange("max_open_dormant_cells", max_open_dormant_cells, 0, 1000000);
   checkPositive("blind_turn_after_s", blind_turn_after_s);
-  checkRange("max_blind_wait_s", max_blind_wait_s, 2.0 * blind_turn_after_s, 3600.0);
+  checkRange("max_blind_wait_s", max_blind_wait_s, 3.0 * blind_turn_after_s, 3600.0);
   checkNonNegative("periodic_pair_spacing_m", periodic_pair_spacing_m);
   validateGroup("look_around", look_around);
   validateGroup("pose_margin", pose_margin);
@@ -93,11 +93,13 @@ void NarrowPassageParams::visit(ParamVisitor& v) {
   v.value("enabled", enabled);
   v.value("max_speed_mps", max_speed_mps);
   v.value("clearance_reduction_m", clearance_reduction_m);
+  v.value("max_length_m", max_length_m);
 }
 
 void NarrowPassageParams::validate() const {
   checkRange("max_speed_mps", max_speed_mps, 0.05, 1.0);
   checkRange("clearance_reduction_m", clearance_reduction_m, 0.0, 0.15);
+  checkRange("max_length_m", max_length_m, 0.1, 100.0);
 }
 
 namespace {
@@ -505,7 +507,12 @@ void ExplorationAgent::tick(TimePoint now) {
     case AgentPhase::kReturning:
       if (waitForTracking(now, *est)) break;
       if (return_retry_ && now >= *return_retry_) startReturn(now, *est);
-      if (following_ && arrived(now, *est)) {
+      if (following_ && arrived(now, *est) && return_staged_) {
+        // Up to where the way home was too narrow for old surfaces: seen again, plan it again.
+        return_staged_ = false;
+        hover(*est);
+        startReturn(now, *est);
+      } else if (following_ && arrived(now, *est)) {
         link_.send(VehicleAction::kLand);
         following_ = false;
         record_.returned_home = true;
@@ -1092,13 +1099,14 @@ bool ExplorationAgent::approachToSeeAgain(TimePoint now, const perception::Odome
 
 bool ExplorationAgent::flyNarrowPassage(TimePoint now, const perception::OdometryEstimate& est, const std::set<int>& skip,
                                         const std::string& why) {
-  if (!params_.narrow_passage.enabled || !neighbours_.empty() || margin_.blindDistance() > 0.0 ||
-      est.quality != perception::OdometryQuality::kGood) {
+  if (!params_.narrow_passage.enabled || !neighbours_.empty() || est.quality != perception::OdometryQuality::kGood) {
     return false;
   }
   planning::TaskScope scope = scope_;
   const planning::ExplorationPlan plan = narrow_planner_.planNext(now, startState(now, est), skip, std::nullopt, scope);
-  if (plan.status != planning::ExplorationPlan::Status::kOk) return false;
+  if (plan.status != planning::ExplorationPlan::Status::kOk || plan.trajectory.stats().length_m > params_.narrow_passage.max_length_m) {
+    return false;
+  }
   char text[240];
   std::snprintf(text, sizeof text, "%s: a narrow way to frontier %d, flown at %.1f m/s with %.2f m less clearance (%s)", why.c_str(),
                 plan.frontier_id, params_.narrow_passage.max_speed_mps, params_.narrow_passage.clearance_reduction_m,
@@ -1162,8 +1170,7 @@ bool ExplorationAgent::visitOpenDormantFrontier(TimePoint now, const perception:
   char why[160];
   std::snprintf(why, sizeof why, "dormant frontier %d has %zu cells in the open (unknown space a drone could reach may lie behind it)",
                 best->id, best_open.size());
-  const bool narrow_allowed = params_.narrow_passage.enabled && neighbours_.empty() && margin_.blindDistance() == 0.0 &&
-                              est.quality == perception::OdometryQuality::kGood;
+  const bool narrow_allowed = params_.narrow_passage.enabled && neighbours_.empty() && est.quality == perception::OdometryQuality::kGood;
   std::string last_failure;
   for (const Vec3& goal : goals) {
     const planning::CheckedTrajectory t = planner_.planTo(now, startState(now, est), {goal, yaw}, options({.relax_heading = true}));
@@ -1178,8 +1185,8 @@ bool ExplorationAgent::visitOpenDormantFrontier(TimePoint now, const perception:
     if (!narrow_allowed) continue;
     // Seen from as close as the normal clearances allow: slowly and closer, where the way allows it.
     const planning::CheckedTrajectory narrow = narrow_planner_.planTo(now, startState(now, est), {goal, yaw}, options({.relax_heading = true}));
-    if (!narrow.ok) {
-      last_failure = "narrow: " + narrow.detail;
+    if (!narrow.ok || narrow.plan.trajectory.stats().length_m > params_.narrow_passage.max_length_m) {
+      last_failure = narrow.ok ? "narrow: too long a narrow way" : "narrow: " + narrow.detail;
       continue;
     }
     note(now, std::string(why) + ": a narrow way, flown slowly (" + describe(narrow.plan.trajectory, narrow.used_unoptimised) + ")");
@@ -1325,6 +1332,20 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
     return_retry_ = now + fromSeconds(params_.wait_for_work_s);
     return;
   }
+  // The way home may be closed only by the margins of surfaces seen long ago: fly it up to
+  // where it is too close, see it there, and plan again (once per return attempt).
+  if (params_.pose_margin.enabled && params_.approach_back_s > 0.0 && return_stagings_ < params_.max_return_attempts) {
+    margin_.assumeFresh(true);
+    const planning::CheckedTrajectory fresh =
+        planner_.planTo(now, startState(now, est), {goals.front(), home_yaw_}, options({.free_goal_yaw = true, .relax_heading = true}));
+    margin_.assumeFresh(false);
+    if (fresh.ok && flyUpToMargin(now, est, fresh.plan.trajectory, "the way home")) {
+      task_ = Task::kNone;  // the return phase flies it
+      return_staged_ = true;
+      ++return_stagings_;
+      return;
+    }
+  }
   ++return_attempts_;
   note(now, "no way home (" + t.detail + ")");
   if (return_attempts_ < params_.max_return_attempts) {
@@ -1380,13 +1401,12 @@ bool ExplorationAgent::waitForTracking(TimePoint now, const perception::Odometry
   if (!params_.pose_margin.enabled) return false;
   char text[200];
   if (!blind_since_) {
-    if (margin_.blindDistance() < params_.pose_margin.max_blind_m) return false;
+    if (margin_.blindDistance() < std::max(params_.pose_margin.max_blind_m, blind_resume_m_)) return false;
     // Dead reckoning on the velocity readings alone: no farther.
     blind_since_ = now;
     blind_step_ = 0;
     ++record_.blind_stops;
-    std::snprintf(text, sizeof text, "flew %.2f m without good tracking (%s): hovering until it is back", margin_.blindDistance(),
-                  perception::qualityName(est.quality));
+    std::snprintf(text, sizeof text, "flew %.2f m with tracking lost: hovering until it is back", margin_.blindDistance());
     note(now, text);
     replanAfterStop(now);
     task_ = Task::kNone;
@@ -1394,40 +1414,62 @@ bool ExplorationAgent::waitForTracking(TimePoint now, const perception::Odometry
     return true;
   }
   const double waited = toSeconds(now - *blind_since_);
+  const double step = params_.blind_turn_after_s;
   if (est.quality == perception::OdometryQuality::kGood) {
     record_.blind_hover_s += waited;
     std::snprintf(text, sizeof text, "tracking good again after %.1f s: replanning", waited);
     note(now, text);
     blind_since_.reset();
+    blind_resume_m_ = 0.0;
     replanFromHover(now, est);
     return false;
   }
-  if (blind_step_ == 0 && waited >= params_.blind_turn_after_s) {
+  const bool settled = !following_ || now >= trajectory_.end();
+  if (blind_step_ == 0 && waited >= step) {
+    // Landmarks need texture in view ...
     blind_step_ = 1;
     if (!hold_) hover(est);
     hold_->yaw = bearingOfMostSurfaces(map_.map(), est.position_W, 4.0);
     std::snprintf(text, sizeof text, "still no good tracking: turning to yaw %.2f, towards the most mapped surfaces", hold_->yaw);
     note(now, text);
-  } else if (blind_step_ == 1 && waited >= 2.0 * params_.blind_turn_after_s && last_good_position_) {
+  } else if (blind_step_ == 1 && waited >= 2.0 * step) {
+    // ... and parallax to be triangulated: a vertical hop where the drone is.
     blind_step_ = 2;
-    const planning::CheckedTrajectory t =
-        planner_.planTo(now, startState(now, est), {*last_good_position_, est.yaw_rad}, options({.free_goal_yaw = true, .relax_heading = true}));
+    for (const double dz : {-0.45, 0.45}) {
+      const Vec3 to = est.position_W + Vec3(0, 0, dz);
+      if (to.z() < home_.z() + params_.look_around.min_height_m) continue;
+      const planning::CheckedTrajectory t = planner_.planVertical(now, startState(now, est), to, &neighbours_);
+      if (!t.ok) continue;
+      follow(t.plan.trajectory);
+      std::snprintf(text, sizeof text, "still no good tracking: a vertical hop of %+.2f m for parallax", dz);
+      note(now, text);
+      break;
+    }
+  } else if (blind_step_ == 2 && settled && waited >= 3.0 * step) {
+    blind_step_ = 3;
+    if (following_) hover(est);
+    const planning::CheckedTrajectory t = last_good_position_
+        ? planner_.planTo(now, startState(now, est), {*last_good_position_, est.yaw_rad}, options({.free_goal_yaw = true, .relax_heading = true}))
+        : planning::CheckedTrajectory{};
     if (t.ok) {
       follow(t.plan.trajectory);
       std::snprintf(text, sizeof text, "still no good tracking: back to (%.2f, %.2f, %.2f), where it was last good",
                     last_good_position_->x(), last_good_position_->y(), last_good_position_->z());
-    } else {
-      std::snprintf(text, sizeof text, "still no good tracking, and no way back to where it was good (%s)", t.detail.c_str());
+      note(now, text);
     }
-    note(now, text);
-  } else if (blind_step_ == 2 && following_ && now >= trajectory_.end()) {
+  } else if (blind_step_ == 3 && settled && following_) {
     hover(est);
   }
-  if (waited >= params_.max_blind_wait_s) {
-    phase_ = AgentPhase::kDone;
-    hover(est);
-    std::snprintf(text, sizeof text, "no good tracking for %.0f s: hovering; the operator must take over", waited);
-    end(now, EndReason::kTrackingLost, text);
+  if (waited >= params_.max_blind_wait_s && settled) {
+    // Hovering does not bring landmarks back: go on, the margins widened by the blind flight,
+    // and stop again after another max_blind_m without tracking.
+    blind_since_.reset();
+    blind_resume_m_ = margin_.blindDistance() + params_.pose_margin.max_blind_m;
+    std::snprintf(text, sizeof text, "no good tracking for %.0f s: going on, every margin %.2f m wider", waited,
+                  params_.pose_margin.blind_growth_per_m * margin_.blindDistance());
+    note(now, text);
+    replanFromHover(now, est);
+    return false;
   }
   return true;
 }

@@ -58,6 +58,9 @@ struct NarrowPassageParams {
   // Taken off the searches', the optimiser's and the checks' clearances: the tracking share of
   // the 0.4 m (body 0.2 + a voxel + 0.1 tracking at full speed).
   double clearance_reduction_m = 0.08;
+  // Only the way through a passage the drone is at: longer narrow ways are refused. Measured:
+  // a 14 m narrow way across an outdoor yard ended in a collision (random outdoor 1).
+  double max_length_m = 3.0;
 
   void visit(ParamVisitor& v);
   void validate() const;
@@ -106,11 +109,12 @@ struct AgentParams {
   // explored 98-99 % ended with at most 264 such cells in one frontier; a random hall whose
   // other half was seen only through a doorway, with 933. 0: off.
   int max_open_dormant_cells = 400;
-  // Flown pose_margin.max_blind_m without good tracking: the drone hovers; after this long it
-  // turns to face the mapped surfaces (texture to track), after twice this long it flies back
-  // to where tracking was last good, and after max_blind_wait_s it hovers for the operator.
+  // Flown pose_margin.max_blind_m with tracking lost: the drone hovers; after this long it
+  // turns to face the mapped surfaces (texture to track), after twice this long it hops
+  // vertically (parallax for new landmarks), after three times it flies back to where tracking
+  // was last good; after max_blind_wait_s it goes on with the margins the blind flight widened.
   double blind_turn_after_s = 2.0;
-  double max_blind_wait_s = 60.0;
+  double max_blind_wait_s = 12.0;
   double periodic_pair_spacing_m = 0.0;    // > 0: consecutive frames this far apart also form pairs
   bool depth_for_both_views = false;       // a pair gives a depth image for each of its views
                                            // (as MASt3R's two pointmaps); false: the first only
@@ -405,6 +409,8 @@ class ExplorationAgent final : public Component {
   int return_attempts_ = 0;
   int return_waits_ = 0;
   std::optional<TimePoint> return_retry_;
+  bool return_staged_ = false;  // flying up to where the way home was too narrow, to see it again
+  int return_stagings_ = 0;
   std::optional<Vec3> last_body_mark_;
   // What went into the map, for a rebuild, with the odometry's closures its pose already has.
   struct KeptInput {
@@ -434,7 +440,8 @@ class ExplorationAgent final : public Component {
   std::optional<trajectory::TrajectoryCheckParams> escape_check_;
   int escapes_in_a_row_ = 0;
   std::optional<TimePoint> blind_since_;  // hovering for tracking since
-  int blind_step_ = 0;                    // 0 hover, 1 turned to the surfaces, 2 flying back to good tracking
+  int blind_step_ = 0;                    // 0 hover, 1 turned to the surfaces, 2 vertical hop, 3 back to good tracking
+  double blind_resume_m_ = 0.0;           // after going on blind: the blind distance of the next stop
   std::optional<Vec3> last_good_position_;  // the latest estimate of good quality
   std::set<int> approached_;  // frontiers an approach was flown for
   std::vector<Vec3> dormant_visited_;  // dormant frontiers in the open looked at (their means)

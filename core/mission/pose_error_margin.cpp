@@ -32,7 +32,9 @@ void PoseErrorMargin::update(const perception::OdometryEstimate& estimate) {
   if (last_ && estimate.stamp > last_->stamp) {
     const double moved = (estimate.position_W - last_->position_W).norm();
     drift_m_ += params_.growth_per_m * moved + params_.growth_per_s * toSeconds(estimate.stamp - last_->stamp);
-    blind_m_ = estimate.quality == perception::OdometryQuality::kGood ? 0.0 : blind_m_ + moved;
+    // Degraded tracking still corrects the estimate from the images; lost is dead reckoning.
+    if (estimate.quality == perception::OdometryQuality::kGood) blind_m_ = 0.0;
+    else if (estimate.quality == perception::OdometryQuality::kLost) blind_m_ += moved;
   }
   last_ = estimate;
 }

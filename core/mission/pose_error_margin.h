@@ -11,9 +11,10 @@
 //   m = fresh_m + (D_now - D_seen),  D = growth_per_m x (metres flown) + growth_per_s x (seconds),
 //
 // capped at max_m, which is also the margin of surfaces this drone has no stamp for (another
-// drone's, or a rebuilt map's). Flight without good tracking (the estimator's quality below
-// kGood: dead reckoning on the DJI velocity readings) adds blind_growth_per_m per metre to
-// every margin, and past max_blind_m the drone must stop (ExplorationAgent).
+// drone's, or a rebuilt map's). Flight with tracking lost (the estimator's quality kLost: no
+// visual correction for lost_after_s, dead reckoning on the DJI velocity readings) adds
+// blind_growth_per_m per metre to every margin, and past max_blind_m the drone must stop
+// (ExplorationAgent). Degraded tracking (few landmarks, still corrections) counts as flight.
 //
 // A stale copy of a surface (mapped at an older drift, not yet carved away) nearer than the
 // fresh one gets the fresh one's stamp when both share a voxel's neighbourhood, else its own,
@@ -36,8 +37,8 @@ struct PoseMarginParams {
   double growth_per_m = 0.02;         // the drift per metre flown since the surface was last seen
   double growth_per_s = 0.0005;       // ... and per second (the readings' drift while hovering)
   double max_m = 0.25;                // the cap, and the margin of surfaces without a stamp
-  double blind_growth_per_m = 0.1;    // per metre flown without good tracking, on every surface
-  double max_blind_m = 1.0;           // the drone stops after this much flight without good tracking
+  double blind_growth_per_m = 0.1;    // per metre flown with tracking lost, on every surface
+  double max_blind_m = 1.0;           // the drone stops after this much flight with tracking lost
 
   void visit(ParamVisitor& v);
   void validate() const;
@@ -59,7 +60,7 @@ class PoseErrorMargin final : public trajectory::SurfaceMargin {
 
   double at(const Vec3& surface) const override;
   double maximum() const override;
-  /// Metres flown since the estimate was last of good quality.
+  /// Metres flown with tracking lost since it was last good.
   double blindDistance() const { return blind_m_; }
   double drift() const { return drift_m_; }
   const PoseMarginParams& params() const { return params_; }

@@ -159,8 +159,8 @@ agent:
   depth_for_both_views: false
   max_open_dormant_cells: 400    # before ending, a dormant frontier with more cells in the open is looked at; one left: not complete
   approach_back_s: 2             # a way reachable only if seen again (pose_margin): fly to this long before its narrow part
-  blind_turn_after_s: 2          # flown pose_margin.max_blind_m without good tracking: hover, then turn to the surfaces
-  max_blind_wait_s: 60           # ... fly back to good tracking after twice the turn's wait; hover for the operator after this
+  blind_turn_after_s: 2          # flown pose_margin.max_blind_m with tracking lost: hover, turn to the surfaces, hop, fly back, ...
+  max_blind_wait_s: 12           # ... and after this go on with the margins the blind flight widened
   look_around:                 # vertical pairs on every side of the drone (docs/exploration.md)
     at_take_off: true          # after the take-off pair
     when_stranded: true        # where every frontier left keeps failing, once per place
@@ -173,6 +173,7 @@ agent:
     enabled: true
     max_speed_mps: 0.3
     clearance_reduction_m: 0.08  # of the 0.4 m: the tracking share at full speed
+    max_length_m: 3            # only the way through a passage at hand
   pose_margin:                 # on estimated poses: the drift since each surface was seen (docs/exploration.md)
     enabled: false             # the mission turns it on for --odometry vio (perception.pose_margin: per_surface)
     fresh_m: 0.05              # a surface seen just now

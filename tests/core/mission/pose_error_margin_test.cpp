@@ -45,17 +45,19 @@ TEST(PoseErrorMarginTest, ASurfaceSeenJustNowHasTheFreshMarginAndGrowsWithTheFli
   EXPECT_NEAR(margin.at(on_wall), params.fresh_m, 1e-6);
 }
 
-TEST(PoseErrorMarginTest, FlightWithoutGoodTrackingWidensEveryMargin) {
+TEST(PoseErrorMarginTest, FlightWithTrackingLostWidensEveryMargin) {
   WallScene scene;
   PoseMarginParams params;
   PoseErrorMargin margin(scene.map, params);
   margin.update(at(Vec3::Zero(), 0.0));
   margin.stamp(scene.depth, scene.T_W_C, scene.camera);
-  margin.update(at(Vec3(0.5, 0.0, 0.0), 1.0, perception::OdometryQuality::kDegraded));
+  margin.update(at(Vec3(0.2, 0.0, 0.0), 0.5, perception::OdometryQuality::kDegraded));
+  EXPECT_DOUBLE_EQ(margin.blindDistance(), 0.0) << "degraded tracking still corrects from the images";
+  margin.update(at(Vec3(0.7, 0.0, 0.0), 1.0, perception::OdometryQuality::kLost));
   EXPECT_NEAR(margin.blindDistance(), 0.5, 1e-9);
   EXPECT_GT(margin.at(Vec3(3.05, 0.0, 1.5)), params.fresh_m + 0.5 * params.blind_growth_per_m - 1e-9);
   EXPECT_NEAR(margin.maximum(), params.max_m + 0.5 * params.blind_growth_per_m, 1e-9);
-  margin.update(at(Vec3(0.6, 0.0, 0.0), 2.0));  // good again
+  margin.update(at(Vec3(0.8, 0.0, 0.0), 2.0));  // good again
   EXPECT_DOUBLE_EQ(margin.blindDistance(), 0.0);
 }
 
