@@ -1,5 +1,9 @@
 #include "app/app_context.h"
 
+#include <vector>
+
+#include <fstream>
+
 #include <unistd.h>
 
 #include <cstdlib>
@@ -79,6 +83,35 @@ std::pair<Vec3, double> parsePose(const std::string& text, const std::string& op
     throw InputError(option + " '" + text + "': expected four numbers X,Y,Z,YAW");
   }
   return {Vec3(values[0], values[1], values[2]), values[3]};
+}
+
+void prepareOutputDir(const std::filesystem::path& dir, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) throw FileError(dir.string() + ": --out exists and is not a folder");
+  if (fs::is_directory(dir, ec)) {
+    std::vector<fs::path> entries;
+    for (const auto& e : fs::directory_iterator(dir, ec)) entries.push_back(e.path());
+    if (ec) throw FileError(dir.string() + ": cannot read the output folder: " + ec.message());
+    if (!entries.empty() && !force) {
+      throw InputError(dir.string() + ": the output folder is not empty (" + std::to_string(entries.size()) + " entries, e.g. " +
+                       entries.front().filename().string() + "); give --force to replace its contents");
+    }
+    for (const fs::path& e : entries) {
+      fs::remove_all(e, ec);
+      if (ec) throw FileError(e.string() + ": cannot remove: " + ec.message());
+    }
+  }
+  makeOutputDir(dir);
+  // Writable now, not after the mission.
+  const fs::path probe = dir / ".parallax-write-test";
+  {
+    std::ofstream f(probe);
+    f << "ok\n";
+    f.close();
+    if (!f) throw FileError(dir.string() + ": the output folder cannot be written");
+  }
+  fs::remove(probe, ec);
 }
 
 void makeOutputDir(const std::filesystem::path& dir) {

@@ -37,6 +37,16 @@ std::pair<Vec3, double> parsePose(const std::string& text, const std::string& op
 
 /// Creates the output folder (and parents). Throws FileError.
 void makeOutputDir(const std::filesystem::path& dir);
+/// A mission's output folder, checked before anything flies: created when missing; a file in
+/// its place, or a folder that cannot be written, is a FileError; a folder that holds files is
+/// an InputError unless `force`, and then it is emptied (a reused folder would mix two runs'
+/// files).
+void prepareOutputDir(const std::filesystem::path& dir, bool force);
+
+/// A command stopped by SIGINT or SIGTERM after it wrote what it had; main exits 128 + signal.
+struct Interrupted {
+  int signal = 0;
+};
 
 void addRenderCommand(CLI::App& app);
 void addFlyCommand(CLI::App& app);

@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
   } catch (const parallax::InputError& e) {
     std::fprintf(stderr, "parallax: error: %s\n", e.what());
     return 1;
+  } catch (const parallax::app::Interrupted& e) {
+    return 128 + e.signal;  // the shell's convention; the outputs are written
   } catch (const std::exception& e) {
     std::fprintf(stderr, "parallax: internal error: %s\n", e.what());
     return 1;

@@ -97,6 +97,8 @@ void writeVioTrace(const std::vector<perception::VioFrameTrace>& trace, const st
     f << ',' << r.yaw_rad << ',' << r.tracks << ',' << r.visible << ',' << int(r.keyframe) << ',' << int(r.rejected) << ','
       << r.window_shift_m << ',' << r.landmarks << ',' << r.relocated << ',' << r.loop_shift_m << '\n';
   }
+  f.close();
+  if (!f) throw FileError(path.string() + ": write failed (disk full?)");
 }
 
 void writeMapAnchorTrace(const std::vector<mission::MapAnchorRecord>& trace, const std::filesystem::path& path) {
@@ -108,6 +110,8 @@ void writeMapAnchorTrace(const std::vector<mission::MapAnchorRecord>& trace, con
     f << r.stamp_s << ',' << r.points << ',' << r.matches << ',' << int(r.applied) << ',' << r.fit.x() << ',' << r.fit.y()
       << ',' << r.offset.x() << ',' << r.offset.y() << ',' << r.sigma_m << '\n';
   }
+  f.close();
+  if (!f) throw FileError(path.string() + ": write failed (disk full?)");
 }
 
 // One row per planning step: where a slow step's time went and what it tried (docs/metrics.md).
@@ -121,6 +125,8 @@ void writePlanningSteps(const std::vector<mission::PlanningStep>& steps, const s
       << t.optimise_ms << ',' << t.check_ms << ',' << t.plans << ',' << t.expansions << ',' << s.outcome << ','
       << s.frontier_id << '\n';
   }
+  f.close();
+  if (!f) throw FileError(path.string() + ": write failed (disk full?)");
 }
 
 }  // namespace
@@ -360,7 +366,7 @@ void SimMission::finish() {
   summary_ = nlohmann::json();
 }
 
-void SimMission::run(const std::function<void(const MissionProgress&)>& progress) {
+void SimMission::run(const std::function<void(const MissionProgress&)>& progress, const std::function<bool()>& stop) {
   while (!ran_) {
     if (progress) {
       int pairs = 0;
@@ -368,8 +374,18 @@ void SimMission::run(const std::function<void(const MissionProgress&)>& progress
       progress({simTime(), mission::phaseName(drones_.front().agent->phase()), map_->map().knownVolume(), exploredFraction(),
                 map_->frontiers().active().size(), pairs});
     }
+    if (stop && stop()) {
+      interrupt("stopped by a signal at t = " + std::to_string(simTime()) + " s");
+      return;
+    }
     advance(options_.progress_period_s);
   }
+}
+
+void SimMission::interrupt(const std::string& why) {
+  if (ran_) return;
+  interrupted_ = why;
+  finish();
 }
 
 SimMission::Drone& SimMission::droneFor(int uav) {
@@ -682,9 +698,9 @@ const nlohmann::json& SimMission::summary() {
                  {"depth", drones_.front().depth->name()},
                  {"odometry", drones_.front().odometry->name()},
                  {"fleet", uavs() > 1 ? options_.fleet : "single"}}},
-      {"completed", completed},
-      {"end_reason", end_reason},
-      {"end_detail", end_detail},
+      {"completed", completed && !interrupted()},
+      {"end_reason", interrupted() ? std::string("interrupted") : end_reason},
+      {"end_detail", interrupted() ? interrupted_ : end_detail},
       {"sim_time_s", toSeconds(clock_.now())},
       {"wall_time_s", wall_time_s_},
       {"realtime_factor", wall_time_s_ > 0.0 ? toSeconds(clock_.now()) / wall_time_s_ : 0.0},
@@ -749,42 +765,67 @@ const nlohmann::json& SimMission::summary() {
 }
 
 
+namespace {
+// Writes `path` through `write` (given the path to write) under a temporary name, then renames
+// it: a file of the output folder is complete or absent, whatever stops the program.
+template <class Write>
+void writeAtomically(const std::filesystem::path& path, Write&& write) {
+  const std::filesystem::path part = path.string() + ".part";
+  write(part);
+  std::error_code ec;
+  std::filesystem::rename(part, path, ec);
+  if (ec) throw FileError(path.string() + ": cannot write file: " + ec.message());
+}
+
+// A stream's file, checked after its last byte reached the disk.
+template <class Fill>
+void writeText(const std::filesystem::path& path, Fill&& fill) {
+  writeAtomically(path, [&](const std::filesystem::path& part) {
+    std::ofstream f(part);
+    if (!f) throw FileError(part.string() + ": cannot write file");
+    fill(f);
+    f.close();
+    if (!f) throw FileError(path.string() + ": write failed (disk full?)");
+  });
+}
+}  // namespace
+
 void SimMission::writeOutputs(const std::filesystem::path& dir) {
   makeOutputDir(dir);
   const nlohmann::json& s = summary();
-  {
-    std::ofstream f(dir / "summary.json");
-    if (!f) throw FileError((dir / "summary.json").string() + ": cannot write file");
-    f << s.dump(2) << '\n';
-  }
   // Drone 0 keeps the single-drone names; the others get their index.
   for (int k = 0; k < uavs(); ++k) {
     const std::string suffix = k == 0 ? "" : "_uav" + std::to_string(k);
     const Drone& drone = drones_[static_cast<std::size_t>(k)];
-    writeGroundTruthTum(world_->groundTruth(k), dir / ("groundtruth" + suffix + ".tum"));
-    writeEstimateTum(drone.agent->record().estimated, dir / ("estimate" + suffix + ".tum"));
-    writePlanningSteps(drone.agent->record().planning, dir / ("planning" + suffix + ".csv"));
+    writeAtomically(dir / ("groundtruth" + suffix + ".tum"), [&](const auto& p) { writeGroundTruthTum(world_->groundTruth(k), p); });
+    writeAtomically(dir / ("estimate" + suffix + ".tum"), [&](const auto& p) { writeEstimateTum(drone.agent->record().estimated, p); });
+    writeAtomically(dir / ("planning" + suffix + ".csv"), [&](const auto& p) { writePlanningSteps(drone.agent->record().planning, p); });
     if (const auto* vio = drone.vio; vio && !vio->trace().empty()) {
-      writeVioTrace(vio->trace(), dir / ("vio_trace" + suffix + ".csv"));
+      writeAtomically(dir / ("vio_trace" + suffix + ".csv"), [&](const auto& p) { writeVioTrace(vio->trace(), p); });
     }
     if (const auto* anchor = drone.anchor; anchor && !anchor->trace().empty()) {
-      writeMapAnchorTrace(anchor->trace(), dir / ("map_anchor" + suffix + ".csv"));
+      writeAtomically(dir / ("map_anchor" + suffix + ".csv"), [&](const auto& p) { writeMapAnchorTrace(anchor->trace(), p); });
     }
   }
-  map_->map().saveBinary(dir / "map.bt");
-  map_->map().saveOccupiedPly(dir / "map.ply");
+  writeAtomically(dir / "map.bt", [&](const auto& p) { map_->map().saveBinary(p); });
+  writeAtomically(dir / "map.ply", [&](const auto& p) { map_->map().saveOccupiedPly(p); });
   const auto& grid = map_->map().grid();
-  map::writePointCloudPly(dir / "unexplored.ply", eval::unexploredCenters(map_->map(), reference_free_),
-                          "reachable free voxels the map does not know", grid.origin().z(), grid.maxCorner().z());
+  writeAtomically(dir / "unexplored.ply", [&](const auto& p) {
+    map::writePointCloudPly(p, eval::unexploredCenters(map_->map(), reference_free_), "reachable free voxels the map does not know",
+                            grid.origin().z(), grid.maxCorner().z());
+  });
   if (shadow_map_) {
-    shadow_map_->map().saveBinary(dir / "map_shadow.bt");
-    shadow_map_->map().saveOccupiedPly(dir / "map_shadow.ply");
+    writeAtomically(dir / "map_shadow.bt", [&](const auto& p) { shadow_map_->map().saveBinary(p); });
+    writeAtomically(dir / "map_shadow.ply", [&](const auto& p) { shadow_map_->map().saveOccupiedPly(p); });
   }
-  std::ofstream curve(dir / "explored.csv");
-  curve << "sim_time_s,known_volume_m3,explored_fraction\n";
-  for (const auto& c : explored_curve_) curve << c[0] << ',' << c[1] << ',' << c[2] << '\n';
-  std::ofstream log(dir / "log.txt");
-  for (const auto& line : mergedLog()) log << line << '\n';
+  writeText(dir / "explored.csv", [&](std::ostream& f) {
+    f << "sim_time_s,known_volume_m3,explored_fraction\n";
+    for (const auto& c : explored_curve_) f << c[0] << ',' << c[1] << ',' << c[2] << '\n';
+  });
+  writeText(dir / "log.txt", [&](std::ostream& f) {
+    for (const auto& line : mergedLog()) f << line << '\n';
+  });
+  writeText(dir / "summary.json", [&](std::ostream& f) { f << s.dump(2) << '\n'; });
 }
 
 }  // namespace parallax::app

@@ -61,8 +61,12 @@ class SimMission {
   SimMission(const AppConfig& config, sim::Scene scene, const MissionOptions& options);
   ~SimMission();
 
-  /// Runs to the end of the mission or the time limit; `progress` is called periodically.
-  void run(const std::function<void(const MissionProgress&)>& progress = {});
+  /// Runs to the end of the mission or the time limit; `progress` is called periodically, and
+  /// `stop` (optional) between steps: when it returns true the mission is interrupted there.
+  void run(const std::function<void(const MissionProgress&)>& progress = {}, const std::function<bool()>& stop = {});
+  /// Ends the mission now (Ctrl-C, SIGTERM): the summary says `interrupted` and `why`.
+  void interrupt(const std::string& why);
+  bool interrupted() const { return !interrupted_.empty(); }
   /// Stepwise use (the GUI's worker thread): runs `sim_seconds` more of the mission, stopping
   /// early when it ends or reaches the time limit. Returns false once the mission is over.
   bool advance(double sim_seconds);
@@ -84,7 +88,9 @@ class SimMission {
   /// The summary (docs/metrics.md); computes the map metrics against the scene on first call.
   const nlohmann::json& summary();
   /// summary.json, estimate.tum, groundtruth.tum, map.bt, map.ply, unexplored.ply, explored.csv, planning.csv,
-  /// log.txt (and map_shadow.bt/.ply with --depth shadow).
+  /// log.txt (and map_shadow.bt/.ply with --depth shadow). Each file is written under a
+  /// temporary name and renamed, summary.json last: a file there is complete, and a summary
+  /// means every other file is. A write that fails throws FileError naming the file.
   void writeOutputs(const std::filesystem::path& dir);
 
   const mission::ExplorationAgent& agent(int uav = 0) const { return *drones_.at(static_cast<std::size_t>(uav)).agent; }
@@ -154,6 +160,7 @@ class SimMission {
   double stepped_wall_s_ = 0.0;
   double wall_time_s_ = 0.0;
   bool ran_ = false;
+  std::string interrupted_;  // why the mission was interrupted (empty: it was not)
   nlohmann::json summary_;
 };
 

@@ -13,6 +13,13 @@ struct FileCloser {
 };
 using File = std::unique_ptr<std::FILE, FileCloser>;
 
+// Flushes and closes: a full disk shows when the buffer is written.
+void finish(File f, const std::filesystem::path& path) {
+  const bool ok = std::fflush(f.get()) == 0 && std::ferror(f.get()) == 0;
+  const bool closed = std::fclose(f.release()) == 0;
+  if (!ok || !closed) throw FileError(path.string() + ": write failed (disk full?)");
+}
+
 File openForWrite(const std::filesystem::path& path) {
   File f(std::fopen(path.c_str(), "w"));
   if (!f) throw FileError(path.string() + ": cannot write file");
@@ -44,14 +51,14 @@ void writeGroundTruthTum(const std::vector<sim::GroundTruthSample>& samples,
   File f = openForWrite(path);
   std::fprintf(f.get(), "# ground truth body pose T_W_B, world frame z up; t x y z qx qy qz qw\n");
   for (const auto& s : samples) writeTumLines(f.get(), toSeconds(s.stamp), s.T_W_B);
-  if (std::ferror(f.get())) throw FileError(path.string() + ": write failed");
+  finish(std::move(f), path);
 }
 
 void writeEstimateTum(std::span<const eval::StampedPose> poses, const std::filesystem::path& path) {
   File f = openForWrite(path);
   std::fprintf(f.get(), "# estimated body pose T_W_B, world frame z up; t x y z qx qy qz qw\n");
   for (const auto& p : poses) writeTumLines(f.get(), p.t_s, p.T_W_B);
-  if (std::ferror(f.get())) throw FileError(path.string() + ": write failed");
+  finish(std::move(f), path);
 }
 
 void writeTelemetryCsv(const std::vector<Telemetry>& samples, const std::filesystem::path& path) {
@@ -66,7 +73,7 @@ void writeTelemetryCsv(const std::vector<Telemetry>& samples, const std::filesys
                  t.pitch_rad * kDeg, t.yaw_rad * kDeg, t.height_m, t.battery_percent,
                  t.gimbal_pitch_down_rad * kDeg, modeName(t.mode));
   }
-  if (std::ferror(f.get())) throw FileError(path.string() + ": write failed");
+  finish(std::move(f), path);
 }
 
 }  // namespace parallax::app

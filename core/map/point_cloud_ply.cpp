@@ -22,9 +22,10 @@ void writePointCloudPly(const std::filesystem::path& path, std::span<const Vec3>
     const int r = int(255 * t), g = int(255 * (1 - std::abs(2 * t - 1))), b = int(255 * (1 - t));
     std::fprintf(f, "%.3f %.3f %.3f %d %d %d\n", p.x(), p.y(), p.z(), r, g, b);
   }
+  // A full disk shows when the buffer is flushed: the close's result counts too.
   const bool ok = std::ferror(f) == 0;
-  std::fclose(f);
-  if (!ok) throw FileError(path.string() + ": write failed");
+  const bool closed = std::fclose(f) == 0;
+  if (!ok || !closed) throw FileError(path.string() + ": write failed (disk full?)");
 }
 
 }  // namespace parallax::map

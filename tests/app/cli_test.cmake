@@ -94,6 +94,27 @@ foreach(key completed sim_time_s wall_time_s exploration_time_s path_length_m av
   endif()
 endforeach()
 
+# The output folder is checked before anything flies: a file in its place, a folder that
+# holds an earlier run (unless --force, which empties it), and no run leaves a ".part" behind.
+file(WRITE ${OUT}/a_file "not a folder")
+expect_exit(1 run --scene industrial --max-sim-time 2 --out ${OUT}/a_file)
+if(NOT LAST_ERR MATCHES "exists and is not a folder")
+  message(FATAL_ERROR "unexpected message: ${LAST_ERR}")
+endif()
+expect_exit(1 run --scene industrial --max-sim-time 2 --out ${OUT}/run)
+if(NOT LAST_ERR MATCHES "not empty.*--force")
+  message(FATAL_ERROR "unexpected message: ${LAST_ERR}")
+endif()
+file(WRITE ${OUT}/run/planning_uav1.csv "from another run")
+expect_exit(0 run --scene industrial --max-sim-time 2 --force --out ${OUT}/run)
+if(EXISTS ${OUT}/run/planning_uav1.csv)
+  message(FATAL_ERROR "--force kept an earlier run's file")
+endif()
+file(GLOB parts ${OUT}/run/*.part)
+if(parts)
+  message(FATAL_ERROR "temporary files left: ${parts}")
+endif()
+
 # A fleet writes every drone's trajectories and the closest approach of two drones.
 expect_exit(0 run --scene industrial --uavs 3 --max-sim-time 8 --out ${OUT}/fleet)
 foreach(f groundtruth_uav1.tum groundtruth_uav2.tum estimate_uav2.tum)

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "app/sim_mission.h"
+#include "app/trajectory_io.h"
 #include "core/common/errors.h"
 #include "core/common/yaml_params.h"
 #include "tests/support/test_scenes.h"
@@ -45,6 +46,38 @@ TEST(SimMissionTest, ExploresASmallRoomReturnsAndLandsWithoutCollision) {
   // Oracle odometry: the estimate is the truth up to the 20 ms ground-truth sampling.
   EXPECT_LT(s["odometry"]["ate_m"].get<double>(), 0.02);
   if (HasFailure()) printSummaryAndLog(mission);
+}
+
+TEST(SimMissionTest, AnInterruptedMissionWritesWhatItHasAndSaysSo) {
+  MissionOptions options;
+  options.max_sim_time_s = 600.0;
+  SimMission mission(defaults(), test::roomScene(), options);
+  int steps = 0;
+  mission.run({}, [&steps] { return ++steps > 3; });  // Ctrl-C after three progress periods
+  ASSERT_TRUE(mission.interrupted());
+  const auto& s = mission.summary();
+  EXPECT_FALSE(s["completed"].get<bool>());
+  EXPECT_EQ(s["end_reason"], "interrupted");
+  EXPECT_LT(s["sim_time_s"].get<double>(), 600.0);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("parallax_interrupted_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  mission.writeOutputs(dir);
+  for (const char* f : {"summary.json", "groundtruth.tum", "estimate.tum", "map.bt", "log.txt"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) EXPECT_NE(e.path().extension(), ".part") << e.path();
+  std::filesystem::remove_all(dir);
+}
+
+TEST(TrajectoryIoTest, AFullDiskIsAnErrorNamingTheFile) {
+  // /dev/full takes the open and fails every write: as a full disk does when the buffer is flushed.
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  const std::vector<eval::StampedPose> poses(10000, eval::StampedPose{1.0, Pose::Identity()});
+  try {
+    writeEstimateTum(poses, "/dev/full");
+    FAIL() << "no error";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SimMissionTest, PlanningCsvHasOneRowPerStepWithItsStagesAndEffort) {
