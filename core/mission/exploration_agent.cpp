@@ -731,7 +731,8 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
         need_plan_ = true;
         break;
       }
-      const planning::CheckedTrajectory t = planHop(now, est);
+      const Hop hop = planHop(now, est);
+      const planning::CheckedTrajectory& t = hop.way;
       if (!t.ok) {
         char text[200];
         std::snprintf(text, sizeof text, "no way to the second viewpoint of a %s pair (baseline %.2f m, yaw %.2f -> %.2f): %s",
@@ -742,20 +743,20 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
         failFrontier(current_.frontier_id, now, text);
         break;
       }
-      note(now, "hop: " + describe(t.plan.trajectory, t.used_unoptimised));
-      follow(t.plan.trajectory);
+      note(now, std::string(hop.narrow ? "hop (narrow): " : "hop: ") + describe(t.plan.trajectory, t.used_unoptimised));
+      followHop(hop);
       task_ = Task::kToSecond;
       break;
     }
     case Task::kToSecond:
       if (need_plan_) {  // stopped by the safety monitor: a new way to the same viewpoint
-        const planning::CheckedTrajectory t = planHop(now, est);
+        const Hop hop = planHop(now, est);
         need_plan_ = false;
-        if (!t.ok) {
-          failFrontier(current_.frontier_id, now, "lost the way to the second viewpoint: " + t.detail);
+        if (!hop.way.ok) {
+          failFrontier(current_.frontier_id, now, "lost the way to the second viewpoint: " + hop.way.detail);
           break;
         }
-        follow(t.plan.trajectory);
+        followHop(hop);
       }
       if (following_ && arrived(now, est)) {
         capture_after_ = now;
@@ -765,8 +766,17 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
     case Task::kLookAround: lookAround(now, est); break;
     case Task::kApproach:
     case Task::kPassage:
+      // A narrow way to a pair's first viewpoint: the pair is flown from there, as the normal
+      // planner could not plan it.
+      if (narrow_pair_ && following_ && arrived(now, est)) {
+        capture_after_ = now;
+        task_ = Task::kCaptureFirst;
+        left_in_flight_.clear();
+        break;
+      }
       // There (or stopped by the monitor): the way was seen on the approach, or flown; plan again.
       if (!following_ || arrived(now, est)) {
+        narrow_pair_ = false;
         hover(est);
         task_ = Task::kNone;
         need_plan_ = true;
@@ -789,6 +799,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       countVisit(now);
       captured_.reset();
       first_view_.reset();
+      narrow_pair_ = false;
       task_ = Task::kNone;
       need_plan_ = true;
       next_plan_ = now;
@@ -796,10 +807,10 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
   }
 }
 
-planning::CheckedTrajectory ExplorationAgent::planHop(TimePoint now, const perception::OdometryEstimate& est) {
+ExplorationAgent::Hop ExplorationAgent::planHop(TimePoint now, const perception::OdometryEstimate& est) {
   const trajectory::PoseWaypoint exit{current_.exit().position, current_.exit().yaw_rad};
   planning::CheckedTrajectory t = planner_.planTo(now, startState(now, est), exit, options());
-  if (t.ok) return t;
+  if (t.ok) return {t};
   // The hop between the two views of a uniform pair is sideways to both: in narrow known space
   // no in-view path may exist. The short hop through known free space is then planned without
   // the in-view rule in the search (the joint optimisation still pulls the yaw to the flight
@@ -808,12 +819,23 @@ planning::CheckedTrajectory ExplorationAgent::planHop(TimePoint now, const perce
   if (t.ok) {
     ++record_.relaxed_hops;
     note(now, "hop to the second viewpoint planned without the in-view rule");
+    return {t};
   }
-  return t;
+  if (!narrow_pair_) return {t};
+  // Where a narrow way led, the hop is as narrow.
+  const planning::CheckedTrajectory narrow = narrow_planner_.planTo(now, startState(now, est), exit, options({.relax_heading = true}));
+  if (!narrow.ok) return {t};
+  return {narrow, true};
+}
+
+void ExplorationAgent::followHop(const Hop& hop) {
+  follow(hop.way.plan.trajectory);
+  if (hop.narrow) escape_check_ = narrow_planner_.params().check;  // the monitor holds it to the check it passed
 }
 
 void ExplorationAgent::failFrontier(int id, TimePoint now, const std::string& why) {
   ++record_.plan_failures;
+  narrow_pair_ = false;
   if (id >= 0) ++failures_[id];
   note(now, why);
   task_ = Task::kNone;
@@ -992,6 +1014,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
         note(now, "no in-view path to any target: planned without the in-view rule");
       }
       current_ = plan;
+      narrow_pair_ = false;
       // The frontier's place as planned: the stream's depth may change it, and its id, before
       // the pair is flown.
       if (const exploration::Frontier* f = map_.frontiers().find(plan.frontier_id)) {
@@ -1103,9 +1126,19 @@ bool ExplorationAgent::flyNarrowPassage(TimePoint now, const perception::Odometr
     return false;
   }
   planning::TaskScope scope = scope_;
-  const planning::ExplorationPlan plan = narrow_planner_.planNext(now, startState(now, est), skip, std::nullopt, scope);
+  std::set<int> narrow_skip = skip;
+  narrow_skip.insert(narrow_flown_.begin(), narrow_flown_.end());
+  const planning::ExplorationPlan plan = narrow_planner_.planNext(now, startState(now, est), narrow_skip, std::nullopt, scope);
   if (plan.status != planning::ExplorationPlan::Status::kOk || plan.trajectory.stats().length_m > params_.narrow_passage.max_length_m) {
     return false;
+  }
+  narrow_flown_.insert(plan.frontier_id);
+  current_ = plan;
+  narrow_pair_ = true;
+  if (const exploration::Frontier* f = map_.frontiers().find(plan.frontier_id)) {
+    current_place_ = exploration::FrontierPlace{f->mean, f->normal};
+  } else {
+    current_place_.reset();
   }
   char text[240];
   std::snprintf(text, sizeof text, "%s: a narrow way to frontier %d, flown at %.1f m/s with %.2f m less clearance (%s)", why.c_str(),

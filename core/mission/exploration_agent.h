@@ -106,9 +106,9 @@ struct AgentParams {
   // Before exploration ends, a dormant frontier with more cells than this where a drone could
   // be (free, the planner's clearance) is flown to and looked at; one left says the mission
   // is not complete (FrontiersLeft::largest_dormant_open_cells). Measured: oracle missions that
-  // explored 98-99 % ended with at most 264 such cells in one frontier; a random hall whose
-  // other half was seen only through a doorway, with 933. 0: off.
-  int max_open_dormant_cells = 400;
+  // explored 98-99 % ended with at most 264 such cells in one frontier (most below 150); random
+  // halls whose other rooms were seen only through doorways, with 243 to 933. 0: off.
+  int max_open_dormant_cells = 200;
   // Flown pose_margin.max_blind_m with tracking lost: the drone hovers; after this long it
   // turns to face the mapped surfaces (texture to track), after twice this long it hops
   // vertically (parallax for new landmarks), after three times it flies back to where tracking
@@ -352,7 +352,14 @@ class ExplorationAgent final : public Component {
   perception::PairView withLatestPose(const perception::PairView& view) const;
   void submitPair(TimePoint now, const perception::PairView& reference, const perception::PairView& other, std::string_view kind);
   void recordDepth(const perception::DepthResult& r, const exploration::IntegrationTiming* integration);
-  planning::CheckedTrajectory planHop(TimePoint now, const perception::OdometryEstimate& est);
+  /// The way from the first viewpoint of current_ to its second; narrow when only the narrow
+  /// planner found one (a pair reached by a narrow way).
+  struct Hop {
+    planning::CheckedTrajectory way;
+    bool narrow = false;
+  };
+  Hop planHop(TimePoint now, const perception::OdometryEstimate& est);
+  void followHop(const Hop& hop);
   void failFrontier(int id, TimePoint now, const std::string& why);
   trajectory::StartState startState(TimePoint now, const perception::OdometryEstimate& est) const;
   void note(TimePoint now, const std::string& text);
@@ -444,6 +451,10 @@ class ExplorationAgent final : public Component {
   double blind_resume_m_ = 0.0;           // after going on blind: the blind distance of the next stop
   std::optional<Vec3> last_good_position_;  // the latest estimate of good quality
   std::set<int> approached_;  // frontiers an approach was flown for
+  // Frontiers a narrow way was flown to, one way each: a way that brought no pair is not flown
+  // again (indoor-9 of the sweep flew the same 0 m narrow way 742 times).
+  std::set<int> narrow_flown_;
+  bool narrow_pair_ = false;  // current_ came from the narrow planner: its pair is flown there
   std::vector<Vec3> dormant_visited_;  // dormant frontiers in the open looked at (their means)
   std::optional<LookAround> look_around_;
   std::vector<Vec3> scanned_places_;  // where look-around scans were flown

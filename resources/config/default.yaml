@@ -157,7 +157,7 @@ agent:
   max_stranded_s: 30
   periodic_pair_spacing_m: 0
   depth_for_both_views: false
-  max_open_dormant_cells: 400    # before ending, a dormant frontier with more cells in the open is looked at; one left: not complete
+  max_open_dormant_cells: 200    # before ending, a dormant frontier with more cells in the open is looked at; one left: not complete
   approach_back_s: 2             # a way reachable only if seen again (pose_margin): fly to this long before its narrow part
   blind_turn_after_s: 2          # flown pose_margin.max_blind_m with tracking lost: hover, turn to the surfaces, hop, fly back, ...
   max_blind_wait_s: 12           # ... and after this go on with the margins the blind flight widened

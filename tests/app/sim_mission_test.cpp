@@ -212,6 +212,23 @@ TEST(SimMissionTest, AStartFacingAWallExploresAfterTheLookAround) {
   if (HasFailure()) printSummaryAndLog(scanned);
 }
 
+TEST(SimMissionTest, ARoomSeenThroughASlotNoDroneCanPassIsNotCalledExplored) {
+  // The far room's space is unknown behind a 0.5 m slot: the mission must not end `explored`.
+  MissionOptions options;
+  options.max_sim_time_s = 900.0;
+  SimMission mission(defaults(), test::slotScene(0.5), options);
+  mission.run();
+  const auto& s = mission.summary();
+  const auto& u = s["uavs"][0];
+  std::printf("slot: %s after %.0f s, explored %.1f %%: %s\n", u["end_reason"].get<std::string>().c_str(),
+              s["sim_time_s"].get<double>(), 100.0 * s["explored_fraction"].get<double>(), u["end_detail"].get<std::string>().c_str());
+  EXPECT_EQ(u["end_reason"], "frontiers_left");
+  EXPECT_FALSE(s["completed"].get<bool>());
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  EXPECT_TRUE(u["returned_home"].get<bool>());
+  if (HasFailure()) printSummaryAndLog(mission);
+}
+
 TEST(SimMissionTest, WithoutStreamPairsOnlyThePlannedPairsGiveDepth) {
   // The paper's configuration: depth at the viewpoint pairs (and the take-off pair) only.
   AppConfig config = defaults();

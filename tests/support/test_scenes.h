@@ -78,4 +78,30 @@ inline sim::Scene corridorScene() {
   return s;
 }
 
+/// The room of roomScene() with a second room behind its east wall, x in [6.3, 10], seen only
+/// through a slot `slot_width` wide in that wall (centred at y = 2, floor to ceiling): too
+/// narrow for the drone below about 0.8 m. Box [0, 10] x [0, 4] x [0, 2.5].
+inline sim::Scene slotScene(double slot_width = 0.5) {
+  sim::Scene s;
+  s.name = "slot";
+  const double y0 = 2.0 - slot_width / 2.0, y1 = 2.0 + slot_width / 2.0;
+  sim::MeshBuilder walls;
+  walls.box(Vec3(-0.3, -0.3, 0), Vec3(0.0, 4.3, 2.5));
+  walls.box(Vec3(0, -0.3, 0), Vec3(10, 0.0, 2.5));
+  walls.box(Vec3(0, 4.0, 0), Vec3(10, 4.3, 2.5));
+  walls.box(Vec3(6.0, 0.0, 0), Vec3(6.3, y0, 2.5));  // the wall between the rooms, cut by the slot
+  walls.box(Vec3(6.0, y1, 0), Vec3(6.3, 4.0, 2.5));
+  walls.box(Vec3(10.0, -0.3, 0), Vec3(10.3, 4.3, 2.5));
+  s.meshes.push_back(walls.build("walls"));
+  sim::MeshBuilder crate;
+  crate.box(Vec3(3.2, 1.5, 0), Vec3(4.0, 2.5, 0.8));
+  s.meshes.push_back(crate.build("crate"));
+  sim::MeshBuilder ground;
+  ground.groundQuad(-1, -1, 11, 5, 0.0);
+  s.meshes.push_back(ground.build("ground"));
+  s.box = sim::AxisAlignedBox{Vec3(0, 0, 0), Vec3(10, 4, 2.5)};
+  s.starts = {{Vec3(1, 2, 1), 0.0}};
+  return s;
+}
+
 }  // namespace parallax::test
