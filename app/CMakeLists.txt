@@ -11,6 +11,7 @@ add_library(parallax_app_commands STATIC
   scripted_flight.cpp
   cmd_make_scenes.cpp
   cmd_render.cpp
+  cmd_pair.cpp
   cmd_run.cpp
   sim_mission.cpp
   frontier_report.cpp

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <cmath>
 #include <sstream>
 
 #include "app/sim_mission.h"
@@ -78,6 +79,7 @@ std::pair<Vec3, double> parsePose(const std::string& text, const std::string& op
     } catch (const std::exception&) {
       throw InputError(option + " '" + text + "': '" + item + "' is not a number");
     }
+    if (!std::isfinite(values.back())) throw InputError(option + " '" + text + "': '" + item + "' is not a finite number");
   }
   if (values.size() != 4) {
     throw InputError(option + " '" + text + "': expected four numbers X,Y,Z,YAW");

@@ -49,6 +49,7 @@ struct Interrupted {
 };
 
 void addRenderCommand(CLI::App& app);
+void addPairCommand(CLI::App& app);
 void addFlyCommand(CLI::App& app);
 void addMakeScenesCommand(CLI::App& app);
 void addFrontiersCommand(CLI::App& app);

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   app.fallthrough(false);
   parallax::app::addRenderCommand(app);
+  parallax::app::addPairCommand(app);
   parallax::app::addFlyCommand(app);
   parallax::app::addFrontiersCommand(app);
   parallax::app::addRunCommand(app);
