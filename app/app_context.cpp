@@ -8,6 +8,7 @@
 
 #include <cstdlib>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "app/sim_mission.h"
@@ -36,7 +37,39 @@ void addMissionOptions(CLI::App& cmd, MissionOptions& mission) {
                  "odometry.shadow_vio in summary.json)")
       ->capture_default_str();
   cmd.add_option("--max-sim-time", mission.max_sim_time_s, "Stop after this much simulated time (s)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(positiveFiniteNumber());
+}
+
+namespace {
+// Parses a command-line value as a finite double; an empty optional when it is not one.
+std::optional<double> finiteValue(const std::string& text) {
+  double value = 0.0;
+  if (!CLI::detail::lexical_cast(text, value) || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+}  // namespace
+
+CLI::Validator finiteNumberIn(double min, double max) {
+  std::ostringstream range;
+  range << "a finite number in [" << min << ", " << max << "]";
+  const std::string wanted = range.str();
+  return CLI::Validator(
+      [min, max, wanted](std::string& text) -> std::string {
+        const std::optional<double> value = finiteValue(text);
+        if (value && *value >= min && *value <= max) return {};
+        return "'" + text + "' is not " + wanted;
+      },
+      "FINITE in [" + std::to_string(min) + "," + std::to_string(max) + "]");
+}
+
+CLI::Validator positiveFiniteNumber() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::optional<double> value = finiteValue(text);
+        if (value && *value > 0.0) return {};
+        return "'" + text + "' is not a finite positive number";
+      },
+      "POSITIVE");
 }
 
 std::filesystem::path resourceDir() {

@@ -32,6 +32,12 @@ struct MissionOptions;
 /// The options `run` and `gui` share: --scene, --uavs, --fleet, --depth, --odometry, --max-sim-time.
 void addMissionOptions(CLI::App& cmd, MissionOptions& mission);
 
+/// A command-line number in [min, max] that must be finite: CLI11's ranges let NaN through (every
+/// comparison with it is false). One message names the option's value and the range.
+CLI::Validator finiteNumberIn(double min, double max);
+/// A finite number greater than zero (a time limit, a duration).
+CLI::Validator positiveFiniteNumber();
+
 /// Parses "x,y,z,yaw". Throws InputError naming the option.
 std::pair<Vec3, double> parsePose(const std::string& text, const std::string& option);
 

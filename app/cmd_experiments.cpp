@@ -94,7 +94,7 @@ void addExperimentsCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("experiments", "Run the paper's comparisons over several seeds and tabulate them");
   cmd->add_option("--scene", opts->scene, "Scene of every study")->capture_default_str();
   cmd->add_option("--seeds", opts->seeds, "Seeds per setting (1..N)")->capture_default_str()->check(CLI::Range(1, 100));
-  cmd->add_option("--max-sim-time", opts->max_sim_time_s, "Time limit of each mission (s)")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--max-sim-time", opts->max_sim_time_s, "Time limit of each mission (s)")->capture_default_str()->check(positiveFiniteNumber());
   cmd->add_option("--jobs", opts->jobs, "Missions run at once")->capture_default_str()->check(CLI::Range(1, 64));
   cmd->add_option("--study", opts->only, "Run only these studies (trajectory, pair_evaluation, sampling, fleet)");
   cmd->add_option("--out", opts->out, "Output folder")->required();

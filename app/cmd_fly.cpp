@@ -35,10 +35,10 @@ void addFlyCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("fly", "Fly a scripted path in the simulator (lockstep)");
   opts->flight.addTo(*cmd);
   cmd->add_option("--max-sim-time", opts->max_sim_time_s, "Stop after this much simulated time (s)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(positiveFiniteNumber());
   cmd->add_option("--realtime", opts->realtime_speed,
                   "Run against the wall clock at this speed (1 = real time) on a worker thread instead of lockstep")
-      ->check(CLI::Range(0.1, 100.0));
+      ->check(finiteNumberIn(0.1, 100.0));
   cmd->add_flag("--save-frames", opts->save_frames, "Render the camera frames and write them as PNG");
   cmd->add_option("--out", opts->out, "Output folder")->required();
   opts->config.addTo(*cmd);

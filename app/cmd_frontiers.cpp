@@ -53,7 +53,7 @@ void addFrontiersCommand(CLI::App& app) {
   opts->flight.side_m = 3.5;  // a square that stays clear of the industrial crates
   CLI::App* cmd = app.add_subcommand("frontiers", "Map a scripted flight with rendered depth and write the frontiers and pairs");
   opts->flight.addTo(*cmd);
-  cmd->add_option("--depth-rate", opts->rate_hz, "Depth images integrated per second")->capture_default_str()->check(CLI::Range(0.5, 30.0));
+  cmd->add_option("--depth-rate", opts->rate_hz, "Depth images integrated per second")->capture_default_str()->check(finiteNumberIn(0.5, 30.0));
   cmd->add_option("--out", opts->out, "Output folder")->required();
   opts->config.addTo(*cmd);
   cmd->callback([opts] {

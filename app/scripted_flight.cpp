@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "app/app_context.h"
 #include "core/common/errors.h"
 
 namespace parallax::app {
@@ -13,8 +14,8 @@ void FlightOptions::addTo(CLI::App& cmd) {
   cmd.add_option("--path", path, "square, line or circle")->capture_default_str();
   cmd.add_option("--side", side_m, "Side of the square / length of the line / diameter of the circle (m)")
       ->capture_default_str()
-      ->check(CLI::Range(0.1, 100.0));
-  cmd.add_option("--speed", speed_mps, "Flight speed (m/s)")->capture_default_str()->check(CLI::Range(0.05, 5.0));
+      ->check(finiteNumberIn(0.1, 100.0));
+  cmd.add_option("--speed", speed_mps, "Flight speed (m/s)")->capture_default_str()->check(finiteNumberIn(0.05, 5.0));
 }
 
 std::vector<Leg> scriptedPath(const std::string& name, double side_m, double speed_mps) {

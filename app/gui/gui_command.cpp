@@ -81,9 +81,9 @@ void addGuiCommand(CLI::App& app, int argc, char** argv, int* exit_code) {
   cmd->add_flag("!--no-start", opts->start, "Open without starting a mission");
   cmd->add_option("--screenshot", opts->screenshot, "Save a screenshot of the window to this PNG and quit");
   cmd->add_option("--screenshot-at", opts->screenshot_at_s, "Simulated time of the screenshot (s)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(positiveFiniteNumber());
   cmd->add_option("--quit-at", opts->quit_at_s, "Quit when the mission reaches this simulated time (s)")
-      ->check(CLI::PositiveNumber);
+      ->check(positiveFiniteNumber());
   cmd->add_flag("--report-latency", opts->report_latency, "Print the GUI event loop's lateness on exit");
   opts->config.addTo(*cmd);
   cmd->callback([opts, argc, argv, exit_code] { *exit_code = runGui(argc, argv, *opts); });

@@ -14,6 +14,15 @@ expect_exit(0 fly --help)
 expect_exit(2 render --pose 1,1,1,0)                       # missing --out
 expect_exit(2 fly --out ${OUT}/x --speed -1)               # out of range
 expect_exit(2 nonsense)
+# CLI11's ranges let NaN through; a NaN side once flew nothing for 600 s and then failed.
+expect_exit(2 fly --out ${OUT}/x --side nan)
+if(NOT LAST_ERR MATCHES "'nan' is not a finite number in")
+  message(FATAL_ERROR "fly --side nan: no message naming the value: ${LAST_ERR}")
+endif()
+expect_exit(2 fly --out ${OUT}/x --speed inf)
+expect_exit(2 frontiers --out ${OUT}/x --depth-rate nan)
+expect_exit(2 run --out ${OUT}/x --max-sim-time nan)
+expect_exit(2 experiments --out ${OUT}/x --max-sim-time inf)
 expect_exit(1 render --scene atlantis --pose 1,1,1,0 --out ${OUT}/r)
 if(NOT LAST_ERR MATCHES "unknown scene 'atlantis'")
   message(FATAL_ERROR "unexpected message: ${LAST_ERR}")
