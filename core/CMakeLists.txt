@@ -1,5 +1,6 @@
 # Modules in dependency order: each may use only the ones above it.
 add_subdirectory(common)
+add_subdirectory(recording)
 add_subdirectory(geometry)
 add_subdirectory(map)
 add_subdirectory(perception)

@@ -15,6 +15,32 @@ endfunction()
 parallax_add_tests(parallax_common_tests
   SOURCES core/common/params_test.cpp core/common/clock_test.cpp
   LIBS parallax::common)
+parallax_add_tests(parallax_recording_tests
+  SOURCES core/recording/mcap_test.cpp
+  LIBS parallax::recording)
+# The writer against an independent reader: Foxglove's @mcap/core (from the npm registry,
+# versions locked in core/recording/mcap_js/package-lock.json) reads a sample log.
+add_executable(parallax_mcap_sample core/recording/mcap_sample.cpp)
+target_link_libraries(parallax_mcap_sample PRIVATE parallax::recording parallax::warnings)
+find_program(PARALLAX_NODE node)
+find_program(PARALLAX_NPM npm)
+set(mcap_js_dir ${CMAKE_CURRENT_BINARY_DIR}/mcap_js)
+if(PARALLAX_NODE AND PARALLAX_NPM)
+  foreach(f package.json package-lock.json read_mcap.mjs)
+    configure_file(core/recording/mcap_js/${f} ${mcap_js_dir}/${f} COPYONLY)
+  endforeach()
+  add_test(NAME recording.mcap_js_install COMMAND ${PARALLAX_NPM} ci --no-audit --no-fund --prefix ${mcap_js_dir})
+  set_tests_properties(recording.mcap_js_install PROPERTIES FIXTURES_SETUP mcap_js LABELS integration TIMEOUT 240)
+  add_test(NAME recording.sample_log_reads_in_mcap_core
+           COMMAND ${CMAKE_COMMAND} -DNODE=${PARALLAX_NODE} -DSAMPLE=$<TARGET_FILE:parallax_mcap_sample>
+                   -DREADER=${mcap_js_dir}/read_mcap.mjs -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mcap_sample.mcap
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/core/recording/mcap_js_test.cmake)
+  set_tests_properties(recording.sample_log_reads_in_mcap_core PROPERTIES FIXTURES_REQUIRED mcap_js LABELS integration TIMEOUT 120)
+else()
+  add_test(NAME recording.sample_log_reads_in_mcap_core
+           COMMAND ${CMAKE_COMMAND} -E echo "node and npm are needed for the MCAP reader check: run scripts/setup")
+  set_tests_properties(recording.sample_log_reads_in_mcap_core PROPERTIES WILL_FAIL TRUE LABELS integration)
+endif()
 parallax_add_tests(parallax_geometry_tests
   SOURCES core/geometry/camera_model_test.cpp
   LIBS parallax::geometry)

@@ -1,0 +1,99 @@
+// Reads an MCAP file with Foxglove's reader (@mcap/core) and checks it against the
+// specification as that reader sees it: the stream reader parses every record in order with
+// CRCs validated; the data section's CRC is recomputed; the indexed reader opens the summary
+// (summary CRC, chunk indexes, statistics) and reads every message, attachment and metadata
+// record through the indexes. Prints what it found as JSON; exits 1 on any disagreement.
+//
+//   node read_mcap.mjs FILE [--messages N] [--attachments N] [--metadata N] [--topic T ...]
+import { readFile } from "node:fs/promises";
+import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import { crc32 } from "@foxglove/crc";
+import { decompress } from "fzstd";
+
+const args = process.argv.slice(2);
+if (args.length < 1) {
+  console.error("usage: node read_mcap.mjs FILE [--messages N] [--attachments N] [--metadata N] [--topic T ...]");
+  process.exit(2);
+}
+const file = args[0];
+const expected = { topics: [] };
+for (let i = 1; i < args.length; i += 2) {
+  const key = args[i].replace(/^--/, "");
+  if (key === "topic") expected.topics.push(args[i + 1]);
+  else expected[key] = Number(args[i + 1]);
+}
+
+const failures = [];
+const check = (ok, what) => { if (!ok) failures.push(what); };
+const decompressHandlers = { zstd: (buffer, size) => decompress(buffer, new Uint8Array(Number(size))) };
+
+const bytes = new Uint8Array(await readFile(file));
+
+// 1. Every record in order, as a streaming reader sees the file.
+const stream = new McapStreamReader({ decompressHandlers, validateCrcs: true, includeChunks: true });
+stream.append(bytes);
+const counts = {};
+let streamMessages = 0;
+let dataEnd;
+let offset = 0;
+try {
+  for (let record; (record = stream.nextRecord()); ) {
+    counts[record.type] = (counts[record.type] ?? 0) + 1;
+    if (record.type === "Message") streamMessages++;
+    if (record.type === "DataEnd") dataEnd = record;
+  }
+} catch (error) {
+  failures.push(`stream reader: ${error.message}`);
+}
+check(stream.done(), "the stream reader did not reach the trailing magic");
+
+// 2. The data section's CRC: every byte from the leading magic up to the Data End record.
+if (dataEnd && dataEnd.dataSectionCrc !== 0) {
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  const footerStart = bytes.length - 8 - (1 + 8 + 20);
+  const summaryStart = Number(view.getBigUint64(footerStart + 9, true));
+  const dataEndStart = summaryStart - (1 + 8 + 4);
+  const crc = crc32(bytes.subarray(0, dataEndStart));
+  check(crc === dataEnd.dataSectionCrc, `data section CRC ${crc} != recorded ${dataEnd.dataSectionCrc}`);
+}
+
+// 3. Through the summary and the indexes.
+const readable = {
+  size: async () => BigInt(bytes.length),
+  read: async (offset, size) => bytes.subarray(Number(offset), Number(offset + size)),
+};
+const found = { stream: counts };
+try {
+  const reader = await McapIndexedReader.Initialize({ readable, decompressHandlers });
+  let indexed = 0;
+  const topics = new Set();
+  let lastTime = -1n;
+  for await (const message of reader.readMessages()) {
+    indexed++;
+    topics.add(reader.channelsById.get(message.channelId).topic);
+    check(message.logTime >= lastTime, "indexed messages out of time order");
+    lastTime = message.logTime;
+  }
+  let attachments = 0;
+  for await (const _ of reader.readAttachments()) attachments++;
+  let metadata = 0;
+  for await (const _ of reader.readMetadata()) metadata++;
+  found.indexed = { messages: indexed, attachments, metadata, chunks: reader.chunkIndexes.length,
+                    topics: [...topics].sort(), statistics_messages: Number(reader.statistics?.messageCount ?? -1) };
+  check(indexed === streamMessages, `indexed reader found ${indexed} messages, stream reader ${streamMessages}`);
+  check(reader.statistics !== undefined, "no Statistics record");
+  check(Number(reader.statistics?.messageCount) === indexed, "Statistics' message count disagrees");
+  check(reader.chunkIndexes.length === (counts.Chunk ?? 0), "a chunk without a Chunk Index");
+  if (expected.messages !== undefined) check(indexed === expected.messages, `${indexed} messages, expected ${expected.messages}`);
+  if (expected.attachments !== undefined) check(attachments === expected.attachments, `${attachments} attachments, expected ${expected.attachments}`);
+  if (expected.metadata !== undefined) check(metadata === expected.metadata, `${metadata} metadata records, expected ${expected.metadata}`);
+  for (const t of expected.topics) check(topics.has(t), `no message on ${t}`);
+} catch (error) {
+  failures.push(`indexed reader: ${error.message}`);
+}
+
+console.log(JSON.stringify(found));
+if (failures.length > 0) {
+  console.error(`${file}:\n  ` + failures.join("\n  "));
+  process.exit(1);
+}
