@@ -6,6 +6,7 @@ find_package(nlohmann_json REQUIRED)
 add_library(parallax_app_commands STATIC
   app_context.cpp
   cmd_experiments.cpp
+  cmd_export.cpp
   cmd_fly.cpp
   cmd_frontiers.cpp
   scripted_flight.cpp
@@ -14,6 +15,7 @@ add_library(parallax_app_commands STATIC
   cmd_pair.cpp
   cmd_run.cpp
   sim_mission.cpp
+  mission_log.cpp
   frontier_report.cpp
   image_io.cpp
   trajectory_io.cpp
@@ -23,7 +25,7 @@ target_include_directories(parallax_app_commands SYSTEM PUBLIC ${OpenCV_INCLUDE_
 target_compile_definitions(parallax_app_commands PRIVATE
   PARALLAX_SOURCE_RESOURCE_DIR="${PARALLAX_SOURCE_RESOURCE_DIR}")
 target_link_libraries(parallax_app_commands
-  PUBLIC CLI11::CLI11 parallax::common parallax::mission parallax::fleet parallax::sim parallax::exploration parallax::perception ${OpenCV_LIBS}
+  PUBLIC CLI11::CLI11 parallax::common parallax::mission parallax::fleet parallax::sim parallax::exploration parallax::perception parallax::recording ${OpenCV_LIBS}
          nlohmann_json::nlohmann_json
   PRIVATE parallax::warnings)
 

@@ -13,6 +13,7 @@
 #include "core/mission/exploration_agent.h"
 #include "core/mission/map_anchored_odometry.h"
 #include "core/perception/depth_worker_pool.h"
+#include "app/mission_log.h"
 #include "core/perception/pair_depth_estimator.h"
 #include "core/perception/visual_inertial_odometry.h"
 #include "drivers/sim/oracle_perception.h"
@@ -136,6 +137,7 @@ struct AppConfig {
   OracleParams oracle;
   PerceptionParams perception;
   EvaluationParams evaluation;
+  MissionLogParams recording;  // mission.mcap
 
   void visit(ParamVisitor& v) {
     visitGroup(v, "sim", sim);
@@ -146,6 +148,7 @@ struct AppConfig {
     visitGroup(v, "oracle", oracle);
     visitGroup(v, "perception", perception);
     visitGroup(v, "evaluation", evaluation);
+    visitGroup(v, "recording", recording);
   }
   void validate() const {
     validateGroup("sim", sim);
@@ -156,6 +159,7 @@ struct AppConfig {
     validateGroup("oracle", oracle);
     validateGroup("perception", perception);
     validateGroup("evaluation", evaluation);
+    validateGroup("recording", recording);
   }
 };
 

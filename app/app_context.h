@@ -61,5 +61,6 @@ void addMakeScenesCommand(CLI::App& app);
 void addFrontiersCommand(CLI::App& app);
 void addRunCommand(CLI::App& app);
 void addExperimentsCommand(CLI::App& app);
+void addExportCommand(CLI::App& app);
 
 }  // namespace parallax::app

@@ -143,10 +143,13 @@ void addExperimentsCommand(CLI::App& app) {
           mo.depth = r.study->depth;
           if (r.study->fleet) applyFleetValue(r.value, mo);
           SimMission mission(configs[i], mo);
-          mission.run();
           std::string folder = r.value;
           std::replace(folder.begin(), folder.end(), ' ', '_');
-          mission.writeOutputs(out / r.study->name / (folder + "_seed" + std::to_string(r.seed)));
+          const std::filesystem::path run_dir = out / r.study->name / (folder + "_seed" + std::to_string(r.seed));
+          std::filesystem::create_directories(run_dir);
+          mission.recordTo(run_dir / "mission.mcap");
+          mission.run();
+          mission.writeOutputs(run_dir);
           r.summary = mission.summary();
         } catch (const std::exception& e) {
           r.error = e.what();

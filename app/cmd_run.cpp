@@ -72,6 +72,7 @@ void addRunCommand(CLI::App& app) {
     SimMission mission(config, opts->mission);
     const std::filesystem::path out(opts->out);
     prepareOutputDir(out, opts->force);
+    mission.recordTo(out / "mission.mcap");
     const bool tty = isatty(fileno(stdout));
     const StopOnSignals signals;
     mission.run([tty](const MissionProgress& p) {

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   parallax::app::addFrontiersCommand(app);
   parallax::app::addRunCommand(app);
   parallax::app::addExperimentsCommand(app);
+  parallax::app::addExportCommand(app);
   parallax::app::addMakeScenesCommand(app);
   int gui_exit = 0;
 #ifdef PARALLAX_WITH_GUI

@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <numbers>
 
 #include "app/app_context.h"
+#include "app/output_files.h"
 #include "app/trajectory_io.h"
 #include "core/common/errors.h"
+#include "core/common/yaml_params.h"
 #include "core/eval/metrics.h"
 #include "core/map/point_cloud_ply.h"
 #include "core/mission/lockstep_executor.h"
@@ -109,21 +113,6 @@ void writeMapAnchorTrace(const std::vector<mission::MapAnchorRecord>& trace, con
   for (const auto& r : trace) {
     f << r.stamp_s << ',' << r.points << ',' << r.matches << ',' << int(r.applied) << ',' << r.fit.x() << ',' << r.fit.y()
       << ',' << r.offset.x() << ',' << r.offset.y() << ',' << r.sigma_m << '\n';
-  }
-  f.close();
-  if (!f) throw FileError(path.string() + ": write failed (disk full?)");
-}
-
-// One row per planning step: where a slow step's time went and what it tried (docs/metrics.md).
-void writePlanningSteps(const std::vector<mission::PlanningStep>& steps, const std::filesystem::path& path) {
-  std::ofstream f(path);
-  if (!f) throw FileError(path.string() + ": cannot write file");
-  f << "sim_time_s,total_ms,tour_ms,refine_ms,search_ms,optimise_ms,check_ms,plans,expansions,outcome,frontier\n";
-  for (const auto& s : steps) {
-    const planning::PlanningTiming& t = s.timing;
-    f << s.sim_time_s << ',' << t.total_ms << ',' << t.tour_ms << ',' << t.refine_ms << ',' << t.search_ms << ','
-      << t.optimise_ms << ',' << t.check_ms << ',' << t.plans << ',' << t.expansions << ',' << s.outcome << ','
-      << s.frontier_id << '\n';
   }
   f.close();
   if (!f) throw FileError(path.string() + ": write failed (disk full?)");
@@ -352,6 +341,7 @@ bool SimMission::advance(double sim_seconds) {
   const TimePoint limit = std::min(clock_.now() + fromSeconds(sim_seconds), timeFromSeconds(options_.max_sim_time_s));
   executor_->runUntil([&] {
     recordCurve(toSeconds(clock_.now()));
+    recordLog(toSeconds(clock_.now()));
     return allDone();
   }, limit);
   stepped_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -361,6 +351,8 @@ bool SimMission::advance(double sim_seconds) {
 
 void SimMission::finish() {
   explored_curve_.push_back({{toSeconds(clock_.now()), map_->map().knownVolume(), exploredFraction()}});
+  next_log_s_ = -1.0;
+  recordLog(toSeconds(clock_.now()));
   wall_time_s_ = stepped_wall_s_;
   ran_ = true;
   summary_ = nlohmann::json();
@@ -765,30 +757,6 @@ const nlohmann::json& SimMission::summary() {
 }
 
 
-namespace {
-// Writes `path` through `write` (given the path to write) under a temporary name, then renames
-// it: a file of the output folder is complete or absent, whatever stops the program.
-template <class Write>
-void writeAtomically(const std::filesystem::path& path, Write&& write) {
-  const std::filesystem::path part = path.string() + ".part";
-  write(part);
-  std::error_code ec;
-  std::filesystem::rename(part, path, ec);
-  if (ec) throw FileError(path.string() + ": cannot write file: " + ec.message());
-}
-
-// A stream's file, checked after its last byte reached the disk.
-template <class Fill>
-void writeText(const std::filesystem::path& path, Fill&& fill) {
-  writeAtomically(path, [&](const std::filesystem::path& part) {
-    std::ofstream f(part);
-    if (!f) throw FileError(part.string() + ": cannot write file");
-    fill(f);
-    f.close();
-    if (!f) throw FileError(path.string() + ": write failed (disk full?)");
-  });
-}
-}  // namespace
 
 void SimMission::writeOutputs(const std::filesystem::path& dir) {
   makeOutputDir(dir);
@@ -825,7 +793,83 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
   writeText(dir / "log.txt", [&](std::ostream& f) {
     for (const auto& line : mergedLog()) f << line << '\n';
   });
+  if (log_) {
+    // The final map travels with the log, so that an exported log has it (a log cut by a kill
+    // has none: the map's updates are not in the log yet).
+    for (const char* name : {"map.bt", "map.ply"}) {
+      std::ifstream in(dir / name, std::ios::binary);
+      const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+      if (in.bad()) throw FileError((dir / name).string() + ": cannot read it back for the log");
+      log_->attach(name, "application/octet-stream", simTime(), bytes);
+    }
+    log_->close(s.dump(2), simTime());
+  }
   writeText(dir / "summary.json", [&](std::ostream& f) { f << s.dump(2) << '\n'; });
+}
+
+void SimMission::recordTo(const std::filesystem::path& path) {
+  const std::map<std::string, std::string> metadata = {
+      {"scene", world_->scene().name},
+      {"seed", std::to_string(config_.sim.seed)},
+      {"uavs", std::to_string(uavs())},
+      {"depth", std::string(drones_.front().depth->name())},
+      {"odometry", std::string(drones_.front().odometry->name())},
+      {"fleet", uavs() > 1 ? options_.fleet : std::string("single")},
+      {"max_sim_time_s", std::to_string(options_.max_sim_time_s)}};
+  log_ = std::make_unique<MissionLog>(path, config_.recording, uavs(), metadata, writeParams(config_));
+  log_cursors_.assign(drones_.size(), LogCursor{});
+}
+
+namespace {
+// The time a log line was written: its "[    t.tt s] " stamp, or `fallback`.
+double lineTime(const std::string& line, double fallback) {
+  if (line.size() < 4 || line[0] != '[') return fallback;
+  char* end = nullptr;
+  const double t = std::strtod(line.c_str() + 1, &end);
+  return end != line.c_str() + 1 && std::isfinite(t) ? t : fallback;
+}
+}  // namespace
+
+void SimMission::recordLog(double t) {
+  if (!log_) return;
+  if (t < next_log_s_) {
+    log_->flushIfDue();
+    return;
+  }
+  next_log_s_ = t + log_->posePeriod();
+  const double period = log_->posePeriod();
+  for (int k = 0; k < uavs(); ++k) {
+    LogCursor& c = log_cursors_[static_cast<std::size_t>(k)];
+    const mission::AgentRecord& record = drones_[static_cast<std::size_t>(k)].agent->record();
+    // Poses decimated to the log's period.
+    for (; c.estimate < record.estimated.size(); ++c.estimate) {
+      const eval::StampedPose& e = record.estimated[c.estimate];
+      if (e.t_s < c.next_estimate_s - 1e-6) continue;
+      log_->pose(k, MissionLog::PoseSource::kEstimate, e.t_s, e.T_W_B);
+      c.next_estimate_s = (std::floor(e.t_s / period + 1e-6) + 1.0) * period;
+    }
+    const auto& truth = world_->groundTruth(k);
+    for (; c.truth < truth.size(); ++c.truth) {
+      const double ts = toSeconds(truth[c.truth].stamp);
+      if (ts < c.next_truth_s - 1e-6) continue;
+      log_->pose(k, MissionLog::PoseSource::kTruth, ts, truth[c.truth].T_W_B);
+      c.next_truth_s = (std::floor(ts / period + 1e-6) + 1.0) * period;
+    }
+    for (; c.log < record.log.size(); ++c.log) log_->logLine(k, lineTime(record.log[c.log], t), record.log[c.log]);
+    for (; c.planning < record.planning.size(); ++c.planning) {
+      log_->planningStep(k, record.planning[c.planning]);
+    }
+  }
+  if (base_) {
+    for (; logged_base_lines_ < base_->log().size(); ++logged_base_lines_) {
+      const std::string& line = base_->log()[logged_base_lines_];
+      log_->logLine(-1, lineTime(line, t), line);
+    }
+  }
+  for (; logged_curve_ < explored_curve_.size(); ++logged_curve_) {
+    const auto& c = explored_curve_[logged_curve_];
+    log_->explored(c[0], c[1], c[2]);
+  }
 }
 
 }  // namespace parallax::app

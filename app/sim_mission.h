@@ -15,6 +15,7 @@
 #include <string>
 
 #include "app/app_config.h"
+#include "app/mission_log.h"
 #include "core/common/clock.h"
 #include "core/exploration/exploration_map.h"
 #include "core/fleet/base_node.h"
@@ -92,6 +93,9 @@ class SimMission {
   /// temporary name and renamed, summary.json last: a file there is complete, and a summary
   /// means every other file is. A write that fails throws FileError naming the file.
   void writeOutputs(const std::filesystem::path& dir);
+  /// Writes the mission's log to `path` as it runs (mission.mcap: app/mission_log.h); call
+  /// before run(). writeOutputs() then closes it with the summary attached. Throws FileError.
+  void recordTo(const std::filesystem::path& path);
 
   const mission::ExplorationAgent& agent(int uav = 0) const { return *drones_.at(static_cast<std::size_t>(uav)).agent; }
   int uavs() const { return static_cast<int>(drones_.size()); }
@@ -140,6 +144,8 @@ class SimMission {
   /// Every agent's log and the base node's, in time order (one drone: its log unchanged).
   std::vector<std::string> mergedLog() const;
   void recordCurve(double t);
+  /// What the drones and the base node did since the last call, into the log (if recording).
+  void recordLog(double t);
   void finish();
   AppConfig config_;
   MissionOptions options_;
@@ -162,6 +168,15 @@ class SimMission {
   bool ran_ = false;
   std::string interrupted_;  // why the mission was interrupted (empty: it was not)
   nlohmann::json summary_;
+  // mission.mcap and how far each record has been written to it.
+  struct LogCursor {
+    std::size_t estimate = 0, truth = 0, log = 0, planning = 0;
+    double next_estimate_s = 0.0, next_truth_s = 0.0;  // on the log's period grid
+  };
+  std::unique_ptr<MissionLog> log_;
+  std::vector<LogCursor> log_cursors_;
+  std::size_t logged_base_lines_ = 0, logged_curve_ = 0;
+  double next_log_s_ = 0.0;
 };
 
 }  // namespace parallax::app

@@ -1,6 +1,7 @@
 #include "app/trajectory_io.h"
 
 #include <cstdio>
+#include <fstream>
 #include <memory>
 #include <numbers>
 
@@ -55,8 +56,12 @@ void writeGroundTruthTum(const std::vector<sim::GroundTruthSample>& samples,
 }
 
 void writeEstimateTum(std::span<const eval::StampedPose> poses, const std::filesystem::path& path) {
+  writePoseTum(poses, path, "estimated body pose");
+}
+
+void writePoseTum(std::span<const eval::StampedPose> poses, const std::filesystem::path& path, std::string_view what) {
   File f = openForWrite(path);
-  std::fprintf(f.get(), "# estimated body pose T_W_B, world frame z up; t x y z qx qy qz qw\n");
+  std::fprintf(f.get(), "# %.*s T_W_B, world frame z up; t x y z qx qy qz qw\n", static_cast<int>(what.size()), what.data());
   for (const auto& p : poses) writeTumLines(f.get(), p.t_s, p.T_W_B);
   finish(std::move(f), path);
 }
@@ -75,5 +80,21 @@ void writeTelemetryCsv(const std::vector<Telemetry>& samples, const std::filesys
   }
   finish(std::move(f), path);
 }
+
+// One row per planning step: where a slow step's time went and what it tried (docs/metrics.md).
+void writePlanningSteps(const std::vector<mission::PlanningStep>& steps, const std::filesystem::path& path) {
+  std::ofstream f(path);
+  if (!f) throw FileError(path.string() + ": cannot write file");
+  f << "sim_time_s,total_ms,tour_ms,refine_ms,search_ms,optimise_ms,check_ms,plans,expansions,outcome,frontier\n";
+  for (const auto& s : steps) {
+    const planning::PlanningTiming& t = s.timing;
+    f << s.sim_time_s << ',' << t.total_ms << ',' << t.tour_ms << ',' << t.refine_ms << ',' << t.search_ms << ','
+      << t.optimise_ms << ',' << t.check_ms << ',' << t.plans << ',' << t.expansions << ',' << s.outcome << ','
+      << s.frontier_id << '\n';
+  }
+  f.close();
+  if (!f) throw FileError(path.string() + ": write failed (disk full?)");
+}
+
 
 }  // namespace parallax::app

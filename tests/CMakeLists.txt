@@ -36,6 +36,10 @@ if(PARALLAX_NODE AND PARALLAX_NPM)
                    -DREADER=${mcap_js_dir}/read_mcap.mjs -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mcap_sample.mcap
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/core/recording/mcap_js_test.cmake)
   set_tests_properties(recording.sample_log_reads_in_mcap_core PROPERTIES FIXTURES_REQUIRED mcap_js LABELS integration TIMEOUT 120)
+  add_test(NAME cli.mission_log
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/mission_log_test.sh $<TARGET_FILE:parallax> ${PARALLAX_NODE}
+                   ${mcap_js_dir}/read_mcap.mjs ${CMAKE_CURRENT_BINARY_DIR}/mission_log_out)
+  set_tests_properties(cli.mission_log PROPERTIES FIXTURES_REQUIRED mcap_js LABELS integration TIMEOUT 240)
 else()
   add_test(NAME recording.sample_log_reads_in_mcap_core
            COMMAND ${CMAKE_COMMAND} -E echo "node and npm are needed for the MCAP reader check: run scripts/setup")

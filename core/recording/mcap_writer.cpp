@@ -79,6 +79,14 @@ void McapWriter::writeToFile(std::string_view bytes, bool in_data_section) {
   file_offset_ += bytes.size();
 }
 
+std::pair<std::uint64_t, std::uint64_t> McapWriter::writeUnchunked(internal::Opcode opcode, std::string_view content) {
+  std::string record;
+  appendRecord(record, opcode, content);
+  const std::uint64_t offset = file_offset_;
+  writeToFile(record, true);
+  return {offset, record.size()};
+}
+
 void McapWriter::syncFile() {
   if (params_.sync_each_chunk && ::fdatasync(fd_) != 0 && errno != EINVAL) fail("fdatasync failed");
 }
@@ -163,15 +171,12 @@ void McapWriter::attach(std::string name, std::string media_type, std::uint64_t 
   w.string(media_type);
   w.bytes64(data);
   w.u32(internal::crc32Update(0, content));
-  std::string record;
-  appendRecord(record, Opcode::kAttachment, content);
-  const std::uint64_t offset = file_offset_;
-  writeToFile(record, true);
+  const auto [offset, length] = writeUnchunked(Opcode::kAttachment, content);
   // Attachment Index (op 0x0A): offset, length, log_time, create_time, data_size, name, media_type.
   std::string index;
   ByteWriter i(index);
   i.u64(offset);
-  i.u64(record.size());
+  i.u64(length);
   i.u64(log_time_ns);
   i.u64(0);
   i.u64(data.size());
@@ -187,15 +192,12 @@ void McapWriter::addMetadata(std::string name, std::map<std::string, std::string
   ByteWriter w(content);
   w.string(name);
   w.stringMap(entries);
-  std::string record;
-  appendRecord(record, Opcode::kMetadata, content);
-  const std::uint64_t offset = file_offset_;
-  writeToFile(record, true);
+  const auto [offset, length] = writeUnchunked(Opcode::kMetadata, content);
   // Metadata Index (op 0x0D): offset, length, name.
   std::string index;
   ByteWriter i(index);
   i.u64(offset);
-  i.u64(record.size());
+  i.u64(length);
   i.string(name);
   metadata_indexes_.push_back({std::move(index)});
 }

@@ -23,6 +23,9 @@
 #include "core/common/params.h"
 
 namespace parallax::recording {
+namespace internal {
+enum class Opcode : std::uint8_t;
+}
 
 enum class McapCompression { kNone, kZstd };
 inline constexpr std::pair<std::string_view, McapCompression> kMcapCompressionNames[] = {
@@ -103,6 +106,8 @@ class McapWriter {
 
   void writeChunk();
   void writeToFile(std::string_view bytes, bool in_data_section);
+  /// A record of the data section outside any chunk (attachments, metadata): its offset and length.
+  std::pair<std::uint64_t, std::uint64_t> writeUnchunked(internal::Opcode opcode, std::string_view content);
   void syncFile();
   void fail(const std::string& what);
   void checkOpen() const;

@@ -464,3 +464,12 @@ evaluation:
     pair_geometry: estimated   # the pair's relative pose it is triangulated with
     insertion: estimated       # the reference view's pose it is inserted with
     align_to_map: false        # fit each image to the shadow map first (exploration.alignment's parameters)
+# The mission's log, mission.mcap (docs/metrics.md, "The mission's log").
+recording:
+  pose_period_s: 0.04          # simulated time between a drone's recorded poses (25 Hz)
+  file:
+    compression: zstd          # none | zstd
+    zstd_level: 3              # 1 (fast) .. 19
+    chunk_max_age_s: 1         # wall time a message may wait in memory: what a kill -9 can lose
+    chunk_max_kib: 1024        # a chunk this large (uncompressed) is written at once
+    sync_each_chunk: true      # fdatasync after each chunk, so that a power cut loses no more

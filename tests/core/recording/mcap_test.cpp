@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <csignal>
@@ -27,8 +28,9 @@ struct SteppedClock {
   }
 };
 
+// Per process: CTest runs each test (and each compression) as its own process, in parallel.
 fs::path tempFile(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "parallax_mcap_test";
+  const fs::path dir = fs::temp_directory_path() / ("parallax_mcap_test_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir / name;
 }

@@ -4,7 +4,10 @@
 // (summary CRC, chunk indexes, statistics) and reads every message, attachment and metadata
 // record through the indexes. Prints what it found as JSON; exits 1 on any disagreement.
 //
-//   node read_mcap.mjs FILE [--messages N] [--attachments N] [--metadata N] [--topic T ...]
+//   node read_mcap.mjs FILE [--messages N] [--attachments N] [--metadata N] [--topic T ...] [--cut 1]
+//
+// --cut 1: the log was cut (a kill -9): only the stream reader's part, which must read every
+// record up to the cut without an error; the file may end anywhere after that.
 import { readFile } from "node:fs/promises";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { crc32 } from "@foxglove/crc";
@@ -44,6 +47,15 @@ try {
   }
 } catch (error) {
   failures.push(`stream reader: ${error.message}`);
+}
+if (expected.cut) {
+  check(streamMessages > 0, "no message before the cut");
+  console.log(JSON.stringify({ stream: counts, cut: true, unread_bytes: stream.bytesRemaining() }));
+  if (failures.length > 0) {
+    console.error(`${file}:\n  ` + failures.join("\n  "));
+    process.exit(1);
+  }
+  process.exit(0);
 }
 check(stream.done(), "the stream reader did not reach the trailing magic");
 

@@ -1,0 +1,63 @@
+#pragma once
+// The mission's log as it happens: `mission.mcap` beside the mission's other outputs, openable
+// in Foxglove and read by `@mcap/core`, written a second at a time so that a kill -9 loses at
+// most the last second (docs/metrics.md, "mission.mcap"). Poses are foxglove.PoseInFrame and
+// the log foxglove.Log (JSON encoding with their JSON schemas); planning steps and the
+// explored curve have schemas of our own (parallax.*). The resolved configuration is attached
+// at the start and the summary at the end.
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/common/params.h"
+#include "core/common/pose.h"
+#include "core/mission/exploration_agent.h"
+#include "core/recording/mcap_writer.h"
+
+namespace parallax::app {
+
+struct MissionLogParams {
+  recording::McapWriterParams file;
+  double pose_period_s = 0.04;  // simulated time between recorded poses of a drone (25 Hz: every other 50 Hz truth sample)
+  void visit(ParamVisitor& v);
+  void validate() const;
+};
+
+class MissionLog {
+ public:
+  /// Opens `path` and writes the metadata (`mission`: scene, seed, modes) and the resolved
+  /// configuration as the attachment `config.yaml`. Throws FileError.
+  MissionLog(const std::filesystem::path& path, const MissionLogParams& params, int uavs,
+             const std::map<std::string, std::string>& mission_metadata, std::string_view config_yaml);
+
+  enum class PoseSource { kEstimate, kTruth };
+  void pose(int uav, PoseSource source, double t_s, const Pose& T_W_B);
+  /// A line of a drone's (uav >= 0) or the base node's (uav < 0) log, at the time it was logged.
+  void logLine(int uav, double t_s, std::string_view line);
+  void planningStep(int uav, const mission::PlanningStep& step);
+  void explored(double t_s, double known_volume_m3, double explored_fraction);
+  /// A quiet stretch still reaches the disk within the writer's second.
+  void flushIfDue() { writer_.flushIfDue(); }
+  /// A file of the mission's outputs kept whole in the log (the map at the end).
+  void attach(const std::string& name, const std::string& media_type, double t_s, std::string_view bytes);
+  /// Attaches `summary.json` and closes the file with its index. Idempotent.
+  void close(std::string_view summary_json, double t_s);
+
+  double posePeriod() const { return params_.pose_period_s; }
+  const std::filesystem::path& path() const { return writer_.path(); }
+
+ private:
+  struct DroneChannels {
+    recording::McapChannelId estimate, truth, log, planning;
+  };
+  MissionLogParams params_;
+  recording::McapWriter writer_;
+  std::vector<DroneChannels> drones_;
+  recording::McapChannelId base_log_{}, explored_{};
+  bool closed_ = false;
+};
+
+}  // namespace parallax::app
