@@ -16,6 +16,8 @@ add_library(parallax_app_commands STATIC
   cmd_run.cpp
   sim_mission.cpp
   mission_log.cpp
+  depth_tap.cpp
+  colmap_export.cpp
   frontier_report.cpp
   image_io.cpp
   trajectory_io.cpp

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstring>
 #include <sstream>
 #include <map>
 #include <memory>
@@ -14,9 +15,11 @@
 #include <vector>
 
 #include "app/app_context.h"
+#include "app/colmap_export.h"
 #include "app/output_files.h"
 #include "app/trajectory_io.h"
 #include "core/common/errors.h"
+#include "core/recording/base64.h"
 #include "core/recording/mcap_reader.h"
 
 namespace parallax::app {
@@ -27,6 +30,9 @@ struct ExportedLog {
   std::map<std::string, std::vector<mission::PlanningStep>> planning;  // file name -> steps
   std::vector<std::array<double, 3>> explored;                         // t, known m^3, explored fraction
   std::vector<std::pair<double, std::string>> log_lines;               // merged, by time
+  LoggedPairs pairs;
+  std::map<std::pair<int, std::uint64_t>, std::size_t> pair_of_request;  // (uav, request id) -> index in pairs
+  std::map<int, std::size_t> last_answered;  // uav -> the pair of its latest /pair/depth (its points follow it)
   std::vector<std::string> skipped_topics;
 };
 
@@ -64,6 +70,66 @@ eval::StampedPose poseOf(const nlohmann::json& m) {
   return out;
 }
 
+Pose cameraPoseOf(const nlohmann::json& pose) {
+  const auto& p = pose.at("position");
+  const auto& q = pose.at("orientation");
+  Pose T = Pose::Identity();
+  T.linear() = Eigen::Quaterniond(q.at("w").get<double>(), q.at("x").get<double>(), q.at("y").get<double>(), q.at("z").get<double>())
+                   .normalized()
+                   .toRotationMatrix();
+  T.translation() = Vec3(p.at("x").get<double>(), p.at("y").get<double>(), p.at("z").get<double>());
+  return T;
+}
+
+std::string decodedBytes(const nlohmann::json& m) {
+  auto bytes = recording::base64Decode(m.at("data").get<std::string>());
+  if (!bytes) throw InputError("its data is not base64");
+  return std::move(*bytes);
+}
+
+void collectPair(const std::string& rest, int uav, const recording::McapMessage& message, const nlohmann::json& m, ExportedLog& out) {
+  if (rest == "pair/still") {
+    if (m.at("format").get<std::string>() != "jpeg") throw InputError("a still that is not a JPEG");
+    out.pairs.stills[{uav, message.sequence}] = {seconds(m.at("timestamp")), decodedBytes(m)};
+  } else if (rest == "pair/request") {
+    LoggedPair p;
+    p.uav = uav;
+    p.request_id = m.at("request_id").get<std::uint64_t>();
+    p.reference_sequence = m.at("reference").at("sequence").get<std::uint64_t>();
+    p.other_sequence = m.at("other").at("sequence").get<std::uint64_t>();
+    p.t_s = 1e-9 * static_cast<double>(message.log_time_ns);
+    p.T_W_C_reference = cameraPoseOf(m.at("reference").at("T_W_C"));
+    p.T_W_C_other = cameraPoseOf(m.at("other").at("T_W_C"));
+    const auto& k = m.at("camera");
+    p.camera = {k.at("width").get<int>(), k.at("height").get<int>(), k.at("fx").get<double>(),
+                k.at("fy").get<double>(), k.at("cx").get<double>(), k.at("cy").get<double>()};
+    if (p.camera.width <= 0 || p.camera.height <= 0 || !(p.camera.fx > 0.0) || !(p.camera.fy > 0.0)) throw InputError("a camera without a size or focal length");
+    out.pair_of_request[{uav, p.request_id}] = out.pairs.pairs.size();
+    out.pairs.pairs.push_back(std::move(p));
+  } else if (rest == "pair/depth") {
+    const auto it = out.pair_of_request.find({uav, m.at("request_id").get<std::uint64_t>()});
+    if (it == out.pair_of_request.end()) return;  // its request is before a cut we started after (never, from the front)
+    LoggedPair& p = out.pairs.pairs[it->second];
+    p.answered = true;
+    p.status = m.at("status").get<std::string>();
+    p.valid_fraction = m.at("valid_fraction").get<double>();
+    out.last_answered[uav] = it->second;
+  } else if (rest == "pair/points") {
+    const auto it = out.last_answered.find(uav);
+    if (it == out.last_answered.end()) return;
+    const std::string data = decodedBytes(m);
+    if (m.at("point_stride").get<int>() != 12 || data.size() % 12 != 0) throw InputError("a point cloud not of three float32 per point");
+    std::vector<Vec3>& points = out.pairs.pairs[it->second].points_C;
+    points.clear();
+    for (std::size_t i = 0; i < data.size(); i += 12) {
+      float xyz[3];
+      std::memcpy(xyz, data.data() + i, sizeof xyz);
+      points.emplace_back(xyz[0], xyz[1], xyz[2]);
+    }
+    out.last_answered.erase(it);
+  }
+}
+
 void collect(const recording::McapMessage& message, ExportedLog& out) {
   const std::string& topic = message.channel->topic;
   const nlohmann::json m = nlohmann::json::parse(message.data);
@@ -90,6 +156,8 @@ void collect(const recording::McapMessage& message, ExportedLog& out) {
     t.plans = m.at("plans").get<int>();
     t.expansions = m.at("expansions").get<int>();
     out.planning["planning" + suffixOf(uav) + ".csv"].push_back(step);
+  } else if (uav >= 0 && rest.rfind("pair/", 0) == 0) {
+    collectPair(rest, uav, message, m, out);
   } else if (topic == "/mission/explored") {
     out.explored.push_back({{m.at("sim_time_s").get<double>(), m.at("known_volume_m3").get<double>(),
                              m.at("explored_fraction").get<double>()}});
@@ -105,12 +173,15 @@ void addExportCommand(CLI::App& app) {
     std::string log;
     std::string out;
     bool force = false;
+    int points_per_depth = 200;
   };
   auto opts = std::make_shared<Options>();
-  CLI::App* cmd = app.add_subcommand("export", "Write a mission's log (mission.mcap) as TUM, CSV, PLY, .bt and JSON files");
+  CLI::App* cmd = app.add_subcommand("export", "Write a mission's log (mission.mcap) as TUM, CSV, PLY, .bt, JSON and a COLMAP model of its pairs");
   cmd->add_option("log", opts->log, "The mission's log (mission.mcap)")->required();
   cmd->add_option("--out", opts->out, "Output folder (created; must be empty unless --force)")->required();
   cmd->add_flag("--force", opts->force, "Empty a non-empty --out folder first");
+  cmd->add_option("--colmap-points", opts->points_per_depth, "3D points of COLMAP's model per depth image")
+      ->check(CLI::Range(1, 100000));
   cmd->callback([opts] {
     recording::McapReader reader(opts->log);
     const std::filesystem::path out(opts->out);
@@ -143,6 +214,13 @@ void addExportCommand(CLI::App& app) {
     writeText(out / "log.txt", [&](std::ostream& f) {
       for (const auto& [t, line] : exported.log_lines) f << line << '\n';
     });
+    if (!exported.pairs.pairs.empty()) {
+      writePairsCsv(exported.pairs, out / "pairs.csv");
+      const ColmapExportStats colmap = writeColmapModel(exported.pairs, out / "colmap", opts->points_per_depth);
+      std::printf("colmap: %zu images, %zu points, %zu observations", colmap.images, colmap.points, colmap.observations);
+      if (colmap.views_without_image > 0) std::printf(" (%zu views without their image in the log)", colmap.views_without_image);
+      std::printf("\n");
+    }
     for (const recording::McapAttachment& a : reader.attachments()) {
       if (a.name.find('/') != std::string::npos || a.name.empty() || a.name[0] == '.') continue;  // never outside --out
       writeText(out / a.name, [&](std::ostream& f) { f.write(a.data.data(), static_cast<std::streamsize>(a.data.size())); });

@@ -4,6 +4,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <stdexcept>
+#include <vector>
 
 #include "core/common/errors.h"
 
@@ -52,6 +54,30 @@ DepthImage readDepthFloat(const std::filesystem::path& path) {
     for (int x = 0; x < m.cols; ++x) depth.at(x, y) = m.at<float>(y, x);
   }
   return depth;
+}
+
+std::string encodeJpeg(const RgbImage& rgb, int quality) {
+  const cv::Mat view(rgb.height(), rgb.width(), CV_8UC3, const_cast<std::uint8_t*>(rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);
+  std::vector<std::uint8_t> bytes;
+  if (!cv::imencode(".jpg", bgr, bytes, {cv::IMWRITE_JPEG_QUALITY, quality})) throw std::runtime_error("JPEG encoding failed");
+  return {bytes.begin(), bytes.end()};
+}
+
+RgbImage decodeRgb(std::string_view bytes) {
+  const cv::Mat encoded(1, static_cast<int>(bytes.size()), CV_8UC1, const_cast<char*>(bytes.data()));
+  cv::Mat bgr;
+  try {
+    bgr = cv::imdecode(encoded, cv::IMREAD_COLOR);
+  } catch (const cv::Exception&) {
+    return {};
+  }
+  if (bgr.empty()) return {};
+  RgbImage rgb(bgr.cols, bgr.rows, 3);
+  cv::Mat view(bgr.rows, bgr.cols, CV_8UC3, rgb.data());
+  cv::cvtColor(bgr, view, cv::COLOR_BGR2RGB);
+  return rgb;
 }
 
 }  // namespace parallax::app

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/common/params.h"
+#include "app/depth_tap.h"
 #include "core/common/pose.h"
 #include "core/mission/exploration_agent.h"
 #include "core/recording/mcap_writer.h"
@@ -22,6 +23,8 @@ namespace parallax::app {
 struct MissionLogParams {
   recording::McapWriterParams file;
   double pose_period_s = 0.04;  // simulated time between recorded poses of a drone (25 Hz: every other 50 Hz truth sample)
+  int still_jpeg_quality = 90;  // [1, 100] the pairs' views, as the depth estimator saw them
+  int depth_cloud_stride_px = 8;  // [1, 64] a depth's point cloud keeps every n-th pixel of every n-th row
   void visit(ParamVisitor& v);
   void validate() const;
 };
@@ -39,6 +42,14 @@ class MissionLog {
   void logLine(int uav, double t_s, std::string_view line);
   void planningStep(int uav, const mission::PlanningStep& step);
   void explored(double t_s, double known_volume_m3, double explored_fraction);
+  /// A view of a pair as foxglove.CompressedImage on /uavN/pair/still; the MCAP sequence is the
+  /// camera frame's number, which the request names.
+  void still(const TappedStill& still);
+  /// What the estimator was asked (parallax.DepthRequest on /uavN/pair/request).
+  void depthRequest(const TappedRequest& request);
+  /// What it answered (parallax.DepthResult on /uavN/pair/depth) and, when it has depth, the
+  /// surface as foxglove.PointCloud on /uavN/pair/points (camera frame, with the view's pose).
+  void depthResult(const TappedResult& result);
   /// A quiet stretch still reaches the disk within the writer's second.
   void flushIfDue() { writer_.flushIfDue(); }
   /// A file of the mission's outputs kept whole in the log (the map at the end).
@@ -51,7 +62,7 @@ class MissionLog {
 
  private:
   struct DroneChannels {
-    recording::McapChannelId estimate, truth, log, planning;
+    recording::McapChannelId estimate, truth, log, planning, still, request, depth, points;
   };
   MissionLogParams params_;
   recording::McapWriter writer_;

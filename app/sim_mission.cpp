@@ -198,9 +198,11 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
     }
     if (options_.depth == "pairs") {
       d.estimator = std::make_unique<perception::PairDepthEstimator>(world_->cameraIntrinsics(), config_.perception.pair_depth);
-      d.source = std::make_unique<sim::SimFrameImages>(*world_, *d.estimator);
+      d.tapped = std::make_unique<TappedDepthEstimator>(*d.estimator, depth_tap_, world_->cameraIntrinsics());
+      d.source = std::make_unique<sim::SimFrameImages>(*world_, *d.tapped);
     } else {
-      d.source = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
+      d.estimator = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
+      d.source = std::make_unique<TappedDepthEstimator>(*d.estimator, depth_tap_, world_->cameraIntrinsics());
     }
     d.depth = depth_pool_->wrap(*d.source);
     if (options_.depth == "shadow") {
@@ -818,6 +820,7 @@ void SimMission::recordTo(const std::filesystem::path& path) {
       {"max_sim_time_s", std::to_string(options_.max_sim_time_s)}};
   log_ = std::make_unique<MissionLog>(path, config_.recording, uavs(), metadata, writeParams(config_));
   log_cursors_.assign(drones_.size(), LogCursor{});
+  depth_tap_.enable(config_.recording.still_jpeg_quality, config_.recording.depth_cloud_stride_px);
 }
 
 namespace {
@@ -866,6 +869,10 @@ void SimMission::recordLog(double t) {
       log_->logLine(-1, lineTime(line, t), line);
     }
   }
+  DepthTapBatch pairs = depth_tap_.take();
+  for (const TappedStill& still : pairs.stills) log_->still(still);
+  for (const TappedRequest& request : pairs.requests) log_->depthRequest(request);
+  for (const TappedResult& result : pairs.results) log_->depthResult(result);
   for (; logged_curve_ < explored_curve_.size(); ++logged_curve_) {
     const auto& c = explored_curve_[logged_curve_];
     log_->explored(c[0], c[1], c[2]);

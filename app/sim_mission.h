@@ -116,8 +116,9 @@ class SimMission {
     const perception::VisualInertialOdometry* vio = nullptr;  // the VIO, flying or in the shadow (its statistics)
     const mission::MapAnchoredOdometry* anchor = nullptr;   // the VIO held to the map (in `odometry` or its shadow)
     const perception::ShadowedOdometry* shadow = nullptr;     // `odometry` when the VIO runs in the shadow
-    std::unique_ptr<perception::DepthEstimator> estimator;  // the pair estimator (depth = pairs)
-    std::unique_ptr<perception::DepthEstimator> source;     // the oracle, or the images for the pair estimator
+    std::unique_ptr<perception::DepthEstimator> estimator;  // the pair estimator (depth = pairs) or the oracle
+    std::unique_ptr<perception::DepthEstimator> tapped;     // the oracle or the pair estimator, seen by the log
+    std::unique_ptr<perception::DepthEstimator> source;     // `tapped`, or the images for it (pairs)
     std::unique_ptr<perception::DepthEstimator> depth;      // what the agent talks to: `source` on the pool
     // --depth shadow: the pair estimator beside the flight, its images, and the flight's pool
     // client (`depth` then wraps both).
@@ -155,6 +156,7 @@ class SimMission {
   std::vector<exploration::IntegrationTiming> shadow_integration_;  // one per image it took
   std::vector<std::array<double, 3>> pair_geometry_errors_;  // rotation [deg], direction [deg], length [%]
   SimClock clock_;
+  DepthTap depth_tap_;  // outlives the pool's jobs
   std::unique_ptr<perception::DepthWorkerPool> depth_pool_;  // outlives the drones' clients
   std::vector<Drone> drones_;
   std::unique_ptr<fleet::BaseNode> base_;

@@ -16,7 +16,7 @@ parallax_add_tests(parallax_common_tests
   SOURCES core/common/params_test.cpp core/common/clock_test.cpp
   LIBS parallax::common)
 parallax_add_tests(parallax_recording_tests
-  SOURCES core/recording/mcap_test.cpp
+  SOURCES core/recording/mcap_test.cpp core/recording/base64_test.cpp
   LIBS parallax::recording)
 # The writer against an independent reader: Foxglove's @mcap/core (from the npm registry,
 # versions locked in core/recording/mcap_js/package-lock.json) reads a sample log.
@@ -36,9 +36,14 @@ if(PARALLAX_NODE AND PARALLAX_NPM)
                    -DREADER=${mcap_js_dir}/read_mcap.mjs -DOUT=${CMAKE_CURRENT_BINARY_DIR}/mcap_sample.mcap
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/core/recording/mcap_js_test.cmake)
   set_tests_properties(recording.sample_log_reads_in_mcap_core PROPERTIES FIXTURES_REQUIRED mcap_js LABELS integration TIMEOUT 120)
+  # COLMAP (a Debian package, scripts/setup) reads the exported model of the pairs.
+  find_program(PARALLAX_COLMAP colmap)
+  if(NOT PARALLAX_COLMAP)
+    set(PARALLAX_COLMAP none)
+  endif()
   add_test(NAME cli.mission_log
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/mission_log_test.sh $<TARGET_FILE:parallax> ${PARALLAX_NODE}
-                   ${mcap_js_dir}/read_mcap.mjs ${CMAKE_CURRENT_BINARY_DIR}/mission_log_out)
+                   ${mcap_js_dir}/read_mcap.mjs ${CMAKE_CURRENT_BINARY_DIR}/mission_log_out ${PARALLAX_COLMAP})
   set_tests_properties(cli.mission_log PROPERTIES FIXTURES_REQUIRED mcap_js LABELS integration TIMEOUT 240)
 else()
   add_test(NAME recording.sample_log_reads_in_mcap_core
@@ -57,7 +62,7 @@ parallax_add_tests(parallax_sim_tests
           drivers/sim/drone_model_test.cpp drivers/sim/sim_world_test.cpp drivers/sim/random_scenes_test.cpp
   LIBS parallax::sim)
 parallax_add_tests(parallax_app_tests
-  SOURCES app/config_files_test.cpp app/sim_mission_test.cpp
+  SOURCES app/colmap_export_test.cpp app/config_files_test.cpp app/sim_mission_test.cpp
   LIBS parallax_app_commands)
 
 # The command-line contract, through the real executable.

@@ -1,6 +1,7 @@
 #include "app/gui/gui_command.h"
 
 #include <QApplication>
+#include <QStandardPaths>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <cstdio>
@@ -24,6 +25,8 @@ struct GuiCommandOptions {
   double screenshot_at_s = 60.0;
   double quit_at_s = 0.0;  // > 0: quit when the mission reaches this time
   bool report_latency = false;
+  std::string missions_dir;  // empty: the user's data folder (QStandardPaths::AppDataLocation)/missions
+  bool record = true;
 };
 
 int runGui(int argc, char** argv, const GuiCommandOptions& opts) {
@@ -39,6 +42,11 @@ int runGui(int argc, char** argv, const GuiCommandOptions& opts) {
   options.config = readParams<AppConfig>(opts.config.load());
   options.mission = opts.mission;
   options.speed = opts.speed;
+  if (opts.record) {
+    options.missions_dir = opts.missions_dir.empty()
+                               ? std::filesystem::path(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation).toStdString()) / "missions"
+                               : std::filesystem::path(opts.missions_dir);
+  }
   MainWindow window(options);
   window.show();
   if (opts.start || !opts.screenshot.empty()) window.startMission();
@@ -84,6 +92,9 @@ void addGuiCommand(CLI::App& app, int argc, char** argv, int* exit_code) {
       ->capture_default_str()->check(positiveFiniteNumber());
   cmd->add_option("--quit-at", opts->quit_at_s, "Quit when the mission reaches this simulated time (s)")
       ->check(positiveFiniteNumber());
+  cmd->add_option("--missions-dir", opts->missions_dir,
+                  "Each mission is recorded (outputs and mission.mcap) in a new folder here (default: ~/.local/share/Parallax/missions)");
+  cmd->add_flag("!--no-record", opts->record, "Do not record the missions");
   cmd->add_flag("--report-latency", opts->report_latency, "Print the GUI event loop's lateness on exit");
   opts->config.addTo(*cmd);
   cmd->callback([opts, argc, argv, exit_code] { *exit_code = runGui(argc, argv, *opts); });

@@ -155,12 +155,16 @@ void MainWindow::startMission() {
   MissionOptions mission = options_.mission;
   mission.scene = scene_->currentText().toStdString();
   mission.uavs = drones_->value();
-  worker_ = std::make_unique<MissionWorker>(options_.config, mission);
+  worker_ = std::make_unique<MissionWorker>(options_.config, mission, options_.missions_dir);
   worker_->setSpeed(speed_->currentData().toDouble());
   connect(worker_.get(), &MissionWorker::snapshotReady, this, &MainWindow::showSnapshot);
   connect(worker_.get(), &MissionWorker::flownPairRendered, inspector_, &widgets::PairInspector::showFlownImages);
   connect(worker_.get(), &MissionWorker::failed, this, [this](const QString& m) { statusBar()->showMessage(m); log_->appendPlainText("error: " + m); });
   connect(worker_.get(), &MissionWorker::finished, this, [this] { statusBar()->showMessage(tr("Mission over"), 10000); });
+  connect(worker_.get(), &MissionWorker::recording, this, [this](const QString& dir) {
+    recording_dir_ = dir;
+    log_->appendPlainText(tr("recording to %1").arg(dir));
+  });
   log_->clear();
   log_lines_ = 0;
   alerts_->clear();

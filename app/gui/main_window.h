@@ -5,6 +5,7 @@
 // fraction. Space pauses (or resumes) every drone. Layout and preferences persist (QSettings).
 
 #include <QMainWindow>
+#include <filesystem>
 #include <QThread>
 #include <map>
 #include <memory>
@@ -33,6 +34,9 @@ struct GuiOptions {
   MissionOptions mission;
   double speed = 1.0;
   bool threaded = true;  // false: the worker lives on the GUI thread and tests step it
+  // Each mission writes its outputs and mission.mcap into a folder of its own here (named by
+  // its start time, scene and seed); empty: missions are not recorded.
+  std::filesystem::path missions_dir;
 };
 
 class MainWindow : public QMainWindow {
@@ -52,6 +56,8 @@ class MainWindow : public QMainWindow {
   /// Alerts raised so far (collision risk, failed planning, low battery, lost link).
   QStringList alerts() const;
   const SnapshotPtr& lastSnapshot() const { return last_; }
+  /// The folder the current mission is recorded in (empty: not recorded).
+  const QString& recordingDir() const { return recording_dir_; }
 
  signals:
   void snapshotShown(double sim_time_s);
@@ -60,6 +66,7 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent* e) override;
 
  private:
+  QString recording_dir_;
   void showSnapshot(const SnapshotPtr& s);
   void toggleAllDrones();
   void sendPause(int drone, bool paused);

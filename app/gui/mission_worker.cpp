@@ -5,6 +5,7 @@
 #include <QDateTime>
 #include <algorithm>
 
+#include "app/app_context.h"
 #include "core/common/errors.h"
 
 namespace parallax::app {
@@ -14,14 +15,26 @@ constexpr int kTickMs = 50;             // wall period of the simulation timer
 constexpr qint64 kPublishEveryMs = 100;  // snapshots at most 10 times a second
 }  // namespace
 
-MissionWorker::MissionWorker(AppConfig config, MissionOptions options)
-    : config_(std::move(config)), options_(std::move(options)) {
+MissionWorker::MissionWorker(AppConfig config, MissionOptions options, std::filesystem::path missions_dir)
+    : config_(std::move(config)), options_(std::move(options)), missions_dir_(std::move(missions_dir)) {
   qRegisterMetaType<SnapshotPtr>();
   qRegisterMetaType<widgets::FlownPairImages>();
   qRegisterMetaType<std::shared_ptr<const mission::FlownPair>>();
 }
 
-MissionWorker::~MissionWorker() = default;
+MissionWorker::~MissionWorker() { stop(); }
+
+namespace {
+// "20261222-041500-industrial-seed1", and "-2", "-3" … when a folder of that name exists.
+std::filesystem::path newMissionDir(const std::filesystem::path& parent, const MissionOptions& options, std::uint64_t seed) {
+  std::string scene = std::filesystem::path(options.scene).stem().string();
+  if (scene.empty()) scene = "mission";
+  const std::string base = QDateTime::currentDateTime().toString("yyyyMMdd-HHmmss").toStdString() + "-" + scene + "-seed" + std::to_string(seed);
+  std::filesystem::path dir = parent / base;
+  for (int k = 2; std::filesystem::exists(dir); ++k) dir = parent / (base + "-" + std::to_string(k));
+  return dir;
+}
+}  // namespace
 
 void MissionWorker::start(bool manual) {
   try {
@@ -29,6 +42,19 @@ void MissionWorker::start(bool manual) {
   } catch (const std::exception& e) {
     emit failed(QString::fromStdString(e.what()));
     return;
+  }
+  out_dir_.clear();
+  outputs_written_ = false;
+  if (!missions_dir_.empty()) {
+    try {
+      const std::filesystem::path dir = newMissionDir(missions_dir_, options_, config_.sim.seed);
+      prepareOutputDir(dir, false);
+      mission_->recordTo(dir / "mission.mcap");
+      out_dir_ = dir;
+      emit recording(QString::fromStdString(dir.string()));
+    } catch (const std::exception& e) {  // the mission flies; the operator is told it is not recorded
+      emit failed(QString::fromStdString(std::string("the mission is not recorded: ") + e.what()));
+    }
   }
   finished_sent_ = false;
   publish();
@@ -80,8 +106,22 @@ void MissionWorker::landNow(int drone) {
   command([drone](SimMission& m) { m.landNow(drone); });
 }
 
+void MissionWorker::writeOutputs() {
+  if (!mission_ || out_dir_.empty() || outputs_written_) return;
+  outputs_written_ = true;
+  try {
+    mission_->writeOutputs(out_dir_);
+  } catch (const std::exception& e) {
+    emit failed(QString::fromStdString(e.what()));
+  }
+}
+
 void MissionWorker::stop() {
   if (timer_) timer_->stop();
+  if (mission_ && !out_dir_.empty() && !outputs_written_) {
+    if (!mission_->over()) mission_->interrupt("the operator stopped the mission");
+    writeOutputs();
+  }
   mission_.reset();
 }
 
@@ -93,6 +133,7 @@ void MissionWorker::step(double sim_seconds) {
   if (!running && !finished_sent_) {
     finished_sent_ = true;
     if (timer_) timer_->stop();
+    writeOutputs();
     emit finished();
   }
 }

@@ -19,7 +19,9 @@ using SnapshotPtr = std::shared_ptr<const mission::MissionSnapshot>;
 class MissionWorker : public QObject {
   Q_OBJECT
  public:
-  MissionWorker(AppConfig config, MissionOptions options);
+  /// `missions_dir`: each mission is recorded in a new folder there (outputs and mission.mcap,
+  /// as `parallax run --out` writes them); empty: not recorded.
+  MissionWorker(AppConfig config, MissionOptions options, std::filesystem::path missions_dir = {});
   ~MissionWorker() override;
   double speed() const { return speed_; }
 
@@ -33,6 +35,7 @@ class MissionWorker : public QObject {
   void setRegion(int drone, std::optional<parallax::planning::GroundRegion> region);
   void returnHome(int drone);
   void landNow(int drone);
+  /// Ends the mission: a recorded one that is not over is interrupted and its outputs written.
   void stop();
   /// Runs `sim_seconds` now and publishes a snapshot (the timer's work; tests call it directly).
   void step(double sim_seconds);
@@ -43,15 +46,22 @@ class MissionWorker : public QObject {
   void snapshotReady(parallax::app::SnapshotPtr snapshot);
   void flownPairRendered(parallax::widgets::FlownPairImages images);
   void failed(QString message);
+  /// The mission is recorded in this folder.
+  void recording(QString dir);
   void finished();
 
  private:
   void publish();
+  /// The recorded mission's outputs beside its log, once (errors -> failed()).
+  void writeOutputs();
   template <class F>
   void command(F&& f);
   AppConfig config_;
   MissionOptions options_;
   std::unique_ptr<SimMission> mission_;
+  std::filesystem::path missions_dir_;
+  std::filesystem::path out_dir_;  // this mission's folder (empty: not recorded)
+  bool outputs_written_ = false;
   QTimer* timer_ = nullptr;
   double speed_ = 1.0;
   qint64 last_publish_ms_ = -1;

@@ -127,7 +127,8 @@ McapChannelId McapWriter::addChannel(std::string topic, std::string message_enco
   return id;
 }
 
-void McapWriter::write(McapChannelId channel, std::uint64_t log_time_ns, std::string_view data) {
+void McapWriter::write(McapChannelId channel, std::uint64_t log_time_ns, std::string_view data,
+                       std::optional<std::uint32_t> sequence) {
   checkOpen();
   if (channel.value >= channels_.size()) throw FileError(path_.string() + ": message on an unknown channel");
   ChannelRecord& record = channels_[channel.value];
@@ -146,7 +147,8 @@ void McapWriter::write(McapChannelId channel, std::uint64_t log_time_ns, std::st
   w.u8(static_cast<std::uint8_t>(Opcode::kMessage));
   w.u64(2 + 4 + 8 + 8 + data.size());
   w.u16(channel.value);
-  w.u32(record.next_sequence++);
+  w.u32(sequence ? *sequence : record.next_sequence);
+  ++record.next_sequence;
   w.u64(log_time_ns);
   w.u64(log_time_ns);
   w.raw(data);

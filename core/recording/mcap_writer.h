@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -71,8 +72,9 @@ class McapWriter {
                            std::map<std::string, std::string> metadata = {});
 
   /// One message; log_time is the mission's clock in ns (the publish time is the same). The
-  /// sequence is counted per channel.
-  void write(McapChannelId channel, std::uint64_t log_time_ns, std::string_view data);
+  /// sequence is counted per channel unless the caller gives its own (a camera's frame number).
+  void write(McapChannelId channel, std::uint64_t log_time_ns, std::string_view data,
+             std::optional<std::uint32_t> sequence = std::nullopt);
   /// A file kept whole beside the messages (the resolved config, the scene).
   void attach(std::string name, std::string media_type, std::uint64_t log_time_ns, std::string_view data);
   void addMetadata(std::string name, std::map<std::string, std::string> entries);

@@ -467,6 +467,8 @@ evaluation:
 # The mission's log, mission.mcap (docs/metrics.md, "The mission's log").
 recording:
   pose_period_s: 0.04          # simulated time between a drone's recorded poses (25 Hz)
+  still_jpeg_quality: 90       # 1..100: the pairs' views as the depth estimator saw them (JPEG)
+  depth_cloud_stride_px: 8     # 1..64: a depth's point cloud keeps every n-th pixel of every n-th row
   file:
     compression: zstd          # none | zstd
     zstd_level: 3              # 1 (fast) .. 19

@@ -2,9 +2,11 @@
 # mission.mcap end to end: a mission's log is read by Foxglove's reader (@mcap/core) and
 # exported to the same files `run` writes; a mission killed with SIGKILL leaves a log that
 # both readers read up to the kill and that exports.
-#   mission_log_test.sh PARALLAX NODE READ_MCAP_MJS OUT
+# The full pipeline's log holds the pairs' stills and depth, and exports a COLMAP model that
+# COLMAP itself reads and undistorts for its dense stereo.
+#   mission_log_test.sh PARALLAX NODE READ_MCAP_MJS OUT [COLMAP|none]
 set -euo pipefail
-parallax=$1 node=$2 reader=$3 out=$4
+parallax=$1 node=$2 reader=$3 out=$4 colmap=${5:-none}
 rm -rf "$out"
 mkdir -p "$out"
 fail() { echo "FAIL: $*" >&2; exit 1; }
@@ -40,4 +42,29 @@ wait "$pid" 2>/dev/null && fail "the killed mission exited 0"
 grep -q "the log is incomplete" "$out/killed_export.txt" || fail "export did not say the log was cut"
 [[ $(grep -vc '^#' "$out/killed_export/groundtruth.tum") -ge 500 ]] || fail "too few poses before the kill"
 [[ -s $out/killed_export/config.yaml ]] || fail "the configuration was not in the killed log"
+# 3. The full pipeline: the pairs' views as JPEG, their depth as point clouds, and COLMAP's model.
+"$parallax" run --scene industrial --max-sim-time 40 --depth pairs --odometry vio --out "$out/pairs" >/dev/null
+"$node" "$reader" "$out/pairs/mission.mcap" --jpeg 10 \
+  --topic /uav0/pair/still --topic /uav0/pair/request --topic /uav0/pair/depth --topic /uav0/pair/points \
+  || fail "@mcap/core does not read the pairs in the log"
+"$parallax" export "$out/pairs/mission.mcap" --out "$out/pairs_export" >"$out/pairs_export.txt" || fail "export of the pairs failed"
+model=$out/pairs_export/colmap
+images=$(ls "$model/images" | wc -l)
+[[ $images -ge 10 ]] || fail "only $images views exported for COLMAP"
+[[ $(grep -vc '^#' "$model/sparse/images.txt") -eq $((2 * images)) ]] || fail "images.txt does not hold two lines per image"
+[[ $(tail -n +2 "$out/pairs_export/pairs.csv" | grep -c ',ok,') -ge 3 ]] || fail "fewer than 3 pairs with depth in pairs.csv"
+if [[ $colmap != none ]]; then
+  export QT_QPA_PLATFORM=offscreen
+  "$colmap" model_analyzer --path "$model/sparse" >"$out/colmap_analyzer.txt" 2>&1 || fail "COLMAP cannot read the model: $(tail -3 "$out/colmap_analyzer.txt")"
+  grep -q "Images: $images\$" "$out/colmap_analyzer.txt" || fail "COLMAP found another number of images than $images"
+  points=$(sed -n 's/.*Points: \([0-9]*\)$/\1/p' "$out/colmap_analyzer.txt")
+  [[ ${points:-0} -ge 500 ]] || fail "COLMAP found ${points:-no} points"
+  grep -q "Mean track length: 2" "$out/colmap_analyzer.txt" || fail "the points are not each seen by the two views of their pair"
+  "$colmap" image_undistorter --image_path "$model/images" --input_path "$model/sparse" --output_path "$out/dense" \
+    >"$out/colmap_undistorter.txt" 2>&1 || fail "COLMAP cannot prepare its dense stereo: $(tail -3 "$out/colmap_undistorter.txt")"
+  [[ $(ls "$out/dense/images" | wc -l) -eq $images ]] || fail "COLMAP's dense workspace misses images"
+else
+  echo "mission_log_test: COLMAP not installed (scripts/setup installs it): its reading of the model not checked"
+fi
+
 echo "mission_log_test: ok ($(head -1 "$out/killed_export.txt"))"

@@ -6,7 +6,12 @@
 #include <memory>
 #include <set>
 
+#include <QTemporaryDir>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
 #include "app/gui/main_window.h"
+#include "core/recording/mcap_reader.h"
 #include "widgets/chart_panel.h"
 #include "widgets/fleet_panel.h"
 #include "widgets/map_view.h"
@@ -15,8 +20,9 @@
 namespace parallax::app {
 
 // A main window on the industrial scene with a started mission that the test steps itself.
-std::unique_ptr<MainWindow> startedWindow(double max_sim_time_s, int uavs = 1) {
+std::unique_ptr<MainWindow> startedWindow(double max_sim_time_s, int uavs = 1, std::filesystem::path missions_dir = {}) {
   GuiOptions options;
+  options.missions_dir = std::move(missions_dir);
   options.mission.scene = "industrial";
   options.mission.max_sim_time_s = max_sim_time_s;
   options.mission.uavs = uavs;
@@ -39,7 +45,32 @@ class GuiTest : public QObject {
   void returnHomeAfterConfirmationLandsAtTheStart();
   void aFleetShowsEveryDroneItsCellsAndPausesOne();
   void aFlownPairShowsItsImagesCorrespondencesAndDepth();
+  void aMissionStoppedByTheOperatorKeepsItsRecord();
 };
+
+void GuiTest::aMissionStoppedByTheOperatorKeepsItsRecord() {
+  QTemporaryDir missions;
+  QVERIFY(missions.isValid());
+  const auto owned = startedWindow(600, 1, missions.path().toStdString());
+  MainWindow& window = *owned;
+  QVERIFY2(!window.recordingDir().isEmpty(), "the mission is not recorded");
+  const std::filesystem::path dir = window.recordingDir().toStdString();
+  QCOMPARE(QString::fromStdString(dir.parent_path().string()), missions.path());
+  window.worker()->step(20.0);
+  QVERIFY(std::filesystem::exists(dir / "mission.mcap"));
+  QVERIFY(!std::filesystem::exists(dir / "summary.json"));
+  window.stopMission();  // the operator ends it early: everything so far is written
+  std::ifstream f(dir / "summary.json");
+  QVERIFY2(f.good(), "no summary after the operator stopped the mission");
+  const nlohmann::json summary = nlohmann::json::parse(f);
+  QCOMPARE(QString::fromStdString(summary.at("end_reason").get<std::string>()), QString("interrupted"));
+  QVERIFY(std::filesystem::exists(dir / "groundtruth.tum"));
+  recording::McapReader reader(dir / "mission.mcap");
+  std::size_t poses = 0;
+  const recording::McapReadReport report = reader.read([&](const recording::McapMessage& m) { poses += m.channel->topic == "/uav0/pose/truth"; });
+  QVERIFY2(report.complete, qPrintable(QString::fromStdString(report.stopped_because)));
+  QVERIFY2(poses >= 400, qPrintable(QString("%1 true poses in 20 s").arg(poses)));  // 25 Hz
+}
 
 void GuiTest::fleetPanelShowsTheSnapshotAndRequestsPause() {
   widgets::FleetPanel panel;

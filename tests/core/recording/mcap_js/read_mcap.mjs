@@ -4,7 +4,10 @@
 // (summary CRC, chunk indexes, statistics) and reads every message, attachment and metadata
 // record through the indexes. Prints what it found as JSON; exits 1 on any disagreement.
 //
-//   node read_mcap.mjs FILE [--messages N] [--attachments N] [--metadata N] [--topic T ...] [--cut 1]
+//   node read_mcap.mjs FILE [--messages N] [--attachments N] [--metadata N] [--topic T ...] [--jpeg N] [--cut 1]
+//
+// Every JSON message must parse; a foxglove.CompressedImage must hold a whole JPEG and a
+// foxglove.PointCloud whole float32 points. --jpeg N: at least N such stills.
 //
 // --cut 1: the log was cut (a kill -9): only the stream reader's part, which must read every
 // record up to the cut without an error; the file may end anywhere after that.
@@ -80,9 +83,38 @@ try {
   let indexed = 0;
   const topics = new Set();
   let lastTime = -1n;
+  const decoder = new TextDecoder("utf-8", { fatal: true });
+  const decoded = { json: 0, jpeg: 0, point_clouds: 0, points: 0 };
   for await (const message of reader.readMessages()) {
     indexed++;
-    topics.add(reader.channelsById.get(message.channelId).topic);
+    const channel = reader.channelsById.get(message.channelId);
+    topics.add(channel.topic);
+    if (channel.messageEncoding === "json") {
+      // Every JSON message parses; the well-known schemas' bytes fields decode as they must.
+      const schema = reader.schemasById.get(channel.schemaId)?.name;
+      let m;
+      try {
+        m = JSON.parse(decoder.decode(message.data));
+        decoded.json++;
+      } catch (error) {
+        failures.push(`${channel.topic} at ${message.logTime}: not JSON (${error.message})`);
+        continue;
+      }
+      if (schema === "foxglove.CompressedImage") {
+        const image = Buffer.from(m.data, "base64");
+        const jpeg = m.format === "jpeg" && image.length > 4 && image[0] === 0xff && image[1] === 0xd8 &&
+                     image[image.length - 2] === 0xff && image[image.length - 1] === 0xd9;
+        check(jpeg, `${channel.topic} at ${message.logTime}: not a whole JPEG`);
+        if (jpeg) decoded.jpeg++;
+      } else if (schema === "foxglove.PointCloud") {
+        const data = Buffer.from(m.data, "base64");
+        const fieldsFit = m.fields.every((f) => f.offset + 4 <= m.point_stride && f.type === 7);
+        check(m.point_stride > 0 && data.length % m.point_stride === 0 && fieldsFit,
+              `${channel.topic} at ${message.logTime}: ${data.length} bytes are not whole points of ${m.point_stride}`);
+        decoded.point_clouds++;
+        decoded.points += data.length / m.point_stride;
+      }
+    }
     check(message.logTime >= lastTime, "indexed messages out of time order");
     lastTime = message.logTime;
   }
@@ -90,6 +122,7 @@ try {
   for await (const _ of reader.readAttachments()) attachments++;
   let metadata = 0;
   for await (const _ of reader.readMetadata()) metadata++;
+  found.decoded = decoded;
   found.indexed = { messages: indexed, attachments, metadata, chunks: reader.chunkIndexes.length,
                     topics: [...topics].sort(), statistics_messages: Number(reader.statistics?.messageCount ?? -1) };
   check(indexed === streamMessages, `indexed reader found ${indexed} messages, stream reader ${streamMessages}`);
@@ -100,6 +133,7 @@ try {
   if (expected.attachments !== undefined) check(attachments === expected.attachments, `${attachments} attachments, expected ${expected.attachments}`);
   if (expected.metadata !== undefined) check(metadata === expected.metadata, `${metadata} metadata records, expected ${expected.metadata}`);
   for (const t of expected.topics) check(topics.has(t), `no message on ${t}`);
+  if (expected.jpeg !== undefined) check(decoded.jpeg >= expected.jpeg, `${decoded.jpeg} JPEG stills, expected at least ${expected.jpeg}`);
 } catch (error) {
   failures.push(`indexed reader: ${error.message}`);
 }
