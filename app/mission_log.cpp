@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include <bit>
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -59,6 +60,23 @@ std::string depthResultSchema() {
          R"json(,"status":{"type":"string","enum":["ok","no_depth","single_view","no_image","invalid_views","error"]},"detail":{"type":"string"},"valid_fraction":{"type":"number"},"surface_points":{"type":"integer","description":"points in the decimated cloud on /uavN/pair/points"}}})json";
 }
 
+std::string sceneUpdateSchema() {
+  // The parts of foxglove.SceneUpdate this log uses (entities with lines and spheres); the
+  // well-known name is what Foxglove's 3D panel reads.
+  const std::string vec3 = R"({"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}})";
+  const std::string color = R"({"type":"object","properties":{"r":{"type":"number"},"g":{"type":"number"},"b":{"type":"number"},"a":{"type":"number"}}})";
+  return std::string(R"({"title":"foxglove.SceneUpdate","description":"An update to the entities displayed in a 3D scene","type":"object","properties":{"deletions":{"type":"array","items":{"type":"object","properties":{"timestamp":)") +
+         std::string(kTimeSchema) + R"(,"type":{"type":"integer","description":"0 MATCHING_ID, 1 ALL"},"id":{"type":"string"}}}},"entities":{"type":"array","items":{"type":"object","properties":{"timestamp":)" +
+         std::string(kTimeSchema) + R"(,"frame_id":{"type":"string"},"id":{"type":"string"},"lifetime":)" + std::string(kTimeSchema) +
+         R"(,"frame_locked":{"type":"boolean"},"lines":{"type":"array","items":{"type":"object","properties":{"type":{"type":"integer","description":"0 LINE_STRIP, 1 LINE_LOOP, 2 LINE_LIST"},"pose":)" +
+         std::string(kPoseSchema) + R"(,"thickness":{"type":"number"},"scale_invariant":{"type":"boolean"},"points":{"type":"array","items":)" + vec3 +
+         R"(},"color":)" + color + R"(}}},"spheres":{"type":"array","items":{"type":"object","properties":{"pose":)" + std::string(kPoseSchema) +
+         R"(,"size":)" + vec3 + R"(,"color":)" + color + R"(}}}}}}}})";
+}
+
+constexpr std::string_view kTelemetrySchema =
+    R"json({"title":"parallax.Telemetry","description":"A drone's state as the operator sees it","type":"object","properties":{"sim_time_s":{"type":"number"},"phase":{"type":"string"},"task":{"type":"string"},"link":{"type":"string"},"odometry":{"type":"string"},"paused":{"type":"boolean"},"height_m":{"type":"number"},"battery_percent":{"type":"number"},"speed_mps":{"type":"number"},"target_frontier":{"type":"integer"},"pairs_completed":{"type":"integer"},"explored_m3":{"type":"number"}}})json";
+
 constexpr std::string_view kPlanningSchema =
     R"json({"title":"parallax.PlanningStep","description":"One planning step of a drone's agent (planning.csv)","type":"object","properties":{"sim_time_s":{"type":"number"},"outcome":{"type":"string"},"frontier_id":{"type":"integer"},"total_ms":{"type":"number","description":"wall time of the step"},"tour_ms":{"type":"number"},"refine_ms":{"type":"number"},"search_ms":{"type":"number"},"optimise_ms":{"type":"number"},"check_ms":{"type":"number"},"plans":{"type":"integer"},"expansions":{"type":"integer"}}})json";
 constexpr std::string_view kExploredSchema =
@@ -78,6 +96,57 @@ nlohmann::json poseJson(const Pose& T) {
           {"orientation", {{"x", q.x()}, {"y", q.y()}, {"z", q.z()}, {"w", q.w()}}}};
 }
 
+template <class T>
+void appendLittleEndian(std::string& out, T value) {
+  static_assert(std::endian::native == std::endian::little, "the clouds' bytes are the host's");
+  char bytes[sizeof value];
+  std::memcpy(bytes, &value, sizeof value);
+  out.append(bytes, sizeof value);
+}
+
+// foxglove.PointCloud: float32 x y z per point in the frame of `T_W_F`, then (when `ids` is
+// given) uint32 id and uint8 flag.
+struct PointTags {
+  const std::vector<std::uint32_t>* ids = nullptr;
+  const std::vector<std::uint8_t>* flags = nullptr;
+  const char* id_name = "id";
+  const char* flag_name = "flag";
+};
+
+nlohmann::json pointCloud(double t_s, const Pose& T_W_F, const std::vector<Vec3>& points, const PointTags& tags) {
+  constexpr int kUint8 = 1, kUint32 = 5, kFloat32 = 7;  // foxglove.NumericType
+  const bool tagged = tags.ids && tags.flags;
+  const int stride = tagged ? 17 : 12;
+  std::string data;
+  data.reserve(points.size() * static_cast<std::size_t>(stride));
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    for (int k = 0; k < 3; ++k) appendLittleEndian(data, static_cast<float>(points[i][k]));
+    if (tagged) {
+      appendLittleEndian(data, (*tags.ids)[i]);
+      appendLittleEndian(data, (*tags.flags)[i]);
+    }
+  }
+  nlohmann::json fields = {{{"name", "x"}, {"offset", 0}, {"type", kFloat32}},
+                           {{"name", "y"}, {"offset", 4}, {"type", kFloat32}},
+                           {{"name", "z"}, {"offset", 8}, {"type", kFloat32}}};
+  if (tagged) {
+    fields.push_back({{"name", tags.id_name}, {"offset", 12}, {"type", kUint32}});
+    fields.push_back({{"name", tags.flag_name}, {"offset", 16}, {"type", kUint8}});
+  }
+  return {{"timestamp", stamp(t_s)}, {"frame_id", "world"}, {"pose", poseJson(T_W_F)},
+          {"point_stride", stride}, {"fields", std::move(fields)}, {"data", recording::base64Encode(data)}};
+}
+
+nlohmann::json point(const Vec3& p) { return {{"x", p.x()}, {"y", p.y()}, {"z", p.z()}}; }
+
+// The drones' colours in the 3D panel (as the desktop app's fleet: blue, orange, green, red, …).
+nlohmann::json droneColour(int uav) {
+  static constexpr std::array<std::array<double, 3>, 6> kColours{{{0.12, 0.47, 0.71}, {1.0, 0.5, 0.05}, {0.17, 0.63, 0.17},
+                                                                 {0.84, 0.15, 0.16}, {0.58, 0.4, 0.74}, {0.55, 0.34, 0.29}}};
+  const auto& c = kColours[static_cast<std::size_t>(uav) % kColours.size()];
+  return {{"r", c[0]}, {"g", c[1]}, {"b", c[2]}, {"a", 1.0}};
+}
+
 std::string droneName(int uav) { return uav < 0 ? "base" : "uav" + std::to_string(uav); }
 
 // foxglove.Log's level INFO: the agents' and the base node's log lines carry no level yet.
@@ -90,6 +159,8 @@ void MissionLogParams::visit(ParamVisitor& v) {
   v.value("pose_period_s", pose_period_s);
   v.value("still_jpeg_quality", still_jpeg_quality);
   v.value("depth_cloud_stride_px", depth_cloud_stride_px);
+  v.value("scene_period_s", scene_period_s);
+  v.value("map_period_s", map_period_s);
 }
 
 void MissionLogParams::validate() const {
@@ -97,6 +168,8 @@ void MissionLogParams::validate() const {
   checkRange("pose_period_s", pose_period_s, 0.005, 10.0);
   checkRange("still_jpeg_quality", still_jpeg_quality, 1, 100);
   checkRange("depth_cloud_stride_px", depth_cloud_stride_px, 1, 64);
+  checkRange("scene_period_s", scene_period_s, 0.1, 60.0);
+  checkRange("map_period_s", map_period_s, 0.1, 600.0);
 }
 
 MissionLog::MissionLog(const std::filesystem::path& path, const MissionLogParams& params, int uavs,
@@ -110,6 +183,8 @@ MissionLog::MissionLog(const std::filesystem::path& path, const MissionLogParams
   const McapSchemaId request = writer_.addSchema("parallax.DepthRequest", "jsonschema", depthRequestSchema());
   const McapSchemaId result = writer_.addSchema("parallax.DepthResult", "jsonschema", depthResultSchema());
   const McapSchemaId cloud = writer_.addSchema("foxglove.PointCloud", "jsonschema", pointCloudSchema());
+  const McapSchemaId scene = writer_.addSchema("foxglove.SceneUpdate", "jsonschema", sceneUpdateSchema());
+  const McapSchemaId telemetry = writer_.addSchema("parallax.Telemetry", "jsonschema", std::string(kTelemetrySchema));
   for (int k = 0; k < uavs; ++k) {
     const std::string prefix = "/" + droneName(k);
     drones_.push_back({writer_.addChannel(prefix + "/pose/estimate", "json", pose),
@@ -119,8 +194,12 @@ MissionLog::MissionLog(const std::filesystem::path& path, const MissionLogParams
                        writer_.addChannel(prefix + "/pair/still", "json", image),
                        writer_.addChannel(prefix + "/pair/request", "json", request),
                        writer_.addChannel(prefix + "/pair/depth", "json", result),
-                       writer_.addChannel(prefix + "/pair/points", "json", cloud)});
+                       writer_.addChannel(prefix + "/pair/points", "json", cloud),
+                       writer_.addChannel(prefix + "/telemetry", "json", telemetry)});
   }
+  occupied_ = writer_.addChannel("/map/occupied", "json", cloud);
+  frontiers_ = writer_.addChannel("/map/frontiers", "json", cloud);
+  scene_ = writer_.addChannel("/mission/scene", "json", scene);
   base_log_ = writer_.addChannel("/base/log", "json", log);
   explored_ = writer_.addChannel("/mission/explored", "json", explored);
   writer_.addMetadata("mission", mission_metadata);
@@ -186,27 +265,69 @@ void MissionLog::depthResult(const TappedResult& r) {
                                   {"surface_points", r.points_C.size()}};
   writer_.write(d.depth, nanoseconds(t), message.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   if (r.points_C.empty()) return;
-  // Three little-endian float32 per point (x, y, z), as foxglove.PointCloud describes them.
-  static_assert(std::endian::native == std::endian::little, "the cloud's bytes are the host's floats");
-  std::string data;
-  data.reserve(r.points_C.size() * 3 * sizeof(float));
-  for (const Vec3& p : r.points_C) {
-    for (int i = 0; i < 3; ++i) {
-      const float f = static_cast<float>(p[i]);
-      char bytes[sizeof f];
-      std::memcpy(bytes, &f, sizeof f);
-      data.append(bytes, sizeof f);
+  writer_.write(d.points, nanoseconds(t), pointCloud(t, r.T_W_C, r.points_C, {}).dump());
+}
+
+void MissionLog::scene(const mission::MissionSnapshot& snapshot, bool with_map) {
+  const double t = snapshot.sim_time_s;
+  const std::uint64_t ns = nanoseconds(t);
+  if (with_map) writer_.write(occupied_, ns, pointCloud(t, Pose::Identity(), snapshot.occupied, {}).dump());
+  std::vector<Vec3> cells;
+  std::vector<std::uint32_t> ids;
+  std::vector<std::uint8_t> dormant;
+  for (const mission::FrontierSnapshot& f : snapshot.frontiers) {
+    for (const Vec3& c : f.cells) {
+      cells.push_back(c);
+      ids.push_back(static_cast<std::uint32_t>(f.id));
+      dormant.push_back(f.dormant ? 1 : 0);
     }
   }
-  constexpr int kFloat32 = 7;  // foxglove.NumericType
-  const nlohmann::json cloud = {
-      {"timestamp", stamp(t)},
-      {"frame_id", "world"},
-      {"pose", poseJson(r.T_W_C)},
-      {"point_stride", 12},
-      {"fields", {{{"name", "x"}, {"offset", 0}, {"type", kFloat32}}, {{"name", "y"}, {"offset", 4}, {"type", kFloat32}}, {{"name", "z"}, {"offset", 8}, {"type", kFloat32}}}},
-      {"data", recording::base64Encode(data)}};
-  writer_.write(d.points, nanoseconds(t), cloud.dump());
+  writer_.write(frontiers_, ns, pointCloud(t, Pose::Identity(), cells, {&ids, &dormant, "frontier", "dormant"}).dump());
+
+  // The planned trajectories, and each frontier's best pair as a line between its viewpoints
+  // with a sphere on each. An entity lives until the next update replaces it.
+  const nlohmann::json identity = poseJson(Pose::Identity());
+  const nlohmann::json lifetime = {{"sec", 0}, {"nsec", 0}};
+  nlohmann::json entities = nlohmann::json::array();
+  for (const mission::DroneSnapshot& d : snapshot.drones) {
+    nlohmann::json line_points = nlohmann::json::array();
+    for (const Vec3& p : d.planned) line_points.push_back(point(p));
+    nlohmann::json lines = nlohmann::json::array();
+    if (line_points.size() >= 2) {
+      lines.push_back({{"type", 0}, {"pose", identity}, {"thickness", 0.05}, {"scale_invariant", false},
+                       {"points", std::move(line_points)}, {"color", droneColour(d.id)}});
+    }
+    entities.push_back({{"timestamp", stamp(t)}, {"frame_id", "world"}, {"id", droneName(d.id) + "/planned"},
+                        {"lifetime", lifetime}, {"frame_locked", false}, {"lines", std::move(lines)},
+                        {"spheres", nlohmann::json::array()}});
+    const nlohmann::json telemetry = {{"sim_time_s", t}, {"phase", d.phase}, {"task", d.task}, {"link", d.link},
+                                      {"odometry", d.odometry}, {"paused", d.paused}, {"height_m", d.height_m},
+                                      {"battery_percent", d.battery_percent}, {"speed_mps", d.velocity_W.norm()},
+                                      {"target_frontier", d.target_frontier}, {"pairs_completed", d.pairs_completed},
+                                      {"explored_m3", d.explored_m3}};
+    writer_.write(drones_.at(static_cast<std::size_t>(d.id)).telemetry, ns,
+                  telemetry.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  }
+  nlohmann::json pair_lines = nlohmann::json::array(), spheres = nlohmann::json::array();
+  const nlohmann::json pair_colour = {{"r", 1.0}, {"g", 0.84}, {"b", 0.0}, {"a", 1.0}};
+  for (const mission::PairSnapshot& p : snapshot.pairs) {
+    pair_lines.push_back(point(p.pair.first.position));
+    pair_lines.push_back(point(p.pair.second.position));
+    for (const Vec3& v : {p.pair.first.position, p.pair.second.position}) {
+      Pose at = Pose::Identity();
+      at.translation() = v;
+      spheres.push_back({{"pose", poseJson(at)}, {"size", {{"x", 0.15}, {"y", 0.15}, {"z", 0.15}}}, {"color", pair_colour}});
+    }
+  }
+  nlohmann::json lines = nlohmann::json::array();
+  if (!pair_lines.empty()) {
+    lines.push_back({{"type", 2}, {"pose", identity}, {"thickness", 0.03}, {"scale_invariant", false},
+                     {"points", std::move(pair_lines)}, {"color", pair_colour}});
+  }
+  entities.push_back({{"timestamp", stamp(t)}, {"frame_id", "world"}, {"id", "pairs"}, {"lifetime", lifetime},
+                      {"frame_locked", false}, {"lines", std::move(lines)}, {"spheres", std::move(spheres)}});
+  const nlohmann::json update = {{"deletions", nlohmann::json::array()}, {"entities", std::move(entities)}};
+  writer_.write(scene_, ns, update.dump());
 }
 
 void MissionLog::attach(const std::string& name, const std::string& media_type, double t_s, std::string_view bytes) {

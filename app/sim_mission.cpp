@@ -839,6 +839,7 @@ void SimMission::recordLog(double t) {
     log_->flushIfDue();
     return;
   }
+  const bool final_record = next_log_s_ < 0.0;
   next_log_s_ = t + log_->posePeriod();
   const double period = log_->posePeriod();
   for (int k = 0; k < uavs(); ++k) {
@@ -868,6 +869,12 @@ void SimMission::recordLog(double t) {
       const std::string& line = base_->log()[logged_base_lines_];
       log_->logLine(-1, lineTime(line, t), line);
     }
+  }
+  if (t >= next_scene_s_ || final_record) {
+    const bool with_map = t >= next_map_s_ || final_record;
+    log_->scene(*snapshot(), with_map);
+    next_scene_s_ = t + config_.recording.scene_period_s;
+    if (with_map) next_map_s_ = t + config_.recording.map_period_s;
   }
   DepthTapBatch pairs = depth_tap_.take();
   for (const TappedStill& still : pairs.stills) log_->still(still);

@@ -178,7 +178,8 @@ class SimMission {
   std::unique_ptr<MissionLog> log_;
   std::vector<LogCursor> log_cursors_;
   std::size_t logged_base_lines_ = 0, logged_curve_ = 0;
-  double next_log_s_ = 0.0;
+  double next_log_s_ = 0.0;  // < 0: the mission's last record (finish())
+  double next_scene_s_ = 0.0, next_map_s_ = 0.0;
 };
 
 }  // namespace parallax::app

@@ -108,7 +108,8 @@ try {
         if (jpeg) decoded.jpeg++;
       } else if (schema === "foxglove.PointCloud") {
         const data = Buffer.from(m.data, "base64");
-        const fieldsFit = m.fields.every((f) => f.offset + 4 <= m.point_stride && f.type === 7);
+        const sizes = { 1: 1, 2: 1, 3: 2, 4: 2, 5: 4, 6: 4, 7: 4, 8: 8 };  // foxglove.NumericType
+        const fieldsFit = m.fields.every((f) => sizes[f.type] !== undefined && f.offset + sizes[f.type] <= m.point_stride);
         check(m.point_stride > 0 && data.length % m.point_stride === 0 && fieldsFit,
               `${channel.topic} at ${message.logTime}: ${data.length} bytes are not whole points of ${m.point_stride}`);
         decoded.point_clouds++;
