@@ -18,6 +18,8 @@ add_library(parallax_app_commands STATIC
   mission_log.cpp
   depth_tap.cpp
   colmap_export.cpp
+  log_messages.cpp
+  recorded_mission.cpp
   frontier_report.cpp
   image_io.cpp
   trajectory_io.cpp

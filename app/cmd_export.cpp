@@ -16,6 +16,7 @@
 
 #include "app/app_context.h"
 #include "app/colmap_export.h"
+#include "app/log_messages.h"
 #include "app/output_files.h"
 #include "app/trajectory_io.h"
 #include "core/common/errors.h"
@@ -36,61 +37,14 @@ struct ExportedLog {
   std::vector<std::string> skipped_topics;
 };
 
-// "/uav2/pose/truth" -> 2 and "pose/truth"; -1 for other topics.
-int droneOf(const std::string& topic, std::string* rest) {
-  if (topic.rfind("/uav", 0) != 0) return -1;
-  const std::size_t slash = topic.find('/', 4);
-  if (slash == std::string::npos) return -1;
-  try {
-    const int k = std::stoi(topic.substr(4, slash - 4));
-    *rest = topic.substr(slash + 1);
-    return k;
-  } catch (const std::exception&) {
-    return -1;
-  }
-}
+eval::StampedPose stampedPoseOf(const nlohmann::json& m) { return {secondsOf(m.at("timestamp")), poseOf(m.at("pose"))}; }
 
 std::string suffixOf(int uav) { return uav == 0 ? "" : "_uav" + std::to_string(uav); }
-
-double seconds(const nlohmann::json& stamp) {
-  return stamp.at("sec").get<double>() + 1e-9 * stamp.at("nsec").get<double>();
-}
-
-eval::StampedPose poseOf(const nlohmann::json& m) {
-  const auto& p = m.at("pose").at("position");
-  const auto& q = m.at("pose").at("orientation");
-  eval::StampedPose out;
-  out.t_s = seconds(m.at("timestamp"));
-  out.T_W_B = Pose::Identity();
-  out.T_W_B.linear() =
-      Eigen::Quaterniond(q.at("w").get<double>(), q.at("x").get<double>(), q.at("y").get<double>(), q.at("z").get<double>())
-          .normalized()
-          .toRotationMatrix();
-  out.T_W_B.translation() = Vec3(p.at("x").get<double>(), p.at("y").get<double>(), p.at("z").get<double>());
-  return out;
-}
-
-Pose cameraPoseOf(const nlohmann::json& pose) {
-  const auto& p = pose.at("position");
-  const auto& q = pose.at("orientation");
-  Pose T = Pose::Identity();
-  T.linear() = Eigen::Quaterniond(q.at("w").get<double>(), q.at("x").get<double>(), q.at("y").get<double>(), q.at("z").get<double>())
-                   .normalized()
-                   .toRotationMatrix();
-  T.translation() = Vec3(p.at("x").get<double>(), p.at("y").get<double>(), p.at("z").get<double>());
-  return T;
-}
-
-std::string decodedBytes(const nlohmann::json& m) {
-  auto bytes = recording::base64Decode(m.at("data").get<std::string>());
-  if (!bytes) throw InputError("its data is not base64");
-  return std::move(*bytes);
-}
 
 void collectPair(const std::string& rest, int uav, const recording::McapMessage& message, const nlohmann::json& m, ExportedLog& out) {
   if (rest == "pair/still") {
     if (m.at("format").get<std::string>() != "jpeg") throw InputError("a still that is not a JPEG");
-    out.pairs.stills[{uav, message.sequence}] = {seconds(m.at("timestamp")), decodedBytes(m)};
+    out.pairs.stills[{uav, message.sequence}] = {secondsOf(m.at("timestamp")), bytesOf(m)};
   } else if (rest == "pair/request") {
     LoggedPair p;
     p.uav = uav;
@@ -98,8 +52,8 @@ void collectPair(const std::string& rest, int uav, const recording::McapMessage&
     p.reference_sequence = m.at("reference").at("sequence").get<std::uint64_t>();
     p.other_sequence = m.at("other").at("sequence").get<std::uint64_t>();
     p.t_s = 1e-9 * static_cast<double>(message.log_time_ns);
-    p.T_W_C_reference = cameraPoseOf(m.at("reference").at("T_W_C"));
-    p.T_W_C_other = cameraPoseOf(m.at("other").at("T_W_C"));
+    p.T_W_C_reference = poseOf(m.at("reference").at("T_W_C"));
+    p.T_W_C_other = poseOf(m.at("other").at("T_W_C"));
     const auto& k = m.at("camera");
     p.camera = {k.at("width").get<int>(), k.at("height").get<int>(), k.at("fx").get<double>(),
                 k.at("fy").get<double>(), k.at("cx").get<double>(), k.at("cy").get<double>()};
@@ -117,15 +71,11 @@ void collectPair(const std::string& rest, int uav, const recording::McapMessage&
   } else if (rest == "pair/points") {
     const auto it = out.last_answered.find(uav);
     if (it == out.last_answered.end()) return;
-    const std::string data = decodedBytes(m);
-    if (m.at("point_stride").get<int>() != 12 || data.size() % 12 != 0) throw InputError("a point cloud not of three float32 per point");
+    // The cloud's points back in the reference camera's frame.
+    const Pose T_C_W = poseOf(m.at("pose")).inverse();
     std::vector<Vec3>& points = out.pairs.pairs[it->second].points_C;
     points.clear();
-    for (std::size_t i = 0; i < data.size(); i += 12) {
-      float xyz[3];
-      std::memcpy(xyz, data.data() + i, sizeof xyz);
-      points.emplace_back(xyz[0], xyz[1], xyz[2]);
-    }
+    for (const Vec3& p_W : pointsOf(m).points) points.push_back(T_C_W * p_W);
     out.last_answered.erase(it);
   }
 }
@@ -134,13 +84,13 @@ void collect(const recording::McapMessage& message, ExportedLog& out) {
   const std::string& topic = message.channel->topic;
   const nlohmann::json m = nlohmann::json::parse(message.data);
   std::string rest;
-  const int uav = droneOf(topic, &rest);
+  const int uav = droneOfTopic(topic, &rest);
   if (uav >= 0 && rest == "pose/estimate") {
-    out.trajectories["estimate" + suffixOf(uav) + ".tum"].push_back(poseOf(m));
+    out.trajectories["estimate" + suffixOf(uav) + ".tum"].push_back(stampedPoseOf(m));
   } else if (uav >= 0 && rest == "pose/truth") {
-    out.trajectories["groundtruth" + suffixOf(uav) + ".tum"].push_back(poseOf(m));
+    out.trajectories["groundtruth" + suffixOf(uav) + ".tum"].push_back(stampedPoseOf(m));
   } else if ((uav >= 0 && rest == "log") || topic == "/base/log") {
-    out.log_lines.emplace_back(seconds(m.at("timestamp")), m.at("message").get<std::string>());
+    out.log_lines.emplace_back(secondsOf(m.at("timestamp")), m.at("message").get<std::string>());
   } else if (uav >= 0 && rest == "planning") {
     mission::PlanningStep step;
     step.sim_time_s = m.at("sim_time_s").get<double>();

@@ -84,6 +84,7 @@ std::vector<perception::DepthResult> TappedDepthEstimator::takeResults() {
     t.detail = r.detail;
     t.valid_fraction = r.valid_fraction;
     t.T_W_C = r.T_W_C;
+    t.cloud_stride_px = stride;
     // A depth of another size than the camera's (none today) is left out rather than misread.
     if (r.ok() && r.depth.width() == intrinsics_.width && r.depth.height() == intrinsics_.height) {
       for (int y = stride / 2; y < r.depth.height(); y += stride) {

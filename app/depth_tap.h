@@ -49,6 +49,7 @@ struct TappedResult {
   double valid_fraction = 0.0;
   Pose T_W_C = Pose::Identity();
   std::vector<Vec3> points_C;  // surface points in the reference camera's optical frame
+  int cloud_stride_px = 1;     // of every n-th pixel of every n-th row, from n/2
 };
 
 struct DepthTapBatch {

@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   int gui_exit = 0;
 #ifdef PARALLAX_WITH_GUI
   parallax::app::addGuiCommand(app, argc, argv, &gui_exit);
+  parallax::app::addReplayCommand(app, argc, argv, &gui_exit);
 #endif
   try {
     app.parse(argc, argv);

@@ -57,7 +57,7 @@ std::string depthRequestSchema() {
 std::string depthResultSchema() {
   return std::string(R"json({"title":"parallax.DepthResult","description":"The depth estimator's answer to a request","type":"object","properties":{"request_id":{"type":"integer"},"timestamp":)json") +
          std::string(kTimeSchema) +
-         R"json(,"status":{"type":"string","enum":["ok","no_depth","single_view","no_image","invalid_views","error"]},"detail":{"type":"string"},"valid_fraction":{"type":"number"},"surface_points":{"type":"integer","description":"points in the decimated cloud on /uavN/pair/points"}}})json";
+         R"json(,"status":{"type":"string","enum":["ok","no_depth","single_view","no_image","invalid_views","error"]},"detail":{"type":"string"},"valid_fraction":{"type":"number"},"surface_points":{"type":"integer","description":"points in the decimated cloud on /uavN/pair/points"},"cloud_stride_px":{"type":"integer","description":"the cloud holds every n-th pixel of every n-th row, from n/2"}}})json";
 }
 
 std::string sceneUpdateSchema() {
@@ -262,7 +262,8 @@ void MissionLog::depthResult(const TappedResult& r) {
                                   {"status", std::string(enumName<perception::DepthStatus>(r.status, perception::kDepthStatusNames))},
                                   {"detail", r.detail},
                                   {"valid_fraction", r.valid_fraction},
-                                  {"surface_points", r.points_C.size()}};
+                                  {"surface_points", r.points_C.size()},
+                                  {"cloud_stride_px", r.cloud_stride_px}};
   writer_.write(d.depth, nanoseconds(t), message.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   if (r.points_C.empty()) return;
   writer_.write(d.points, nanoseconds(t), pointCloud(t, r.T_W_C, r.points_C, {}).dump());

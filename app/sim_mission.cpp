@@ -1,6 +1,7 @@
 #include "app/sim_mission.h"
 
 #include <algorithm>
+#include <sstream>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -809,6 +810,15 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
   writeText(dir / "summary.json", [&](std::ostream& f) { f << s.dump(2) << '\n'; });
 }
 
+namespace {
+std::string vectorText(const Vec3& v) {
+  std::ostringstream out;
+  out.precision(17);
+  out << v.x() << ' ' << v.y() << ' ' << v.z();
+  return out.str();
+}
+}  // namespace
+
 void SimMission::recordTo(const std::filesystem::path& path) {
   const std::map<std::string, std::string> metadata = {
       {"scene", world_->scene().name},
@@ -817,7 +827,10 @@ void SimMission::recordTo(const std::filesystem::path& path) {
       {"depth", std::string(drones_.front().depth->name())},
       {"odometry", std::string(drones_.front().odometry->name())},
       {"fleet", uavs() > 1 ? options_.fleet : std::string("single")},
-      {"max_sim_time_s", std::to_string(options_.max_sim_time_s)}};
+      {"max_sim_time_s", std::to_string(options_.max_sim_time_s)},
+      {"box_min", vectorText(world_->scene().box.min)},
+      {"box_max", vectorText(world_->scene().box.max)},
+      {"voxel_size_m", std::to_string(map_->map().grid().resolution())}};
   log_ = std::make_unique<MissionLog>(path, config_.recording, uavs(), metadata, writeParams(config_));
   log_cursors_.assign(drones_.size(), LogCursor{});
   depth_tap_.enable(config_.recording.still_jpeg_quality, config_.recording.depth_cloud_stride_px);

@@ -10,6 +10,7 @@
 #include "app/app_context.h"
 #include "app/gui/latency_probe.h"
 #include "app/gui/main_window.h"
+#include "app/recorded_mission.h"
 #include "widgets/map_view.h"
 
 namespace parallax::app {
@@ -98,6 +99,63 @@ void addGuiCommand(CLI::App& app, int argc, char** argv, int* exit_code) {
   cmd->add_flag("--report-latency", opts->report_latency, "Print the GUI event loop's lateness on exit");
   opts->config.addTo(*cmd);
   cmd->callback([opts, argc, argv, exit_code] { *exit_code = runGui(argc, argv, *opts); });
+}
+
+void addReplayCommand(CLI::App& app, int argc, char** argv, int* exit_code) {
+  struct Options {
+    std::string log;
+    double at_s = 0.0;
+    bool play = false;
+    double speed = 1.0;
+    std::string screenshot;
+  };
+  auto opts = std::make_shared<Options>();
+  CLI::App* cmd = app.add_subcommand("replay", "Open the desktop app on a recorded mission (mission.mcap)");
+  cmd->add_option("log", opts->log, "The mission's log (mission.mcap; a cut one replays up to its cut)")->required();
+  cmd->add_option("--at", opts->at_s, "Start at this simulated time (s)")->check(finiteNumberIn(0.0, 1e9));
+  cmd->add_flag("--play", opts->play, "Start playing at once");
+  cmd->add_option("--speed", opts->speed, "Replay speed: 1, 2, 5 or 10")->check(CLI::IsMember({1.0, 2.0, 5.0, 10.0}));
+  cmd->add_option("--screenshot", opts->screenshot, "Save a screenshot of the window at --at to this PNG and quit");
+  cmd->callback([opts, argc, argv, exit_code] {
+    const auto replay = RecordedMission::load(opts->log);  // bad files fail here, before any window
+    if (!replay->report().complete) {
+      std::fprintf(stderr, "parallax: %s is incomplete (%s): replaying up to t = %.1f s\n", opts->log.c_str(),
+                   replay->report().stopped_because.c_str(), replay->endTime());
+    }
+    QSurfaceFormat format;
+    format.setVersion(3, 3);
+    format.setProfile(QSurfaceFormat::CoreProfile);
+    format.setDepthBufferSize(24);
+    QSurfaceFormat::setDefaultFormat(format);
+    QApplication::setOrganizationName("Parallax");
+    QApplication::setApplicationName("Parallax");
+    int qt_argc = argc;
+    QApplication qt(qt_argc, argv);
+    GuiOptions options;
+    options.speed = opts->speed;
+    MainWindow window(options);
+    window.show();
+    window.openReplay(replay);
+    window.seekReplay(opts->at_s);
+    int status = 0;
+    if (!opts->screenshot.empty()) {
+      // After the window is on screen and the map view has drawn once.
+      constexpr int kFirstFrameMs = 500;
+      QTimer::singleShot(kFirstFrameMs, &window, [&] {
+        window.mapView()->update();
+        QApplication::processEvents();
+        if (!window.grab().save(QString::fromStdString(opts->screenshot))) {
+          std::fprintf(stderr, "parallax: error: cannot write %s\n", opts->screenshot.c_str());
+          status = 1;
+        }
+        QApplication::quit();
+      });
+    } else if (opts->play) {
+      window.setReplayPlaying(true);
+    }
+    const int rc = QApplication::exec();
+    *exit_code = status != 0 ? status : rc;
+  });
 }
 
 int runGuiDefault(int argc, char** argv) { return runGui(argc, argv, GuiCommandOptions{}); }

@@ -9,6 +9,9 @@
 #include <QMessageBox>
 #include <QPlainTextEdit>
 #include <QSettings>
+#include <QSignalBlocker>
+#include <QSlider>
+#include <QTimer>
 #include <QShortcut>
 #include <QSpinBox>
 #include <QStatusBar>
@@ -21,10 +24,14 @@
 #include "widgets/pair_inspector.h"
 #include "widgets/map_view.h"
 
+#include <cmath>
+
 namespace parallax::app {
 
 namespace {
 constexpr double kSpeeds[] = {1.0, 2.0, 5.0, 10.0};
+constexpr int kReplayTickMs = 50;        // wall period of the replay's clock
+constexpr double kTimelineStepS = 0.1;   // the timeline slider's resolution
 }
 
 MainWindow::MainWindow(GuiOptions options, QWidget* parent) : QMainWindow(parent), options_(std::move(options)) {
@@ -52,7 +59,14 @@ MainWindow::MainWindow(GuiOptions options, QWidget* parent) : QMainWindow(parent
   dock(tr("Viewpoint pair"), "pair_dock", inspector_, Qt::RightDockWidgetArea);
   connect(map_view_, &widgets::MapView::pairPicked, inspector_, &widgets::PairInspector::showPair);
   connect(inspector_, &widgets::PairInspector::flownPairRequested, this,
-          [this](std::shared_ptr<const mission::FlownPair> pair) { toWorker([pair](MissionWorker& w) { w.renderFlownPair(pair); }); });
+          [this](std::shared_ptr<const mission::FlownPair> pair) {
+            if (replay_) {  // the views as the estimator saw them, from the log
+              auto [reference, other] = replay_->pairViews(*pair);
+              inspector_->showFlownImages({pair, toQImage(reference), toQImage(other), {}});
+              return;
+            }
+            toWorker([pair](MissionWorker& w) { w.renderFlownPair(pair); });
+          });
   chart_ = new widgets::ChartPanel(this);
   dock(tr("Explored"), "chart_dock", chart_, Qt::RightDockWidgetArea);
   alerts_ = new QListWidget(this);
@@ -150,8 +164,76 @@ void MainWindow::toWorker(F&& f) {
   }
 }
 
+void MainWindow::resetMissionViews() {
+  log_->clear();
+  log_lines_ = 0;
+  alerts_->clear();
+  chart_->clear();
+  drone_alerts_.clear();
+}
+
+void MainWindow::openReplay(std::shared_ptr<const RecordedMission> replay) {
+  stopMission();
+  replay_ = std::move(replay);
+  if (!replay_bar_) {
+    replay_bar_ = addToolBar(tr("Replay"));
+    replay_bar_->setObjectName("replay_toolbar");
+    play_ = replay_bar_->addAction(tr("Play"));
+    play_->setCheckable(true);
+    play_->setShortcut(QKeySequence(Qt::Key_P));
+    connect(play_, &QAction::toggled, this, &MainWindow::setReplayPlaying);
+    timeline_ = new QSlider(Qt::Horizontal, this);
+    timeline_->setObjectName("timeline");
+    timeline_->setMinimumWidth(400);
+    replay_bar_->addWidget(timeline_);
+    connect(timeline_, &QSlider::sliderMoved, this, [this](int v) { seekReplay(v * kTimelineStepS); });
+    replay_timer_ = new QTimer(this);
+    connect(replay_timer_, &QTimer::timeout, this, &MainWindow::advanceReplay);
+  }
+  timeline_->setRange(static_cast<int>(replay_->startTime() / kTimelineStepS), static_cast<int>(std::ceil(replay_->endTime() / kTimelineStepS)));
+  const auto& meta = replay_->metadata();
+  auto value = [&](const char* key) { const auto it = meta.find(key); return it == meta.end() ? QString("?") : QString::fromStdString(it->second); };
+  setWindowTitle(tr("Parallax — replay of %1, seed %2").arg(value("scene"), value("seed")));
+  replay_t_ = replay_->startTime();
+  seekReplay(replay_->startTime());
+}
+
+void MainWindow::seekReplay(double t_s) {
+  if (!replay_) return;
+  const double t = std::clamp(t_s, replay_->startTime(), replay_->endTime());
+  // A jump (back, or forward past what play would show) rebuilds the log and the chart.
+  resetMissionViews();
+  for (const auto& [time, known] : replay_->knownVolumeUntil(t)) chart_->addSample(time, known, {});
+  replay_t_ = t;
+  showSnapshot(replay_->snapshotAt(t));
+}
+
+void MainWindow::setReplayPlaying(bool playing) {
+  if (!replay_timer_) return;
+  if (playing) {
+    replay_timer_->start(kReplayTickMs);
+  } else {
+    replay_timer_->stop();
+  }
+  if (play_->isChecked() != playing) play_->setChecked(playing);
+}
+
+bool MainWindow::replayPlaying() const { return replay_timer_ && replay_timer_->isActive(); }
+
+void MainWindow::advanceReplay() {
+  if (!replay_) return;
+  replay_t_ = std::min(replay_->endTime(), replay_t_ + speed_->currentData().toDouble() * kReplayTickMs / 1000.0);
+  showSnapshot(replay_->snapshotAt(replay_t_));
+  if (replay_t_ >= replay_->endTime()) setReplayPlaying(false);
+}
+
 void MainWindow::startMission() {
   stopMission();
+  if (replay_) {
+    setReplayPlaying(false);
+    replay_.reset();
+    replay_bar_->hide();
+  }
   MissionOptions mission = options_.mission;
   mission.scene = scene_->currentText().toStdString();
   mission.uavs = drones_->value();
@@ -165,11 +247,7 @@ void MainWindow::startMission() {
     recording_dir_ = dir;
     log_->appendPlainText(tr("recording to %1").arg(dir));
   });
-  log_->clear();
-  log_lines_ = 0;
-  alerts_->clear();
-  chart_->clear();
-  drone_alerts_.clear();
+  resetMissionViews();
   hold_->setChecked(false);
   if (options_.threaded) {
     worker_->moveToThread(&thread_);
@@ -219,6 +297,10 @@ void MainWindow::showSnapshot(const SnapshotPtr& s) {
                        .arg(s->known_volume_m3, 0, 'f', 1)
                        .arg(s->frontiers.size())
                        .arg(s->finished ? tr("   (mission over)") : QString()));
+  if (replay_ && timeline_ && !timeline_->isSliderDown()) {
+    const QSignalBlocker quiet(timeline_);
+    timeline_->setValue(static_cast<int>(std::lround(s->sim_time_s / kTimelineStepS)));
+  }
   emit snapshotShown(s->sim_time_s);
 }
 

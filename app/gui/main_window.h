@@ -12,6 +12,7 @@
 #include <string>
 
 #include "app/gui/mission_worker.h"
+#include "app/recorded_mission.h"
 
 class QComboBox;
 class QSpinBox;
@@ -19,6 +20,9 @@ class QLabel;
 class QPlainTextEdit;
 class QAction;
 class QListWidget;
+class QSlider;
+class QTimer;
+class QToolBar;
 
 namespace parallax::widgets {
 class MapView;
@@ -48,6 +52,16 @@ class MainWindow : public QMainWindow {
   /// Starts a mission on the scene chosen in the toolbar.
   void startMission();
   void stopMission();
+  /// Shows a recorded mission instead of a live one: a timeline with play, pause and the speed
+  /// control; the map, drones, pairs and log as they were at the timeline's moment.
+  void openReplay(std::shared_ptr<const RecordedMission> replay);
+  /// The replay's moment (simulated s); a seek back starts the log and chart over.
+  void seekReplay(double t_s);
+  void setReplayPlaying(bool playing);
+  double replayTime() const { return replay_t_; }
+  /// One tick of the replay's clock (its timer's work; tests call it): speed x 50 ms on.
+  void advanceReplay();
+  bool replayPlaying() const;
   MissionWorker* worker() const { return worker_.get(); }
   widgets::MapView* mapView() const { return map_view_; }
   widgets::FleetPanel* fleetPanel() const { return fleet_; }
@@ -67,6 +81,13 @@ class MainWindow : public QMainWindow {
 
  private:
   QString recording_dir_;
+  void resetMissionViews();
+  std::shared_ptr<const RecordedMission> replay_;
+  QToolBar* replay_bar_ = nullptr;
+  QSlider* timeline_ = nullptr;
+  QAction* play_ = nullptr;
+  QTimer* replay_timer_ = nullptr;
+  double replay_t_ = 0.0;
   void showSnapshot(const SnapshotPtr& s);
   void toggleAllDrones();
   void sendPause(int drone, bool paused);

@@ -138,13 +138,12 @@ void MissionWorker::step(double sim_seconds) {
   }
 }
 
-namespace {
 QImage toQImage(const RgbImage& rgb) {
+  if (rgb.empty()) return {};
   QImage img(rgb.width(), rgb.height(), QImage::Format_RGB888);
   for (int y = 0; y < rgb.height(); ++y) std::memcpy(img.scanLine(y), rgb.row(y), std::size_t(rgb.width()) * 3);
   return img;
 }
-}  // namespace
 
 void MissionWorker::renderFlownPair(std::shared_ptr<const mission::FlownPair> pair) {
   if (!mission_ || !pair) return;

@@ -16,6 +16,9 @@ namespace parallax::app {
 
 using SnapshotPtr = std::shared_ptr<const mission::MissionSnapshot>;
 
+/// An RGB image as Qt shows it (a copy; null for an empty image).
+QImage toQImage(const RgbImage& rgb);
+
 class MissionWorker : public QObject {
   Q_OBJECT
  public:

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/gui/main_window.h"
+#include "app/recorded_mission.h"
 #include "core/recording/mcap_reader.h"
 #include "widgets/chart_panel.h"
 #include "widgets/fleet_panel.h"
@@ -46,7 +47,77 @@ class GuiTest : public QObject {
   void aFleetShowsEveryDroneItsCellsAndPausesOne();
   void aFlownPairShowsItsImagesCorrespondencesAndDepth();
   void aMissionStoppedByTheOperatorKeepsItsRecord();
+  void aRecordedMissionReplaysAndSeeksBothWays();
 };
+
+void GuiTest::aRecordedMissionReplaysAndSeeksBothWays() {
+  // A full-pipeline mission recorded by the app, watched at 20 s, stopped at 30 s.
+  QTemporaryDir missions;
+  GuiOptions options;
+  options.mission.scene = "industrial";
+  options.mission.max_sim_time_s = 600;
+  options.mission.depth = "pairs";
+  options.mission.odometry = "vio";
+  options.threaded = false;
+  options.missions_dir = missions.path().toStdString();
+  SnapshotPtr live_at_20;
+  std::filesystem::path log;
+  {
+    MainWindow live(options);
+    live.startMission();
+    log = std::filesystem::path(live.recordingDir().toStdString()) / "mission.mcap";
+    live.worker()->step(20.0);
+    live_at_20 = live.lastSnapshot();
+    live.worker()->step(10.0);
+    live.stopMission();
+  }
+  const auto replay = RecordedMission::load(log);
+  QVERIFY(replay->report().complete);
+  QVERIFY2(replay->endTime() >= 29.9, qPrintable(QString("the log ends at %1 s").arg(replay->endTime())));
+
+  MainWindow window(GuiOptions{});
+  window.resize(1280, 800);
+  window.show();
+  window.openReplay(replay);
+  window.seekReplay(20.0);
+  const SnapshotPtr at_20 = window.lastSnapshot();
+  QCOMPARE(at_20->sim_time_s, 20.0);
+  // The drone where it was (poses at 25 Hz: within one period of flight), the map and the log.
+  const double moved = (at_20->drones[0].T_W_B.translation() - live_at_20->drones[0].T_W_B.translation()).norm();
+  QVERIFY2(moved < 0.05, qPrintable(QString("the replayed drone is %1 m from where it flew").arg(moved)));
+  QVERIFY2(at_20->occupied.size() > live_at_20->occupied.size() / 2, "the map at 20 s is missing");  // recorded every 10 s
+  QVERIFY(!at_20->frontiers.empty());
+  QCOMPARE(at_20->drones[0].phase, live_at_20->drones[0].phase);
+  QVERIFY(at_20->log.size() <= live_at_20->log.size() && at_20->log.size() + 3 >= live_at_20->log.size());
+  // Back to 5 s: the log and the chart start over from there.
+  const int samples_at_20 = window.chartPanel()->sampleCount();
+  window.seekReplay(5.0);
+  QCOMPARE(window.lastSnapshot()->sim_time_s, 5.0);
+  QVERIFY(window.chartPanel()->sampleCount() < samples_at_20);
+  for (const std::string& line : window.lastSnapshot()->log) QVERIFY2(line.find("[  2") == std::string::npos, line.c_str());
+  // Playing moves the timeline on by the speed: ten ticks of 50 ms at x1.
+  window.setReplayPlaying(true);
+  QVERIFY(window.replayPlaying());
+  for (int i = 0; i < 10; ++i) window.advanceReplay();
+  QCOMPARE(window.replayTime(), 5.5);
+  window.setReplayPlaying(false);
+  QVERIFY(!window.replayPlaying());
+  // A recorded pair in the inspector: its two views from the log and its depth.
+  window.seekReplay(30.0);
+  widgets::PairInspector* inspector = window.pairInspector();
+  int index = -1;
+  const SnapshotPtr s = window.lastSnapshot();
+  for (int i = 0; i < static_cast<int>(s->flown_pairs.size()); ++i)
+    if (s->flown_pairs[i]->depth_ok && s->flown_pairs[i]->surface_points > 100) index = i;
+  QVERIFY2(index >= 0, "no recorded pair with depth");
+  inspector->selectFlown(index);
+  const QImage picture = inspector->flownPicture();
+  QVERIFY(!picture.isNull());
+  int coloured = 0;
+  for (int y = 0; y < picture.height(); ++y)
+    for (int x = 0; x < picture.width(); ++x) coloured += picture.pixelColor(x, y).saturation() > 150 ? 1 : 0;
+  QVERIFY2(coloured > 500, qPrintable(QString("coloured pixels: %1").arg(coloured)));
+}
 
 void GuiTest::aMissionStoppedByTheOperatorKeepsItsRecord() {
   QTemporaryDir missions;
