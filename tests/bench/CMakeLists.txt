@@ -22,3 +22,8 @@ add_executable(parallax_perception_bench perception_bench.cpp)
 target_link_libraries(parallax_perception_bench PRIVATE parallax::perception parallax::sim benchmark::benchmark parallax::warnings)
 target_include_directories(parallax_perception_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(parallax_perception_bench PRIVATE PARALLAX_BENCH_RESOURCE_DIR="${PARALLAX_SOURCE_RESOURCE_DIR}")
+
+add_executable(parallax_replay_bench replay_bench.cpp)
+target_link_libraries(parallax_replay_bench PRIVATE parallax_app_commands benchmark::benchmark parallax::warnings)
+target_include_directories(parallax_replay_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(parallax_replay_bench PRIVATE PARALLAX_BENCH_RESOURCE_DIR="${PARALLAX_SOURCE_RESOURCE_DIR}")
