@@ -69,7 +69,7 @@ parallax_add_tests(parallax_app_tests
 add_test(NAME cli.help COMMAND parallax --help)
 add_test(NAME cli.unknown_option_exits_2 COMMAND parallax fly --bogus)
 set_tests_properties(cli.unknown_option_exits_2 PROPERTIES WILL_FAIL TRUE)
-add_test(NAME cli.exit_codes COMMAND ${CMAKE_COMMAND} -DPARALLAX=$<TARGET_FILE:parallax>
+add_test(NAME cli.exit_codes COMMAND ${CMAKE_COMMAND} -DPARALLAX=$<TARGET_FILE:parallax> -DPARALLAX_GUI=${PARALLAX_BUILD_GUI}
          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_out -P ${CMAKE_CURRENT_SOURCE_DIR}/app/cli_test.cmake)
 set_tests_properties(cli.help cli.unknown_option_exits_2 cli.exit_codes PROPERTIES LABELS integration TIMEOUT 120)
 
