@@ -1358,6 +1358,25 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
     }
     if (t.check.conflict_uav >= 0) break;  // another drone in the way: wait for it below
   }
+  // A narrow way led the drone where it is (a pocket entered at less clearance): the way home
+  // may be as narrow. Flown as a narrow passage (slow, the safety monitor holding the narrow
+  // check), it beats hovering until the operator takes over.
+  if (t.check.conflict_uav < 0 && params_.narrow_passage.enabled && est.quality == perception::OdometryQuality::kGood) {
+    for (const Vec3& goal : goals) {
+      const planning::CheckedTrajectory narrow =
+          narrow_planner_.planTo(now, startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true, .relax_heading = true}));
+      if (!narrow.ok) continue;
+      follow(narrow.plan.trajectory);
+      escape_check_ = narrow_planner_.params().check;
+      ++record_.narrow_passages;
+      char text[200];
+      std::snprintf(text, sizeof text, "returning to the start%s by a narrow way, at %.1f m/s with %.2f m less clearance (%s)",
+                    goal == goals.front() ? "" : " (a point beside it)", params_.narrow_passage.max_speed_mps,
+                    params_.narrow_passage.clearance_reduction_m, describe(narrow.plan.trajectory, narrow.used_unoptimised).c_str());
+      note(now, text);
+      return;
+    }
+  }
   hover(est);
   // Another drone in the way moves on: wait for it rather than give up.
   if (t.check.conflict_uav >= 0 && return_waits_ < params_.max_return_waits) {

@@ -229,6 +229,26 @@ TEST(SimMissionTest, ARoomSeenThroughASlotNoDroneCanPassIsNotCalledExplored) {
   if (HasFailure()) printSummaryAndLog(mission);
 }
 
+TEST(SimMissionTest, ADroneThatFlewANarrowWayInFliesItBackHome) {
+  // A slot that leaves the far room's corners to narrow ways only: from there the way home is
+  // as narrow (a random yard once ended `no_way_home` there, hovering for the operator).
+  MissionOptions options;
+  options.max_sim_time_s = 1500.0;
+  SimMission mission(defaults(), test::slotScene(0.8), options);
+  mission.run();
+  const auto& s = mission.summary();
+  const auto& u = s["uavs"][0];
+  std::printf("narrow slot: %s after %.0f s, explored %.1f %%, %d narrow passages: %s\n", u["end_reason"].get<std::string>().c_str(),
+              s["sim_time_s"].get<double>(), 100.0 * s["explored_fraction"].get<double>(), u["narrow_passages"].get<int>(),
+              u["end_detail"].get<std::string>().c_str());
+  const auto& log = mission.agent().record().log;
+  EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string& l) { return l.find("to the start by a narrow way") != std::string::npos; }));
+  EXPECT_GE(s["explored_fraction"].get<double>(), 0.9);
+  EXPECT_TRUE(u["returned_home"].get<bool>());
+  EXPECT_EQ(s["collisions"].get<int>(), 0);
+  if (HasFailure()) printSummaryAndLog(mission);
+}
+
 TEST(SimMissionTest, WithoutStreamPairsOnlyThePlannedPairsGiveDepth) {
   // The paper's configuration: depth at the viewpoint pairs (and the take-off pair) only.
   AppConfig config = defaults();
