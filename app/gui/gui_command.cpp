@@ -30,7 +30,9 @@ struct GuiCommandOptions {
   bool record = true;
 };
 
-int runGui(int argc, char** argv, const GuiCommandOptions& opts) {
+// Before the QApplication: the map view's OpenGL 3.3 core context, and the names QSettings and
+// QStandardPaths file things under.
+void prepareQt() {
   QSurfaceFormat format;
   format.setVersion(3, 3);
   format.setProfile(QSurfaceFormat::CoreProfile);
@@ -38,6 +40,10 @@ int runGui(int argc, char** argv, const GuiCommandOptions& opts) {
   QSurfaceFormat::setDefaultFormat(format);
   QApplication::setOrganizationName("Parallax");
   QApplication::setApplicationName("Parallax");
+}
+
+int runGui(int argc, char** argv, const GuiCommandOptions& opts) {
+  prepareQt();
   QApplication qt(argc, argv);
   GuiOptions options;
   options.config = readParams<AppConfig>(opts.config.load());
@@ -122,13 +128,7 @@ void addReplayCommand(CLI::App& app, int argc, char** argv, int* exit_code) {
       std::fprintf(stderr, "parallax: %s is incomplete (%s): replaying up to t = %.1f s\n", opts->log.c_str(),
                    replay->report().stopped_because.c_str(), replay->endTime());
     }
-    QSurfaceFormat format;
-    format.setVersion(3, 3);
-    format.setProfile(QSurfaceFormat::CoreProfile);
-    format.setDepthBufferSize(24);
-    QSurfaceFormat::setDefaultFormat(format);
-    QApplication::setOrganizationName("Parallax");
-    QApplication::setApplicationName("Parallax");
+    prepareQt();
     int qt_argc = argc;
     QApplication qt(qt_argc, argv);
     GuiOptions options;
