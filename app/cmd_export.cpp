@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "app/app_context.h"
@@ -30,7 +31,7 @@ struct ExportedLog {
   std::map<std::string, std::vector<eval::StampedPose>> trajectories;  // file name -> poses
   std::map<std::string, std::vector<mission::PlanningStep>> planning;  // file name -> steps
   std::vector<std::array<double, 3>> explored;                         // t, known m^3, explored fraction
-  std::vector<std::pair<double, std::string>> log_lines;               // merged, by time
+  std::vector<std::tuple<double, int, std::string>> log_lines;        // time, drone (-1: base), line
   LoggedPairs pairs;
   std::map<std::pair<int, std::uint64_t>, std::size_t> pair_of_request;  // (uav, request id) -> index in pairs
   std::map<int, std::size_t> last_answered;  // uav -> the pair of its latest /pair/depth (its points follow it)
@@ -90,7 +91,7 @@ void collect(const recording::McapMessage& message, ExportedLog& out) {
   } else if (uav >= 0 && rest == "pose/truth") {
     out.trajectories["groundtruth" + suffixOf(uav) + ".tum"].push_back(stampedPoseOf(m));
   } else if ((uav >= 0 && rest == "log") || topic == "/base/log") {
-    out.log_lines.emplace_back(secondsOf(m.at("timestamp")), m.at("message").get<std::string>());
+    out.log_lines.emplace_back(secondsOf(m.at("timestamp")), uav, m.at("message").get<std::string>());
   } else if (uav >= 0 && rest == "planning") {
     mission::PlanningStep step;
     step.sim_time_s = m.at("sim_time_s").get<double>();
@@ -160,9 +161,14 @@ void addExportCommand(CLI::App& app) {
       });
     }
     std::stable_sort(exported.log_lines.begin(), exported.log_lines.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
+                     [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
+    // A fleet's lines name their source, as `run`'s log.txt does.
+    bool fleet = false;
+    for (const auto& [name, entries] : reader.metadata()) {
+      if (const auto it = entries.find("uavs"); name == "mission" && it != entries.end()) fleet = it->second != "1";
+    }
     writeText(out / "log.txt", [&](std::ostream& f) {
-      for (const auto& [t, line] : exported.log_lines) f << line << '\n';
+      for (const auto& [t, uav, line] : exported.log_lines) f << (fleet ? fleetLogLine(line, uav) : line) << '\n';
     });
     if (!exported.pairs.pairs.empty()) {
       writePairsCsv(exported.pairs, out / "pairs.csv");

@@ -66,7 +66,7 @@ std::shared_ptr<const RecordedMission> RecordedMission::load(const std::filesyst
         } else if (rest == "telemetry") {
           d.telemetry.push_back({t, j});
         } else if (rest == "log") {
-          m->log_.push_back({t, j.at("message").get<std::string>()});
+          m->log_.push_back({t, {uav, j.at("message").get<std::string>()}});
         } else if (rest == "pair/still") {
           m->stills_[{uav, message.sequence}] = bytesOf(j);
         } else if (rest == "pair/request") {
@@ -116,7 +116,7 @@ std::shared_ptr<const RecordedMission> RecordedMission::load(const std::filesyst
           last_answered.erase(answered);
         }
       } else if (topic == "/base/log") {
-        m->log_.push_back({t, j.at("message").get<std::string>()});
+        m->log_.push_back({t, {-1, j.at("message").get<std::string>()}});
       } else if (topic == "/mission/explored") {
         m->explored_.push_back({t, {j.at("known_volume_m3").get<double>(), j.at("explored_fraction").get<double>()}});
       } else if (topic == "/map/occupied") {
@@ -242,9 +242,10 @@ std::shared_ptr<const mission::MissionSnapshot> RecordedMission::snapshotAt(doub
     if (p->time_s > t) break;
     s->flown_pairs.push_back(p);
   }
+  const bool fleet = uavs() > 1;
   for (const auto& line : log_) {
     if (line.t_s > t) break;
-    s->log.push_back(line.value);
+    s->log.push_back(fleet ? fleetLogLine(line.value.second, line.value.first) : line.value.second);
   }
   return s;
 }

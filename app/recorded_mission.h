@@ -67,7 +67,7 @@ class RecordedMission {
   std::map<std::string, std::string> metadata_;
   double start_s_ = 0.0, end_s_ = 0.0;
   std::vector<Drone> drones_;
-  std::vector<Timed<std::string>> log_;  // every drone's and the base's lines, by time
+  std::vector<Timed<std::pair<int, std::string>>> log_;  // every drone's (and the base's: -1) lines, by time
   std::vector<Timed<std::array<double, 2>>> explored_;  // known m^3, explored fraction
   std::vector<Timed<std::string>> occupied_;   // foxglove.PointCloud messages, decoded when shown
   std::vector<Timed<std::string>> frontiers_;

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "app/app_context.h"
+#include "app/log_messages.h"
 #include "app/output_files.h"
 #include "app/trajectory_io.h"
 #include "core/common/errors.h"
@@ -509,11 +510,11 @@ std::vector<std::string> SimMission::mergedLog() const {
   std::vector<std::string> lines;
   for (int k = 0; k < uavs(); ++k) {
     for (const std::string& line : drones_[static_cast<std::size_t>(k)].agent->record().log)
-      lines.push_back(line.substr(0, kStamp) + "uav " + std::to_string(k) + ": " + line.substr(std::min(kStamp, line.size())));
+      lines.push_back(fleetLogLine(line, k));
   }
   if (base_) {
     for (const std::string& line : base_->log())
-      lines.push_back(line.substr(0, kStamp) + "base node: " + line.substr(std::min(kStamp, line.size())));
+      lines.push_back(fleetLogLine(line, -1));
   }
   std::stable_sort(lines.begin(), lines.end(),
                    [](const std::string& x, const std::string& y) { return x.compare(0, kStamp, y, 0, kStamp) < 0; });

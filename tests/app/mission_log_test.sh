@@ -23,6 +23,13 @@ for f in summary.json map.bt planning.csv explored.csv log.txt estimate.tum; do
 done
 [[ $(grep -vc '^#' "$out/export/groundtruth.tum") -ge 1000 ]] || fail "too few ground-truth poses exported"
 
+# A fleet's log: every drone's files, and the merged log naming each line's source.
+"$parallax" run --scene industrial --uavs 3 --max-sim-time 40 --out "$out/fleet" >/dev/null
+"$parallax" export "$out/fleet/mission.mcap" --out "$out/fleet_export" >/dev/null || fail "export of a fleet's log failed"
+for f in log.txt estimate.tum estimate_uav1.tum estimate_uav2.tum planning_uav2.csv summary.json; do
+  cmp -s "$out/fleet/$f" "$out/fleet_export/$f" || fail "the fleet's exported $f differs from run's"
+done
+
 # 2. Killed with SIGKILL in the middle: what reached the disk reads and exports.
 "$parallax" run --scene industrial --max-sim-time 3000 --out "$out/killed" >/dev/null &
 pid=$!
