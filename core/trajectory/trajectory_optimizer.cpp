@@ -464,7 +464,10 @@ TrajectoryPlan TrajectoryOptimizer::plan(TimePoint t0, const StartState& start, 
   switch (path.status) {
     case SearchStatus::kFound: break;
     case SearchStatus::kStartInCollision: out.status = PlanStatus::kStartBlocked; out.detail = "start not traversable"; return out;
-    case SearchStatus::kGoalInCollision: out.status = PlanStatus::kGoalBlocked; out.detail = "goal not traversable"; return out;
+    case SearchStatus::kGoalInCollision:
+      out.status = PlanStatus::kGoalBlocked;
+      out.detail = "goal not traversable: " + astar_.whyNotTraversable(goal.position);
+      return out;
     case SearchStatus::kNoPath: out.status = PlanStatus::kNoPath; out.detail = "no path"; return out;
     case SearchStatus::kExpansionLimit: out.status = PlanStatus::kNoPath; out.detail = "search expansion limit"; return out;
   }

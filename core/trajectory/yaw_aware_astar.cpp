@@ -1,5 +1,7 @@
 #include "core/trajectory/yaw_aware_astar.h"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -92,6 +94,24 @@ bool YawAwareAStar::traversable(const Vec3& p) const {
   if (clearanceAt(p, map_, esdf_, margin_) < params_.clearance_m) return false;
   // Unknown space may hide a surface the ESDF does not know: probe the body's extent.
   return !map_.unknownWithin(p, params_.unknown_clearance_m);
+}
+
+std::string YawAwareAStar::whyNotTraversable(const Vec3& p) const {
+  if (!map_.grid().containsPoint(p)) return "outside the map";
+  if (const map::VoxelState state = map_.stateAt(p); state != map::VoxelState::kFree) {
+    return state == map::VoxelState::kOccupied ? "in an occupied voxel" : "in unknown space";
+  }
+  if (const double c = clearanceAt(p, map_, esdf_, margin_); c < params_.clearance_m) {
+    char text[96];
+    std::snprintf(text, sizeof text, "clearance %.2f m of %.2f m", c, params_.clearance_m);
+    return text;
+  }
+  if (map_.unknownWithin(p, params_.unknown_clearance_m)) {
+    char text[64];
+    std::snprintf(text, sizeof text, "unknown space within %.2f m", params_.unknown_clearance_m);
+    return text;
+  }
+  return {};
 }
 
 double YawAwareAStar::startRelief(const Vec3& start) const {

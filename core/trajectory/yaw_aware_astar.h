@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/common/params.h"
@@ -110,6 +111,9 @@ class YawAwareAStar {
   bool approachProvenBlocked(const PoseWaypoint& start, const PoseWaypoint& goal,
                              double goal_yaw_tolerance_rad = -1.0) const;
   bool traversable(const Vec3& p) const;
+  /// Why `p` is not traversable, in a few words with the numbers ("clearance 0.52 m of 0.65 m
+  /// (0.25 m of it the pose-error margin)"); empty when it is.
+  std::string whyNotTraversable(const Vec3& p) const;
   /// True when a search may start at `p`: its voxel free and its clearance at least the start
   /// relief (its own less the tolerance, never below start_clearance_m).
   bool canStartFrom(const Vec3& p) const { return traversableFrom(p, p, startRelief(p)); }
