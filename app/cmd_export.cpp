@@ -32,6 +32,7 @@ struct ExportedLog {
   std::map<std::string, std::vector<mission::PlanningStep>> planning;  // file name -> steps
   std::vector<std::array<double, 3>> explored;                         // t, known m^3, explored fraction
   std::vector<std::tuple<double, int, std::string>> log_lines;        // time, drone (-1: base), line
+  std::map<std::string, std::vector<std::string>> telemetry;           // file name -> CSV rows
   LoggedPairs pairs;
   std::map<std::pair<int, std::uint64_t>, std::size_t> pair_of_request;  // (uav, request id) -> index in pairs
   std::map<int, std::size_t> last_answered;  // uav -> the pair of its latest /pair/depth (its points follow it)
@@ -41,6 +42,25 @@ struct ExportedLog {
 eval::StampedPose stampedPoseOf(const nlohmann::json& m) { return {secondsOf(m.at("timestamp")), poseOf(m.at("pose"))}; }
 
 std::string suffixOf(int uav) { return uav == 0 ? "" : "_uav" + std::to_string(uav); }
+
+// A text field of a CSV row (RFC 4180): quoted, inner quotes doubled.
+std::string csvText(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+// A parallax.Telemetry message as a row of kTelemetryHeader's columns.
+std::string telemetryRow(const nlohmann::json& m) {
+  std::ostringstream f;
+  f.precision(9);
+  f << m.at("sim_time_s").get<double>() << ',' << csvText(m.at("phase").get<std::string>()) << ','
+    << csvText(m.at("task").get<std::string>()) << ',' << csvText(m.at("link").get<std::string>()) << ','
+    << csvText(m.at("odometry").get<std::string>()) << ',' << (m.at("paused").get<bool>() ? 1 : 0) << ','
+    << m.at("height_m").get<double>() << ',' << m.at("battery_percent").get<double>() << ',' << m.at("speed_mps").get<double>() << ','
+    << m.at("target_frontier").get<int>() << ',' << m.at("pairs_completed").get<int>() << ',' << m.at("explored_m3").get<double>();
+  return f.str();
+}
 
 void collectPair(const std::string& rest, int uav, const recording::McapMessage& message, const nlohmann::json& m, ExportedLog& out) {
   if (rest == "pair/still") {
@@ -107,6 +127,8 @@ void collect(const recording::McapMessage& message, ExportedLog& out) {
     t.plans = m.at("plans").get<int>();
     t.expansions = m.at("expansions").get<int>();
     out.planning["planning" + suffixOf(uav) + ".csv"].push_back(step);
+  } else if (uav >= 0 && rest == "telemetry") {
+    out.telemetry["telemetry" + suffixOf(uav) + ".csv"].push_back(telemetryRow(m));
   } else if (uav >= 0 && rest.rfind("pair/", 0) == 0) {
     collectPair(rest, uav, message, m, out);
   } else if (topic == "/mission/explored") {
@@ -115,6 +137,17 @@ void collect(const recording::McapMessage& message, ExportedLog& out) {
   } else if (std::find(out.skipped_topics.begin(), out.skipped_topics.end(), topic) == out.skipped_topics.end()) {
     out.skipped_topics.push_back(topic);
   }
+}
+
+
+constexpr std::string_view kTelemetryHeader =
+    "sim_time_s,phase,task,link,odometry,paused,height_m,battery_percent,speed_mps,target_frontier,pairs_completed,explored_m3";
+
+void writeTelemetryCsv(const std::vector<std::string>& rows, const std::filesystem::path& path) {
+  writeText(path, [&](std::ostream& f) {
+    f << kTelemetryHeader << '\n';
+    for (const std::string& row : rows) f << row << '\n';
+  });
 }
 
 }  // namespace
@@ -170,6 +203,7 @@ void addExportCommand(CLI::App& app) {
     writeText(out / "log.txt", [&](std::ostream& f) {
       for (const auto& [t, uav, line] : exported.log_lines) f << (fleet ? fleetLogLine(line, uav) : line) << '\n';
     });
+    for (const auto& [name, rows] : exported.telemetry) writeTelemetryCsv(rows, out / name);
     if (!exported.pairs.pairs.empty()) {
       writePairsCsv(exported.pairs, out / "pairs.csv");
       const ColmapExportStats colmap = writeColmapModel(exported.pairs, out / "colmap", opts->points_per_depth);

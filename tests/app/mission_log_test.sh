@@ -60,6 +60,8 @@ images=$(ls "$model/images" | wc -l)
 [[ $images -ge 10 ]] || fail "only $images views exported for COLMAP"
 [[ $(grep -vc '^#' "$model/sparse/images.txt") -eq $((2 * images)) ]] || fail "images.txt does not hold two lines per image"
 [[ $(tail -n +2 "$out/pairs_export/pairs.csv" | grep -c ',ok,') -ge 3 ]] || fail "fewer than 3 pairs with depth in pairs.csv"
+head -1 "$out/pairs_export/telemetry.csv" | grep -q '^sim_time_s,phase,task,link,odometry,paused,' || fail "telemetry.csv has no header"
+[[ $(tail -n +2 "$out/pairs_export/telemetry.csv" | wc -l) -ge 40 ]] || fail "less than a telemetry row a second"
 if [[ $colmap != none ]]; then
   export QT_QPA_PLATFORM=offscreen
   "$colmap" model_analyzer --path "$model/sparse" >"$out/colmap_analyzer.txt" 2>&1 || fail "COLMAP cannot read the model: $(tail -3 "$out/colmap_analyzer.txt")"
