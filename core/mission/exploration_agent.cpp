@@ -1336,6 +1336,7 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
     for (int k = 0; k < 8; ++k)
       goals.push_back(goals.front() + r * Vec3(std::cos(k * std::numbers::pi / 4), std::sin(k * std::numbers::pi / 4), 0.0));
   planning::CheckedTrajectory t;
+  std::string home_detail;  // why the way to the take-off spot itself failed: what the log says
   for (const Vec3& goal : goals) {
     t = planner_.planTo(now, startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true}));
     if (!t.ok) {
@@ -1356,6 +1357,7 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
       note(now, text);
       return;
     }
+    if (goal == goals.front()) home_detail = t.detail;
     if (t.check.conflict_uav >= 0) break;  // another drone in the way: wait for it below
   }
   // A narrow way led the drone where it is (a pocket entered at less clearance): the way home
@@ -1399,7 +1401,7 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
     }
   }
   ++return_attempts_;
-  note(now, "no way home (" + t.detail + ")");
+  note(now, "no way home (" + home_detail + "; the points beside it: " + t.detail + ")");
   if (return_attempts_ < params_.max_return_attempts) {
     return_retry_ = now + fromSeconds(params_.retry_delay_s);
     return;
@@ -1407,7 +1409,7 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
   // Landing blind where the drone is could put it on an obstacle: hover and hand over.
   phase_ = AgentPhase::kDone;
   note(now, "no way home: hovering; the operator must take over");
-  end(now, EndReason::kNoWayHome, "no way home (" + t.detail + "): hovering; the operator must take over");
+  end(now, EndReason::kNoWayHome, "no way home (" + home_detail + "): hovering; the operator must take over");
 }
 
 void ExplorationAgent::markBodySpace(const perception::OdometryEstimate& est) {
