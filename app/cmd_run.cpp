@@ -93,6 +93,7 @@ void addRunCommand(CLI::App& app) {
                 s["planning_ms"]["median"].get<double>(), s["planning_ms"]["p95"].get<double>(), out.string().c_str());
     std::printf("end: %s: %s\n", s["end_reason"].get<std::string>().c_str(), s["end_detail"].get<std::string>().c_str());
     if (mission.interrupted()) throw Interrupted{signals.signal()};
+    if (!mission.recordingError().empty()) throw FileError("the mission's log is incomplete: " + mission.recordingError());
   });
 }
 

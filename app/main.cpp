@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <exception>
 
@@ -16,6 +17,9 @@
 
 int main(int argc, char** argv) {
   parallax::keepLargeAllocationsInHeap();
+  // A file that reaches the size limit (ulimit -f) fails its write, which names the file,
+  // instead of killing the process with the record unwritten.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"Parallax: perception-aware exploration for consumer-grade UAVs"};
   app.require_subcommand(0, 1);
   app.fallthrough(false);

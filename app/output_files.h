@@ -14,7 +14,13 @@ namespace parallax::app {
 template <class Write>
 void writeAtomically(const std::filesystem::path& path, Write&& write) {
   const std::filesystem::path part = path.string() + ".part";
-  write(part);
+  try {
+    write(part);
+  } catch (...) {
+    std::error_code ignored;
+    std::filesystem::remove(part, ignored);  // no half-written file left beside the others
+    throw;
+  }
   std::error_code ec;
   std::filesystem::rename(part, path, ec);
   if (ec) throw FileError(path.string() + ": cannot write file: " + ec.message());

@@ -4,6 +4,7 @@
 #include <sstream>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
@@ -696,6 +697,7 @@ const nlohmann::json& SimMission::summary() {
                  {"fleet", uavs() > 1 ? options_.fleet : "single"}}},
       {"completed", completed && !interrupted()},
       {"end_reason", interrupted() ? std::string("interrupted") : end_reason},
+      {"recording_error", recording_error_},
       {"end_detail", interrupted() ? interrupted_ : end_detail},
       {"sim_time_s", toSeconds(clock_.now())},
       {"wall_time_s", wall_time_s_},
@@ -806,7 +808,12 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
       if (in.bad()) throw FileError((dir / name).string() + ": cannot read it back for the log");
       log_->attach(name, "application/octet-stream", simTime(), bytes);
     }
-    log_->close(s.dump(2), simTime());
+    try {
+      log_->close(s.dump(2), simTime());
+    } catch (const FileError& e) {
+      recording_error_ = e.what();
+      log_.reset();
+    }
   }
   writeText(dir / "summary.json", [&](std::ostream& f) { f << s.dump(2) << '\n'; });
 }
@@ -849,6 +856,18 @@ double lineTime(const std::string& line, double fallback) {
 
 void SimMission::recordLog(double t) {
   if (!log_) return;
+  // A log that cannot be written (a full disk) stops; the mission flies on (a drone in the air
+  // is not left to a failed write) and its end says so (recordingError()).
+  try {
+    writeLog(t);
+  } catch (const FileError& e) {
+    recording_error_ = e.what();
+    log_.reset();  // its destructor closes what it can
+    std::fprintf(stderr, "parallax: the mission's log stopped at t = %.1f s: %s\n", t, e.what());
+  }
+}
+
+void SimMission::writeLog(double t) {
   if (t < next_log_s_) {
     log_->flushIfDue();
     return;

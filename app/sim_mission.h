@@ -96,6 +96,8 @@ class SimMission {
   /// Writes the mission's log to `path` as it runs (mission.mcap: app/mission_log.h); call
   /// before run(). writeOutputs() then closes it with the summary attached. Throws FileError.
   void recordTo(const std::filesystem::path& path);
+  /// Why the log stopped (a write failed: the mission flew on unrecorded); empty when it did not.
+  const std::string& recordingError() const { return recording_error_; }
 
   const mission::ExplorationAgent& agent(int uav = 0) const { return *drones_.at(static_cast<std::size_t>(uav)).agent; }
   int uavs() const { return static_cast<int>(drones_.size()); }
@@ -147,6 +149,7 @@ class SimMission {
   void recordCurve(double t);
   /// What the drones and the base node did since the last call, into the log (if recording).
   void recordLog(double t);
+  void writeLog(double t);
   void finish();
   AppConfig config_;
   MissionOptions options_;
@@ -176,6 +179,7 @@ class SimMission {
     double next_estimate_s = 0.0, next_truth_s = 0.0;  // on the log's period grid
   };
   std::unique_ptr<MissionLog> log_;
+  std::string recording_error_;
   std::vector<LogCursor> log_cursors_;
   std::size_t logged_base_lines_ = 0, logged_curve_ = 0;
   double next_log_s_ = 0.0;  // < 0: the mission's last record (finish())

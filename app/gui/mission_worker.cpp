@@ -127,7 +127,11 @@ void MissionWorker::stop() {
 
 void MissionWorker::step(double sim_seconds) {
   if (!mission_) return;
+  const bool recording = !out_dir_.empty() && mission_->recordingError().empty();
   const bool running = mission_->advance(sim_seconds);
+  if (recording && !mission_->recordingError().empty()) {
+    emit failed(QString::fromStdString("the mission is no longer recorded: " + mission_->recordingError()));
+  }
   const qint64 now = QDateTime::currentMSecsSinceEpoch();
   if (!running || last_publish_ms_ < 0 || now - last_publish_ms_ >= kPublishEveryMs || !timer_) publish();
   if (!running && !finished_sent_) {

@@ -30,6 +30,21 @@ for f in log.txt estimate.tum estimate_uav1.tum estimate_uav2.tum planning_uav2.
   cmp -s "$out/fleet/$f" "$out/fleet_export/$f" || fail "the fleet's exported $f differs from run's"
 done
 
+# A log that cannot grow (a 1 MiB file-size limit, which unexplored.ply exceeds too): the log
+# stops and says so, the mission flies on to its time limit, every file that fits is written
+# whole (no .part left), the run exits 1, and the stopped log exports.
+set +e
+(ulimit -f 1024; "$parallax" run --scene industrial --max-sim-time 40 --depth pairs --odometry vio --out "$out/limited" \
+  >"$out/limited.txt" 2>&1)
+code=$?
+set -e
+[[ $code -eq 1 ]] || fail "a mission whose log could not be written exited $code"
+grep -q "the mission's log stopped at t = .*mission.mcap" "$out/limited.txt" || fail "no message on the stopped log: $(tail -2 "$out/limited.txt")"
+last=$(tail -1 "$out/limited/groundtruth.tum" | cut -d' ' -f1)
+awk -v t="$last" 'BEGIN { exit !(t >= 39.9) }' || fail "the mission stopped at $last s with its log"
+ls "$out/limited" | grep -q '\.part$' && fail "a half-written file was left"
+"$parallax" export "$out/limited/mission.mcap" --out "$out/limited_export" >/dev/null || fail "the stopped log does not export"
+
 # 2. Killed with SIGKILL in the middle: what reached the disk reads and exports.
 "$parallax" run --scene industrial --max-sim-time 3000 --out "$out/killed" >/dev/null &
 pid=$!
