@@ -21,6 +21,7 @@
 #include "app/output_files.h"
 #include "app/trajectory_io.h"
 #include "core/common/errors.h"
+#include "core/map/point_cloud_ply.h"
 #include "core/recording/base64.h"
 #include "core/recording/mcap_reader.h"
 
@@ -33,6 +34,8 @@ struct ExportedLog {
   std::vector<std::array<double, 3>> explored;                         // t, known m^3, explored fraction
   std::vector<std::tuple<double, int, std::string>> log_lines;        // time, drone (-1: base), line
   std::map<std::string, std::vector<std::string>> telemetry;           // file name -> CSV rows
+  double occupied_t_s = -1.0;  // the latest /map/occupied: a cut log's map
+  std::string occupied_cloud;
   LoggedPairs pairs;
   std::map<std::pair<int, std::uint64_t>, std::size_t> pair_of_request;  // (uav, request id) -> index in pairs
   std::map<int, std::size_t> last_answered;  // uav -> the pair of its latest /pair/depth (its points follow it)
@@ -127,6 +130,12 @@ void collect(const recording::McapMessage& message, ExportedLog& out) {
     t.plans = m.at("plans").get<int>();
     t.expansions = m.at("expansions").get<int>();
     out.planning["planning" + suffixOf(uav) + ".csv"].push_back(step);
+  } else if (topic == "/map/occupied") {
+    const double t = 1e-9 * static_cast<double>(message.log_time_ns);
+    if (t >= out.occupied_t_s) {
+      out.occupied_t_s = t;
+      out.occupied_cloud = std::string(message.data);
+    }
   } else if (uav >= 0 && rest == "telemetry") {
     out.telemetry["telemetry" + suffixOf(uav) + ".csv"].push_back(telemetryRow(m));
   } else if (uav >= 0 && rest.rfind("pair/", 0) == 0) {
@@ -220,6 +229,23 @@ void addExportCommand(CLI::App& app) {
     if (!report.complete) {
       std::printf("the log is incomplete: %s; exported what it holds up to byte %llu of %llu\n", report.stopped_because.c_str(),
                   static_cast<unsigned long long>(report.readable_bytes), static_cast<unsigned long long>(report.file_bytes));
+    }
+    const bool has_map = std::any_of(reader.attachments().begin(), reader.attachments().end(),
+                                     [](const recording::McapAttachment& a) { return a.name == "map.ply"; });
+    if (!has_map && exported.occupied_t_s >= 0.0) {
+      // A log cut before its final map: the occupied voxels it last recorded (every
+      // recording.map_period_s).
+      const std::vector<Vec3> voxels = pointsOf(nlohmann::json::parse(exported.occupied_cloud)).points;
+      double z_low = 0.0, z_high = 1.0;
+      for (const Vec3& p : voxels) {
+        z_low = std::min(z_low, p.z());
+        z_high = std::max(z_high, p.z());
+      }
+      char comment[96];
+      std::snprintf(comment, sizeof comment, "occupied voxel centres at t = %.1f s (the log ends before the final map)", exported.occupied_t_s);
+      writeAtomically(out / "map.ply", [&](const auto& p) { map::writePointCloudPly(p, voxels, comment, z_low, z_high); });
+      std::printf("map.ply: the %zu occupied voxels recorded at t = %.1f s (the log ends before the final map)\n", voxels.size(),
+                  exported.occupied_t_s);
     }
     for (const auto& topic : exported.skipped_topics) std::printf("not exported: %s (no file format for it yet)\n", topic.c_str());
     if (!bad_message.empty()) std::printf("a message that could not be read was left out: %s\n", bad_message.c_str());

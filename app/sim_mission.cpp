@@ -801,7 +801,7 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
   });
   if (log_) {
     // The final map travels with the log, so that an exported log has it (a log cut by a kill
-    // has none: the map's updates are not in the log yet).
+    // has the occupied voxels of its last /map/occupied only).
     for (const char* name : {"map.bt", "map.ply"}) {
       std::ifstream in(dir / name, std::ios::binary);
       const std::string bytes{std::istreambuf_iterator<char>(in), {}};

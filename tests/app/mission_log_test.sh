@@ -64,6 +64,8 @@ wait "$pid" 2>/dev/null && fail "the killed mission exited 0"
 grep -q "the log is incomplete" "$out/killed_export.txt" || fail "export did not say the log was cut"
 [[ $(grep -vc '^#' "$out/killed_export/groundtruth.tum") -ge 500 ]] || fail "too few poses before the kill"
 [[ -s $out/killed_export/config.yaml ]] || fail "the configuration was not in the killed log"
+grep -q "the log ends before the final map" "$out/killed_export.txt" || fail "a killed log exported no map"
+[[ $(sed -n 's/^element vertex //p' "$out/killed_export/map.ply") -ge 1000 ]] || fail "the killed log's map has too few voxels"
 # 3. The full pipeline: the pairs' views as JPEG, their depth as point clouds, and COLMAP's model.
 "$parallax" run --scene industrial --max-sim-time 40 --depth pairs --odometry vio --out "$out/pairs" >/dev/null
 "$node" "$reader" "$out/pairs/mission.mcap" --jpeg 10 \
