@@ -215,6 +215,10 @@ void addExportCommand(CLI::App& app) {
     for (const auto& [name, rows] : exported.telemetry) writeTelemetryCsv(rows, out / name);
     if (!exported.pairs.pairs.empty()) {
       writePairsCsv(exported.pairs, out / "pairs.csv");
+    }
+    if (exported.pairs.stills.empty() && !exported.pairs.pairs.empty()) {
+      std::printf("colmap: not written: the log holds no views (a mission on the oracle's depth renders none)\n");
+    } else if (!exported.pairs.pairs.empty()) {
       const ColmapExportStats colmap = writeColmapModel(exported.pairs, out / "colmap", opts->points_per_depth);
       std::printf("colmap: %zu images, %zu points, %zu observations", colmap.images, colmap.points, colmap.observations);
       if (colmap.views_without_image > 0) std::printf(" (%zu views without their image in the log)", colmap.views_without_image);
