@@ -272,18 +272,7 @@ void MissionLog::depthResult(const TappedResult& r) {
 void MissionLog::scene(const mission::MissionSnapshot& snapshot, bool with_map) {
   const double t = snapshot.sim_time_s;
   const std::uint64_t ns = nanoseconds(t);
-  if (with_map) writer_.write(occupied_, ns, pointCloud(t, Pose::Identity(), snapshot.occupied, {}).dump());
-  std::vector<Vec3> cells;
-  std::vector<std::uint32_t> ids;
-  std::vector<std::uint8_t> dormant;
-  for (const mission::FrontierSnapshot& f : snapshot.frontiers) {
-    for (const Vec3& c : f.cells) {
-      cells.push_back(c);
-      ids.push_back(static_cast<std::uint32_t>(f.id));
-      dormant.push_back(f.dormant ? 1 : 0);
-    }
-  }
-  writer_.write(frontiers_, ns, pointCloud(t, Pose::Identity(), cells, {&ids, &dormant, "frontier", "dormant"}).dump());
+  if (with_map) writeMap(snapshot);
 
   // The planned trajectories, and each frontier's best pair as a line between its viewpoints
   // with a sphere on each. An entity lives until the next update replaces it.
@@ -329,6 +318,26 @@ void MissionLog::scene(const mission::MissionSnapshot& snapshot, bool with_map) 
                       {"frame_locked", false}, {"lines", std::move(lines)}, {"spheres", std::move(spheres)}});
   const nlohmann::json update = {{"deletions", nlohmann::json::array()}, {"entities", std::move(entities)}};
   writer_.write(scene_, ns, update.dump());
+}
+
+void MissionLog::writeMap(const mission::MissionSnapshot& snapshot) {
+  // The occupied voxels and the frontiers' cells together: they change with the map, are the
+  // log's largest messages (a frontier cloud each second was 90 % of an industrial log), and a
+  // replay shows them consistent with each other.
+  const double t = snapshot.sim_time_s;
+  const std::uint64_t ns = nanoseconds(t);
+  writer_.write(occupied_, ns, pointCloud(t, Pose::Identity(), snapshot.occupied, {}).dump());
+  std::vector<Vec3> cells;
+  std::vector<std::uint32_t> ids;
+  std::vector<std::uint8_t> dormant;
+  for (const mission::FrontierSnapshot& f : snapshot.frontiers) {
+    for (const Vec3& c : f.cells) {
+      cells.push_back(c);
+      ids.push_back(static_cast<std::uint32_t>(f.id));
+      dormant.push_back(f.dormant ? 1 : 0);
+    }
+  }
+  writer_.write(frontiers_, ns, pointCloud(t, Pose::Identity(), cells, {&ids, &dormant, "frontier", "dormant"}).dump());
 }
 
 void MissionLog::attach(const std::string& name, const std::string& media_type, double t_s, std::string_view bytes) {

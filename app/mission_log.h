@@ -26,8 +26,8 @@ struct MissionLogParams {
   double pose_period_s = 0.04;  // simulated time between recorded poses of a drone (25 Hz: every other 50 Hz truth sample)
   int still_jpeg_quality = 90;  // [1, 100] the pairs' views, as the depth estimator saw them
   int depth_cloud_stride_px = 8;  // [1, 64] a depth's point cloud keeps every n-th pixel of every n-th row
-  double scene_period_s = 1.0;   // simulated time between frontiers, plans, pairs and telemetry (0.1 .. 60)
-  double map_period_s = 10.0;    // simulated time between the occupied voxels (0.1 .. 600): the largest message
+  double scene_period_s = 1.0;   // simulated time between plans, pairs and telemetry (0.1 .. 60)
+  double map_period_s = 10.0;    // simulated time between the occupied voxels and frontier cells (0.1 .. 600): the largest messages
   void visit(ParamVisitor& v);
   void validate() const;
 };
@@ -53,11 +53,11 @@ class MissionLog {
   /// What it answered (parallax.DepthResult on /uavN/pair/depth) and, when it has depth, the
   /// surface as foxglove.PointCloud on /uavN/pair/points (camera frame, with the view's pose).
   void depthResult(const TappedResult& result);
-  /// What the operator sees (a snapshot): the frontiers' cells (foxglove.PointCloud on
-  /// /map/frontiers with their id and dormancy), the planned trajectories and the best pair of
-  /// each frontier (foxglove.SceneUpdate on /mission/scene) and each drone's state
-  /// (parallax.Telemetry on /uavN/telemetry); with `with_map`, the occupied voxels too
-  /// (foxglove.PointCloud on /map/occupied).
+  /// What the operator sees (a snapshot): the planned trajectories and the best pair of each
+  /// frontier (foxglove.SceneUpdate on /mission/scene) and each drone's state
+  /// (parallax.Telemetry on /uavN/telemetry); with `with_map`, the occupied voxels
+  /// (foxglove.PointCloud on /map/occupied) and the frontiers' cells (foxglove.PointCloud on
+  /// /map/frontiers with their id and dormancy) too.
   void scene(const mission::MissionSnapshot& snapshot, bool with_map);
   /// A quiet stretch still reaches the disk within the writer's second.
   void flushIfDue() { writer_.flushIfDue(); }
@@ -70,6 +70,7 @@ class MissionLog {
   const std::filesystem::path& path() const { return writer_.path(); }
 
  private:
+  void writeMap(const mission::MissionSnapshot& snapshot);
   struct DroneChannels {
     recording::McapChannelId estimate, truth, log, planning, still, request, depth, points, telemetry;
   };

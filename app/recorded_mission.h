@@ -1,8 +1,8 @@
 #pragma once
 // A mission's log (mission.mcap) read back for replay: every message indexed by its time, so
 // that the operator's picture of any moment (a MissionSnapshot, as the live mission publishes)
-// is rebuilt from the latest recorded state at or before it. The occupied map comes every
-// recording.map_period_s (10 s), frontiers, plans, pairs and telemetry every
+// is rebuilt from the latest recorded state at or before it. The occupied map and the
+// frontiers come every recording.map_period_s (10 s), plans, pairs and telemetry every
 // recording.scene_period_s (1 s), poses at 25 Hz; a moment shows each at its latest record.
 // What the log does not hold is absent from the picture: the pairs' heuristic factors (the
 // inspector shows the pair's place only) and hgrid cells.

@@ -412,7 +412,7 @@ void SimMission::setRegion(int uav, const std::optional<planning::GroundRegion>&
   agentFor(uav).setRegion(clock_.now(), region);
 }
 
-std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {
+std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot(bool with_map) const {
   auto s = std::make_shared<mission::MissionSnapshot>();
   s->sim_time_s = simTime();
   s->explored_fraction = exploredFraction();
@@ -421,7 +421,7 @@ std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {
   s->box_min = world_->scene().box.min;
   s->box_max = world_->scene().box.max;
   s->voxel_size_m = map_->map().grid().resolution();
-  s->occupied = map_->map().occupiedCenters();
+  if (with_map) s->occupied = map_->map().occupiedCenters();
   for (const int id : map_->hgrid().relevantCells()) {
     const map::HGridCell& c = map_->hgrid().cell(id);
     const std::vector<int>* owners = base_ ? &base_->cellOwner() : racer_ ? &racer_->cellOwner() : nullptr;
@@ -430,7 +430,9 @@ std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {
   }
   for (const exploration::Frontier* f : map_->frontiers().active()) {
     mission::FrontierSnapshot fs{f->id, f->dormant, {}};
-    for (const std::int64_t a : f->cells) fs.cells.push_back(map_->map().grid().center(map_->map().grid().fromAddress(a)));
+    if (with_map) {
+      for (const std::int64_t a : f->cells) fs.cells.push_back(map_->map().grid().center(map_->map().grid().fromAddress(a)));
+    }
     s->frontiers.push_back(std::move(fs));
     if (!f->pairs.empty()) s->pairs.push_back({f->id, f->pairs.front()});
   }
@@ -476,7 +478,7 @@ std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot() const {
   for (const Drone& d : drones_)
     s->flown_pairs.insert(s->flown_pairs.end(), d.agent->record().flown_pairs.begin(), d.agent->record().flown_pairs.end());
   std::stable_sort(s->flown_pairs.begin(), s->flown_pairs.end(), [](const auto& a, const auto& b) { return a->time_s < b->time_s; });
-  s->log = mergedLog();
+  if (with_map) s->log = mergedLog();
   return s;
 }
 
@@ -905,7 +907,7 @@ void SimMission::writeLog(double t) {
   }
   if (t >= next_scene_s_ || final_record) {
     const bool with_map = t >= next_map_s_ || final_record;
-    log_->scene(*snapshot(), with_map);
+    log_->scene(*snapshot(with_map), with_map);
     next_scene_s_ = t + config_.recording.scene_period_s;
     if (with_map) next_map_s_ = t + config_.recording.map_period_s;
   }

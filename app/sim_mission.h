@@ -85,7 +85,9 @@ class SimMission {
   /// The two views of a flown pair and up to `max_matches` correspondences from its depth.
   FlownPairViews renderFlownPair(const mission::FlownPair& pair, int max_matches = 60) const;
   /// What the operator sees now (built on the caller's thread, immutable afterwards).
-  std::shared_ptr<const mission::MissionSnapshot> snapshot() const;
+  /// `with_map` false leaves out the occupied voxels, the frontiers' cells and the log (for the
+  /// mission log's scene messages each second, which record those on their own).
+  std::shared_ptr<const mission::MissionSnapshot> snapshot(bool with_map = true) const;
   /// The summary (docs/metrics.md); computes the map metrics against the scene on first call.
   const nlohmann::json& summary();
   /// summary.json, estimate.tum, groundtruth.tum, map.bt, map.ply, unexplored.ply, explored.csv, planning.csv,

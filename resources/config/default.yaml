@@ -469,8 +469,8 @@ recording:
   pose_period_s: 0.04          # simulated time between a drone's recorded poses (25 Hz)
   still_jpeg_quality: 90       # 1..100: the pairs' views as the depth estimator saw them (JPEG)
   depth_cloud_stride_px: 8     # 1..64: a depth's point cloud keeps every n-th pixel of every n-th row
-  scene_period_s: 1.0          # simulated s between frontiers, plans, pairs and telemetry in the log
-  map_period_s: 10.0           # simulated s between the occupied voxels in the log (the largest message)
+  scene_period_s: 1.0          # simulated s between plans, pairs and telemetry in the log
+  map_period_s: 10.0           # simulated s between the occupied voxels and frontier cells in the log (the largest)
   file:
     compression: zstd          # none | zstd
     zstd_level: 3              # 1 (fast) .. 19
