@@ -70,18 +70,7 @@ void collectPair(const std::string& rest, int uav, const recording::McapMessage&
     if (m.at("format").get<std::string>() != "jpeg") throw InputError("a still that is not a JPEG");
     out.pairs.stills[{uav, message.sequence}] = {secondsOf(m.at("timestamp")), bytesOf(m)};
   } else if (rest == "pair/request") {
-    LoggedPair p;
-    p.uav = uav;
-    p.request_id = m.at("request_id").get<std::uint64_t>();
-    p.reference_sequence = m.at("reference").at("sequence").get<std::uint64_t>();
-    p.other_sequence = m.at("other").at("sequence").get<std::uint64_t>();
-    p.t_s = 1e-9 * static_cast<double>(message.log_time_ns);
-    p.T_W_C_reference = poseOf(m.at("reference").at("T_W_C"));
-    p.T_W_C_other = poseOf(m.at("other").at("T_W_C"));
-    const auto& k = m.at("camera");
-    p.camera = {k.at("width").get<int>(), k.at("height").get<int>(), k.at("fx").get<double>(),
-                k.at("fy").get<double>(), k.at("cx").get<double>(), k.at("cy").get<double>()};
-    if (p.camera.width <= 0 || p.camera.height <= 0 || !(p.camera.fx > 0.0) || !(p.camera.fy > 0.0)) throw InputError("a camera without a size or focal length");
+    LoggedPair p = depthRequestOf(m, uav, logTimeOf(message));
     out.pair_of_request[{uav, p.request_id}] = out.pairs.pairs.size();
     out.pairs.pairs.push_back(std::move(p));
   } else if (rest == "pair/depth") {
@@ -131,7 +120,7 @@ void collect(const recording::McapMessage& message, ExportedLog& out) {
     t.expansions = m.at("expansions").get<int>();
     out.planning["planning" + suffixOf(uav) + ".csv"].push_back(step);
   } else if (topic == "/map/occupied") {
-    const double t = 1e-9 * static_cast<double>(message.log_time_ns);
+    const double t = logTimeOf(message);
     if (t >= out.occupied_t_s) {
       out.occupied_t_s = t;
       out.occupied_cloud = std::string(message.data);
@@ -186,7 +175,7 @@ void addExportCommand(CLI::App& app) {
       try {
         collect(m, exported);
       } catch (const std::exception& e) {  // one bad message is named, the rest still exports
-        if (bad_message.empty()) bad_message = m.channel->topic + " at t = " + std::to_string(1e-9 * double(m.log_time_ns)) + " s: " + e.what();
+        if (bad_message.empty()) bad_message = m.channel->topic + " at t = " + std::to_string(logTimeOf(m)) + " s: " + e.what();
       }
     });
     for (const auto& [name, poses] : exported.trajectories) {

@@ -20,35 +20,9 @@
 #include <utility>
 #include <vector>
 
-#include "core/common/pose.h"
-#include "core/geometry/camera_model.h"
+#include "app/log_messages.h"
 
 namespace parallax::app {
-
-/// A view's still from the log (/uavN/pair/still).
-struct LoggedStill {
-  double t_s = 0.0;
-  std::string jpeg;
-};
-
-/// A request and, once answered, its depth (/uavN/pair/request, /pair/depth, /pair/points).
-struct LoggedPair {
-  int uav = 0;
-  std::uint64_t request_id = 0;
-  std::uint64_t reference_sequence = 0, other_sequence = 0;
-  double t_s = 0.0;
-  Pose T_W_C_reference = Pose::Identity(), T_W_C_other = Pose::Identity();
-  geometry::CameraIntrinsics camera;
-  bool answered = false;
-  std::string status;  // DepthStatus's name
-  double valid_fraction = 0.0;
-  std::vector<Vec3> points_C;  // the depth's decimated surface, reference optical frame
-};
-
-struct LoggedPairs {
-  std::map<std::pair<int, std::uint64_t>, LoggedStill> stills;  // (uav, frame sequence) -> still
-  std::vector<LoggedPair> pairs;                                // in the log's order
-};
 
 struct ColmapExportStats {
   std::size_t images = 0, points = 0, observations = 0;

@@ -7,6 +7,26 @@
 
 namespace parallax::app {
 
+double logTimeOf(const recording::McapMessage& message) { return 1e-9 * static_cast<double>(message.log_time_ns); }
+
+LoggedPair depthRequestOf(const nlohmann::json& m, int uav, double t_s) {
+  LoggedPair p;
+  p.uav = uav;
+  p.request_id = m.at("request_id").get<std::uint64_t>();
+  p.reference_sequence = m.at("reference").at("sequence").get<std::uint64_t>();
+  p.other_sequence = m.at("other").at("sequence").get<std::uint64_t>();
+  p.t_s = t_s;
+  p.T_W_C_reference = poseOf(m.at("reference").at("T_W_C"));
+  p.T_W_C_other = poseOf(m.at("other").at("T_W_C"));
+  const auto& k = m.at("camera");
+  p.camera = {k.at("width").get<int>(), k.at("height").get<int>(), k.at("fx").get<double>(),
+              k.at("fy").get<double>(), k.at("cx").get<double>(), k.at("cy").get<double>()};
+  if (p.camera.width <= 0 || p.camera.height <= 0 || !(p.camera.fx > 0.0) || !(p.camera.fy > 0.0)) {
+    throw InputError("a camera without a size or focal length");
+  }
+  return p;
+}
+
 std::string fleetLogLine(const std::string& line, int uav) {
   constexpr std::size_t kStamp = 13;  // "[    t.tt s] "
   const std::string source = uav < 0 ? "base node: " : "uav " + std::to_string(uav) + ": ";

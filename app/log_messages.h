@@ -6,12 +6,48 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/common/pose.h"
+#include "core/geometry/camera_model.h"
+#include "core/recording/mcap_reader.h"
 
 namespace parallax::app {
+
+/// A message's log time in seconds (the mission's clock).
+double logTimeOf(const recording::McapMessage& message);
+
+/// A view's still from the log (/uavN/pair/still).
+struct LoggedStill {
+  double t_s = 0.0;
+  std::string jpeg;
+};
+
+/// A request and, once answered, its depth (/uavN/pair/request, /pair/depth, /pair/points).
+struct LoggedPair {
+  int uav = 0;
+  std::uint64_t request_id = 0;
+  std::uint64_t reference_sequence = 0, other_sequence = 0;
+  double t_s = 0.0;
+  Pose T_W_C_reference = Pose::Identity(), T_W_C_other = Pose::Identity();
+  geometry::CameraIntrinsics camera;
+  bool answered = false;
+  std::string status;  // DepthStatus's name
+  double valid_fraction = 0.0;
+  std::vector<Vec3> points_C;  // the depth's decimated surface, reference optical frame
+};
+
+struct LoggedPairs {
+  std::map<std::pair<int, std::uint64_t>, LoggedStill> stills;  // (uav, frame sequence) -> still
+  std::vector<LoggedPair> pairs;                                // in the log's order
+};
+
+/// A parallax.DepthRequest message of drone `uav` (not yet answered); InputError for a camera
+/// without a size or focal length.
+LoggedPair depthRequestOf(const nlohmann::json& message, int uav, double t_s);
 
 /// A drone's (uav >= 0) or the base node's (uav < 0) log line as a fleet's merged log shows it:
 /// "[    t.tt s] uav 2: text" (the line's own stamp, then its source).

@@ -54,7 +54,7 @@ std::shared_ptr<const RecordedMission> RecordedMission::load(const std::filesyst
     try {
       const std::string& topic = message.channel->topic;
       const nlohmann::json j = nlohmann::json::parse(message.data);
-      const double t = 1e-9 * static_cast<double>(message.log_time_ns);
+      const double t = logTimeOf(message);
       std::string rest;
       const int uav = droneOfTopic(topic, &rest);
       if (uav >= 0) {
@@ -70,19 +70,16 @@ std::shared_ptr<const RecordedMission> RecordedMission::load(const std::filesyst
         } else if (rest == "pair/still") {
           m->stills_[{uav, message.sequence}] = bytesOf(j);
         } else if (rest == "pair/request") {
+          const LoggedPair logged = depthRequestOf(j, uav, t);
           auto pair = std::make_shared<mission::FlownPair>();
           pair->uav = uav;
           pair->kind = "viewpoint pair";
           pair->time_s = t;
-          pair->request_id = j.at("request_id").get<std::uint64_t>();
-          pair->T_W_C_reference = poseOf(j.at("reference").at("T_W_C"));
-          pair->T_W_C_other = poseOf(j.at("other").at("T_W_C"));
-          const auto& k = j.at("camera");
-          geometry::CameraIntrinsics camera{k.at("width").get<int>(), k.at("height").get<int>(), k.at("fx").get<double>(),
-                                            k.at("fy").get<double>(), k.at("cx").get<double>(), k.at("cy").get<double>()};
-          m->views_of_request_[{uav, pair->request_id}] = {uav, j.at("reference").at("sequence").get<std::uint64_t>(),
-                                                           j.at("other").at("sequence").get<std::uint64_t>()};
-          requests[{uav, pair->request_id}] = {pair, camera};
+          pair->request_id = logged.request_id;
+          pair->T_W_C_reference = logged.T_W_C_reference;
+          pair->T_W_C_other = logged.T_W_C_other;
+          m->views_of_request_[{uav, logged.request_id}] = {uav, logged.reference_sequence, logged.other_sequence};
+          requests[{uav, logged.request_id}] = {pair, logged.camera};
         } else if (rest == "pair/depth") {
           const auto key = std::make_pair(uav, j.at("request_id").get<std::uint64_t>());
           if (const auto it = requests.find(key); it != requests.end()) {

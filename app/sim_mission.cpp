@@ -201,13 +201,12 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
     }
     if (options_.depth == "pairs") {
       d.estimator = std::make_unique<perception::PairDepthEstimator>(world_->cameraIntrinsics(), config_.perception.pair_depth);
-      d.tapped = std::make_unique<TappedDepthEstimator>(*d.estimator, depth_tap_, world_->cameraIntrinsics());
-      d.source = std::make_unique<sim::SimFrameImages>(*world_, *d.tapped);
     } else {
       d.estimator = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
-      d.source = std::make_unique<TappedDepthEstimator>(*d.estimator, depth_tap_, world_->cameraIntrinsics());
     }
-    d.depth = depth_pool_->wrap(*d.source);
+    d.tapped = std::make_unique<TappedDepthEstimator>(*d.estimator, depth_tap_, world_->cameraIntrinsics());
+    if (options_.depth == "pairs") d.images = std::make_unique<sim::SimFrameImages>(*world_, *d.tapped);
+    d.depth = depth_pool_->wrap(d.images ? *d.images : *d.tapped);
     if (options_.depth == "shadow") {
       // On the mission thread, synchronously: the shadow's cost is the run's wall time only.
       d.shadow_estimator = std::make_unique<perception::PairDepthEstimator>(world_->cameraIntrinsics(), config_.perception.pair_depth);
@@ -854,6 +853,14 @@ double lineTime(const std::string& line, double fallback) {
   const double t = std::strtod(line.c_str() + 1, &end);
   return end != line.c_str() + 1 && std::isfinite(t) ? t : fallback;
 }
+
+// Whether a sample at `t` is the first at or after `next` on the `period` grid; if it is,
+// `next` moves to the grid point after it.
+bool onPeriodGrid(double t, double period, double& next) {
+  if (t < next - 1e-6) return false;
+  next = (std::floor(t / period + 1e-6) + 1.0) * period;
+  return true;
+}
 }  // namespace
 
 void SimMission::recordLog(double t) {
@@ -883,16 +890,12 @@ void SimMission::writeLog(double t) {
     // Poses decimated to the log's period.
     for (; c.estimate < record.estimated.size(); ++c.estimate) {
       const eval::StampedPose& e = record.estimated[c.estimate];
-      if (e.t_s < c.next_estimate_s - 1e-6) continue;
-      log_->pose(k, MissionLog::PoseSource::kEstimate, e.t_s, e.T_W_B);
-      c.next_estimate_s = (std::floor(e.t_s / period + 1e-6) + 1.0) * period;
+      if (onPeriodGrid(e.t_s, period, c.next_estimate_s)) log_->pose(k, MissionLog::PoseSource::kEstimate, e.t_s, e.T_W_B);
     }
     const auto& truth = world_->groundTruth(k);
     for (; c.truth < truth.size(); ++c.truth) {
       const double ts = toSeconds(truth[c.truth].stamp);
-      if (ts < c.next_truth_s - 1e-6) continue;
-      log_->pose(k, MissionLog::PoseSource::kTruth, ts, truth[c.truth].T_W_B);
-      c.next_truth_s = (std::floor(ts / period + 1e-6) + 1.0) * period;
+      if (onPeriodGrid(ts, period, c.next_truth_s)) log_->pose(k, MissionLog::PoseSource::kTruth, ts, truth[c.truth].T_W_B);
     }
     for (; c.log < record.log.size(); ++c.log) log_->logLine(k, lineTime(record.log[c.log], t), record.log[c.log]);
     for (; c.planning < record.planning.size(); ++c.planning) {

@@ -121,9 +121,9 @@ class SimMission {
     const mission::MapAnchoredOdometry* anchor = nullptr;   // the VIO held to the map (in `odometry` or its shadow)
     const perception::ShadowedOdometry* shadow = nullptr;     // `odometry` when the VIO runs in the shadow
     std::unique_ptr<perception::DepthEstimator> estimator;  // the pair estimator (depth = pairs) or the oracle
-    std::unique_ptr<perception::DepthEstimator> tapped;     // the oracle or the pair estimator, seen by the log
-    std::unique_ptr<perception::DepthEstimator> source;     // `tapped`, or the images for it (pairs)
-    std::unique_ptr<perception::DepthEstimator> depth;      // what the agent talks to: `source` on the pool
+    std::unique_ptr<perception::DepthEstimator> tapped;     // `estimator`, seen by the log
+    std::unique_ptr<perception::DepthEstimator> images;     // depth = pairs: the stills in front of `tapped`
+    std::unique_ptr<perception::DepthEstimator> depth;      // what the agent talks to: `images` or `tapped` on the pool
     // --depth shadow: the pair estimator beside the flight, its images, and the flight's pool
     // client (`depth` then wraps both).
     std::unique_ptr<perception::DepthEstimator> shadow_estimator, shadow_images, flight_depth;
