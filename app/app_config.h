@@ -11,7 +11,7 @@
 #include "core/fleet/base_node.h"
 #include "core/fleet/distributed_fleet.h"
 #include "core/mission/exploration_agent.h"
-#include "core/mission/map_anchored_odometry.h"
+#include "core/perception/map_anchored_odometry.h"
 #include "core/perception/depth_worker_pool.h"
 #include "app/mission_log.h"
 #include "core/perception/pair_depth_estimator.h"
@@ -45,7 +45,7 @@ struct PerceptionParams {
   perception::PairDepthParams pair_depth;
   perception::DepthPoolParams depth_pool;  // every drone's depth requests run on this pool
   perception::VioParams vio;               // --odometry vio
-  mission::MapAnchorParams map_anchor;     // --odometry vio: the VIO held to the map it builds
+  perception::MapAnchorParams map_anchor;     // --odometry vio: the VIO held to the map it builds
   // --odometry vio: `per_surface` keeps from each surface the drift since this drone saw it
   // (agent.pose_margin, mission::PoseErrorMargin) in the searches, the optimiser and every check,
   // and widens the viewpoint sampler's clearance by pose_error_margin_m; `fixed` adds

@@ -108,7 +108,7 @@ void writeVioTrace(const std::vector<perception::VioFrameTrace>& trace, const st
   if (!f) throw FileError(path.string() + ": write failed (disk full?)");
 }
 
-void writeMapAnchorTrace(const std::vector<mission::MapAnchorRecord>& trace, const std::filesystem::path& path) {
+void writeMapAnchorTrace(const std::vector<perception::MapAnchorRecord>& trace, const std::filesystem::path& path) {
   std::ofstream f(path);
   if (!f) throw FileError(path.string() + ": cannot write file");
   f << "stamp_s,points,matches,applied,fit_x,fit_y,offset_x,offset_y,sigma_m\n";
@@ -185,7 +185,7 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
           world_->streamIntrinsics(), world_->gimbalPitchDownRad(), perception::VioStart{world_->droneState(k).position_W},
           config_.perception.vio);
       d.vio = vio.get();
-      auto anchored = std::make_unique<mission::MapAnchoredOdometry>(std::move(vio), drone_map.map(), drone_map.esdf(),
+      auto anchored = std::make_unique<perception::MapAnchoredOdometry>(std::move(vio), drone_map.map(), drone_map.esdf(),
                                                                      config_.perception.map_anchor);
       d.anchor = anchored.get();
       if (options_.odometry == "vio") {
@@ -250,7 +250,7 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
         [this, intrinsics](const perception::DepthResult& r) { map_->integrateDepth(r.depth, r.T_W_C, intrinsics); });
     executor_->add(*racer_, agent_period);
   } else if (options_.uavs > 1) {
-    std::vector<fleet::BaseNode::AgentRef> agents;
+    std::vector<fleet::BaseNode::MemberRef> agents;
     for (auto& d : drones_) agents.emplace_back(*d.agent);
     base_ = std::make_unique<fleet::BaseNode>(*map_, std::move(agents), config_.fleet);
     executor_->add(*base_, agent_period);
@@ -610,7 +610,7 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
                               {"max_loop_shift_m", v.max_loop_shift_m}};
   }
   if (const auto* anchor = drones_[static_cast<std::size_t>(k)].anchor) {
-    const mission::MapAnchorStats& a = anchor->stats();
+    const perception::MapAnchorStats& a = anchor->stats();
     const Vec3 offset = anchor->offset();
     out["odometry"]["map_anchor"] = {{"registrations", a.registrations}, {"applied", a.applied},
                                      {"too_few", a.too_few},             {"gated", a.gated},

@@ -118,7 +118,7 @@ class SimMission {
     std::unique_ptr<sim::SimLink> link;
     std::unique_ptr<perception::Odometry> odometry;  // the oracle or the VIO
     const perception::VisualInertialOdometry* vio = nullptr;  // the VIO, flying or in the shadow (its statistics)
-    const mission::MapAnchoredOdometry* anchor = nullptr;   // the VIO held to the map (in `odometry` or its shadow)
+    const perception::MapAnchoredOdometry* anchor = nullptr;   // the VIO held to the map (in `odometry` or its shadow)
     const perception::ShadowedOdometry* shadow = nullptr;     // `odometry` when the VIO runs in the shadow
     std::unique_ptr<perception::DepthEstimator> estimator;  // the pair estimator (depth = pairs) or the oracle
     std::unique_ptr<perception::DepthEstimator> tapped;     // `estimator`, seen by the log

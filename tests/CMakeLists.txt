@@ -54,7 +54,7 @@ parallax_add_tests(parallax_geometry_tests
   SOURCES core/geometry/camera_model_test.cpp
   LIBS parallax::geometry)
 parallax_add_tests(parallax_mission_tests
-  SOURCES core/mission/executor_test.cpp core/mission/map_anchored_odometry_test.cpp core/mission/pose_error_margin_test.cpp
+  SOURCES core/mission/executor_test.cpp core/mission/pose_error_margin_test.cpp
           core/mission/look_around_test.cpp
   LIBS parallax::mission parallax::sim)
 parallax_add_tests(parallax_sim_tests
@@ -97,6 +97,7 @@ parallax_add_tests(parallax_exploration_tests
 parallax_add_tests(parallax_perception_tests
   SOURCES core/perception/pair_depth_estimator_test.cpp core/perception/depth_worker_pool_test.cpp
     core/perception/visual_inertial_odometry_test.cpp core/perception/feature_tracker_test.cpp
+    core/perception/map_anchored_odometry_test.cpp
   LIBS parallax::perception parallax::sim)
 
 parallax_add_tests(parallax_planning_tests
@@ -125,5 +126,5 @@ if(PARALLAX_BUILD_GUI)
                        ENVIRONMENT "QT_QPA_PLATFORM=xcb;LIBGL_ALWAYS_SOFTWARE=1;XDG_RUNTIME_DIR=${CMAKE_CURRENT_BINARY_DIR}")
 endif()
 parallax_add_tests(parallax_fleet_tests
-  SOURCES core/fleet/cell_assignment_test.cpp
-  LIBS parallax::fleet)
+  SOURCES core/fleet/cell_assignment_test.cpp core/fleet/base_node_test.cpp
+  LIBS parallax::fleet parallax::sim)

@@ -4,4 +4,4 @@ parallax_add_module(NAME fleet SOURCES
   cell_problem.cpp
   distributed_fleet.cpp
 )
-target_link_libraries(parallax_fleet PUBLIC parallax::common parallax::mission)
+target_link_libraries(parallax_fleet PUBLIC parallax::common parallax::exploration parallax::planning parallax::perception parallax::trajectory)

@@ -28,7 +28,7 @@ void BaseNodeParams::validate() const {
   validateGroup("assignment", assignment);
 }
 
-BaseNode::BaseNode(const exploration::ExplorationMap& map, std::vector<AgentRef> agents, const BaseNodeParams& params)
+BaseNode::BaseNode(const exploration::ExplorationMap& map, std::vector<MemberRef> agents, const BaseNodeParams& params)
     : map_(map), agents_(std::move(agents)), params_(params), unavailable_since_(agents_.size()),
       handed_over_(agents_.size(), false) {
   params_.validate();
@@ -47,10 +47,10 @@ void BaseNode::note(TimePoint now, const std::string& text) {
 }
 
 bool BaseNode::available(std::size_t k, TimePoint now) {
-  const mission::ExplorationAgent& a = agents_[k];
-  const bool flying = a.phase() == mission::AgentPhase::kTakingOff || a.phase() == mission::AgentPhase::kExploring;
+  const FleetMember& a = agents_[k];
+  const bool flying = a.memberPhase() == MemberPhase::kTakingOff || a.memberPhase() == MemberPhase::kExploring;
   if (!flying || !a.position()) return false;
-  const bool linked = !a.telemetry() || toSeconds(now - a.telemetry()->stamp) < params_.silent_after_s;
+  const bool linked = !a.lastTelemetry() || toSeconds(now - *a.lastTelemetry()) < params_.silent_after_s;
   if (!a.paused() && linked) {
     if (handed_over_[k]) note(now, "drone " + std::to_string(a.uav()) + " is back: it gets cells again");
     unavailable_since_[k].reset();
@@ -59,7 +59,7 @@ bool BaseNode::available(std::size_t k, TimePoint now) {
   }
   // Paused or silent: it keeps its cells for a while, in case the operator resumes it or the
   // link comes back. A silent drone's clock starts at its last telemetry.
-  const TimePoint since = linked ? now : a.telemetry()->stamp;
+  const TimePoint since = linked ? now : *a.lastTelemetry();
   if (!unavailable_since_[k] || since < *unavailable_since_[k]) unavailable_since_[k] = since;
   if (toSeconds(now - *unavailable_since_[k]) < params_.handover_after_s) return true;
   if (!handed_over_[k]) {
@@ -72,7 +72,7 @@ bool BaseNode::available(std::size_t k, TimePoint now) {
 
 void BaseNode::shareTrajectories() {
   std::vector<trajectory::PredictedPath> paths;
-  for (const mission::ExplorationAgent& a : agents_) paths.push_back(a.predictedPath());
+  for (const FleetMember& a : agents_) paths.push_back(a.predictedPath());
   // Frontiers over an operator region belong to its drone alone.
   std::vector<std::set<int>> region_frontiers(agents_.size());
   for (std::size_t j = 0; j < agents_.size(); ++j) {
@@ -82,7 +82,7 @@ void BaseNode::shareTrajectories() {
       if (!f->pairs.empty() && region->contains(f->pairs.front().midpoint())) region_frontiers[j].insert(f->id);
   }
   for (std::size_t k = 0; k < agents_.size(); ++k) {
-    mission::ExplorationAgent& agent = agents_[k];
+    FleetMember& agent = agents_[k];
     trajectory::PredictedPaths others;
     std::set<int> taken;
     const int own_target = agent.targetFrontier();
@@ -110,7 +110,7 @@ void BaseNode::assign(TimePoint now) {
   previous.resize(hgrid.cells().size(), -1);
   cell_owner_.assign(hgrid.cells().size(), -1);
   if (drones.empty() || cells.empty()) {
-    for (mission::ExplorationAgent& a : agents_) a.setAssigned(std::nullopt);
+    for (FleetMember& a : agents_) a.setAssigned(std::nullopt);
     return;
   }
   const int n = static_cast<int>(drones.size()), m = static_cast<int>(cells.size());
@@ -119,7 +119,7 @@ void BaseNode::assign(TimePoint now) {
   AssignmentProblem problem = cellProblem(hgrid, res, cells, positions, {params_.cell_speed_mps, params_.min_cell_demand_m3});
   problem.fixed_drone.assign(m, -1);
   for (int a = 0; a < n; ++a) {
-    const mission::ExplorationAgent& agent = agents_[drones[a]];
+    const FleetMember& agent = agents_[drones[a]];
     for (int j = 0; j < m; ++j) {
       if (previous[cells[j]] == static_cast<int>(drones[a]))
         problem.drone_to_cell(a, j) = std::max(0.0, problem.drone_to_cell(a, j) - params_.keep_bonus_s);

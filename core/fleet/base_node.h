@@ -25,7 +25,7 @@
 #include "core/common/params.h"
 #include "core/exploration/exploration_map.h"
 #include "core/fleet/cell_assignment.h"
-#include "core/mission/exploration_agent.h"
+#include "core/fleet/fleet_member.h"
 
 namespace parallax::fleet {
 
@@ -53,9 +53,9 @@ struct AssignmentRecord {
 
 class BaseNode final : public Component {
  public:
-  using AgentRef = std::reference_wrapper<mission::ExplorationAgent>;
-  /// The agents are not owned and must outlive the node.
-  BaseNode(const exploration::ExplorationMap& map, std::vector<AgentRef> agents, const BaseNodeParams& params);
+  using MemberRef = std::reference_wrapper<FleetMember>;
+  /// The drones' missions are not owned and must outlive the node.
+  BaseNode(const exploration::ExplorationMap& map, std::vector<MemberRef> agents, const BaseNodeParams& params);
 
   std::string_view name() const override { return "base-node"; }
   void tick(TimePoint now) override;
@@ -72,7 +72,7 @@ class BaseNode final : public Component {
   void note(TimePoint now, const std::string& text);
 
   const exploration::ExplorationMap& map_;
-  std::vector<AgentRef> agents_;
+  std::vector<MemberRef> agents_;
   BaseNodeParams params_;
   std::vector<std::optional<TimePoint>> unavailable_since_;
   std::vector<bool> handed_over_;

@@ -57,7 +57,7 @@ DistributedFleet::DistributedFleet(std::vector<DistributedMember> members, const
     b.partner_position.assign(n, std::nullopt);
     // Interactions are staggered so that the drones do not all negotiate in the same tick.
     b.next_interaction = timeFromSeconds(params_.interaction_period_s * (1.0 + double(k) / double(n)));
-    mission::ExplorationAgent& agent = members_[k].agent;
+    FleetMember& agent = members_[k].agent;
     agent.setPathListener([this, k](const trajectory::PredictedPath&) { pending_path_.insert(k); });
     agent.setDepthListener([this, k](const perception::DepthResult& r) {
       if (on_depth_) on_depth_(r);
@@ -78,7 +78,7 @@ void DistributedFleet::broadcastPath(TimePoint now, std::size_t k) {
 
 void DistributedFleet::deliver(TimePoint now, std::size_t k) {
   Belief& b = beliefs_[k];
-  mission::ExplorationAgent& agent = members_[k].agent;
+  FleetMember& agent = members_[k].agent;
   for (auto& [from, message] : channel_.receive(now, static_cast<int>(k))) {
     if (auto* depth = std::get_if<DepthShare>(&message)) {
       members_[k].map.get().integrateDepth(depth->result.depth, depth->result.T_W_C, intrinsics_);
@@ -101,8 +101,8 @@ void DistributedFleet::deliver(TimePoint now, std::size_t k) {
 void DistributedFleet::interact(TimePoint now, std::size_t k) {
   Belief& b = beliefs_[k];
   b.next_interaction = now + fromSeconds(params_.interaction_period_s);
-  const mission::ExplorationAgent& agent = members_[k].agent;
-  if (agent.phase() != mission::AgentPhase::kExploring || !agent.position()) return;
+  const FleetMember& agent = members_[k].agent;
+  if (agent.memberPhase() != MemberPhase::kExploring || !agent.position()) return;
   // The partner not spoken with for longest, among those whose position is known.
   int partner = -1;
   for (std::size_t j = 0; j < members_.size(); ++j) {

@@ -30,7 +30,7 @@
 #include "core/fleet/cell_assignment.h"
 #include "core/fleet/sim_channel.h"
 #include "core/geometry/camera_model.h"
-#include "core/mission/exploration_agent.h"
+#include "core/fleet/fleet_member.h"
 
 namespace parallax::fleet {
 
@@ -48,7 +48,7 @@ struct DistributedParams {
 
 /// One drone of the distributed fleet: its agent and the map it alone writes.
 struct DistributedMember {
-  std::reference_wrapper<mission::ExplorationAgent> agent;
+  std::reference_wrapper<FleetMember> agent;
   std::reference_wrapper<exploration::ExplorationMap> map;
 };
 

@@ -3,7 +3,6 @@ parallax_add_module(NAME mission SOURCES
   look_around.cpp
   pose_error_margin.cpp
   lockstep_executor.cpp
-  map_anchored_odometry.cpp
   threaded_executor.cpp
 )
-target_link_libraries(parallax_mission PUBLIC parallax::common parallax::planning parallax::eval parallax::perception)
+target_link_libraries(parallax_mission PUBLIC parallax::common parallax::planning parallax::eval parallax::perception parallax::fleet)

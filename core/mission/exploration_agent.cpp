@@ -1642,6 +1642,23 @@ trajectory::PredictedPath ExplorationAgent::predictedPath() const {
   return p;
 }
 
+fleet::MemberPhase ExplorationAgent::memberPhase() const {
+  switch (phase_) {
+    case AgentPhase::kWaitLink: return fleet::MemberPhase::kOnGround;
+    case AgentPhase::kTakingOff: return fleet::MemberPhase::kTakingOff;
+    case AgentPhase::kExploring: return fleet::MemberPhase::kExploring;
+    case AgentPhase::kReturning:
+    case AgentPhase::kLanding:
+    case AgentPhase::kDone: return fleet::MemberPhase::kLeaving;
+  }
+  return fleet::MemberPhase::kLeaving;
+}
+
+std::optional<TimePoint> ExplorationAgent::lastTelemetry() const {
+  if (!telemetry_) return std::nullopt;
+  return telemetry_->stamp;
+}
+
 std::optional<Vec3> ExplorationAgent::position() const {
   const auto est = odometry_.latest();
   if (!est) return std::nullopt;

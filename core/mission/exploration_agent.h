@@ -39,6 +39,7 @@
 #include "core/eval/metrics.h"
 #include "core/exploration/exploration_map.h"
 #include "core/exploration/visited_places.h"
+#include "core/fleet/fleet_member.h"
 #include "core/geometry/camera_model.h"
 #include "core/perception/depth_estimator.h"
 #include "core/perception/odometry.h"
@@ -215,7 +216,7 @@ struct AgentRecord {
   std::vector<std::shared_ptr<const FlownPair>> flown_pairs;  // every pair sent for depth, in order
 };
 
-class ExplorationAgent final : public Component {
+class ExplorationAgent final : public Component, public fleet::FleetMember {
  public:
   /// `planning_tables`: another agent's (`planningTables()`), so that a mission's drones solve
   /// the search's free-space table once; without it the agent solves its own (about 0.4 s).
@@ -234,7 +235,7 @@ class ExplorationAgent final : public Component {
   /// Operator: hover in place until resumed.
   void pause(TimePoint now);
   void resume(TimePoint now);
-  bool paused() const { return paused_; }
+  bool paused() const override { return paused_; }
   /// The link reports kLost: nothing is planned or sent until it is back.
   bool linkLost() const { return link_lost_; }
   /// Operator: stop exploring, fly back to the take-off point and land (as when exploration
@@ -243,28 +244,30 @@ class ExplorationAgent final : public Component {
   void landNow(TimePoint now);
   /// Operator: explore this ground region first (nullopt: automatic). Takes effect at the next plan.
   void setRegion(TimePoint now, const std::optional<planning::GroundRegion>& region);
-  const std::optional<planning::GroundRegion>& region() const { return scope_.region; }
+  const std::optional<planning::GroundRegion>& region() const override { return scope_.region; }
   /// Fleet (base node): the frontiers of this drone's cells (nullopt: no assignment).
-  void setAssigned(std::optional<std::set<int>> assigned) { scope_.assigned = std::move(assigned); }
+  void setAssigned(std::optional<std::set<int>> assigned) override { scope_.assigned = std::move(assigned); }
   /// Fleet: the frontiers other drones are visiting. A target another drone took is given up.
-  void setTaken(std::set<int> taken);
+  void setTaken(std::set<int> taken) override;
   /// Fleet: where the other drones will be; plans keep away from them and the safety monitor
   /// stops the drone when its flight would come closer than the minimum separation.
-  void setNeighbours(trajectory::PredictedPaths neighbours) { neighbours_ = std::move(neighbours); }
+  void setNeighbours(trajectory::PredictedPaths neighbours) override { neighbours_ = std::move(neighbours); }
   /// Fleet: one neighbour's new path (replaces the entry of the same drone).
-  void updateNeighbour(const trajectory::PredictedPath& path);
+  void updateNeighbour(const trajectory::PredictedPath& path) override;
   /// Fleet: called whenever this drone starts a new trajectory or holds, so that a drone
   /// planning later in the same tick already sees it (the base node relays it).
-  void setPathListener(std::function<void(const trajectory::PredictedPath&)> listener) { path_listener_ = std::move(listener); }
+  void setPathListener(std::function<void(const trajectory::PredictedPath&)> listener) override { path_listener_ = std::move(listener); }
   /// Fleet: called with every depth image this drone put into its map (map sharing).
-  void setDepthListener(std::function<void(const perception::DepthResult&)> listener) { depth_listener_ = std::move(listener); }
+  void setDepthListener(std::function<void(const perception::DepthResult&)> listener) override { depth_listener_ = std::move(listener); }
   /// Where this drone will be, for the others: its trajectory while following one.
-  trajectory::PredictedPath predictedPath() const;
+  trajectory::PredictedPath predictedPath() const override;
   /// The latest odometry estimate of the body position (nullopt before the first).
-  std::optional<Vec3> position() const;
-  UavId uav() const { return link_.uavId(); }
+  std::optional<Vec3> position() const override;
+  UavId uav() const override { return link_.uavId(); }
+  fleet::MemberPhase memberPhase() const override;
+  std::optional<TimePoint> lastTelemetry() const override;
   /// The frontier whose pair the drone is visiting (-1: none) and the step of that visit.
-  int targetFrontier() const { return task_ == Task::kNone ? -1 : current_.frontier_id; }
+  int targetFrontier() const override { return task_ == Task::kNone ? -1 : current_.frontier_id; }
   /// The pair being visited (meaningful when targetFrontier() >= 0).
   const planning::ExplorationPlan& currentPlan() const { return current_; }
   std::string_view taskName() const;

@@ -1,4 +1,4 @@
-// A visual odometry held to the map it builds (core/mission/map_anchored_odometry.h): the
+// A visual odometry held to the map it builds (core/perception/map_anchored_odometry.h): the
 // room's corner mapped from true poses, then an odometry whose frame has drifted hands over
 // the landmarks it sees in that frame.
 
@@ -9,11 +9,11 @@
 #include "core/common/errors.h"
 #include "core/map/esdf.h"
 #include "core/map/occupancy_map.h"
-#include "core/mission/map_anchored_odometry.h"
+#include "core/perception/map_anchored_odometry.h"
 #include "drivers/sim/renderer.h"
 #include "tests/support/test_scenes.h"
 
-namespace parallax::mission {
+namespace parallax::perception {
 namespace {
 
 constexpr double kPitch = 0.3;  // the gimbal looks down a little: the floor is in view
@@ -185,4 +185,4 @@ TEST(MapAnchoredOdometryTest, InvalidParamsAreRejected) {
 }
 
 }  // namespace
-}  // namespace parallax::mission
+}  // namespace parallax::perception

@@ -34,7 +34,7 @@
 #include "core/map/occupancy_map.h"
 #include "core/perception/odometry.h"
 
-namespace parallax::mission {
+namespace parallax::perception {
 
 struct MapAnchorParams {
   bool enabled = false;
@@ -107,4 +107,4 @@ class MapAnchoredOdometry final : public perception::Odometry {
   std::vector<MapAnchorRecord> trace_;
 };
 
-}  // namespace parallax::mission
+}  // namespace parallax::perception

@@ -1,4 +1,4 @@
-#include "core/mission/map_anchored_odometry.h"
+#include "core/perception/map_anchored_odometry.h"
 
 #include <Eigen/Cholesky>
 #include <algorithm>
@@ -6,7 +6,7 @@
 #include <utility>
 #include <vector>
 
-namespace parallax::mission {
+namespace parallax::perception {
 
 map::DepthAlignmentParams MapAnchorParams::defaultFit() {
   map::DepthAlignmentParams fit;
@@ -144,4 +144,4 @@ std::optional<perception::TrackedStructure> MapAnchoredOdometry::trackedStructur
   return s;
 }
 
-}  // namespace parallax::mission
+}  // namespace parallax::perception
