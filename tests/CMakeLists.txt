@@ -92,7 +92,7 @@ parallax_add_tests(parallax_exploration_tests
   SOURCES core/exploration/reconstructability_test.cpp core/exploration/frontier_structure_test.cpp
           core/exploration/exploration_map_test.cpp
           core/exploration/global_tour_test.cpp core/exploration/local_refinement_test.cpp
-          core/exploration/visited_places_test.cpp
+          core/exploration/visited_places_test.cpp core/exploration/map_writer_test.cpp
   LIBS parallax::exploration parallax::sim)
 parallax_add_tests(parallax_perception_tests
   SOURCES core/perception/pair_depth_estimator_test.cpp core/perception/depth_worker_pool_test.cpp
@@ -105,7 +105,7 @@ parallax_add_tests(parallax_planning_tests
   LIBS parallax::planning parallax::sim)
 parallax_add_tests(parallax_trajectory_tests
   SOURCES core/trajectory/yaw_aware_astar_test.cpp core/trajectory/yaw_lattice_test.cpp core/trajectory/controller_test.cpp
-          core/trajectory/paged_array_test.cpp
+          core/trajectory/paged_array_test.cpp core/trajectory/safety_monitor_test.cpp
           core/trajectory/trajectory_optimizer_test.cpp core/trajectory/closed_loop_tracking_test.cpp
   LIBS parallax::trajectory parallax::sim)
 

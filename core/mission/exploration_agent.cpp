@@ -155,6 +155,8 @@ ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odom
       planner_(map, params.planner, std::move(planning_tables), params.pose_margin.enabled ? &margin_ : nullptr),
       narrow_planner_(map, narrowPlannerParams(params), planner_.costToGo(), params.pose_margin.enabled ? &margin_ : nullptr),
       controller_(params.controller),
+      writer_(map, intrinsics, params.rebuild_map_on_loop_closure),
+      safety_(map.map(), map.esdf(), params.planner.trajectory.limits, params.safety_check_rate_hz, params.separation_yield_horizon_s),
       visited_places_(params.revisit_radius_m, params.revisit_max_normal_angle_deg) {
   params_.validate();
   planner_.prepare();
@@ -259,7 +261,7 @@ void ExplorationAgent::submitPair(TimePoint now, const perception::PairView& ref
   r.reference = withLatestPose(reference);
   r.other = withLatestPose(other);
   auto send = [&] {
-    pending_poses_[r.id] = {odometry_.loopClosures().size(), r.reference.frame.stamp};
+    writer_.expect(r.id, odometry_.loopClosures(), r.reference.frame.stamp);
     depth_.submit(r);
   };
   send();
@@ -307,60 +309,6 @@ void ExplorationAgent::recordDepth(const perception::DepthResult& r, const explo
   }
 }
 
-Vec3 ExplorationAgent::correctionSince(std::size_t loops_known, TimePoint stamp) const {
-  const std::span<const perception::LoopClosure> loops = odometry_.loopClosures();
-  Vec3 d = Vec3::Zero();
-  for (std::size_t i = loops_known; i < loops.size(); ++i) d += loops[i].correctionAt(stamp);
-  return d;
-}
-
-void ExplorationAgent::keep(const exploration::MapInput& input) {
-  if (params_.rebuild_map_on_loop_closure) kept_inputs_.push_back({input, odometry_.loopClosures().size()});
-}
-
-exploration::IntegrationTiming ExplorationAgent::writeDepth(const perception::DepthResult& r) {
-  exploration::MapInput in;
-  in.T_W_C = r.T_W_C;
-  if (const auto p = pending_poses_.find(r.request_id); p != pending_poses_.end()) {
-    in.T_W_C.translation() += correctionSince(p->second.loops_known, p->second.stamp);
-    in.stamp = p->second.stamp;
-    pending_poses_.erase(p);
-  }
-  exploration::IntegrationTiming t = map_.integrateDepth(r.depth, in.T_W_C, intrinsics_);
-  if (params_.pose_margin.enabled) margin_.stamp(r.depth, t.alignment.applied ? t.alignment.T_W_C : in.T_W_C, intrinsics_);
-  if (t.alignment.applied) {
-    in.T_W_C = t.alignment.T_W_C;
-    in.depth_scale = t.alignment.scale;
-  }
-  if (params_.rebuild_map_on_loop_closure) {
-    in.depth = std::make_shared<const DepthImage>(r.depth);
-    keep(in);
-  }
-  return t;
-}
-
-exploration::IntegrationTiming ExplorationAgent::writeTraversed(const Vec3& bottom, const Vec3& top, double radius,
-                                                                TimePoint stamp) {
-  exploration::MapInput in;
-  in.kind = exploration::MapInput::Kind::kTraversed;
-  in.bottom = bottom;
-  in.top = top;
-  in.radius_m = radius;
-  in.stamp = stamp;
-  keep(in);
-  return map_.integrateTraversed(bottom, top, radius);
-}
-
-void ExplorationAgent::writeBodyClear(const Vec3& centre, double radius, TimePoint stamp) {
-  exploration::MapInput in;
-  in.kind = exploration::MapInput::Kind::kBodyClear;
-  in.bottom = centre;
-  in.radius_m = radius;
-  in.stamp = stamp;
-  keep(in);
-  map_.clearBodySpace(centre, radius);
-}
-
 void ExplorationAgent::followLoopClosures(TimePoint now) {
   const std::span<const perception::LoopClosure> loops = odometry_.loopClosures();
   if (loops.size() <= loops_seen_) return;
@@ -370,22 +318,12 @@ void ExplorationAgent::followLoopClosures(TimePoint now) {
   loops_seen_ = loops.size();
   std::ostringstream text;
   text << "loop closure: the estimate moved " << std::fixed << std::setprecision(2) << jump.norm() << " m";
-  if (params_.rebuild_map_on_loop_closure && !kept_inputs_.empty()) {
-    std::vector<exploration::MapInput> inputs;
-    inputs.reserve(kept_inputs_.size());
-    for (KeptInput& k : kept_inputs_) {
-      k.input.shift(correctionSince(k.loops_known, k.input.stamp));
-      k.loops_known = loops.size();
-      inputs.push_back(k.input);
-    }
-    const auto t0 = SteadyClock::now();
-    const exploration::IntegrationTiming t = map_.rebuild(inputs, intrinsics_);
-    const double ms = msSince(t0);
+  if (const auto rebuilt = writer_.rebuild(loops)) {
     ++record_.map_rebuilds;
-    record_.rebuild_ms += ms;
+    record_.rebuild_ms += rebuilt->wall_ms;
     margin_.forget();  // the surfaces moved: every one is old until seen again
-    text << "; map rebuilt from " << inputs.size() << " inputs (" << t.changed_voxels << " voxels changed, "
-         << std::setprecision(0) << ms << " ms)";
+    text << "; map rebuilt from " << rebuilt->inputs << " inputs (" << rebuilt->timing.changed_voxels << " voxels changed, "
+         << std::setprecision(0) << rebuilt->wall_ms << " ms)";
     map_changed_ = true;
     failures_.clear();
     last_failed_step_.reset();
@@ -409,11 +347,13 @@ void ExplorationAgent::integrateDepth(TimePoint now) {
       ++record_.depth_failures[r.status];
       note(now, "depth request " + std::to_string(r.request_id) + " failed (" +
                     std::string(enumName<perception::DepthStatus>(r.status, perception::kDepthStatusNames)) + "): " + r.detail);
-      pending_poses_.erase(r.request_id);
+      writer_.forget(r.request_id);
       recordDepth(r, nullptr);
       continue;
     }
-    record_.integration.push_back(writeDepth(r));
+    const exploration::MapWriter::DepthWrite written = writer_.writeDepth(r, odometry_.loopClosures());
+    if (params_.pose_margin.enabled) margin_.stamp(r.depth, written.T_W_C, intrinsics_);
+    record_.integration.push_back(written.timing);
     recordDepth(r, &record_.integration.back());
     const double res = map_.map().grid().resolution();
     record_.explored_m3 += double(record_.integration.back().newly_known) * res * res * res;
@@ -570,7 +510,8 @@ void ExplorationAgent::takeOff(TimePoint now, const perception::OdometryEstimate
   // The take-off volume, which the operator checks is clear: a capsule of the traversed radius
   // from the ground up to that radius above the flight height.
   record_.integration.push_back(
-      writeTraversed(home_, est.position_W + Vec3(0, 0, params_.traversed_radius_m), params_.traversed_radius_m, est.stamp));
+      writer_.writeTraversed(home_, est.position_W + Vec3(0, 0, params_.traversed_radius_m), params_.traversed_radius_m, est.stamp,
+                             odometry_.loopClosures()));
   flight_height_ = est.position_W.z();
   if (takeoff_view_) {
     submitPair(now, *captured_, *takeoff_view_, "take-off pair");
@@ -1417,12 +1358,15 @@ void ExplorationAgent::markBodySpace(const perception::OdometryEstimate& est) {
   // along the rays of matched pixels, so the space around the drone itself may stay unknown.
   // A pair's depth may also put a stray surface where the drone now hovers (its second view
   // is in the first one's image): left there, the drone cannot plan away from it.
-  if (clear_body_pending_ && params_.body_solid_radius_m > 0.0) writeBodyClear(est.position_W, params_.body_solid_radius_m, est.stamp);
+  if (clear_body_pending_ && params_.body_solid_radius_m > 0.0) {
+    writer_.writeBodyClear(est.position_W, params_.body_solid_radius_m, est.stamp, odometry_.loopClosures());
+  }
   clear_body_pending_ = false;
   if (params_.body_clearance_radius_m <= 0.0) return;
   if (last_body_mark_ && (est.position_W - *last_body_mark_).norm() < params_.body_mark_spacing_m) return;
-  writeTraversed(est.position_W, est.position_W, params_.body_clearance_radius_m, est.stamp);  // not a depth image: no timing record
-  if (params_.body_solid_radius_m > 0.0) writeBodyClear(est.position_W, params_.body_solid_radius_m, est.stamp);
+  // Not a depth image: no timing record.
+  writer_.writeTraversed(est.position_W, est.position_W, params_.body_clearance_radius_m, est.stamp, odometry_.loopClosures());
+  if (params_.body_solid_radius_m > 0.0) writer_.writeBodyClear(est.position_W, params_.body_solid_radius_m, est.stamp, odometry_.loopClosures());
   last_body_mark_ = est.position_W;
 }
 
@@ -1529,33 +1473,13 @@ bool ExplorationAgent::waitForTracking(TimePoint now, const perception::Odometry
 }
 
 void ExplorationAgent::safetyCheck(TimePoint now, const perception::OdometryEstimate& est) {
-  if (now < next_safety_) return;
-  next_safety_ = now + periodFromHz(params_.safety_check_rate_hz);
-  if (!following_ || trajectory_.empty() || now >= trajectory_.end()) return;
-  // The planning margin to unknown space is not a hazard by itself: checking it on shifted
-  // samples would stop trajectories the pre-flight check accepted on the same map.
-  auto check = [&](const trajectory::PredictedPaths& neighbours, double horizon_s) {
-    trajectory::CheckScope scope;
-    scope.limits = false;
-    scope.field_of_view = false;
-    scope.unknown_margin = false;
-    scope.from_s = toSeconds(now - trajectory_.start());
-    scope.to_s = scope.from_s + horizon_s;
-    scope.neighbours = &neighbours;
-    scope.margin = planner_.margin();
-    return trajectory::checkTrajectory(trajectory_, map_.map(), map_.esdf(), params_.planner.trajectory.limits,
-                                       escape_check_ ? *escape_check_ : params_.planner.check, scope);
-  };
+  if (!safety_.due(now) || !following_ || trajectory_.empty() || now >= trajectory_.end()) return;
   // Only who and since matter for the right of way: no copy of the own trajectory.
   trajectory::PredictedPath own;
   own.uav = static_cast<int>(link_.uavId());
   own.since = path_since_;
-  trajectory::PredictedPaths earlier, later;
-  for (const trajectory::PredictedPath& other : neighbours_) {
-    (trajectory::committedBefore(other, own) ? earlier : later).push_back(other);
-  }
-  trajectory::TrajectoryCheck c = check(earlier, std::numeric_limits<double>::infinity());
-  if (c.ok && !later.empty()) c = check(later, params_.separation_yield_horizon_s);
+  const trajectory::TrajectoryCheck c = safety_.checkRest(now, trajectory_, own, neighbours_,
+                                                          escape_check_ ? *escape_check_ : params_.planner.check, planner_.margin());
   if (c.ok) return;
   ++record_.safety_stops;
   note(now, "safety stop: " + c.reason);

@@ -14,12 +14,9 @@
 // the arrival at a viewpoint, where the drone stops to capture instead of replanning ahead.
 // Recovery: a frontier whose planning failed is skipped, and excluded after
 // `max_failures_per_frontier` failures, so the mission never retries one target forever.
-// Safety: at `safety_check_rate_hz` the rest of the flown trajectory is checked against the
-// map and ESDF; on failure the drone hovers at once and a new plan is made. Against the other
-// drones' paths it checks those committed before its own in full, and later ones only over
-// the next `separation_yield_horizon_s`: a later path was planned around this one and its
-// drone yields. Without that rule two drones 1.25 m apart stopped each other's every new plan
-// at 10 Hz for 500 s (the three-drone room test).
+// Safety: at `safety_check_rate_hz` the trajectory::SafetyMonitor checks the rest of the flown
+// trajectory against the map, the ESDF and the other drones' paths (with their right of way);
+// on failure the drone hovers at once and a new plan is made.
 //
 // Thread contract: thread-compatible; the mission thread owns it (and the map it writes).
 
@@ -38,6 +35,7 @@
 #include "core/common/vehicle_link.h"
 #include "core/eval/metrics.h"
 #include "core/exploration/exploration_map.h"
+#include "core/exploration/map_writer.h"
 #include "core/exploration/visited_places.h"
 #include "core/fleet/fleet_member.h"
 #include "core/geometry/camera_model.h"
@@ -48,6 +46,7 @@
 #include "core/mission/look_around.h"
 #include "core/mission/pose_error_margin.h"
 #include "core/trajectory/controller.h"
+#include "core/trajectory/safety_monitor.h"
 
 namespace parallax::mission {
 
@@ -284,16 +283,9 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   void onFrame(TimePoint now, const CameraFrame& frame);
   void odometryError(TimePoint now, std::string_view input, const std::exception& e);
   void integrateDepth(TimePoint now);
-  // The map's inputs, kept for a rebuild (rebuild_map_on_loop_closure) with the pose's time.
-  exploration::IntegrationTiming writeDepth(const perception::DepthResult& r);
-  exploration::IntegrationTiming writeTraversed(const Vec3& bottom, const Vec3& top, double radius, TimePoint stamp);
-  void writeBodyClear(const Vec3& centre, double radius, TimePoint stamp);
-  void keep(const exploration::MapInput& input);
   /// The odometry's loop closures since the last call: the kept inputs corrected, the map
   /// rebuilt, the trajectory moved with the estimate.
   void followLoopClosures(TimePoint now);
-  /// How far a pose estimated for `stamp`, when the odometry had made `loops_known` closures, moves since.
-  Vec3 correctionSince(std::size_t loops_known, TimePoint stamp) const;
   bool watchLink(TimePoint now, const perception::OdometryEstimate& est);
   /// After a pause or a link outage: plan again at once from where the drone hovers.
   void replanAfterStop(TimePoint now);
@@ -377,6 +369,8 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   planning::ExplorationPlanner planner_;
   planning::ExplorationPlanner narrow_planner_;  // slow and closer (NarrowPassageParams), the same search tables
   trajectory::TrajectoryController controller_;
+  trajectory::SafetyMonitor safety_;
+  exploration::MapWriter writer_;
 
   AgentPhase phase_ = AgentPhase::kWaitLink;
   Task task_ = Task::kNone;
@@ -409,7 +403,6 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   TimePoint plan_time_{};
   TimePoint next_plan_{};
   TimePoint next_control_{};
-  TimePoint next_safety_{};
   bool clear_body_pending_ = false;  // a depth image came in since the body space was last cleared
   TimePoint path_since_{};  // when the current trajectory or hover began (PredictedPath::since)
   TimePoint last_control_{};
@@ -422,21 +415,7 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   bool return_staged_ = false;  // flying up to where the way home was too narrow, to see it again
   int return_stagings_ = 0;
   std::optional<Vec3> last_body_mark_;
-  // What went into the map, for a rebuild, with the odometry's closures its pose already has.
-  struct KeptInput {
-    exploration::MapInput input;
-    std::size_t loops_known = 0;
-  };
-  std::vector<KeptInput> kept_inputs_;
   std::size_t loops_seen_ = 0;
-  // Depth requests in flight: the closures known when the poses were taken, and the reference
-  // frame's time (the pose a result comes back with is corrected by what came since).
-  struct PendingPose {
-    std::size_t loops_known = 0;
-    TimePoint stamp;
-  };
-  std::map<std::uint64_t, PendingPose> pending_poses_;
-
   planning::ExplorationPlan current_;
   std::optional<TimePoint> capture_after_;
   std::optional<perception::PairView> captured_;

@@ -1,6 +1,7 @@
 parallax_add_module(NAME trajectory SOURCES
   bspline.cpp
   controller.cpp
+  safety_monitor.cpp
   trajectory.cpp
   trajectory_check.cpp
   trajectory_optimizer.cpp
