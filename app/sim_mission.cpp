@@ -539,7 +539,7 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
   // Completed: explored with nothing reachable left, home and landed. A drone still flying at
   // the mission's time limit has not ended.
   const bool completed = r.end_reason == mission::EndReason::kExplored && r.landed && !r.crashed && drone.agent->done();
-  const mission::FrontiersLeft& left = r.frontiers_left;
+  const planning::FrontiersLeft& left = r.frontiers_left;
   const bool timed_out = !drone.agent->done() && r.end_reason == mission::EndReason::kNone;
   nlohmann::json out = {
       {"id", k},

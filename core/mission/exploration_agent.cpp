@@ -155,9 +155,12 @@ ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odom
       planner_(map, params.planner, std::move(planning_tables), params.pose_margin.enabled ? &margin_ : nullptr),
       narrow_planner_(map, narrowPlannerParams(params), planner_.costToGo(), params.pose_margin.enabled ? &margin_ : nullptr),
       controller_(params.controller),
-      writer_(map, intrinsics, params.rebuild_map_on_loop_closure),
       safety_(map.map(), map.esdf(), params.planner.trajectory.limits, params.safety_check_rate_hz, params.separation_yield_horizon_s),
-      visited_places_(params.revisit_radius_m, params.revisit_max_normal_angle_deg) {
+      writer_(map, intrinsics, params.rebuild_map_on_loop_closure),
+      frontier_counts_({.max_failures_per_frontier = params.max_failures_per_frontier,
+                        .max_pairs_per_frontier = params.max_pairs_per_frontier,
+                        .revisit_radius_m = params.revisit_radius_m,
+                        .revisit_max_normal_angle_deg = params.revisit_max_normal_angle_deg}) {
   params_.validate();
   planner_.prepare();
 }
@@ -325,7 +328,7 @@ void ExplorationAgent::followLoopClosures(TimePoint now) {
     text << "; map rebuilt from " << rebuilt->inputs << " inputs (" << rebuilt->timing.changed_voxels << " voxels changed, "
          << std::setprecision(0) << rebuilt->wall_ms << " ms)";
     map_changed_ = true;
-    failures_.clear();
+    frontier_counts_.forgiveFailures();
     last_failed_step_.reset();
     target_changed_ = true;
   }
@@ -361,7 +364,7 @@ void ExplorationAgent::integrateDepth(TimePoint now) {
     ++record_.depth_images;
     map_changed_ = true;
     clear_body_pending_ = true;
-    failures_.clear();  // new depth may open the way: every frontier gets its attempts back
+    frontier_counts_.forgiveFailures();  // new depth may open the way
     if (current_.frontier_id >= 0) {
       const exploration::Frontier* f = map_.frontiers().find(current_.frontier_id);
       if (!f || f->dormant || map_.frontiers().isCovered(current_.frontier_id)) target_changed_ = true;
@@ -777,7 +780,7 @@ void ExplorationAgent::followHop(const Hop& hop) {
 void ExplorationAgent::failFrontier(int id, TimePoint now, const std::string& why) {
   ++record_.plan_failures;
   narrow_pair_ = false;
-  if (id >= 0) ++failures_[id];
+  frontier_counts_.countFailure(id);
   note(now, why);
   task_ = Task::kNone;
   need_plan_ = true;
@@ -785,54 +788,23 @@ void ExplorationAgent::failFrontier(int id, TimePoint now, const std::string& wh
 }
 
 void ExplorationAgent::countVisit(TimePoint now) {
-  if (++visits_[current_.frontier_id] == params_.max_pairs_per_frontier) {
-    note(now, "frontier " + std::to_string(current_.frontier_id) + " is still there after " +
-                  std::to_string(params_.max_pairs_per_frontier) + " pairs: no more pairs for it");
+  const planning::FrontierBookkeeping::Visit v = frontier_counts_.countVisit(current_.frontier_id, current_place_);
+  const int max_pairs = params_.max_pairs_per_frontier;
+  if (v.frontier_done) {
+    note(now, "frontier " + std::to_string(current_.frontier_id) + " is still there after " + std::to_string(max_pairs) +
+                  " pairs: no more pairs for it");
   }
-  if (!current_place_) return;
-  visited_places_.add(*current_place_);
-  if (visited_places_.pairsAt(*current_place_) == params_.max_pairs_per_frontier) {
+  if (v.place_done) {
     char text[160];
-    std::snprintf(text, sizeof text, "%d pairs flown at the frontiers around (%.2f, %.2f, %.2f): no more pairs there",
-                  params_.max_pairs_per_frontier, current_place_->mean.x(), current_place_->mean.y(), current_place_->mean.z());
+    std::snprintf(text, sizeof text, "%d pairs flown at the frontiers around (%.2f, %.2f, %.2f): no more pairs there", max_pairs,
+                  current_place_->mean.x(), current_place_->mean.y(), current_place_->mean.z());
     note(now, text);
   }
 }
 
-FrontiersLeft ExplorationAgent::frontiersLeft() const {
-  FrontiersLeft left;
-  std::set<int> given_up;
-  for (const auto& [id, n] : visits_)
-    if (n >= params_.max_pairs_per_frontier) given_up.insert(id);
-  for (const exploration::Frontier* f : map_.frontiers().active()) {
-    const int cells = static_cast<int>(f->cells.size());
-    const auto failed = failures_.find(f->id);
-    if (failed != failures_.end() && failed->second >= params_.max_failures_per_frontier) {
-      ++left.unreachable;
-      left.unreachable_cells += cells;
-    } else if (given_up.contains(f->id) || visited_places_.pairsAt({f->mean, f->normal}) >= params_.max_pairs_per_frontier) {
-      ++left.given_up;
-      left.given_up_cells += cells;
-    }
-  }
-  const map::VoxelGrid& grid = map_.map().grid();
-  for (const exploration::Frontier* f : map_.frontiers().dormant()) {
-    ++left.dormant;
-    left.dormant_cells += static_cast<int>(f->cells.size());
-    int open = 0;
-    for (const std::int64_t a : f->cells) {
-      const Vec3 p = grid.center(grid.fromAddress(a));
-      if (trajectory::clearanceAt(p, map_.map(), map_.esdf(), planner_.margin()) >= params_.planner.check.min_clearance_m) ++open;
-    }
-    left.dormant_open_cells += open;
-    left.dormant_open += open > 0;
-    left.largest_dormant_open_cells = std::max(left.largest_dormant_open_cells, open);
-  }
-  return left;
-}
-
 void ExplorationAgent::endExploration(TimePoint now) {
-  const FrontiersLeft left = record_.frontiers_left = frontiersLeft();
+  const planning::FrontiersLeft left = record_.frontiers_left =
+      frontier_counts_.left(map_, planner_.margin(), params_.planner.check.min_clearance_m);
   char text[320];
   if (left.unreachable + left.given_up == 0 && left.largest_dormant_open_cells > params_.max_open_dormant_cells &&
       params_.max_open_dormant_cells > 0) {
@@ -856,7 +828,7 @@ void ExplorationAgent::endExploration(TimePoint now) {
                 params_.pose_margin.enabled ? " and the pose-error margin" : "", left.given_up, left.given_up_cells,
                 params_.max_pairs_per_frontier, left.dormant);
   std::string detail = text;
-  const std::set<int> excluded = excludedFrontiers();
+  const std::set<int> excluded = frontier_counts_.excluded(map_.frontiers());
   int listed = 0;
   for (const exploration::Frontier* f : map_.frontiers().active()) {
     if (!excluded.contains(f->id) || listed == 5) continue;
@@ -883,25 +855,6 @@ void ExplorationAgent::end(TimePoint now, EndReason reason, const std::string& d
   note(now, "end: " + std::string(enumName<EndReason>(reason, kEndReasonNames)) + ": " + detail);
 }
 
-std::set<int> ExplorationAgent::excludedFrontiers() const {
-  std::set<int> excluded;
-  for (const auto& [id, n] : failures_) {
-    if (n >= params_.max_failures_per_frontier) excluded.insert(id);
-  }
-  // A frontier keeps its id while it does not change: pairs that left it as it was would be
-  // flown again and again (measured: one drone flew the same pair 60 times in the warehouse).
-  for (const auto& [id, n] : visits_) {
-    if (n >= params_.max_pairs_per_frontier) excluded.insert(id);
-  }
-  // Each pair may change such a frontier a little, and a changed frontier gets a new id: the
-  // place counts too (measured: industrial 4 flew 33 pairs in 485 s in one corner, 1 m by
-  // 4 m, at frontiers 2063–2188).
-  for (const exploration::Frontier* f : map_.frontiers().active()) {
-    if (visited_places_.pairsAt({f->mean, f->normal}) >= params_.max_pairs_per_frontier) excluded.insert(f->id);
-  }
-  return excluded;
-}
-
 void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimate& est) {
   std::optional<trajectory::PoseWaypoint> flying_to;
   if (task_ == Task::kToFirst && following_ && !hold_) flying_to = trajectory::PoseWaypoint{current_.entry().position, current_.entry().yaw_rad};
@@ -910,7 +863,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
     need_plan_ = false;
     return;
   }
-  const std::set<int> excluded = excludedFrontiers();
+  const std::set<int> excluded = frontier_counts_.excluded(map_.frontiers());
   planning::TaskScope scope = scope_;
   scope.neighbours = &neighbours_;
   const planning::ExplorationPlan plan = planWithLatticePass(now, est, excluded, flying_to, scope);
@@ -965,7 +918,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       }
       follow(plan.trajectory);
       task_ = Task::kToFirst;
-      for (int id : plan.failed_frontiers) ++failures_[id];
+      for (int id : plan.failed_frontiers) frontier_counts_.countFailure(id);
       break;
     case planning::ExplorationPlan::Status::kNoFrontier:
       // Only frontiers still active count: `excluded` keeps the ids of frontiers long gone.
@@ -1034,14 +987,12 @@ bool ExplorationAgent::approachToSeeAgain(TimePoint now, const perception::Odome
   if (!params_.pose_margin.enabled || params_.approach_back_s <= 0.0 || !neighbours_.empty()) return false;
   // Frontiers flown often enough stay out; those that failed get their chance under the
   // assumption, except the ones already approached.
-  std::set<int> skip;
-  for (const auto& [id, n] : visits_)
-    if (n >= params_.max_pairs_per_frontier) skip.insert(id);
+  std::set<int> skip = frontier_counts_.flownOut();
   for (int id : excluded)
-    if (!failures_.contains(id)) skip.insert(id);
+    if (!frontier_counts_.hasFailed(id)) skip.insert(id);
   // Seen again at close range and still out of reach: slowly, closer, if the way allows it.
   std::set<int> narrow_skip = skip;
-  for (const auto& [id, n] : failures_)
+  for (const int id : frontier_counts_.failed())
     if (!approached_.contains(id)) narrow_skip.insert(id);
   if (!approached_.empty() && flyNarrowPassage(now, est, narrow_skip, "a frontier seen again from close by")) return true;
   skip.insert(approached_.begin(), approached_.end());
@@ -1230,7 +1181,8 @@ void ExplorationAgent::countFailedStep(const planning::ExplorationPlan& plan, co
   const bool same_problem = params_.retry_min_move_m > 0.0 && neighbours_.empty() && (at_rest || same_start);
   last_failed_step_ = step;
   for (int id : plan.failed_frontiers) {
-    failures_[id] = same_problem ? std::max(failures_[id] + 1, params_.max_failures_per_frontier) : failures_[id] + 1;
+    if (same_problem) frontier_counts_.giveUp(id);
+    else frontier_counts_.countFailure(id);
   }
   ++record_.plan_failures;
 }
@@ -1239,7 +1191,7 @@ bool ExplorationAgent::waitForNewDepth(TimePoint now, const perception::Odometry
   const std::uint64_t depth = map_.depthIntegrations();
   if (stranded_since_ && depth != stranded_depth_) {
     // The map changed (another drone's depth, a late result): every frontier gets its attempts back.
-    failures_.clear();
+    frontier_counts_.forgiveFailures();
     stranded_since_.reset();
     need_plan_ = true;
     next_plan_ = now;

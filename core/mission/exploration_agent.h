@@ -36,12 +36,12 @@
 #include "core/eval/metrics.h"
 #include "core/exploration/exploration_map.h"
 #include "core/exploration/map_writer.h"
-#include "core/exploration/visited_places.h"
 #include "core/fleet/fleet_member.h"
 #include "core/geometry/camera_model.h"
 #include "core/perception/depth_estimator.h"
 #include "core/perception/odometry.h"
 #include "core/planning/exploration_planner.h"
+#include "core/planning/frontier_bookkeeping.h"
 #include "core/mission/flown_pair.h"
 #include "core/mission/look_around.h"
 #include "core/mission/pose_error_margin.h"
@@ -159,17 +159,6 @@ inline constexpr std::array<std::pair<std::string_view, EndReason>, 8> kEndReaso
     {"operator_land", EndReason::kOperatorLand},
 }};
 
-/// The frontiers a drone left when its exploration ended, by why (cells: frontier voxels).
-struct FrontiersLeft {
-  int unreachable = 0, unreachable_cells = 0;  // plans found no way to them max_failures_per_frontier times
-  int given_up = 0, given_up_cells = 0;        // max_pairs_per_frontier pairs flown there did not clear them
-  int dormant = 0, dormant_cells = 0;          // no viewpoint pair can reconstruct them
-  // ... of them, the cells where a drone could be: free with the planner's clearance (not the
-  // inside of a pipe). Unknown space there may be open to a drone, seen through a gap.
-  int dormant_open = 0, dormant_open_cells = 0;
-  int largest_dormant_open_cells = 0;          // of one frontier
-};
-
 /// One planning step (ExplorationPlanner::planNext) as planning.csv reports it.
 struct PlanningStep {
   double sim_time_s = 0.0;
@@ -206,7 +195,7 @@ struct AgentRecord {
   bool exploration_finished = false;  // no frontier left that the drone will still try
   EndReason end_reason = EndReason::kNone;
   std::string end_detail;             // what is left and why
-  FrontiersLeft frontiers_left;       // when exploration ended
+  planning::FrontiersLeft frontiers_left;  // when exploration ended
   double exploration_time_s = 0.0;    // take-off to no frontier left
   bool returned_home = false;
   bool landed = false;
@@ -294,9 +283,6 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   /// A pair (or single view) flown at the current frontier: after max_pairs_per_frontier the
   /// frontier is left alone while it stays unchanged, and so is any frontier at that place.
   void countVisit(TimePoint now);
-  /// Frontiers the next plan skips: failed too often, or flown often enough (by id and by place).
-  std::set<int> excludedFrontiers() const;
-  FrontiersLeft frontiersLeft() const;
   /// No frontier left to try: what is left, and whether that means reachable space is unknown.
   void endExploration(TimePoint now);
   void end(TimePoint now, EndReason reason, const std::string& detail);
@@ -423,7 +409,6 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   std::optional<perception::PairView> takeoff_view_;
   std::optional<perception::PairView> last_periodic_;
   std::uint64_t next_request_ = 1;
-  std::map<int, int> failures_;
   // The check the trajectory being flown was accepted with, when not the planner's own (an
   // escape): the safety monitor holds it to the same.
   std::optional<trajectory::TrajectoryCheckParams> escape_check_;
@@ -443,9 +428,8 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   TimePoint scan_step_since_{};       // when the scan's current step began
   std::set<int> left_in_flight_;  // targets a replan switched away from since the last viewpoint reached
   std::optional<TimePoint> kept_flight_noted_;  // start of the flight a refused switch last kept (noted once)
-  std::map<int, int> visits_;  // pairs completed per frontier id (an id lives while the frontier is unchanged)
   std::optional<exploration::FrontierPlace> current_place_;  // of the current target, as planned
-  exploration::VisitedPlaces visited_places_;
+  planning::FrontierBookkeeping frontier_counts_;  // failures and visits: what the next plan skips
   AgentRecord record_;
 };
 

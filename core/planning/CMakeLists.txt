@@ -1,4 +1,5 @@
 parallax_add_module(NAME planning SOURCES
   exploration_planner.cpp
+  frontier_bookkeeping.cpp
 )
 target_link_libraries(parallax_planning PUBLIC parallax::exploration parallax::trajectory)
