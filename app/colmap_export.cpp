@@ -153,11 +153,12 @@ ColmapExportStats writeColmapModel(const LoggedPairs& logged, const std::filesys
 
 void writePairsCsv(const LoggedPairs& logged, const std::filesystem::path& path) {
   writeText(path, [&](std::ostream& f) {
-    f << "uav,request_id,sim_time_s,reference_image,other_image,baseline_m,status,valid_fraction,cloud_points\n"
+    f << "uav,request_id,kind,frontier_id,sim_time_s,reference_image,other_image,baseline_m,status,valid_fraction,cloud_points\n"
       << std::setprecision(9);
     for (const LoggedPair& p : logged.pairs) {
       const double baseline = (p.T_W_C_other.translation() - p.T_W_C_reference.translation()).norm();
-      f << p.uav << ',' << p.request_id << ',' << p.t_s << ',' << imageName(p.uav, p.reference_sequence) << ','
+      f << p.uav << ',' << p.request_id << ',' << enumName<perception::PairKind>(p.kind, perception::kPairKindNames) << ','
+        << p.frontier_id << ',' << p.t_s << ',' << imageName(p.uav, p.reference_sequence) << ','
         << imageName(p.uav, p.other_sequence) << ',' << baseline << ',' << (p.answered ? p.status : "unanswered") << ','
         << p.valid_fraction << ',' << p.points_C.size() << '\n';
     }

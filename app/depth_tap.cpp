@@ -61,6 +61,8 @@ void TappedDepthEstimator::submit(const perception::DepthRequest& request) {
     r.T_W_C_reference = request.reference.T_W_C_estimate;
     r.T_W_C_other = request.other.T_W_C_estimate;
     r.intrinsics = intrinsics_;
+    r.kind = request.kind;
+    r.frontier_id = request.frontier_id;
     tap_.push(std::move(r));
     reference_stamps_[request.id] = request.reference.frame.stamp;
   }

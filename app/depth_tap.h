@@ -38,6 +38,8 @@ struct TappedRequest {
   TimePoint reference_stamp, other_stamp;
   Pose T_W_C_reference = Pose::Identity(), T_W_C_other = Pose::Identity();  // the odometry's, as the estimator got them
   geometry::CameraIntrinsics intrinsics;
+  perception::PairKind kind = perception::PairKind::kViewpointPair;
+  int frontier_id = -1;
 };
 
 struct TappedResult {

@@ -24,6 +24,18 @@ LoggedPair depthRequestOf(const nlohmann::json& m, int uav, double t_s) {
   if (p.camera.width <= 0 || p.camera.height <= 0 || !(p.camera.fx > 0.0) || !(p.camera.fy > 0.0)) {
     throw InputError("a camera without a size or focal length");
   }
+  if (const auto kind = m.find("kind"); kind != m.end()) {
+    const std::string name = kind->get<std::string>();
+    bool known = false;
+    for (const auto& [n, k] : perception::kPairKindNames) {
+      if (n == name) {
+        p.kind = k;
+        known = true;
+      }
+    }
+    if (!known) throw InputError("a depth request of unknown kind '" + name + "'");
+  }
+  p.frontier_id = m.value("frontier_id", -1);
   return p;
 }
 

@@ -13,6 +13,7 @@
 
 #include "core/common/pose.h"
 #include "core/geometry/camera_model.h"
+#include "core/perception/depth_estimator.h"
 #include "core/recording/mcap_reader.h"
 
 namespace parallax::app {
@@ -34,6 +35,8 @@ struct LoggedPair {
   double t_s = 0.0;
   Pose T_W_C_reference = Pose::Identity(), T_W_C_other = Pose::Identity();
   geometry::CameraIntrinsics camera;
+  perception::PairKind kind = perception::PairKind::kViewpointPair;  // logs before 2026-12-22 have none: a viewpoint pair
+  int frontier_id = -1;
   bool answered = false;
   std::string status;  // DepthStatus's name
   double valid_fraction = 0.0;

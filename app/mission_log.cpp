@@ -46,18 +46,27 @@ std::string pointCloudSchema() {
          R"(,"point_stride":{"type":"integer","minimum":0},"fields":{"type":"array","items":{"type":"object","properties":{"name":{"type":"string"},"offset":{"type":"integer","minimum":0},"type":{"type":"integer","description":"foxglove.NumericType: 7 FLOAT32"}}}},"data":{"type":"string","contentEncoding":"base64"}}})";
 }
 
+// A JSON schema's "enum" list: the names of an enumeration's table.
+template <class E>
+std::string enumList(EnumNames<E> names) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& [name, value] : names) list.push_back(std::string(name));
+  return list.dump();
+}
+
 std::string depthRequestSchema() {
   return std::string(R"json({"title":"parallax.DepthRequest","description":"A viewpoint pair (or a single view) sent to the depth estimator: its views' frames and the odometry's camera poses (optical frame: x right, y down, z forward; pixel (0, 0) is the centre of the top-left pixel)","type":"object","properties":{"request_id":{"type":"integer"},"reference":{"type":"object","properties":{"sequence":{"type":"integer"},"timestamp":)json") +
          std::string(kTimeSchema) + R"(,"T_W_C":)" + std::string(kPoseSchema) +
          R"json(}},"other":{"type":"object","properties":{"sequence":{"type":"integer"},"timestamp":)json" + std::string(kTimeSchema) +
          R"(,"T_W_C":)" + std::string(kPoseSchema) +
-         R"json(}},"camera":{"type":"object","properties":{"width":{"type":"integer"},"height":{"type":"integer"},"fx":{"type":"number"},"fy":{"type":"number"},"cx":{"type":"number"},"cy":{"type":"number"}}}}})json";
+         R"json(}},"camera":{"type":"object","properties":{"width":{"type":"integer"},"height":{"type":"integer"},"fx":{"type":"number"},"fy":{"type":"number"},"cx":{"type":"number"},"cy":{"type":"number"}}},"kind":{"type":"string","enum":)json" + enumList<perception::PairKind>(perception::kPairKindNames) +
+         R"json(,"description":"why the drone asked for depth"},"frontier_id":{"type":"integer","description":"the planned pair's frontier; -1: not at a frontier"}}})json";
 }
 
 std::string depthResultSchema() {
   return std::string(R"json({"title":"parallax.DepthResult","description":"The depth estimator's answer to a request","type":"object","properties":{"request_id":{"type":"integer"},"timestamp":)json") +
          std::string(kTimeSchema) +
-         R"json(,"status":{"type":"string","enum":["ok","no_depth","single_view","no_image","invalid_views","error"]},"detail":{"type":"string"},"valid_fraction":{"type":"number"},"surface_points":{"type":"integer","description":"points in the decimated cloud on /uavN/pair/points"},"cloud_stride_px":{"type":"integer","description":"the cloud holds every n-th pixel of every n-th row, from n/2"}}})json";
+         R"json(,"status":{"type":"string","enum":)json" + enumList<perception::DepthStatus>(perception::kDepthStatusNames) + R"json(},"detail":{"type":"string"},"valid_fraction":{"type":"number"},"surface_points":{"type":"integer","description":"points in the decimated cloud on /uavN/pair/points"},"cloud_stride_px":{"type":"integer","description":"the cloud holds every n-th pixel of every n-th row, from n/2"}}})json";
 }
 
 std::string sceneUpdateSchema() {
@@ -249,7 +258,9 @@ void MissionLog::depthRequest(const TappedRequest& r) {
       {"request_id", r.request_id},
       {"reference", {{"sequence", r.reference_sequence}, {"timestamp", stamp(toSeconds(r.reference_stamp))}, {"T_W_C", poseJson(r.T_W_C_reference)}}},
       {"other", {{"sequence", r.other_sequence}, {"timestamp", stamp(toSeconds(r.other_stamp))}, {"T_W_C", poseJson(r.T_W_C_other)}}},
-      {"camera", {{"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}}}};
+      {"camera", {{"width", k.width}, {"height", k.height}, {"fx", k.fx}, {"fy", k.fy}, {"cx", k.cx}, {"cy", k.cy}}},
+      {"kind", std::string(enumName<perception::PairKind>(r.kind, perception::kPairKindNames))},
+      {"frontier_id", r.frontier_id}};
   const double t = std::max(toSeconds(r.reference_stamp), toSeconds(r.other_stamp));
   writer_.write(drones_.at(r.uav).request, nanoseconds(t), message.dump());
 }

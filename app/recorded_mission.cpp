@@ -73,7 +73,8 @@ std::shared_ptr<const RecordedMission> RecordedMission::load(const std::filesyst
           const LoggedPair logged = depthRequestOf(j, uav, t);
           auto pair = std::make_shared<mission::FlownPair>();
           pair->uav = uav;
-          pair->kind = "viewpoint pair";
+          pair->kind = logged.kind;
+          pair->frontier_id = logged.frontier_id;
           pair->time_s = t;
           pair->request_id = logged.request_id;
           pair->T_W_C_reference = logged.T_W_C_reference;

@@ -1,5 +1,6 @@
 parallax_add_module(NAME mission SOURCES
   exploration_agent.cpp
+  flown_pair.cpp
   look_around.cpp
   pose_error_margin.cpp
   lockstep_executor.cpp

@@ -241,7 +241,7 @@ void ExplorationAgent::onFrame(TimePoint now, const CameraFrame& frame) {
       last_periodic_ = current;
     } else if ((current->T_W_C_estimate.translation() - last_periodic_->T_W_C_estimate.translation()).norm() >=
                params_.periodic_pair_spacing_m) {
-      submitPair(frame.stamp, *last_periodic_, *current, "periodic pair");
+      submitPair(frame.stamp, *last_periodic_, *current, perception::PairKind::kPeriodic);
       last_periodic_ = current;
     }
   }
@@ -257,29 +257,22 @@ perception::PairView ExplorationAgent::withLatestPose(const perception::PairView
 }
 
 void ExplorationAgent::submitPair(TimePoint now, const perception::PairView& reference, const perception::PairView& other,
-                                  std::string_view kind) {
+                                  perception::PairKind kind) {
   perception::DepthRequest r;
   r.id = next_request_++;
   r.uav = link_.uavId();
   r.reference = withLatestPose(reference);
   r.other = withLatestPose(other);
+  r.kind = kind;
+  const bool at_frontier = kind == perception::PairKind::kViewpointPair || kind == perception::PairKind::kSingleView;
+  if (at_frontier) r.frontier_id = current_.frontier_id;
   auto send = [&] {
     writer_.expect(r.id, odometry_.loopClosures(), r.reference.frame.stamp);
     depth_.submit(r);
   };
   send();
-  auto flown = std::make_shared<FlownPair>();
-  flown->uav = static_cast<int>(r.uav);
-  flown->kind = std::string(kind);
-  if (kind == "viewpoint pair" || kind == "single view") {
-    flown->frontier_id = current_.frontier_id;
-    flown->pair = current_.pair;
-  }
-  flown->time_s = toSeconds(now);
-  flown->T_W_C_reference = r.reference.T_W_C_estimate;
-  flown->T_W_C_other = r.other.T_W_C_estimate;
-  flown->request_id = r.id;
-  record_.flown_pairs.push_back(std::move(flown));
+  flown_index_[r.id] = record_.flown_pairs.size();
+  record_.flown_pairs.push_back(std::make_shared<const FlownPair>(FlownPair::sent(r, at_frontier ? &current_.pair : nullptr, toSeconds(now))));
   if (params_.depth_for_both_views && reference.frame.sequence != other.frame.sequence) {
     r.id = next_request_++;
     std::swap(r.reference, r.other);
@@ -288,28 +281,11 @@ void ExplorationAgent::submitPair(TimePoint now, const perception::PairView& ref
 }
 
 void ExplorationAgent::recordDepth(const perception::DepthResult& r, const exploration::IntegrationTiming* integration) {
-  // The latest pairs are the likely ones: search from the back.
-  for (auto it = record_.flown_pairs.rbegin(); it != record_.flown_pairs.rend(); ++it) {
-    if ((*it)->request_id != r.request_id) continue;
-    auto done = std::make_shared<FlownPair>(**it);  // published states are never modified
-    done->depth_ready = true;
-    done->depth_ok = r.ok();
-    done->detail = r.detail;
-    done->valid_fraction = r.valid_fraction;
-    if (integration) done->changed_voxels = integration->changed_voxels;
-    if (r.ok()) {
-      const int s = done->preview_stride;
-      done->depth_preview = DepthImage(r.depth.width() / s, r.depth.height() / s, 1);
-      for (int y = 0; y < done->depth_preview.height(); ++y)
-        for (int x = 0; x < done->depth_preview.width(); ++x) done->depth_preview.at(x, y) = r.depth.at(x * s, y * s);
-      for (std::size_t i = 0; i < r.depth.size(); ++i) {
-        const float d = r.depth.data()[i];
-        if (d > 0.0f && std::isfinite(d)) ++done->surface_points;
-      }
-    }
-    *it = std::move(done);
-    return;
-  }
+  const auto it = flown_index_.find(r.request_id);
+  if (it == flown_index_.end()) return;  // the second view's depth of depth_for_both_views
+  std::shared_ptr<const FlownPair>& flown = record_.flown_pairs[it->second];
+  flown = std::make_shared<const FlownPair>(flown->answered(r, integration));  // published states are never modified
+  flown_index_.erase(it);
 }
 
 void ExplorationAgent::followLoopClosures(TimePoint now) {
@@ -517,7 +493,7 @@ void ExplorationAgent::takeOff(TimePoint now, const perception::OdometryEstimate
                              odometry_.loopClosures()));
   flight_height_ = est.position_W.z();
   if (takeoff_view_) {
-    submitPair(now, *captured_, *takeoff_view_, "take-off pair");
+    submitPair(now, *captured_, *takeoff_view_, perception::PairKind::kTakeOff);
     note(now, "airborne; take-off pair submitted");
   } else {
     note(now, "airborne; no take-off pair (the climb was too short)");
@@ -612,7 +588,7 @@ void ExplorationAgent::lookAround(TimePoint now, const perception::OdometryEstim
       break;
     case LookAround::Step::kCaptureSecond:
       if (!captured_) break;
-      submitPair(now, *first_view_, *captured_, "look-around pair");
+      submitPair(now, *first_view_, *captured_, perception::PairKind::kLookAround);
       ++record_.look_around_pairs;
       first_view_.reset();
       captured_.reset();
@@ -666,7 +642,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       first_view_ = captured_;
       captured_.reset();
       if (current_.pair.single) {
-        submitPair(now, *first_view_, *first_view_, "single view");
+        submitPair(now, *first_view_, *first_view_, perception::PairKind::kSingleView);
         ++record_.pairs_completed;
         // With estimated depth a single view brings none (the none ablation's depth comes from
         // the periodic pairs): counted, the drone moves on instead of capturing it forever.
@@ -737,7 +713,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       break;
     case Task::kCaptureSecond:
       if (!captured_) break;
-      submitPair(now, *first_view_, *captured_, "viewpoint pair");
+      submitPair(now, *first_view_, *captured_, perception::PairKind::kViewpointPair);
       ++record_.pairs_completed;
       note(now, "pair completed at frontier " + std::to_string(current_.frontier_id));
       countVisit(now);

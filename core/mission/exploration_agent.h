@@ -331,7 +331,7 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   /// Plan options with the neighbours to keep away from.
   trajectory::PlanOptions options(trajectory::PlanOptions base = {}) const;
   perception::PairView withLatestPose(const perception::PairView& view) const;
-  void submitPair(TimePoint now, const perception::PairView& reference, const perception::PairView& other, std::string_view kind);
+  void submitPair(TimePoint now, const perception::PairView& reference, const perception::PairView& other, perception::PairKind kind);
   void recordDepth(const perception::DepthResult& r, const exploration::IntegrationTiming* integration);
   /// The way from the first viewpoint of current_ to its second; narrow when only the narrow
   /// planner found one (a pair reached by a narrow way).
@@ -409,6 +409,7 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   std::optional<perception::PairView> takeoff_view_;
   std::optional<perception::PairView> last_periodic_;
   std::uint64_t next_request_ = 1;
+  std::map<std::uint64_t, std::size_t> flown_index_;  // requests in flight -> record_.flown_pairs
   // The check the trajectory being flown was accepted with, when not the planner's own (an
   // escape): the safety monitor holds it to the same.
   std::optional<trajectory::TrajectoryCheckParams> escape_check_;

@@ -10,14 +10,16 @@
 
 #include "core/common/image.h"
 #include "core/common/pose.h"
+#include "core/exploration/exploration_map.h"
 #include "core/exploration/viewpoint_pair.h"
+#include "core/perception/depth_estimator.h"
 
 namespace parallax::mission {
 
 struct FlownPair {
   int uav = 0;
-  int frontier_id = -1;                // -1: the take-off pair or a periodic pair
-  std::string kind;                    // "viewpoint pair", "take-off pair", "periodic pair", "single view"
+  int frontier_id = -1;                // -1: not at a frontier (take-off, look-around, periodic)
+  perception::PairKind kind = perception::PairKind::kViewpointPair;
   exploration::ViewpointPair pair;     // as planned (meaningful when frontier_id >= 0)
   double time_s = 0.0;                 // when the second view was captured
   Pose T_W_C_reference = Pose::Identity();  // the view the depth is for
@@ -32,6 +34,11 @@ struct FlownPair {
   double valid_fraction = 0.0;
   std::size_t surface_points = 0;      // pixels with a surface: the points that went into the map
   std::size_t changed_voxels = 0;      // map voxels the image changed
+
+  /// The pair of `request` as sent at `time_s` (`planned`: its planned pair at a frontier).
+  static FlownPair sent(const perception::DepthRequest& request, const exploration::ViewpointPair* planned, double time_s);
+  /// This pair once `result` came back (`integration`: what its depth did to the map).
+  FlownPair answered(const perception::DepthResult& result, const exploration::IntegrationTiming* integration) const;
 };
 
 }  // namespace parallax::mission

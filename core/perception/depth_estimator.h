@@ -28,11 +28,29 @@ struct PairView {
   Pose T_W_C_estimate = Pose::Identity();
 };
 
+/// Why a drone asked for depth: the request's origin, named once for the log and the GUI.
+enum class PairKind : std::uint8_t {
+  kViewpointPair,  // a planned pair at a frontier
+  kSingleView,     // a planned single view at a frontier (the none ablation)
+  kTakeOff,        // the climb's vertical pair
+  kLookAround,     // a vertical pair of a look-around scan
+  kPeriodic,       // consecutive frames periodic_pair_spacing_m apart
+};
+inline constexpr std::array<std::pair<std::string_view, PairKind>, 5> kPairKindNames{{
+    {"viewpoint pair", PairKind::kViewpointPair},
+    {"single view", PairKind::kSingleView},
+    {"take-off pair", PairKind::kTakeOff},
+    {"look-around pair", PairKind::kLookAround},
+    {"periodic pair", PairKind::kPeriodic},
+}};
+
 struct DepthRequest {
   std::uint64_t id = 0;
   UavId uav = 0;
   PairView reference;  // the view the depth is for
   PairView other;      // equal frame sequence to `reference` for single views
+  PairKind kind = PairKind::kViewpointPair;
+  int frontier_id = -1;  // the planned pair's frontier (-1: not at a frontier)
 };
 
 /// How a depth request ended. A failure is that request's alone: the mission logs it, counts

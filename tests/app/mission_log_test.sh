@@ -77,6 +77,8 @@ images=$(ls "$model/images" | wc -l)
 [[ $images -ge 10 ]] || fail "only $images views exported for COLMAP"
 [[ $(grep -vc '^#' "$model/sparse/images.txt") -eq $((2 * images)) ]] || fail "images.txt does not hold two lines per image"
 [[ $(tail -n +2 "$out/pairs_export/pairs.csv" | grep -c ',ok,') -ge 3 ]] || fail "fewer than 3 pairs with depth in pairs.csv"
+sed -n 2p "$out/pairs_export/pairs.csv" | grep -q '^0,1,take-off pair,-1,' || fail "the first request is not the take-off pair: $(sed -n 2p "$out/pairs_export/pairs.csv")"
+grep -q '^0,[0-9]*,look-around pair,-1,' "$out/pairs_export/pairs.csv" || fail "no look-around pair in pairs.csv"
 head -1 "$out/pairs_export/telemetry.csv" | grep -q '^sim_time_s,phase,task,link,odometry,paused,' || fail "telemetry.csv has no header"
 [[ $(tail -n +2 "$out/pairs_export/telemetry.csv" | wc -l) -ge 40 ]] || fail "less than a telemetry row a second"
 if [[ $colmap != none ]]; then

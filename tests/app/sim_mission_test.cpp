@@ -159,7 +159,7 @@ MissionOptions pairDepth(double seconds) {
 long streamPairs(const SimMission& mission) {
   const auto snapshot = mission.snapshot();
   return std::count_if(snapshot->flown_pairs.begin(), snapshot->flown_pairs.end(),
-                       [](const auto& p) { return p->kind == "periodic pair"; });
+                       [](const auto& p) { return p->kind == perception::PairKind::kPeriodic; });
 }
 
 TEST(SimMissionTest, ExploresTheRoomOnDepthEstimatedFromThePairsImages) {
