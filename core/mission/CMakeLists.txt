@@ -1,5 +1,7 @@
 parallax_add_module(NAME mission SOURCES
+  agent_params.cpp
   exploration_agent.cpp
+  flight.cpp
   flown_pair.cpp
   look_around.cpp
   pose_error_margin.cpp

@@ -13,110 +13,6 @@
 
 namespace parallax::mission {
 
-void AgentParams::visit(ParamVisitor& v) {
-  v.value("capture_position_tolerance_m", capture_position_tolerance_m);
-  v.value("capture_yaw_tolerance_rad", capture_yaw_tolerance_rad);
-  v.value("capture_speed_tolerance_mps", capture_speed_tolerance_mps);
-  v.value("capture_timeout_s", capture_timeout_s);
-  v.value("initial_pair_min_height_m", initial_pair_min_height_m);
-  v.value("traversed_radius_m", traversed_radius_m);
-  v.value("body_clearance_radius_m", body_clearance_radius_m);
-  v.value("body_mark_spacing_m", body_mark_spacing_m);
-  v.value("body_solid_radius_m", body_solid_radius_m);
-  v.value("rebuild_map_on_loop_closure", rebuild_map_on_loop_closure);
-  v.value("replan_period_s", replan_period_s);
-  v.value("safety_check_rate_hz", safety_check_rate_hz);
-  v.value("separation_yield_horizon_s", separation_yield_horizon_s);
-  v.value("max_failures_per_frontier", max_failures_per_frontier);
-  v.value("max_pairs_per_frontier", max_pairs_per_frontier);
-  v.value("revisit_radius_m", revisit_radius_m);
-  v.value("revisit_max_normal_angle_deg", revisit_max_normal_angle_deg);
-  v.value("max_escapes_in_a_row", max_escapes_in_a_row);
-  v.value("retry_delay_s", retry_delay_s);
-  v.value("retry_min_move_m", retry_min_move_m);
-  v.value("max_return_attempts", max_return_attempts);
-  v.value("max_return_waits", max_return_waits);
-  v.value("return_goal_radius_m", return_goal_radius_m);
-  v.value("wait_for_work_s", wait_for_work_s);
-  v.value("max_stranded_s", max_stranded_s);
-  v.value("approach_back_s", approach_back_s);
-  v.value("max_open_dormant_cells", max_open_dormant_cells);
-  v.value("blind_turn_after_s", blind_turn_after_s);
-  v.value("max_blind_wait_s", max_blind_wait_s);
-  v.value("periodic_pair_spacing_m", periodic_pair_spacing_m);
-  v.value("depth_for_both_views", depth_for_both_views);
-  visitGroup(v, "look_around", look_around);
-  visitGroup(v, "pose_margin", pose_margin);
-  visitGroup(v, "narrow_passage", narrow_passage);
-  visitGroup(v, "controller", controller);
-  visitGroup(v, "planner", planner);
-}
-
-void AgentParams::validate() const {
-  checkPositive("capture_position_tolerance_m", capture_position_tolerance_m);
-  checkPositive("capture_yaw_tolerance_rad", capture_yaw_tolerance_rad);
-  checkPositive("capture_speed_tolerance_mps", capture_speed_tolerance_mps);
-  checkPositive("capture_timeout_s", capture_timeout_s);
-  checkNonNegative("initial_pair_min_height_m", initial_pair_min_height_m);
-  checkNonNegative("traversed_radius_m", traversed_radius_m);
-  checkNonNegative("body_clearance_radius_m", body_clearance_radius_m);
-  checkPositive("body_mark_spacing_m", body_mark_spacing_m);
-  checkNonNegative("body_solid_radius_m", body_solid_radius_m);
-  checkPositive("replan_period_s", replan_period_s);
-  checkRange("safety_check_rate_hz", safety_check_rate_hz, 10.0, 200.0);  // the issue: at least 10 Hz
-  checkRange("separation_yield_horizon_s", separation_yield_horizon_s, 0.5, 60.0);
-  checkRange("max_failures_per_frontier", max_failures_per_frontier, 1, 100);
-  checkRange("max_pairs_per_frontier", max_pairs_per_frontier, 1, 100);
-  checkRange("revisit_radius_m", revisit_radius_m, 0.0, 5.0);
-  checkRange("revisit_max_normal_angle_deg", revisit_max_normal_angle_deg, 0.0, 180.0);
-  checkRange("max_escapes_in_a_row", max_escapes_in_a_row, 0, 100);
-  checkPositive("retry_delay_s", retry_delay_s);
-  checkNonNegative("retry_min_move_m", retry_min_move_m);
-  checkRange("max_return_attempts", max_return_attempts, 1, 100);
-  checkRange("max_return_waits", max_return_waits, 0, 100000);
-  checkNonNegative("return_goal_radius_m", return_goal_radius_m);
-  checkPositive("wait_for_work_s", wait_for_work_s);
-  checkNonNegative("max_stranded_s", max_stranded_s);
-  checkRange("approach_back_s", approach_back_s, 0.0, 60.0);
-  checkRange("max_open_dormant_cells", max_open_dormant_cells, 0, 1000000);
-  checkPositive("blind_turn_after_s", blind_turn_after_s);
-  checkRange("max_blind_wait_s", max_blind_wait_s, 3.0 * blind_turn_after_s, 3600.0);
-  checkNonNegative("periodic_pair_spacing_m", periodic_pair_spacing_m);
-  validateGroup("look_around", look_around);
-  validateGroup("pose_margin", pose_margin);
-  validateGroup("narrow_passage", narrow_passage);
-  validateGroup("controller", controller);
-  validateGroup("planner", planner);
-}
-
-void NarrowPassageParams::visit(ParamVisitor& v) {
-  v.value("enabled", enabled);
-  v.value("max_speed_mps", max_speed_mps);
-  v.value("clearance_reduction_m", clearance_reduction_m);
-  v.value("max_length_m", max_length_m);
-}
-
-void NarrowPassageParams::validate() const {
-  checkRange("max_speed_mps", max_speed_mps, 0.05, 1.0);
-  checkRange("clearance_reduction_m", clearance_reduction_m, 0.0, 0.15);
-  checkRange("max_length_m", max_length_m, 0.1, 100.0);
-}
-
-namespace {
-// The planner for narrow ways: every clearance from mapped surfaces less the reduction, the
-// speed at the passage's.
-planning::PlannerParams narrowPlannerParams(const AgentParams& agent) {
-  planning::PlannerParams p = agent.planner;
-  const NarrowPassageParams& n = agent.narrow_passage;
-  p.trajectory.astar.clearance_m = std::max(p.trajectory.astar.start_clearance_m, p.trajectory.astar.clearance_m - n.clearance_reduction_m);
-  p.trajectory.clearance_m -= n.clearance_reduction_m;
-  p.check.min_clearance_m = std::max(p.check.start_relief_floor_m, p.check.min_clearance_m - n.clearance_reduction_m);
-  p.trajectory.limits.max_velocity_mps = std::min(p.trajectory.limits.max_velocity_mps, n.max_speed_mps);
-  p.trajectory.limits.max_vertical_velocity_mps = std::min(p.trajectory.limits.max_vertical_velocity_mps, n.max_speed_mps);
-  return p;
-}
-}  // namespace
-
 std::string_view phaseName(AgentPhase p) {
   switch (p) {
     case AgentPhase::kWaitLink: return "waiting for link";
@@ -154,7 +50,9 @@ ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odom
       margin_(map.map(), params.pose_margin),
       planner_(map, params.planner, std::move(planning_tables), params.pose_margin.enabled ? &margin_ : nullptr),
       narrow_planner_(map, narrowPlannerParams(params), planner_.costToGo(), params.pose_margin.enabled ? &margin_ : nullptr),
-      controller_(params.controller),
+      flight_(link, params.controller),
+      arrival_{params.capture_position_tolerance_m, params.capture_yaw_tolerance_rad, params.capture_speed_tolerance_mps,
+               params.capture_timeout_s},
       safety_(map.map(), map.esdf(), params.planner.trajectory.limits, params.safety_check_rate_hz, params.separation_yield_horizon_s),
       writer_(map, intrinsics, params.rebuild_map_on_loop_closure),
       frontier_counts_({.max_failures_per_frontier = params.max_failures_per_frontier,
@@ -163,6 +61,9 @@ ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odom
                         .revisit_max_normal_angle_deg = params.revisit_max_normal_angle_deg}) {
   params_.validate();
   planner_.prepare();
+  flight_.setNewPathCallback([this] {
+    if (path_listener_) path_listener_(predictedPath());
+  });
 }
 
 namespace {
@@ -313,11 +214,7 @@ void ExplorationAgent::followLoopClosures(TimePoint now) {
   // The trajectory and the hover point were planned in the old frame, next to surfaces that the
   // rebuild moved with the drone's estimate: they move with it, so the flight goes on, and the
   // next plan and the safety check use the rebuilt map.
-  if (following_ && !trajectory_.empty()) {
-    trajectory_ = trajectory_.translated(jump);
-    if (path_listener_) path_listener_(predictedPath());
-  }
-  if (hold_) hold_->position += jump;
+  flight_.shift(jump);
 }
 
 void ExplorationAgent::integrateDepth(TimePoint now) {
@@ -348,23 +245,6 @@ void ExplorationAgent::integrateDepth(TimePoint now) {
   }
 }
 
-trajectory::StartState ExplorationAgent::startState(TimePoint now, const perception::OdometryEstimate& est) const {
-  if (following_ && !hold_ && !trajectory_.empty()) {
-    const trajectory::TrajectoryState s = trajectory_.at(now);
-    return {s.position, s.velocity, s.yaw_rad, s.yaw_rate_radps};
-  }
-  return {est.position_W, Vec3::Zero(), est.yaw_rad, 0.0};
-}
-
-void ExplorationAgent::follow(const trajectory::Trajectory& t) {
-  trajectory_ = t;
-  following_ = true;
-  escape_check_.reset();
-  hold_.reset();
-  path_since_ = t.start();
-  if (path_listener_) path_listener_(predictedPath());
-}
-
 void ExplorationAgent::updateNeighbour(const trajectory::PredictedPath& path) {
   for (trajectory::PredictedPath& p : neighbours_) {
     if (p.uav == path.uav) {
@@ -378,23 +258,6 @@ void ExplorationAgent::updateNeighbour(const trajectory::PredictedPath& path) {
 trajectory::PlanOptions ExplorationAgent::options(trajectory::PlanOptions base) const {
   base.neighbours = &neighbours_;
   return base;
-}
-
-void ExplorationAgent::hover(const perception::OdometryEstimate& est) {
-  hold_ = Hold{est.position_W, est.yaw_rad};
-  following_ = false;
-  path_since_ = est.stamp;
-  controller_.reset();
-  if (path_listener_) path_listener_(predictedPath());
-}
-
-bool ExplorationAgent::arrived(TimePoint now, const perception::OdometryEstimate& est) const {
-  if (now < trajectory_.end()) return false;
-  const trajectory::TrajectoryState goal = trajectory_.at(trajectory_.duration());
-  const bool settled = (est.position_W - goal.position).norm() <= params_.capture_position_tolerance_m &&
-                       std::abs(angleDiff(est.yaw_rad, goal.yaw_rad)) <= params_.capture_yaw_tolerance_rad &&
-                       est.velocity_W.norm() <= params_.capture_speed_tolerance_mps;
-  return settled || toSeconds(now - trajectory_.end()) >= params_.capture_timeout_s;
 }
 
 void ExplorationAgent::tick(TimePoint now) {
@@ -426,14 +289,14 @@ void ExplorationAgent::tick(TimePoint now) {
     case AgentPhase::kReturning:
       if (waitForTracking(now, *est)) break;
       if (return_retry_ && now >= *return_retry_) startReturn(now, *est);
-      if (following_ && arrived(now, *est) && return_staged_) {
+      if (flight_.following() && flight_.arrived(now, *est, arrival_) && return_staged_) {
         // Up to where the way home was too narrow for old surfaces: seen again, plan it again.
         return_staged_ = false;
-        hover(*est);
+        flight_.hover(*est);
         startReturn(now, *est);
-      } else if (following_ && arrived(now, *est)) {
+      } else if (flight_.following() && flight_.arrived(now, *est, arrival_)) {
         link_.send(VehicleAction::kLand);
-        following_ = false;
+        flight_.stopFollowing();
         record_.returned_home = true;
         phase_ = AgentPhase::kLanding;
         note(now, "home: landing");
@@ -451,7 +314,7 @@ void ExplorationAgent::tick(TimePoint now) {
   if (phase_ == AgentPhase::kExploring || phase_ == AgentPhase::kReturning) {
     markBodySpace(*est);
     safetyCheck(now, *est);
-    control(now, *est);
+    flight_.control(now, *est, paused_, telemetry_ ? telemetry_->velocity_W_mps : Vec3::Zero(), record_.commanded);
     record_.estimated.push_back({toSeconds(now), poseFromXyzYaw(est->position_W, est->yaw_rad)});
   }
 }
@@ -463,11 +326,11 @@ bool ExplorationAgent::watchLink(TimePoint now, const perception::OdometryEstima
     // Commands no longer arrive: the drone brakes on its own command timeout. Planning on
     // would only make trajectories nobody flies; the base node hands the cells over.
     link_lost_ = true;
-    hover(est);
+    flight_.hover(est);
     note(now, "link lost: the drone brakes to a hover on its command timeout");
   } else if (!lost && link_lost_) {
     link_lost_ = false;
-    hover(est);  // where it stopped, not where the link went
+    flight_.hover(est);  // where it stopped, not where the link went
     replanAfterStop(now);
     note(now, "link back: replanning from where the drone stopped");
     if (phase_ == AgentPhase::kReturning) {
@@ -499,7 +362,7 @@ void ExplorationAgent::takeOff(TimePoint now, const perception::OdometryEstimate
     note(now, "airborne; no take-off pair (the climb was too short)");
   }
   captured_.reset();
-  hover(est);
+  flight_.hover(est);
   phase_ = AgentPhase::kExploring;
   need_plan_ = true;
   next_plan_ = now;
@@ -517,7 +380,7 @@ bool ExplorationAgent::startLookAround(TimePoint now, const perception::Odometry
     return false;
   }
   ++record_.look_arounds;
-  hover(est);
+  flight_.hover(est);
   task_ = Task::kLookAround;
   need_plan_ = false;
   scan_step_since_ = now;
@@ -534,8 +397,7 @@ void ExplorationAgent::lookAround(TimePoint now, const perception::OdometryEstim
   switch (scan.step()) {
     case LookAround::Step::kTurn: {
       // A turn on the spot while hovering: the yaw of the hold point, which the controller turns to.
-      if (!hold_) hover(est);
-      hold_->yaw = scan.yaw();
+      flight_.turnInPlace(est, scan.yaw());
       const bool turned = std::abs(angleDiff(est.yaw_rad, scan.yaw())) <= params_.capture_yaw_tolerance_rad &&
                           est.velocity_W.norm() <= params_.capture_speed_tolerance_mps;
       if (turned || toSeconds(now - scan_step_since_) >= params_.look_around.turn_timeout_s) {
@@ -548,7 +410,7 @@ void ExplorationAgent::lookAround(TimePoint now, const perception::OdometryEstim
       if (!captured_) break;
       first_view_ = captured_;
       captured_.reset();
-      const planning::CheckedTrajectory t = planner_.planVertical(now, startState(now, est), scan.hopGoal(est.position_W), &neighbours_);
+      const planning::CheckedTrajectory t = planner_.planVertical(now, flight_.startState(now, est), scan.hopGoal(est.position_W), &neighbours_);
       if (!t.ok) {
         char text[200];
         const Vec3 goal = scan.hopGoal(est.position_W);
@@ -566,22 +428,22 @@ void ExplorationAgent::lookAround(TimePoint now, const perception::OdometryEstim
                       t.plan.trajectory.at(t.plan.trajectory.duration()).position.z());
         note(now, text);
       }
-      follow(t.plan.trajectory);
+      flight_.follow(t.plan.trajectory);
       advance();
       break;
     }
     case LookAround::Step::kHop:
-      if (need_plan_ || !following_) {  // stopped by the safety monitor: this heading is given up
+      if (need_plan_ || !flight_.following()) {  // stopped by the safety monitor: this heading is given up
         need_plan_ = false;
         first_view_.reset();
-        hover(est);
+        flight_.hover(est);
         scan.skipHeading();
         scan_step_since_ = now;
         break;
       }
-      if (arrived(now, est)) {
-        hover(est);
-        hold_->yaw = scan.yaw();
+      if (flight_.arrived(now, est, arrival_)) {
+        flight_.hover(est);
+        flight_.turnInPlace(est, scan.yaw());
         capture_after_ = now;
         advance();
       }
@@ -595,15 +457,15 @@ void ExplorationAgent::lookAround(TimePoint now, const perception::OdometryEstim
       advance();
       if (scan.step() == LookAround::Step::kDone && scan.awayFromHeight(est.position_W)) {
         scan.back();
-        const planning::CheckedTrajectory t = planner_.planVertical(now, startState(now, est), scan.backGoal(est.position_W), &neighbours_);
-        if (t.ok) follow(t.plan.trajectory);
+        const planning::CheckedTrajectory t = planner_.planVertical(now, flight_.startState(now, est), scan.backGoal(est.position_W), &neighbours_);
+        if (t.ok) flight_.follow(t.plan.trajectory);
         else advance();  // planning starts from here
       }
       break;
     case LookAround::Step::kBack:
-      if (need_plan_ || !following_ || arrived(now, est)) {
+      if (need_plan_ || !flight_.following() || flight_.arrived(now, est, arrival_)) {
         need_plan_ = false;
-        hover(est);
+        flight_.hover(est);
         advance();
       }
       break;
@@ -626,12 +488,12 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
     case Task::kToFirst:
       // Periodic replanning only matters once the map has changed since the last plan.
       if (need_plan_ || target_changed_ || (map_changed_ && toSeconds(now - plan_time_) >= params_.replan_period_s)) {
-        if (!arrived(now, est)) {
+        if (!flight_.arrived(now, est, arrival_)) {
           planNext(now, est);
           break;
         }
       }
-      if (following_ && arrived(now, est)) {
+      if (flight_.following() && flight_.arrived(now, est, arrival_)) {
         capture_after_ = now;
         task_ = Task::kCaptureFirst;
         left_in_flight_.clear();
@@ -678,7 +540,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
         }
         followHop(hop);
       }
-      if (following_ && arrived(now, est)) {
+      if (flight_.following() && flight_.arrived(now, est, arrival_)) {
         capture_after_ = now;
         task_ = Task::kCaptureSecond;
       }
@@ -688,16 +550,16 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
     case Task::kPassage:
       // A narrow way to a pair's first viewpoint: the pair is flown from there, as the normal
       // planner could not plan it.
-      if (narrow_pair_ && following_ && arrived(now, est)) {
+      if (narrow_pair_ && flight_.following() && flight_.arrived(now, est, arrival_)) {
         capture_after_ = now;
         task_ = Task::kCaptureFirst;
         left_in_flight_.clear();
         break;
       }
       // There (or stopped by the monitor): the way was seen on the approach, or flown; plan again.
-      if (!following_ || arrived(now, est)) {
+      if (!flight_.following() || flight_.arrived(now, est, arrival_)) {
         narrow_pair_ = false;
-        hover(est);
+        flight_.hover(est);
         task_ = Task::kNone;
         need_plan_ = true;
         next_plan_ = now;
@@ -705,7 +567,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       break;
     case Task::kEscape:
       // Out (or stopped by the monitor): plan from where the drone is now.
-      if (!following_ || now >= trajectory_.end()) {
+      if (!flight_.following() || now >= flight_.trajectory().end()) {
         task_ = Task::kNone;
         need_plan_ = true;
         next_plan_ = now;
@@ -729,13 +591,13 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
 
 ExplorationAgent::Hop ExplorationAgent::planHop(TimePoint now, const perception::OdometryEstimate& est) {
   const trajectory::PoseWaypoint exit{current_.exit().position, current_.exit().yaw_rad};
-  planning::CheckedTrajectory t = planner_.planTo(now, startState(now, est), exit, options());
+  planning::CheckedTrajectory t = planner_.planTo(now, flight_.startState(now, est), exit, options());
   if (t.ok) return {t};
   // The hop between the two views of a uniform pair is sideways to both: in narrow known space
   // no in-view path may exist. The short hop through known free space is then planned without
   // the in-view rule in the search (the joint optimisation still pulls the yaw to the flight
   // direction); it is logged and counted, and the FoV metric shows its cost.
-  t = planner_.planTo(now, startState(now, est), exit, options({.relax_heading = true}));
+  t = planner_.planTo(now, flight_.startState(now, est), exit, options({.relax_heading = true}));
   if (t.ok) {
     ++record_.relaxed_hops;
     note(now, "hop to the second viewpoint planned without the in-view rule");
@@ -743,14 +605,14 @@ ExplorationAgent::Hop ExplorationAgent::planHop(TimePoint now, const perception:
   }
   if (!narrow_pair_) return {t};
   // Where a narrow way led, the hop is as narrow.
-  const planning::CheckedTrajectory narrow = narrow_planner_.planTo(now, startState(now, est), exit, options({.relax_heading = true}));
+  const planning::CheckedTrajectory narrow = narrow_planner_.planTo(now, flight_.startState(now, est), exit, options({.relax_heading = true}));
   if (!narrow.ok) return {t};
   return {narrow, true};
 }
 
 void ExplorationAgent::followHop(const Hop& hop) {
-  follow(hop.way.plan.trajectory);
-  if (hop.narrow) escape_check_ = narrow_planner_.params().check;  // the monitor holds it to the check it passed
+  // A narrow hop: the safety monitor holds it to the check it passed.
+  flight_.follow(hop.way.plan.trajectory, hop.narrow ? std::optional(narrow_planner_.params().check) : std::nullopt);
 }
 
 void ExplorationAgent::failFrontier(int id, TimePoint now, const std::string& why) {
@@ -833,7 +695,7 @@ void ExplorationAgent::end(TimePoint now, EndReason reason, const std::string& d
 
 void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimate& est) {
   std::optional<trajectory::PoseWaypoint> flying_to;
-  if (task_ == Task::kToFirst && following_ && !hold_) flying_to = trajectory::PoseWaypoint{current_.entry().position, current_.entry().yaw_rad};
+  if (task_ == Task::kToFirst && flight_.onTrajectory()) flying_to = trajectory::PoseWaypoint{current_.entry().position, current_.entry().yaw_rad};
   if (!flying_to && escapeBlockedStart(now, est)) {
     task_ = Task::kEscape;
     need_plan_ = false;
@@ -862,10 +724,10 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
         // (measured: industrial 3 for 180 s, until a relaxed hop hit a wall). So a relaxed
         // replan may not take the drone back to a target it left in flight; the flight stands.
         if (plan.relaxed && left_in_flight_.contains(plan.frontier_id)) {
-          if (kept_flight_noted_ != path_since_) {
+          if (kept_flight_noted_ != flight_.since()) {
             note(now, "no in-view path to any target; not switching back to frontier " +
                           std::to_string(plan.frontier_id) + " without the in-view rule");
-            kept_flight_noted_ = path_since_;
+            kept_flight_noted_ = flight_.since();
           }
           record_.planning.back().outcome = "kept_flight";  // planned, but not taken
           break;
@@ -892,7 +754,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       } else {
         current_place_.reset();
       }
-      follow(plan.trajectory);
+      flight_.follow(plan.trajectory);
       task_ = Task::kToFirst;
       for (int id : plan.failed_frontiers) frontier_counts_.countFailure(id);
       break;
@@ -912,7 +774,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       if (!waiting_for_work_) note(now, "waiting for work: " + plan.detail);
       waiting_for_work_ = true;
       if (!flying_to) {
-        hover(est);
+        flight_.hover(est);
         task_ = Task::kNone;
       }
       need_plan_ = true;
@@ -926,7 +788,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
       }
       if (approachToSeeAgain(now, est, excluded)) break;
       note(now, "no reachable target (" + plan.detail + "); hovering");
-      hover(est);
+      flight_.hover(est);
       task_ = Task::kNone;
       need_plan_ = true;
       next_plan_ = now + fromSeconds(params_.retry_delay_s);
@@ -946,13 +808,13 @@ bool ExplorationAgent::flyUpToMargin(TimePoint now, const perception::OdometryEs
   const double t_stage = c.ok ? fresh.duration() : std::max(0.0, c.first_failure_s - params_.approach_back_s);
   const trajectory::TrajectoryState stage = fresh.at(t_stage);
   if ((stage.position - est.position_W).norm() < 0.3) return false;  // as near as it gets: new depth from here did not help
-  const planning::CheckedTrajectory t = planner_.planTo(now, startState(now, est), {stage.position, stage.yaw_rad}, options());
+  const planning::CheckedTrajectory t = planner_.planTo(now, flight_.startState(now, est), {stage.position, stage.yaw_rad}, options());
   if (!t.ok) return false;
   char text[320];
   std::snprintf(text, sizeof text, "%s%s%s: flying to (%.2f, %.2f, %.2f)", why.c_str(), c.ok ? "" : ", reachable only if its way is seen again: ",
                 c.ok ? "" : c.reason.c_str(), stage.position.x(), stage.position.y(), stage.position.z());
   note(now, text);
-  follow(t.plan.trajectory);
+  flight_.follow(t.plan.trajectory);
   task_ = Task::kApproach;
   need_plan_ = false;
   ++record_.approaches;
@@ -974,7 +836,7 @@ bool ExplorationAgent::approachToSeeAgain(TimePoint now, const perception::Odome
   skip.insert(approached_.begin(), approached_.end());
   planning::TaskScope scope = scope_;
   margin_.assumeFresh(true);
-  const planning::ExplorationPlan fresh = planner_.planNext(now, startState(now, est), skip, std::nullopt, scope);
+  const planning::ExplorationPlan fresh = planner_.planNext(now, flight_.startState(now, est), skip, std::nullopt, scope);
   margin_.assumeFresh(false);
   if (fresh.status != planning::ExplorationPlan::Status::kOk) return false;
   approached_.insert(fresh.frontier_id);
@@ -996,7 +858,7 @@ bool ExplorationAgent::flyNarrowPassage(TimePoint now, const perception::Odometr
   planning::TaskScope scope = scope_;
   std::set<int> narrow_skip = skip;
   narrow_skip.insert(narrow_flown_.begin(), narrow_flown_.end());
-  const planning::ExplorationPlan plan = narrow_planner_.planNext(now, startState(now, est), narrow_skip, std::nullopt, scope);
+  const planning::ExplorationPlan plan = narrow_planner_.planNext(now, flight_.startState(now, est), narrow_skip, std::nullopt, scope);
   if (plan.status != planning::ExplorationPlan::Status::kOk || plan.trajectory.stats().length_m > params_.narrow_passage.max_length_m) {
     return false;
   }
@@ -1013,8 +875,7 @@ bool ExplorationAgent::flyNarrowPassage(TimePoint now, const perception::Odometr
                 plan.frontier_id, params_.narrow_passage.max_speed_mps, params_.narrow_passage.clearance_reduction_m,
                 describe(plan.trajectory, plan.used_unoptimised).c_str());
   note(now, text);
-  follow(plan.trajectory);
-  escape_check_ = narrow_planner_.params().check;  // the safety monitor holds it to the check it passed
+  flight_.follow(plan.trajectory, narrow_planner_.params().check);  // the safety monitor holds it to the check it passed
   task_ = Task::kPassage;
   need_plan_ = false;
   ++record_.narrow_passages;
@@ -1074,25 +935,24 @@ bool ExplorationAgent::visitOpenDormantFrontier(TimePoint now, const perception:
   const bool narrow_allowed = params_.narrow_passage.enabled && neighbours_.empty() && est.quality == perception::OdometryQuality::kGood;
   std::string last_failure;
   for (const Vec3& goal : goals) {
-    const planning::CheckedTrajectory t = planner_.planTo(now, startState(now, est), {goal, yaw}, options({.relax_heading = true}));
+    const planning::CheckedTrajectory t = planner_.planTo(now, flight_.startState(now, est), {goal, yaw}, options({.relax_heading = true}));
     if (t.ok) return flyUpToMargin(now, est, t.plan.trajectory, why);
     last_failure = t.detail;
     if (!params_.pose_margin.enabled) continue;
     margin_.assumeFresh(true);
-    const planning::CheckedTrajectory fresh = planner_.planTo(now, startState(now, est), {goal, yaw}, options({.relax_heading = true}));
+    const planning::CheckedTrajectory fresh = planner_.planTo(now, flight_.startState(now, est), {goal, yaw}, options({.relax_heading = true}));
     margin_.assumeFresh(false);
     if (fresh.ok && flyUpToMargin(now, est, fresh.plan.trajectory, why)) return true;
     last_failure = t.detail;
     if (!narrow_allowed) continue;
     // Seen from as close as the normal clearances allow: slowly and closer, where the way allows it.
-    const planning::CheckedTrajectory narrow = narrow_planner_.planTo(now, startState(now, est), {goal, yaw}, options({.relax_heading = true}));
+    const planning::CheckedTrajectory narrow = narrow_planner_.planTo(now, flight_.startState(now, est), {goal, yaw}, options({.relax_heading = true}));
     if (!narrow.ok || narrow.plan.trajectory.stats().length_m > params_.narrow_passage.max_length_m) {
       last_failure = narrow.ok ? "narrow: too long a narrow way" : "narrow: " + narrow.detail;
       continue;
     }
     note(now, std::string(why) + ": a narrow way, flown slowly (" + describe(narrow.plan.trajectory, narrow.used_unoptimised) + ")");
-    follow(narrow.plan.trajectory);
-    escape_check_ = narrow_planner_.params().check;
+    flight_.follow(narrow.plan.trajectory, narrow_planner_.params().check);
     task_ = Task::kPassage;
     need_plan_ = false;
     ++record_.narrow_passages;
@@ -1107,7 +967,7 @@ bool ExplorationAgent::visitOpenDormantFrontier(TimePoint now, const perception:
 bool ExplorationAgent::escapeBlockedStart(TimePoint now, const perception::OdometryEstimate& est) {
   if (escapes_in_a_row_ >= params_.max_escapes_in_a_row || !planner_.startBlocked(est.position_W)) return false;
   ++escapes_in_a_row_;
-  const planning::CheckedTrajectory t = planner_.planEscape(now, startState(now, est), &neighbours_);
+  const planning::CheckedTrajectory t = planner_.planEscape(now, flight_.startState(now, est), &neighbours_);
   const double clearance = trajectory::clearanceAt(est.position_W, map_.map(), map_.esdf(), planner_.margin());
   char text[200];
   if (!t.ok) {
@@ -1120,8 +980,7 @@ bool ExplorationAgent::escapeBlockedStart(TimePoint now, const perception::Odome
   std::snprintf(text, sizeof text, "too close to the map to plan from (clearance %.2f m): backing away %.2f m to (%.2f, %.2f, %.2f)",
                 clearance, (to - est.position_W).norm(), to.x(), to.y(), to.z());
   note(now, text);
-  follow(t.plan.trajectory);
-  escape_check_ = planner_.escapeCheck();
+  flight_.follow(t.plan.trajectory, planner_.escapeCheck());
   ++record_.escapes;
   return true;
 }
@@ -1130,7 +989,7 @@ planning::ExplorationPlan ExplorationAgent::planWithLatticePass(TimePoint now, c
                                                                 const std::set<int>& excluded,
                                                                 const std::optional<trajectory::PoseWaypoint>& flying_to,
                                                                 const planning::TaskScope& scope) {
-  planning::ExplorationPlan plan = planner_.planNext(now, startState(now, est), excluded, flying_to, scope);
+  planning::ExplorationPlan plan = planner_.planNext(now, flight_.startState(now, est), excluded, flying_to, scope);
   if (plan.status != planning::ExplorationPlan::Status::kNoFrontier) return plan;
   // Before exploration ends, the frontiers no line or ring pair could reconstruct get a second
   // chance on the sampler's lattice; the step's time includes the pass and the first attempt.
@@ -1140,7 +999,7 @@ planning::ExplorationPlan ExplorationAgent::planWithLatticePass(TimePoint now, c
   note(now, std::to_string(pass.lattice_revived) + " frontiers without a pair got lattice pairs (of " +
                 std::to_string(pass.lattice_revived + pass.dormant) + " dormant)");
   const double spent_ms = plan.timing.total_ms + msSince(t_pass);
-  plan = planner_.planNext(now, startState(now, est), excluded, flying_to, scope);
+  plan = planner_.planNext(now, flight_.startState(now, est), excluded, flying_to, scope);
   plan.timing.total_ms += spent_ms;
   return plan;
 }
@@ -1181,7 +1040,7 @@ bool ExplorationAgent::waitForNewDepth(TimePoint now, const perception::Odometry
     note(now, "every frontier left failed (" + detail + "): waiting for new depth");
   }
   if (toSeconds(now - *stranded_since_) >= params_.max_stranded_s) return false;
-  hover(est);
+  flight_.hover(est);
   task_ = Task::kNone;
   need_plan_ = true;
   next_plan_ = now + fromSeconds(params_.wait_for_work_s);
@@ -1194,7 +1053,7 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
   phase_ = AgentPhase::kReturning;
   return_retry_.reset();
   if (escapeBlockedStart(now, est)) {  // then the way home, from where it got out to
-    return_retry_ = trajectory_.end();
+    return_retry_ = flight_.trajectory().end();
     return;
   }
   // Home at the flight height first; when the checks reject every way there (a corner the
@@ -1207,20 +1066,20 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
   planning::CheckedTrajectory t;
   std::string home_detail;  // why the way to the take-off spot itself failed: what the log says
   for (const Vec3& goal : goals) {
-    t = planner_.planTo(now, startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true}));
+    t = planner_.planTo(now, flight_.startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true}));
     if (!t.ok) {
-      t = planner_.planTo(now, startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true, .relax_heading = true}));
+      t = planner_.planTo(now, flight_.startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true, .relax_heading = true}));
       // Smoothing cut a corner: follow the search path itself, the in-view one first (it may
       // keep the closer margin to unknown space), then the relaxed one.
       for (const bool relax : {false, true}) {
         if (t.ok || t.check.conflict_uav >= 0) break;
-        t = planner_.planTo(now, startState(now, est), {goal, home_yaw_},
+        t = planner_.planTo(now, flight_.startState(now, est), {goal, home_yaw_},
                             options({.free_goal_yaw = true, .relax_heading = relax, .follow_search_path = true}));
       }
       if (t.ok) ++record_.relaxed_hops;
     }
     if (t.ok) {
-      follow(t.plan.trajectory);
+      flight_.follow(t.plan.trajectory);
       char text[96];
       std::snprintf(text, sizeof text, "returning to the start%s", goal == goals.front() ? "" : " (a point beside it: the way to it is blocked)");
       note(now, text);
@@ -1235,10 +1094,9 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
   if (t.check.conflict_uav < 0 && params_.narrow_passage.enabled && est.quality == perception::OdometryQuality::kGood) {
     for (const Vec3& goal : goals) {
       const planning::CheckedTrajectory narrow =
-          narrow_planner_.planTo(now, startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true, .relax_heading = true}));
+          narrow_planner_.planTo(now, flight_.startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true, .relax_heading = true}));
       if (!narrow.ok) continue;
-      follow(narrow.plan.trajectory);
-      escape_check_ = narrow_planner_.params().check;
+      flight_.follow(narrow.plan.trajectory, narrow_planner_.params().check);
       ++record_.narrow_passages;
       char text[200];
       std::snprintf(text, sizeof text, "returning to the start%s by a narrow way, at %.1f m/s with %.2f m less clearance (%s)",
@@ -1248,7 +1106,7 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
       return;
     }
   }
-  hover(est);
+  flight_.hover(est);
   // Another drone in the way moves on: wait for it rather than give up.
   if (t.check.conflict_uav >= 0 && return_waits_ < params_.max_return_waits) {
     if (return_waits_++ == 0) note(now, "the way home passes drone " + std::to_string(t.check.conflict_uav) + ": waiting");
@@ -1260,7 +1118,7 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
   if (params_.pose_margin.enabled && params_.approach_back_s > 0.0 && return_stagings_ < params_.max_return_attempts) {
     margin_.assumeFresh(true);
     const planning::CheckedTrajectory fresh =
-        planner_.planTo(now, startState(now, est), {goals.front(), home_yaw_}, options({.free_goal_yaw = true, .relax_heading = true}));
+        planner_.planTo(now, flight_.startState(now, est), {goals.front(), home_yaw_}, options({.free_goal_yaw = true, .relax_heading = true}));
     margin_.assumeFresh(false);
     if (fresh.ok && flyUpToMargin(now, est, fresh.plan.trajectory, "the way home")) {
       task_ = Task::kNone;  // the return phase flies it
@@ -1336,7 +1194,7 @@ bool ExplorationAgent::waitForTracking(TimePoint now, const perception::Odometry
     note(now, text);
     replanAfterStop(now);
     task_ = Task::kNone;
-    hover(est);
+    flight_.hover(est);
     return true;
   }
   const double waited = toSeconds(now - *blind_since_);
@@ -1350,13 +1208,12 @@ bool ExplorationAgent::waitForTracking(TimePoint now, const perception::Odometry
     replanFromHover(now, est);
     return false;
   }
-  const bool settled = !following_ || now >= trajectory_.end();
+  const bool settled = !flight_.following() || now >= flight_.trajectory().end();
   if (blind_step_ == 0 && waited >= step) {
     // Landmarks need texture in view ...
     blind_step_ = 1;
-    if (!hold_) hover(est);
-    hold_->yaw = bearingOfMostSurfaces(map_.map(), est.position_W, 4.0);
-    std::snprintf(text, sizeof text, "still no good tracking: turning to yaw %.2f, towards the most mapped surfaces", hold_->yaw);
+    flight_.turnInPlace(est, bearingOfMostSurfaces(map_.map(), est.position_W, 4.0));
+    std::snprintf(text, sizeof text, "still no good tracking: turning to yaw %.2f, towards the most mapped surfaces", *flight_.holdYaw());
     note(now, text);
   } else if (blind_step_ == 1 && waited >= 2.0 * step) {
     // ... and parallax to be triangulated: a vertical hop where the drone is.
@@ -1364,27 +1221,27 @@ bool ExplorationAgent::waitForTracking(TimePoint now, const perception::Odometry
     for (const double dz : {-0.45, 0.45}) {
       const Vec3 to = est.position_W + Vec3(0, 0, dz);
       if (to.z() < home_.z() + params_.look_around.min_height_m) continue;
-      const planning::CheckedTrajectory t = planner_.planVertical(now, startState(now, est), to, &neighbours_);
+      const planning::CheckedTrajectory t = planner_.planVertical(now, flight_.startState(now, est), to, &neighbours_);
       if (!t.ok) continue;
-      follow(t.plan.trajectory);
+      flight_.follow(t.plan.trajectory);
       std::snprintf(text, sizeof text, "still no good tracking: a vertical hop of %+.2f m for parallax", dz);
       note(now, text);
       break;
     }
   } else if (blind_step_ == 2 && settled && waited >= 3.0 * step) {
     blind_step_ = 3;
-    if (following_) hover(est);
+    if (flight_.following()) flight_.hover(est);
     const planning::CheckedTrajectory t = last_good_position_
-        ? planner_.planTo(now, startState(now, est), {*last_good_position_, est.yaw_rad}, options({.free_goal_yaw = true, .relax_heading = true}))
+        ? planner_.planTo(now, flight_.startState(now, est), {*last_good_position_, est.yaw_rad}, options({.free_goal_yaw = true, .relax_heading = true}))
         : planning::CheckedTrajectory{};
     if (t.ok) {
-      follow(t.plan.trajectory);
+      flight_.follow(t.plan.trajectory);
       std::snprintf(text, sizeof text, "still no good tracking: back to (%.2f, %.2f, %.2f), where it was last good",
                     last_good_position_->x(), last_good_position_->y(), last_good_position_->z());
       note(now, text);
     }
-  } else if (blind_step_ == 3 && settled && following_) {
-    hover(est);
+  } else if (blind_step_ == 3 && settled && flight_.following()) {
+    flight_.hover(est);
   }
   if (waited >= params_.max_blind_wait_s && settled) {
     // Hovering does not bring landmarks back: go on, the margins widened by the blind flight,
@@ -1401,13 +1258,14 @@ bool ExplorationAgent::waitForTracking(TimePoint now, const perception::Odometry
 }
 
 void ExplorationAgent::safetyCheck(TimePoint now, const perception::OdometryEstimate& est) {
-  if (!safety_.due(now) || !following_ || trajectory_.empty() || now >= trajectory_.end()) return;
+  const trajectory::Trajectory& flown = flight_.trajectory();
+  if (!safety_.due(now) || !flight_.following() || flown.empty() || now >= flown.end()) return;
   // Only who and since matter for the right of way: no copy of the own trajectory.
   trajectory::PredictedPath own;
   own.uav = static_cast<int>(link_.uavId());
-  own.since = path_since_;
-  const trajectory::TrajectoryCheck c = safety_.checkRest(now, trajectory_, own, neighbours_,
-                                                          escape_check_ ? *escape_check_ : params_.planner.check, planner_.margin());
+  own.since = flight_.since();
+  const trajectory::TrajectoryCheck c =
+      safety_.checkRest(now, flown, own, neighbours_, flight_.heldTo() ? *flight_.heldTo() : params_.planner.check, planner_.margin());
   if (c.ok) return;
   ++record_.safety_stops;
   note(now, "safety stop: " + c.reason);
@@ -1415,34 +1273,13 @@ void ExplorationAgent::safetyCheck(TimePoint now, const perception::OdometryEsti
 }
 
 void ExplorationAgent::replanFromHover(TimePoint now, const perception::OdometryEstimate& est) {
-  hover(est);
+  flight_.hover(est);
   need_plan_ = true;
   next_plan_ = now;
   if (phase_ == AgentPhase::kReturning) {
     return_attempts_ = 0;
     startReturn(now, est);
   }
-}
-
-void ExplorationAgent::control(TimePoint now, const perception::OdometryEstimate& est) {
-  if (now < next_control_) return;
-  const double dt = last_control_ == TimePoint{} ? 1.0 / params_.controller.rate_hz : toSeconds(now - last_control_);
-  last_control_ = now;
-  next_control_ = now + periodFromHz(params_.controller.rate_hz);
-  trajectory::TrackingReference ref;
-  Vec3 jerk = Vec3::Zero();
-  if (following_ && !hold_ && !paused_) {
-    const trajectory::TrajectoryState s = trajectory_.at(now);
-    ref = trajectory::trackingReference(s);
-    jerk = s.jerk;
-  } else {
-    if (!hold_) hold_ = Hold{est.position_W, est.yaw_rad};
-    ref = {hold_->position, Vec3::Zero(), hold_->yaw, 0.0};
-  }
-  const Vec3 measured = telemetry_ ? telemetry_->velocity_W_mps : Vec3::Zero();
-  VelocityCommand cmd = controller_.update(now, ref, est.position_W, est.yaw_rad, measured, dt);
-  link_.send(cmd);
-  record_.commanded.push_back({toSeconds(now), ref.position, jerk});
 }
 
 void ExplorationAgent::returnHome(TimePoint now) {
@@ -1459,7 +1296,7 @@ void ExplorationAgent::landNow(TimePoint now) {
   if (phase_ != AgentPhase::kExploring && phase_ != AgentPhase::kReturning) return;
   // The operator takes responsibility for the ground below: no camera has checked it.
   link_.send(VehicleAction::kLand);
-  following_ = false;
+  flight_.stopFollowing();
   task_ = Task::kNone;
   phase_ = AgentPhase::kLanding;
   note(now, "operator: land here");
@@ -1489,8 +1326,8 @@ trajectory::PredictedPath ExplorationAgent::predictedPath() const {
   trajectory::PredictedPath p;
   p.uav = static_cast<int>(link_.uavId());
   if (const auto est = odometry_.latest()) p.rest_position = est->position_W;
-  if (following_ && !hold_ && !paused_) p.trajectory = trajectory_;
-  p.since = path_since_;
+  if (flight_.onTrajectory() && !paused_) p.trajectory = flight_.trajectory();
+  p.since = flight_.since();
   return p;
 }
 
@@ -1520,7 +1357,7 @@ std::optional<Vec3> ExplorationAgent::position() const {
 void ExplorationAgent::pause(TimePoint now) {
   if (paused_) return;
   paused_ = true;
-  if (const auto est = odometry_.predicted(now)) hover(*est);
+  if (const auto est = odometry_.predicted(now)) flight_.hover(*est);
   note(now, "paused by the operator");
 }
 
