@@ -7,5 +7,6 @@ parallax_add_module(NAME mission SOURCES
   pose_error_margin.cpp
   lockstep_executor.cpp
   threaded_executor.cpp
+  tracking_recovery.cpp
 )
 target_link_libraries(parallax_mission PUBLIC parallax::common parallax::planning parallax::eval parallax::perception parallax::fleet)

@@ -53,6 +53,12 @@ ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odom
       flight_(link, params.controller),
       arrival_{params.capture_position_tolerance_m, params.capture_yaw_tolerance_rad, params.capture_speed_tolerance_mps,
                params.capture_timeout_s},
+      tracking_({.max_blind_m = params.pose_margin.max_blind_m,
+                 .turn_after_s = params.blind_turn_after_s,
+                 .max_wait_s = params.max_blind_wait_s,
+                 .blind_growth_per_m = params.pose_margin.blind_growth_per_m,
+                 .min_height_above_home_m = params.look_around.min_height_m},
+                [this](TimePoint t, const std::string& text) { note(t, text); }),
       safety_(map.map(), map.esdf(), params.planner.trajectory.limits, params.safety_check_rate_hz, params.separation_yield_horizon_s),
       writer_(map, intrinsics, params.rebuild_map_on_loop_closure),
       frontier_counts_({.max_failures_per_frontier = params.max_failures_per_frontier,
@@ -267,7 +273,7 @@ void ExplorationAgent::tick(TimePoint now) {
   const auto est = odometry_.predicted(now);
   if (!est) return;
   if (params_.pose_margin.enabled) margin_.update(*est);
-  if (est->quality == perception::OdometryQuality::kGood) last_good_position_ = est->position_W;
+  tracking_.observe(*est);
   followLoopClosures(now);
   integrateDepth(now);
   if (!watchLink(now, *est)) return;
@@ -1156,103 +1162,22 @@ void ExplorationAgent::markBodySpace(const perception::OdometryEstimate& est) {
   last_body_mark_ = est.position_W;
 }
 
-namespace {
-// The heading (of 16 around `p`) whose 45-degree sector holds the most occupied voxels within
-// `radius`: where a camera finds the most mapped texture to track.
-double bearingOfMostSurfaces(const map::OccupancyMap& map, const Vec3& p, double radius) {
-  constexpr int kSectors = 16;
-  std::array<int, kSectors> count{};
-  const map::VoxelGrid& grid = map.grid();
-  const int r = static_cast<int>(std::ceil(radius / grid.resolution()));
-  const map::VoxelIndex c = grid.indexOf(p);
-  for (int dz = -r / 2; dz <= r / 2; ++dz)
-    for (int dy = -r; dy <= r; ++dy)
-      for (int dx = -r; dx <= r; ++dx) {
-        const map::VoxelIndex v = c + map::VoxelIndex(dx, dy, dz);
-        if (!grid.contains(v) || map.state(v) != map::VoxelState::kOccupied) continue;
-        const Vec3 d = grid.center(v) - p;
-        if (d.head<2>().norm() > radius || d.head<2>().norm() < 0.3) continue;
-        const double bearing = std::atan2(d.y(), d.x());
-        const int sector = (static_cast<int>(std::floor(bearing / (2.0 * std::numbers::pi) * kSectors)) + kSectors) % kSectors;
-        for (int k = -1; k <= 1; ++k) ++count[static_cast<std::size_t>((sector + k + kSectors) % kSectors)];
-      }
-  const auto best = std::max_element(count.begin(), count.end()) - count.begin();
-  return wrapAngle((double(best) + 0.5) * 2.0 * std::numbers::pi / kSectors);
-}
-}  // namespace
-
 bool ExplorationAgent::waitForTracking(TimePoint now, const perception::OdometryEstimate& est) {
   if (!params_.pose_margin.enabled) return false;
-  char text[200];
-  if (!blind_since_) {
-    if (margin_.blindDistance() < std::max(params_.pose_margin.max_blind_m, blind_resume_m_)) return false;
-    // Dead reckoning on the velocity readings alone: no farther.
-    blind_since_ = now;
-    blind_step_ = 0;
-    ++record_.blind_stops;
-    std::snprintf(text, sizeof text, "flew %.2f m with tracking lost: hovering until it is back", margin_.blindDistance());
-    note(now, text);
-    replanAfterStop(now);
-    task_ = Task::kNone;
-    flight_.hover(est);
-    return true;
-  }
-  const double waited = toSeconds(now - *blind_since_);
-  const double step = params_.blind_turn_after_s;
-  if (est.quality == perception::OdometryQuality::kGood) {
-    record_.blind_hover_s += waited;
-    std::snprintf(text, sizeof text, "tracking good again after %.1f s: replanning", waited);
-    note(now, text);
-    blind_since_.reset();
-    blind_resume_m_ = 0.0;
-    replanFromHover(now, est);
-    return false;
-  }
-  const bool settled = !flight_.following() || now >= flight_.trajectory().end();
-  if (blind_step_ == 0 && waited >= step) {
-    // Landmarks need texture in view ...
-    blind_step_ = 1;
-    flight_.turnInPlace(est, bearingOfMostSurfaces(map_.map(), est.position_W, 4.0));
-    std::snprintf(text, sizeof text, "still no good tracking: turning to yaw %.2f, towards the most mapped surfaces", *flight_.holdYaw());
-    note(now, text);
-  } else if (blind_step_ == 1 && waited >= 2.0 * step) {
-    // ... and parallax to be triangulated: a vertical hop where the drone is.
-    blind_step_ = 2;
-    for (const double dz : {-0.45, 0.45}) {
-      const Vec3 to = est.position_W + Vec3(0, 0, dz);
-      if (to.z() < home_.z() + params_.look_around.min_height_m) continue;
-      const planning::CheckedTrajectory t = planner_.planVertical(now, flight_.startState(now, est), to, &neighbours_);
-      if (!t.ok) continue;
-      flight_.follow(t.plan.trajectory);
-      std::snprintf(text, sizeof text, "still no good tracking: a vertical hop of %+.2f m for parallax", dz);
-      note(now, text);
-      break;
-    }
-  } else if (blind_step_ == 2 && settled && waited >= 3.0 * step) {
-    blind_step_ = 3;
-    if (flight_.following()) flight_.hover(est);
-    const planning::CheckedTrajectory t = last_good_position_
-        ? planner_.planTo(now, flight_.startState(now, est), {*last_good_position_, est.yaw_rad}, options({.free_goal_yaw = true, .relax_heading = true}))
-        : planning::CheckedTrajectory{};
-    if (t.ok) {
-      flight_.follow(t.plan.trajectory);
-      std::snprintf(text, sizeof text, "still no good tracking: back to (%.2f, %.2f, %.2f), where it was last good",
-                    last_good_position_->x(), last_good_position_->y(), last_good_position_->z());
-      note(now, text);
-    }
-  } else if (blind_step_ == 3 && settled && flight_.following()) {
-    flight_.hover(est);
-  }
-  if (waited >= params_.max_blind_wait_s && settled) {
-    // Hovering does not bring landmarks back: go on, the margins widened by the blind flight,
-    // and stop again after another max_blind_m without tracking.
-    blind_since_.reset();
-    blind_resume_m_ = margin_.blindDistance() + params_.pose_margin.max_blind_m;
-    std::snprintf(text, sizeof text, "no good tracking for %.0f s: going on, every margin %.2f m wider", waited,
-                  params_.pose_margin.blind_growth_per_m * margin_.blindDistance());
-    note(now, text);
-    replanFromHover(now, est);
-    return false;
+  const TrackingRecovery::Outcome outcome =
+      tracking_.step(now, est, margin_.blindDistance(), flight_, planner_, neighbours_, map_.map(), home_.z());
+  record_.blind_stops = tracking_.stops();
+  record_.blind_hover_s = tracking_.hoverS();
+  switch (outcome) {
+    case TrackingRecovery::Outcome::kFlying: return false;
+    case TrackingRecovery::Outcome::kStopped:
+      replanAfterStop(now);
+      task_ = Task::kNone;
+      return true;
+    case TrackingRecovery::Outcome::kWaiting: return true;
+    case TrackingRecovery::Outcome::kResumed:
+      replanFromHover(now, est);
+      return false;
   }
   return true;
 }

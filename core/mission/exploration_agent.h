@@ -37,6 +37,7 @@
 #include "core/exploration/map_writer.h"
 #include "core/mission/agent_params.h"
 #include "core/mission/flight.h"
+#include "core/mission/tracking_recovery.h"
 #include "core/fleet/fleet_member.h"
 #include "core/geometry/camera_model.h"
 #include "core/perception/depth_estimator.h"
@@ -264,6 +265,7 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   planning::ExplorationPlanner narrow_planner_;  // slow and closer (NarrowPassageParams), the same search tables
   Flight flight_;            // what the drone flies now, and the control loop
   ArrivalTolerance arrival_;  // at a viewpoint: the capture tolerances
+  TrackingRecovery tracking_;  // stops and steps after flying too far without good tracking
   trajectory::SafetyMonitor safety_;
   exploration::MapWriter writer_;
 
@@ -314,10 +316,6 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   std::uint64_t next_request_ = 1;
   std::map<std::uint64_t, std::size_t> flown_index_;  // requests in flight -> record_.flown_pairs
   int escapes_in_a_row_ = 0;
-  std::optional<TimePoint> blind_since_;  // hovering for tracking since
-  int blind_step_ = 0;                    // 0 hover, 1 turned to the surfaces, 2 vertical hop, 3 back to good tracking
-  double blind_resume_m_ = 0.0;           // after going on blind: the blind distance of the next stop
-  std::optional<Vec3> last_good_position_;  // the latest estimate of good quality
   std::set<int> approached_;  // frontiers an approach was flown for
   // Frontiers a narrow way was flown to, one way each: a way that brought no pair is not flown
   // again (indoor-9 of the sweep flew the same 0 m narrow way 742 times).

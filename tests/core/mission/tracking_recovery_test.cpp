@@ -1,0 +1,136 @@
+// The stops and steps of a drone flown too far without good tracking
+// (core/mission/tracking_recovery.h), in the room seen from its middle.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "core/exploration/exploration_map.h"
+#include "core/mission/tracking_recovery.h"
+#include "drivers/sim/renderer.h"
+#include "tests/support/test_maps.h"
+#include "tests/support/test_scenes.h"
+
+namespace parallax::mission {
+namespace {
+
+constexpr double kPitch = 0.3;
+const Vec3 kBody(2.5, 2.0, 1.2);
+TimePoint at(double s) { return TimePoint{} + fromSeconds(s); }
+
+geometry::CameraIntrinsics camera() { return geometry::CameraParams{}.intrinsics(); }
+
+exploration::ExplorationMap lookedAroundRoom() {
+  const sim::Scene scene = test::roomScene();
+  sim::EmbreeRenderer renderer(scene, sim::RenderParams{});
+  exploration::ExplorationMap map(Vec3(-0.5, -0.5, -0.3), Vec3(6.5, 4.5, 2.8), camera(), kPitch, {});
+  for (const double height : {1.2, 2.2}) {
+    for (const double yaw : {0.0, 1.0, 2.0, 3.0, 4.0, 5.0}) {
+      const Pose T_W_C = cameraPoseFromBody(Vec3(kBody.x(), kBody.y(), height), yaw, kPitch);
+      DepthImage depth;
+      renderer.render(T_W_C, camera(), nullptr, &depth, 0);
+      map.integrateDepth(depth, T_W_C, camera());
+    }
+  }
+  map.integrateTraversed(Vec3(kBody.x(), kBody.y(), 0.0), Vec3(kBody.x(), kBody.y(), 2.2), 1.0);
+  return map;
+}
+
+class NullLink final : public VehicleLink {
+ public:
+  UavId uavId() const override { return 0; }
+  LinkState linkState() const override { return {LinkStatus::kConnected, {}, 0, 0}; }
+  void poll(LinkInbox&) override {}
+  void send(const VelocityCommand&) override {}
+  void send(VehicleAction) override {}
+};
+
+perception::OdometryEstimate estimate(double t, perception::OdometryQuality quality, const Vec3& p = kBody) {
+  perception::OdometryEstimate e;
+  e.stamp = at(t);
+  e.position_W = p;
+  e.quality = quality;
+  return e;
+}
+
+class TrackingRecoveryTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    room_ = std::make_unique<exploration::ExplorationMap>(lookedAroundRoom());
+    planner_ = std::make_unique<planning::ExplorationPlanner>(*room_, planning::PlannerParams{});
+  }
+  static void TearDownTestSuite() {
+    planner_.reset();
+    room_.reset();
+  }
+  static inline std::unique_ptr<exploration::ExplorationMap> room_;
+  static inline std::unique_ptr<planning::ExplorationPlanner> planner_;
+
+  TrackingRecovery::Outcome step(double t, double blind_m, perception::OdometryQuality q = perception::OdometryQuality::kLost) {
+    return recovery_.step(at(t), estimate(t, q), blind_m, flight_, *planner_, {}, room_->map(), 0.0);
+  }
+
+  TrackingRecoveryParams params_{.max_blind_m = 3.0, .turn_after_s = 2.0, .max_wait_s = 12.0};
+  std::vector<std::string> notes_;
+  TrackingRecovery recovery_{params_, [this](TimePoint, const std::string& text) { notes_.push_back(text); }};
+  NullLink link_;
+  Flight flight_{link_, trajectory::ControllerParams{}};
+};
+
+using Outcome = TrackingRecovery::Outcome;
+
+TEST_F(TrackingRecoveryTest, StopsAfterMaxBlindAndGoesOnWhenTrackingIsBack) {
+  EXPECT_EQ(step(0.0, 2.9), Outcome::kFlying);
+  EXPECT_EQ(step(0.1, 3.0), Outcome::kStopped);
+  EXPECT_TRUE(flight_.holding());
+  EXPECT_EQ(recovery_.stops(), 1);
+  EXPECT_EQ(step(1.0, 3.0), Outcome::kWaiting);
+  EXPECT_EQ(step(1.6, 3.0, perception::OdometryQuality::kGood), Outcome::kResumed);
+  EXPECT_NEAR(recovery_.hoverS(), 1.5, 1e-9);
+  EXPECT_EQ(step(1.7, 3.1), Outcome::kStopped) << "still blind past max_blind_m: a new stop";
+  EXPECT_EQ(recovery_.stops(), 2);
+}
+
+TEST_F(TrackingRecoveryTest, TurnsToTheSurfacesThenHopsThenFliesBackToWhereTrackingWasGood) {
+  const Vec3 good(2.0, 2.0, 1.2);
+  recovery_.observe(estimate(0.0, perception::OdometryQuality::kGood, good));
+  recovery_.observe(estimate(0.05, perception::OdometryQuality::kLost, Vec3(2.4, 2.0, 1.2)));  // not kept: tracking was lost
+  ASSERT_EQ(step(0.1, 3.5), Outcome::kStopped);
+  const double yaw_before = *flight_.holdYaw();
+  EXPECT_EQ(step(2.2, 3.5), Outcome::kWaiting);
+  ASSERT_TRUE(flight_.holdYaw());
+  EXPECT_DOUBLE_EQ(*flight_.holdYaw(), bearingOfMostSurfaces(room_->map(), kBody, 4.0));
+  EXPECT_NE(*flight_.holdYaw(), yaw_before);
+  EXPECT_EQ(step(4.2, 3.5), Outcome::kWaiting);
+  ASSERT_TRUE(flight_.following()) << "a vertical hop: " << (notes_.empty() ? "" : notes_.back());
+  EXPECT_NEAR(std::abs(flight_.trajectory().at(flight_.trajectory().duration()).position.z() - kBody.z()), 0.45, 0.05);
+  const double hop_end = toSeconds(flight_.trajectory().end() - at(0.0));
+  const double back_at = std::max(6.2, hop_end + 0.01);
+  EXPECT_EQ(step(back_at, 3.5), Outcome::kWaiting);
+  ASSERT_TRUE(flight_.following()) << (notes_.empty() ? "" : notes_.back());
+  EXPECT_TRUE(flight_.trajectory().at(flight_.trajectory().duration()).position.isApprox(good, 0.05));
+  EXPECT_EQ(notes_.size(), 4u);
+}
+
+TEST_F(TrackingRecoveryTest, GoesOnBlindAfterTheLongestWaitAndStopsAgainOneMaxBlindLater) {
+  ASSERT_EQ(step(0.0, 3.0), Outcome::kStopped);
+  Outcome last = Outcome::kWaiting;
+  double t = 0.0;
+  for (; t < 40.0 && last == Outcome::kWaiting; t += 0.5) last = step(t + 0.5, 3.0);
+  EXPECT_EQ(last, Outcome::kResumed);
+  EXPECT_GE(t, params_.max_wait_s);
+  EXPECT_EQ(step(t + 1.0, 5.9), Outcome::kFlying) << "the next stop comes after another max_blind_m";
+  EXPECT_EQ(step(t + 1.5, 6.0), Outcome::kStopped);
+}
+
+TEST(BearingOfMostSurfacesTest, FacesTheWall) {
+  test::KnownRoom room(true);  // a wall at x = 5.05
+  // The wall spans y in [0, 4.5]: from either side the drone turns to face it.
+  EXPECT_LT(std::abs(angleDiff(bearingOfMostSurfaces(room.map, Vec3(4.0, 2.25, 1.5), 4.0), 0.0)), std::numbers::pi / 4.0);
+  EXPECT_LT(std::abs(angleDiff(bearingOfMostSurfaces(room.map, Vec3(6.0, 2.25, 1.5), 4.0), std::numbers::pi)), std::numbers::pi / 4.0);
+}
+
+}  // namespace
+}  // namespace parallax::mission
