@@ -1,6 +1,7 @@
 parallax_add_module(NAME mission SOURCES
   agent_params.cpp
   exploration_agent.cpp
+  exploration_end.cpp
   flight.cpp
   flown_pair.cpp
   look_around.cpp

@@ -647,53 +647,18 @@ void ExplorationAgent::countVisit(TimePoint now) {
 }
 
 void ExplorationAgent::endExploration(TimePoint now) {
-  const planning::FrontiersLeft left = record_.frontiers_left =
-      frontier_counts_.left(map_, planner_.margin(), params_.planner.check.min_clearance_m);
-  char text[320];
-  if (left.unreachable + left.given_up == 0 && left.largest_dormant_open_cells > params_.max_open_dormant_cells &&
-      params_.max_open_dormant_cells > 0) {
-    std::snprintf(text, sizeof text,
-                  "%d dormant frontiers with %d cells where a drone could be (the largest %d): unknown space a drone could reach "
-                  "may lie behind them, seen through a gap no plan passed",
-                  left.dormant_open, left.dormant_open_cells, left.largest_dormant_open_cells);
-    end(now, EndReason::kFrontiersLeft, text);
-    return;
-  }
-  if (left.unreachable + left.given_up == 0) {
-    std::snprintf(text, sizeof text, "no frontier left (%d dormant: no pair can reconstruct them)", left.dormant);
-    end(now, EndReason::kExplored, text);
-    return;
-  }
-  // Reachable space may still be unknown behind these: the mission says so, and where.
-  std::snprintf(text, sizeof text,
-                "%d frontiers (%d cells) left that no trajectory reaches under the %.2f m clearance%s, %d (%d cells) left after "
-                "%d pairs each did not clear them, %d dormant",
-                left.unreachable, left.unreachable_cells, params_.planner.check.min_clearance_m,
-                params_.pose_margin.enabled ? " and the pose-error margin" : "", left.given_up, left.given_up_cells,
-                params_.max_pairs_per_frontier, left.dormant);
-  std::string detail = text;
-  const std::set<int> excluded = frontier_counts_.excluded(map_.frontiers());
-  int listed = 0;
-  for (const exploration::Frontier* f : map_.frontiers().active()) {
-    if (!excluded.contains(f->id) || listed == 5) continue;
-    char where[160];
-    std::snprintf(where, sizeof where, "; frontier %d at (%.2f, %.2f, %.2f)", f->id, f->mean.x(), f->mean.y(), f->mean.z());
-    detail += where;
-    if (!f->pairs.empty()) {
-      const Vec3& v = f->pairs.front().first.position;
-      std::snprintf(where, sizeof where, " seen from (%.2f, %.2f, %.2f)", v.x(), v.y(), v.z());
-      detail += where;
-    }
-    ++listed;
-  }
-  end(now, EndReason::kFrontiersLeft, detail);
+  record_.frontiers_left = frontier_counts_.left(map_, planner_.margin(), params_.planner.check.min_clearance_m);
+  const ExplorationEnd judged =
+      judgeExplorationEnd(record_.frontiers_left, map_.frontiers(), frontier_counts_.excluded(map_.frontiers()),
+                          {.max_open_dormant_cells = params_.max_open_dormant_cells,
+                           .min_clearance_m = params_.planner.check.min_clearance_m,
+                           .pose_margin = params_.pose_margin.enabled,
+                           .max_pairs_per_frontier = params_.max_pairs_per_frontier});
+  end(now, judged.reason, judged.detail);
 }
 
 void ExplorationAgent::end(TimePoint now, EndReason reason, const std::string& detail) {
-  // The first reason stands, except that a crash or a drone left hovering outweighs how the
-  // exploration itself ended.
-  const bool overrides = reason == EndReason::kCrashed || reason == EndReason::kNoWayHome || reason == EndReason::kTrackingLost;
-  if (record_.end_reason != EndReason::kNone && !overrides) return;
+  if (record_.end_reason != EndReason::kNone && !overridesEnd(reason)) return;
   record_.end_reason = reason;
   record_.end_detail = detail;
   note(now, "end: " + std::string(enumName<EndReason>(reason, kEndReasonNames)) + ": " + detail);

@@ -36,6 +36,7 @@
 #include "core/exploration/exploration_map.h"
 #include "core/exploration/map_writer.h"
 #include "core/mission/agent_params.h"
+#include "core/mission/exploration_end.h"
 #include "core/mission/flight.h"
 #include "core/mission/tracking_recovery.h"
 #include "core/fleet/fleet_member.h"
@@ -55,27 +56,6 @@ namespace parallax::mission {
 enum class AgentPhase : std::uint8_t { kWaitLink, kTakingOff, kExploring, kReturning, kLanding, kDone };
 std::string_view phaseName(AgentPhase p);
 
-/// How a drone's mission ended (summary.json `end_reason`), named once for the log and the GUI.
-enum class EndReason : std::uint8_t {
-  kNone,            // still flying
-  kExplored,        // no frontier left (dormant ones, which no pair can reconstruct, aside)
-  kFrontiersLeft,   // frontiers left that no trajectory reaches, or that pairs failed to clear
-  kCrashed,
-  kNoWayHome,       // hovering where it is: the operator must take over
-  kTrackingLost,    // hovering where it is: tracking did not come back (the operator must take over)
-  kOperatorReturn,  // the operator sent it home before exploration ended
-  kOperatorLand,    // the operator landed it
-};
-inline constexpr std::array<std::pair<std::string_view, EndReason>, 8> kEndReasonNames{{
-    {"running", EndReason::kNone},
-    {"explored", EndReason::kExplored},
-    {"frontiers_left", EndReason::kFrontiersLeft},
-    {"crashed", EndReason::kCrashed},
-    {"no_way_home", EndReason::kNoWayHome},
-    {"tracking_lost", EndReason::kTrackingLost},
-    {"operator_return", EndReason::kOperatorReturn},
-    {"operator_land", EndReason::kOperatorLand},
-}};
 
 /// One planning step (ExplorationPlanner::planNext) as planning.csv reports it.
 struct PlanningStep {

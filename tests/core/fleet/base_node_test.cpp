@@ -10,35 +10,12 @@
 
 #include "core/exploration/exploration_map.h"
 #include "core/fleet/base_node.h"
-#include "drivers/sim/renderer.h"
-#include "tests/support/test_scenes.h"
+#include "tests/support/room_map.h"
 
 namespace parallax::fleet {
 namespace {
 
-constexpr double kPitch = 0.3;
-
 TimePoint at(double s) { return TimePoint{} + fromSeconds(s); }
-
-geometry::CameraIntrinsics camera() { return geometry::CameraParams{}.intrinsics(); }
-
-// The room seen from its middle at two heights: frontiers all around, cells to assign.
-exploration::ExplorationMap lookedAroundRoom() {
-  const sim::Scene scene = test::roomScene();
-  sim::EmbreeRenderer renderer(scene, sim::RenderParams{});
-  exploration::ExplorationMap map(Vec3(-0.5, -0.5, -0.3), Vec3(6.5, 4.5, 2.8), camera(), kPitch, {});
-  const Vec3 body(2.5, 2.0, 1.2);
-  for (const double height : {1.2, 2.2}) {
-    for (const double yaw : {0.0, 1.0, 2.0, 3.0, 4.0, 5.0}) {
-      const Pose T_W_C = cameraPoseFromBody(Vec3(body.x(), body.y(), height), yaw, kPitch);
-      DepthImage depth;
-      renderer.render(T_W_C, camera(), nullptr, &depth, 0);
-      map.integrateDepth(depth, T_W_C, camera());
-    }
-  }
-  map.integrateTraversed(body, Vec3(body.x(), body.y(), 2.2), 1.0);
-  return map;
-}
 
 // A drone's mission as the fleet sees it: set by the test, recording what the node gave it.
 class FakeMember final : public FleetMember {
@@ -84,7 +61,7 @@ class FakeMember final : public FleetMember {
 
 class BaseNodeTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { room_ = std::make_unique<exploration::ExplorationMap>(lookedAroundRoom()); }
+  static void SetUpTestSuite() { room_ = std::make_unique<exploration::ExplorationMap>(test::lookedAroundRoom()); }
   static void TearDownTestSuite() { room_.reset(); }
   static inline std::unique_ptr<exploration::ExplorationMap> room_;
 

@@ -9,34 +9,14 @@
 
 #include "core/exploration/exploration_map.h"
 #include "core/mission/tracking_recovery.h"
-#include "drivers/sim/renderer.h"
 #include "tests/support/test_maps.h"
-#include "tests/support/test_scenes.h"
+#include "tests/support/room_map.h"
 
 namespace parallax::mission {
 namespace {
 
-constexpr double kPitch = 0.3;
-const Vec3 kBody(2.5, 2.0, 1.2);
+const Vec3 kBody = test::kRoomMiddle;
 TimePoint at(double s) { return TimePoint{} + fromSeconds(s); }
-
-geometry::CameraIntrinsics camera() { return geometry::CameraParams{}.intrinsics(); }
-
-exploration::ExplorationMap lookedAroundRoom() {
-  const sim::Scene scene = test::roomScene();
-  sim::EmbreeRenderer renderer(scene, sim::RenderParams{});
-  exploration::ExplorationMap map(Vec3(-0.5, -0.5, -0.3), Vec3(6.5, 4.5, 2.8), camera(), kPitch, {});
-  for (const double height : {1.2, 2.2}) {
-    for (const double yaw : {0.0, 1.0, 2.0, 3.0, 4.0, 5.0}) {
-      const Pose T_W_C = cameraPoseFromBody(Vec3(kBody.x(), kBody.y(), height), yaw, kPitch);
-      DepthImage depth;
-      renderer.render(T_W_C, camera(), nullptr, &depth, 0);
-      map.integrateDepth(depth, T_W_C, camera());
-    }
-  }
-  map.integrateTraversed(Vec3(kBody.x(), kBody.y(), 0.0), Vec3(kBody.x(), kBody.y(), 2.2), 1.0);
-  return map;
-}
 
 class NullLink final : public VehicleLink {
  public:
@@ -58,7 +38,7 @@ perception::OdometryEstimate estimate(double t, perception::OdometryQuality qual
 class TrackingRecoveryTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    room_ = std::make_unique<exploration::ExplorationMap>(lookedAroundRoom());
+    room_ = std::make_unique<exploration::ExplorationMap>(test::lookedAroundRoom({1.2, 2.2}, 0.0));
     planner_ = std::make_unique<planning::ExplorationPlanner>(*room_, planning::PlannerParams{});
   }
   static void TearDownTestSuite() {

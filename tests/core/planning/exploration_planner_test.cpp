@@ -7,6 +7,7 @@
 #include "core/planning/exploration_planner.h"
 #include "core/trajectory/clearance.h"
 #include "drivers/sim/renderer.h"
+#include "tests/support/room_map.h"
 #include "tests/support/test_scenes.h"
 
 namespace parallax::planning {
@@ -15,31 +16,12 @@ namespace {
 constexpr double kPitch = 0.3;
 const Vec3 kBody(2.5, 2.0, 1.2);
 
-geometry::CameraIntrinsics camera() { return geometry::CameraParams{}.intrinsics(); }
 
-// The room after two turns on the spot in its middle, at 1.2 m and 2.2 m: frontiers with
-// pairs where the tilted camera saw neither the floor nor the walls.
-exploration::ExplorationMap lookedAroundRoom() {
-  const sim::Scene scene = test::roomScene();
-  sim::EmbreeRenderer renderer(scene, sim::RenderParams{});
-  exploration::ExplorationMap map(Vec3(-0.5, -0.5, -0.3), Vec3(6.5, 4.5, 2.8), camera(), kPitch, {});
-  for (const double height : {1.2, 2.2}) {
-    for (const double yaw : {0.0, 1.0, 2.0, 3.0, 4.0, 5.0}) {
-      const Pose T_W_C = cameraPoseFromBody(Vec3(kBody.x(), kBody.y(), height), yaw, kPitch);
-      DepthImage depth;
-      renderer.render(T_W_C, camera(), nullptr, &depth, 0);
-      map.integrateDepth(depth, T_W_C, camera());
-    }
-  }
-  // The blind space under the tilted camera, as the take-off and the flight would have known it.
-  map.integrateTraversed(kBody, Vec3(kBody.x(), kBody.y(), 2.2), 1.0);
-  return map;
-}
 
 // The map takes a dozen renders: the suite builds it once.
 class ExplorationPlannerTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { room_ = std::make_unique<exploration::ExplorationMap>(lookedAroundRoom()); }
+  static void SetUpTestSuite() { room_ = std::make_unique<exploration::ExplorationMap>(test::lookedAroundRoom()); }
   static void TearDownTestSuite() { room_.reset(); }
   static inline std::unique_ptr<exploration::ExplorationMap> room_;
 };

@@ -5,34 +5,14 @@
 #include <memory>
 
 #include "core/planning/frontier_bookkeeping.h"
-#include "drivers/sim/renderer.h"
-#include "tests/support/test_scenes.h"
+#include "tests/support/room_map.h"
 
 namespace parallax::planning {
 namespace {
 
-constexpr double kPitch = 0.3;
-
-geometry::CameraIntrinsics camera() { return geometry::CameraParams{}.intrinsics(); }
-
-// The room seen from its middle, turning at one height: frontiers all around, some dormant.
-exploration::ExplorationMap lookedAroundRoom() {
-  const sim::Scene scene = test::roomScene();
-  sim::EmbreeRenderer renderer(scene, sim::RenderParams{});
-  exploration::ExplorationMap map(Vec3(-0.5, -0.5, -0.3), Vec3(6.5, 4.5, 2.8), camera(), kPitch, {});
-  for (const double yaw : {0.0, 1.0, 2.0, 3.0, 4.0, 5.0}) {
-    const Pose T_W_C = cameraPoseFromBody(Vec3(2.5, 2.0, 1.2), yaw, kPitch);
-    DepthImage depth;
-    renderer.render(T_W_C, camera(), nullptr, &depth, 0);
-    map.integrateDepth(depth, T_W_C, camera());
-  }
-  map.integrateTraversed(Vec3(2.5, 2.0, 0.0), Vec3(2.5, 2.0, 1.5), 1.0);
-  return map;
-}
-
 class FrontierBookkeepingTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { room_ = std::make_unique<exploration::ExplorationMap>(lookedAroundRoom()); }
+  static void SetUpTestSuite() { room_ = std::make_unique<exploration::ExplorationMap>(test::lookedAroundRoom({1.2}, 0.0)); }
   static void TearDownTestSuite() { room_.reset(); }
   static inline std::unique_ptr<exploration::ExplorationMap> room_;
 
