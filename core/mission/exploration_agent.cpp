@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/common/stopwatch.h"
+#include "core/planning/dormant_look.h"
 #include "core/trajectory/clearance.h"
 #include "core/trajectory/trajectory_check.h"
 
@@ -855,54 +856,16 @@ bool ExplorationAgent::flyNarrowPassage(TimePoint now, const perception::Odometr
 
 bool ExplorationAgent::visitOpenDormantFrontier(TimePoint now, const perception::OdometryEstimate& est) {
   if (params_.max_open_dormant_cells <= 0 || !neighbours_.empty()) return false;
-  // The largest dormant frontier in the open not visited yet: unknown space seen through a
-  // gap (a doorway) whose pairs are out of reach from here.
-  const map::VoxelGrid& grid = map_.map().grid();
-  const exploration::Frontier* best = nullptr;
-  std::vector<Vec3> best_open;
-  for (const exploration::Frontier* f : map_.frontiers().dormant()) {
-    bool seen = false;
-    for (const Vec3& p : dormant_visited_) seen = seen || (p - f->mean).norm() < params_.revisit_radius_m * 2.0;
-    if (seen) continue;
-    std::vector<Vec3> open;
-    for (const std::int64_t a : f->cells) {
-      const Vec3 p = grid.center(grid.fromAddress(a));
-      if (trajectory::clearanceAt(p, map_.map(), map_.esdf(), planner_.margin()) >= params_.planner.check.min_clearance_m) open.push_back(p);
-    }
-    if (static_cast<int>(open.size()) > params_.max_open_dormant_cells && (!best || open.size() > best_open.size())) {
-      best = f;
-      best_open = std::move(open);
-    }
-  }
-  if (!best) return false;
-  dormant_visited_.push_back(best->mean);
-  // Look at it from a metre back into the known free space, facing the unknown.
-  Vec3 centre = Vec3::Zero();
-  for (const Vec3& p : best_open) centre += p / double(best_open.size());
-  const Vec3 normal(best->normal.x(), best->normal.y(), 0.0);
-  const double yaw = normal.norm() > 1e-6 ? std::atan2(normal.y(), normal.x()) : est.yaw_rad;
-  // Where a drone can be near it, on the known side, nearest first (the narrow planner's
-  // clearance: the way there may be narrow, the place need not be).
-  std::vector<std::pair<double, Vec3>> places;
-  const Vec3 n = normal.norm() > 1e-6 ? Vec3(normal.normalized()) : Vec3::Zero();
-  for (double dx = -2.0; dx <= 2.0 + 1e-9; dx += 0.2)
-    for (double dy = -2.0; dy <= 2.0 + 1e-9; dy += 0.2)
-      for (const double dz : {0.0, -0.3, 0.3}) {
-        const Vec3 p = centre + Vec3(dx, dy, dz);
-        const double r = (p - centre).norm();
-        if (r < 0.5 || r > 2.0 || (p - centre).dot(n) > -0.3 * r || !narrow_planner_.traversable(p)) continue;
-        places.emplace_back(r, p);
-      }
-  std::sort(places.begin(), places.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<Vec3> goals;
-  for (const auto& [r, p] : places) {
-    if (goals.size() == 3) break;
-    goals.push_back(p);
-  }
-  if (goals.empty()) goals.push_back(centre - n);
+  const std::optional<planning::DormantLook> look =
+      planning::chooseDormantLook(map_, planner_.margin(), params_.planner.check.min_clearance_m, params_.max_open_dormant_cells,
+                                  dormant_visited_, params_.revisit_radius_m * 2.0, narrow_planner_);
+  if (!look) return false;
+  dormant_visited_.push_back(look->mean);
+  const double yaw = look->yaw.value_or(est.yaw_rad);
+  const std::vector<Vec3>& goals = look->goals;
   char why[160];
   std::snprintf(why, sizeof why, "dormant frontier %d has %zu cells in the open (unknown space a drone could reach may lie behind it)",
-                best->id, best_open.size());
+                look->frontier_id, look->open_cells);
   const bool narrow_allowed = params_.narrow_passage.enabled && neighbours_.empty() && est.quality == perception::OdometryQuality::kGood;
   std::string last_failure;
   for (const Vec3& goal : goals) {
@@ -929,9 +892,9 @@ bool ExplorationAgent::visitOpenDormantFrontier(TimePoint now, const perception:
     ++record_.narrow_passages;
     return true;
   }
-  char look[120];
-  std::snprintf(look, sizeof look, ": no way to look at it from (%.2f, %.2f, %.2f) (", goals.front().x(), goals.front().y(), goals.front().z());
-  note(now, std::string(why) + look + last_failure + ")");
+  char from[120];
+  std::snprintf(from, sizeof from, ": no way to look at it from (%.2f, %.2f, %.2f) (", goals.front().x(), goals.front().y(), goals.front().z());
+  note(now, std::string(why) + from + last_failure + ")");
   return false;
 }
 

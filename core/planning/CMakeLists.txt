@@ -1,4 +1,5 @@
 parallax_add_module(NAME planning SOURCES
+  dormant_look.cpp
   exploration_planner.cpp
   frontier_bookkeeping.cpp
 )
