@@ -103,6 +103,7 @@ parallax_add_tests(parallax_perception_tests
 
 parallax_add_tests(parallax_planning_tests
   SOURCES core/planning/exploration_planner_test.cpp core/planning/frontier_bookkeeping_test.cpp core/planning/dormant_look_test.cpp
+          core/planning/way_home_test.cpp
   LIBS parallax::planning parallax::sim)
 parallax_add_tests(parallax_trajectory_tests
   SOURCES core/trajectory/yaw_aware_astar_test.cpp core/trajectory/yaw_lattice_test.cpp core/trajectory/controller_test.cpp

@@ -9,6 +9,7 @@
 
 #include "core/common/stopwatch.h"
 #include "core/planning/dormant_look.h"
+#include "core/planning/way_home.h"
 #include "core/trajectory/clearance.h"
 #include "core/trajectory/trajectory_check.h"
 
@@ -990,55 +991,27 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
     return_retry_ = flight_.trajectory().end();
     return;
   }
-  // Home at the flight height first; when the checks reject every way there (a corner the
-  // optimiser cuts, a margin missed by centimetres), the points around it within
-  // return_goal_radius_m: the drone lands beside its take-off spot rather than hover forever.
-  std::vector<Vec3> goals{Vec3(home_.x(), home_.y(), flight_height_)};
-  for (const double r : {0.5 * params_.return_goal_radius_m, params_.return_goal_radius_m})
-    for (int k = 0; k < 8; ++k)
-      goals.push_back(goals.front() + r * Vec3(std::cos(k * std::numbers::pi / 4), std::sin(k * std::numbers::pi / 4), 0.0));
-  planning::CheckedTrajectory t;
-  std::string home_detail;  // why the way to the take-off spot itself failed: what the log says
-  for (const Vec3& goal : goals) {
-    t = planner_.planTo(now, flight_.startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true}));
-    if (!t.ok) {
-      t = planner_.planTo(now, flight_.startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true, .relax_heading = true}));
-      // Smoothing cut a corner: follow the search path itself, the in-view one first (it may
-      // keep the closer margin to unknown space), then the relaxed one.
-      for (const bool relax : {false, true}) {
-        if (t.ok || t.check.conflict_uav >= 0) break;
-        t = planner_.planTo(now, flight_.startState(now, est), {goal, home_yaw_},
-                            options({.free_goal_yaw = true, .relax_heading = relax, .follow_search_path = true}));
-      }
-      if (t.ok) ++record_.relaxed_hops;
-    }
-    if (t.ok) {
-      flight_.follow(t.plan.trajectory);
-      char text[96];
-      std::snprintf(text, sizeof text, "returning to the start%s", goal == goals.front() ? "" : " (a point beside it: the way to it is blocked)");
-      note(now, text);
-      return;
-    }
-    if (goal == goals.front()) home_detail = t.detail;
-    if (t.check.conflict_uav >= 0) break;  // another drone in the way: wait for it below
+  const std::vector<Vec3> goals = planning::homeGoals(home_, flight_height_, params_.return_goal_radius_m);
+  const bool narrow_allowed = params_.narrow_passage.enabled && est.quality == perception::OdometryQuality::kGood;
+  const planning::WayHome way = planning::planWayHome(now, flight_.startState(now, est), goals, home_yaw_, planner_,
+                                                      narrow_allowed ? &narrow_planner_ : nullptr, &neighbours_);
+  const planning::CheckedTrajectory& t = way.way;
+  const std::string& home_detail = way.home_detail;
+  if (t.ok && !way.narrow) {
+    if (way.relaxed) ++record_.relaxed_hops;
+    flight_.follow(t.plan.trajectory);
+    note(now, way.goal == 0 ? "returning to the start" : "returning to the start (a point beside it: the way to it is blocked)");
+    return;
   }
-  // A narrow way led the drone where it is (a pocket entered at less clearance): the way home
-  // may be as narrow. Flown as a narrow passage (slow, the safety monitor holding the narrow
-  // check), it beats hovering until the operator takes over.
-  if (t.check.conflict_uav < 0 && params_.narrow_passage.enabled && est.quality == perception::OdometryQuality::kGood) {
-    for (const Vec3& goal : goals) {
-      const planning::CheckedTrajectory narrow =
-          narrow_planner_.planTo(now, flight_.startState(now, est), {goal, home_yaw_}, options({.free_goal_yaw = true, .relax_heading = true}));
-      if (!narrow.ok) continue;
-      flight_.follow(narrow.plan.trajectory, narrow_planner_.params().check);
-      ++record_.narrow_passages;
-      char text[200];
-      std::snprintf(text, sizeof text, "returning to the start%s by a narrow way, at %.1f m/s with %.2f m less clearance (%s)",
-                    goal == goals.front() ? "" : " (a point beside it)", params_.narrow_passage.max_speed_mps,
-                    params_.narrow_passage.clearance_reduction_m, describe(narrow.plan.trajectory, narrow.used_unoptimised).c_str());
-      note(now, text);
-      return;
-    }
+  if (t.ok) {
+    flight_.follow(t.plan.trajectory, narrow_planner_.params().check);
+    ++record_.narrow_passages;
+    char text[200];
+    std::snprintf(text, sizeof text, "returning to the start%s by a narrow way, at %.1f m/s with %.2f m less clearance (%s)",
+                  way.goal == 0 ? "" : " (a point beside it)", params_.narrow_passage.max_speed_mps,
+                  params_.narrow_passage.clearance_reduction_m, describe(t.plan.trajectory, t.used_unoptimised).c_str());
+    note(now, text);
+    return;
   }
   flight_.hover(est);
   // Another drone in the way moves on: wait for it rather than give up.
