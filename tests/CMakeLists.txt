@@ -62,6 +62,10 @@ parallax_add_tests(parallax_sim_tests
   SOURCES drivers/sim/scene_test.cpp drivers/sim/renderer_test.cpp drivers/sim/texture_test.cpp
           drivers/sim/drone_model_test.cpp drivers/sim/sim_world_test.cpp drivers/sim/random_scenes_test.cpp
   LIBS parallax::sim)
+# Every implementation of an interface held to its contract (typed tests).
+parallax_add_tests(parallax_conformance_tests
+  SOURCES conformance/depth_estimator_conformance_test.cpp
+  LIBS parallax_app_commands)
 parallax_add_tests(parallax_app_tests
   SOURCES app/colmap_export_test.cpp app/config_files_test.cpp app/sim_mission_test.cpp
   LIBS parallax_app_commands)
