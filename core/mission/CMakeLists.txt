@@ -5,6 +5,7 @@ parallax_add_module(NAME mission SOURCES
   flight.cpp
   flown_pair.cpp
   look_around.cpp
+  look_around_flight.cpp
   pose_error_margin.cpp
   lockstep_executor.cpp
   threaded_executor.cpp

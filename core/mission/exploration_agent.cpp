@@ -55,6 +55,10 @@ ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odom
       flight_(link, params.controller),
       arrival_{params.capture_position_tolerance_m, params.capture_yaw_tolerance_rad, params.capture_speed_tolerance_mps,
                params.capture_timeout_s},
+      scans_(params.look_around, arrival_, [this](TimePoint t, const std::string& text) { note(t, text); },
+             [this](TimePoint t, const perception::PairView& first, const perception::PairView& second) {
+               submitPair(t, first, second, perception::PairKind::kLookAround);
+             }),
       tracking_({.max_blind_m = params.pose_margin.max_blind_m,
                  .turn_after_s = params.blind_turn_after_s,
                  .max_wait_s = params.max_blind_wait_s,
@@ -135,10 +139,7 @@ void ExplorationAgent::onFrame(TimePoint now, const CameraFrame& frame) {
     if (!pose) return std::nullopt;
     return perception::PairView{frame, *pose};
   };
-  if (capture_after_ && frame.stamp >= *capture_after_) {
-    captured_ = view();
-    if (captured_) capture_after_.reset();
-  }
+  if (capture_.wants(frame.stamp)) capture_.offer(view());
   if (phase_ == AgentPhase::kTakingOff && !takeoff_view_ && telemetry_ &&
       telemetry_->height_m >= params_.initial_pair_min_height_m) {
     takeoff_view_ = view();
@@ -351,11 +352,12 @@ bool ExplorationAgent::watchLink(TimePoint now, const perception::OdometryEstima
 
 void ExplorationAgent::takeOff(TimePoint now, const perception::OdometryEstimate& est) {
   if (!telemetry_ || telemetry_->mode != FlightMode::kFlying) return;
-  if (!capture_after_ && !captured_) {
-    capture_after_ = now;  // the top of the climb: the second view of the vertical pair
+  if (!capture_.waiting() && !capture_.ready()) {
+    capture_.captureFrom(now);  // the top of the climb: the second view of the vertical pair
     return;
   }
-  if (!captured_) return;
+  const std::optional<perception::PairView> top = capture_.take();
+  if (!top) return;
   // The column the drone climbed through is free, though no camera looked at it.
   // The take-off volume, which the operator checks is clear: a capsule of the traversed radius
   // from the ground up to that radius above the flight height.
@@ -364,12 +366,11 @@ void ExplorationAgent::takeOff(TimePoint now, const perception::OdometryEstimate
                              odometry_.loopClosures()));
   flight_height_ = est.position_W.z();
   if (takeoff_view_) {
-    submitPair(now, *captured_, *takeoff_view_, perception::PairKind::kTakeOff);
+    submitPair(now, *top, *takeoff_view_, perception::PairKind::kTakeOff);
     note(now, "airborne; take-off pair submitted");
   } else {
     note(now, "airborne; no take-off pair (the climb was too short)");
   }
-  captured_.reset();
   flight_.hover(est);
   phase_ = AgentPhase::kExploring;
   need_plan_ = true;
@@ -379,108 +380,18 @@ void ExplorationAgent::takeOff(TimePoint now, const perception::OdometryEstimate
 
 bool ExplorationAgent::startLookAround(TimePoint now, const perception::OdometryEstimate& est, bool skip_first,
                                        std::string_view why) {
-  for (const Vec3& p : scanned_places_)
-    if ((p - est.position_W).norm() < params_.look_around.place_radius_m) return false;
-  scanned_places_.push_back(est.position_W);
-  look_around_.emplace(est.position_W, est.yaw_rad, skip_first, home_.z(), params_.look_around);
-  if (look_around_->step() == LookAround::Step::kDone) {
-    look_around_.reset();
-    return false;
-  }
-  ++record_.look_arounds;
-  flight_.hover(est);
+  if (!scans_.start(now, est, skip_first, home_.z(), why, flight_)) return false;
+  record_.look_arounds = scans_.scans();
   task_ = Task::kLookAround;
   need_plan_ = false;
-  scan_step_since_ = now;
-  note(now, "looking around " + std::string(why) + ": " + std::to_string(look_around_->headingsLeft()) + " headings");
   return true;
 }
 
 void ExplorationAgent::lookAround(TimePoint now, const perception::OdometryEstimate& est) {
-  LookAround& scan = *look_around_;
-  const auto advance = [&] {
-    scan.next();
-    scan_step_since_ = now;
-  };
-  switch (scan.step()) {
-    case LookAround::Step::kTurn: {
-      // A turn on the spot while hovering: the yaw of the hold point, which the controller turns to.
-      flight_.turnInPlace(est, scan.yaw());
-      const bool turned = std::abs(angleDiff(est.yaw_rad, scan.yaw())) <= params_.capture_yaw_tolerance_rad &&
-                          est.velocity_W.norm() <= params_.capture_speed_tolerance_mps;
-      if (turned || toSeconds(now - scan_step_since_) >= params_.look_around.turn_timeout_s) {
-        capture_after_ = now;
-        advance();
-      }
-      break;
-    }
-    case LookAround::Step::kCaptureFirst: {
-      if (!captured_) break;
-      first_view_ = captured_;
-      captured_.reset();
-      const planning::CheckedTrajectory t = planner_.planVertical(now, flight_.startState(now, est), scan.hopGoal(est.position_W), &neighbours_);
-      if (!t.ok) {
-        char text[200];
-        const Vec3 goal = scan.hopGoal(est.position_W);
-        std::snprintf(text, sizeof text, "look-around: no vertical hop from %.2f m to %.2f m at yaw %.2f (%s)", est.position_W.z(),
-                      goal.z(), scan.yaw(), t.detail.c_str());
-        note(now, text);
-        first_view_.reset();
-        scan.skipHeading();
-        scan_step_since_ = now;
-        break;
-      }
-      {
-        char text[120];
-        std::snprintf(text, sizeof text, "look-around: yaw %.2f, from %.2f m to %.2f m", scan.yaw(), est.position_W.z(),
-                      t.plan.trajectory.at(t.plan.trajectory.duration()).position.z());
-        note(now, text);
-      }
-      flight_.follow(t.plan.trajectory);
-      advance();
-      break;
-    }
-    case LookAround::Step::kHop:
-      if (need_plan_ || !flight_.following()) {  // stopped by the safety monitor: this heading is given up
-        need_plan_ = false;
-        first_view_.reset();
-        flight_.hover(est);
-        scan.skipHeading();
-        scan_step_since_ = now;
-        break;
-      }
-      if (flight_.arrived(now, est, arrival_)) {
-        flight_.hover(est);
-        flight_.turnInPlace(est, scan.yaw());
-        capture_after_ = now;
-        advance();
-      }
-      break;
-    case LookAround::Step::kCaptureSecond:
-      if (!captured_) break;
-      submitPair(now, *first_view_, *captured_, perception::PairKind::kLookAround);
-      ++record_.look_around_pairs;
-      first_view_.reset();
-      captured_.reset();
-      advance();
-      if (scan.step() == LookAround::Step::kDone && scan.awayFromHeight(est.position_W)) {
-        scan.back();
-        const planning::CheckedTrajectory t = planner_.planVertical(now, flight_.startState(now, est), scan.backGoal(est.position_W), &neighbours_);
-        if (t.ok) flight_.follow(t.plan.trajectory);
-        else advance();  // planning starts from here
-      }
-      break;
-    case LookAround::Step::kBack:
-      if (need_plan_ || !flight_.following() || flight_.arrived(now, est, arrival_)) {
-        need_plan_ = false;
-        flight_.hover(est);
-        advance();
-      }
-      break;
-    case LookAround::Step::kDone: break;
-  }
-  if (scan.step() == LookAround::Step::kDone) {
-    look_around_.reset();
+  const LookAroundFlight::Step step = scans_.step(now, est, need_plan_, flight_, capture_, planner_, neighbours_);
+  record_.look_around_pairs = scans_.pairs();
+  if (step.stop_handled) need_plan_ = false;
+  if (step.done) {
     task_ = Task::kNone;
     need_plan_ = true;
     next_plan_ = now;
@@ -502,15 +413,14 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
         }
       }
       if (flight_.following() && flight_.arrived(now, est, arrival_)) {
-        capture_after_ = now;
+        capture_.captureFrom(now);
         task_ = Task::kCaptureFirst;
         left_in_flight_.clear();
       }
       break;
     case Task::kCaptureFirst: {
-      if (!captured_) break;
-      first_view_ = captured_;
-      captured_.reset();
+      if (!capture_.ready()) break;
+      first_view_ = capture_.take();
       if (current_.pair.single) {
         submitPair(now, *first_view_, *first_view_, perception::PairKind::kSingleView);
         ++record_.pairs_completed;
@@ -549,7 +459,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
         followHop(hop);
       }
       if (flight_.following() && flight_.arrived(now, est, arrival_)) {
-        capture_after_ = now;
+        capture_.captureFrom(now);
         task_ = Task::kCaptureSecond;
       }
       break;
@@ -559,7 +469,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       // A narrow way to a pair's first viewpoint: the pair is flown from there, as the normal
       // planner could not plan it.
       if (narrow_pair_ && flight_.following() && flight_.arrived(now, est, arrival_)) {
-        capture_after_ = now;
+        capture_.captureFrom(now);
         task_ = Task::kCaptureFirst;
         left_in_flight_.clear();
         break;
@@ -582,12 +492,11 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       }
       break;
     case Task::kCaptureSecond:
-      if (!captured_) break;
-      submitPair(now, *first_view_, *captured_, perception::PairKind::kViewpointPair);
+      if (!capture_.ready()) break;
+      submitPair(now, *first_view_, *capture_.take(), perception::PairKind::kViewpointPair);
       ++record_.pairs_completed;
       note(now, "pair completed at frontier " + std::to_string(current_.frontier_id));
       countVisit(now);
-      captured_.reset();
       first_view_.reset();
       narrow_pair_ = false;
       task_ = Task::kNone;
@@ -1202,7 +1111,7 @@ void ExplorationAgent::replanAfterStop(TimePoint now) {
   if (task_ == Task::kToFirst || task_ == Task::kCaptureFirst || task_ == Task::kApproach || task_ == Task::kPassage) task_ = Task::kNone;
   if (task_ == Task::kLookAround) {
     task_ = Task::kNone;
-    look_around_.reset();
+    scans_.cancel();
     first_view_.reset();
   }
 }

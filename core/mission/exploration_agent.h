@@ -38,7 +38,9 @@
 #include "core/mission/agent_params.h"
 #include "core/mission/exploration_end.h"
 #include "core/mission/flight.h"
+#include "core/mission/look_around_flight.h"
 #include "core/mission/tracking_recovery.h"
+#include "core/mission/view_capture.h"
 #include "core/fleet/fleet_member.h"
 #include "core/geometry/camera_model.h"
 #include "core/perception/depth_estimator.h"
@@ -245,6 +247,7 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   planning::ExplorationPlanner narrow_planner_;  // slow and closer (NarrowPassageParams), the same search tables
   Flight flight_;            // what the drone flies now, and the control loop
   ArrivalTolerance arrival_;  // at a viewpoint: the capture tolerances
+  LookAroundFlight scans_;     // the look-around scans, flown
   TrackingRecovery tracking_;  // stops and steps after flying too far without good tracking
   trajectory::SafetyMonitor safety_;
   exploration::MapWriter writer_;
@@ -288,8 +291,7 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   std::optional<Vec3> last_body_mark_;
   std::size_t loops_seen_ = 0;
   planning::ExplorationPlan current_;
-  std::optional<TimePoint> capture_after_;
-  std::optional<perception::PairView> captured_;
+  ViewCapture capture_;  // the view being captured for a pair
   std::optional<perception::PairView> first_view_;
   std::optional<perception::PairView> takeoff_view_;
   std::optional<perception::PairView> last_periodic_;
@@ -302,9 +304,6 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   std::set<int> narrow_flown_;
   bool narrow_pair_ = false;  // current_ came from the narrow planner: its pair is flown there
   std::vector<Vec3> dormant_visited_;  // dormant frontiers in the open looked at (their means)
-  std::optional<LookAround> look_around_;
-  std::vector<Vec3> scanned_places_;  // where look-around scans were flown
-  TimePoint scan_step_since_{};       // when the scan's current step began
   std::set<int> left_in_flight_;  // targets a replan switched away from since the last viewpoint reached
   std::optional<TimePoint> kept_flight_noted_;  // start of the flight a refused switch last kept (noted once)
   std::optional<exploration::FrontierPlace> current_place_;  // of the current target, as planned
