@@ -65,7 +65,8 @@ parallax_add_tests(parallax_sim_tests
   LIBS parallax::sim)
 # Every implementation of an interface held to its contract (typed tests).
 parallax_add_tests(parallax_conformance_tests
-  SOURCES conformance/depth_estimator_conformance_test.cpp
+  SOURCES conformance/depth_estimator_conformance_test.cpp conformance/odometry_conformance_test.cpp
+          conformance/vehicle_link_conformance_test.cpp
   LIBS parallax_app_commands)
 parallax_add_tests(parallax_app_tests
   SOURCES app/colmap_export_test.cpp app/config_files_test.cpp app/sim_mission_test.cpp
