@@ -7,34 +7,16 @@
 #include <vector>
 
 #include "core/mission/look_around_flight.h"
-#include "tests/support/room_map.h"
+#include "tests/support/room_planner_suite.h"
+#include "tests/support/null_link.h"
 
 namespace parallax::mission {
 namespace {
 
 TimePoint at(double s) { return TimePoint{} + fromSeconds(s); }
 
-class NullLink final : public VehicleLink {
- public:
-  UavId uavId() const override { return 0; }
-  LinkState linkState() const override { return {LinkStatus::kConnected, {}, 0, 0}; }
-  void poll(LinkInbox&) override {}
-  void send(const VelocityCommand&) override {}
-  void send(VehicleAction) override {}
-};
-
-class LookAroundFlightTest : public ::testing::Test {
+class LookAroundFlightTest : public test::RoomPlannerSuite {
  protected:
-  static void SetUpTestSuite() {
-    room_ = std::make_unique<exploration::ExplorationMap>(test::lookedAroundRoom({1.2, 2.2}, 0.0));
-    planner_ = std::make_unique<planning::ExplorationPlanner>(*room_, planning::PlannerParams{});
-  }
-  static void TearDownTestSuite() {
-    planner_.reset();
-    room_.reset();
-  }
-  static inline std::unique_ptr<exploration::ExplorationMap> room_;
-  static inline std::unique_ptr<planning::ExplorationPlanner> planner_;
 
   // Where the drone is: on its trajectory, or at its hold at the hold's yaw.
   perception::OdometryEstimate where(double t) {
@@ -64,7 +46,7 @@ class LookAroundFlightTest : public ::testing::Test {
     return false;
   }
 
-  NullLink link_;
+  test::NullLink link_;
   Flight flight_{link_, trajectory::ControllerParams{}};
   ViewCapture capture_;
   perception::OdometryEstimate est_{at(0.0), test::kRoomMiddle, Vec3::Zero(), 0.0, perception::OdometryQuality::kGood};

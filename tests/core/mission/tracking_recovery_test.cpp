@@ -10,22 +10,14 @@
 #include "core/exploration/exploration_map.h"
 #include "core/mission/tracking_recovery.h"
 #include "tests/support/test_maps.h"
-#include "tests/support/room_map.h"
+#include "tests/support/room_planner_suite.h"
+#include "tests/support/null_link.h"
 
 namespace parallax::mission {
 namespace {
 
 const Vec3 kBody = test::kRoomMiddle;
 TimePoint at(double s) { return TimePoint{} + fromSeconds(s); }
-
-class NullLink final : public VehicleLink {
- public:
-  UavId uavId() const override { return 0; }
-  LinkState linkState() const override { return {LinkStatus::kConnected, {}, 0, 0}; }
-  void poll(LinkInbox&) override {}
-  void send(const VelocityCommand&) override {}
-  void send(VehicleAction) override {}
-};
 
 perception::OdometryEstimate estimate(double t, perception::OdometryQuality quality, const Vec3& p = kBody) {
   perception::OdometryEstimate e;
@@ -35,18 +27,8 @@ perception::OdometryEstimate estimate(double t, perception::OdometryQuality qual
   return e;
 }
 
-class TrackingRecoveryTest : public ::testing::Test {
+class TrackingRecoveryTest : public test::RoomPlannerSuite {
  protected:
-  static void SetUpTestSuite() {
-    room_ = std::make_unique<exploration::ExplorationMap>(test::lookedAroundRoom({1.2, 2.2}, 0.0));
-    planner_ = std::make_unique<planning::ExplorationPlanner>(*room_, planning::PlannerParams{});
-  }
-  static void TearDownTestSuite() {
-    planner_.reset();
-    room_.reset();
-  }
-  static inline std::unique_ptr<exploration::ExplorationMap> room_;
-  static inline std::unique_ptr<planning::ExplorationPlanner> planner_;
 
   TrackingRecovery::Outcome step(double t, double blind_m, perception::OdometryQuality q = perception::OdometryQuality::kLost) {
     return recovery_.step(at(t), estimate(t, q), blind_m, flight_, *planner_, {}, room_->map(), 0.0);
@@ -55,7 +37,7 @@ class TrackingRecoveryTest : public ::testing::Test {
   TrackingRecoveryParams params_{.max_blind_m = 3.0, .turn_after_s = 2.0, .max_wait_s = 12.0};
   std::vector<std::string> notes_;
   TrackingRecovery recovery_{params_, [this](TimePoint, const std::string& text) { notes_.push_back(text); }};
-  NullLink link_;
+  test::NullLink link_;
   Flight flight_{link_, trajectory::ControllerParams{}};
 };
 
