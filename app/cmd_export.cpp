@@ -107,7 +107,10 @@ void collect(const recording::McapMessage& message, ExportedLog& out) {
   } else if (uav >= 0 && rest == "planning") {
     mission::PlanningStep step;
     step.sim_time_s = m.at("sim_time_s").get<double>();
-    step.outcome = m.at("outcome").get<std::string>();
+    const std::string outcome = m.at("outcome").get<std::string>();
+    const auto value = enumValue<planning::PlanningOutcome>(outcome, planning::kPlanningOutcomeNames);
+    if (!value) throw InputError("a planning step of unknown outcome '" + outcome + "'");
+    step.outcome = *value;
     step.frontier_id = m.at("frontier_id").get<int>();
     planning::PlanningTiming& t = step.timing;
     t.total_ms = m.at("total_ms").get<double>();

@@ -26,14 +26,9 @@ LoggedPair depthRequestOf(const nlohmann::json& m, int uav, double t_s) {
   }
   if (const auto kind = m.find("kind"); kind != m.end()) {
     const std::string name = kind->get<std::string>();
-    bool known = false;
-    for (const auto& [n, k] : perception::kPairKindNames) {
-      if (n == name) {
-        p.kind = k;
-        known = true;
-      }
-    }
-    if (!known) throw InputError("a depth request of unknown kind '" + name + "'");
+    const auto value = enumValue<perception::PairKind>(name, perception::kPairKindNames);
+    if (!value) throw InputError("a depth request of unknown kind '" + name + "'");
+    p.kind = *value;
   }
   p.frontier_id = m.value("frontier_id", -1);
   return p;

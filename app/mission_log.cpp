@@ -230,7 +230,7 @@ void MissionLog::logLine(int uav, double t_s, std::string_view line) {
 
 void MissionLog::planningStep(int uav, const mission::PlanningStep& step) {
   const planning::PlanningTiming& t = step.timing;
-  const nlohmann::json message = {{"sim_time_s", step.sim_time_s}, {"outcome", step.outcome}, {"frontier_id", step.frontier_id},
+  const nlohmann::json message = {{"sim_time_s", step.sim_time_s}, {"outcome", std::string(enumName<planning::PlanningOutcome>(step.outcome, planning::kPlanningOutcomeNames))}, {"frontier_id", step.frontier_id},
                                   {"total_ms", t.total_ms},        {"tour_ms", t.tour_ms},   {"refine_ms", t.refine_ms},
                                   {"search_ms", t.search_ms},      {"optimise_ms", t.optimise_ms}, {"check_ms", t.check_ms},
                                   {"plans", t.plans},              {"expansions", t.expansions}};

@@ -89,7 +89,7 @@ void writePlanningSteps(const std::vector<mission::PlanningStep>& steps, const s
   for (const auto& s : steps) {
     const planning::PlanningTiming& t = s.timing;
     f << s.sim_time_s << ',' << t.total_ms << ',' << t.tour_ms << ',' << t.refine_ms << ',' << t.search_ms << ','
-      << t.optimise_ms << ',' << t.check_ms << ',' << t.plans << ',' << t.expansions << ',' << s.outcome << ','
+      << t.optimise_ms << ',' << t.check_ms << ',' << t.plans << ',' << t.expansions << ',' << enumName<planning::PlanningOutcome>(s.outcome, planning::kPlanningOutcomeNames) << ','
       << s.frontier_id << '\n';
   }
   f.close();

@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <functional>
 #include <initializer_list>
+#include <optional>
 #include <span>
 #include <sstream>
 #include <string>
@@ -98,6 +99,15 @@ void visitEnum(ParamVisitor& v, std::string_view key, E& e, EnumNames<E> names) 
 template <class E>
 void visitEnum(ParamVisitor& v, std::string_view key, E& e, std::initializer_list<std::pair<std::string_view, E>> names) {
   visitEnum(v, key, e, EnumNames<E>(names.begin(), names.size()));
+}
+
+/// The enum value of `name` in its table (nullopt: not a name of it).
+template <class E>
+std::optional<E> enumValue(std::string_view name, EnumNames<E> names) {
+  for (const auto& [n, value] : names) {
+    if (n == name) return value;
+  }
+  return std::nullopt;
 }
 
 /// Name of an enum value from the same table used by visitEnum.

@@ -587,7 +587,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
   planning::TaskScope scope = scope_;
   scope.neighbours = &neighbours_;
   const planning::ExplorationPlan plan = planWithLatticePass(now, est, excluded, flying_to, scope);
-  record_.planning.push_back({toSeconds(now), plan.timing, std::string(planning::planningOutcome(plan)), plan.frontier_id});
+  record_.planning.push_back({toSeconds(now), plan.timing, planning::planningOutcome(plan), plan.frontier_id});
   need_plan_ = false;
   target_changed_ = false;
   map_changed_ = false;
@@ -611,7 +611,7 @@ void ExplorationAgent::planNext(TimePoint now, const perception::OdometryEstimat
                           std::to_string(plan.frontier_id) + " without the in-view rule");
             kept_flight_noted_ = flight_.since();
           }
-          record_.planning.back().outcome = "kept_flight";  // planned, but not taken
+          record_.planning.back().outcome = planning::PlanningOutcome::kKeptFlight;  // planned, but not taken
           break;
         }
         left_in_flight_.insert(current_.frontier_id);

@@ -63,7 +63,7 @@ std::string_view phaseName(AgentPhase p);
 struct PlanningStep {
   double sim_time_s = 0.0;
   planning::PlanningTiming timing;
-  std::string outcome;    // planning::planningOutcome
+  planning::PlanningOutcome outcome = planning::PlanningOutcome::kOk;
   int frontier_id = -1;   // the target, or the last one tried
 };
 

@@ -55,14 +55,15 @@ void PlannerParams::validate() const {
             "check.relaxed_unknown_clearance_m", "must not exceed trajectory.astar.unknown_clearance_m");
 }
 
-std::string_view planningOutcome(const ExplorationPlan& plan) {
+PlanningOutcome planningOutcome(const ExplorationPlan& plan) {
   switch (plan.status) {
-    case ExplorationPlan::Status::kOk: return plan.unchanged ? "unchanged" : plan.relaxed ? "relaxed" : "ok";
-    case ExplorationPlan::Status::kNoFrontier: return "no_frontier";
-    case ExplorationPlan::Status::kNoReachableTarget: return "no_reachable_target";
-    case ExplorationPlan::Status::kAllTaken: return "all_taken";
+    case ExplorationPlan::Status::kOk:
+      return plan.unchanged ? PlanningOutcome::kUnchanged : plan.relaxed ? PlanningOutcome::kRelaxed : PlanningOutcome::kOk;
+    case ExplorationPlan::Status::kNoFrontier: return PlanningOutcome::kNoFrontier;
+    case ExplorationPlan::Status::kNoReachableTarget: return PlanningOutcome::kNoReachableTarget;
+    case ExplorationPlan::Status::kAllTaken: return PlanningOutcome::kAllTaken;
   }
-  return "unknown";
+  return PlanningOutcome::kNoReachableTarget;
 }
 
 namespace {

@@ -12,10 +12,14 @@
 //
 // Thread contract: thread-compatible; reads the exploration map only.
 
+#include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <set>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/common/params.h"
@@ -122,9 +126,26 @@ struct ExplorationPlan {
   const exploration::Viewpoint& exit() const { return reversed ? pair.first : pair.second; }
 };
 
-/// A step's result in one word (planning.csv): ok, unchanged (keep flying), relaxed (planned
-/// without the in-view rule), no_frontier, no_reachable_target, all_taken.
-std::string_view planningOutcome(const ExplorationPlan& plan);
+/// A step's result (planning.csv, the log), named once.
+enum class PlanningOutcome : std::uint8_t {
+  kOk,
+  kUnchanged,          // the target as before: keep flying
+  kRelaxed,            // planned without the in-view rule
+  kKeptFlight,         // planned, but not taken: the drone kept the flight it was on (the agent's choice)
+  kNoFrontier,
+  kNoReachableTarget,
+  kAllTaken,           // every frontier is another drone's target
+};
+inline constexpr std::array<std::pair<std::string_view, PlanningOutcome>, 7> kPlanningOutcomeNames{{
+    {"ok", PlanningOutcome::kOk},
+    {"unchanged", PlanningOutcome::kUnchanged},
+    {"relaxed", PlanningOutcome::kRelaxed},
+    {"kept_flight", PlanningOutcome::kKeptFlight},
+    {"no_frontier", PlanningOutcome::kNoFrontier},
+    {"no_reachable_target", PlanningOutcome::kNoReachableTarget},
+    {"all_taken", PlanningOutcome::kAllTaken},
+}};
+PlanningOutcome planningOutcome(const ExplorationPlan& plan);
 
 class ExplorationPlanner {
  public:

@@ -488,7 +488,7 @@ TEST(SimMissionTest, ADroneAtRestDoesNotSearchAFailedProblemAgain) {
     SimMission mission(config, test::roomScene(), options);
     mission.run();
     int failed = 0;
-    for (const auto& step : mission.agent().record().planning) failed += step.outcome == "no_reachable_target";
+    for (const auto& step : mission.agent().record().planning) failed += step.outcome == planning::PlanningOutcome::kNoReachableTarget;
     EXPECT_EQ(mission.summary()["collisions"].get<int>(), 0);
     return failed;
   };

@@ -54,7 +54,7 @@ TEST_F(ExplorationPlannerTest, WithNoInViewPathADroneAtRestGetsARelaxedPlan) {
   const ExplorationPlan plan = planner.planNext(TimePoint{}, kAtRest, {});
   ASSERT_EQ(plan.status, ExplorationPlan::Status::kOk) << plan.detail;
   EXPECT_TRUE(plan.relaxed);
-  EXPECT_EQ(planningOutcome(plan), "relaxed");
+  EXPECT_EQ(planningOutcome(plan), PlanningOutcome::kRelaxed);
 }
 
 TEST_F(ExplorationPlannerTest, ExcludedFrontiersAreLeftOutOfTheTour) {
