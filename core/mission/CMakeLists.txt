@@ -1,5 +1,6 @@
 parallax_add_module(NAME mission SOURCES
   agent_params.cpp
+  depth_requests.cpp
   exploration_agent.cpp
   exploration_end.cpp
   flight.cpp

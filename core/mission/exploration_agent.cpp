@@ -48,7 +48,7 @@ ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odom
                                    exploration::ExplorationMap& map, const geometry::CameraIntrinsics& intrinsics,
                                    const AgentParams& params,
                                    std::shared_ptr<const trajectory::FreeSpaceCostToGo> planning_tables)
-    : link_(link), odometry_(odometry), depth_(depth), map_(map), intrinsics_(intrinsics), params_(params),
+    : link_(link), odometry_(odometry), map_(map), intrinsics_(intrinsics), params_(params),
       margin_(map.map(), params.pose_margin),
       planner_(map, params.planner, std::move(planning_tables), params.pose_margin.enabled ? &margin_ : nullptr),
       narrow_planner_(map, narrowPlannerParams(params), planner_.costToGo(), params.pose_margin.enabled ? &margin_ : nullptr),
@@ -67,6 +67,7 @@ ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odom
                 [this](TimePoint t, const std::string& text) { note(t, text); }),
       safety_(map.map(), map.esdf(), params.planner.trajectory.limits, params.safety_check_rate_hz, params.separation_yield_horizon_s),
       writer_(map, intrinsics, params.rebuild_map_on_loop_closure),
+      requests_(link.uavId(), odometry, depth, writer_, params.depth_for_both_views),
       frontier_counts_({.max_failures_per_frontier = params.max_failures_per_frontier,
                         .max_pairs_per_frontier = params.max_pairs_per_frontier,
                         .revisit_radius_m = params.revisit_radius_m,
@@ -157,45 +158,11 @@ void ExplorationAgent::onFrame(TimePoint now, const CameraFrame& frame) {
   }
 }
 
-perception::PairView ExplorationAgent::withLatestPose(const perception::PairView& view) const {
-  // The odometry may have refined the frame's pose since the capture (a window solve, a
-  // correction of its frame): both views are asked now, so that their relative pose is the
-  // odometry's own and not split by a correction between the two captures.
-  perception::PairView out = view;
-  if (const auto pose = odometry_.cameraPoseOfFrame(view.frame.sequence)) out.T_W_C_estimate = *pose;
-  return out;
-}
-
 void ExplorationAgent::submitPair(TimePoint now, const perception::PairView& reference, const perception::PairView& other,
                                   perception::PairKind kind) {
-  perception::DepthRequest r;
-  r.id = next_request_++;
-  r.uav = link_.uavId();
-  r.reference = withLatestPose(reference);
-  r.other = withLatestPose(other);
-  r.kind = kind;
   const bool at_frontier = kind == perception::PairKind::kViewpointPair || kind == perception::PairKind::kSingleView;
-  if (at_frontier) r.frontier_id = current_.frontier_id;
-  auto send = [&] {
-    writer_.expect(r.id, odometry_.loopClosures(), r.reference.frame.stamp);
-    depth_.submit(r);
-  };
-  send();
-  flown_index_[r.id] = record_.flown_pairs.size();
-  record_.flown_pairs.push_back(std::make_shared<const FlownPair>(FlownPair::sent(r, at_frontier ? &current_.pair : nullptr, toSeconds(now))));
-  if (params_.depth_for_both_views && reference.frame.sequence != other.frame.sequence) {
-    r.id = next_request_++;
-    std::swap(r.reference, r.other);
-    send();
-  }
-}
-
-void ExplorationAgent::recordDepth(const perception::DepthResult& r, const exploration::IntegrationTiming* integration) {
-  const auto it = flown_index_.find(r.request_id);
-  if (it == flown_index_.end()) return;  // the second view's depth of depth_for_both_views
-  std::shared_ptr<const FlownPair>& flown = record_.flown_pairs[it->second];
-  flown = std::make_shared<const FlownPair>(flown->answered(r, integration));  // published states are never modified
-  flown_index_.erase(it);
+  requests_.send(now, reference, other, kind, at_frontier ? current_.frontier_id : -1, at_frontier ? &current_.pair : nullptr,
+                 record_.flown_pairs);
 }
 
 void ExplorationAgent::followLoopClosures(TimePoint now) {
@@ -227,21 +194,17 @@ void ExplorationAgent::followLoopClosures(TimePoint now) {
 }
 
 void ExplorationAgent::integrateDepth(TimePoint now) {
-  for (const perception::DepthResult& r : depth_.takeResults()) {
-    if (!r.ok()) {
+  const auto on_answer = [&](const perception::DepthResult& r, const exploration::MapWriter::DepthWrite* written) {
+    if (!written) {
       ++record_.depth_failures[r.status];
       note(now, "depth request " + std::to_string(r.request_id) + " failed (" +
                     std::string(enumName<perception::DepthStatus>(r.status, perception::kDepthStatusNames)) + "): " + r.detail);
-      writer_.forget(r.request_id);
-      recordDepth(r, nullptr);
-      continue;
+      return;
     }
-    const exploration::MapWriter::DepthWrite written = writer_.writeDepth(r, odometry_.loopClosures());
-    if (params_.pose_margin.enabled) margin_.stamp(r.depth, written.T_W_C, intrinsics_);
-    record_.integration.push_back(written.timing);
-    recordDepth(r, &record_.integration.back());
+    if (params_.pose_margin.enabled) margin_.stamp(r.depth, written->T_W_C, intrinsics_);
+    record_.integration.push_back(written->timing);
     const double res = map_.map().grid().resolution();
-    record_.explored_m3 += double(record_.integration.back().newly_known) * res * res * res;
+    record_.explored_m3 += double(written->timing.newly_known) * res * res * res;
     if (depth_listener_) depth_listener_(r);
     ++record_.depth_images;
     map_changed_ = true;
@@ -251,7 +214,8 @@ void ExplorationAgent::integrateDepth(TimePoint now) {
       const exploration::Frontier* f = map_.frontiers().find(current_.frontier_id);
       if (!f || f->dormant || map_.frontiers().isCovered(current_.frontier_id)) target_changed_ = true;
     }
-  }
+  };
+  requests_.takeAnswers(on_answer, record_.flown_pairs);
 }
 
 void ExplorationAgent::updateNeighbour(const trajectory::PredictedPath& path) {

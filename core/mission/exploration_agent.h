@@ -36,6 +36,7 @@
 #include "core/exploration/exploration_map.h"
 #include "core/exploration/map_writer.h"
 #include "core/mission/agent_params.h"
+#include "core/mission/depth_requests.h"
 #include "core/mission/exploration_end.h"
 #include "core/mission/flight.h"
 #include "core/mission/look_around_flight.h"
@@ -222,9 +223,7 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   void markBodySpace(const perception::OdometryEstimate& est);
   /// Plan options with the neighbours to keep away from.
   trajectory::PlanOptions options(trajectory::PlanOptions base = {}) const;
-  perception::PairView withLatestPose(const perception::PairView& view) const;
   void submitPair(TimePoint now, const perception::PairView& reference, const perception::PairView& other, perception::PairKind kind);
-  void recordDepth(const perception::DepthResult& r, const exploration::IntegrationTiming* integration);
   /// The way from the first viewpoint of current_ to its second; narrow when only the narrow
   /// planner found one (a pair reached by a narrow way).
   struct Hop {
@@ -238,7 +237,6 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
 
   VehicleLink& link_;
   perception::Odometry& odometry_;
-  perception::DepthEstimator& depth_;
   exploration::ExplorationMap& map_;
   geometry::CameraIntrinsics intrinsics_;
   AgentParams params_;
@@ -251,6 +249,7 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   TrackingRecovery tracking_;  // stops and steps after flying too far without good tracking
   trajectory::SafetyMonitor safety_;
   exploration::MapWriter writer_;
+  DepthRequests requests_;  // the pairs sent for depth, and their answers into the map
 
   AgentPhase phase_ = AgentPhase::kWaitLink;
   Task task_ = Task::kNone;
@@ -295,8 +294,6 @@ class ExplorationAgent final : public Component, public fleet::FleetMember {
   std::optional<perception::PairView> first_view_;
   std::optional<perception::PairView> takeoff_view_;
   std::optional<perception::PairView> last_periodic_;
-  std::uint64_t next_request_ = 1;
-  std::map<std::uint64_t, std::size_t> flown_index_;  // requests in flight -> record_.flown_pairs
   int escapes_in_a_row_ = 0;
   std::set<int> approached_;  // frontiers an approach was flown for
   // Frontiers a narrow way was flown to, one way each: a way that brought no pair is not flown
