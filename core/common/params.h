@@ -76,6 +76,15 @@ void visitList(ParamVisitor& v, std::string_view key, std::vector<T>& items) {
 template <class E>
 using EnumNames = std::span<const std::pair<std::string_view, E>>;
 
+/// The enum value of `name` in its table (nullopt: not a name of it).
+template <class E>
+std::optional<E> enumValue(std::string_view name, EnumNames<E> names) {
+  for (const auto& [n, value] : names) {
+    if (n == name) return value;
+  }
+  return std::nullopt;
+}
+
 /// Enumerations are stored by name; an unknown name lists the accepted ones.
 template <class E>
 void visitEnum(ParamVisitor& v, std::string_view key, E& e, EnumNames<E> names) {
@@ -84,11 +93,9 @@ void visitEnum(ParamVisitor& v, std::string_view key, E& e, EnumNames<E> names) 
     if (value == e) name = n;
   }
   v.value(key, name);
-  for (const auto& [n, value] : names) {
-    if (n == name) {
-      e = value;
-      return;
-    }
+  if (const std::optional<E> value = enumValue(name, names)) {
+    e = *value;
+    return;
   }
   std::ostringstream msg;
   msg << v.path(key) << " = '" << name << "': expected one of";
@@ -99,15 +106,6 @@ void visitEnum(ParamVisitor& v, std::string_view key, E& e, EnumNames<E> names) 
 template <class E>
 void visitEnum(ParamVisitor& v, std::string_view key, E& e, std::initializer_list<std::pair<std::string_view, E>> names) {
   visitEnum(v, key, e, EnumNames<E>(names.begin(), names.size()));
-}
-
-/// The enum value of `name` in its table (nullopt: not a name of it).
-template <class E>
-std::optional<E> enumValue(std::string_view name, EnumNames<E> names) {
-  for (const auto& [n, value] : names) {
-    if (n == name) return value;
-  }
-  return std::nullopt;
 }
 
 /// Name of an enum value from the same table used by visitEnum.

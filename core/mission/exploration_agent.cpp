@@ -3,8 +3,6 @@
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
-#include <limits>
-#include <numbers>
 #include <sstream>
 
 #include "core/common/stopwatch.h"
@@ -888,7 +886,7 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
   }
   flight_.hover(est);
   // Another drone in the way moves on: wait for it rather than give up.
-  if (t.check.conflict_uav >= 0 && return_waits_ < params_.max_return_waits) {
+  if (way.blockedByDrone() && return_waits_ < params_.max_return_waits) {
     if (return_waits_++ == 0) note(now, "the way home passes drone " + std::to_string(t.check.conflict_uav) + ": waiting");
     return_retry_ = now + fromSeconds(params_.wait_for_work_s);
     return;

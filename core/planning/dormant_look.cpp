@@ -9,18 +9,13 @@ namespace parallax::planning {
 std::optional<DormantLook> chooseDormantLook(const exploration::ExplorationMap& map, const trajectory::SurfaceMargin* margin,
                                              double min_clearance_m, int min_open_cells, const std::vector<Vec3>& looked_at,
                                              double looked_radius_m, const ExplorationPlanner& place_planner) {
-  const map::VoxelGrid& grid = map.map().grid();
   const exploration::Frontier* best = nullptr;
   std::vector<Vec3> best_open;
   for (const exploration::Frontier* f : map.frontiers().dormant()) {
     bool seen = false;
     for (const Vec3& p : looked_at) seen = seen || (p - f->mean).norm() < looked_radius_m;
     if (seen) continue;
-    std::vector<Vec3> open;
-    for (const std::int64_t a : f->cells) {
-      const Vec3 p = grid.center(grid.fromAddress(a));
-      if (trajectory::clearanceAt(p, map.map(), map.esdf(), margin) >= min_clearance_m) open.push_back(p);
-    }
+    std::vector<Vec3> open = openCells(*f, map, margin, min_clearance_m);
     if (static_cast<int>(open.size()) > min_open_cells && (!best || open.size() > best_open.size())) {
       best = f;
       best_open = std::move(open);

@@ -11,6 +11,7 @@
 
 #include "core/exploration/exploration_map.h"
 #include "core/planning/exploration_planner.h"
+#include "core/planning/frontier_bookkeeping.h"
 #include "core/trajectory/clearance.h"
 
 namespace parallax::planning {

@@ -4,6 +4,17 @@
 
 namespace parallax::planning {
 
+std::vector<Vec3> openCells(const exploration::Frontier& f, const exploration::ExplorationMap& map,
+                            const trajectory::SurfaceMargin* margin, double min_clearance_m) {
+  const map::VoxelGrid& grid = map.map().grid();
+  std::vector<Vec3> open;
+  for (const std::int64_t a : f.cells) {
+    const Vec3 p = grid.center(grid.fromAddress(a));
+    if (trajectory::clearanceAt(p, map.map(), map.esdf(), margin) >= min_clearance_m) open.push_back(p);
+  }
+  return open;
+}
+
 FrontierBookkeeping::FrontierBookkeeping(const FrontierLimits& limits)
     : limits_(limits), visited_places_(limits.revisit_radius_m, limits.revisit_max_normal_angle_deg) {}
 
@@ -75,15 +86,10 @@ FrontiersLeft FrontierBookkeeping::left(const exploration::ExplorationMap& map, 
       left.given_up_cells += cells;
     }
   }
-  const map::VoxelGrid& grid = map.map().grid();
   for (const exploration::Frontier* f : map.frontiers().dormant()) {
     ++left.dormant;
     left.dormant_cells += static_cast<int>(f->cells.size());
-    int open = 0;
-    for (const std::int64_t a : f->cells) {
-      const Vec3 p = grid.center(grid.fromAddress(a));
-      if (trajectory::clearanceAt(p, map.map(), map.esdf(), margin) >= min_clearance_m) ++open;
-    }
+    const int open = static_cast<int>(openCells(*f, map, margin, min_clearance_m).size());
     left.dormant_open_cells += open;
     left.dormant_open += open > 0;
     left.largest_dormant_open_cells = std::max(left.largest_dormant_open_cells, open);

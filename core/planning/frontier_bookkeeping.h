@@ -13,6 +13,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <vector>
 
 #include "core/exploration/exploration_map.h"
 #include "core/exploration/visited_places.h"
@@ -37,6 +38,11 @@ struct FrontiersLeft {
   int dormant_open = 0, dormant_open_cells = 0;
   int largest_dormant_open_cells = 0;          // of one frontier
 };
+
+/// The cells of frontier `f` where a drone could be: free with `min_clearance_m` from mapped
+/// surfaces (under `margin`), as FrontiersLeft counts them for dormant frontiers.
+std::vector<Vec3> openCells(const exploration::Frontier& f, const exploration::ExplorationMap& map,
+                            const trajectory::SurfaceMargin* margin, double min_clearance_m);
 
 class FrontierBookkeeping {
  public:

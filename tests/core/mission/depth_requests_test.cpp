@@ -94,7 +94,9 @@ TEST_F(DepthRequestsTest, AnswersGoIntoTheMapAndTheirRecords) {
   requests.takeAnswers(
       [&](const perception::DepthResult& r, const exploration::MapWriter::DepthWrite* written) {
         answers.emplace_back(r.request_id, written != nullptr);
-        if (written) EXPECT_GT(written->timing.changed_voxels, 0u);
+        if (written) {
+          EXPECT_GT(written->timing.changed_voxels, 0u);
+        }
       },
       flown_);
   ASSERT_EQ(answers.size(), 2u);

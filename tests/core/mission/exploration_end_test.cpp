@@ -5,16 +5,13 @@
 #include <memory>
 
 #include "core/mission/exploration_end.h"
-#include "tests/support/room_map.h"
+#include "tests/support/room_planner_suite.h"
 
 namespace parallax::mission {
 namespace {
 
-class ExplorationEndTest : public ::testing::Test {
+class ExplorationEndTest : public test::OneTurnRoomSuite {
  protected:
-  static void SetUpTestSuite() { room_ = std::make_unique<exploration::ExplorationMap>(test::lookedAroundRoom({1.2}, 0.0)); }
-  static void TearDownTestSuite() { room_.reset(); }
-  static inline std::unique_ptr<exploration::ExplorationMap> room_;
   const exploration::FrontierStructure& frontiers() const { return room_->frontiers(); }
   EndCriteria criteria_;
 };

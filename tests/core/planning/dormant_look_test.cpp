@@ -5,23 +5,13 @@
 #include <memory>
 
 #include "core/planning/dormant_look.h"
-#include "tests/support/room_map.h"
+#include "tests/support/room_planner_suite.h"
 
 namespace parallax::planning {
 namespace {
 
-class DormantLookTest : public ::testing::Test {
+class DormantLookTest : public test::RoomPlannerSuite {
  protected:
-  static void SetUpTestSuite() {
-    room_ = std::make_unique<exploration::ExplorationMap>(test::lookedAroundRoom({1.2}, 0.0));
-    planner_ = std::make_unique<ExplorationPlanner>(*room_, PlannerParams{});
-  }
-  static void TearDownTestSuite() {
-    planner_.reset();
-    room_.reset();
-  }
-  static inline std::unique_ptr<exploration::ExplorationMap> room_;
-  static inline std::unique_ptr<ExplorationPlanner> planner_;
   static constexpr double kClearance = 0.4;
 };
 

@@ -5,16 +5,13 @@
 #include <memory>
 
 #include "core/planning/frontier_bookkeeping.h"
-#include "tests/support/room_map.h"
+#include "tests/support/room_planner_suite.h"
 
 namespace parallax::planning {
 namespace {
 
-class FrontierBookkeepingTest : public ::testing::Test {
+class FrontierBookkeepingTest : public test::OneTurnRoomSuite {
  protected:
-  static void SetUpTestSuite() { room_ = std::make_unique<exploration::ExplorationMap>(test::lookedAroundRoom({1.2}, 0.0)); }
-  static void TearDownTestSuite() { room_.reset(); }
-  static inline std::unique_ptr<exploration::ExplorationMap> room_;
 
   static const exploration::Frontier& someFrontier() {
     const auto active = room_->frontiers().active();

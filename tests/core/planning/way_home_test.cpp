@@ -4,25 +4,15 @@
 #include <memory>
 
 #include "core/planning/way_home.h"
-#include "tests/support/room_map.h"
+#include "tests/support/room_planner_suite.h"
 
 namespace parallax::planning {
 namespace {
 
 TimePoint at(double s) { return TimePoint{} + fromSeconds(s); }
 
-class WayHomeTest : public ::testing::Test {
+class WayHomeTest : public test::RoomPlannerSuite {
  protected:
-  static void SetUpTestSuite() {
-    room_ = std::make_unique<exploration::ExplorationMap>(test::lookedAroundRoom());
-    planner_ = std::make_unique<ExplorationPlanner>(*room_, PlannerParams{});
-  }
-  static void TearDownTestSuite() {
-    planner_.reset();
-    room_.reset();
-  }
-  static inline std::unique_ptr<exploration::ExplorationMap> room_;
-  static inline std::unique_ptr<ExplorationPlanner> planner_;
 
   const Vec3 home_{2.5, 2.0, 0.0};
   const trajectory::StartState start_{Vec3(3.1, 2.3, 1.5), Vec3::Zero(), 1.0, 0.0};
@@ -56,7 +46,7 @@ TEST_F(WayHomeTest, ADroneInTheWayIsWaitedForNotFlownAroundNarrowly) {
   const trajectory::PredictedPaths neighbours{parked};
   const WayHome way = planWayHome(at(0.0), start_, goals, 0.0, *planner_, planner_.get(), &neighbours);
   EXPECT_FALSE(way.way.ok);
-  EXPECT_TRUE(way.blocked_by_drone()) << way.way.detail;
+  EXPECT_TRUE(way.blockedByDrone()) << way.way.detail;
   EXPECT_EQ(way.way.check.conflict_uav, 1);
   EXPECT_FALSE(way.narrow);
   EXPECT_FALSE(way.home_detail.empty());
@@ -67,7 +57,7 @@ TEST_F(WayHomeTest, AHomeNoWayReachesSaysWhy) {
   const std::vector<Vec3> goals = homeGoals(outside, 1.2, 0.6);
   const WayHome way = planWayHome(at(0.0), start_, goals, 0.0, *planner_, planner_.get(), nullptr);
   EXPECT_FALSE(way.way.ok);
-  EXPECT_FALSE(way.blocked_by_drone());
+  EXPECT_FALSE(way.blockedByDrone());
   EXPECT_FALSE(way.home_detail.empty());
 }
 
