@@ -23,19 +23,17 @@ namespace parallax::app {
 void addMissionOptions(CLI::App& cmd, MissionOptions& mission) {
   cmd.add_option("--scene", mission.scene, "Built-in scene name or scene YAML")->capture_default_str();
   cmd.add_option("--uavs", mission.uavs, "Number of drones (1-3 on the built-in scenes)")->capture_default_str()->check(CLI::Range(1, 16));
-  cmd.add_option("--fleet", mission.fleet,
-                 "Fleet coordination with several drones: base (the paper's base node) or racer (distributed baseline)")
-      ->capture_default_str();
-  cmd.add_option("--depth", mission.depth,
-                 "Depth source: oracle (rendered depth at the pairs), pairs (DIS flow + triangulation from the pair's images), or "
-                 "shadow (the oracle flies, the pairs' depth on the estimated poses builds a second map that is scored: "
-                 "map_shadow in summary.json)")
-      ->capture_default_str();
-  cmd.add_option("--odometry", mission.odometry,
-                 "Odometry source: oracle (ground truth), vio (KLT tracks + sliding-window BA with the DJI readings), or "
-                 "shadow (the oracle flies, the VIO estimates beside it from the same inputs and is scored: "
-                 "odometry.shadow_vio in summary.json)")
-      ->capture_default_str();
+  addEnumOption<mission::FleetScheme>(cmd, "--fleet", mission.fleet, mission::kFleetSchemeNames,
+                                      "Fleet coordination with several drones: base (the paper's base node) or racer "
+                                      "(distributed baseline)");
+  addEnumOption<mission::DepthSource>(cmd, "--depth", mission.depth, mission::kDepthSourceNames,
+                                      "Depth source: oracle (rendered depth at the pairs), pairs (DIS flow + triangulation "
+                                      "from the pair's images), or shadow (the oracle flies, the pairs' depth on the estimated "
+                                      "poses builds a second map that is scored: map_shadow in summary.json)");
+  addEnumOption<mission::OdometrySource>(cmd, "--odometry", mission.odometry, mission::kOdometrySourceNames,
+                                         "Odometry source: oracle (ground truth), vio (KLT tracks + sliding-window BA with the "
+                                         "DJI readings), or shadow (the oracle flies, the VIO estimates beside it from the same "
+                                         "inputs and is scored: odometry.shadow_vio in summary.json)");
   cmd.add_option("--max-sim-time", mission.max_sim_time_s, "Stop after this much simulated time (s)")
       ->capture_default_str()->check(positiveFiniteNumber());
 }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/params.h"
 #include "core/common/pose.h"
 #include "core/common/yaml_params.h"
 
@@ -37,6 +38,23 @@ void addMissionOptions(CLI::App& cmd, MissionOptions& mission);
 CLI::Validator finiteNumberIn(double min, double max);
 /// A finite number greater than zero (a time limit, a duration).
 CLI::Validator positiveFiniteNumber();
+
+/// An option whose value is one of an enumeration's names (its table: params.h). An unknown
+/// name is a usage error that lists the accepted ones; the help shows the default's name.
+template <class E>
+CLI::Option* addEnumOption(CLI::App& cmd, const std::string& flag, E& value, EnumNames<E> names, const std::string& help) {
+  std::string accepted;
+  for (const auto& [name, e] : names) accepted += (accepted.empty() ? "'" : " '") + std::string(name) + "'";
+  return cmd
+      .add_option_function<std::string>(
+          flag, [&value, names](const std::string& text) { value = *enumValue<E>(text, names); }, help)
+      ->check(CLI::Validator(
+          [names, accepted](std::string& text) -> std::string {
+            return enumValue<E>(text, names) ? std::string() : "'" + text + "': expected one of " + accepted;
+          },
+          "ENUM"))
+      ->default_str(std::string(enumName<E>(value, names)));
+}
 
 /// Parses "x,y,z,yaw". Throws InputError naming the option.
 std::pair<Vec3, double> parsePose(const std::string& text, const std::string& option);

@@ -21,7 +21,7 @@ struct Study {
   std::string title;
   std::string key;                  // the configuration key varied, or the mission option
   std::vector<std::string> values;
-  std::string depth = "oracle";
+  mission::DepthSource depth = mission::DepthSource::kOracle;
   bool fleet = false;               // values are "N" drones or "N base|racer"
 };
 
@@ -29,7 +29,11 @@ struct Study {
 void applyFleetValue(const std::string& value, MissionOptions& mo) {
   const auto space = value.find(' ');
   mo.uavs = std::stoi(value.substr(0, space));
-  if (space != std::string::npos) mo.fleet = value.substr(space + 1);
+  if (space == std::string::npos) return;
+  const std::string scheme = value.substr(space + 1);
+  const auto fleet = enumValue<mission::FleetScheme>(scheme, mission::kFleetSchemeNames);
+  if (!fleet) throw InputError("fleet study value '" + value + "': no fleet scheme '" + scheme + "'");
+  mo.fleet = *fleet;
 }
 
 // The paper's experiments that the built system can run: trajectory generation (FoV
@@ -42,7 +46,7 @@ std::vector<Study> paperStudies() {
        {"none", "overlap", "heuristic"}},
       {"sampling", "Viewpoint-pair sampling (uniform / line / combined)", "exploration.pairs.mode", {"uniform", "line", "combined"}},
       {"fleet", "Fleet exploration (paper Table 6: one drone; the base node against the distributed RACER-like baseline)",
-       "--uavs --fleet", {"1", "2 base", "3 base", "2 racer", "3 racer"}, "oracle", true},
+       "--uavs --fleet", {"1", "2 base", "3 base", "2 racer", "3 racer"}, mission::DepthSource::kOracle, true},
   };
 }
 

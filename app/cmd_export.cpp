@@ -22,6 +22,7 @@
 #include "app/trajectory_io.h"
 #include "core/common/errors.h"
 #include "core/map/point_cloud_ply.h"
+#include "core/mission/fleet_log_line.h"
 #include "core/recording/base64.h"
 #include "core/recording/mcap_reader.h"
 
@@ -202,7 +203,7 @@ void addExportCommand(CLI::App& app) {
       if (const auto it = entries.find("uavs"); name == "mission" && it != entries.end()) fleet = it->second != "1";
     }
     writeText(out / "log.txt", [&](std::ostream& f) {
-      for (const auto& [t, uav, line] : exported.log_lines) f << (fleet ? fleetLogLine(line, uav) : line) << '\n';
+      for (const auto& [t, uav, line] : exported.log_lines) f << (fleet ? mission::fleetLogLine(line, uav) : line) << '\n';
     });
     for (const auto& [name, rows] : exported.telemetry) writeTelemetryCsv(rows, out / name);
     if (!exported.pairs.pairs.empty()) {

@@ -34,12 +34,6 @@ LoggedPair depthRequestOf(const nlohmann::json& m, int uav, double t_s) {
   return p;
 }
 
-std::string fleetLogLine(const std::string& line, int uav) {
-  constexpr std::size_t kStamp = 13;  // "[    t.tt s] "
-  const std::string source = uav < 0 ? "base node: " : "uav " + std::to_string(uav) + ": ";
-  return line.substr(0, kStamp) + source + line.substr(std::min(kStamp, line.size()));
-}
-
 int droneOfTopic(const std::string& topic, std::string* rest) {
   if (topic.rfind("/uav", 0) != 0) return -1;
   const std::size_t slash = topic.find('/', 4);

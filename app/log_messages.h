@@ -52,10 +52,6 @@ struct LoggedPairs {
 /// without a size or focal length.
 LoggedPair depthRequestOf(const nlohmann::json& message, int uav, double t_s);
 
-/// A drone's (uav >= 0) or the base node's (uav < 0) log line as a fleet's merged log shows it:
-/// "[    t.tt s] uav 2: text" (the line's own stamp, then its source).
-std::string fleetLogLine(const std::string& line, int uav);
-
 /// "/uav2/pose/truth" -> 2 and `rest` "pose/truth"; -1 for other topics.
 int droneOfTopic(const std::string& topic, std::string* rest);
 /// A foxglove Time ({sec, nsec}) in seconds.

@@ -7,6 +7,7 @@
 #include "app/log_messages.h"
 #include "core/common/errors.h"
 #include "core/geometry/camera_model.h"
+#include "core/mission/fleet_log_line.h"
 
 namespace parallax::app {
 namespace {
@@ -243,7 +244,7 @@ std::shared_ptr<const mission::MissionSnapshot> RecordedMission::snapshotAt(doub
   const bool fleet = uavs() > 1;
   for (const auto& line : log_) {
     if (line.t_s > t) break;
-    s->log.push_back(fleet ? fleetLogLine(line.value.second, line.value.first) : line.value.second);
+    s->log.push_back(fleet ? mission::fleetLogLine(line.value.second, line.value.first) : line.value.second);
   }
   return s;
 }

@@ -26,6 +26,9 @@ namespace parallax::app {
 
 namespace {
 
+// The operator's view keeps at most this many samples of a drone's true track.
+constexpr std::size_t kMaxTrackSamples = 2000;
+
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -128,16 +131,9 @@ SimMission::SimMission(const AppConfig& config, const MissionOptions& options)
 
 SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionOptions& options)
     : config_(config), options_(options) {
+  using mission::DepthSource;
+  using mission::OdometrySource;
   config_.validate();
-  if (options_.fleet != "base" && options_.fleet != "racer") {
-    throw InputError("--fleet " + options_.fleet + ": expected 'base' (the paper's base node) or 'racer' (distributed baseline)");
-  }
-  if (options_.depth != "oracle" && options_.depth != "pairs" && options_.depth != "shadow") {
-    throw InputError("--depth " + options_.depth + ": expected 'oracle', 'pairs' or 'shadow'");
-  }
-  if (options_.odometry != "oracle" && options_.odometry != "vio" && options_.odometry != "shadow") {
-    throw InputError("--odometry " + options_.odometry + ": expected 'oracle', 'vio' or 'shadow'");
-  }
   if (!(options_.max_sim_time_s > 0.0)) throw InputError("--max-sim-time must be positive");
   if (options_.uavs < 1 || options_.uavs > static_cast<int>(scene.starts.size())) {
     throw InputError("--uavs " + std::to_string(options_.uavs) + ": scene '" + scene.name + "' has " +
@@ -145,18 +141,18 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
   }
   // The VIO drifts against surfaces mapped minutes earlier: the margins grow (the shadow mode
   // flies on the oracle, as the oracle mission does).
-  if (options_.odometry == "vio") keepClearOnEstimatedPoses(config_);
+  if (options_.odometry == OdometrySource::kVio) keepClearOnEstimatedPoses(config_);
   // Estimated depth also takes pairs from the stream. Not in the shadow mode: its flight must
   // be the oracle mission's, whose depth comes from the planned pairs only.
-  if (options_.depth == "pairs" && config_.agent.periodic_pair_spacing_m == 0.0) {
+  if (options_.depth == DepthSource::kPairs && config_.agent.periodic_pair_spacing_m == 0.0) {
     config_.agent.periodic_pair_spacing_m = config_.perception.stream_pair_spacing_m;
   }
-  if (options_.depth == "pairs" && config_.exploration.esdf.min_occupied_neighbours == 0) {
+  if (options_.depth == DepthSource::kPairs && config_.exploration.esdf.min_occupied_neighbours == 0) {
     config_.exploration.esdf.min_occupied_neighbours = config_.perception.min_occupied_neighbours;
   }
   // The oracle needs no pixels; the VIO tracks the video stream (depth pairs render their
   // full-size stills on demand either way).
-  config_.sim.sensors.stream_images = options_.odometry != "oracle";
+  config_.sim.sensors.stream_images = options_.odometry != OdometrySource::kOracle;
   const Vec3 box_min = scene.box.min, box_max = scene.box.max;
   world_ = std::make_unique<sim::SimWorld>(std::move(scene), config_.sim, options_.uavs);
   // One global map for the whole fleet: every drone's depth goes into it (the base node's map).
@@ -167,19 +163,20 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
                                                          world_->gimbalPitchDownRad(), params);
   };
   map_ = newMap(config_.exploration);
-  if (options_.depth == "shadow") {
+  if (options_.depth == DepthSource::kShadow) {
     exploration::ExplorationMapParams shadow = config_.exploration;
     shadow.alignment.enabled = config_.evaluation.shadow_depth.align_to_map;
     shadow_map_ = newMap(shadow);
   }
   depth_pool_ = std::make_unique<perception::DepthWorkerPool>(clock_, config_.perception.depth_pool);
-  const bool distributed = options_.uavs > 1 && options_.fleet == "racer";
+  const bool distributed = options_.uavs > 1 && options_.fleet == mission::FleetScheme::kRacer;
+  std::vector<mission::MissionDrone> flown;
   for (int k = 0; k < options_.uavs; ++k) {
     Drone d;
     d.link = std::make_unique<sim::SimLink>(*world_, k);
     if (distributed) d.own_map = newMap(config_.exploration);
     exploration::ExplorationMap& drone_map = distributed ? *d.own_map : *map_;
-    if (options_.odometry != "oracle") {
+    if (options_.odometry != OdometrySource::kOracle) {
       // The operator places the drone: its start is known, everything after is estimated.
       auto vio = std::make_unique<perception::VisualInertialOdometry>(
           world_->streamIntrinsics(), world_->gimbalPitchDownRad(), perception::VioStart{world_->droneState(k).position_W},
@@ -188,7 +185,7 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
       auto anchored = std::make_unique<perception::MapAnchoredOdometry>(std::move(vio), drone_map.map(), drone_map.esdf(),
                                                                      config_.perception.map_anchor);
       d.anchor = anchored.get();
-      if (options_.odometry == "vio") {
+      if (options_.odometry == OdometrySource::kVio) {
         d.odometry = std::move(anchored);
       } else {  // shadow: the oracle flies, the VIO estimates beside it from the same inputs (held to the oracle's map)
         auto shadowed = std::make_unique<perception::ShadowedOdometry>(
@@ -199,15 +196,15 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
     } else {
       d.odometry = std::make_unique<sim::OracleOdometry>(*world_, k, config_.oracle.odometry);
     }
-    if (options_.depth == "pairs") {
+    if (options_.depth == DepthSource::kPairs) {
       d.estimator = std::make_unique<perception::PairDepthEstimator>(world_->cameraIntrinsics(), config_.perception.pair_depth);
     } else {
       d.estimator = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
     }
     d.tapped = std::make_unique<TappedDepthEstimator>(*d.estimator, depth_tap_, world_->cameraIntrinsics());
-    if (options_.depth == "pairs") d.images = std::make_unique<sim::SimFrameImages>(*world_, *d.tapped);
+    if (options_.depth == DepthSource::kPairs) d.images = std::make_unique<sim::SimFrameImages>(*world_, *d.tapped);
     d.depth = depth_pool_->wrap(d.images ? *d.images : *d.tapped);
-    if (options_.depth == "shadow") {
+    if (options_.depth == DepthSource::kShadow) {
       // On the mission thread, synchronously: the shadow's cost is the run's wall time only.
       d.shadow_estimator = std::make_unique<perception::PairDepthEstimator>(world_->cameraIntrinsics(), config_.perception.pair_depth);
       d.shadow_images = std::make_unique<sim::SimFrameImages>(*world_, *d.shadow_estimator);
@@ -220,42 +217,29 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
           },
           [this, k](const perception::DepthResult& r, const perception::DepthRequest& q) { insertShadowDepth(k, r, q); });
     }
-    // The drones share the search's free-space table: it depends on the parameters only.
-    auto tables = drones_.empty() ? nullptr : drones_.front().agent->planningTables();
-    mission::AgentParams agent = config_.agent;
-    // Only a drone flying on the VIO with loop closure on has closures (its inputs are kept for
-    // them: 1.2 MB per depth image), and only a drone alone writes its map.
-    if (options_.odometry != "vio" || !config_.perception.vio.loop_closure.enabled || options_.uavs > 1) {
-      agent.rebuild_map_on_loop_closure = false;
-    }
-    d.agent = std::make_unique<mission::ExplorationAgent>(*d.link, *d.odometry, *d.depth, drone_map,
-                                                          world_->cameraIntrinsics(), agent, std::move(tables));
+    flown.push_back({d.link.get(), d.odometry.get(), d.depth.get(), d.own_map.get()});
     drones_.push_back(std::move(d));
   }
+  mission::MissionSetup setup;
+  setup.agent = config_.agent;
+  // Only a drone flying on the VIO with loop closure on has closures (its inputs are kept for
+  // them: 1.2 MB per depth image), and only a drone alone writes its map.
+  if (options_.odometry != OdometrySource::kVio || !config_.perception.vio.loop_closure.enabled || options_.uavs > 1) {
+    setup.agent.rebuild_map_on_loop_closure = false;
+  }
+  setup.fleet = options_.fleet;
+  setup.base_node = config_.fleet;
+  // The radio's losses vary with the mission's seed (racer.channel.seed picks another stream).
+  setup.racer = config_.racer;
+  setup.racer.channel.seed = deriveSeed(config_.sim.seed, "racer-channel-" + std::to_string(config_.racer.channel.seed));
+  setup.max_time_s = options_.max_sim_time_s;
+  mission_ = std::make_unique<mission::Mission>(clock_, *map_, world_->cameraIntrinsics(), std::move(flown), setup);
   const auto& start = world_->scene().starts.front();
   reference_free_ = sim::reachableFreeVoxels(world_->renderer(), map_->map().grid(), start.position);
   const Duration step = fromSeconds(1.0 / config_.sim.physics_rate_hz);
-  const Duration agent_period = fromSeconds(0.05);
   executor_ = std::make_unique<mission::LockstepExecutor>(clock_, step);
   executor_->add(*world_, step);
-  if (distributed) {
-    std::vector<fleet::DistributedMember> members;
-    for (auto& d : drones_) members.push_back({*d.agent, *d.own_map});
-    const geometry::CameraIntrinsics intrinsics = world_->cameraIntrinsics();
-    // The radio's losses vary with the mission's seed (racer.channel.seed picks another stream).
-    fleet::DistributedParams racer = config_.racer;
-    racer.channel.seed = deriveSeed(config_.sim.seed, "racer-channel-" + std::to_string(racer.channel.seed));
-    racer_ = std::make_unique<fleet::DistributedFleet>(
-        std::move(members), intrinsics, racer,
-        [this, intrinsics](const perception::DepthResult& r) { map_->integrateDepth(r.depth, r.T_W_C, intrinsics); });
-    executor_->add(*racer_, agent_period);
-  } else if (options_.uavs > 1) {
-    std::vector<fleet::BaseNode::MemberRef> agents;
-    for (auto& d : drones_) agents.emplace_back(*d.agent);
-    base_ = std::make_unique<fleet::BaseNode>(*map_, std::move(agents), config_.fleet);
-    executor_->add(*base_, agent_period);
-  }
-  for (auto& d : drones_) executor_->add(*d.agent, agent_period);
+  mission_->schedule(*executor_);
 }
 
 SimMission::~SimMission() = default;
@@ -320,11 +304,7 @@ void SimMission::recordCurve(double t) {
   next_curve_s_ += config_.evaluation.explored_curve_period_s;
 }
 
-bool SimMission::allDone() const {
-  return std::all_of(drones_.begin(), drones_.end(), [](const Drone& d) { return d.agent->done(); });
-}
-
-bool SimMission::over() const { return allDone() || clock_.now() >= timeFromSeconds(options_.max_sim_time_s); }
+bool SimMission::over() const { return mission_->over(); }
 
 double SimMission::minSeparation() const {
   double best = std::numeric_limits<double>::infinity();
@@ -346,7 +326,7 @@ bool SimMission::advance(double sim_seconds) {
   executor_->runUntil([&] {
     recordCurve(toSeconds(clock_.now()));
     recordLog(toSeconds(clock_.now()));
-    return allDone();
+    return mission_->allDone();
   }, limit);
   stepped_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (over()) finish();
@@ -365,10 +345,8 @@ void SimMission::finish() {
 void SimMission::run(const std::function<void(const MissionProgress&)>& progress, const std::function<bool()>& stop) {
   while (!ran_) {
     if (progress) {
-      int pairs = 0;
-      for (const auto& d : drones_) pairs += d.agent->record().pairs_completed;
-      progress({simTime(), mission::phaseName(drones_.front().agent->phase()), map_->map().knownVolume(), exploredFraction(),
-                map_->frontiers().active().size(), pairs});
+      progress({simTime(), mission::phaseName(mission_->agent(0).phase()), map_->map().knownVolume(), exploredFraction(),
+                map_->frontiers().active().size(), mission_->pairsCompleted()});
     }
     if (stop && stop()) {
       interrupt("stopped by a signal at t = " + std::to_string(simTime()) + " s");
@@ -389,95 +367,36 @@ SimMission::Drone& SimMission::droneFor(int uav) {
   return drones_[static_cast<std::size_t>(uav)];
 }
 
-mission::ExplorationAgent& SimMission::agentFor(int uav) { return *droneFor(uav).agent; }
-
-void SimMission::setPaused(int uav, bool paused) {
-  if (paused) {
-    agentFor(uav).pause(clock_.now());
-  } else {
-    agentFor(uav).resume(clock_.now());
-  }
-}
+void SimMission::setPaused(int uav, bool paused) { mission_->setPaused(uav, paused); }
 
 void SimMission::setLinkOutage(int uav, bool outage) {
   droneFor(uav).link->setOutage(outage);
 }
 
-void SimMission::returnHome(int uav) { agentFor(uav).returnHome(clock_.now()); }
+void SimMission::returnHome(int uav) { mission_->returnHome(uav); }
 
-void SimMission::landNow(int uav) { agentFor(uav).landNow(clock_.now()); }
+void SimMission::landNow(int uav) { mission_->landNow(uav); }
 
-void SimMission::setRegion(int uav, const std::optional<planning::GroundRegion>& region) {
-  agentFor(uav).setRegion(clock_.now(), region);
-}
+void SimMission::setRegion(int uav, const std::optional<planning::GroundRegion>& region) { mission_->setRegion(uav, region); }
 
 std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot(bool with_map) const {
-  auto s = std::make_shared<mission::MissionSnapshot>();
-  s->sim_time_s = simTime();
+  std::shared_ptr<mission::MissionSnapshot> s = mission_->snapshot(with_map);
+  // What the simulator knows beside the mission: the explored share of the reachable space,
+  // the scene's box, and where the drones truly are.
   s->explored_fraction = exploredFraction();
-  s->known_volume_m3 = map_->map().knownVolume();
   s->finished = ran_;
   s->box_min = world_->scene().box.min;
   s->box_max = world_->scene().box.max;
-  s->voxel_size_m = map_->map().grid().resolution();
-  if (with_map) s->occupied = map_->map().occupiedCenters();
-  for (const int id : map_->hgrid().relevantCells()) {
-    const map::HGridCell& c = map_->hgrid().cell(id);
-    const std::vector<int>* owners = base_ ? &base_->cellOwner() : racer_ ? &racer_->cellOwner() : nullptr;
-    const int owner = owners && id < static_cast<int>(owners->size()) ? (*owners)[id] : -1;
-    s->hgrid_cells.push_back({c.min_W, c.max_W, owner});  // -1: no drone assigned (one drone: automatic)
+  for (mission::DroneSnapshot& d : s->drones) {
+    const auto& truth = world_->groundTruth(d.id);
+    if (truth.empty()) continue;
+    d.T_W_B = truth.back().T_W_B;
+    d.velocity_W = truth.back().velocity_W;
+    d.track.clear();
+    const std::size_t stride = std::max<std::size_t>(1, truth.size() / kMaxTrackSamples);
+    for (std::size_t i = 0; i < truth.size(); i += stride) d.track.push_back(truth[i].T_W_B.translation());
+    d.track.push_back(truth.back().T_W_B.translation());
   }
-  for (const exploration::Frontier* f : map_->frontiers().active()) {
-    mission::FrontierSnapshot fs{f->id, f->dormant, {}};
-    if (with_map) {
-      for (const std::int64_t a : f->cells) fs.cells.push_back(map_->map().grid().center(map_->map().grid().fromAddress(a)));
-    }
-    s->frontiers.push_back(std::move(fs));
-    if (!f->pairs.empty()) s->pairs.push_back({f->id, f->pairs.front()});
-  }
-  for (int k = 0; k < uavs(); ++k) {
-    const Drone& drone = drones_[static_cast<std::size_t>(k)];
-    const mission::ExplorationAgent& agent = *drone.agent;
-    mission::DroneSnapshot d;
-    d.id = k;
-    d.phase = std::string(mission::phaseName(agent.phase()));
-    d.task = std::string(agent.taskName());
-    d.link = linkStatusName(drone.link->linkState().status);
-    d.odometry = std::string(drone.odometry->name());
-    if (const auto est = drone.odometry->latest()) d.odometry += std::string(": ") + perception::qualityName(est->quality);
-    d.paused = agent.paused();
-    const auto& truth = world_->groundTruth(k);
-    if (!truth.empty()) {
-      d.T_W_B = truth.back().T_W_B;
-      d.velocity_W = truth.back().velocity_W;
-      const std::size_t stride = std::max<std::size_t>(1, truth.size() / 2000);
-      for (std::size_t i = 0; i < truth.size(); i += stride) d.track.push_back(truth[i].T_W_B.translation());
-      d.track.push_back(truth.back().T_W_B.translation());
-    }
-    if (const auto& t = agent.telemetry()) {
-      d.height_m = t->height_m;
-      d.battery_percent = t->battery_percent;
-    }
-    d.target_frontier = agent.targetFrontier();
-    if (d.target_frontier >= 0) d.target_position = agent.currentPlan().entry().position;
-    if (const auto& r = agent.region()) {
-      d.has_region = true;
-      d.region_min = r->min;
-      d.region_max = r->max;
-    }
-    d.pairs_completed = agent.record().pairs_completed;
-    d.explored_m3 = agent.record().explored_m3;
-    const trajectory::Trajectory& traj = agent.trajectory();
-    if (!traj.empty() && clock_.now() < traj.end()) {
-      const int n = std::max(2, static_cast<int>(traj.duration() / 0.1));
-      for (int i = 0; i <= n; ++i) d.planned.push_back(traj.at(traj.duration() * i / n).position);
-    }
-    s->drones.push_back(std::move(d));
-  }
-  for (const Drone& d : drones_)
-    s->flown_pairs.insert(s->flown_pairs.end(), d.agent->record().flown_pairs.begin(), d.agent->record().flown_pairs.end());
-  std::stable_sort(s->flown_pairs.begin(), s->flown_pairs.end(), [](const auto& a, const auto& b) { return a->time_s < b->time_s; });
-  if (with_map) s->log = mergedLog();
   return s;
 }
 
@@ -504,32 +423,14 @@ FlownPairViews SimMission::renderFlownPair(const mission::FlownPair& p, int max_
   return out;
 }
 
-std::vector<std::string> SimMission::mergedLog() const {
-  if (uavs() == 1) return drones_.front().agent->record().log;
-  // Lines start with a fixed-width "[    t.tt s] " stamp: a stable sort on it keeps each
-  // source's order within one time.
-  constexpr std::size_t kStamp = 13;
-  std::vector<std::string> lines;
-  for (int k = 0; k < uavs(); ++k) {
-    for (const std::string& line : drones_[static_cast<std::size_t>(k)].agent->record().log)
-      lines.push_back(fleetLogLine(line, k));
-  }
-  if (base_) {
-    for (const std::string& line : base_->log())
-      lines.push_back(fleetLogLine(line, -1));
-  }
-  std::stable_sort(lines.begin(), lines.end(),
-                   [](const std::string& x, const std::string& y) { return x.compare(0, kStamp, y, 0, kStamp) < 0; });
-  return lines;
-}
-
 eval::TrajectoryError SimMission::odometryError(int k) const {
-  return eval::trajectoryError(drones_[static_cast<std::size_t>(k)].agent->record().estimated, stampedTruth(world_->groundTruth(k)));
+  return eval::trajectoryError(mission_->agent(k).record().estimated, stampedTruth(world_->groundTruth(k)));
 }
 
 nlohmann::json SimMission::droneSummary(int k, double half_fov) {
   const Drone& drone = drones_[static_cast<std::size_t>(k)];
-  const mission::AgentRecord& r = drone.agent->record();
+  const mission::ExplorationAgent& agent = mission_->agent(k);
+  const mission::AgentRecord& r = agent.record();
   const eval::Efficiency eff = eval::efficiency(r.commanded);
   std::vector<eval::MotionSample> motion;
   for (const auto& g : world_->groundTruth(k)) motion.push_back({toSeconds(g.stamp), g.velocity_W, yawOf(g.T_W_B.linear())});
@@ -538,9 +439,9 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
   const eval::TrajectoryError odo = eval::trajectoryError(r.estimated, truth);
   // Completed: explored with nothing reachable left, home and landed. A drone still flying at
   // the mission's time limit has not ended.
-  const bool completed = r.end_reason == mission::EndReason::kExplored && r.landed && !r.crashed && drone.agent->done();
+  const bool completed = r.end_reason == mission::EndReason::kExplored && r.landed && !r.crashed && agent.done();
   const planning::FrontiersLeft& left = r.frontiers_left;
-  const bool timed_out = !drone.agent->done() && r.end_reason == mission::EndReason::kNone;
+  const bool timed_out = !agent.done() && r.end_reason == mission::EndReason::kNone;
   nlohmann::json out = {
       {"id", k},
       {"completed", completed},
@@ -638,8 +539,8 @@ const nlohmann::json& SimMission::summary() {
   const eval::MapQuality mq = eval::mapQuality(reconstruction, reference, taus);
 
   std::vector<double> planning, tour, refine, search, optimise, check, frontier_update;
-  for (const Drone& d : drones_) {
-    for (const auto& step : d.agent->record().planning) {
+  for (int k = 0; k < uavs(); ++k) {
+    for (const auto& step : mission_->agent(k).record().planning) {
       const planning::PlanningTiming& p = step.timing;
       planning.push_back(p.total_ms);
       tour.push_back(p.tour_ms);
@@ -648,7 +549,7 @@ const nlohmann::json& SimMission::summary() {
       optimise.push_back(p.optimise_ms);
       check.push_back(p.check_ms);
     }
-    for (const auto& t : d.agent->record().integration) frontier_update.push_back(t.frontier_ms);
+    for (const auto& t : mission_->agent(k).record().integration) frontier_update.push_back(t.frontier_ms);
   }
   // Fleet totals: the mission ends with its last drone; distances and energy add up.
   bool completed = true;
@@ -676,7 +577,7 @@ const nlohmann::json& SimMission::summary() {
   // the map's inconsistency (surfaces mapped at different drifts), not its overall offset.
   // One drone only: a fleet's map joins several estimate frames.
   std::optional<nlohmann::json> map_aligned;
-  if (uavs() == 1 && options_.odometry == "vio") {  // the shadow mode flies on the oracle
+  if (uavs() == 1 && options_.odometry == mission::OdometrySource::kVio) {  // the shadow mode flies on the oracle
     const Pose T_G_E = odometryError(0).alignment;
     std::vector<Vec3> aligned;
     aligned.reserve(reconstruction.size());
@@ -695,7 +596,7 @@ const nlohmann::json& SimMission::summary() {
                  {"trajectory", enumName<trajectory::TrajectoryMode>(agent_params.planner.trajectory.mode, trajectory::kTrajectoryModeNames)},
                  {"depth", drones_.front().depth->name()},
                  {"odometry", drones_.front().odometry->name()},
-                 {"fleet", uavs() > 1 ? options_.fleet : "single"}}},
+                 {"fleet", uavs() > 1 ? std::string(fleetName()) : "single"}}},
       {"completed", completed && !interrupted()},
       {"end_reason", interrupted() ? std::string("interrupted") : end_reason},
       {"recording_error", recording_error_},
@@ -750,14 +651,14 @@ const nlohmann::json& SimMission::summary() {
     summary_["map_shadow"] = shadow;
   }
   if (uavs() > 1) summary_["min_separation_m"] = minSeparation();
-  if (base_) {
+  if (const fleet::BaseNode* base = mission_->baseNode()) {
     std::vector<double> solve_ms;
-    for (const auto& a : base_->assignments()) solve_ms.push_back(a.solve_ms);
+    for (const auto& a : base->assignments()) solve_ms.push_back(a.solve_ms);
     summary_["base_node"] = {{"assignments", solve_ms.size()}, {"assignment_ms", medianAndP95(solve_ms)}};
   }
-  if (racer_) {
-    const fleet::ChannelStats& c = racer_->channelStats();
-    summary_["racer"] = {{"interactions", racer_->interactions()}, {"assignment_ms", medianAndP95(racer_->solveTimesMs())},
+  if (const fleet::DistributedFleet* racer = mission_->racer()) {
+    const fleet::ChannelStats& c = racer->channelStats();
+    summary_["racer"] = {{"interactions", racer->interactions()}, {"assignment_ms", medianAndP95(racer->solveTimesMs())},
                          {"messages_sent", c.sent}, {"messages_lost", c.lost}, {"megabytes_sent", c.bytes_sent / 1e6}};
   }
   return summary_;
@@ -773,8 +674,8 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
     const std::string suffix = k == 0 ? "" : "_uav" + std::to_string(k);
     const Drone& drone = drones_[static_cast<std::size_t>(k)];
     writeAtomically(dir / ("groundtruth" + suffix + ".tum"), [&](const auto& p) { writeGroundTruthTum(world_->groundTruth(k), p); });
-    writeAtomically(dir / ("estimate" + suffix + ".tum"), [&](const auto& p) { writeEstimateTum(drone.agent->record().estimated, p); });
-    writeAtomically(dir / ("planning" + suffix + ".csv"), [&](const auto& p) { writePlanningSteps(drone.agent->record().planning, p); });
+    writeAtomically(dir / ("estimate" + suffix + ".tum"), [&](const auto& p) { writeEstimateTum(mission_->agent(k).record().estimated, p); });
+    writeAtomically(dir / ("planning" + suffix + ".csv"), [&](const auto& p) { writePlanningSteps(mission_->agent(k).record().planning, p); });
     if (const auto* vio = drone.vio; vio && !vio->trace().empty()) {
       writeAtomically(dir / ("vio_trace" + suffix + ".csv"), [&](const auto& p) { writeVioTrace(vio->trace(), p); });
     }
@@ -798,7 +699,7 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
     for (const auto& c : explored_curve_) f << c[0] << ',' << c[1] << ',' << c[2] << '\n';
   });
   writeText(dir / "log.txt", [&](std::ostream& f) {
-    for (const auto& line : mergedLog()) f << line << '\n';
+    for (const auto& line : mission_->mergedLog()) f << line << '\n';
   });
   if (log_) {
     // The final map travels with the log, so that an exported log has it (a log cut by a kill
@@ -835,7 +736,7 @@ void SimMission::recordTo(const std::filesystem::path& path) {
       {"uavs", std::to_string(uavs())},
       {"depth", std::string(drones_.front().depth->name())},
       {"odometry", std::string(drones_.front().odometry->name())},
-      {"fleet", uavs() > 1 ? options_.fleet : std::string("single")},
+      {"fleet", uavs() > 1 ? std::string(fleetName()) : std::string("single")},
       {"max_sim_time_s", std::to_string(options_.max_sim_time_s)},
       {"box_min", vectorText(world_->scene().box.min)},
       {"box_max", vectorText(world_->scene().box.max)},
@@ -886,7 +787,7 @@ void SimMission::writeLog(double t) {
   const double period = log_->posePeriod();
   for (int k = 0; k < uavs(); ++k) {
     LogCursor& c = log_cursors_[static_cast<std::size_t>(k)];
-    const mission::AgentRecord& record = drones_[static_cast<std::size_t>(k)].agent->record();
+    const mission::AgentRecord& record = mission_->agent(k).record();
     // Poses decimated to the log's period.
     for (; c.estimate < record.estimated.size(); ++c.estimate) {
       const eval::StampedPose& e = record.estimated[c.estimate];
@@ -902,9 +803,9 @@ void SimMission::writeLog(double t) {
       log_->planningStep(k, record.planning[c.planning]);
     }
   }
-  if (base_) {
-    for (; logged_base_lines_ < base_->log().size(); ++logged_base_lines_) {
-      const std::string& line = base_->log()[logged_base_lines_];
+  if (const fleet::BaseNode* base = mission_->baseNode()) {
+    for (; logged_base_lines_ < base->log().size(); ++logged_base_lines_) {
+      const std::string& line = base->log()[logged_base_lines_];
       log_->logLine(-1, lineTime(line, t), line);
     }
   }

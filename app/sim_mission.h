@@ -1,9 +1,10 @@
 #pragma once
-// A whole exploration mission in the built-in simulator, in lockstep: the scene, the drones,
-// their estimators (oracles or the pair estimator), the exploration map, one agent per drone
-// and, with several drones, the base node that assigns their work; then the metrics against
-// the scene's ground truth. `parallax run` is a thin CLI over this, the tests call it directly,
-// and the GUI will drive the same pieces on worker threads.
+// A whole exploration mission in the built-in simulator, in lockstep: the simulator's side of
+// a mission::Mission (the scene, the drones' links, their estimators: oracles, the pair
+// estimator, the VIO) and what only a simulator can do with it (the metrics against the
+// scene's ground truth, the truth in the operator's view). The mission itself (the agents,
+// the fleet coordination, the operator's commands) is core/mission/mission.h. `parallax run`
+// is a thin CLI over this, the tests call it directly, and the GUI steps it on a worker thread.
 
 #include <nlohmann/json.hpp>
 
@@ -21,6 +22,8 @@
 #include "core/fleet/base_node.h"
 #include "core/mission/exploration_agent.h"
 #include "core/mission/lockstep_executor.h"
+#include "core/mission/mission.h"
+#include "core/mission/mission_modes.h"
 #include "core/mission/mission_snapshot.h"
 #include "core/perception/shadow_odometry.h"
 #include "drivers/sim/oracle_perception.h"
@@ -30,10 +33,10 @@ namespace parallax::app {
 
 struct MissionOptions {
   std::string scene = "industrial";  // built-in name or path to a scene YAML
-  std::string depth = "oracle";      // oracle | pairs | shadow (the oracle flies, the pairs' depth is scored beside it)
-  std::string odometry = "oracle";   // oracle | vio | shadow (the oracle flies, a VIO is scored beside it)
+  mission::DepthSource depth = mission::DepthSource::kOracle;
+  mission::OdometrySource odometry = mission::OdometrySource::kOracle;
   int uavs = 1;
-  std::string fleet = "base";        // base (the paper's base node) | racer (distributed baseline)
+  mission::FleetScheme fleet = mission::FleetScheme::kBaseNode;  // with two or more drones
   double max_sim_time_s = 5400.0;   // 90 min: the built-in scenes take 35-62 simulated minutes
   double progress_period_s = 10.0;   // simulated seconds between progress callbacks
 };
@@ -101,10 +104,10 @@ class SimMission {
   /// Why the log stopped (a write failed: the mission flew on unrecorded); empty when it did not.
   const std::string& recordingError() const { return recording_error_; }
 
-  const mission::ExplorationAgent& agent(int uav = 0) const { return *drones_.at(static_cast<std::size_t>(uav)).agent; }
+  const mission::ExplorationAgent& agent(int uav = 0) const { return mission_->agent(uav); }
   int uavs() const { return static_cast<int>(drones_.size()); }
   /// The base node (nullptr with one drone or the distributed baseline).
-  const fleet::BaseNode* baseNode() const { return base_.get(); }
+  const fleet::BaseNode* baseNode() const { return mission_->baseNode(); }
   /// The map the metrics and the display use: the base node's, or (racer) every drone's depth.
   const exploration::ExplorationMap& map() const { return *map_; }
   /// Closest approach of two drones' bodies so far (ground truth; +inf with one drone).
@@ -113,7 +116,7 @@ class SimMission {
 
  private:
   double exploredFraction() const;
-  /// Everything that flies one drone.
+  /// The simulator's parts of one drone (the Mission flies it with them).
   struct Drone {
     std::unique_ptr<sim::SimLink> link;
     std::unique_ptr<perception::Odometry> odometry;  // the oracle or the VIO
@@ -129,12 +132,9 @@ class SimMission {
     std::unique_ptr<perception::DepthEstimator> shadow_estimator, shadow_images, flight_depth;
     int shadow_depth_images = 0, shadow_depth_failures = 0;
     std::unique_ptr<exploration::ExplorationMap> own_map;   // racer: the map this drone alone keeps
-    std::unique_ptr<mission::ExplorationAgent> agent;
   };
-  /// Drone `uav` (operator commands); InputError for an unknown drone.
+  /// Drone `uav` (link outages); InputError for an unknown drone.
   Drone& droneFor(int uav);
-  mission::ExplorationAgent& agentFor(int uav);
-  bool allDone() const;
   /// The shadow's version of drone `uav`'s depth request: the shadow odometry's poses (or the
   /// truth, evaluation.shadow_depth); nullopt when a pose is no longer known.
   std::optional<perception::DepthRequest> shadowRequest(int uav, const perception::DepthRequest& request) const;
@@ -143,11 +143,10 @@ class SimMission {
   void recordPairGeometryError(int uav, const perception::DepthRequest& request, const Pose& T_W_ref, const Pose& T_W_other);
   void insertShadowDepth(int uav, const perception::DepthResult& result, const perception::DepthRequest& request);
   nlohmann::json droneSummary(int uav, double half_fov);
+  std::string_view fleetName() const { return enumName<mission::FleetScheme>(options_.fleet, mission::kFleetSchemeNames); }
   /// Drone `uav`'s estimated trajectory against its ground truth (ATE, RPE, the alignment);
   /// for the map's alignment (droneSummary has the ground truth at hand and asks directly).
   eval::TrajectoryError odometryError(int uav) const;
-  /// Every agent's log and the base node's, in time order (one drone: its log unchanged).
-  std::vector<std::string> mergedLog() const;
   void recordCurve(double t);
   /// What the drones and the base node did since the last call, into the log (if recording).
   void recordLog(double t);
@@ -164,8 +163,7 @@ class SimMission {
   DepthTap depth_tap_;  // outlives the pool's jobs
   std::unique_ptr<perception::DepthWorkerPool> depth_pool_;  // outlives the drones' clients
   std::vector<Drone> drones_;
-  std::unique_ptr<fleet::BaseNode> base_;
-  std::unique_ptr<fleet::DistributedFleet> racer_;
+  std::unique_ptr<mission::Mission> mission_;  // flies `drones_`
   std::vector<std::uint8_t> reference_free_;
   std::vector<std::array<double, 3>> explored_curve_;  // t, known m^3, explored fraction
   std::unique_ptr<mission::LockstepExecutor> executor_;

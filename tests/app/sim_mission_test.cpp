@@ -151,7 +151,7 @@ TEST(SimMissionTest, SkyInTheOracleDepthIsFreeSpaceUpToTheRayLength) {
 MissionOptions pairDepth(double seconds) {
   MissionOptions options;
   options.max_sim_time_s = seconds;
-  options.depth = "pairs";
+  options.depth = mission::DepthSource::kPairs;
   return options;
 }
 
@@ -271,7 +271,7 @@ struct FullPipeline {
   MissionOptions options;
   AppConfig config = defaults();
   explicit FullPipeline(double seconds) : options(pairDepth(seconds)) {
-    options.odometry = "vio";
+    options.odometry = mission::OdometrySource::kVio;
     config.perception.pose_error_margin_m = 0.0;
   }
 };
@@ -372,7 +372,7 @@ TEST(SimMissionTest, AVioInTheShadowIsScoredWithoutChangingTheFlight) {
   MissionOptions options;
   options.max_sim_time_s = 30.0;
   const auto oracle = flyRoom(defaults(), options);
-  options.odometry = "shadow";
+  options.odometry = mission::OdometrySource::kShadow;
   const auto shadow = flyRoom(defaults(), options);
   expectTheSameFlight(*oracle, *shadow);
   const auto& odo = shadow->summary()["uavs"][0]["odometry"];
@@ -392,7 +392,7 @@ TEST(SimMissionTest, PairDepthInTheShadowIsScoredWithoutChangingTheFlight) {
   MissionOptions options;
   options.max_sim_time_s = 40.0;
   const auto oracle = flyRoom(defaults(), options);
-  options.depth = "shadow";
+  options.depth = mission::DepthSource::kShadow;
   const auto shadow = flyRoom(defaults(), options);
   expectTheSameFlight(*oracle, *shadow);
   EXPECT_EQ(oracle->map().map().occupiedCenters(), shadow->map().map().occupiedCenters());
@@ -418,7 +418,7 @@ TEST(SimMissionTest, TheShadowDepthSeparatesThePairsGeometryFromTheInsertionPose
   config.oracle.odometry.position_noise_m = 0.05;
   MissionOptions options;
   options.max_sim_time_s = 40.0;
-  options.depth = "shadow";
+  options.depth = mission::DepthSource::kShadow;
   auto shadowMap = [&](ShadowPoses geometry, ShadowPoses insertion) {
     config.evaluation.shadow_depth.pair_geometry = geometry;
     config.evaluation.shadow_depth.insertion = insertion;
@@ -501,7 +501,7 @@ TEST(SimMissionTest, ADroneAtRestDoesNotSearchAFailedProblemAgain) {
 }
 
 // A whole fleet mission on the room with the given coordination.
-std::unique_ptr<SimMission> roomFleetMission(const std::string& fleet) {
+std::unique_ptr<SimMission> roomFleetMission(mission::FleetScheme fleet) {
   MissionOptions options;
   options.uavs = 3;
   options.fleet = fleet;
@@ -526,7 +526,7 @@ void expectSafeCompleteFleet(SimMission& mission) {
 }
 
 TEST(SimMissionTest, ThreeDronesExploreTheRoomKeepingTheirSeparation) {
-  const auto mission = roomFleetMission("base");
+  const auto mission = roomFleetMission(mission::FleetScheme::kBaseNode);
   expectSafeCompleteFleet(*mission);
   const auto& s = mission->summary();
   ASSERT_EQ(s["uavs"].size(), 3u);
@@ -540,7 +540,7 @@ TEST(SimMissionTest, ThreeDronesExploreTheRoomKeepingTheirSeparation) {
 }
 
 TEST(SimMissionTest, TheDistributedBaselineExploresTheRoomOnItsOwnMaps) {
-  const auto mission = roomFleetMission("racer");
+  const auto mission = roomFleetMission(mission::FleetScheme::kRacer);
   expectSafeCompleteFleet(*mission);
   const auto& s = mission->summary();
   EXPECT_GT(s["racer"]["interactions"].get<int>(), 5);
@@ -646,12 +646,9 @@ TEST(SimMissionTest, ADroneThatLosesItsLinkStopsAndHandsItsCellsOver) {
   EXPECT_THROW(mission.setLinkOutage(5, true), InputError);
 }
 
-TEST(SimMissionTest, FleetOptionsAreChecked) {
+TEST(SimMissionTest, MoreDronesThanStartPosesAreRefused) {
   MissionOptions options;
   options.uavs = 4;  // the room has three start poses
-  EXPECT_THROW(SimMission(defaults(), test::roomScene(), options), InputError);
-  options.uavs = 2;
-  options.fleet = "swarm";
   EXPECT_THROW(SimMission(defaults(), test::roomScene(), options), InputError);
 }
 

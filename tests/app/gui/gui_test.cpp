@@ -56,8 +56,8 @@ void GuiTest::aRecordedMissionReplaysAndSeeksBothWays() {
   GuiOptions options;
   options.mission.scene = "industrial";
   options.mission.max_sim_time_s = 600;
-  options.mission.depth = "pairs";
-  options.mission.odometry = "vio";
+  options.mission.depth = mission::DepthSource::kPairs;
+  options.mission.odometry = mission::OdometrySource::kVio;
   options.threaded = false;
   options.missions_dir = missions.path().toStdString();
   SnapshotPtr live_at_20;
