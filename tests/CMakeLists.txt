@@ -58,7 +58,7 @@ parallax_add_tests(parallax_mission_tests
           core/mission/look_around_test.cpp core/mission/flown_pair_test.cpp core/mission/flight_test.cpp
           core/mission/tracking_recovery_test.cpp core/mission/exploration_end_test.cpp
           core/mission/look_around_flight_test.cpp core/mission/exploration_agent_test.cpp
-          core/mission/depth_requests_test.cpp
+          core/mission/depth_requests_test.cpp core/mission/mission_test.cpp
   LIBS parallax::mission parallax::sim)
 parallax_add_tests(parallax_sim_tests
   SOURCES drivers/sim/scene_test.cpp drivers/sim/renderer_test.cpp drivers/sim/texture_test.cpp

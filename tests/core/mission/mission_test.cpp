@@ -1,0 +1,173 @@
+// A mission built from injected parts (core/mission/mission.h): the simulator's links and
+// oracles for two drones in the room, as the relay's links and the real estimators would be
+// handed in. What the Mission itself owns: the fleet coordination it builds, the order it
+// schedules in, the operator's commands, and the operator's view on estimated poses.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <memory>
+
+#include "core/common/errors.h"
+#include "core/mission/fleet_log_line.h"
+#include "core/mission/lockstep_executor.h"
+#include "core/mission/mission.h"
+#include "core/mission/threaded_executor.h"
+#include "drivers/sim/oracle_perception.h"
+#include "drivers/sim/sim_world.h"
+#include "tests/support/test_scenes.h"
+
+namespace parallax::mission {
+namespace {
+
+constexpr int kDrones = 2;
+const Duration kPhysicsStep = fromSeconds(0.005);
+
+sim::SimParams landed() {
+  sim::SimParams p;
+  p.sensors.stream_images = false;  // the oracle needs no images
+  return p;
+}
+
+/// The simulator's side of two drones, owned here as a factory owns them.
+struct TwoDronesInTheRoom {
+  SimClock clock;
+  sim::SimWorld world{test::roomScene(), landed(), kDrones};
+  std::vector<std::unique_ptr<sim::SimLink>> links;
+  std::vector<std::unique_ptr<sim::OracleOdometry>> odometry;
+  std::vector<std::unique_ptr<sim::OracleDepthEstimator>> depth;
+  std::vector<std::unique_ptr<exploration::ExplorationMap>> own_maps;
+  exploration::ExplorationMap map = newMap();
+
+  TwoDronesInTheRoom() {
+    for (int k = 0; k < kDrones; ++k) {
+      links.push_back(std::make_unique<sim::SimLink>(world, k));
+      odometry.push_back(std::make_unique<sim::OracleOdometry>(world, k, sim::OracleOdometryParams{}));
+      depth.push_back(std::make_unique<sim::OracleDepthEstimator>(world, sim::OracleDepthParams{}));
+      own_maps.push_back(std::make_unique<exploration::ExplorationMap>(newMap()));
+    }
+  }
+  exploration::ExplorationMap newMap() const {
+    return exploration::ExplorationMap(Vec3(-0.5, -0.5, -0.3), Vec3(6.5, 4.5, 2.8), world.cameraIntrinsics(),
+                                       world.gimbalPitchDownRad(), {});
+  }
+  std::vector<MissionDrone> drones(bool with_own_maps = false) {
+    std::vector<MissionDrone> out;
+    for (int k = 0; k < kDrones; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      out.push_back({links[i].get(), odometry[i].get(), depth[i].get(), with_own_maps ? own_maps[i].get() : nullptr});
+    }
+    return out;
+  }
+};
+
+class MissionTest : public ::testing::Test {
+ protected:
+  MissionTest() {
+    executor_.add(sim_.world, kPhysicsStep);
+    mission_.schedule(executor_);
+  }
+  static MissionSetup setup() {
+    MissionSetup s;
+    s.max_time_s = 30.0;  // the time-limit test runs to it; the others' limits are their own
+    return s;
+  }
+  bool runUntil(const std::function<bool()>& done, double limit_s) {
+    return executor_.runUntil(done, executor_.now() + fromSeconds(limit_s));
+  }
+  bool bothExploring() const {
+    return mission_.agent(0).phase() == AgentPhase::kExploring && mission_.agent(1).phase() == AgentPhase::kExploring;
+  }
+
+  TwoDronesInTheRoom sim_;
+  Mission mission_{sim_.clock, sim_.map, sim_.world.cameraIntrinsics(), sim_.drones(), setup()};
+  LockstepExecutor executor_{sim_.clock, kPhysicsStep};
+};
+
+TEST(MissionPartsTest, AMissionWithoutItsPartsIsRefused) {
+  TwoDronesInTheRoom sim;
+  const auto camera = sim.world.cameraIntrinsics();
+  EXPECT_THROW(Mission(sim.clock, sim.map, camera, {}, MissionSetup{}), InputError);
+  std::vector<MissionDrone> no_depth = sim.drones();
+  no_depth[1].depth = nullptr;
+  EXPECT_THROW(Mission(sim.clock, sim.map, camera, no_depth, MissionSetup{}), InputError);
+  MissionSetup racer;
+  racer.fleet = FleetScheme::kRacer;
+  EXPECT_THROW(Mission(sim.clock, sim.map, camera, sim.drones(false), racer), InputError) << "RACER: each drone keeps its own map";
+  const Mission distributed(sim.clock, sim.map, camera, sim.drones(true), racer);
+  EXPECT_NE(distributed.racer(), nullptr);
+  EXPECT_EQ(distributed.baseNode(), nullptr);
+}
+
+TEST(MissionPartsTest, OneDroneHasNoFleetCoordination) {
+  TwoDronesInTheRoom sim;
+  std::vector<MissionDrone> one = sim.drones();
+  one.resize(1);
+  const Mission mission(sim.clock, sim.map, sim.world.cameraIntrinsics(), one, MissionSetup{});
+  EXPECT_EQ(mission.uavs(), 1);
+  EXPECT_EQ(mission.baseNode(), nullptr);
+  EXPECT_EQ(mission.racer(), nullptr);
+}
+
+TEST(MissionPartsTest, SchedulesTheCoordinationBeforeTheAgentsOnOneThread) {
+  TwoDronesInTheRoom sim;
+  Mission mission(sim.clock, sim.map, sim.world.cameraIntrinsics(), sim.drones(), MissionSetup{});
+  ThreadedExecutor threaded(sim.clock);
+  mission.schedule(threaded);
+  const std::vector<ComponentTiming> timings = threaded.timings();
+  ASSERT_EQ(timings.size(), 3u);
+  EXPECT_EQ(timings[0].name, "base-node");
+  EXPECT_EQ(timings[1].name, "explorer");
+  EXPECT_EQ(timings[2].name, "explorer");
+}
+
+TEST_F(MissionTest, TheBaseNodeSharesTheWorkAndTheSnapshotShowsTheEstimates) {
+  ASSERT_NE(mission_.baseNode(), nullptr);
+  ASSERT_TRUE(runUntil([&] { return bothExploring() && mission_.pairsCompleted() >= 3; }, 120.0));
+  const auto s = mission_.snapshot();
+  ASSERT_EQ(s->drones.size(), 2u);
+  EXPECT_LT(s->explored_fraction, 0.0) << "a mission does not know the reachable space";
+  EXPECT_GT(s->known_volume_m3, 1.0);
+  EXPECT_FALSE(s->occupied.empty());
+  for (const DroneSnapshot& d : s->drones) {
+    const Vec3 truth = sim_.world.droneState(d.id).position_W;
+    EXPECT_LT((d.T_W_B.translation() - truth).norm(), 0.1) << "drone " << d.id << ": the oracle's estimate";
+    EXPECT_FALSE(d.track.empty());
+    EXPECT_EQ(d.phase, "exploring");
+  }
+  EXPECT_GE(s->flown_pairs.size(), 3u);
+  EXPECT_TRUE(std::is_sorted(s->flown_pairs.begin(), s->flown_pairs.end(),
+                             [](const auto& a, const auto& b) { return a->time_s < b->time_s; }));
+  // The merged log names each line's source and keeps time order.
+  const std::vector<std::string> log = mission_.mergedLog();
+  EXPECT_TRUE(std::any_of(log.begin(), log.end(), [](const std::string& l) { return l.find("uav 1: ") != std::string::npos; }));
+  EXPECT_TRUE(std::is_sorted(log.begin(), log.end(), [](const std::string& a, const std::string& b) {
+    return a.compare(0, kLogStampChars, b, 0, kLogStampChars) < 0;
+  }));
+  EXPECT_TRUE(mission_.snapshot(false)->occupied.empty()) << "without the map";
+}
+
+TEST_F(MissionTest, OperatorCommandsReachTheirDroneOnly) {
+  ASSERT_TRUE(runUntil([&] { return bothExploring(); }, 30.0));
+  mission_.setPaused(1, true);
+  EXPECT_TRUE(mission_.agent(1).paused());
+  EXPECT_FALSE(mission_.agent(0).paused());
+  EXPECT_TRUE(mission_.snapshot(false)->drones[1].paused);
+  mission_.setPaused(1, false);
+  EXPECT_FALSE(mission_.agent(1).paused());
+  mission_.setRegion(0, planning::GroundRegion{Eigen::Vector2d(0, 0), Eigen::Vector2d(3, 4)});
+  EXPECT_TRUE(mission_.snapshot(false)->drones[0].has_region);
+  EXPECT_FALSE(mission_.snapshot(false)->drones[1].has_region);
+  EXPECT_THROW(mission_.setPaused(2, true), InputError);
+  EXPECT_THROW(mission_.returnHome(-1), InputError);
+  EXPECT_THROW(mission_.landNow(7), InputError);
+}
+
+TEST_F(MissionTest, TheTimeLimitEndsTheMission) {
+  EXPECT_FALSE(mission_.over());
+  runUntil([] { return false; }, mission_.maxTime());
+  EXPECT_TRUE(mission_.over());
+  EXPECT_TRUE(mission_.snapshot(false)->finished);
+}
+
+}  // namespace
+}  // namespace parallax::mission
