@@ -16,6 +16,7 @@ add_library(parallax_app_commands STATIC
   cmd_run.cpp
   sim_mission.cpp
   mission_log.cpp
+  mission_recorder.cpp
   depth_tap.cpp
   colmap_export.cpp
   log_messages.cpp

@@ -325,7 +325,7 @@ bool SimMission::advance(double sim_seconds) {
   const TimePoint limit = std::min(clock_.now() + fromSeconds(sim_seconds), timeFromSeconds(options_.max_sim_time_s));
   executor_->runUntil([&] {
     recordCurve(toSeconds(clock_.now()));
-    recordLog(toSeconds(clock_.now()));
+    if (recorder_) recorder_->record(toSeconds(clock_.now()));
     return mission_->allDone();
   }, limit);
   stepped_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -335,8 +335,7 @@ bool SimMission::advance(double sim_seconds) {
 
 void SimMission::finish() {
   explored_curve_.push_back({{toSeconds(clock_.now()), map_->map().knownVolume(), exploredFraction()}});
-  next_log_s_ = -1.0;
-  recordLog(toSeconds(clock_.now()));
+  if (recorder_) recorder_->recordFinal(toSeconds(clock_.now()));
   wall_time_s_ = stepped_wall_s_;
   ran_ = true;
   summary_ = nlohmann::json();
@@ -599,7 +598,7 @@ const nlohmann::json& SimMission::summary() {
                  {"fleet", uavs() > 1 ? std::string(fleetName()) : "single"}}},
       {"completed", completed && !interrupted()},
       {"end_reason", interrupted() ? std::string("interrupted") : end_reason},
-      {"recording_error", recording_error_},
+      {"recording_error", recordingError()},
       {"end_detail", interrupted() ? interrupted_ : end_detail},
       {"sim_time_s", toSeconds(clock_.now())},
       {"wall_time_s", wall_time_s_},
@@ -701,21 +700,17 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
   writeText(dir / "log.txt", [&](std::ostream& f) {
     for (const auto& line : mission_->mergedLog()) f << line << '\n';
   });
-  if (log_) {
+  if (recorder_ && recorder_->log()) {
     // The final map travels with the log, so that an exported log has it (a log cut by a kill
     // has the occupied voxels of its last /map/occupied only).
+    std::vector<std::pair<std::string, std::string>> files;
     for (const char* name : {"map.bt", "map.ply"}) {
       std::ifstream in(dir / name, std::ios::binary);
-      const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+      std::string bytes{std::istreambuf_iterator<char>(in), {}};
       if (in.bad()) throw FileError((dir / name).string() + ": cannot read it back for the log");
-      log_->attach(name, "application/octet-stream", simTime(), bytes);
+      files.emplace_back(name, std::move(bytes));
     }
-    try {
-      log_->close(s.dump(2), simTime());
-    } catch (const FileError& e) {
-      recording_error_ = e.what();
-      log_.reset();
-    }
+    recorder_->close(files, s.dump(2), simTime());
   }
   writeText(dir / "summary.json", [&](std::ostream& f) { f << s.dump(2) << '\n'; });
 }
@@ -741,88 +736,22 @@ void SimMission::recordTo(const std::filesystem::path& path) {
       {"box_min", vectorText(world_->scene().box.min)},
       {"box_max", vectorText(world_->scene().box.max)},
       {"voxel_size_m", std::to_string(map_->map().grid().resolution())}};
-  log_ = std::make_unique<MissionLog>(path, config_.recording, uavs(), metadata, writeParams(config_));
-  log_cursors_.assign(drones_.size(), LogCursor{});
-  depth_tap_.enable(config_.recording.still_jpeg_quality, config_.recording.depth_cloud_stride_px);
-}
-
-namespace {
-// The time a log line was written: its "[    t.tt s] " stamp, or `fallback`.
-double lineTime(const std::string& line, double fallback) {
-  if (line.size() < 4 || line[0] != '[') return fallback;
-  char* end = nullptr;
-  const double t = std::strtod(line.c_str() + 1, &end);
-  return end != line.c_str() + 1 && std::isfinite(t) ? t : fallback;
-}
-
-// Whether a sample at `t` is the first at or after `next` on the `period` grid; if it is,
-// `next` moves to the grid point after it.
-bool onPeriodGrid(double t, double period, double& next) {
-  if (t < next - 1e-6) return false;
-  next = (std::floor(t / period + 1e-6) + 1.0) * period;
-  return true;
-}
-}  // namespace
-
-void SimMission::recordLog(double t) {
-  if (!log_) return;
-  // A log that cannot be written (a full disk) stops; the mission flies on (a drone in the air
-  // is not left to a failed write) and its end says so (recordingError()).
-  try {
-    writeLog(t);
-  } catch (const FileError& e) {
-    recording_error_ = e.what();
-    log_.reset();  // its destructor closes what it can
-    std::fprintf(stderr, "parallax: the mission's log stopped at t = %.1f s: %s\n", t, e.what());
-  }
-}
-
-void SimMission::writeLog(double t) {
-  if (t < next_log_s_) {
-    log_->flushIfDue();
-    return;
-  }
-  const bool final_record = next_log_s_ < 0.0;
-  next_log_s_ = t + log_->posePeriod();
-  const double period = log_->posePeriod();
-  for (int k = 0; k < uavs(); ++k) {
-    LogCursor& c = log_cursors_[static_cast<std::size_t>(k)];
-    const mission::AgentRecord& record = mission_->agent(k).record();
-    // Poses decimated to the log's period.
-    for (; c.estimate < record.estimated.size(); ++c.estimate) {
-      const eval::StampedPose& e = record.estimated[c.estimate];
-      if (onPeriodGrid(e.t_s, period, c.next_estimate_s)) log_->pose(k, MissionLog::PoseSource::kEstimate, e.t_s, e.T_W_B);
+  auto log = std::make_unique<MissionLog>(path, config_.recording, uavs(), metadata, writeParams(config_));
+  RecordedTruth truth;
+  truth.pose_count = [this](int uav) { return world_->groundTruth(uav).size(); };
+  truth.pose = [this](int uav, std::size_t i) {
+    const sim::GroundTruthSample& g = world_->groundTruth(uav)[i];
+    return std::pair{toSeconds(g.stamp), g.T_W_B};
+  };
+  truth.extras = [this](MissionLog& log) {
+    for (; logged_curve_ < explored_curve_.size(); ++logged_curve_) {
+      const auto& c = explored_curve_[logged_curve_];
+      log.explored(c[0], c[1], c[2]);
     }
-    const auto& truth = world_->groundTruth(k);
-    for (; c.truth < truth.size(); ++c.truth) {
-      const double ts = toSeconds(truth[c.truth].stamp);
-      if (onPeriodGrid(ts, period, c.next_truth_s)) log_->pose(k, MissionLog::PoseSource::kTruth, ts, truth[c.truth].T_W_B);
-    }
-    for (; c.log < record.log.size(); ++c.log) log_->logLine(k, lineTime(record.log[c.log], t), record.log[c.log]);
-    for (; c.planning < record.planning.size(); ++c.planning) {
-      log_->planningStep(k, record.planning[c.planning]);
-    }
-  }
-  if (const fleet::BaseNode* base = mission_->baseNode()) {
-    for (; logged_base_lines_ < base->log().size(); ++logged_base_lines_) {
-      const std::string& line = base->log()[logged_base_lines_];
-      log_->logLine(-1, lineTime(line, t), line);
-    }
-  }
-  if (t >= next_scene_s_ || final_record) {
-    const bool with_map = t >= next_map_s_ || final_record;
-    log_->scene(*snapshot(with_map), with_map);
-    next_scene_s_ = t + config_.recording.scene_period_s;
-    if (with_map) next_map_s_ = t + config_.recording.map_period_s;
-  }
-  DepthTapBatch pairs = depth_tap_.take();
-  for (const TappedStill& still : pairs.stills) log_->still(still);
-  for (const TappedRequest& request : pairs.requests) log_->depthRequest(request);
-  for (const TappedResult& result : pairs.results) log_->depthResult(result);
-  for (; logged_curve_ < explored_curve_.size(); ++logged_curve_) {
-    const auto& c = explored_curve_[logged_curve_];
-    log_->explored(c[0], c[1], c[2]);
-  }
+  };
+  recorder_ = std::make_unique<MissionRecorder>(
+      std::move(log), *mission_, depth_tap_, [this](bool with_map) { return snapshot(with_map); }, config_.recording,
+      std::move(truth));
 }
 
 }  // namespace parallax::app

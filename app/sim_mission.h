@@ -17,6 +17,7 @@
 
 #include "app/app_config.h"
 #include "app/mission_log.h"
+#include "app/mission_recorder.h"
 #include "core/common/clock.h"
 #include "core/exploration/exploration_map.h"
 #include "core/fleet/base_node.h"
@@ -102,7 +103,7 @@ class SimMission {
   /// before run(). writeOutputs() then closes it with the summary attached. Throws FileError.
   void recordTo(const std::filesystem::path& path);
   /// Why the log stopped (a write failed: the mission flew on unrecorded); empty when it did not.
-  const std::string& recordingError() const { return recording_error_; }
+  const std::string& recordingError() const { return recorder_ ? recorder_->recordingError() : kNoError; }
 
   const mission::ExplorationAgent& agent(int uav = 0) const { return mission_->agent(uav); }
   int uavs() const { return static_cast<int>(drones_.size()); }
@@ -148,9 +149,6 @@ class SimMission {
   /// for the map's alignment (droneSummary has the ground truth at hand and asks directly).
   eval::TrajectoryError odometryError(int uav) const;
   void recordCurve(double t);
-  /// What the drones and the base node did since the last call, into the log (if recording).
-  void recordLog(double t);
-  void writeLog(double t);
   void finish();
   AppConfig config_;
   MissionOptions options_;
@@ -173,17 +171,9 @@ class SimMission {
   bool ran_ = false;
   std::string interrupted_;  // why the mission was interrupted (empty: it was not)
   nlohmann::json summary_;
-  // mission.mcap and how far each record has been written to it.
-  struct LogCursor {
-    std::size_t estimate = 0, truth = 0, log = 0, planning = 0;
-    double next_estimate_s = 0.0, next_truth_s = 0.0;  // on the log's period grid
-  };
-  std::unique_ptr<MissionLog> log_;
-  std::string recording_error_;
-  std::vector<LogCursor> log_cursors_;
-  std::size_t logged_base_lines_ = 0, logged_curve_ = 0;
-  double next_log_s_ = 0.0;  // < 0: the mission's last record (finish())
-  double next_scene_s_ = 0.0, next_map_s_ = 0.0;
+  std::unique_ptr<MissionRecorder> recorder_;  // mission.mcap (recordTo)
+  std::size_t logged_curve_ = 0;               // explored_curve_ entries in the log
+  inline static const std::string kNoError;
 };
 
 }  // namespace parallax::app
