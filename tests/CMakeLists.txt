@@ -70,7 +70,7 @@ parallax_add_tests(parallax_conformance_tests
           conformance/vehicle_link_conformance_test.cpp
   LIBS parallax_app_commands)
 parallax_add_tests(parallax_app_tests
-  SOURCES app/colmap_export_test.cpp app/config_files_test.cpp app/sim_mission_test.cpp
+  SOURCES app/colmap_export_test.cpp app/config_files_test.cpp app/mission_recorder_test.cpp app/sim_mission_test.cpp
   LIBS parallax_app_commands)
 
 # The command-line contract, through the real executable.
