@@ -88,6 +88,7 @@ class TappedDepthEstimator final : public perception::DepthEstimator {
   TappedDepthEstimator(perception::DepthEstimator& inner, DepthTap& tap, const geometry::CameraIntrinsics& intrinsics)
       : inner_(inner), tap_(tap), intrinsics_(intrinsics) {}
   std::string_view name() const override { return inner_.name(); }
+  bool wantsStills() const override { return inner_.wantsStills(); }
   void submit(const perception::DepthRequest& request) override;
   std::vector<perception::DepthResult> takeResults() override;
 

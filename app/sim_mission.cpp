@@ -202,15 +202,13 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
       d.estimator = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
     }
     d.tapped = std::make_unique<TappedDepthEstimator>(*d.estimator, depth_tap_, world_->cameraIntrinsics());
-    if (options_.depth == DepthSource::kPairs) d.images = std::make_unique<sim::SimFrameImages>(*world_, *d.tapped);
-    d.depth = depth_pool_->wrap(d.images ? *d.images : *d.tapped);
+    d.depth = depth_pool_->wrap(*d.tapped);
     if (options_.depth == DepthSource::kShadow) {
       // On the mission thread, synchronously: the shadow's cost is the run's wall time only.
       d.shadow_estimator = std::make_unique<perception::PairDepthEstimator>(world_->cameraIntrinsics(), config_.perception.pair_depth);
-      d.shadow_images = std::make_unique<sim::SimFrameImages>(*world_, *d.shadow_estimator);
       d.flight_depth = std::move(d.depth);
       d.depth = std::make_unique<perception::ShadowedDepth>(
-          *d.flight_depth, *d.shadow_images, [this, k](const perception::DepthRequest& r) {
+          *d.flight_depth, *d.shadow_estimator, [this, k](const perception::DepthRequest& r) {
             auto shadowed = shadowRequest(k, r);
             if (shadowed) recordPairGeometryError(k, r, shadowed->reference.T_W_C_estimate, shadowed->other.T_W_C_estimate);
             return shadowed;

@@ -126,11 +126,10 @@ class SimMission {
     const perception::ShadowedOdometry* shadow = nullptr;     // `odometry` when the VIO runs in the shadow
     std::unique_ptr<perception::DepthEstimator> estimator;  // the pair estimator (depth = pairs) or the oracle
     std::unique_ptr<perception::DepthEstimator> tapped;     // `estimator`, seen by the log
-    std::unique_ptr<perception::DepthEstimator> images;     // depth = pairs: the stills in front of `tapped`
-    std::unique_ptr<perception::DepthEstimator> depth;      // what the agent talks to: `images` or `tapped` on the pool
-    // --depth shadow: the pair estimator beside the flight, its images, and the flight's pool
-    // client (`depth` then wraps both).
-    std::unique_ptr<perception::DepthEstimator> shadow_estimator, shadow_images, flight_depth;
+    std::unique_ptr<perception::DepthEstimator> depth;      // what the agent talks to: `tapped` on the pool
+    // --depth shadow: the pair estimator beside the flight, and the flight's pool client
+    // (`depth` then wraps both). The views' stills come over the link for both.
+    std::unique_ptr<perception::DepthEstimator> shadow_estimator, flight_depth;
     int shadow_depth_images = 0, shadow_depth_failures = 0;
     std::unique_ptr<exploration::ExplorationMap> own_map;   // racer: the map this drone alone keeps
   };

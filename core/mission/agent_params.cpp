@@ -36,6 +36,7 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("max_blind_wait_s", max_blind_wait_s);
   v.value("periodic_pair_spacing_m", periodic_pair_spacing_m);
   v.value("depth_for_both_views", depth_for_both_views);
+  v.value("still_timeout_s", still_timeout_s);
   visitGroup(v, "look_around", look_around);
   visitGroup(v, "pose_margin", pose_margin);
   visitGroup(v, "narrow_passage", narrow_passage);
@@ -48,6 +49,7 @@ void AgentParams::validate() const {
   checkPositive("capture_yaw_tolerance_rad", capture_yaw_tolerance_rad);
   checkPositive("capture_speed_tolerance_mps", capture_speed_tolerance_mps);
   checkPositive("capture_timeout_s", capture_timeout_s);
+  checkRange("still_timeout_s", still_timeout_s, 0.1, 60.0);
   checkNonNegative("initial_pair_min_height_m", initial_pair_min_height_m);
   checkNonNegative("traversed_radius_m", traversed_radius_m);
   checkNonNegative("body_clearance_radius_m", body_clearance_radius_m);

@@ -77,6 +77,7 @@ struct AgentParams {
   double max_blind_wait_s = 12.0;
   double periodic_pair_spacing_m = 0.0;    // > 0: consecutive frames this far apart also form pairs
   bool depth_for_both_views = false;       // a pair gives a depth image for each of its views
+  double still_timeout_s = 5.0;            // a pair's view waits this long for its full-size still from the link
                                            // (as MASt3R's two pointmaps); false: the first only
   // A loop closure of the odometry (perception::LoopClosure) rebuilds the map from its inputs,
   // each moved by the correction of its time, so that surfaces mapped during the drift join

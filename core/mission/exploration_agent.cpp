@@ -65,7 +65,7 @@ ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odom
                 [this](TimePoint t, const std::string& text) { note(t, text); }),
       safety_(map.map(), map.esdf(), params.planner.trajectory.limits, params.safety_check_rate_hz, params.separation_yield_horizon_s),
       writer_(map, intrinsics, params.rebuild_map_on_loop_closure),
-      requests_(link.uavId(), odometry, depth, writer_, params.depth_for_both_views),
+      requests_(link, odometry, depth, writer_, {params.depth_for_both_views, intrinsics.width, intrinsics.height, params.still_timeout_s}),
       frontier_counts_({.max_failures_per_frontier = params.max_failures_per_frontier,
                         .max_pairs_per_frontier = params.max_pairs_per_frontier,
                         .revisit_radius_m = params.revisit_radius_m,
@@ -213,6 +213,7 @@ void ExplorationAgent::integrateDepth(TimePoint now) {
       if (!f || f->dormant || map_.frontiers().isCovered(current_.frontier_id)) target_changed_ = true;
     }
   };
+  requests_.sendReady(now);
   requests_.takeAnswers(on_answer, record_.flown_pairs);
 }
 

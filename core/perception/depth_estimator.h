@@ -99,6 +99,9 @@ class DepthEstimator {
  public:
   virtual ~DepthEstimator() = default;
   virtual std::string_view name() const = 0;
+  /// Whether the views must carry the camera's full-resolution stills (VehicleLink::
+  /// requestStill) rather than the stream's frames; the oracle, which renders, needs neither.
+  virtual bool wantsStills() const { return false; }
   virtual void submit(const DepthRequest& request) = 0;
   /// Results finished since the last call, in submission order per drone.
   virtual std::vector<DepthResult> takeResults() = 0;

@@ -21,6 +21,7 @@ class DepthWorkerPool::Client final : public DepthEstimator {
   Client(DepthWorkerPool& pool, DepthEstimator& inner) : pool_(pool), inner_(inner) {}
   ~Client() override { drain(); }  // a queued or running job refers to this client
   std::string_view name() const override { return inner_.name(); }
+  bool wantsStills() const override { return inner_.wantsStills(); }
 
   void submit(const DepthRequest& request) override {
     std::unique_lock lock(mutex_);

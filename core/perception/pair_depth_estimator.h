@@ -155,6 +155,7 @@ class PairDepthEstimator final : public DepthEstimator {
                      const DepthImage* prior = nullptr) const;
 
   std::string_view name() const override { return "pairs"; }
+  bool wantsStills() const override { return true; }  // at the camera's resolution (its intrinsics)
   void submit(const DepthRequest& request) override;
   std::vector<DepthResult> takeResults() override;
 

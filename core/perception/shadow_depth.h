@@ -29,6 +29,8 @@ class ShadowedDepth final : public DepthEstimator {
       : primary_(primary), shadow_(shadow), rewrite_(std::move(rewrite)), sink_(std::move(sink)) {}
 
   std::string_view name() const override { return primary_.name(); }
+  /// The shadow sees the flight's requests: their views carry what either wants.
+  bool wantsStills() const override { return primary_.wantsStills() || shadow_.wantsStills(); }
   void submit(const DepthRequest& request) override {
     primary_.submit(request);
     if (auto shadowed = rewrite_(request)) {

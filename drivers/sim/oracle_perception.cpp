@@ -106,33 +106,4 @@ std::optional<Pose> OracleOdometry::cameraPoseOfFrame(std::uint64_t sequence) co
   return T;
 }
 
-void SimFrameImages::submit(const perception::DepthRequest& request) {
-  perception::DepthRequest r = request;
-  for (perception::PairView* view : {&r.reference, &r.other}) {
-    // A full-size still for each view: the stream may be smaller (sensors.stream_scale).
-    const auto& k = world_.cameraIntrinsics();
-    if (view->frame.rgb && view->frame.rgb->width() == k.width && view->frame.rgb->height() == k.height) continue;
-    auto image = world_.frameImage(r.uav, view->frame.sequence);
-    if (!image) {
-      // The view is older than the simulator's frame history (a view kept through a long
-      // hover): its stream image is not the still the estimator needs.
-      failed_.push_back(perception::DepthResult::failed(
-          request, perception::DepthStatus::kNoImage,
-          "frame " + std::to_string(view->frame.sequence) + " is no longer in the simulator's frame history"));
-      return;
-    }
-    view->frame.rgb = std::make_shared<const RgbImage>(std::move(*image));
-  }
-  inner_.submit(r);
-}
-
-std::vector<perception::DepthResult> SimFrameImages::takeResults() {
-  std::vector<perception::DepthResult> out = inner_.takeResults();
-  out.insert(out.end(), std::make_move_iterator(failed_.begin()), std::make_move_iterator(failed_.end()));
-  failed_.clear();
-  // In submission order: a drone's request ids grow.
-  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.request_id < b.request_id; });
-  return out;
-}
-
 }  // namespace parallax::sim

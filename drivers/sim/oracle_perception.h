@@ -62,20 +62,4 @@ class OracleOdometry final : public perception::Odometry {
   OracleOdometryParams params_;
 };
 
-/// Gives the frames of each request their images before a real estimator sees them. A mission
-/// that does not stream video (rendering 15 frames a second would dominate a lockstep run)
-/// still hands the estimator exactly the pixels the stream would have carried.
-class SimFrameImages final : public perception::DepthEstimator {
- public:
-  SimFrameImages(const SimWorld& world, perception::DepthEstimator& inner) : world_(world), inner_(inner) {}
-  std::string_view name() const override { return inner_.name(); }
-  void submit(const perception::DepthRequest& request) override;
-  std::vector<perception::DepthResult> takeResults() override;
-
- private:
-  const SimWorld& world_;
-  perception::DepthEstimator& inner_;
-  std::vector<perception::DepthResult> failed_;  // requests whose stills could not be rendered
-};
-
 }  // namespace parallax::sim

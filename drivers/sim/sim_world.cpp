@@ -251,6 +251,18 @@ void SimLink::send(VehicleAction action) {
   if (!outage_) world_.action(uav_, action);
 }
 
+void SimLink::requestStill(std::uint64_t sequence) {
+  if (outage_) return;
+  CameraFrame still{world_.now(), sequence, nullptr};
+  if (auto image = world_.frameImage(uav_, sequence)) still.rgb = std::make_shared<const RgbImage>(std::move(*image));
+  stills_.push_back(std::move(still));
+}
+
+void SimLink::takeStills(std::vector<CameraFrame>& stills) {
+  stills.insert(stills.end(), std::make_move_iterator(stills_.begin()), std::make_move_iterator(stills_.end()));
+  stills_.clear();
+}
+
 void SimLink::setOutage(bool outage) {
   outage_ = outage;
   state_.status = outage ? LinkStatus::kLost : LinkStatus::kConnected;

@@ -139,6 +139,10 @@ class SimLink final : public VehicleLink {
   void poll(LinkInbox& inbox) override;
   void send(const VelocityCommand& command) override;
   void send(VehicleAction action) override;
+  /// Rendered at once from the frame's pose and noise (SimWorld::frameImage), at the camera's
+  /// full resolution; lost in an outage.
+  void requestStill(std::uint64_t sequence) override;
+  void takeStills(std::vector<CameraFrame>& stills) override;
   /// A radio outage (tests, experiments): nothing arrives, every command is dropped, the state
   /// is kLost; the drone brakes to a hover after its command timeout, as a DJI drone does.
   void setOutage(bool outage);
@@ -149,6 +153,7 @@ class SimLink final : public VehicleLink {
   UavId uav_;
   bool outage_ = false;
   LinkState state_{LinkStatus::kConnected, TimePoint{}, 0, 0};
+  std::vector<CameraFrame> stills_;  // answered, not yet taken
 };
 
 }  // namespace parallax::sim

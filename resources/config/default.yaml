@@ -157,6 +157,7 @@ agent:
   max_stranded_s: 30
   periodic_pair_spacing_m: 0
   depth_for_both_views: false
+  still_timeout_s: 5             # a pair's view waits this long for its full-size still from the link (then: no image)
   max_open_dormant_cells: 200    # before ending, a dormant frontier with more cells in the open is looked at; one left: not complete
   approach_back_s: 2             # a way reachable only if seen again (pose_margin): fly to this long before its narrow part
   blind_turn_after_s: 2          # flown pose_margin.max_blind_m with tracking lost: hover, turn to the surfaces, hop, fly back, ...

@@ -4,7 +4,9 @@
 //   - once connected, readings arrive at about 10 Hz and frames in order, each stamped no
 //     earlier than the one before, and nothing arrives twice;
 //   - every command sent is counted; those the drone did not take are counted as dropped too;
-//   - a take-off makes the drone fly, a landing brings it down.
+//   - a take-off makes the drone fly, a landing brings it down;
+//   - a still asked for a recent frame comes once, with that frame's number, at the camera's
+//     full resolution; one for a frame never streamed comes without an image, or not at all.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -24,6 +26,7 @@ struct SimSubject {
     return p;
   }
   VehicleLink& get() { return link; }
+  geometry::CameraIntrinsics camera() const { return world.cameraIntrinsics(); }
   // Runs the drone's side for `seconds`.
   void advance(double seconds) {
     const int steps = static_cast<int>(std::round(seconds / 0.005));
@@ -95,6 +98,33 @@ TYPED_TEST(VehicleLinkConformance, ATakeOffMakesTheDroneFlyAndALandingBringsItDo
   ASSERT_FALSE(in.telemetry.empty());
   EXPECT_EQ(in.telemetry.back().mode, FlightMode::kLanded);
   EXPECT_LT(in.telemetry.back().height_m, 0.1);
+}
+
+TYPED_TEST(VehicleLinkConformance, AStillComesOnceWithItsFrameAtFullResolution) {
+  const LinkInbox in = this->pollFor(1.0);
+  ASSERT_FALSE(in.frames.empty());
+  const std::uint64_t frame = in.frames.back().sequence;
+  VehicleLink& link = this->subject_.get();
+  link.requestStill(frame);
+  link.requestStill(frame + 1000000);  // never streamed
+  std::vector<CameraFrame> stills;
+  for (int k = 0; k < 20 && stills.size() < 2; ++k) {
+    this->pollFor(0.1);
+    link.takeStills(stills);
+  }
+  ASSERT_GE(stills.size(), 1u);
+  EXPECT_EQ(stills[0].sequence, frame);
+  ASSERT_NE(stills[0].rgb, nullptr);
+  EXPECT_EQ(stills[0].rgb->width(), this->subject_.camera().width);
+  EXPECT_EQ(stills[0].rgb->height(), this->subject_.camera().height);
+  for (std::size_t i = 1; i < stills.size(); ++i) {
+    EXPECT_EQ(stills[i].sequence, frame + 1000000);
+    EXPECT_EQ(stills[i].rgb, nullptr) << "a frame it does not have";
+  }
+  std::vector<CameraFrame> again;
+  this->pollFor(0.5);
+  link.takeStills(again);
+  EXPECT_TRUE(again.empty()) << "answered once";
 }
 
 }  // namespace

@@ -12,6 +12,8 @@ class NullLink final : public VehicleLink {
   void poll(LinkInbox&) override {}
   void send(const VelocityCommand&) override {}
   void send(VehicleAction) override {}
+  void requestStill(std::uint64_t) override {}
+  void takeStills(std::vector<CameraFrame>&) override {}
 };
 
 }  // namespace parallax::test

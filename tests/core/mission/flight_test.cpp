@@ -20,6 +20,8 @@ class RecordingLink final : public VehicleLink {
   void poll(LinkInbox&) override {}
   void send(const VelocityCommand& command) override { commands.push_back(command); }
   void send(VehicleAction) override {}
+  void requestStill(std::uint64_t) override {}
+  void takeStills(std::vector<CameraFrame>&) override {}
   std::vector<VelocityCommand> commands;
 };
 
