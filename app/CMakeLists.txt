@@ -17,6 +17,7 @@ add_library(parallax_app_commands STATIC
   sim_mission.cpp
   mission_log.cpp
   mission_recorder.cpp
+  mission_summary.cpp
   depth_tap.cpp
   colmap_export.cpp
   log_messages.cpp

@@ -11,6 +11,7 @@
 
 #include "app/app_context.h"
 #include "app/log_messages.h"
+#include "app/mission_summary.h"
 #include "app/output_files.h"
 #include "app/trajectory_io.h"
 #include "core/common/errors.h"
@@ -28,47 +29,6 @@ namespace {
 
 // The operator's view keeps at most this many samples of a drone's true track.
 constexpr std::size_t kMaxTrackSamples = 2000;
-
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * double(v.size() - 1);
-  const std::size_t i = static_cast<std::size_t>(pos);
-  const double f = pos - double(i);
-  return i + 1 < v.size() ? v[i] * (1.0 - f) + v[i + 1] * f : v.back();
-}
-
-nlohmann::json medianAndP95(const std::vector<double>& v) {
-  return nlohmann::json{{"median", percentile(v, 0.5)}, {"p95", percentile(v, 0.95)}};
-}
-
-// What the alignment to the map did over a map's integrations (exploration.alignment).
-nlohmann::json alignmentJson(const std::vector<exploration::IntegrationTiming>& integrations) {
-  int applied = 0;
-  std::vector<double> moved, scale_change;
-  for (const auto& t : integrations) {
-    if (!t.alignment.applied) continue;
-    ++applied;
-    moved.push_back(t.alignment.translation_m.norm());
-    scale_change.push_back(std::abs(t.alignment.scale - 1.0));
-  }
-  return {{"applied", applied}, {"translation_m", medianAndP95(moved)}, {"scale_change", medianAndP95(scale_change)}};
-}
-
-// Failed depth requests by kind, every kind named (0 where none failed so).
-nlohmann::json depthFailuresJson(const std::map<perception::DepthStatus, int>& failures) {
-  nlohmann::json out = nlohmann::json::object();
-  int total = 0;
-  for (const auto& [name, status] : perception::kDepthStatusNames) {
-    if (status == perception::DepthStatus::kOk) continue;
-    const auto it = failures.find(status);
-    const int n = it == failures.end() ? 0 : it->second;
-    out[std::string(name)] = n;
-    total += n;
-  }
-  out["total"] = total;
-  return out;
-}
 
 std::vector<eval::StampedPose> stampedTruth(const std::vector<sim::GroundTruthSample>& samples) {
   std::vector<eval::StampedPose> out;
@@ -426,61 +386,16 @@ eval::TrajectoryError SimMission::odometryError(int k) const {
 
 nlohmann::json SimMission::droneSummary(int k, double half_fov) {
   const Drone& drone = drones_[static_cast<std::size_t>(k)];
-  const mission::ExplorationAgent& agent = mission_->agent(k);
-  const mission::AgentRecord& r = agent.record();
-  const eval::Efficiency eff = eval::efficiency(r.commanded);
+  const mission::AgentRecord& r = mission_->agent(k).record();
+  nlohmann::json out = droneRecordJson(*mission_, k, config_.exploration.alignment.enabled);
+  // Against the truth: the flight direction out of view, and the odometry's error.
   std::vector<eval::MotionSample> motion;
   for (const auto& g : world_->groundTruth(k)) motion.push_back({toSeconds(g.stamp), g.velocity_W, yawOf(g.T_W_B.linear())});
+  out["fov_violation_s"] = eval::fovViolationSeconds(motion, half_fov, config_.evaluation.fov_min_speed_mps);
   const std::vector<eval::StampedPose> truth = stampedTruth(world_->groundTruth(k));
-  const double fov_violation = eval::fovViolationSeconds(motion, half_fov, config_.evaluation.fov_min_speed_mps);
   const eval::TrajectoryError odo = eval::trajectoryError(r.estimated, truth);
-  // Completed: explored with nothing reachable left, home and landed. A drone still flying at
-  // the mission's time limit has not ended.
-  const bool completed = r.end_reason == mission::EndReason::kExplored && r.landed && !r.crashed && agent.done();
-  const planning::FrontiersLeft& left = r.frontiers_left;
-  const bool timed_out = !agent.done() && r.end_reason == mission::EndReason::kNone;
-  nlohmann::json out = {
-      {"id", k},
-      {"completed", completed},
-      {"end_reason", timed_out ? std::string("time_limit")
-                               : std::string(enumName<mission::EndReason>(r.end_reason, mission::kEndReasonNames))},
-      {"end_detail", timed_out ? std::string("the mission's time limit came first") : r.end_detail},
-      {"frontiers_left", {{"unreachable", left.unreachable}, {"unreachable_cells", left.unreachable_cells},
-                          {"given_up", left.given_up}, {"given_up_cells", left.given_up_cells},
-                          {"dormant", left.dormant}, {"dormant_cells", left.dormant_cells},
-                          {"dormant_open", left.dormant_open}, {"dormant_open_cells", left.dormant_open_cells},
-                          {"largest_dormant_open_cells", left.largest_dormant_open_cells}}},
-      {"exploration_time_s", r.exploration_time_s},
-      {"flight_time_s", eff.flight_time_s},
-      {"path_length_m", eff.path_length_m},
-      {"avg_velocity_mps", eff.avg_velocity_mps},
-      {"energy", eff.energy},
-      {"collisions", r.collisions},
-      {"fov_violation_s", fov_violation},
-      {"pairs", r.pairs_completed},
-      {"depth_images", r.depth_images},
-      {"depth_failures", depthFailuresJson(r.depth_failures)},
-      {"odometry_errors", r.odometry_errors},
-      {"explored_m3", r.explored_m3},
-      {"plans", r.planning.size()},
-      {"plan_failures", r.plan_failures},
-      {"safety_stops", r.safety_stops},
-      {"escapes", r.escapes},
-      {"look_arounds", r.look_arounds},
-      {"look_around_pairs", r.look_around_pairs},
-      {"approaches", r.approaches},
-      {"narrow_passages", r.narrow_passages},
-      {"blind_stops", r.blind_stops},
-      {"blind_hover_s", r.blind_hover_s},
-      {"relaxed_hops", r.relaxed_hops},
-      {"loop_closures", r.loop_closures},
-      {"map_rebuilds", r.map_rebuilds},
-      {"rebuild_ms", r.rebuild_ms},
-      {"returned_home", r.returned_home},
-      {"odometry", {{"ate_m", odo.ate_rmse_m}, {"ate_unaligned_m", odo.ate_unaligned_rmse_m}, {"rpe_m", odo.rpe_rmse_m},
-                    {"rpe_deg", odo.rpe_rot_rmse_deg}}},
-  };
-  if (config_.exploration.alignment.enabled) out["alignment"] = alignmentJson(r.integration);
+  out["odometry"] = {{"ate_m", odo.ate_rmse_m}, {"ate_unaligned_m", odo.ate_unaligned_rmse_m}, {"rpe_m", odo.rpe_rmse_m},
+                     {"rpe_deg", odo.rpe_rot_rmse_deg}};
   if (const auto* shadow = drone.shadow) {
     std::vector<eval::StampedPose> track;
     for (const perception::OdometryEstimate& e : shadow->shadowTrack()) {
@@ -490,31 +405,8 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
     out["odometry"]["shadow_vio"] = {{"ate_m", s.ate_rmse_m}, {"ate_unaligned_m", s.ate_unaligned_rmse_m},
                                      {"rpe_m", s.rpe_rmse_m}, {"rpe_deg", s.rpe_rot_rmse_deg}};
   }
-  if (const auto* vio = drones_[static_cast<std::size_t>(k)].vio) {
-    const perception::VioStats& v = vio->stats();
-    const double frames = static_cast<double>(std::max<std::size_t>(1, v.frames));
-    out["odometry"]["vio"] = {{"frames", v.frames},
-                              {"keyframes", v.keyframes},
-                              {"good_share", v.good_frames / frames},
-                              {"degraded_share", v.degraded_frames / frames},
-                              {"lost_share", v.lost_frames / frames},
-                              {"ms_per_frame", v.total_ms / frames},
-                              {"max_frame_ms", v.max_frame_ms},
-                              {"rejected_solves", v.rejected_solves},
-                              {"relocated_landmarks", v.relocated},
-                              {"recovered_landmarks", v.recovered},
-                              {"loop_closures", v.loop_closures},
-                              {"loops_refused", v.loops_refused},
-                              {"max_loop_shift_m", v.max_loop_shift_m}};
-  }
-  if (const auto* anchor = drones_[static_cast<std::size_t>(k)].anchor) {
-    const perception::MapAnchorStats& a = anchor->stats();
-    const Vec3 offset = anchor->offset();
-    out["odometry"]["map_anchor"] = {{"registrations", a.registrations}, {"applied", a.applied},
-                                     {"too_few", a.too_few},             {"gated", a.gated},
-                                     {"points", a.points},               {"matched", a.matched},
-                                     {"offset_m", {offset.x(), offset.y()}}, {"max_offset_m", a.max_offset_m}};
-  }
+  if (drone.vio) out["odometry"]["vio"] = vioJson(drone.vio->stats());
+  if (drone.anchor) out["odometry"]["map_anchor"] = mapAnchorJson(*drone.anchor);
   return out;
 }
 
@@ -535,40 +427,7 @@ const nlohmann::json& SimMission::summary() {
   const std::span<const double> taus = eval::kMapQualityTausM;
   const eval::MapQuality mq = eval::mapQuality(reconstruction, reference, taus);
 
-  std::vector<double> planning, tour, refine, search, optimise, check, frontier_update;
-  for (int k = 0; k < uavs(); ++k) {
-    for (const auto& step : mission_->agent(k).record().planning) {
-      const planning::PlanningTiming& p = step.timing;
-      planning.push_back(p.total_ms);
-      tour.push_back(p.tour_ms);
-      refine.push_back(p.refine_ms);
-      search.push_back(p.search_ms);
-      optimise.push_back(p.optimise_ms);
-      check.push_back(p.check_ms);
-    }
-    for (const auto& t : mission_->agent(k).record().integration) frontier_update.push_back(t.frontier_ms);
-  }
-  // Fleet totals: the mission ends with its last drone; distances and energy add up.
-  bool completed = true;
-  std::string end_reason = "explored", end_detail;
-  double exploration_time = 0.0, path_length = 0.0, energy = 0.0, fov_violation = 0.0, velocity = 0.0;
-  int collisions = 0;
-  for (const auto& u : uavs_json) {
-    completed = completed && u["completed"].get<bool>();
-    // The mission's reason is its first drone's that did not end explored.
-    if (end_reason == "explored" && u["end_reason"] != "explored") {
-      end_reason = u["end_reason"];
-      end_detail = (uavs() > 1 ? "uav " + std::to_string(u["id"].get<int>()) + ": " : std::string()) +
-                   u["end_detail"].get<std::string>();
-    }
-    exploration_time = std::max(exploration_time, u["exploration_time_s"].get<double>());
-    path_length += u["path_length_m"].get<double>();
-    energy += u["energy"].get<double>();
-    fov_violation += u["fov_violation_s"].get<double>();
-    velocity += u["avg_velocity_mps"].get<double>() / double(uavs());
-    collisions += u["collisions"].get<int>();
-  }
-  if (end_reason == "explored" && !uavs_json.empty()) end_detail = uavs_json[0]["end_detail"];
+  const nlohmann::json totals = fleetTotalsJson(uavs_json);
   nlohmann::json map_json = mapQualityJson(mq);
   // The same map carried into the ground truth's frame by the ATE's alignment: what is left is
   // the map's inconsistency (surfaces mapped at different drifts), not its overall offset.
@@ -594,26 +453,22 @@ const nlohmann::json& SimMission::summary() {
                  {"depth", drones_.front().depth->name()},
                  {"odometry", drones_.front().odometry->name()},
                  {"fleet", uavs() > 1 ? std::string(fleetName()) : "single"}}},
-      {"completed", completed && !interrupted()},
-      {"end_reason", interrupted() ? std::string("interrupted") : end_reason},
+      {"completed", totals["completed"].get<bool>() && !interrupted()},
+      {"end_reason", interrupted() ? std::string("interrupted") : totals["end_reason"].get<std::string>()},
       {"recording_error", recordingError()},
-      {"end_detail", interrupted() ? interrupted_ : end_detail},
+      {"end_detail", interrupted() ? interrupted_ : totals["end_detail"].get<std::string>()},
       {"sim_time_s", toSeconds(clock_.now())},
       {"wall_time_s", wall_time_s_},
       {"realtime_factor", wall_time_s_ > 0.0 ? toSeconds(clock_.now()) / wall_time_s_ : 0.0},
-      {"exploration_time_s", exploration_time},
-      {"path_length_m", path_length},
-      {"avg_velocity_mps", velocity},
-      {"energy", energy},
+      {"exploration_time_s", totals["exploration_time_s"]},
+      {"path_length_m", totals["path_length_m"]},
+      {"avg_velocity_mps", totals["avg_velocity_mps"]},
+      {"energy", totals["energy"]},
       {"explored_fraction", exploredFraction()},
       {"known_volume_m3", map_->map().knownVolume()},
-      {"collisions", collisions},
-      {"fov_violation_s", fov_violation},
-      {"planning_ms", {{"median", percentile(planning, 0.5)}, {"p95", percentile(planning, 0.95)}, {"max", percentile(planning, 1.0)},
-                       {"count", planning.size()},
-                       {"stages", {{"frontier_update_per_depth_image", medianAndP95(frontier_update)}, {"tour", medianAndP95(tour)},
-                                   {"refinement", medianAndP95(refine)}, {"astar", medianAndP95(search)}, {"optimisation", medianAndP95(optimise)},
-                                   {"check", medianAndP95(check)}}}}},
+      {"collisions", totals["collisions"]},
+      {"fov_violation_s", totals["fov_violation_s"]},
+      {"planning_ms", planningTimingJson(*mission_)},
       {"map", map_json},
       {"odometry", uavs_json[0]["odometry"]},
       {"uavs", uavs_json},
@@ -648,16 +503,7 @@ const nlohmann::json& SimMission::summary() {
     summary_["map_shadow"] = shadow;
   }
   if (uavs() > 1) summary_["min_separation_m"] = minSeparation();
-  if (const fleet::BaseNode* base = mission_->baseNode()) {
-    std::vector<double> solve_ms;
-    for (const auto& a : base->assignments()) solve_ms.push_back(a.solve_ms);
-    summary_["base_node"] = {{"assignments", solve_ms.size()}, {"assignment_ms", medianAndP95(solve_ms)}};
-  }
-  if (const fleet::DistributedFleet* racer = mission_->racer()) {
-    const fleet::ChannelStats& c = racer->channelStats();
-    summary_["racer"] = {{"interactions", racer->interactions()}, {"assignment_ms", medianAndP95(racer->solveTimesMs())},
-                         {"messages_sent", c.sent}, {"messages_lost", c.lost}, {"megabytes_sent", c.bytes_sent / 1e6}};
-  }
+  addFleetCoordination(*mission_, summary_);
   return summary_;
 }
 
