@@ -396,7 +396,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       }
       const Hop hop = planHop(now, est);
       const planning::CheckedTrajectory& t = hop.way;
-      if (!t.ok) {
+      if (!t.ok()) {
         char text[200];
         std::snprintf(text, sizeof text, "no way to the second viewpoint of a %s pair (baseline %.2f m, yaw %.2f -> %.2f): %s",
                       current_.pair.sampled_by == exploration::SamplingMode::kLine ? "line" : "uniform",
@@ -415,7 +415,7 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
       if (need_plan_) {  // stopped by the safety monitor: a new way to the same viewpoint
         const Hop hop = planHop(now, est);
         need_plan_ = false;
-        if (!hop.way.ok) {
+        if (!hop.way.ok()) {
           failFrontier(current_.frontier_id, now, "lost the way to the second viewpoint: " + hop.way.detail);
           break;
         }
@@ -472,13 +472,13 @@ void ExplorationAgent::explore(TimePoint now, const perception::OdometryEstimate
 ExplorationAgent::Hop ExplorationAgent::planHop(TimePoint now, const perception::OdometryEstimate& est) {
   const trajectory::PoseWaypoint exit{current_.exit().position, current_.exit().yaw_rad};
   planning::CheckedTrajectory t = planner_.planTo(now, flight_.startState(now, est), exit, options());
-  if (t.ok) return {t};
+  if (t.ok()) return {t};
   // The hop between the two views of a uniform pair is sideways to both: in narrow known space
   // no in-view path may exist. The short hop through known free space is then planned without
   // the in-view rule in the search (the joint optimisation still pulls the yaw to the flight
   // direction); it is logged and counted, and the FoV metric shows its cost.
   t = planner_.planTo(now, flight_.startState(now, est), exit, options({.relax_heading = true}));
-  if (t.ok) {
+  if (t.ok()) {
     ++record_.relaxed_hops;
     note(now, "hop to the second viewpoint planned without the in-view rule");
     return {t};
@@ -486,7 +486,7 @@ ExplorationAgent::Hop ExplorationAgent::planHop(TimePoint now, const perception:
   if (!narrow_pair_) return {t};
   // Where a narrow way led, the hop is as narrow.
   const planning::CheckedTrajectory narrow = narrow_planner_.planTo(now, flight_.startState(now, est), exit, options({.relax_heading = true}));
-  if (!narrow.ok) return {t};
+  if (!narrow.ok()) return {t};
   return {narrow, true};
 }
 
@@ -650,14 +650,14 @@ bool ExplorationAgent::flyUpToMargin(TimePoint now, const perception::OdometryEs
   check_scope.margin = planner_.margin();
   const trajectory::TrajectoryCheck c = trajectory::checkTrajectory(fresh, map_.map(), map_.esdf(), params_.planner.trajectory.limits,
                                                                     params_.planner.check, check_scope);
-  const double t_stage = c.ok ? fresh.duration() : std::max(0.0, c.first_failure_s - params_.approach_back_s);
+  const double t_stage = c.ok() ? fresh.duration() : std::max(0.0, c.first_failure_s - params_.approach_back_s);
   const trajectory::TrajectoryState stage = fresh.at(t_stage);
   if ((stage.position - est.position_W).norm() < 0.3) return false;  // as near as it gets: new depth from here did not help
   const planning::CheckedTrajectory t = planner_.planTo(now, flight_.startState(now, est), {stage.position, stage.yaw_rad}, options());
-  if (!t.ok) return false;
+  if (!t.ok()) return false;
   char text[320];
-  std::snprintf(text, sizeof text, "%s%s%s: flying to (%.2f, %.2f, %.2f)", why.c_str(), c.ok ? "" : ", reachable only if its way is seen again: ",
-                c.ok ? "" : c.reason.c_str(), stage.position.x(), stage.position.y(), stage.position.z());
+  std::snprintf(text, sizeof text, "%s%s%s: flying to (%.2f, %.2f, %.2f)", why.c_str(), c.ok() ? "" : ", reachable only if its way is seen again: ",
+                c.ok() ? "" : c.reason.c_str(), stage.position.x(), stage.position.y(), stage.position.z());
   note(now, text);
   flight_.follow(t.plan.trajectory);
   task_ = Task::kApproach;
@@ -689,7 +689,7 @@ bool ExplorationAgent::approachToSeeAgain(TimePoint now, const perception::Odome
   check_scope.field_of_view = false;
   check_scope.margin = planner_.margin();
   if (trajectory::checkTrajectory(fresh.trajectory, map_.map(), map_.esdf(), params_.planner.trajectory.limits, params_.planner.check,
-                                  check_scope).ok) {
+                                  check_scope).ok()) {
     return false;  // not the margin: the plan failed for another reason
   }
   return flyUpToMargin(now, est, fresh.trajectory, "frontier " + std::to_string(fresh.frontier_id));
@@ -743,19 +743,19 @@ bool ExplorationAgent::visitOpenDormantFrontier(TimePoint now, const perception:
   std::string last_failure;
   for (const Vec3& goal : goals) {
     const planning::CheckedTrajectory t = planner_.planTo(now, flight_.startState(now, est), {goal, yaw}, options({.relax_heading = true}));
-    if (t.ok) return flyUpToMargin(now, est, t.plan.trajectory, why);
+    if (t.ok()) return flyUpToMargin(now, est, t.plan.trajectory, why);
     last_failure = t.detail;
     if (!params_.pose_margin.enabled) continue;
     margin_.assumeFresh(true);
     const planning::CheckedTrajectory fresh = planner_.planTo(now, flight_.startState(now, est), {goal, yaw}, options({.relax_heading = true}));
     margin_.assumeFresh(false);
-    if (fresh.ok && flyUpToMargin(now, est, fresh.plan.trajectory, why)) return true;
+    if (fresh.ok() && flyUpToMargin(now, est, fresh.plan.trajectory, why)) return true;
     last_failure = t.detail;
     if (!narrow_allowed) continue;
     // Seen from as close as the normal clearances allow: slowly and closer, where the way allows it.
     const planning::CheckedTrajectory narrow = narrow_planner_.planTo(now, flight_.startState(now, est), {goal, yaw}, options({.relax_heading = true}));
-    if (!narrow.ok || narrow.plan.trajectory.stats().length_m > params_.narrow_passage.max_length_m) {
-      last_failure = narrow.ok ? "narrow: too long a narrow way" : "narrow: " + narrow.detail;
+    if (!narrow.ok() || narrow.plan.trajectory.stats().length_m > params_.narrow_passage.max_length_m) {
+      last_failure = narrow.ok() ? "narrow: too long a narrow way" : "narrow: " + narrow.detail;
       continue;
     }
     note(now, std::string(why) + ": a narrow way, flown slowly (" + describe(narrow.plan.trajectory, narrow.used_unoptimised) + ")");
@@ -777,7 +777,7 @@ bool ExplorationAgent::escapeBlockedStart(TimePoint now, const perception::Odome
   const planning::CheckedTrajectory t = planner_.planEscape(now, flight_.startState(now, est), &neighbours_);
   const double clearance = trajectory::clearanceAt(est.position_W, map_.map(), map_.esdf(), planner_.margin());
   char text[200];
-  if (!t.ok) {
+  if (!t.ok()) {
     std::snprintf(text, sizeof text, "too close to the map to plan from (clearance %.2f m), and no way out: %s", clearance,
                   t.detail.c_str());
     note(now, text);
@@ -869,13 +869,13 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
                                                       narrow_allowed ? &narrow_planner_ : nullptr, &neighbours_);
   const planning::CheckedTrajectory& t = way.way;
   const std::string& home_detail = way.home_detail;
-  if (t.ok && !way.narrow) {
+  if (t.ok() && !way.narrow) {
     if (way.relaxed) ++record_.relaxed_hops;
     flight_.follow(t.plan.trajectory);
     note(now, way.goal == 0 ? "returning to the start" : "returning to the start (a point beside it: the way to it is blocked)");
     return;
   }
-  if (t.ok) {
+  if (t.ok()) {
     flight_.follow(t.plan.trajectory, narrow_planner_.params().check);
     ++record_.narrow_passages;
     char text[200];
@@ -899,7 +899,7 @@ void ExplorationAgent::startReturn(TimePoint now, const perception::OdometryEsti
     const planning::CheckedTrajectory fresh =
         planner_.planTo(now, flight_.startState(now, est), {goals.front(), home_yaw_}, options({.free_goal_yaw = true, .relax_heading = true}));
     margin_.assumeFresh(false);
-    if (fresh.ok && flyUpToMargin(now, est, fresh.plan.trajectory, "the way home")) {
+    if (fresh.ok() && flyUpToMargin(now, est, fresh.plan.trajectory, "the way home")) {
       task_ = Task::kNone;  // the return phase flies it
       return_staged_ = true;
       ++return_stagings_;
@@ -964,7 +964,7 @@ void ExplorationAgent::safetyCheck(TimePoint now, const perception::OdometryEsti
   own.since = flight_.since();
   const trajectory::TrajectoryCheck c =
       safety_.checkRest(now, flown, own, neighbours_, flight_.heldTo() ? *flight_.heldTo() : params_.planner.check, planner_.margin());
-  if (c.ok) return;
+  if (c.ok()) return;
   ++record_.safety_stops;
   note(now, "safety stop: " + c.reason);
   replanFromHover(now, est);

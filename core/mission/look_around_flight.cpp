@@ -56,7 +56,7 @@ LookAroundFlight::Step LookAroundFlight::step(TimePoint now, const perception::O
       if (!capture.ready()) break;
       first_ = capture.take();
       const planning::CheckedTrajectory t = planner.planVertical(now, flight.startState(now, est), scan.hopGoal(est.position_W), &neighbours);
-      if (!t.ok) {
+      if (!t.ok()) {
         char text[200];
         const Vec3 goal = scan.hopGoal(est.position_W);
         std::snprintf(text, sizeof text, "look-around: no vertical hop from %.2f m to %.2f m at yaw %.2f (%s)", est.position_W.z(),
@@ -100,7 +100,7 @@ LookAroundFlight::Step LookAroundFlight::step(TimePoint now, const perception::O
       if (scan.step() == LookAround::Step::kDone && scan.awayFromHeight(est.position_W)) {
         scan.back();
         const planning::CheckedTrajectory t = planner.planVertical(now, flight.startState(now, est), scan.backGoal(est.position_W), &neighbours);
-        if (t.ok) flight.follow(t.plan.trajectory);
+        if (t.ok()) flight.follow(t.plan.trajectory);
         else advance(now);  // planning starts from here
       }
       break;

@@ -74,7 +74,7 @@ TrackingRecovery::Outcome TrackingRecovery::step(TimePoint now, const perception
       const Vec3 to = est.position_W + Vec3(0, 0, dz);
       if (to.z() < home_z + params_.min_height_above_home_m) continue;
       const planning::CheckedTrajectory t = planner.planVertical(now, flight.startState(now, est), to, &neighbours);
-      if (!t.ok) continue;
+      if (!t.ok()) continue;
       flight.follow(t.plan.trajectory);
       std::snprintf(text, sizeof text, "still no good tracking: a vertical hop of %+.2f m for parallax", dz);
       note_(now, text);
@@ -87,7 +87,7 @@ TrackingRecovery::Outcome TrackingRecovery::step(TimePoint now, const perception
         last_good_ ? planner.planTo(now, flight.startState(now, est), {*last_good_, est.yaw_rad},
                                     {.free_goal_yaw = true, .relax_heading = true, .neighbours = &neighbours})
                    : planning::CheckedTrajectory{};
-    if (t.ok) {
+    if (t.ok()) {
       flight.follow(t.plan.trajectory);
       std::snprintf(text, sizeof text, "still no good tracking: back to (%.2f, %.2f, %.2f), where it was last good", last_good_->x(),
                     last_good_->y(), last_good_->z());

@@ -104,18 +104,17 @@ CheckedTrajectory ExplorationPlanner::planTo(TimePoint now, const trajectory::St
                                           params_.check, scope);
   // The optimiser knows obstacles, not unknown space: a smoothed corner may cut into it. The
   // B-spline of the searched path itself stays in the path's convex hull; fly that instead.
-  if (!out.check.ok && params_.trajectory.mode != trajectory::TrajectoryMode::kConstrained) {
+  if (!out.check.ok() && params_.trajectory.mode != trajectory::TrajectoryMode::kConstrained) {
     const trajectory::TrajectoryCheck fallback = trajectory::checkTrajectory(
         out.plan.unoptimised, map_.map(), map_.esdf(), params_.trajectory.limits, params_.check, scope);
-    if (fallback.ok) {
+    if (fallback.ok()) {
       out.plan.trajectory = out.plan.unoptimised;
       out.check = fallback;
       out.used_unoptimised = true;
     }
   }
   if (timing) timing->check_ms += msSince(t0);
-  out.ok = out.check.ok;
-  if (!out.ok) out.detail = "rejected: " + out.check.reason;
+  out.judge();
   return out;
 }
 
@@ -157,8 +156,7 @@ CheckedTrajectory ExplorationPlanner::planVertical(TimePoint now, const trajecto
   scope.margin = margin_;
   out.check = trajectory::checkTrajectory(out.plan.trajectory, map_.map(), map_.esdf(), params_.trajectory.limits, params_.check,
                                           scope);
-  out.ok = out.check.ok;
-  if (!out.ok) out.detail = "rejected: " + out.check.reason;
+  out.judge();
   return out;
 }
 
@@ -167,6 +165,7 @@ CheckedTrajectory ExplorationPlanner::planEscape(TimePoint now, const trajectory
   CheckedTrajectory out;
   const EscapeParams& e = params_.escape;
   if (!e.enabled) {
+    out.verdict = TrajectoryVerdict::kTurnedOff;
     out.detail = "escape turned off";
     return out;
   }
@@ -210,12 +209,8 @@ CheckedTrajectory ExplorationPlanner::planEscape(TimePoint now, const trajectory
       out.plan = optimizer_.straight(now, start, {p, start.yaw_rad});
       out.check = trajectory::checkTrajectory(out.plan.trajectory, map, map_.esdf(), params_.trajectory.limits,
                                               check_params, scope);
-      if (out.check.ok) {
-        out.ok = true;
-        out.detail.clear();
-        return out;
-      }
-      out.detail = "rejected: " + out.check.reason;
+      out.judge();
+      if (out.ok()) return out;
     }
   }
   return out;
@@ -326,7 +321,7 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
                                        .max_expansions = params_.step_expansion_budget > 0 ? budget_left : 0},
                &out.timing);
     budget_left -= t.plan.expansions;
-    if (t.ok) return accept(t);
+    if (t.ok()) return accept(t);
     out.failed_frontiers.push_back(target->id);
     out.detail = "frontier " + std::to_string(target->id) + ": " + t.detail;
   }
@@ -341,7 +336,7 @@ ExplorationPlan ExplorationPlanner::planNext(TimePoint now, const trajectory::St
     const CheckedTrajectory t = planTo(now, start, {out.entry().position, out.entry().yaw_rad},
                                        trajectory::PlanOptions{.relax_heading = true, .neighbours = scope.neighbours},
                                        &out.timing);
-    if (t.ok) {
+    if (t.ok()) {
       out.relaxed = true;
       std::erase(out.failed_frontiers, target->id);
       return accept(t);

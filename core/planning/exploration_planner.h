@@ -94,13 +94,34 @@ struct PlanningTiming {
   int expansions = 0;   // A* expansions over all of them
 };
 
+/// How a trajectory request ended, named once for the logs.
+enum class TrajectoryVerdict : std::uint8_t {
+  kOk,          // planned and checked
+  kNotPlanned,  // no trajectory: the search found no path (plan.status), or no escape point
+  kRejected,    // planned, and the check refused it (check.failure)
+  kTurnedOff,   // the planner asked is turned off (escape.enabled)
+};
+inline constexpr std::array<std::pair<std::string_view, TrajectoryVerdict>, 4> kTrajectoryVerdictNames{{
+    {"ok", TrajectoryVerdict::kOk},
+    {"not_planned", TrajectoryVerdict::kNotPlanned},
+    {"rejected", TrajectoryVerdict::kRejected},
+    {"turned_off", TrajectoryVerdict::kTurnedOff},
+}};
+
 /// A checked trajectory, or why there is none.
 struct CheckedTrajectory {
-  bool ok = false;
+  TrajectoryVerdict verdict = TrajectoryVerdict::kNotPlanned;
+  bool ok() const { return verdict == TrajectoryVerdict::kOk; }
   trajectory::TrajectoryPlan plan;
   trajectory::TrajectoryCheck check;
   bool used_unoptimised = false;  // the optimised trajectory failed the check; its initial path passed
-  std::string detail;
+  std::string detail;  // why not ok, for the log
+
+  /// Ok when `check` passed, else rejected with its reason.
+  void judge() {
+    verdict = check.ok() ? TrajectoryVerdict::kOk : TrajectoryVerdict::kRejected;
+    detail = check.ok() ? std::string() : "rejected: " + check.reason;
+  }
 };
 
 struct ExplorationPlan {

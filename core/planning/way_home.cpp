@@ -21,18 +21,18 @@ WayHome planWayHome(TimePoint now, const trajectory::StartState& start, const st
   for (std::size_t g = 0; g < goals.size(); ++g) {
     const trajectory::PoseWaypoint goal{goals[g], yaw};
     t = planner.planTo(now, start, goal, {.free_goal_yaw = true, .neighbours = neighbours});
-    if (!t.ok) {
+    if (!t.ok()) {
       t = planner.planTo(now, start, goal, {.free_goal_yaw = true, .relax_heading = true, .neighbours = neighbours});
       // Smoothing cut a corner: follow the search path itself, the in-view one first (it may
       // keep the closer margin to unknown space), then the relaxed one.
       for (const bool relax : {false, true}) {
-        if (t.ok || t.check.conflict_uav >= 0) break;
+        if (t.ok() || t.check.conflict_uav >= 0) break;
         t = planner.planTo(now, start, goal,
                            {.free_goal_yaw = true, .relax_heading = relax, .neighbours = neighbours, .follow_search_path = true});
       }
-      home.relaxed = t.ok;
+      home.relaxed = t.ok();
     }
-    if (t.ok) {
+    if (t.ok()) {
       home.goal = g;
       return home;
     }
@@ -43,7 +43,7 @@ WayHome planWayHome(TimePoint now, const trajectory::StartState& start, const st
   for (std::size_t g = 0; g < goals.size(); ++g) {
     CheckedTrajectory narrow =
         narrow_planner->planTo(now, start, {goals[g], yaw}, {.free_goal_yaw = true, .relax_heading = true, .neighbours = neighbours});
-    if (!narrow.ok) continue;
+    if (!narrow.ok()) continue;
     home.way = std::move(narrow);
     home.goal = g;
     home.narrow = true;

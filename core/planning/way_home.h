@@ -27,7 +27,7 @@ struct WayHome {
   bool relaxed = false;        // planned without the in-view rule
   bool narrow = false;         // by the narrow planner: held to its check, flown slowly
   std::string home_detail;     // why the way to the take-off spot itself failed
-  bool blockedByDrone() const { return !way.ok && way.check.conflict_uav >= 0; }
+  bool blockedByDrone() const { return !way.ok() && way.check.conflict_uav >= 0; }
 };
 
 /// The first goal (in order) a way reaches from `start`, with `yaw` free at arrival; the

@@ -34,7 +34,7 @@ TrajectoryCheck SafetyMonitor::checkRest(TimePoint now, const Trajectory& flight
   PredictedPaths earlier, later;
   for (const PredictedPath& other : neighbours) (committedBefore(other, own) ? earlier : later).push_back(other);
   TrajectoryCheck c = check(earlier, std::numeric_limits<double>::infinity());
-  if (c.ok && !later.empty()) c = check(later, yield_horizon_s_);
+  if (c.ok() && !later.empty()) c = check(later, yield_horizon_s_);
   return c;
 }
 

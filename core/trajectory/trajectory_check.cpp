@@ -55,14 +55,14 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
                                 const DynamicLimits& limits, const TrajectoryCheckParams& params, const CheckScope& scope) {
   TrajectoryCheck out;
   if (trajectory.empty()) {
-    out.ok = false;
+    out.failure = CheckFailure::kEmpty;
     out.reason = "empty trajectory";
     out.first_failure_s = 0.0;
     return out;
   }
-  auto fail = [&](std::string reason, double t) {
-    if (!out.ok) return;
-    out.ok = false;
+  auto fail = [&](CheckFailure failure, std::string reason, double t) {
+    if (!out.ok()) return;
+    out.failure = failure;
     out.reason = std::move(reason);
     out.first_failure_s = t;
   };
@@ -94,27 +94,31 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
     if (k > 0) travelled += (s.position - previous).norm();
     previous = s.position;
     if (!map.grid().containsPoint(s.position)) {
-      fail(describe("outside the map box", t, s.position), t);
+      fail(CheckFailure::kOutsideMap, describe("outside the map box", t, s.position), t);
       continue;
     }
     const map::VoxelState state = map.stateAt(s.position);
-    if (state != map::VoxelState::kFree) fail(describe(state == map::VoxelState::kUnknown ? "unknown space" : "occupied space", t, s.position), t);
+    if (state != map::VoxelState::kFree) {
+      const bool unknown = state == map::VoxelState::kUnknown;
+      fail(unknown ? CheckFailure::kUnknownSpace : CheckFailure::kOccupiedSpace,
+           describe(unknown ? "unknown space" : "occupied space", t, s.position), t);
+    }
     const double unknown_margin = scope.heading_relaxed ? params.relaxed_unknown_clearance_m : params.unknown_clearance_m;
     if (scope.unknown_margin && state == map::VoxelState::kFree && map.unknownWithin(s.position, unknown_margin)) {
-      fail(describe("unknown space within (m)", unknown_margin, t, s.position), t);
+      fail(CheckFailure::kNearUnknown, describe("unknown space within (m)", unknown_margin, t, s.position), t);
     }
     const double d = clearanceAt(s.position, map, esdf, scope.margin);
     out.min_clearance_m = std::min(out.min_clearance_m, d);
     const double required = travelled <= params.start_relief_m ? relief_clearance : params.min_clearance_m;
-    if (d < required) fail(describe("clearance (m)", d, t, s.position), t);
+    if (d < required) fail(CheckFailure::kClearance, describe("clearance (m)", d, t, s.position), t);
     const double speed = s.velocity.head<2>().norm();
     out.max_speed_mps = std::max(out.max_speed_mps, speed);
     out.max_yaw_rate_radps = std::max(out.max_yaw_rate_radps, std::abs(s.yaw_rate_radps));
     if (scope.limits) {
-      if (speed > tol * limits.max_velocity_mps) fail(describe("horizontal speed (m/s)", speed, t, s.position), t);
-      if (std::abs(s.velocity.z()) > tol * limits.max_vertical_velocity_mps) fail(describe("vertical speed (m/s)", s.velocity.z(), t, s.position), t);
-      if (s.acceleration.norm() > tol * limits.max_acceleration_mps2) fail(describe("acceleration (m/s^2)", s.acceleration.norm(), t, s.position), t);
-      if (std::abs(s.yaw_rate_radps) > tol * limits.max_yaw_rate_radps) fail(describe("yaw rate (rad/s)", s.yaw_rate_radps, t, s.position), t);
+      if (speed > tol * limits.max_velocity_mps) fail(CheckFailure::kSpeed, describe("horizontal speed (m/s)", speed, t, s.position), t);
+      if (std::abs(s.velocity.z()) > tol * limits.max_vertical_velocity_mps) fail(CheckFailure::kVerticalSpeed, describe("vertical speed (m/s)", s.velocity.z(), t, s.position), t);
+      if (s.acceleration.norm() > tol * limits.max_acceleration_mps2) fail(CheckFailure::kAcceleration, describe("acceleration (m/s^2)", s.acceleration.norm(), t, s.position), t);
+      if (std::abs(s.yaw_rate_radps) > tol * limits.max_yaw_rate_radps) fail(CheckFailure::kYawRate, describe("yaw rate (rad/s)", s.yaw_rate_radps, t, s.position), t);
     }
     if (scope.neighbours) {
       const TimePoint at = trajectory.start() + fromSeconds(t);
@@ -123,10 +127,10 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
         const double sep = (s.position - other.positionAt(at)).norm();
         out.min_separation_m = std::min(out.min_separation_m, sep);
         if (sep < required_separation[i]) {
-          if (out.ok) out.conflict_uav = other.uav;
+          if (out.ok()) out.conflict_uav = other.uav;
           char what[64];
           std::snprintf(what, sizeof what, "separation from drone %d (m)", other.uav);
-          fail(describe(what, sep, t, s.position), t);
+          fail(CheckFailure::kSeparation, describe(what, sep, t, s.position), t);
         }
       }
     }
@@ -134,7 +138,7 @@ TrajectoryCheck checkTrajectory(const Trajectory& trajectory, const map::Occupan
       const double off = std::abs(angleDiff(std::atan2(s.velocity.y(), s.velocity.x()), s.yaw_rad));
       if (off > params.half_fov_rad) {
         out.fov_violation_s += (k == 0 || k == n) ? 0.5 * dt : dt;
-        if (scope.field_of_view) fail(describe("flight direction outside the field of view (rad)", off, t, s.position), t);
+        if (scope.field_of_view) fail(CheckFailure::kFieldOfView, describe("flight direction outside the field of view (rad)", off, t, s.position), t);
       }
     }
   }

@@ -3,8 +3,12 @@
 // grows (the safety monitor). FUEL and RACER fly their optimiser's output unchecked (RACER
 // issue 47) and rely on replanning; here an invalid trajectory is never executed.
 
+#include <array>
+#include <cstdint>
 #include <limits>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include "core/common/params.h"
 #include "core/map/esdf.h"
@@ -45,9 +49,42 @@ struct TrajectoryCheckParams {
   void validate() const;
 };
 
+/// The first rule a trajectory broke, named once for the logs and the planning record.
+enum class CheckFailure : std::uint8_t {
+  kNone,
+  kEmpty,            // no trajectory to check
+  kOutsideMap,       // a sample outside the map's box
+  kUnknownSpace,     // a sample in unknown space
+  kOccupiedSpace,    // a sample in occupied space
+  kNearUnknown,      // unknown space within the margin kept from it
+  kClearance,        // closer to a surface than allowed
+  kSpeed,            // horizontal speed above the limit
+  kVerticalSpeed,
+  kAcceleration,
+  kYawRate,
+  kSeparation,       // too close to another drone's predicted path
+  kFieldOfView,      // the flight direction outside the camera's field of view
+};
+inline constexpr std::array<std::pair<std::string_view, CheckFailure>, 13> kCheckFailureNames{{
+    {"none", CheckFailure::kNone},
+    {"empty", CheckFailure::kEmpty},
+    {"outside_map", CheckFailure::kOutsideMap},
+    {"unknown_space", CheckFailure::kUnknownSpace},
+    {"occupied_space", CheckFailure::kOccupiedSpace},
+    {"near_unknown", CheckFailure::kNearUnknown},
+    {"clearance", CheckFailure::kClearance},
+    {"speed", CheckFailure::kSpeed},
+    {"vertical_speed", CheckFailure::kVerticalSpeed},
+    {"acceleration", CheckFailure::kAcceleration},
+    {"yaw_rate", CheckFailure::kYawRate},
+    {"separation", CheckFailure::kSeparation},
+    {"field_of_view", CheckFailure::kFieldOfView},
+}};
+
 struct TrajectoryCheck {
-  bool ok = true;
-  std::string reason;              // empty when ok
+  CheckFailure failure = CheckFailure::kNone;  // the first rule broken
+  bool ok() const { return failure == CheckFailure::kNone; }
+  std::string reason;              // empty when ok: the failure with its value, time and place
   double first_failure_s = std::numeric_limits<double>::infinity();  // since the trajectory's start
   double min_clearance_m = std::numeric_limits<double>::infinity();
   double max_speed_mps = 0.0;

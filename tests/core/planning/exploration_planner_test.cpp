@@ -84,7 +84,9 @@ TEST_F(ExplorationPlannerTest, ABlockedStartBacksAwayToTheNearestPointASearchCan
   EXPECT_EQ(planner.planNext(TimePoint{}, kUnderTheTop, {}).status, ExplorationPlan::Status::kNoReachableTarget);
 
   const CheckedTrajectory escape = planner.planEscape(TimePoint{}, kUnderTheTop);
-  ASSERT_TRUE(escape.ok) << escape.detail;
+  ASSERT_TRUE(escape.ok()) << escape.detail;
+  EXPECT_EQ(escape.verdict, TrajectoryVerdict::kOk);
+  EXPECT_TRUE(escape.detail.empty());
   const trajectory::Trajectory& t = escape.plan.trajectory;
   const Vec3 end = t.at(t.duration()).position;
   EXPECT_FALSE(planner.startBlocked(end));
@@ -99,7 +101,7 @@ TEST_F(ExplorationPlannerTest, ABlockedStartBacksAwayToTheNearestPointASearchCan
   // The planner's own check refuses what the way out is held to: that is why it has its own.
   EXPECT_FALSE(trajectory::checkTrajectory(t, map.map(), map.esdf(), planner.params().trajectory.limits,
                                            planner.params().check, {.field_of_view = false, .heading_relaxed = true})
-                   .ok);
+                   .ok());
   // And from where it ends, exploration goes on.
   const trajectory::StartState out{end, Vec3::Zero(), 0.0, 0.0};
   EXPECT_EQ(planner.planNext(TimePoint{}, out, {}).status, ExplorationPlan::Status::kOk);
@@ -109,13 +111,16 @@ TEST_F(ExplorationPlannerTest, NoWayOutWhenTurnedOffOrInUnknownSpace) {
   const exploration::ExplorationMap& map = *room_;
   PlannerParams off;
   off.escape.enabled = false;
-  EXPECT_FALSE(ExplorationPlanner(map, off).planEscape(TimePoint{}, kUnderTheTop).ok);
+  const CheckedTrajectory turned_off = ExplorationPlanner(map, off).planEscape(TimePoint{}, kUnderTheTop);
+  EXPECT_FALSE(turned_off.ok());
+  EXPECT_EQ(turned_off.verdict, TrajectoryVerdict::kTurnedOff);
   // Behind the room's wall, where the camera never looked: no free space to back away through.
   const ExplorationPlanner planner(map, PlannerParams{});
   const trajectory::StartState unknown{Vec3(-0.4, 2.0, 1.0), Vec3::Zero(), 0.0, 0.0};
   ASSERT_TRUE(planner.startBlocked(unknown.position));
   const CheckedTrajectory escape = planner.planEscape(TimePoint{}, unknown);
-  EXPECT_FALSE(escape.ok);
+  EXPECT_FALSE(escape.ok());
+  EXPECT_NE(escape.verdict, TrajectoryVerdict::kOk);
   EXPECT_FALSE(escape.detail.empty());
 }
 

@@ -31,7 +31,7 @@ TEST_F(WayHomeTest, TheGoalsAreTheSpotAtFlightHeightThenTwoRingsAroundIt) {
 TEST_F(WayHomeTest, FliesToTheTakeOffSpotWhenAWayReachesIt) {
   const std::vector<Vec3> goals = homeGoals(home_, 1.2, 0.6);
   const WayHome way = planWayHome(at(0.0), start_, goals, 0.0, *planner_, nullptr, nullptr);
-  ASSERT_TRUE(way.way.ok) << way.way.detail;
+  ASSERT_TRUE(way.way.ok()) << way.way.detail;
   EXPECT_EQ(way.goal, 0u);
   EXPECT_FALSE(way.narrow);
   const trajectory::Trajectory& t = way.way.plan.trajectory;
@@ -45,7 +45,7 @@ TEST_F(WayHomeTest, ADroneInTheWayIsWaitedForNotFlownAroundNarrowly) {
   parked.rest_position = goals.front();
   const trajectory::PredictedPaths neighbours{parked};
   const WayHome way = planWayHome(at(0.0), start_, goals, 0.0, *planner_, planner_.get(), &neighbours);
-  EXPECT_FALSE(way.way.ok);
+  EXPECT_FALSE(way.way.ok());
   EXPECT_TRUE(way.blockedByDrone()) << way.way.detail;
   EXPECT_EQ(way.way.check.conflict_uav, 1);
   EXPECT_FALSE(way.narrow);
@@ -56,7 +56,7 @@ TEST_F(WayHomeTest, AHomeNoWayReachesSaysWhy) {
   const Vec3 outside(9.0, 2.0, 0.0);  // beyond the room's east wall, in unknown space
   const std::vector<Vec3> goals = homeGoals(outside, 1.2, 0.6);
   const WayHome way = planWayHome(at(0.0), start_, goals, 0.0, *planner_, planner_.get(), nullptr);
-  EXPECT_FALSE(way.way.ok);
+  EXPECT_FALSE(way.way.ok());
   EXPECT_FALSE(way.blockedByDrone());
   EXPECT_FALSE(way.home_detail.empty());
 }

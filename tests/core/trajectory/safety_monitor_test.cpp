@@ -47,10 +47,10 @@ TEST(SafetyMonitorTest, StopsAFlightIntoAWallAndPassesOneThatStaysClear) {
   const TrajectoryCheckParams params;
   const Trajectory into = line(room.map, *room.esdf, Vec3(3.0, 2, 1.5), Vec3(4.95, 2, 1.5));
   const TrajectoryCheck stopped = monitor.checkRest(TimePoint{}, into, drone(0, 0.0), {}, params, nullptr);
-  EXPECT_FALSE(stopped.ok);
+  EXPECT_FALSE(stopped.ok());
   EXPECT_NE(stopped.reason.find("clearance"), std::string::npos) << stopped.reason;
   const Trajectory clear = line(room.map, *room.esdf, Vec3(1.0, 2, 1.5), Vec3(3.5, 2, 1.5));
-  EXPECT_TRUE(monitor.checkRest(TimePoint{}, clear, drone(0, 0.0), {}, params, nullptr).ok);
+  EXPECT_TRUE(monitor.checkRest(TimePoint{}, clear, drone(0, 0.0), {}, params, nullptr).ok());
 }
 
 TEST(SafetyMonitorTest, OnlyTheRestOfTheFlightIsChecked) {
@@ -59,10 +59,10 @@ TEST(SafetyMonitorTest, OnlyTheRestOfTheFlightIsChecked) {
   const Trajectory flight = line(room.map, *room.esdf, Vec3(1.0, 2, 1.5), Vec3(4.0, 2, 1.5));
   // A drone resting on the flight's first part: a conflict there only.
   const PredictedPaths at_start{drone(1, -1.0, Vec3(2.0, 2, 1.5))};
-  EXPECT_FALSE(monitor.checkRest(TimePoint{}, flight, drone(0, 0.0), at_start, TrajectoryCheckParams{}, nullptr).ok);
+  EXPECT_FALSE(monitor.checkRest(TimePoint{}, flight, drone(0, 0.0), at_start, TrajectoryCheckParams{}, nullptr).ok());
   const double past = 0.8 * flight.duration();
   ASSERT_GT(flight.at(past).position.x(), 2.0 + TrajectoryCheckParams{}.min_separation_m);
-  EXPECT_TRUE(monitor.checkRest(at(past), flight, drone(0, 0.0), at_start, TrajectoryCheckParams{}, nullptr).ok);
+  EXPECT_TRUE(monitor.checkRest(at(past), flight, drone(0, 0.0), at_start, TrajectoryCheckParams{}, nullptr).ok());
 }
 
 TEST(SafetyMonitorTest, APathCommittedLaterStopsThisDroneOnlyWithinTheYieldHorizon) {
@@ -77,15 +77,15 @@ TEST(SafetyMonitorTest, APathCommittedLaterStopsThisDroneOnlyWithinTheYieldHoriz
   const PredictedPaths later{drone(1, 6.0, Vec3(4.0, 2, 1.5))};
   const TrajectoryCheckParams params;
   const TrajectoryCheck blocked = monitor.checkRest(TimePoint{}, flight, own, earlier, params, nullptr);
-  EXPECT_FALSE(blocked.ok) << "a path committed first has the right of way over the whole flight";
+  EXPECT_FALSE(blocked.ok()) << "a path committed first has the right of way over the whole flight";
   EXPECT_EQ(blocked.conflict_uav, 1);
-  EXPECT_TRUE(monitor.checkRest(TimePoint{}, flight, own, later, params, nullptr).ok)
+  EXPECT_TRUE(monitor.checkRest(TimePoint{}, flight, own, later, params, nullptr).ok())
       << "the later drone yields: its conflict is seconds away";
   const TrajectoryCheck close = monitor.checkRest(at(flight.duration() - 0.2), flight, own, later, params, nullptr);
-  EXPECT_FALSE(close.ok) << "within the horizon even a later path stops this drone";
+  EXPECT_FALSE(close.ok()) << "within the horizon even a later path stops this drone";
   // Same since: the lower id goes first.
-  EXPECT_FALSE(monitor.checkRest(TimePoint{}, flight, drone(2, 5.0), {drone(1, 5.0, Vec3(4.0, 2, 1.5))}, params, nullptr).ok);
-  EXPECT_TRUE(monitor.checkRest(TimePoint{}, flight, drone(0, 5.0), {drone(1, 5.0, Vec3(4.0, 2, 1.5))}, params, nullptr).ok);
+  EXPECT_FALSE(monitor.checkRest(TimePoint{}, flight, drone(2, 5.0), {drone(1, 5.0, Vec3(4.0, 2, 1.5))}, params, nullptr).ok());
+  EXPECT_TRUE(monitor.checkRest(TimePoint{}, flight, drone(0, 5.0), {drone(1, 5.0, Vec3(4.0, 2, 1.5))}, params, nullptr).ok());
 }
 
 }  // namespace

@@ -141,14 +141,14 @@ TEST(TrajectoryOptimizerTest, TwoDronesOnCrossingPathsKeepTheirSeparation) {
   const TrajectoryPlan blind = opt.plan(TimePoint{}, start, goal);
   ASSERT_EQ(blind.status, PlanStatus::kOk) << blind.detail;
   const TrajectoryCheck blind_check = checkTrajectory(blind.trajectory, room.map, *room.esdf, DynamicLimits{}, check_params, scope);
-  EXPECT_FALSE(blind_check.ok);
+  EXPECT_FALSE(blind_check.ok());
   EXPECT_EQ(blind_check.conflict_uav, 1);
   EXPECT_LT(blind_check.min_separation_m, 1.0);
 
   const TrajectoryPlan aware = opt.plan(TimePoint{}, start, goal, PlanOptions{.neighbours = &others});
   ASSERT_EQ(aware.status, PlanStatus::kOk) << aware.detail;
   const TrajectoryCheck aware_check = checkTrajectory(aware.trajectory, room.map, *room.esdf, DynamicLimits{}, check_params, scope);
-  EXPECT_TRUE(aware_check.ok) << aware_check.reason;
+  EXPECT_TRUE(aware_check.ok()) << aware_check.reason;
   EXPECT_GE(aware_check.min_separation_m, check_params.min_separation_m);
 }
 
@@ -165,12 +165,12 @@ TEST(TrajectoryOptimizerTest, DronesAlreadyTooCloseMayMoveApartButNotCloser) {
   const TrajectoryPlan away = opt.plan(TimePoint{}, start, {Vec3(2.0, 3.0, 1.5), std::numbers::pi});
   ASSERT_EQ(away.status, PlanStatus::kOk) << away.detail;
   const TrajectoryCheck away_check = checkTrajectory(away.trajectory, room.map, *room.esdf, DynamicLimits{}, check_params, scope);
-  EXPECT_TRUE(away_check.ok) << away_check.reason;
+  EXPECT_TRUE(away_check.ok()) << away_check.reason;
   const StartState facing{Vec3(3.9, 3.0, 1.5), Vec3::Zero(), 0.0, 0.0};
   const TrajectoryPlan closer = opt.plan(TimePoint{}, facing, {Vec3(4.3, 3.0, 1.5), 0.0});
   ASSERT_EQ(closer.status, PlanStatus::kOk) << closer.detail;
   const TrajectoryCheck closer_check = checkTrajectory(closer.trajectory, room.map, *room.esdf, DynamicLimits{}, check_params, scope);
-  EXPECT_FALSE(closer_check.ok);
+  EXPECT_FALSE(closer_check.ok());
   EXPECT_EQ(closer_check.conflict_uav, 1);
 }
 
@@ -205,7 +205,7 @@ TEST(TrajectoryOptimizerTest, FollowingTheSearchPathHugsItInsteadOfCuttingCorner
   EXPECT_EQ(dense.iterations, 0) << "no optimisation";
   const TrajectoryCheck check = checkTrajectory(dense.trajectory, room.map, *room.esdf, DynamicLimits{}, TrajectoryCheckParams{},
                                                 CheckScope{.field_of_view = false, .heading_relaxed = true});
-  EXPECT_TRUE(check.ok) << check.reason;
+  EXPECT_TRUE(check.ok()) << check.reason;
 }
 
 struct ModeCase {
@@ -224,7 +224,7 @@ TEST(TrajectoryOptimizerTest, AStarModeKeepsClearanceLimitsAndTheFieldOfView) {
   ASSERT_EQ(plan.status, PlanStatus::kOk) << plan.detail;
   const TrajectoryOptimizerParams p = paramsFor(TrajectoryMode::kAStar);
   const TrajectoryCheck check = checkTrajectory(plan.trajectory, room.map, *room.esdf, p.limits, TrajectoryCheckParams{}, CheckScope{});
-  EXPECT_TRUE(check.ok) << check.reason;
+  EXPECT_TRUE(check.ok()) << check.reason;
   EXPECT_GE(check.min_clearance_m, 0.3);
   EXPECT_LE(check.max_speed_mps, 1.05 * p.limits.max_velocity_mps);
   EXPECT_LE(check.max_yaw_rate_radps, 1.05 * p.limits.max_yaw_rate_radps);
@@ -263,7 +263,7 @@ TEST(TrajectoryOptimizerTest, BaselineYawIsPlannedSeparatelyAndLeavesTheFieldOfV
   CheckScope scope;
   scope.field_of_view = false;  // the baseline does not promise it
   const TrajectoryCheck check = checkTrajectory(plan.trajectory, room.map, *room.esdf, p.limits, TrajectoryCheckParams{}, scope);
-  EXPECT_TRUE(check.ok) << check.reason;
+  EXPECT_TRUE(check.ok()) << check.reason;
   // The detour through the gap and the sideways goal yaw: FUEL's yaw cuts across the flight direction.
   EXPECT_GT(check.fov_violation_s, 0.5);
 }
@@ -274,7 +274,7 @@ TEST(TrajectoryOptimizerTest, ConstrainedModeFromAStraightLineCannotPassTheWall)
   ASSERT_EQ(plan.status, PlanStatus::kOk);
   const TrajectoryCheck check = checkTrajectory(plan.trajectory, room.map, *room.esdf, DynamicLimits{}, TrajectoryCheckParams{}, CheckScope{});
   // A local optimiser started through the wall stays stuck in it: the check must reject it.
-  EXPECT_FALSE(check.ok);
+  EXPECT_FALSE(check.ok());
 }
 
 TEST(TrajectoryOptimizerTest, ALongRelaxedPlanTurnsToFaceItsMotionAndAShortHopFliesSideways) {
@@ -292,12 +292,12 @@ TEST(TrajectoryOptimizerTest, ALongRelaxedPlanTurnsToFaceItsMotionAndAShortHopFl
   };
   const TrajectoryPlan transit = relaxed(4.0);
   const TrajectoryCheck far = checkTrajectory(transit.trajectory, room.map, *room.esdf, DynamicLimits{}, TrajectoryCheckParams{}, scope);
-  EXPECT_TRUE(far.ok) << far.reason;
+  EXPECT_TRUE(far.ok()) << far.reason;
   EXPECT_LT(far.fov_violation_s, 0.3) << "a 4 m transit faces its motion";
   EXPECT_NEAR(angleDiff(transit.trajectory.at(transit.trajectory.duration()).yaw_rad, sideways), 0.0, 1e-6);
   const TrajectoryPlan hop = relaxed(0.8);
   const TrajectoryCheck near = checkTrajectory(hop.trajectory, room.map, *room.esdf, DynamicLimits{}, TrajectoryCheckParams{}, scope);
-  EXPECT_TRUE(near.ok) << near.reason;
+  EXPECT_TRUE(near.ok()) << near.reason;
   EXPECT_GT(near.fov_violation_s, 0.5) << "a pair's short sideways hop is flown as searched";
 }
 
@@ -306,8 +306,16 @@ TEST(TrajectoryCheckTest, RejectsUnknownSpaceAndReportsWhere) {
   const TrajectoryOptimizer opt(room.map, *room.esdf, paramsFor(TrajectoryMode::kConstrained));
   // The room is known only inside the box; the map ends at z = 3: leave through the ceiling.
   const UniformBspline s = opt.initialise({Vec3(2, 3, 2.0), Vec3::Zero(), 0.0, 0.0}, {{Vec3(2, 3, 2.0), 0.0}, {Vec3(3, 3, 3.4), 0.0}});
-  const TrajectoryCheck check = checkTrajectory(Trajectory(TimePoint{}, s), room.map, *room.esdf, DynamicLimits{}, TrajectoryCheckParams{}, CheckScope{});
-  EXPECT_FALSE(check.ok);
+  CheckScope scope;
+  scope.limits = false;  // the unoptimised climb breaks the acceleration limit first: the space is what is tested
+  scope.field_of_view = false;
+  const TrajectoryCheck check = checkTrajectory(Trajectory(TimePoint{}, s), room.map, *room.esdf, DynamicLimits{}, TrajectoryCheckParams{}, scope);
+  EXPECT_FALSE(check.ok());
+  // Leaving the known box, the first rule broken is a rule of space (the clearance comes first
+  // to the edge of the known box).
+  EXPECT_TRUE(check.failure == CheckFailure::kNearUnknown || check.failure == CheckFailure::kUnknownSpace ||
+              check.failure == CheckFailure::kOutsideMap || check.failure == CheckFailure::kClearance)
+      << enumName<CheckFailure>(check.failure, kCheckFailureNames);
   EXPECT_GT(check.first_failure_s, 0.0);
   EXPECT_FALSE(check.reason.empty());
 }
@@ -325,20 +333,23 @@ TEST(TrajectoryCheckTest, StartReliefLetsADroneTooCloseToAWallLeaveButNotFollowI
   const DynamicLimits limits;
   // 0.33 m from the wall, under the 0.4 m clearance: moving away is the way out.
   const TrajectoryCheck away = checkTrajectory(line(Vec3(4.72, 2, 1.5), Vec3(3.2, 2, 1.5)), room.map, *room.esdf, limits, params, scope);
-  EXPECT_TRUE(away.ok) << away.reason;
+  EXPECT_TRUE(away.ok()) << away.reason;
+  EXPECT_EQ(away.failure, CheckFailure::kNone);
+  EXPECT_TRUE(away.reason.empty());
   EXPECT_LT(away.min_clearance_m, params.min_clearance_m);
   // ... but flying along the wall at that distance past the relief is not.
   const TrajectoryCheck along = checkTrajectory(line(Vec3(4.72, 1, 1.5), Vec3(4.72, 3, 1.5)), room.map, *room.esdf, limits, params, scope);
-  EXPECT_FALSE(along.ok);
+  EXPECT_FALSE(along.ok());
+  EXPECT_EQ(along.failure, CheckFailure::kClearance) << along.reason;
   EXPECT_NE(along.reason.find("clearance"), std::string::npos) << along.reason;
   EXPECT_GT(along.first_failure_s, 0.0);
   // Closer than the body radius and margin (0.2 m): no relief at all.
   const TrajectoryCheck touching = checkTrajectory(line(Vec3(4.85, 2, 1.5), Vec3(3.2, 2, 1.5)), room.map, *room.esdf, limits, params, scope);
-  EXPECT_FALSE(touching.ok);
+  EXPECT_FALSE(touching.ok());
   EXPECT_EQ(touching.first_failure_s, 0.0);
   // Towards the wall from the reduced clearance: rejected within the relief too.
   const TrajectoryCheck closer = checkTrajectory(line(Vec3(4.72, 2, 1.5), Vec3(4.78, 2.5, 1.5)), room.map, *room.esdf, limits, params, scope);
-  EXPECT_FALSE(closer.ok);
+  EXPECT_FALSE(closer.ok());
 }
 
 }  // namespace
