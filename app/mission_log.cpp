@@ -301,7 +301,8 @@ void MissionLog::scene(const mission::MissionSnapshot& snapshot, bool with_map) 
     entities.push_back({{"timestamp", stamp(t)}, {"frame_id", "world"}, {"id", droneName(d.id) + "/planned"},
                         {"lifetime", lifetime}, {"frame_locked", false}, {"lines", std::move(lines)},
                         {"spheres", nlohmann::json::array()}});
-    const nlohmann::json telemetry = {{"sim_time_s", t}, {"phase", d.phase}, {"task", d.task}, {"link", d.link},
+    const nlohmann::json telemetry = {{"sim_time_s", t}, {"phase", mission::phaseName(d.phase)}, {"task", d.task},
+                                      {"link", linkStatusName(d.link)},
                                       {"odometry", d.odometry}, {"paused", d.paused}, {"height_m", d.height_m},
                                       {"battery_percent", d.battery_percent}, {"speed_mps", d.velocity_W.norm()},
                                       {"target_frontier", d.target_frontier}, {"pairs_completed", d.pairs_completed},

@@ -223,9 +223,11 @@ std::shared_ptr<const mission::MissionSnapshot> RecordedMission::snapshotAt(doub
     }
     if (const auto* tel = latest(d.telemetry, t)) {
       const nlohmann::json& j = tel->value;
-      ds.phase = j.value("phase", "");
+      // A name this version does not know (a later log) shows as the first state, not an error
+      // halfway through a replay; the task's words still say what the drone did.
+      ds.phase = enumValue<mission::AgentPhase>(j.value("phase", ""), mission::kAgentPhaseNames).value_or(mission::AgentPhase::kWaitLink);
+      ds.link = enumValue<LinkStatus>(j.value("link", ""), kLinkStatusNames).value_or(LinkStatus::kConnecting);
       ds.task = j.value("task", "");
-      ds.link = j.value("link", "");
       ds.odometry = j.value("odometry", "");
       ds.paused = j.value("paused", false);
       ds.height_m = j.value("height_m", 0.0);

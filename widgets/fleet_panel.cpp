@@ -10,6 +10,10 @@
 
 namespace parallax::widgets {
 
+namespace {
+QString qText(std::string_view text) { return QString::fromUtf8(text.data(), static_cast<qsizetype>(text.size())); }
+}  // namespace
+
 FleetPanel::FleetPanel(QWidget* parent) : QWidget(parent) {
   table_ = new QTableWidget(0, kColumnCount, this);
   table_->setHorizontalHeaderLabels({tr("Drone"), tr("Mode"), tr("Task"), tr("Link"), tr("Pose"), tr("Battery"), tr("Speed"),
@@ -95,9 +99,9 @@ void FleetPanel::showSnapshot(const mission::MissionSnapshot& snapshot) {
     ids_.push_back(d.id);
     const QString values[kColumnCount] = {
         QString::number(d.id),
-        d.paused ? tr("paused") : QString::fromStdString(d.phase),
+        d.paused ? tr("paused") : qText(mission::phaseName(d.phase)),
         QString::fromStdString(d.task),
-        QString::fromStdString(d.link),
+        qText(linkStatusName(d.link)),
         QString::fromStdString(d.odometry),
         QString("%1 %").arg(d.battery_percent, 0, 'f', 0),
         QString("%1 m/s").arg(d.velocity_W.norm(), 0, 'f', 2),

@@ -106,7 +106,7 @@ class MainWindow : public QMainWindow {
   // What has been alerted per drone, so that a state raises one alert, not one per snapshot.
   struct DroneAlerts {
     bool low_battery = false;
-    std::string link = "connected";
+    LinkStatus link = LinkStatus::kConnected;
   };
   std::map<int, DroneAlerts> drone_alerts_;
   QPlainTextEdit* log_ = nullptr;

@@ -3,12 +3,16 @@
 // accepts. Units are SI in the world frame W of pose.h (z up); the relay driver converts from
 // DJI's NED / degrees conventions at the boundary.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include "core/common/ids.h"
 #include "core/common/image.h"
+#include "core/common/params.h"
 #include "core/common/pose.h"
 #include "core/common/time.h"
 
@@ -55,15 +59,13 @@ enum class VehicleAction : std::uint8_t { kTakeOff, kLand, kHover };
 
 enum class LinkStatus : std::uint8_t { kConnecting, kConnected, kDegraded, kLost };
 
-constexpr const char* linkStatusName(LinkStatus s) {
-  switch (s) {
-    case LinkStatus::kConnecting: return "connecting";
-    case LinkStatus::kConnected: return "connected";
-    case LinkStatus::kDegraded: return "degraded";
-    case LinkStatus::kLost: return "lost";
-  }
-  return "?";
-}
+inline constexpr std::array<std::pair<std::string_view, LinkStatus>, 4> kLinkStatusNames{{
+    {"connecting", LinkStatus::kConnecting},
+    {"connected", LinkStatus::kConnected},
+    {"degraded", LinkStatus::kDegraded},
+    {"lost", LinkStatus::kLost},
+}};
+inline std::string_view linkStatusName(LinkStatus s) { return enumName<LinkStatus>(s, kLinkStatusNames); }
 
 struct LinkState {
   LinkStatus status = LinkStatus::kConnecting;

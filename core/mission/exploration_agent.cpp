@@ -13,18 +13,6 @@
 
 namespace parallax::mission {
 
-std::string_view phaseName(AgentPhase p) {
-  switch (p) {
-    case AgentPhase::kWaitLink: return "waiting for link";
-    case AgentPhase::kTakingOff: return "taking off";
-    case AgentPhase::kExploring: return "exploring";
-    case AgentPhase::kReturning: return "returning";
-    case AgentPhase::kLanding: return "landing";
-    case AgentPhase::kDone: return "done";
-  }
-  return "?";
-}
-
 std::string_view ExplorationAgent::taskName() const {
   if (link_lost_) return "link lost: the drone brakes to a hover";
   if (paused_) return "paused: hovering";

@@ -36,6 +36,7 @@
 #include "core/exploration/exploration_map.h"
 #include "core/exploration/map_writer.h"
 #include "core/mission/agent_params.h"
+#include "core/mission/agent_phase.h"
 #include "core/mission/depth_requests.h"
 #include "core/mission/exploration_end.h"
 #include "core/mission/flight.h"
@@ -56,8 +57,6 @@
 
 namespace parallax::mission {
 
-enum class AgentPhase : std::uint8_t { kWaitLink, kTakingOff, kExploring, kReturning, kLanding, kDone };
-std::string_view phaseName(AgentPhase p);
 
 
 /// One planning step (ExplorationPlanner::planNext) as planning.csv reports it.

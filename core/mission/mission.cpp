@@ -111,9 +111,9 @@ DroneSnapshot Mission::droneSnapshot(int k) const {
   const ExplorationAgent& agent = *agents_[static_cast<std::size_t>(k)];
   DroneSnapshot d;
   d.id = k;
-  d.phase = std::string(phaseName(agent.phase()));
+  d.phase = agent.phase();
   d.task = std::string(agent.taskName());
-  d.link = linkStatusName(drone.link->linkState().status);
+  d.link = drone.link->linkState().status;
   d.odometry = std::string(drone.odometry->name());
   if (const auto est = drone.odometry->latest()) {
     d.odometry += std::string(": ") + perception::qualityName(est->quality);

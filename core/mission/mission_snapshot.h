@@ -9,8 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "core/common/messages.h"
 #include "core/common/pose.h"
 #include "core/exploration/viewpoint_pair.h"
+#include "core/mission/agent_phase.h"
 #include "core/mission/flown_pair.h"
 
 namespace parallax::mission {
@@ -18,9 +20,9 @@ namespace parallax::mission {
 struct DroneSnapshot {
   int id = 0;
   double explored_m3 = 0.0;       // volume this drone's depth made known
-  std::string phase;              // phaseName()
-  std::string task;               // what the drone is doing inside the phase
-  std::string link;               // link state
+  AgentPhase phase = AgentPhase::kWaitLink;
+  std::string task;               // what the drone is doing inside the phase, in words
+  LinkStatus link = LinkStatus::kConnecting;
   std::string odometry;           // the pose source and its quality flag, e.g. "vio: degraded"
   bool paused = false;
   Pose T_W_B = Pose::Identity();  // display pose (the simulator's truth, or the estimate on a real drone)

@@ -148,7 +148,7 @@ void GuiTest::fleetPanelShowsTheSnapshotAndRequestsPause() {
   mission::MissionSnapshot s;
   mission::DroneSnapshot d;
   d.id = 0;
-  d.phase = "exploring";
+  d.phase = mission::AgentPhase::kExploring;
   d.task = "to the first viewpoint";
   d.velocity_W = Vec3(0.3, 0.4, 0.0);
   d.height_m = 1.2;
@@ -294,13 +294,13 @@ void GuiTest::returnHomeAfterConfirmationLandsAtTheStart() {
   };
   window.fleetPanel()->findChild<QPushButton*>("return_home")->click();
   QVERIFY(asked.contains("fly back"));
-  QCOMPARE(QString::fromStdString(window.lastSnapshot()->drones[0].phase), QString("exploring"));
+  QCOMPARE(window.lastSnapshot()->drones[0].phase, mission::AgentPhase::kExploring);
   window.fleetPanel()->confirm = [](const QString&) { return true; };
   window.fleetPanel()->findChild<QPushButton*>("return_home")->click();
-  QCOMPARE(QString::fromStdString(window.lastSnapshot()->drones[0].phase), QString("returning"));
+  QCOMPARE(window.lastSnapshot()->drones[0].phase, mission::AgentPhase::kReturning);
   for (int i = 0; i < 120 && !window.lastSnapshot()->finished; ++i) window.worker()->step(1.0);
   const mission::DroneSnapshot d = window.lastSnapshot()->drones[0];
-  QCOMPARE(QString::fromStdString(d.phase), QString("done"));
+  QCOMPARE(d.phase, mission::AgentPhase::kDone);
   // Landed where it took off (the first point of its track).
   QVERIFY(!d.track.empty());
   QVERIFY2((d.T_W_B.translation() - d.track.front()).norm() < 0.3, "landed away from the start");

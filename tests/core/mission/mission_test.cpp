@@ -92,7 +92,7 @@ TEST_F(MissionTest, TheBaseNodeSharesTheWorkAndTheSnapshotShowsTheEstimates) {
     const Vec3 truth = sim_.world.droneState(d.id).position_W;
     EXPECT_LT((d.T_W_B.translation() - truth).norm(), 0.1) << "drone " << d.id << ": the oracle's estimate";
     EXPECT_FALSE(d.track.empty());
-    EXPECT_EQ(d.phase, "exploring");
+    EXPECT_EQ(d.phase, AgentPhase::kExploring);
   }
   EXPECT_GE(s->flown_pairs.size(), 3u);
   EXPECT_TRUE(std::is_sorted(s->flown_pairs.begin(), s->flown_pairs.end(),
