@@ -63,18 +63,15 @@ struct PerceptionParams {
   int min_occupied_neighbours = 2;
   void visit(ParamVisitor& v) {
     visitEnum<PoseMarginMode>(v, "pose_margin", pose_margin, kPoseMarginModeNames);
-    v.value("pose_error_margin_m", pose_error_margin_m);
-    v.value("stream_pair_spacing_m", stream_pair_spacing_m);
-    v.value("min_occupied_neighbours", min_occupied_neighbours);
+    v.value("pose_error_margin_m", pose_error_margin_m, ParamRange::between(0.0, 1.0));
+    v.value("stream_pair_spacing_m", stream_pair_spacing_m, ParamRange::between(0.0, 10.0));
+    v.value("min_occupied_neighbours", min_occupied_neighbours, ParamRange::between(0, 26));
     visitGroup(v, "pair_depth", pair_depth);
     visitGroup(v, "depth_pool", depth_pool);
     visitGroup(v, "vio", vio);
     visitGroup(v, "map_anchor", map_anchor);
   }
   void validate() const {
-    checkRange("pose_error_margin_m", pose_error_margin_m, 0.0, 1.0);
-    checkRange("stream_pair_spacing_m", stream_pair_spacing_m, 0.0, 10.0);
-    checkRange("min_occupied_neighbours", min_occupied_neighbours, 0, 26);
     validateGroup("pair_depth", pair_depth);
     validateGroup("depth_pool", depth_pool);
     validateGroup("vio", vio);
@@ -115,15 +112,12 @@ struct EvaluationParams {
   double explored_curve_period_s = 5.0;
   ShadowDepthParams shadow_depth;
   void visit(ParamVisitor& v) {
-    v.value("surface_points_per_m2", surface_points_per_m2);
-    v.value("fov_min_speed_mps", fov_min_speed_mps);
-    v.value("explored_curve_period_s", explored_curve_period_s);
+    v.value("surface_points_per_m2", surface_points_per_m2, ParamRange::between(1.0, 1e5));
+    v.value("fov_min_speed_mps", fov_min_speed_mps, ParamRange::nonNegative());
+    v.value("explored_curve_period_s", explored_curve_period_s, ParamRange::positive());
     visitGroup(v, "shadow_depth", shadow_depth);
   }
   void validate() const {
-    checkRange("surface_points_per_m2", surface_points_per_m2, 1.0, 1e5);
-    checkNonNegative("fov_min_speed_mps", fov_min_speed_mps);
-    checkPositive("explored_curve_period_s", explored_curve_period_s);
     validateGroup("shadow_depth", shadow_depth);
   }
 };

@@ -165,20 +165,15 @@ constexpr int kInfoLevel = 2;
 
 void MissionLogParams::visit(ParamVisitor& v) {
   visitGroup(v, "file", file);
-  v.value("pose_period_s", pose_period_s);
-  v.value("still_jpeg_quality", still_jpeg_quality);
-  v.value("depth_cloud_stride_px", depth_cloud_stride_px);
-  v.value("scene_period_s", scene_period_s);
-  v.value("map_period_s", map_period_s);
+  v.value("pose_period_s", pose_period_s, ParamRange::between(0.005, 10.0));
+  v.value("still_jpeg_quality", still_jpeg_quality, ParamRange::between(1, 100));
+  v.value("depth_cloud_stride_px", depth_cloud_stride_px, ParamRange::between(1, 64));
+  v.value("scene_period_s", scene_period_s, ParamRange::between(0.1, 60.0));
+  v.value("map_period_s", map_period_s, ParamRange::between(0.1, 600.0));
 }
 
 void MissionLogParams::validate() const {
   validateGroup("file", file);
-  checkRange("pose_period_s", pose_period_s, 0.005, 10.0);
-  checkRange("still_jpeg_quality", still_jpeg_quality, 1, 100);
-  checkRange("depth_cloud_stride_px", depth_cloud_stride_px, 1, 64);
-  checkRange("scene_period_s", scene_period_s, 0.1, 60.0);
-  checkRange("map_period_s", map_period_s, 0.1, 600.0);
 }
 
 MissionLog::MissionLog(const std::filesystem::path& path, const MissionLogParams& params, int uavs,

@@ -93,7 +93,7 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
     : config_(config), options_(options) {
   using mission::DepthSource;
   using mission::OdometrySource;
-  config_.validate();
+  validateParams(config_);
   if (!(options_.max_sim_time_s > 0.0)) throw InputError("--max-sim-time must be positive");
   if (options_.uavs < 1 || options_.uavs > static_cast<int>(scene.starts.size())) {
     throw InputError("--uavs " + std::to_string(options_.uavs) + ": scene '" + scene.name + "' has " +

@@ -1,18 +1,28 @@
 #pragma once
 // Parameter structs and the one visitor that drives loading, saving and display.
 //
-// A parameter struct is a plain aggregate with default member initialisers, a
-// `void visit(ParamVisitor& v)` that names every field once, and a `void validate() const`
-// that throws ConfigError naming the field. Example:
+// A parameter struct is a plain aggregate with default member initialisers (the default, its
+// unit in the name's suffix: _m, _s, _mps, _rad, _deg, _hz, _px), a `void visit(ParamVisitor& v)`
+// that names every field once with the range it may take, and a `void validate() const` for
+// what a range cannot say (one field bounded by another), throwing ConfigError naming the
+// field. Example:
 //
 //   struct PairParams {
 //     double max_view_distance_m = 3.5;  // paper: d_max
-//     void visit(ParamVisitor& v) { v.value("max_view_distance_m", max_view_distance_m); }
-//     void validate() const { checkPositive("max_view_distance_m", max_view_distance_m); }
+//     double min_view_distance_m = 0.5;
+//     void visit(ParamVisitor& v) {
+//       v.value("max_view_distance_m", max_view_distance_m, ParamRange::positive());
+//       v.value("min_view_distance_m", min_view_distance_m, ParamRange::nonNegative());
+//     }
+//     void validate() const {
+//       checkThat(min_view_distance_m < max_view_distance_m, "min_view_distance_m", "must be below max_view_distance_m");
+//     }
 //   };
 //
-// Loading is strict (yaml_params.h): an unknown key is an error with its full path, a
-// missing key keeps its default, and validate() runs after every load.
+// validateParams() checks both: every declared range (a walk of visit(), nested groups and
+// lists included, errors named by their full path) and validate(). Loading is strict
+// (yaml_params.h): an unknown key is an error with its full path, a missing key keeps its
+// default, and validateParams() runs after every load.
 
 #include <cstddef>
 #include <cstdint>
@@ -30,9 +40,35 @@
 
 namespace parallax {
 
+/// The values a number may take, declared once beside its name (ParamVisitor::value).
+struct ParamRange {
+  enum class Kind : std::uint8_t { kAny, kPositive, kNonNegative, kBetween };
+  Kind kind = Kind::kAny;
+  double min = 0.0, max = 0.0;  // kBetween: [min, max]
+  static constexpr ParamRange positive() { return {Kind::kPositive, 0.0, 0.0}; }
+  static constexpr ParamRange nonNegative() { return {Kind::kNonNegative, 0.0, 0.0}; }
+  static constexpr ParamRange between(double lo, double hi) { return {Kind::kBetween, lo, hi}; }
+  /// Throws ConfigError("<key> = <value>: <why>") when `value` is outside (NaN always is).
+  void check(std::string_view key, double value) const;
+};
+
 class ParamVisitor {
  public:
   virtual ~ParamVisitor() = default;
+  /// A number with the range it may take: readers and writers treat it as a plain value, the
+  /// range check (validateParams) holds it to the range.
+  virtual void value(std::string_view key, double& v, const ParamRange& range) {
+    (void)range;
+    value(key, v);
+  }
+  virtual void value(std::string_view key, int& v, const ParamRange& range) {
+    (void)range;
+    value(key, v);
+  }
+  virtual void value(std::string_view key, std::uint64_t& v, const ParamRange& range) {
+    (void)range;
+    value(key, v);
+  }
   virtual void value(std::string_view key, double& v) = 0;
   virtual void value(std::string_view key, int& v) = 0;
   virtual void value(std::string_view key, std::uint64_t& v) = 0;
@@ -124,7 +160,20 @@ void checkRange(std::string_view key, double value, double min, double max);
 void checkSize(std::string_view key, std::size_t size, std::size_t expected);
 void checkThat(bool condition, std::string_view key, std::string_view reason);
 
-/// Validates a nested group, prefixing its errors with the group's key ("drone.max_...").
+/// Holds every number `visit` declares with a range to it, nested groups and lists included;
+/// errors name the full path.
+void checkRanges(const std::function<void(ParamVisitor&)>& visit);
+
+/// A parameter struct's ranges (as its visit() declares them) and its validate().
+template <ParamStruct T>
+void validateParams(const T& params) {
+  T copy = params;  // visit() takes its fields by reference: the walk reads a copy
+  checkRanges([&copy](ParamVisitor& v) { copy.visit(v); });
+  params.validate();
+}
+
+/// A nested group's validate() (the cross-field checks; its ranges are checked with its
+/// parent's), its errors prefixed with the group's key ("drone.max_...").
 template <ParamStruct T>
 void validateGroup(std::string_view key, const T& group) {
   try {

@@ -26,6 +26,7 @@ class ReadVisitor final : public ParamVisitor {
     }
   }
 
+  using ParamVisitor::value;
   void value(std::string_view key, double& v) override { scalar(key, v, "a number"); }
   void value(std::string_view key, int& v) override { scalar(key, v, "an integer"); }
   void value(std::string_view key, std::uint64_t& v) override {
@@ -134,6 +135,7 @@ class ReadVisitor final : public ParamVisitor {
 class WriteVisitor final : public ParamVisitor {
  public:
   explicit WriteVisitor(YAML::Emitter& out) : out_(out) {}
+  using ParamVisitor::value;
   void value(std::string_view key, double& v) override { emit(key, v); }
   void value(std::string_view key, int& v) override { emit(key, v); }
   void value(std::string_view key, std::uint64_t& v) override { emit(key, v); }
@@ -316,6 +318,59 @@ void checkSize(std::string_view key, std::size_t size, std::size_t expected) {
 
 void checkThat(bool condition, std::string_view key, std::string_view reason) {
   if (!condition) throw ConfigError(std::string(key) + ": " + std::string(reason));
+}
+
+void ParamRange::check(std::string_view key, double value) const {
+  switch (kind) {
+    case Kind::kAny:
+      return;
+    case Kind::kPositive:
+      checkPositive(key, value);
+      return;
+    case Kind::kNonNegative:
+      checkNonNegative(key, value);
+      return;
+    case Kind::kBetween:
+      checkRange(key, value, min, max);
+      return;
+  }
+}
+
+namespace {
+// Walks a struct's visit() and holds each number declared with a range to it.
+class RangeCheckVisitor final : public ParamVisitor {
+ public:
+  explicit RangeCheckVisitor(std::string prefix = {}) : prefix_(std::move(prefix)) {}
+  void value(std::string_view key, double& v, const ParamRange& range) override { range.check(path(key), v); }
+  void value(std::string_view key, int& v, const ParamRange& range) override { range.check(path(key), double(v)); }
+  void value(std::string_view key, std::uint64_t& v, const ParamRange& range) override { range.check(path(key), double(v)); }
+  void value(std::string_view, double&) override {}
+  void value(std::string_view, int&) override {}
+  void value(std::string_view, std::uint64_t&) override {}
+  void value(std::string_view, bool&) override {}
+  void value(std::string_view, std::string&) override {}
+  void value(std::string_view, std::vector<double>&) override {}
+  void value(std::string_view, std::vector<std::vector<double>>&) override {}
+  void group(std::string_view key, const std::function<void(ParamVisitor&)>& fn) override {
+    RangeCheckVisitor sub(path(key));
+    fn(sub);
+  }
+  void list(std::string_view key, std::size_t& count, const std::function<void(std::size_t, ParamVisitor&)>& fn) override {
+    for (std::size_t i = 0; i < count; ++i) {
+      RangeCheckVisitor sub(path(key) + "[" + std::to_string(i) + "]");
+      fn(i, sub);
+    }
+  }
+  std::string path(std::string_view key) const override { return joinPath(prefix_, key); }
+
+ private:
+  std::string prefix_;
+};
+}  // namespace
+
+void checkRanges(const std::function<void(ParamVisitor&)>& visit) {
+  RangeCheckVisitor checker;
+  visit(checker);
 }
 
 }  // namespace parallax

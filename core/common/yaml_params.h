@@ -43,7 +43,7 @@ T readParams(const ParamDocument& doc) {
   T params;
   doc.read([&params](ParamVisitor& v) { params.visit(v); });
   try {
-    params.validate();
+    validateParams(params);
   } catch (const ConfigError& e) {
     throw ConfigError(doc.source() + ": " + e.what());
   }

@@ -28,7 +28,7 @@ void ExplorationMapParams::visit(ParamVisitor& v) {
   visitGroup(v, "hgrid", hgrid);
   visitGroup(v, "frontier", frontier);
   visitGroup(v, "pairs", pairs);
-  v.value("rebuild_region_m", rebuild_region_m);
+  v.value("rebuild_region_m", rebuild_region_m, ParamRange::positive());
   v.value("rebuild_keeps_free", rebuild_keeps_free);
 }
 
@@ -39,13 +39,12 @@ void ExplorationMapParams::validate() const {
   validateGroup("hgrid", hgrid);
   validateGroup("frontier", frontier);
   validateGroup("pairs", pairs);
-  checkPositive("rebuild_region_m", rebuild_region_m);
 }
 
 ExplorationMap::ExplorationMap(const Vec3& box_min, const Vec3& box_max, const geometry::CameraIntrinsics& camera,
                                double gimbal_pitch_down_rad, const ExplorationMapParams& params)
     : params_(params), box_min_(box_min), box_max_(box_max) {
-  params_.validate();
+  validateParams(params_);
   map_ = std::make_unique<map::OccupancyMap>(box_min, box_max, params_.map);
   esdf_ = std::make_unique<map::Esdf>(*map_, params_.esdf);
   hgrid_ = std::make_unique<map::HGrid>(*map_, params_.hgrid);

@@ -16,22 +16,17 @@ using map::VoxelIndex;
 using map::VoxelState;
 
 void FrontierParams::visit(ParamVisitor& v) {
-  v.value("min_cluster_cells", min_cluster_cells);
-  v.value("max_extent_xy_m", max_extent_xy_m);
-  v.value("downsample_m", downsample_m);
+  v.value("min_cluster_cells", min_cluster_cells, ParamRange::between(1, 1000000));
+  v.value("max_extent_xy_m", max_extent_xy_m, ParamRange::positive());
+  v.value("downsample_m", downsample_m, ParamRange::positive());
   v.value("scan_margin_m", scan_margin_m);
   v.value("min_height_m", min_height_m);
-  v.value("covered_fraction", covered_fraction);
-  v.value("resample_reach_m", resample_reach_m);
+  v.value("covered_fraction", covered_fraction, ParamRange::between(0.0, 1.0));
+  v.value("resample_reach_m", resample_reach_m, ParamRange::nonNegative());
 }
 
 void FrontierParams::validate() const {
-  checkRange("min_cluster_cells", min_cluster_cells, 1, 1000000);
-  checkPositive("max_extent_xy_m", max_extent_xy_m);
-  checkPositive("downsample_m", downsample_m);
   checkSize("scan_margin_m", scan_margin_m.size(), 3);
-  checkRange("covered_fraction", covered_fraction, 0.0, 1.0);
-  checkNonNegative("resample_reach_m", resample_reach_m);
 }
 
 FrontierGeometry Frontier::geometry() const {
@@ -51,7 +46,7 @@ const VoxelIndex kSix[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0,
 FrontierStructure::FrontierStructure(const map::OccupancyMap& map, const PairSampler& sampler,
                                      const FrontierParams& params)
     : map_(map), sampler_(sampler), params_(params) {
-  params_.validate();
+  validateParams(params_);
   owner_.assign(static_cast<std::size_t>(map_.grid().size()), -1);
 }
 

@@ -12,32 +12,23 @@
 namespace parallax::exploration {
 
 void TourCostParams::visit(ParamVisitor& v) {
-  v.value("max_velocity_mps", max_velocity_mps);
-  v.value("max_yaw_rate_radps", max_yaw_rate_radps);
+  v.value("max_velocity_mps", max_velocity_mps, ParamRange::positive());
+  v.value("max_yaw_rate_radps", max_yaw_rate_radps, ParamRange::positive());
   v.value("intermediate_yaw", intermediate_yaw);
-  v.value("motion_consistency_weight", motion_consistency_weight);
+  v.value("motion_consistency_weight", motion_consistency_weight, ParamRange::nonNegative());
 }
 
-void TourCostParams::validate() const {
-  checkPositive("max_velocity_mps", max_velocity_mps);
-  checkPositive("max_yaw_rate_radps", max_yaw_rate_radps);
-  checkNonNegative("motion_consistency_weight", motion_consistency_weight);
-}
+void TourCostParams::validate() const {}
 
 void TourSolverParams::visit(ParamVisitor& v) {
-  v.value("exact_max_nodes", exact_max_nodes);
-  v.value("time_budget_ms", time_budget_ms);
-  v.value("max_iterations", max_iterations);
-  v.value("work_budget", work_budget);
+  v.value("exact_max_nodes", exact_max_nodes, ParamRange::between(1, 16)); // 2^15 x 16 states at most
+  v.value("time_budget_ms", time_budget_ms, ParamRange::positive());
+  v.value("max_iterations", max_iterations, ParamRange::between(0, 1000000));
+  v.value("work_budget", work_budget, ParamRange::between(1, 1000000000));
   v.value("seed", seed);
 }
 
-void TourSolverParams::validate() const {
-  checkRange("exact_max_nodes", exact_max_nodes, 1, 16);  // 2^15 x 16 states at most
-  checkPositive("time_budget_ms", time_budget_ms);
-  checkRange("max_iterations", max_iterations, 0, 1000000);
-  checkRange("work_budget", work_budget, 1, 1000000000);
-}
+void TourSolverParams::validate() const {}
 
 double connectionCost(const Vec3& p_i, double yaw_i, const Vec3& p_j, double yaw_j, double path_length_m,
                       const TourCostParams& p) {
@@ -282,7 +273,7 @@ TourResult solveOpenTourHeuristic(const Eigen::MatrixXd& cost, const TourSolverP
 }
 
 TourResult solveOpenTour(const Eigen::MatrixXd& cost, const TourSolverParams& params) {
-  params.validate();
+  validateParams(params);
   if (cost.rows() <= params.exact_max_nodes) return solveOpenTourExact(cost);
   return solveOpenTourHeuristic(cost, params);
 }

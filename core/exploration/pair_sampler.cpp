@@ -13,69 +13,53 @@ void PairSamplerParams::visit(ParamVisitor& v) {
   visitEnum<SamplingMode>(v, "mode", mode, kSamplingModeNames);
   visitEnum<PairEvaluation>(v, "evaluation", evaluation, kPairEvaluationNames);
   visitGroup(v, "reconstructability", reconstructability);
-  v.value("ring_min_radius_m", ring_min_radius_m);
+  v.value("ring_min_radius_m", ring_min_radius_m, ParamRange::positive());
   v.value("ring_max_radius_m", ring_max_radius_m);
-  v.value("ring_count", ring_count);
-  v.value("ring_step_deg", ring_step_deg);
+  v.value("ring_count", ring_count, ParamRange::between(1, 20));
+  v.value("ring_step_deg", ring_step_deg, ParamRange::between(1.0, 180.0));
   v.value("height_offsets_m", height_offsets_m);
   v.value("yaw_offsets_deg", yaw_offsets_deg);
   v.value("lattice_step_m", lattice_step_m);
   v.value("lattice_height_offsets_m", lattice_height_offsets_m);
   v.value("line_offsets_m", line_offsets_m);
-  v.value("line_step_m", line_step_m);
-  v.value("line_extension_m", line_extension_m);
+  v.value("line_step_m", line_step_m, ParamRange::positive());
+  v.value("line_extension_m", line_extension_m, ParamRange::nonNegative());
   v.value("line_height_offsets_m", line_height_offsets_m);
   v.value("line_yaw_towards_frontier", line_yaw_towards_frontier);
-  v.value("line_min_score", line_min_score);
-  v.value("min_baseline_m", min_baseline_m);
+  v.value("line_min_score", line_min_score, ParamRange::between(0.0, 1.0));
+  v.value("min_baseline_m", min_baseline_m, ParamRange::positive());
   v.value("max_baseline_m", max_baseline_m);
-  v.value("clearance_m", clearance_m);
-  v.value("unknown_clearance_m", unknown_clearance_m);
+  v.value("clearance_m", clearance_m, ParamRange::nonNegative());
+  v.value("unknown_clearance_m", unknown_clearance_m, ParamRange::nonNegative());
   v.value("min_height_m", min_height_m);
   v.value("ceiling_margin_m", ceiling_margin_m);
-  v.value("max_range_m", max_range_m);
-  v.value("fov_margin_deg", fov_margin_deg);
-  v.value("min_visible_fraction", min_visible_fraction);
-  v.value("min_visible_cells", min_visible_cells);
-  v.value("min_score", min_score);
-  v.value("max_candidates", max_candidates);
-  v.value("pairs_kept", pairs_kept);
+  v.value("max_range_m", max_range_m, ParamRange::positive());
+  v.value("fov_margin_deg", fov_margin_deg, ParamRange::between(0.0, 30.0));
+  v.value("min_visible_fraction", min_visible_fraction, ParamRange::between(0.0, 1.0));
+  v.value("min_visible_cells", min_visible_cells, ParamRange::between(1, 10000));
+  v.value("min_score", min_score, ParamRange::between(0.0, 1.0));
+  v.value("max_candidates", max_candidates, ParamRange::between(2, 1000));
+  v.value("pairs_kept", pairs_kept, ParamRange::between(1, 100));
 }
 
 void PairSamplerParams::validate() const {
   validateGroup("reconstructability", reconstructability);
-  checkPositive("ring_min_radius_m", ring_min_radius_m);
   checkRange("ring_max_radius_m", ring_max_radius_m, ring_min_radius_m, 20.0);
-  checkRange("ring_count", ring_count, 1, 20);
-  checkRange("ring_step_deg", ring_step_deg, 1.0, 180.0);
   checkThat(!yaw_offsets_deg.empty(), "yaw_offsets_deg", "needs at least one offset");
   checkThat(!height_offsets_m.empty(), "height_offsets_m", "needs at least one offset");
   checkThat(lattice_step_m == 0.0 || lattice_step_m >= 0.05, "lattice_step_m", "0 (off) or at least 0.05 m");
   checkThat(lattice_step_m == 0.0 || !lattice_height_offsets_m.empty(), "lattice_height_offsets_m",
             "needs at least one offset when the lattice is on");
   checkThat(!line_offsets_m.empty(), "line_offsets_m", "needs at least one offset");
-  checkPositive("line_step_m", line_step_m);
-  checkNonNegative("line_extension_m", line_extension_m);
   checkThat(!line_height_offsets_m.empty(), "line_height_offsets_m", "needs at least one offset");
-  checkRange("line_min_score", line_min_score, 0.0, 1.0);
-  checkPositive("min_baseline_m", min_baseline_m);
   checkRange("max_baseline_m", max_baseline_m, min_baseline_m, 20.0);
-  checkNonNegative("clearance_m", clearance_m);
-  checkNonNegative("unknown_clearance_m", unknown_clearance_m);
-  checkPositive("max_range_m", max_range_m);
-  checkRange("fov_margin_deg", fov_margin_deg, 0.0, 30.0);
-  checkRange("min_visible_fraction", min_visible_fraction, 0.0, 1.0);
-  checkRange("min_visible_cells", min_visible_cells, 1, 10000);
-  checkRange("min_score", min_score, 0.0, 1.0);
-  checkRange("max_candidates", max_candidates, 2, 1000);
-  checkRange("pairs_kept", pairs_kept, 1, 100);
 }
 
 PairSampler::PairSampler(const map::OccupancyMap& map, const map::Esdf& esdf,
                          const geometry::CameraIntrinsics& camera, double gimbal_pitch_down_rad,
                          const PairSamplerParams& params)
     : map_(map), esdf_(esdf), camera_(camera), gimbal_pitch_(gimbal_pitch_down_rad), params_(params) {
-  params_.validate();
+  validateParams(params_);
 }
 
 bool PairSampler::validPosition(const Vec3& p) const {

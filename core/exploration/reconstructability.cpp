@@ -6,19 +6,15 @@
 namespace parallax::exploration {
 
 void ReconstructabilityParams::visit(ParamVisitor& v) {
-  v.value("k1", k1);
-  v.value("k3", k3);
-  v.value("alpha_min_rad", alpha_min_rad);
+  v.value("k1", k1, ParamRange::positive());
+  v.value("k3", k3, ParamRange::positive());
+  v.value("alpha_min_rad", alpha_min_rad, ParamRange::between(0.0, std::numbers::pi / 2));
   v.value("alpha_max_rad", alpha_max_rad);
-  v.value("d_max_m", d_max_m);
+  v.value("d_max_m", d_max_m, ParamRange::positive());
 }
 
 void ReconstructabilityParams::validate() const {
-  checkPositive("k1", k1);
-  checkPositive("k3", k3);
-  checkRange("alpha_min_rad", alpha_min_rad, 0.0, std::numbers::pi / 2);
   checkRange("alpha_max_rad", alpha_max_rad, alpha_min_rad, std::numbers::pi);
-  checkPositive("d_max_m", d_max_m);
 }
 
 double w1(double alpha, const ReconstructabilityParams& p) {

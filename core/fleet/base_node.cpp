@@ -9,29 +9,23 @@
 namespace parallax::fleet {
 
 void BaseNodeParams::visit(ParamVisitor& v) {
-  v.value("assignment_period_s", assignment_period_s);
-  v.value("handover_after_s", handover_after_s);
-  v.value("silent_after_s", silent_after_s);
-  v.value("cell_speed_mps", cell_speed_mps);
-  v.value("keep_bonus_s", keep_bonus_s);
-  v.value("min_cell_demand_m3", min_cell_demand_m3);
+  v.value("assignment_period_s", assignment_period_s, ParamRange::positive());
+  v.value("handover_after_s", handover_after_s, ParamRange::nonNegative());
+  v.value("silent_after_s", silent_after_s, ParamRange::positive());
+  v.value("cell_speed_mps", cell_speed_mps, ParamRange::positive());
+  v.value("keep_bonus_s", keep_bonus_s, ParamRange::nonNegative());
+  v.value("min_cell_demand_m3", min_cell_demand_m3, ParamRange::nonNegative());
   visitGroup(v, "assignment", assignment);
 }
 
 void BaseNodeParams::validate() const {
-  checkPositive("assignment_period_s", assignment_period_s);
-  checkNonNegative("handover_after_s", handover_after_s);
-  checkPositive("silent_after_s", silent_after_s);
-  checkPositive("cell_speed_mps", cell_speed_mps);
-  checkNonNegative("keep_bonus_s", keep_bonus_s);
-  checkNonNegative("min_cell_demand_m3", min_cell_demand_m3);
   validateGroup("assignment", assignment);
 }
 
 BaseNode::BaseNode(const exploration::ExplorationMap& map, std::vector<MemberRef> agents, const BaseNodeParams& params)
     : map_(map), agents_(std::move(agents)), params_(params), unavailable_since_(agents_.size()),
       handed_over_(agents_.size(), false) {
-  params_.validate();
+  validateParams(params_);
   for (std::size_t k = 0; k < agents_.size(); ++k) {
     agents_[k].get().setPathListener([this, k](const trajectory::PredictedPath& path) {
       for (std::size_t j = 0; j < agents_.size(); ++j)

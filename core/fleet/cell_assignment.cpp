@@ -11,19 +11,14 @@
 namespace parallax::fleet {
 
 void AssignmentParams::visit(ParamVisitor& v) {
-  v.value("capacity_slack", capacity_slack);
-  v.value("overload_penalty_per_m3", overload_penalty_per_m3);
-  v.value("max_perturbations", max_perturbations);
-  v.value("acceptance_margin", acceptance_margin);
+  v.value("capacity_slack", capacity_slack, ParamRange::nonNegative());
+  v.value("overload_penalty_per_m3", overload_penalty_per_m3, ParamRange::nonNegative());
+  v.value("max_perturbations", max_perturbations, ParamRange::between(0, 100000));
+  v.value("acceptance_margin", acceptance_margin, ParamRange::between(0.0, 1.0));
   v.value("seed", seed);
 }
 
-void AssignmentParams::validate() const {
-  checkNonNegative("capacity_slack", capacity_slack);
-  checkNonNegative("overload_penalty_per_m3", overload_penalty_per_m3);
-  checkRange("max_perturbations", max_perturbations, 0, 100000);
-  checkRange("acceptance_margin", acceptance_margin, 0.0, 1.0);
-}
+void AssignmentParams::validate() const {}
 
 namespace {
 

@@ -9,32 +9,24 @@
 namespace parallax::fleet {
 
 void ChannelParams::visit(ParamVisitor& v) {
-  v.value("latency_s", latency_s);
-  v.value("bandwidth_bytes_per_s", bandwidth_bytes_per_s);
-  v.value("loss_probability", loss_probability);
+  v.value("latency_s", latency_s, ParamRange::nonNegative());
+  v.value("bandwidth_bytes_per_s", bandwidth_bytes_per_s, ParamRange::positive());
+  v.value("loss_probability", loss_probability, ParamRange::between(0.0, 1.0));
   v.value("seed", seed);
 }
 
-void ChannelParams::validate() const {
-  checkNonNegative("latency_s", latency_s);
-  checkPositive("bandwidth_bytes_per_s", bandwidth_bytes_per_s);
-  checkRange("loss_probability", loss_probability, 0.0, 1.0);
-}
+void ChannelParams::validate() const {}
 
 void DistributedParams::visit(ParamVisitor& v) {
-  v.value("interaction_period_s", interaction_period_s);
-  v.value("path_share_period_s", path_share_period_s);
-  v.value("cell_speed_mps", cell_speed_mps);
-  v.value("min_cell_demand_m3", min_cell_demand_m3);
+  v.value("interaction_period_s", interaction_period_s, ParamRange::positive());
+  v.value("path_share_period_s", path_share_period_s, ParamRange::positive());
+  v.value("cell_speed_mps", cell_speed_mps, ParamRange::positive());
+  v.value("min_cell_demand_m3", min_cell_demand_m3, ParamRange::nonNegative());
   visitGroup(v, "assignment", assignment);
   visitGroup(v, "channel", channel);
 }
 
 void DistributedParams::validate() const {
-  checkPositive("interaction_period_s", interaction_period_s);
-  checkPositive("path_share_period_s", path_share_period_s);
-  checkPositive("cell_speed_mps", cell_speed_mps);
-  checkNonNegative("min_cell_demand_m3", min_cell_demand_m3);
   validateGroup("assignment", assignment);
   validateGroup("channel", channel);
 }
@@ -49,7 +41,7 @@ DistributedFleet::DistributedFleet(std::vector<DistributedMember> members, const
                                    const DistributedParams& params, std::function<void(const perception::DepthResult&)> on_depth)
     : members_(std::move(members)), intrinsics_(intrinsics), params_(params), on_depth_(std::move(on_depth)),
       channel_(params.channel), beliefs_(members_.size()) {
-  params_.validate();
+  validateParams(params_);
   const std::size_t n = members_.size();
   for (std::size_t k = 0; k < n; ++k) {
     Belief& b = beliefs_[k];

@@ -37,7 +37,7 @@ struct ChannelStats {
 template <typename Message>
 class SimChannel {
  public:
-  explicit SimChannel(const ChannelParams& params) : params_(params), rng_(params.seed) { params_.validate(); }
+  explicit SimChannel(const ChannelParams& params) : params_(params), rng_(params.seed) { validateParams(params_); }
 
   void send(TimePoint now, int from, int to, Message message, double size_bytes) {
     ++stats_.sent;

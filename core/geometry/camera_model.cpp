@@ -12,18 +12,13 @@ Eigen::Matrix3d CameraIntrinsics::K() const {
 }
 
 void CameraParams::visit(ParamVisitor& v) {
-  v.value("width_px", width_px);
-  v.value("height_px", height_px);
-  v.value("diagonal_fov_deg", diagonal_fov_deg);
-  v.value("gimbal_pitch_down_deg", gimbal_pitch_down_deg);
+  v.value("width_px", width_px, ParamRange::between(16, 8192));
+  v.value("height_px", height_px, ParamRange::between(16, 8192));
+  v.value("diagonal_fov_deg", diagonal_fov_deg, ParamRange::between(10.0, 170.0));
+  v.value("gimbal_pitch_down_deg", gimbal_pitch_down_deg, ParamRange::between(-30.0, 90.0));
 }
 
-void CameraParams::validate() const {
-  checkRange("width_px", width_px, 16, 8192);
-  checkRange("height_px", height_px, 16, 8192);
-  checkRange("diagonal_fov_deg", diagonal_fov_deg, 10.0, 170.0);
-  checkRange("gimbal_pitch_down_deg", gimbal_pitch_down_deg, -30.0, 90.0);
-}
+void CameraParams::validate() const {}
 
 CameraIntrinsics CameraIntrinsics::scaled(double scale) const {
   return CameraIntrinsics{.width = static_cast<int>(std::lround(width * scale)),

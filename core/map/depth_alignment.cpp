@@ -12,34 +12,21 @@ void DepthAlignmentParams::visit(ParamVisitor& v) {
   v.value("estimate_scale", estimate_scale);
   v.value("estimate_height", estimate_height);
   v.value("estimate_yaw", estimate_yaw);
-  v.value("pixel_stride", pixel_stride);
-  v.value("max_depth_m", max_depth_m);
-  v.value("match_distance_m", match_distance_m);
-  v.value("huber_m", huber_m);
-  v.value("point_sigma_m", point_sigma_m);
-  v.value("effective_points", effective_points);
-  v.value("iterations", iterations);
-  v.value("prior_position_sigma_m", prior_position_sigma_m);
-  v.value("prior_yaw_sigma_rad", prior_yaw_sigma_rad);
-  v.value("prior_scale_sigma", prior_scale_sigma);
-  v.value("min_matches", min_matches);
-  v.value("max_correction_m", max_correction_m);
+  v.value("pixel_stride", pixel_stride, ParamRange::between(1, 64));
+  v.value("max_depth_m", max_depth_m, ParamRange::positive());
+  v.value("match_distance_m", match_distance_m, ParamRange::positive());
+  v.value("huber_m", huber_m, ParamRange::positive());
+  v.value("point_sigma_m", point_sigma_m, ParamRange::positive());
+  v.value("effective_points", effective_points, ParamRange::positive());
+  v.value("iterations", iterations, ParamRange::between(1, 100));
+  v.value("prior_position_sigma_m", prior_position_sigma_m, ParamRange::positive());
+  v.value("prior_yaw_sigma_rad", prior_yaw_sigma_rad, ParamRange::positive());
+  v.value("prior_scale_sigma", prior_scale_sigma, ParamRange::positive());
+  v.value("min_matches", min_matches, ParamRange::between(1, 1e7));
+  v.value("max_correction_m", max_correction_m, ParamRange::positive());
 }
 
-void DepthAlignmentParams::validate() const {
-  checkRange("pixel_stride", pixel_stride, 1, 64);
-  checkPositive("max_depth_m", max_depth_m);
-  checkPositive("match_distance_m", match_distance_m);
-  checkPositive("huber_m", huber_m);
-  checkPositive("point_sigma_m", point_sigma_m);
-  checkPositive("effective_points", effective_points);
-  checkRange("iterations", iterations, 1, 100);
-  checkPositive("prior_position_sigma_m", prior_position_sigma_m);
-  checkPositive("prior_yaw_sigma_rad", prior_yaw_sigma_rad);
-  checkPositive("prior_scale_sigma", prior_scale_sigma);
-  checkRange("min_matches", min_matches, 1, 1e7);
-  checkPositive("max_correction_m", max_correction_m);
-}
+void DepthAlignmentParams::validate() const {}
 
 namespace {
 

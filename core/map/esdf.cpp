@@ -7,15 +7,12 @@
 namespace parallax::map {
 
 void EsdfParams::visit(ParamVisitor& v) {
-  v.value("max_distance_m", max_distance_m);
+  v.value("max_distance_m", max_distance_m, ParamRange::between(0.1, 20.0));
   v.value("unknown_is_occupied", unknown_is_occupied);
-  v.value("min_occupied_neighbours", min_occupied_neighbours);
+  v.value("min_occupied_neighbours", min_occupied_neighbours, ParamRange::between(0, 26));
 }
 
-void EsdfParams::validate() const {
-  checkRange("max_distance_m", max_distance_m, 0.1, 20.0);
-  checkRange("min_occupied_neighbours", min_occupied_neighbours, 0, 26);
-}
+void EsdfParams::validate() const {}
 
 namespace {
 // A finite "infinity" in squared cells: 1e20 breaks the lower-envelope arithmetic in float.
@@ -52,7 +49,7 @@ void transform1d(const float* f, float* d, int n, int* v, float* z) {
 }  // namespace
 
 Esdf::Esdf(const OccupancyMap& map, const EsdfParams& params) : map_(map), params_(params) {
-  params_.validate();
+  validateParams(params_);
   distance_.assign(static_cast<std::size_t>(map_.grid().size()), float(params_.max_distance_m));
   recomputeAll();
 }

@@ -5,19 +5,15 @@
 namespace parallax::map {
 
 void HGridParams::visit(ParamVisitor& v) {
-  v.value("cell_size_m", cell_size_m);
-  v.value("split_free_volume_m3", split_free_volume_m3);
-  v.value("min_unknown_volume_m3", min_unknown_volume_m3);
+  v.value("cell_size_m", cell_size_m, ParamRange::between(0.5, 100.0));
+  v.value("split_free_volume_m3", split_free_volume_m3, ParamRange::positive());
+  v.value("min_unknown_volume_m3", min_unknown_volume_m3, ParamRange::nonNegative());
 }
 
-void HGridParams::validate() const {
-  checkRange("cell_size_m", cell_size_m, 0.5, 100.0);
-  checkPositive("split_free_volume_m3", split_free_volume_m3);
-  checkNonNegative("min_unknown_volume_m3", min_unknown_volume_m3);
-}
+void HGridParams::validate() const {}
 
 HGrid::HGrid(const OccupancyMap& map, const HGridParams& params) : map_(map), params_(params) {
-  params_.validate();
+  validateParams(params_);
   const VoxelGrid& g = map.grid();
   const Vec3 size = g.maxCorner() - g.origin();
   nx_ = std::max(1, static_cast<int>(std::ceil(size.x() / params_.cell_size_m - 1e-9)));

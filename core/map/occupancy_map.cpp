@@ -66,38 +66,28 @@ bool clipSegment(const Vec3& lo, const Vec3& hi, Vec3& a, Vec3& b) {
 }  // namespace
 
 void OccupancyMapParams::visit(ParamVisitor& v) {
-  v.value("resolution_m", resolution_m);
-  v.value("max_ray_length_m", max_ray_length_m);
+  v.value("resolution_m", resolution_m, ParamRange::between(0.01, 1.0));
+  v.value("max_ray_length_m", max_ray_length_m, ParamRange::between(0.1, 100.0));
   v.value("min_depth_m", min_depth_m);
-  v.value("prob_hit", prob_hit);
-  v.value("prob_miss", prob_miss);
+  v.value("prob_hit", prob_hit, ParamRange::between(0.5001, 0.9999));
+  v.value("prob_miss", prob_miss, ParamRange::between(0.0001, 0.4999));
   v.value("prob_miss_occupied", prob_miss_occupied);
   v.value("free_requires_whole_voxel_seen", free_requires_whole_voxel_seen);
-  v.value("seen_tolerance_m", seen_tolerance_m);
-  v.value("seen_tolerance_relative", seen_tolerance_relative);
-  v.value("seen_window_px", seen_window_px);
+  v.value("seen_tolerance_m", seen_tolerance_m, ParamRange::between(0.0, 1.0));
+  v.value("seen_tolerance_relative", seen_tolerance_relative, ParamRange::between(0.0, 0.5));
+  v.value("seen_window_px", seen_window_px, ParamRange::between(0, 16));
   v.value("hit_nudge_m", hit_nudge_m);
-  v.value("clamp_min", clamp_min);
-  v.value("clamp_max", clamp_max);
+  v.value("clamp_min", clamp_min, ParamRange::between(0.0001, 0.4999));
+  v.value("clamp_max", clamp_max, ParamRange::between(0.5001, 0.9999));
   v.value("prob_occupied", prob_occupied);
-  v.value("pixel_step", pixel_step);
+  v.value("pixel_step", pixel_step, ParamRange::between(1, 32));
 }
 
 void OccupancyMapParams::validate() const {
-  checkRange("resolution_m", resolution_m, 0.01, 1.0);
-  checkRange("max_ray_length_m", max_ray_length_m, 0.1, 100.0);
   checkRange("min_depth_m", min_depth_m, 0.0, max_ray_length_m);
-  checkRange("prob_hit", prob_hit, 0.5001, 0.9999);
-  checkRange("prob_miss", prob_miss, 0.0001, 0.4999);
   checkRange("prob_miss_occupied", prob_miss_occupied, prob_miss, 0.4999);
-  checkRange("seen_tolerance_m", seen_tolerance_m, 0.0, 1.0);
-  checkRange("seen_tolerance_relative", seen_tolerance_relative, 0.0, 0.5);
-  checkRange("seen_window_px", seen_window_px, 0, 16);
   checkRange("hit_nudge_m", hit_nudge_m, 0.0, 0.1 * resolution_m);
-  checkRange("clamp_min", clamp_min, 0.0001, 0.4999);
-  checkRange("clamp_max", clamp_max, 0.5001, 0.9999);
   checkRange("prob_occupied", prob_occupied, 0.5, clamp_max);
-  checkRange("pixel_step", pixel_step, 1, 32);
 }
 
 void MapChanges::merge(const MapChanges& other) {
@@ -123,7 +113,7 @@ struct OccupancyMap::Tree {
 
 OccupancyMap::OccupancyMap(const Vec3& box_min, const Vec3& box_max, const OccupancyMapParams& params)
     : params_(params), grid_(box_min, box_max, params.resolution_m) {
-  params_.validate();
+  validateParams(params_);
   const auto n = static_cast<std::size_t>(grid_.size());
   log_odds_.assign(n, kUnobserved);
   state_.assign(n, VoxelState::kUnknown);

@@ -5,38 +5,38 @@
 namespace parallax::mission {
 
 void AgentParams::visit(ParamVisitor& v) {
-  v.value("capture_position_tolerance_m", capture_position_tolerance_m);
-  v.value("capture_yaw_tolerance_rad", capture_yaw_tolerance_rad);
-  v.value("capture_speed_tolerance_mps", capture_speed_tolerance_mps);
-  v.value("capture_timeout_s", capture_timeout_s);
-  v.value("initial_pair_min_height_m", initial_pair_min_height_m);
-  v.value("traversed_radius_m", traversed_radius_m);
-  v.value("body_clearance_radius_m", body_clearance_radius_m);
-  v.value("body_mark_spacing_m", body_mark_spacing_m);
-  v.value("body_solid_radius_m", body_solid_radius_m);
+  v.value("capture_position_tolerance_m", capture_position_tolerance_m, ParamRange::positive());
+  v.value("capture_yaw_tolerance_rad", capture_yaw_tolerance_rad, ParamRange::positive());
+  v.value("capture_speed_tolerance_mps", capture_speed_tolerance_mps, ParamRange::positive());
+  v.value("capture_timeout_s", capture_timeout_s, ParamRange::positive());
+  v.value("initial_pair_min_height_m", initial_pair_min_height_m, ParamRange::nonNegative());
+  v.value("traversed_radius_m", traversed_radius_m, ParamRange::nonNegative());
+  v.value("body_clearance_radius_m", body_clearance_radius_m, ParamRange::nonNegative());
+  v.value("body_mark_spacing_m", body_mark_spacing_m, ParamRange::positive());
+  v.value("body_solid_radius_m", body_solid_radius_m, ParamRange::nonNegative());
   v.value("rebuild_map_on_loop_closure", rebuild_map_on_loop_closure);
-  v.value("replan_period_s", replan_period_s);
-  v.value("safety_check_rate_hz", safety_check_rate_hz);
-  v.value("separation_yield_horizon_s", separation_yield_horizon_s);
-  v.value("max_failures_per_frontier", max_failures_per_frontier);
-  v.value("max_pairs_per_frontier", max_pairs_per_frontier);
-  v.value("revisit_radius_m", revisit_radius_m);
-  v.value("revisit_max_normal_angle_deg", revisit_max_normal_angle_deg);
-  v.value("max_escapes_in_a_row", max_escapes_in_a_row);
-  v.value("retry_delay_s", retry_delay_s);
-  v.value("retry_min_move_m", retry_min_move_m);
-  v.value("max_return_attempts", max_return_attempts);
-  v.value("max_return_waits", max_return_waits);
-  v.value("return_goal_radius_m", return_goal_radius_m);
-  v.value("wait_for_work_s", wait_for_work_s);
-  v.value("max_stranded_s", max_stranded_s);
-  v.value("approach_back_s", approach_back_s);
-  v.value("max_open_dormant_cells", max_open_dormant_cells);
-  v.value("blind_turn_after_s", blind_turn_after_s);
+  v.value("replan_period_s", replan_period_s, ParamRange::positive());
+  v.value("safety_check_rate_hz", safety_check_rate_hz, ParamRange::between(10.0, 200.0)); // the issue: at least 10 Hz
+  v.value("separation_yield_horizon_s", separation_yield_horizon_s, ParamRange::between(0.5, 60.0));
+  v.value("max_failures_per_frontier", max_failures_per_frontier, ParamRange::between(1, 100));
+  v.value("max_pairs_per_frontier", max_pairs_per_frontier, ParamRange::between(1, 100));
+  v.value("revisit_radius_m", revisit_radius_m, ParamRange::between(0.0, 5.0));
+  v.value("revisit_max_normal_angle_deg", revisit_max_normal_angle_deg, ParamRange::between(0.0, 180.0));
+  v.value("max_escapes_in_a_row", max_escapes_in_a_row, ParamRange::between(0, 100));
+  v.value("retry_delay_s", retry_delay_s, ParamRange::positive());
+  v.value("retry_min_move_m", retry_min_move_m, ParamRange::nonNegative());
+  v.value("max_return_attempts", max_return_attempts, ParamRange::between(1, 100));
+  v.value("max_return_waits", max_return_waits, ParamRange::between(0, 100000));
+  v.value("return_goal_radius_m", return_goal_radius_m, ParamRange::nonNegative());
+  v.value("wait_for_work_s", wait_for_work_s, ParamRange::positive());
+  v.value("max_stranded_s", max_stranded_s, ParamRange::nonNegative());
+  v.value("approach_back_s", approach_back_s, ParamRange::between(0.0, 60.0));
+  v.value("max_open_dormant_cells", max_open_dormant_cells, ParamRange::between(0, 1000000));
+  v.value("blind_turn_after_s", blind_turn_after_s, ParamRange::positive());
   v.value("max_blind_wait_s", max_blind_wait_s);
-  v.value("periodic_pair_spacing_m", periodic_pair_spacing_m);
+  v.value("periodic_pair_spacing_m", periodic_pair_spacing_m, ParamRange::nonNegative());
   v.value("depth_for_both_views", depth_for_both_views);
-  v.value("still_timeout_s", still_timeout_s);
+  v.value("still_timeout_s", still_timeout_s, ParamRange::between(0.1, 60.0));
   visitGroup(v, "look_around", look_around);
   visitGroup(v, "pose_margin", pose_margin);
   visitGroup(v, "narrow_passage", narrow_passage);
@@ -45,36 +45,7 @@ void AgentParams::visit(ParamVisitor& v) {
 }
 
 void AgentParams::validate() const {
-  checkPositive("capture_position_tolerance_m", capture_position_tolerance_m);
-  checkPositive("capture_yaw_tolerance_rad", capture_yaw_tolerance_rad);
-  checkPositive("capture_speed_tolerance_mps", capture_speed_tolerance_mps);
-  checkPositive("capture_timeout_s", capture_timeout_s);
-  checkRange("still_timeout_s", still_timeout_s, 0.1, 60.0);
-  checkNonNegative("initial_pair_min_height_m", initial_pair_min_height_m);
-  checkNonNegative("traversed_radius_m", traversed_radius_m);
-  checkNonNegative("body_clearance_radius_m", body_clearance_radius_m);
-  checkPositive("body_mark_spacing_m", body_mark_spacing_m);
-  checkNonNegative("body_solid_radius_m", body_solid_radius_m);
-  checkPositive("replan_period_s", replan_period_s);
-  checkRange("safety_check_rate_hz", safety_check_rate_hz, 10.0, 200.0);  // the issue: at least 10 Hz
-  checkRange("separation_yield_horizon_s", separation_yield_horizon_s, 0.5, 60.0);
-  checkRange("max_failures_per_frontier", max_failures_per_frontier, 1, 100);
-  checkRange("max_pairs_per_frontier", max_pairs_per_frontier, 1, 100);
-  checkRange("revisit_radius_m", revisit_radius_m, 0.0, 5.0);
-  checkRange("revisit_max_normal_angle_deg", revisit_max_normal_angle_deg, 0.0, 180.0);
-  checkRange("max_escapes_in_a_row", max_escapes_in_a_row, 0, 100);
-  checkPositive("retry_delay_s", retry_delay_s);
-  checkNonNegative("retry_min_move_m", retry_min_move_m);
-  checkRange("max_return_attempts", max_return_attempts, 1, 100);
-  checkRange("max_return_waits", max_return_waits, 0, 100000);
-  checkNonNegative("return_goal_radius_m", return_goal_radius_m);
-  checkPositive("wait_for_work_s", wait_for_work_s);
-  checkNonNegative("max_stranded_s", max_stranded_s);
-  checkRange("approach_back_s", approach_back_s, 0.0, 60.0);
-  checkRange("max_open_dormant_cells", max_open_dormant_cells, 0, 1000000);
-  checkPositive("blind_turn_after_s", blind_turn_after_s);
   checkRange("max_blind_wait_s", max_blind_wait_s, 3.0 * blind_turn_after_s, 3600.0);
-  checkNonNegative("periodic_pair_spacing_m", periodic_pair_spacing_m);
   validateGroup("look_around", look_around);
   validateGroup("pose_margin", pose_margin);
   validateGroup("narrow_passage", narrow_passage);
@@ -84,16 +55,12 @@ void AgentParams::validate() const {
 
 void NarrowPassageParams::visit(ParamVisitor& v) {
   v.value("enabled", enabled);
-  v.value("max_speed_mps", max_speed_mps);
-  v.value("clearance_reduction_m", clearance_reduction_m);
-  v.value("max_length_m", max_length_m);
+  v.value("max_speed_mps", max_speed_mps, ParamRange::between(0.05, 1.0));
+  v.value("clearance_reduction_m", clearance_reduction_m, ParamRange::between(0.0, 0.15));
+  v.value("max_length_m", max_length_m, ParamRange::between(0.1, 100.0));
 }
 
-void NarrowPassageParams::validate() const {
-  checkRange("max_speed_mps", max_speed_mps, 0.05, 1.0);
-  checkRange("clearance_reduction_m", clearance_reduction_m, 0.0, 0.15);
-  checkRange("max_length_m", max_length_m, 0.1, 100.0);
-}
+void NarrowPassageParams::validate() const {}
 
 planning::PlannerParams narrowPlannerParams(const AgentParams& agent) {
   planning::PlannerParams p = agent.planner;

@@ -58,7 +58,7 @@ ExplorationAgent::ExplorationAgent(VehicleLink& link, perception::Odometry& odom
                         .max_pairs_per_frontier = params.max_pairs_per_frontier,
                         .revisit_radius_m = params.revisit_radius_m,
                         .revisit_max_normal_angle_deg = params.revisit_max_normal_angle_deg}) {
-  params_.validate();
+  validateParams(params_);
   planner_.prepare();
   flight_.setNewPathCallback([this] {
     if (path_listener_) path_listener_(predictedPath());

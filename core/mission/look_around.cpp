@@ -8,24 +8,18 @@ namespace parallax::mission {
 void LookAroundParams::visit(ParamVisitor& v) {
   v.value("at_take_off", at_take_off);
   v.value("when_stranded", when_stranded);
-  v.value("headings", headings);
-  v.value("vertical_baseline_m", vertical_baseline_m);
-  v.value("min_height_m", min_height_m);
-  v.value("place_radius_m", place_radius_m);
-  v.value("turn_timeout_s", turn_timeout_s);
+  v.value("headings", headings, ParamRange::between(1, 36));
+  v.value("vertical_baseline_m", vertical_baseline_m, ParamRange::between(0.1, 2.0));
+  v.value("min_height_m", min_height_m, ParamRange::nonNegative());
+  v.value("place_radius_m", place_radius_m, ParamRange::nonNegative());
+  v.value("turn_timeout_s", turn_timeout_s, ParamRange::positive());
 }
 
-void LookAroundParams::validate() const {
-  checkRange("headings", headings, 1, 36);
-  checkRange("vertical_baseline_m", vertical_baseline_m, 0.1, 2.0);
-  checkNonNegative("min_height_m", min_height_m);
-  checkNonNegative("place_radius_m", place_radius_m);
-  checkPositive("turn_timeout_s", turn_timeout_s);
-}
+void LookAroundParams::validate() const {}
 
 LookAround::LookAround(const Vec3& centre, double first_yaw_rad, bool skip_first, double floor_z, const LookAroundParams& params)
     : centre_(centre), first_yaw_(first_yaw_rad), floor_z_(floor_z), params_(params) {
-  params_.validate();
+  validateParams(params_);
   headings_ = params_.headings;
   heading_ = skip_first ? 1 : 0;
   if (heading_ >= headings_) step_ = Step::kDone;

@@ -6,26 +6,21 @@ namespace parallax::mission {
 
 void PoseMarginParams::visit(ParamVisitor& v) {
   v.value("enabled", enabled);
-  v.value("fresh_m", fresh_m);
-  v.value("growth_per_m", growth_per_m);
-  v.value("growth_per_s", growth_per_s);
+  v.value("fresh_m", fresh_m, ParamRange::between(0.0, 1.0));
+  v.value("growth_per_m", growth_per_m, ParamRange::between(0.0, 1.0));
+  v.value("growth_per_s", growth_per_s, ParamRange::between(0.0, 1.0));
   v.value("max_m", max_m);
-  v.value("blind_growth_per_m", blind_growth_per_m);
-  v.value("max_blind_m", max_blind_m);
+  v.value("blind_growth_per_m", blind_growth_per_m, ParamRange::between(0.0, 10.0));
+  v.value("max_blind_m", max_blind_m, ParamRange::positive());
 }
 
 void PoseMarginParams::validate() const {
-  checkRange("fresh_m", fresh_m, 0.0, 1.0);
-  checkRange("growth_per_m", growth_per_m, 0.0, 1.0);
-  checkRange("growth_per_s", growth_per_s, 0.0, 1.0);
   checkRange("max_m", max_m, fresh_m, 2.0);
-  checkRange("blind_growth_per_m", blind_growth_per_m, 0.0, 10.0);
-  checkPositive("max_blind_m", max_blind_m);
 }
 
 PoseErrorMargin::PoseErrorMargin(const map::OccupancyMap& map, const PoseMarginParams& params)
     : params_(params), stamps_(map) {
-  params_.validate();
+  validateParams(params_);
 }
 
 void PoseErrorMargin::update(const perception::OdometryEstimate& estimate) {

@@ -6,14 +6,11 @@
 namespace parallax::perception {
 
 void DepthPoolParams::visit(ParamVisitor& v) {
-  v.value("threads", threads);
-  v.value("result_latency_s", result_latency_s);
+  v.value("threads", threads, ParamRange::between(1, 64));
+  v.value("result_latency_s", result_latency_s, ParamRange::nonNegative());
 }
 
-void DepthPoolParams::validate() const {
-  checkRange("threads", threads, 1, 64);
-  checkNonNegative("result_latency_s", result_latency_s);
-}
+void DepthPoolParams::validate() const {}
 
 /// One drone's estimator on the pool: its jobs run one at a time, in order (a strand).
 class DepthWorkerPool::Client final : public DepthEstimator {
@@ -107,7 +104,7 @@ class DepthWorkerPool::Client final : public DepthEstimator {
 };
 
 DepthWorkerPool::DepthWorkerPool(const Clock& clock, const DepthPoolParams& params) : clock_(clock), params_(params) {
-  params_.validate();
+  validateParams(params_);
   for (int i = 0; i < params_.threads; ++i) workers_.emplace_back([this](std::stop_token stop) { work(stop); });
 }
 

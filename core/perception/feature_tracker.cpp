@@ -12,30 +12,19 @@
 namespace parallax::perception {
 
 void FeatureTrackerParams::visit(ParamVisitor& v) {
-  v.value("max_features", max_features);
-  v.value("redetect_below", redetect_below);
-  v.value("min_distance_px", min_distance_px);
-  v.value("quality_level", quality_level);
-  v.value("window_px", window_px);
-  v.value("pyramid_levels", pyramid_levels);
-  v.value("max_forward_backward_px", max_forward_backward_px);
-  v.value("ransac_threshold_px", ransac_threshold_px);
-  v.value("border_px", border_px);
-  v.value("descriptor_patch_px", descriptor_patch_px);
+  v.value("max_features", max_features, ParamRange::between(8, 5000));
+  v.value("redetect_below", redetect_below, ParamRange::between(0.0, 1.0));
+  v.value("min_distance_px", min_distance_px, ParamRange::positive());
+  v.value("quality_level", quality_level, ParamRange::between(1e-4, 1.0));
+  v.value("window_px", window_px, ParamRange::between(5, 99));
+  v.value("pyramid_levels", pyramid_levels, ParamRange::between(0, 8));
+  v.value("max_forward_backward_px", max_forward_backward_px, ParamRange::positive());
+  v.value("ransac_threshold_px", ransac_threshold_px, ParamRange::positive());
+  v.value("border_px", border_px, ParamRange::between(0, 100));
+  v.value("descriptor_patch_px", descriptor_patch_px, ParamRange::between(7, 63));
 }
 
-void FeatureTrackerParams::validate() const {
-  checkRange("max_features", max_features, 8, 5000);
-  checkRange("redetect_below", redetect_below, 0.0, 1.0);
-  checkPositive("min_distance_px", min_distance_px);
-  checkRange("quality_level", quality_level, 1e-4, 1.0);
-  checkRange("window_px", window_px, 5, 99);
-  checkRange("pyramid_levels", pyramid_levels, 0, 8);
-  checkPositive("max_forward_backward_px", max_forward_backward_px);
-  checkPositive("ransac_threshold_px", ransac_threshold_px);
-  checkRange("border_px", border_px, 0, 100);
-  checkRange("descriptor_patch_px", descriptor_patch_px, 7, 63);
-}
+void FeatureTrackerParams::validate() const {}
 
 int hammingDistance(const Descriptor& a, const Descriptor& b) {
   int d = 0;
@@ -48,7 +37,7 @@ struct FeatureTracker::Pyramid {
   std::vector<cv::Mat> levels;
 };
 
-FeatureTracker::FeatureTracker(const FeatureTrackerParams& params) : params_(params) { params_.validate(); }
+FeatureTracker::FeatureTracker(const FeatureTrackerParams& params) : params_(params) { validateParams(params_); }
 FeatureTracker::~FeatureTracker() = default;
 FeatureTracker::FeatureTracker(FeatureTracker&&) noexcept = default;
 FeatureTracker& FeatureTracker::operator=(FeatureTracker&&) noexcept = default;

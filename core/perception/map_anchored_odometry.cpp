@@ -27,28 +27,23 @@ map::DepthAlignmentParams MapAnchorParams::defaultFit() {
 
 void MapAnchorParams::visit(ParamVisitor& v) {
   v.value("enabled", enabled);
-  v.value("drift_sigma_m_per_sqrt_s", drift_sigma_m_per_sqrt_s);
-  v.value("min_interval_s", min_interval_s);
-  v.value("max_range_m", max_range_m);
-  v.value("gate_sigma", gate_sigma);
-  v.value("max_step_m", max_step_m);
+  v.value("drift_sigma_m_per_sqrt_s", drift_sigma_m_per_sqrt_s, ParamRange::positive());
+  v.value("min_interval_s", min_interval_s, ParamRange::nonNegative());
+  v.value("max_range_m", max_range_m, ParamRange::positive());
+  v.value("gate_sigma", gate_sigma, ParamRange::positive());
+  v.value("max_step_m", max_step_m, ParamRange::positive());
   v.value("keep_trace", keep_trace);
   visitGroup(v, "fit", fit);
 }
 
 void MapAnchorParams::validate() const {
-  checkPositive("drift_sigma_m_per_sqrt_s", drift_sigma_m_per_sqrt_s);
-  checkNonNegative("min_interval_s", min_interval_s);
-  checkPositive("max_range_m", max_range_m);
-  checkPositive("gate_sigma", gate_sigma);
-  checkPositive("max_step_m", max_step_m);
   validateGroup("fit", fit);
 }
 
 MapAnchoredOdometry::MapAnchoredOdometry(std::unique_ptr<perception::Odometry> inner, const map::OccupancyMap& map,
                                          const map::Esdf& esdf, const MapAnchorParams& params)
     : inner_(std::move(inner)), map_(map), esdf_(esdf), params_(params) {
-  params_.validate();
+  validateParams(params_);
 }
 
 void MapAnchoredOdometry::addFrame(const CameraFrame& frame) {

@@ -21,64 +21,42 @@ namespace parallax::perception {
 
 void BaselineRefinementParams::visit(ParamVisitor& v) {
   v.value("enabled", enabled);
-  v.value("sample_step_px", sample_step_px);
-  v.value("min_correspondences", min_correspondences);
-  v.value("iterations", iterations);
-  v.value("robust_px", robust_px);
-  v.value("max_correction_deg", max_correction_deg);
-  v.value("max_eigenvalue_ratio", max_eigenvalue_ratio);
-  v.value("rotation_sigma_deg", rotation_sigma_deg);
-  v.value("effective_votes", effective_votes);
+  v.value("sample_step_px", sample_step_px, ParamRange::between(1, 64));
+  v.value("min_correspondences", min_correspondences, ParamRange::between(8, 10000000));
+  v.value("iterations", iterations, ParamRange::between(1, 50));
+  v.value("robust_px", robust_px, ParamRange::positive());
+  v.value("max_correction_deg", max_correction_deg, ParamRange::between(0.0, 90.0));
+  v.value("max_eigenvalue_ratio", max_eigenvalue_ratio, ParamRange::between(0.0, 1.0));
+  v.value("rotation_sigma_deg", rotation_sigma_deg, ParamRange::between(0.0, 10.0));
+  v.value("effective_votes", effective_votes, ParamRange::positive());
 }
 
-void BaselineRefinementParams::validate() const {
-  checkRange("sample_step_px", sample_step_px, 1, 64);
-  checkRange("min_correspondences", min_correspondences, 8, 10000000);
-  checkRange("iterations", iterations, 1, 50);
-  checkPositive("robust_px", robust_px);
-  checkRange("rotation_sigma_deg", rotation_sigma_deg, 0.0, 10.0);
-  checkPositive("effective_votes", effective_votes);
-  checkRange("max_correction_deg", max_correction_deg, 0.0, 90.0);
-  checkRange("max_eigenvalue_ratio", max_eigenvalue_ratio, 0.0, 1.0);
-}
+void BaselineRefinementParams::validate() const {}
 
 void PairDepthParams::visit(ParamVisitor& v) {
   visitEnum(v, "preset", preset, {{"ultrafast", FlowPreset::kUltraFast}, {"fast", FlowPreset::kFast}, {"medium", FlowPreset::kMedium}});
-  v.value("forward_backward_max_px", forward_backward_max_px);
-  v.value("max_reprojection_px", max_reprojection_px);
-  v.value("min_triangulation_angle_deg", min_triangulation_angle_deg);
-  v.value("min_depth_m", min_depth_m);
+  v.value("forward_backward_max_px", forward_backward_max_px, ParamRange::positive());
+  v.value("max_reprojection_px", max_reprojection_px, ParamRange::positive());
+  v.value("min_triangulation_angle_deg", min_triangulation_angle_deg, ParamRange::between(0.0, 45.0));
+  v.value("min_depth_m", min_depth_m, ParamRange::positive());
   v.value("max_depth_m", max_depth_m);
-  v.value("reweighting_iterations", reweighting_iterations);
-  v.value("prior_depth_m", prior_depth_m);
-  v.value("threads", threads);
+  v.value("reweighting_iterations", reweighting_iterations, ParamRange::between(0, 20));
+  v.value("prior_depth_m", prior_depth_m, ParamRange::positive());
+  v.value("threads", threads, ParamRange::between(1, 64));
   visitGroup(v, "sky", sky);
   v.value("far_free", far_free);
-  v.value("far_free_min_m", far_free_min_m);
-  v.value("far_parallax_margin_px", far_parallax_margin_px);
-  v.value("far_min_baseline_m", far_min_baseline_m);
-  v.value("far_min_gradient", far_min_gradient);
-  v.value("edge_window_px", edge_window_px);
-  v.value("edge_max_relative_range", edge_max_relative_range);
+  v.value("far_free_min_m", far_free_min_m, ParamRange::positive());
+  v.value("far_parallax_margin_px", far_parallax_margin_px, ParamRange::positive());
+  v.value("far_min_baseline_m", far_min_baseline_m, ParamRange::positive());
+  v.value("far_min_gradient", far_min_gradient, ParamRange::nonNegative());
+  v.value("edge_window_px", edge_window_px, ParamRange::between(0, 16));
+  v.value("edge_max_relative_range", edge_max_relative_range, ParamRange::positive());
   visitGroup(v, "baseline", baseline);
 }
 
 void PairDepthParams::validate() const {
-  checkPositive("forward_backward_max_px", forward_backward_max_px);
-  checkPositive("max_reprojection_px", max_reprojection_px);
-  checkRange("min_triangulation_angle_deg", min_triangulation_angle_deg, 0.0, 45.0);
-  checkPositive("min_depth_m", min_depth_m);
   checkThat(max_depth_m > min_depth_m, "max_depth_m", "must exceed min_depth_m");
-  checkRange("reweighting_iterations", reweighting_iterations, 0, 20);
-  checkPositive("prior_depth_m", prior_depth_m);
-  checkRange("threads", threads, 1, 64);
   validateGroup("sky", sky);
-  checkPositive("far_free_min_m", far_free_min_m);
-  checkPositive("far_parallax_margin_px", far_parallax_margin_px);
-  checkPositive("far_min_baseline_m", far_min_baseline_m);
-  checkNonNegative("far_min_gradient", far_min_gradient);
-  checkRange("edge_window_px", edge_window_px, 0, 16);
-  checkPositive("edge_max_relative_range", edge_max_relative_range);
   validateGroup("baseline", baseline);
 }
 
@@ -245,7 +223,7 @@ std::vector<Correspondence> consistentSamples(const geometry::PinholeCamera& cam
 
 PairDepthEstimator::PairDepthEstimator(const geometry::CameraIntrinsics& intrinsics, const PairDepthParams& params)
     : k_(intrinsics), params_(params) {
-  params_.validate();
+  validateParams(params_);
 }
 
 PairDepth PairDepthEstimator::estimate(const RgbImage& reference, const Pose& T_W_ref, const RgbImage& other,

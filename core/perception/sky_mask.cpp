@@ -11,20 +11,14 @@ namespace parallax::perception {
 
 void SkyMaskParams::visit(ParamVisitor& v) {
   v.value("enabled", enabled);
-  v.value("min_elevation_deg", min_elevation_deg);
-  v.value("max_gradient", max_gradient);
-  v.value("min_brightness", min_brightness);
-  v.value("min_blue_excess", min_blue_excess);
-  v.value("min_region_px", min_region_px);
+  v.value("min_elevation_deg", min_elevation_deg, ParamRange::between(-90.0, 90.0));
+  v.value("max_gradient", max_gradient, ParamRange::positive());
+  v.value("min_brightness", min_brightness, ParamRange::between(0.0, 1.0));
+  v.value("min_blue_excess", min_blue_excess, ParamRange::between(-1.0, 1.0));
+  v.value("min_region_px", min_region_px, ParamRange::nonNegative());
 }
 
-void SkyMaskParams::validate() const {
-  checkRange("min_elevation_deg", min_elevation_deg, -90.0, 90.0);
-  checkPositive("max_gradient", max_gradient);
-  checkRange("min_brightness", min_brightness, 0.0, 1.0);
-  checkRange("min_blue_excess", min_blue_excess, -1.0, 1.0);
-  checkNonNegative("min_region_px", min_region_px);
-}
+void SkyMaskParams::validate() const {}
 
 GrayImage skyMask(const RgbImage& rgb, const geometry::CameraIntrinsics& k, const Mat3& R_W_C, const SkyMaskParams& p) {
   GrayImage out(rgb.width(), rgb.height(), 1, 0);

@@ -14,77 +14,62 @@ namespace parallax::perception {
 
 void RelocalisationParams::visit(ParamVisitor& v) {
   v.value("enabled", enabled);
-  v.value("search_radius_px", search_radius_px);
-  v.value("max_hamming", max_hamming);
-  v.value("ratio", ratio);
-  v.value("min_matches", min_matches);
-  v.value("max_view_angle_deg", max_view_angle_deg);
-  v.value("max_distance_ratio", max_distance_ratio);
-  v.value("max_dormant", max_dormant);
-  v.value("min_dormant_parallax_deg", min_dormant_parallax_deg);
+  v.value("search_radius_px", search_radius_px, ParamRange::positive());
+  v.value("max_hamming", max_hamming, ParamRange::between(0, 256));
+  v.value("ratio", ratio, ParamRange::between(0.0, 1.0));
+  v.value("min_matches", min_matches, ParamRange::between(1, 1000));
+  v.value("max_view_angle_deg", max_view_angle_deg, ParamRange::between(0.0, 180.0));
+  v.value("max_distance_ratio", max_distance_ratio, ParamRange::between(1.0, 100.0));
+  v.value("max_dormant", max_dormant, ParamRange::between(0, 1000000));
+  v.value("min_dormant_parallax_deg", min_dormant_parallax_deg, ParamRange::between(0.0, 90.0));
   v.value("anchor_recovered", anchor_recovered);
 }
 
-void RelocalisationParams::validate() const {
-  checkPositive("search_radius_px", search_radius_px);
-  checkRange("max_hamming", max_hamming, 0, 256);
-  checkRange("ratio", ratio, 0.0, 1.0);
-  checkRange("min_matches", min_matches, 1, 1000);
-  checkRange("max_view_angle_deg", max_view_angle_deg, 0.0, 180.0);
-  checkRange("max_distance_ratio", max_distance_ratio, 1.0, 100.0);
-  checkRange("max_dormant", max_dormant, 0, 1000000);
-  checkRange("min_dormant_parallax_deg", min_dormant_parallax_deg, 0.0, 90.0);
-}
+void RelocalisationParams::validate() const {}
 
 void LoopClosureParams::visit(ParamVisitor& v) {
   v.value("enabled", enabled);
-  v.value("min_age_s", min_age_s);
-  v.value("search_radius_px", search_radius_px);
-  v.value("min_inliers", min_inliers);
-  v.value("min_inlier_share", min_inlier_share);
-  v.value("min_shift_m", min_shift_m);
+  v.value("min_age_s", min_age_s, ParamRange::nonNegative());
+  v.value("search_radius_px", search_radius_px, ParamRange::positive());
+  v.value("min_inliers", min_inliers, ParamRange::between(3, 10000));
+  v.value("min_inlier_share", min_inlier_share, ParamRange::between(0.0, 1.0));
+  v.value("min_shift_m", min_shift_m, ParamRange::nonNegative());
   v.value("max_shift_m", max_shift_m);
-  v.value("min_interval_s", min_interval_s);
+  v.value("min_interval_s", min_interval_s, ParamRange::nonNegative());
 }
 
 void LoopClosureParams::validate() const {
-  checkNonNegative("min_age_s", min_age_s);
-  checkPositive("search_radius_px", search_radius_px);
-  checkRange("min_inliers", min_inliers, 3, 10000);
-  checkRange("min_inlier_share", min_inlier_share, 0.0, 1.0);
-  checkNonNegative("min_shift_m", min_shift_m);
   checkRange("max_shift_m", max_shift_m, min_shift_m, 100.0);
-  checkNonNegative("min_interval_s", min_interval_s);
 }
 
 void VioParams::visit(ParamVisitor& v) {
   visitGroup(v, "tracker", tracker);
   visitGroup(v, "relocalisation", relocalisation);
   visitGroup(v, "loop_closure", loop_closure);
-  v.value("window_keyframes", window_keyframes);
-  v.value("keyframe_parallax_px", keyframe_parallax_px);
-  v.value("keyframe_max_interval_s", keyframe_max_interval_s);
+  v.value("window_keyframes", window_keyframes, ParamRange::between(2, 50));
+  v.value("keyframe_parallax_px", keyframe_parallax_px, ParamRange::positive());
+  v.value("keyframe_max_interval_s", keyframe_max_interval_s, ParamRange::positive());
   v.value("keyframe_min_interval_s", keyframe_min_interval_s);
-  v.value("keyframe_min_shared_tracks", keyframe_min_shared_tracks);
-  v.value("reprojection_sigma_px", reprojection_sigma_px);
-  v.value("robust_loss_px", robust_loss_px);
-  v.value("velocity_random_walk_m_per_sqrt_s", velocity_random_walk_m_per_sqrt_s);
-  v.value("velocity_bias_mps", velocity_bias_mps);
-  v.value("displacement_sigma_floor_m", displacement_sigma_floor_m);
-  v.value("yaw_sigma_deg", yaw_sigma_deg);
-  v.value("height_sigma_m", height_sigma_m);
-  v.value("min_triangulation_angle_deg", min_triangulation_angle_deg);
-  v.value("min_depth_m", min_depth_m);
+  v.value("keyframe_min_shared_tracks", keyframe_min_shared_tracks, ParamRange::nonNegative());
+  v.value("reprojection_sigma_px", reprojection_sigma_px, ParamRange::positive());
+  v.value("robust_loss_px", robust_loss_px, ParamRange::positive());
+  v.value("velocity_random_walk_m_per_sqrt_s", velocity_random_walk_m_per_sqrt_s, ParamRange::positive());
+  v.value("velocity_bias_mps", velocity_bias_mps, ParamRange::nonNegative());
+  v.value("displacement_sigma_floor_m", displacement_sigma_floor_m, ParamRange::positive());
+  v.value("yaw_sigma_deg", yaw_sigma_deg, ParamRange::positive());
+  v.value("height_sigma_m", height_sigma_m, ParamRange::positive());
+  v.value("min_triangulation_angle_deg", min_triangulation_angle_deg, ParamRange::between(0.0, 90.0));
+  v.value("min_depth_m", min_depth_m, ParamRange::positive());
   v.value("max_depth_m", max_depth_m);
-  v.value("max_reprojection_px", max_reprojection_px);
-  v.value("max_iterations", max_iterations);
-  v.value("frame_max_iterations", frame_max_iterations);
-  v.value("good_min_landmarks", good_min_landmarks);
+  v.value("max_reprojection_px", max_reprojection_px, ParamRange::positive());
+  v.value("max_iterations", max_iterations, ParamRange::between(1, 1000));
+  v.value("frame_max_iterations", frame_max_iterations, ParamRange::between(1, 1000));
+  v.value("good_min_landmarks", good_min_landmarks, ParamRange::nonNegative());
   v.value("degraded_min_landmarks", degraded_min_landmarks);
-  v.value("lost_after_s", lost_after_s);
-  v.value("mature_observations", mature_observations);
-  v.value("consistency_gate_sigma", consistency_gate_sigma);
-  v.value("frame_history", frame_history);
+  v.value("lost_after_s", lost_after_s, ParamRange::positive());
+  v.value("mature_observations", mature_observations, ParamRange::between(2, 1000));
+  v.value("consistency_gate_sigma", consistency_gate_sigma, ParamRange::positive());
+  v.value("frame_history", frame_history, ParamRange::between(16, 100000));
   v.value("keep_trace", keep_trace);
 }
 
@@ -92,30 +77,9 @@ void VioParams::validate() const {
   validateGroup("tracker", tracker);
   validateGroup("relocalisation", relocalisation);
   validateGroup("loop_closure", loop_closure);
-  checkRange("window_keyframes", window_keyframes, 2, 50);
-  checkPositive("keyframe_parallax_px", keyframe_parallax_px);
-  checkPositive("keyframe_max_interval_s", keyframe_max_interval_s);
   checkRange("keyframe_min_interval_s", keyframe_min_interval_s, 0.0, keyframe_max_interval_s);
-  checkNonNegative("keyframe_min_shared_tracks", keyframe_min_shared_tracks);
-  checkPositive("reprojection_sigma_px", reprojection_sigma_px);
-  checkPositive("robust_loss_px", robust_loss_px);
-  checkPositive("velocity_random_walk_m_per_sqrt_s", velocity_random_walk_m_per_sqrt_s);
-  checkNonNegative("velocity_bias_mps", velocity_bias_mps);
-  checkPositive("displacement_sigma_floor_m", displacement_sigma_floor_m);
-  checkPositive("yaw_sigma_deg", yaw_sigma_deg);
-  checkPositive("height_sigma_m", height_sigma_m);
-  checkRange("min_triangulation_angle_deg", min_triangulation_angle_deg, 0.0, 90.0);
-  checkPositive("min_depth_m", min_depth_m);
   checkRange("max_depth_m", max_depth_m, min_depth_m, 1e4);
-  checkPositive("max_reprojection_px", max_reprojection_px);
-  checkRange("max_iterations", max_iterations, 1, 1000);
-  checkRange("frame_max_iterations", frame_max_iterations, 1, 1000);
-  checkNonNegative("good_min_landmarks", good_min_landmarks);
   checkRange("degraded_min_landmarks", degraded_min_landmarks, 1, std::max(1, good_min_landmarks));
-  checkPositive("lost_after_s", lost_after_s);
-  checkRange("mature_observations", mature_observations, 2, 1000);
-  checkPositive("consistency_gate_sigma", consistency_gate_sigma);
-  checkRange("frame_history", frame_history, 16, 100000);
 }
 
 namespace {
@@ -254,7 +218,7 @@ ceres::Solver::Options solverOptions(int iterations) {
 VisualInertialOdometry::VisualInertialOdometry(const geometry::CameraIntrinsics& intrinsics, double gimbal_pitch_down_rad,
                                                const VioStart& start, const VioParams& params)
     : k_(intrinsics), start_(start), params_(params), tracker_(params.tracker) {
-  params_.validate();
+  validateParams(params_);
   R_C_Y_ = (Eigen::AngleAxisd(gimbal_pitch_down_rad, Vec3::UnitY()).matrix() * rotationBodyFromOptical()).transpose();
 }
 

@@ -13,27 +13,23 @@ namespace parallax::planning {
 
 void EscapeParams::visit(ParamVisitor& v) {
   v.value("enabled", enabled);
-  v.value("max_distance_m", max_distance_m);
-  v.value("step_m", step_m);
-  v.value("horizontal_directions", horizontal_directions);
-  v.value("clearance_tolerance_m", clearance_tolerance_m);
+  v.value("max_distance_m", max_distance_m, ParamRange::between(0.1, 5.0));
+  v.value("step_m", step_m, ParamRange::between(0.01, 0.5));
+  v.value("horizontal_directions", horizontal_directions, ParamRange::between(4, 64));
+  v.value("clearance_tolerance_m", clearance_tolerance_m, ParamRange::between(0.0, 0.1));
 }
 
 void EscapeParams::validate() const {
-  checkRange("max_distance_m", max_distance_m, 0.1, 5.0);
-  checkRange("step_m", step_m, 0.01, 0.5);
   checkThat(step_m <= max_distance_m, "step_m", "must not exceed max_distance_m");
-  checkRange("horizontal_directions", horizontal_directions, 4, 64);
-  checkRange("clearance_tolerance_m", clearance_tolerance_m, 0.0, 0.1);
 }
 
 void PlannerParams::visit(ParamVisitor& v) {
   visitGroup(v, "cost", cost);
   visitGroup(v, "tour", tour);
-  v.value("window_frontiers", window_frontiers);
-  v.value("window_radius_m", window_radius_m);
-  v.value("max_targets_tried", max_targets_tried);
-  v.value("step_expansion_budget", step_expansion_budget);
+  v.value("window_frontiers", window_frontiers, ParamRange::between(1, 50));
+  v.value("window_radius_m", window_radius_m, ParamRange::positive());
+  v.value("max_targets_tried", max_targets_tried, ParamRange::between(1, 100));
+  v.value("step_expansion_budget", step_expansion_budget, ParamRange::between(0, 100000000));
   visitGroup(v, "trajectory", trajectory);
   visitGroup(v, "check", check);
   visitGroup(v, "escape", escape);
@@ -42,10 +38,6 @@ void PlannerParams::visit(ParamVisitor& v) {
 void PlannerParams::validate() const {
   validateGroup("cost", cost);
   validateGroup("tour", tour);
-  checkRange("window_frontiers", window_frontiers, 1, 50);
-  checkPositive("window_radius_m", window_radius_m);
-  checkRange("max_targets_tried", max_targets_tried, 1, 100);
-  checkRange("step_expansion_budget", step_expansion_budget, 0, 100000000);
   validateGroup("trajectory", trajectory);
   validateGroup("check", check);
   validateGroup("escape", escape);
@@ -75,7 +67,7 @@ ExplorationPlanner::ExplorationPlanner(const exploration::ExplorationMap& map, c
                                        const trajectory::SurfaceMargin* margin)
     : map_(map), params_(params), margin_(margin),
       optimizer_(map.map(), map.esdf(), params.trajectory, std::move(shared_cost_to_go), margin) {
-  params_.validate();
+  validateParams(params_);
 }
 
 CheckedTrajectory ExplorationPlanner::planTo(TimePoint now, const trajectory::StartState& start,

@@ -19,22 +19,19 @@ using internal::Opcode;
 
 void McapWriterParams::visit(ParamVisitor& v) {
   visitEnum(v, "compression", compression, EnumNames<McapCompression>(kMcapCompressionNames));
-  v.value("zstd_level", zstd_level);
-  v.value("chunk_max_age_s", chunk_max_age_s);
-  v.value("chunk_max_kib", chunk_max_kib);
+  v.value("zstd_level", zstd_level, ParamRange::between(1, 19));
+  v.value("chunk_max_age_s", chunk_max_age_s, ParamRange::between(0.01, 60.0));
+  v.value("chunk_max_kib", chunk_max_kib, ParamRange::between(1, 1 << 20));
   v.value("sync_each_chunk", sync_each_chunk);
 }
 
 void McapWriterParams::validate() const {
-  checkRange("zstd_level", zstd_level, 1, 19);
-  checkRange("chunk_max_age_s", chunk_max_age_s, 0.01, 60.0);
-  checkRange("chunk_max_kib", chunk_max_kib, 1, 1 << 20);
 }
 
 McapWriter::McapWriter(std::filesystem::path path, McapWriterParams params, std::string profile, std::string library,
                        WallClockFn wall_clock)
     : path_(std::move(path)), params_(params), wall_clock_(std::move(wall_clock)) {
-  params_.validate();
+  validateParams(params_);
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw FileError(path_.string() + ": cannot create: " + std::strerror(errno));
   // Header (op 0x01): profile String, library String.

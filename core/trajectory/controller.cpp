@@ -7,39 +7,24 @@
 namespace parallax::trajectory {
 
 void ControllerParams::visit(ParamVisitor& v) {
-  v.value("rate_hz", rate_hz);
-  v.value("position_gain", position_gain);
-  v.value("velocity_integral_gain", velocity_integral_gain);
-  v.value("integral_limit_mps", integral_limit_mps);
-  v.value("response_time_s", response_time_s);
-  v.value("response_delay_s", response_delay_s);
-  v.value("yaw_gain", yaw_gain);
-  v.value("max_horizontal_speed_mps", max_horizontal_speed_mps);
-  v.value("max_vertical_speed_mps", max_vertical_speed_mps);
-  v.value("max_yaw_rate_radps", max_yaw_rate_radps);
-  v.value("velocity_resolution_mps", velocity_resolution_mps);
-  v.value("yaw_rate_resolution_degps", yaw_rate_resolution_degps);
+  v.value("rate_hz", rate_hz, ParamRange::between(10.0, 20.0));
+  v.value("position_gain", position_gain, ParamRange::nonNegative());
+  v.value("velocity_integral_gain", velocity_integral_gain, ParamRange::nonNegative());
+  v.value("integral_limit_mps", integral_limit_mps, ParamRange::nonNegative());
+  v.value("response_time_s", response_time_s, ParamRange::between(0.01, 5.0));
+  v.value("response_delay_s", response_delay_s, ParamRange::between(0.0, 2.0));
+  v.value("yaw_gain", yaw_gain, ParamRange::nonNegative());
+  v.value("max_horizontal_speed_mps", max_horizontal_speed_mps, ParamRange::positive());
+  v.value("max_vertical_speed_mps", max_vertical_speed_mps, ParamRange::positive());
+  v.value("max_yaw_rate_radps", max_yaw_rate_radps, ParamRange::positive());
+  v.value("velocity_resolution_mps", velocity_resolution_mps, ParamRange::nonNegative());
+  v.value("yaw_rate_resolution_degps", yaw_rate_resolution_degps, ParamRange::nonNegative());
   v.value("keep_motion_in_view", keep_motion_in_view);
-  v.value("in_view_half_angle_rad", in_view_half_angle_rad);
-  v.value("in_view_free_speed_mps", in_view_free_speed_mps);
+  v.value("in_view_half_angle_rad", in_view_half_angle_rad, ParamRange::between(0.01, 1.57));
+  v.value("in_view_free_speed_mps", in_view_free_speed_mps, ParamRange::nonNegative());
 }
 
-void ControllerParams::validate() const {
-  checkRange("rate_hz", rate_hz, 10.0, 20.0);
-  checkNonNegative("position_gain", position_gain);
-  checkNonNegative("velocity_integral_gain", velocity_integral_gain);
-  checkNonNegative("integral_limit_mps", integral_limit_mps);
-  checkRange("response_time_s", response_time_s, 0.01, 5.0);
-  checkRange("response_delay_s", response_delay_s, 0.0, 2.0);
-  checkNonNegative("yaw_gain", yaw_gain);
-  checkPositive("max_horizontal_speed_mps", max_horizontal_speed_mps);
-  checkPositive("max_vertical_speed_mps", max_vertical_speed_mps);
-  checkPositive("max_yaw_rate_radps", max_yaw_rate_radps);
-  checkNonNegative("velocity_resolution_mps", velocity_resolution_mps);
-  checkNonNegative("yaw_rate_resolution_degps", yaw_rate_resolution_degps);
-  checkRange("in_view_half_angle_rad", in_view_half_angle_rad, 0.01, 1.57);
-  checkNonNegative("in_view_free_speed_mps", in_view_free_speed_mps);
-}
+void ControllerParams::validate() const {}
 
 namespace {
 double roundTo(double value, double resolution) {
@@ -70,7 +55,7 @@ Eigen::Vector2d TrajectoryController::keepInView(const Eigen::Vector2d& v, const
   return v.norm() <= allowed ? v : Eigen::Vector2d(v * (allowed / v.norm()));
 }
 
-TrajectoryController::TrajectoryController(const ControllerParams& params) : params_(params) { params_.validate(); }
+TrajectoryController::TrajectoryController(const ControllerParams& params) : params_(params) { validateParams(params_); }
 
 void TrajectoryController::reset() {
   integral_.setZero();

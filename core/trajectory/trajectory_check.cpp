@@ -9,31 +9,21 @@
 namespace parallax::trajectory {
 
 void TrajectoryCheckParams::visit(ParamVisitor& v) {
-  v.value("min_clearance_m", min_clearance_m);
-  v.value("start_relief_m", start_relief_m);
-  v.value("start_relief_tolerance_m", start_relief_tolerance_m);
+  v.value("min_clearance_m", min_clearance_m, ParamRange::nonNegative());
+  v.value("start_relief_m", start_relief_m, ParamRange::nonNegative());
+  v.value("start_relief_tolerance_m", start_relief_tolerance_m, ParamRange::nonNegative());
   v.value("start_relief_floor_m", start_relief_floor_m);
-  v.value("unknown_clearance_m", unknown_clearance_m);
-  v.value("relaxed_unknown_clearance_m", relaxed_unknown_clearance_m);
-  v.value("sample_period_s", sample_period_s);
-  v.value("limit_tolerance", limit_tolerance);
-  v.value("fov_min_speed_mps", fov_min_speed_mps);
-  v.value("half_fov_rad", half_fov_rad);
-  v.value("min_separation_m", min_separation_m);
+  v.value("unknown_clearance_m", unknown_clearance_m, ParamRange::nonNegative());
+  v.value("relaxed_unknown_clearance_m", relaxed_unknown_clearance_m, ParamRange::nonNegative());
+  v.value("sample_period_s", sample_period_s, ParamRange::between(1e-3, 1.0));
+  v.value("limit_tolerance", limit_tolerance, ParamRange::between(1.0, 2.0));
+  v.value("fov_min_speed_mps", fov_min_speed_mps, ParamRange::nonNegative());
+  v.value("half_fov_rad", half_fov_rad, ParamRange::between(0.05, 3.2));
+  v.value("min_separation_m", min_separation_m, ParamRange::nonNegative());
 }
 
 void TrajectoryCheckParams::validate() const {
-  checkNonNegative("min_clearance_m", min_clearance_m);
-  checkNonNegative("start_relief_m", start_relief_m);
-  checkNonNegative("start_relief_tolerance_m", start_relief_tolerance_m);
   checkRange("start_relief_floor_m", start_relief_floor_m, 0.0, min_clearance_m);
-  checkNonNegative("unknown_clearance_m", unknown_clearance_m);
-  checkNonNegative("relaxed_unknown_clearance_m", relaxed_unknown_clearance_m);
-  checkRange("sample_period_s", sample_period_s, 1e-3, 1.0);
-  checkRange("limit_tolerance", limit_tolerance, 1.0, 2.0);
-  checkNonNegative("fov_min_speed_mps", fov_min_speed_mps);
-  checkRange("half_fov_rad", half_fov_rad, 0.05, 3.2);
-  checkNonNegative("min_separation_m", min_separation_m);
 }
 
 namespace {

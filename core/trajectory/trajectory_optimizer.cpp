@@ -13,71 +13,44 @@
 namespace parallax::trajectory {
 
 void DynamicLimits::visit(ParamVisitor& v) {
-  v.value("max_velocity_mps", max_velocity_mps);
-  v.value("max_vertical_velocity_mps", max_vertical_velocity_mps);
-  v.value("max_acceleration_mps2", max_acceleration_mps2);
-  v.value("max_yaw_rate_radps", max_yaw_rate_radps);
+  v.value("max_velocity_mps", max_velocity_mps, ParamRange::positive());
+  v.value("max_vertical_velocity_mps", max_vertical_velocity_mps, ParamRange::positive());
+  v.value("max_acceleration_mps2", max_acceleration_mps2, ParamRange::positive());
+  v.value("max_yaw_rate_radps", max_yaw_rate_radps, ParamRange::positive());
 }
 
-void DynamicLimits::validate() const {
-  checkPositive("max_velocity_mps", max_velocity_mps);
-  checkPositive("max_vertical_velocity_mps", max_vertical_velocity_mps);
-  checkPositive("max_acceleration_mps2", max_acceleration_mps2);
-  checkPositive("max_yaw_rate_radps", max_yaw_rate_radps);
-}
+void DynamicLimits::validate() const {}
 
 void TrajectoryOptimizerParams::visit(ParamVisitor& v) {
   visitEnum<TrajectoryMode>(v, "mode", mode, kTrajectoryModeNames);
   visitGroup(v, "limits", limits);
-  v.value("control_point_spacing_m", control_point_spacing_m);
-  v.value("dense_spacing_m", dense_spacing_m);
-  v.value("relaxed_face_motion_min_m", relaxed_face_motion_min_m);
-  v.value("heading_lookahead_m", heading_lookahead_m);
-  v.value("planning_speed_fraction", planning_speed_fraction);
-  v.value("smoothness_position_weight", smoothness_position_weight);
-  v.value("smoothness_yaw_weight", smoothness_yaw_weight);
-  v.value("clearance_weight", clearance_weight);
-  v.value("clearance_m", clearance_m);
-  v.value("feasibility_weight", feasibility_weight);
-  v.value("fov_weight", fov_weight);
-  v.value("fov_speed_scale_mps", fov_speed_scale_mps);
-  v.value("separation_weight", separation_weight);
-  v.value("separation_m", separation_m);
-  v.value("separation_window_s", separation_window_s);
-  v.value("separation_window_step_s", separation_window_step_s);
-  v.value("yaw_waypoint_weight", yaw_waypoint_weight);
-  v.value("look_ahead_s", look_ahead_s);
-  v.value("relax_time_s", relax_time_s);
-  v.value("max_iterations", max_iterations);
-  v.value("max_time_ms", max_time_ms);
-  v.value("lbfgs_memory", lbfgs_memory);
+  v.value("control_point_spacing_m", control_point_spacing_m, ParamRange::positive());
+  v.value("dense_spacing_m", dense_spacing_m, ParamRange::positive());
+  v.value("relaxed_face_motion_min_m", relaxed_face_motion_min_m, ParamRange::nonNegative());
+  v.value("heading_lookahead_m", heading_lookahead_m, ParamRange::positive());
+  v.value("planning_speed_fraction", planning_speed_fraction, ParamRange::between(0.05, 1.0));
+  v.value("smoothness_position_weight", smoothness_position_weight, ParamRange::nonNegative());
+  v.value("smoothness_yaw_weight", smoothness_yaw_weight, ParamRange::nonNegative());
+  v.value("clearance_weight", clearance_weight, ParamRange::nonNegative());
+  v.value("clearance_m", clearance_m, ParamRange::positive());
+  v.value("feasibility_weight", feasibility_weight, ParamRange::nonNegative());
+  v.value("fov_weight", fov_weight, ParamRange::nonNegative());
+  v.value("fov_speed_scale_mps", fov_speed_scale_mps, ParamRange::positive());
+  v.value("separation_weight", separation_weight, ParamRange::nonNegative());
+  v.value("separation_m", separation_m, ParamRange::nonNegative());
+  v.value("separation_window_s", separation_window_s, ParamRange::nonNegative());
+  v.value("separation_window_step_s", separation_window_step_s, ParamRange::positive());
+  v.value("yaw_waypoint_weight", yaw_waypoint_weight, ParamRange::nonNegative());
+  v.value("look_ahead_s", look_ahead_s, ParamRange::positive());
+  v.value("relax_time_s", relax_time_s, ParamRange::nonNegative());
+  v.value("max_iterations", max_iterations, ParamRange::between(0, 100000));
+  v.value("max_time_ms", max_time_ms, ParamRange::positive());
+  v.value("lbfgs_memory", lbfgs_memory, ParamRange::between(0, 100000));
   visitGroup(v, "astar", astar);
 }
 
 void TrajectoryOptimizerParams::validate() const {
   validateGroup("limits", limits);
-  checkPositive("control_point_spacing_m", control_point_spacing_m);
-  checkPositive("dense_spacing_m", dense_spacing_m);
-  checkNonNegative("relaxed_face_motion_min_m", relaxed_face_motion_min_m);
-  checkPositive("heading_lookahead_m", heading_lookahead_m);
-  checkRange("planning_speed_fraction", planning_speed_fraction, 0.05, 1.0);
-  checkNonNegative("smoothness_position_weight", smoothness_position_weight);
-  checkNonNegative("smoothness_yaw_weight", smoothness_yaw_weight);
-  checkNonNegative("clearance_weight", clearance_weight);
-  checkPositive("clearance_m", clearance_m);
-  checkNonNegative("feasibility_weight", feasibility_weight);
-  checkNonNegative("fov_weight", fov_weight);
-  checkPositive("fov_speed_scale_mps", fov_speed_scale_mps);
-  checkNonNegative("separation_weight", separation_weight);
-  checkNonNegative("separation_m", separation_m);
-  checkNonNegative("separation_window_s", separation_window_s);
-  checkPositive("separation_window_step_s", separation_window_step_s);
-  checkNonNegative("yaw_waypoint_weight", yaw_waypoint_weight);
-  checkPositive("look_ahead_s", look_ahead_s);
-  checkNonNegative("relax_time_s", relax_time_s);
-  checkRange("max_iterations", max_iterations, 0, 100000);
-  checkPositive("max_time_ms", max_time_ms);
-  checkRange("lbfgs_memory", lbfgs_memory, 0, 100000);
   validateGroup("astar", astar);
 }
 
@@ -185,7 +158,7 @@ TrajectoryOptimizer::TrajectoryOptimizer(const map::OccupancyMap& map, const map
                                          const TrajectoryOptimizerParams& params,
                                          std::shared_ptr<const FreeSpaceCostToGo> shared_cost_to_go, const SurfaceMargin* margin)
     : map_(map), esdf_(esdf), margin_(margin), params_(params), astar_(map, esdf, params.astar, std::move(shared_cost_to_go), margin) {
-  params_.validate();
+  validateParams(params_);
 }
 
 UniformBspline TrajectoryOptimizer::initialise(const StartState& start, const std::vector<PoseWaypoint>& path,

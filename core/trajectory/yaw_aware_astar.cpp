@@ -16,58 +16,41 @@
 namespace parallax::trajectory {
 
 void YawAwareAStarParams::visit(ParamVisitor& v) {
-  v.value("resolution_m", resolution_m);
-  v.value("yaw_bins", yaw_bins);
+  v.value("resolution_m", resolution_m, ParamRange::between(0.02, 2.0));
+  v.value("yaw_bins", yaw_bins, ParamRange::between(4, 360));
   v.value("max_yaw_bins_per_step", max_yaw_bins_per_step);
-  v.value("half_fov_rad", half_fov_rad);
+  v.value("half_fov_rad", half_fov_rad, ParamRange::between(0.05, std::numbers::pi));
   v.value("fov_margin_rad", fov_margin_rad);
-  v.value("clearance_m", clearance_m);
+  v.value("clearance_m", clearance_m, ParamRange::nonNegative());
   v.value("start_clearance_m", start_clearance_m);
-  v.value("unknown_clearance_m", unknown_clearance_m);
-  v.value("start_relief_radius_m", start_relief_radius_m);
-  v.value("start_relief_tolerance_m", start_relief_tolerance_m);
-  v.value("yaw_weight_m_per_rad", yaw_weight_m_per_rad);
-  v.value("goal_yaw_tolerance_rad", goal_yaw_tolerance_rad);
-  v.value("max_expansions", max_expansions);
-  v.value("heuristic_weight", heuristic_weight);
-  v.value("heuristic_margin_m", heuristic_margin_m);
-  v.value("heuristic_max_cells", heuristic_max_cells);
+  v.value("unknown_clearance_m", unknown_clearance_m, ParamRange::nonNegative());
+  v.value("start_relief_radius_m", start_relief_radius_m, ParamRange::nonNegative());
+  v.value("start_relief_tolerance_m", start_relief_tolerance_m, ParamRange::nonNegative());
+  v.value("yaw_weight_m_per_rad", yaw_weight_m_per_rad, ParamRange::nonNegative());
+  v.value("goal_yaw_tolerance_rad", goal_yaw_tolerance_rad, ParamRange::positive());
+  v.value("max_expansions", max_expansions, ParamRange::between(1, 100000000));
+  v.value("heuristic_weight", heuristic_weight, ParamRange::between(1.0, 100.0));
+  v.value("heuristic_margin_m", heuristic_margin_m, ParamRange::nonNegative());
+  v.value("heuristic_max_cells", heuristic_max_cells, ParamRange::between(0, 100000000));
   v.value("free_space_radius_m", free_space_radius_m);
-  v.value("unreachable_probe_after", unreachable_probe_after);
-  v.value("unreachable_probe_states", unreachable_probe_states);
-  v.value("approach_probe_states", approach_probe_states);
+  v.value("unreachable_probe_after", unreachable_probe_after, ParamRange::between(1, 100000000));
+  v.value("unreachable_probe_states", unreachable_probe_states, ParamRange::between(0, 100000000));
+  v.value("approach_probe_states", approach_probe_states, ParamRange::between(0, 100000000));
   v.value("free_space_margin_m", free_space_margin_m);
-  v.value("max_climb_ratio", max_climb_ratio);
+  v.value("max_climb_ratio", max_climb_ratio, ParamRange::nonNegative());
 }
 
 void YawAwareAStarParams::validate() const {
-  checkRange("resolution_m", resolution_m, 0.02, 2.0);
-  checkRange("yaw_bins", yaw_bins, 4, 360);
   checkRange("max_yaw_bins_per_step", max_yaw_bins_per_step, 1, yaw_bins / 4);
-  checkRange("half_fov_rad", half_fov_rad, 0.05, std::numbers::pi);
   checkRange("fov_margin_rad", fov_margin_rad, 0.0, half_fov_rad);
-  checkNonNegative("clearance_m", clearance_m);
   checkRange("start_clearance_m", start_clearance_m, 0.0, clearance_m);
-  checkNonNegative("unknown_clearance_m", unknown_clearance_m);
-  checkNonNegative("start_relief_radius_m", start_relief_radius_m);
-  checkNonNegative("start_relief_tolerance_m", start_relief_tolerance_m);
-  checkNonNegative("yaw_weight_m_per_rad", yaw_weight_m_per_rad);
-  checkPositive("goal_yaw_tolerance_rad", goal_yaw_tolerance_rad);
-  checkRange("max_expansions", max_expansions, 1, 100000000);
-  checkRange("heuristic_weight", heuristic_weight, 1.0, 100.0);
-  checkNonNegative("heuristic_margin_m", heuristic_margin_m);
-  checkRange("heuristic_max_cells", heuristic_max_cells, 0, 100000000);
   checkRange("free_space_radius_m", free_space_radius_m, 0.0, 100.0 * resolution_m);
-  checkRange("unreachable_probe_after", unreachable_probe_after, 1, 100000000);
-  checkRange("unreachable_probe_states", unreachable_probe_states, 0, 100000000);
-  checkRange("approach_probe_states", approach_probe_states, 0, 100000000);
   checkRange("free_space_margin_m", free_space_margin_m, 0.0, 50.0 * resolution_m);
-  checkNonNegative("max_climb_ratio", max_climb_ratio);
 }
 
 namespace {
 const YawAwareAStarParams& validated(const YawAwareAStarParams& p) {
-  p.validate();  // before the lattice is built from them
+  validateParams(p);  // before the lattice is built from them
   return p;
 }
 }  // namespace

@@ -12,38 +12,23 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 }  // namespace
 
 void DroneParams::visit(ParamVisitor& v) {
-  v.value("velocity_time_constant_s", velocity_time_constant_s);
-  v.value("max_acceleration_mps2", max_acceleration_mps2);
-  v.value("max_horizontal_speed_mps", max_horizontal_speed_mps);
-  v.value("max_vertical_speed_mps", max_vertical_speed_mps);
-  v.value("max_yaw_rate_degps", max_yaw_rate_degps);
-  v.value("yaw_rate_time_constant_s", yaw_rate_time_constant_s);
-  v.value("command_timeout_s", command_timeout_s);
-  v.value("max_command_rate_hz", max_command_rate_hz);
-  v.value("command_latency_s", command_latency_s);
-  v.value("body_radius_m", body_radius_m);
-  v.value("takeoff_speed_mps", takeoff_speed_mps);
-  v.value("landing_speed_mps", landing_speed_mps);
-  v.value("drag_tilt_rad_per_mps", drag_tilt_rad_per_mps);
-  v.value("flight_time_min", flight_time_min);
+  v.value("velocity_time_constant_s", velocity_time_constant_s, ParamRange::positive());
+  v.value("max_acceleration_mps2", max_acceleration_mps2, ParamRange::positive());
+  v.value("max_horizontal_speed_mps", max_horizontal_speed_mps, ParamRange::between(0.1, 23.0));
+  v.value("max_vertical_speed_mps", max_vertical_speed_mps, ParamRange::between(0.1, 6.0));
+  v.value("max_yaw_rate_degps", max_yaw_rate_degps, ParamRange::between(1.0, 100.0));
+  v.value("yaw_rate_time_constant_s", yaw_rate_time_constant_s, ParamRange::positive());
+  v.value("command_timeout_s", command_timeout_s, ParamRange::positive());
+  v.value("max_command_rate_hz", max_command_rate_hz, ParamRange::between(5.0, 100.0));
+  v.value("command_latency_s", command_latency_s, ParamRange::between(0.0, 1.0));
+  v.value("body_radius_m", body_radius_m, ParamRange::between(0.05, 2.0));
+  v.value("takeoff_speed_mps", takeoff_speed_mps, ParamRange::positive());
+  v.value("landing_speed_mps", landing_speed_mps, ParamRange::positive());
+  v.value("drag_tilt_rad_per_mps", drag_tilt_rad_per_mps, ParamRange::nonNegative());
+  v.value("flight_time_min", flight_time_min, ParamRange::positive());
 }
 
-void DroneParams::validate() const {
-  checkPositive("velocity_time_constant_s", velocity_time_constant_s);
-  checkPositive("max_acceleration_mps2", max_acceleration_mps2);
-  checkRange("max_horizontal_speed_mps", max_horizontal_speed_mps, 0.1, 23.0);
-  checkRange("max_vertical_speed_mps", max_vertical_speed_mps, 0.1, 6.0);
-  checkRange("max_yaw_rate_degps", max_yaw_rate_degps, 1.0, 100.0);
-  checkPositive("yaw_rate_time_constant_s", yaw_rate_time_constant_s);
-  checkPositive("command_timeout_s", command_timeout_s);
-  checkRange("max_command_rate_hz", max_command_rate_hz, 5.0, 100.0);
-  checkRange("command_latency_s", command_latency_s, 0.0, 1.0);
-  checkRange("body_radius_m", body_radius_m, 0.05, 2.0);
-  checkPositive("takeoff_speed_mps", takeoff_speed_mps);
-  checkPositive("landing_speed_mps", landing_speed_mps);
-  checkNonNegative("drag_tilt_rad_per_mps", drag_tilt_rad_per_mps);
-  checkPositive("flight_time_min", flight_time_min);
-}
+void DroneParams::validate() const {}
 
 Pose DroneState::bodyPose() const {
   Pose T = Pose::Identity();
@@ -56,7 +41,7 @@ Pose DroneState::bodyPose() const {
 
 DroneModel::DroneModel(const DroneParams& params, const Vec3& position, double yaw, FlightMode mode)
     : params_(params) {
-  params_.validate();
+  validateParams(params_);
   state_.position_W = position;
   state_.yaw_rad = wrapAngle(yaw);
   state_.mode = mode;

@@ -10,23 +10,20 @@
 namespace parallax::sim {
 
 void OracleDepthParams::visit(ParamVisitor& v) {
-  v.value("relative_noise", relative_noise);
+  v.value("relative_noise", relative_noise, ParamRange::between(0.0, 0.5));
   v.value("no_return_is_free", no_return_is_free);
 }
-void OracleDepthParams::validate() const { checkRange("relative_noise", relative_noise, 0.0, 0.5); }
+void OracleDepthParams::validate() const {}
 
 void OracleOdometryParams::visit(ParamVisitor& v) {
-  v.value("position_noise_m", position_noise_m);
-  v.value("yaw_noise_rad", yaw_noise_rad);
+  v.value("position_noise_m", position_noise_m, ParamRange::between(0.0, 1.0));
+  v.value("yaw_noise_rad", yaw_noise_rad, ParamRange::between(0.0, 0.5));
 }
-void OracleOdometryParams::validate() const {
-  checkRange("position_noise_m", position_noise_m, 0.0, 1.0);
-  checkRange("yaw_noise_rad", yaw_noise_rad, 0.0, 0.5);
-}
+void OracleOdometryParams::validate() const {}
 
 OracleDepthEstimator::OracleDepthEstimator(const SimWorld& world, const OracleDepthParams& params)
     : world_(world), params_(params) {
-  params_.validate();
+  validateParams(params_);
 }
 
 void OracleDepthEstimator::submit(const perception::DepthRequest& request) {
@@ -70,7 +67,7 @@ std::vector<perception::DepthResult> OracleDepthEstimator::takeResults() {
 
 OracleOdometry::OracleOdometry(const SimWorld& world, UavId uav, const OracleOdometryParams& params)
     : world_(world), uav_(uav), params_(params) {
-  params_.validate();
+  validateParams(params_);
 }
 
 Vec3 OracleOdometry::positionNoise(std::uint64_t key) const {

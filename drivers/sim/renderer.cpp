@@ -14,18 +14,14 @@
 namespace parallax::sim {
 
 void RenderParams::visit(ParamVisitor& v) {
-  v.value("threads", threads);
-  v.value("image_noise_std_dn", image_noise_std_dn);
-  v.value("ambient", ambient);
-  v.value("diffuse", diffuse);
+  v.value("threads", threads, ParamRange::between(1, 64));
+  v.value("image_noise_std_dn", image_noise_std_dn, ParamRange::between(0.0, 50.0));
+  v.value("ambient", ambient, ParamRange::between(0.0, 1.0));
+  v.value("diffuse", diffuse, ParamRange::between(0.0, 1.0));
   v.value("sun_direction", sun_direction);
 }
 
 void RenderParams::validate() const {
-  checkRange("threads", threads, 1, 64);
-  checkRange("image_noise_std_dn", image_noise_std_dn, 0.0, 50.0);
-  checkRange("ambient", ambient, 0.0, 1.0);
-  checkRange("diffuse", diffuse, 0.0, 1.0);
   checkSize("sun_direction", sun_direction.size(), 3);
   checkThat(Vec3(sun_direction[0], sun_direction[1], sun_direction[2]).norm() > 1e-6,
             "sun_direction", "must not be zero");
@@ -126,7 +122,7 @@ struct EmbreeRenderer::Impl {
 
 EmbreeRenderer::EmbreeRenderer(const Scene& scene, const RenderParams& params)
     : impl_(std::make_unique<Impl>()) {
-  params.validate();
+  validateParams(params);
   impl_->params = params;
   impl_->sun = Eigen::Vector3f(float(params.sun_direction[0]), float(params.sun_direction[1]),
                                float(params.sun_direction[2]))

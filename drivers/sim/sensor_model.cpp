@@ -6,33 +6,21 @@
 namespace parallax::sim {
 
 void SensorParams::visit(ParamVisitor& v) {
-  v.value("telemetry_rate_hz", telemetry_rate_hz);
-  v.value("velocity_resolution_mps", velocity_resolution_mps);
-  v.value("attitude_resolution_deg", attitude_resolution_deg);
-  v.value("height_resolution_m", height_resolution_m);
-  v.value("stream_scale", stream_scale);
-  v.value("velocity_noise_std_mps", velocity_noise_std_mps);
-  v.value("velocity_bias_x_mps", velocity_bias_x_mps);
-  v.value("velocity_bias_y_mps", velocity_bias_y_mps);
-  v.value("attitude_noise_std_deg", attitude_noise_std_deg);
-  v.value("height_noise_std_m", height_noise_std_m);
-  v.value("camera_rate_hz", camera_rate_hz);
+  v.value("telemetry_rate_hz", telemetry_rate_hz, ParamRange::between(1.0, 200.0));
+  v.value("velocity_resolution_mps", velocity_resolution_mps, ParamRange::nonNegative());
+  v.value("attitude_resolution_deg", attitude_resolution_deg, ParamRange::nonNegative());
+  v.value("height_resolution_m", height_resolution_m, ParamRange::nonNegative());
+  v.value("stream_scale", stream_scale, ParamRange::between(0.1, 1.0));
+  v.value("velocity_noise_std_mps", velocity_noise_std_mps, ParamRange::nonNegative());
+  v.value("velocity_bias_x_mps", velocity_bias_x_mps, ParamRange::between(-1.0, 1.0));
+  v.value("velocity_bias_y_mps", velocity_bias_y_mps, ParamRange::between(-1.0, 1.0));
+  v.value("attitude_noise_std_deg", attitude_noise_std_deg, ParamRange::nonNegative());
+  v.value("height_noise_std_m", height_noise_std_m, ParamRange::nonNegative());
+  v.value("camera_rate_hz", camera_rate_hz, ParamRange::between(0.5, 60.0));
   v.value("stream_images", stream_images);
 }
 
-void SensorParams::validate() const {
-  checkRange("telemetry_rate_hz", telemetry_rate_hz, 1.0, 200.0);
-  checkNonNegative("velocity_resolution_mps", velocity_resolution_mps);
-  checkNonNegative("attitude_resolution_deg", attitude_resolution_deg);
-  checkNonNegative("height_resolution_m", height_resolution_m);
-  checkRange("stream_scale", stream_scale, 0.1, 1.0);
-  checkNonNegative("velocity_noise_std_mps", velocity_noise_std_mps);
-  checkRange("velocity_bias_x_mps", velocity_bias_x_mps, -1.0, 1.0);
-  checkRange("velocity_bias_y_mps", velocity_bias_y_mps, -1.0, 1.0);
-  checkNonNegative("attitude_noise_std_deg", attitude_noise_std_deg);
-  checkNonNegative("height_noise_std_m", height_noise_std_m);
-  checkRange("camera_rate_hz", camera_rate_hz, 0.5, 60.0);
-}
+void SensorParams::validate() const {}
 
 double quantize(double value, double resolution) {
   if (resolution <= 0.0) return value;

@@ -11,7 +11,7 @@ namespace parallax::sim {
 
 void SimParams::visit(ParamVisitor& v) {
   v.value("seed", seed);
-  v.value("physics_rate_hz", physics_rate_hz);
+  v.value("physics_rate_hz", physics_rate_hz, ParamRange::between(50.0, 2000.0));
   v.value("groundtruth_rate_hz", groundtruth_rate_hz);
   v.value("start_airborne", start_airborne);
   visitGroup(v, "drone", drone);
@@ -21,7 +21,6 @@ void SimParams::visit(ParamVisitor& v) {
 }
 
 void SimParams::validate() const {
-  checkRange("physics_rate_hz", physics_rate_hz, 50.0, 2000.0);
   checkRange("groundtruth_rate_hz", groundtruth_rate_hz, 1.0, physics_rate_hz);
   validateGroup("drone", drone);
   validateGroup("sensors", sensors);
@@ -31,7 +30,7 @@ void SimParams::validate() const {
 
 SimWorld::SimWorld(Scene scene, const SimParams& params, int num_drones)
     : scene_(std::move(scene)), params_(params) {
-  params_.validate();
+  validateParams(params_);
   renderer_ = std::make_unique<EmbreeRenderer>(scene_, params_.render);
   intrinsics_ = params_.camera.intrinsics();
   if (num_drones < 1 || num_drones > static_cast<int>(scene_.starts.size())) {

@@ -43,9 +43,9 @@ TEST(ConfigFilesTest, APoseErrorMarginWidensEveryClearanceFromMappedSurfaces) {
   EXPECT_DOUBLE_EQ(config.agent.planner.check.min_clearance_m, before.agent.planner.check.min_clearance_m + 0.15);
   // The margins to unknown space are not a pose error's: they stay.
   EXPECT_DOUBLE_EQ(config.agent.planner.check.unknown_clearance_m, before.agent.planner.check.unknown_clearance_m);
-  EXPECT_NO_THROW(config.validate());
+  EXPECT_NO_THROW(validateParams(config));
   config.perception.pose_error_margin_m = -0.1;
-  EXPECT_THROW(config.validate(), ConfigError);
+  EXPECT_THROW(validateParams(config), ConfigError);
 }
 
 TEST(ConfigFilesTest, PerSurfaceMarginsLeaveTheTrajectoryClearancesToTheAgent) {

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <filesystem>
 #include <fstream>
 
@@ -145,6 +147,64 @@ TEST(ParamsTest, WrittenParamsReadBackEqual) {
   EXPECT_DOUBLE_EQ(q.inner.gain, 0.25);
   ASSERT_EQ(q.items.size(), 2u);
   EXPECT_EQ(q.items[0].file, "x.obj");
+}
+
+// Ranges declared once, beside the names: a nested group, a list and a bound set by another
+// field (the only thing validate() still says).
+struct Limb {
+  double length_m = 1.0;
+  void visit(ParamVisitor& v) { v.value("length_m", length_m, ParamRange::positive()); }
+  void validate() const {}
+};
+struct Body {
+  int legs = 4;
+  double min_speed_mps = 0.1, max_speed_mps = 1.0;
+  std::uint64_t seed = 3;
+  Limb tail;
+  std::vector<Limb> arms{Limb{}, Limb{}};
+  void visit(ParamVisitor& v) {
+    v.value("legs", legs, ParamRange::between(0, 8));
+    v.value("min_speed_mps", min_speed_mps, ParamRange::nonNegative());
+    v.value("max_speed_mps", max_speed_mps, ParamRange::positive());
+    v.value("seed", seed, ParamRange::between(1, 100));
+    visitGroup(v, "tail", tail);
+    visitList(v, "arms", arms);
+  }
+  void validate() const { checkThat(min_speed_mps <= max_speed_mps, "min_speed_mps", "must not exceed max_speed_mps"); }
+};
+
+std::string validationError(const Body& b) {
+  try {
+    validateParams(b);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return {};
+}
+
+TEST(ParamsTest, DeclaredRangesAreCheckedWithTheirFullPath) {
+  EXPECT_EQ(validationError(Body{}), "");
+  Body b;
+  b.legs = 9;
+  EXPECT_EQ(validationError(b), "legs = 9: must be within [0, 8]");
+  b = Body{};
+  b.tail.length_m = 0.0;
+  EXPECT_EQ(validationError(b), "tail.length_m = 0: must be positive");
+  b = Body{};
+  b.arms[1].length_m = -1.0;
+  EXPECT_EQ(validationError(b), "arms[1].length_m = -1: must be positive");
+  b = Body{};
+  b.max_speed_mps = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(validationError(b).find("max_speed_mps"), std::string::npos) << "NaN is outside every range";
+  b = Body{};
+  b.seed = 0;
+  EXPECT_EQ(validationError(b), "seed = 0: must be within [1, 100]");
+  b = Body{};
+  b.min_speed_mps = 2.0;
+  EXPECT_EQ(validationError(b), "min_speed_mps: must not exceed max_speed_mps") << "validate() after the ranges";
+  // Loading holds the ranges too; writing and reading do not see them.
+  EXPECT_THROW(readParams<Body>(ParamDocument::fromString("tail: {length_m: -2}\n")), ConfigError);
+  EXPECT_EQ(readParams<Body>(ParamDocument::fromString(writeParams(Body{}))).legs, 4);
 }
 
 TEST(ParamsTest, MissingFileIsAFileError) {

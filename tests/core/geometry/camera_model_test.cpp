@@ -46,7 +46,7 @@ TEST(CameraModelTest, PointsBehindOrOutsideAreNotSeen) {
 TEST(CameraModelTest, InvalidParamsAreRejected) {
   CameraParams p;
   p.diagonal_fov_deg = 200;
-  EXPECT_THROW(p.validate(), ConfigError);
+  EXPECT_THROW(validateParams(p), ConfigError);
 }
 
 }  // namespace

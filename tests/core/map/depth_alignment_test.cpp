@@ -126,10 +126,10 @@ TEST(DepthAlignmentTest, TheBoxBoundaryIsNoSurfaceToMatch) {
 TEST(DepthAlignmentTest, InvalidParamsAreRejected) {
   DepthAlignmentParams p;
   p.pixel_stride = 0;
-  EXPECT_THROW(p.validate(), ConfigError);
+  EXPECT_THROW(validateParams(p), ConfigError);
   p = DepthAlignmentParams{};
   p.prior_scale_sigma = 0.0;
-  EXPECT_THROW(p.validate(), ConfigError);
+  EXPECT_THROW(validateParams(p), ConfigError);
 }
 
 }  // namespace

@@ -324,7 +324,7 @@ TEST(OccupancyMapTest, UnknownWithinFromTheBlockCountsEqualsTheRays) {
 TEST(OccupancyMapTest, InvalidParamsAreRejected) {
   OccupancyMapParams p;
   p.prob_hit = 0.4;
-  EXPECT_THROW(p.validate(), ConfigError);
+  EXPECT_THROW(validateParams(p), ConfigError);
 }
 
 // ---- ESDF ----

@@ -178,10 +178,10 @@ TEST(MapAnchoredOdometryTest, OffByDefaultItPassesTheEstimatesThrough) {
 TEST(MapAnchoredOdometryTest, InvalidParamsAreRejected) {
   MapAnchorParams p;
   p.max_step_m = 0.0;
-  EXPECT_THROW(p.validate(), ConfigError);
+  EXPECT_THROW(validateParams(p), ConfigError);
   p = MapAnchorParams{};
   p.fit.min_matches = 0;
-  EXPECT_THROW(p.validate(), ConfigError);
+  EXPECT_THROW(validateParams(p), ConfigError);
 }
 
 }  // namespace

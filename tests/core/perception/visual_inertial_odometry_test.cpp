@@ -210,22 +210,22 @@ TEST(VisualInertialOdometryTest, AReturnToAPlaceSeenBeforeClosesTheLoopAndTakesT
 TEST(VisualInertialOdometryTest, BadParametersAreRejected) {
   VioParams p;
   p.window_keyframes = 1;
-  EXPECT_THROW(p.validate(), ConfigError);
+  EXPECT_THROW(validateParams(p), ConfigError);
   p = {};
   p.tracker.max_features = 2;
-  EXPECT_THROW(p.validate(), ConfigError);
+  EXPECT_THROW(validateParams(p), ConfigError);
   p = {};
   p.relocalisation.ratio = 1.5;
-  EXPECT_THROW(p.validate(), ConfigError);
+  EXPECT_THROW(validateParams(p), ConfigError);
   p = {};
   p.velocity_random_walk_m_per_sqrt_s = 0.0;  // readings without error would outvote every landmark
-  EXPECT_THROW(p.validate(), ConfigError);
+  EXPECT_THROW(validateParams(p), ConfigError);
   p = {};
   p.velocity_bias_mps = -0.01;
-  EXPECT_THROW(p.validate(), ConfigError);
+  EXPECT_THROW(validateParams(p), ConfigError);
   p = {};
   p.loop_closure.min_inliers = 2;  // two matches always agree on a centre
-  EXPECT_THROW(p.validate(), ConfigError);
+  EXPECT_THROW(validateParams(p), ConfigError);
 }
 
 }  // namespace

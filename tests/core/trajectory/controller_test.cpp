@@ -88,7 +88,7 @@ TEST(ControllerTest, CommandsRespectTheLimits) {
 TEST(ControllerTest, RateOutsideTheDjiRangeIsRejected) {
   ControllerParams p;
   p.rate_hz = 30;
-  EXPECT_THROW(p.validate(), ConfigError);
+  EXPECT_THROW(validateParams(p), ConfigError);
 }
 
 }  // namespace
