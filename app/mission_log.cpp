@@ -333,7 +333,7 @@ void MissionLog::writeMap(const mission::MissionSnapshot& snapshot) {
   // replay shows them consistent with each other.
   const double t = snapshot.sim_time_s;
   const std::uint64_t ns = nanoseconds(t);
-  writer_.write(occupied_, ns, pointCloud(t, Pose::Identity(), snapshot.occupied, {}).dump());
+  writer_.write(occupied_, ns, pointCloud(t, Pose::Identity(), snapshot.occupiedVoxels(), {}).dump());
   std::vector<Vec3> cells;
   std::vector<std::uint32_t> ids;
   std::vector<std::uint8_t> dormant;

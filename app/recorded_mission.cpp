@@ -196,7 +196,7 @@ std::shared_ptr<const mission::MissionSnapshot> RecordedMission::snapshotAt(doub
     s->known_volume_m3 = e->value[0];
     s->explored_fraction = e->value[1];
   }
-  if (const auto* o = latest(occupied_, t)) s->occupied = pointsOf(nlohmann::json::parse(o->value)).points;
+  if (const auto* o = latest(occupied_, t)) s->occupied = std::make_shared<const std::vector<Vec3>>(pointsOf(nlohmann::json::parse(o->value)).points);
   if (const auto* f = latest(frontiers_, t)) {
     const CloudPoints cells = pointsOf(nlohmann::json::parse(f->value), "frontier", "dormant");
     std::map<std::uint32_t, std::size_t> index;

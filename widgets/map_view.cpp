@@ -164,7 +164,7 @@ void MapView::rebuild() {
   points_.clear();
   if (snapshot_) {
     const mission::MissionSnapshot& s = *snapshot_;
-    pending_voxels_.merge(voxels_.update(s.occupied, s.voxel_size_m, [&](const Vec3& v) {
+    pending_voxels_.merge(voxels_.update(s.occupiedVoxels(), s.voxel_size_m, [&](const Vec3& v) {
       const QVector3D c = heightColour(v.z(), s.box_min.z(), s.box_max.z());
       return std::array<float, 3>{c.x(), c.y(), c.z()};
     }));

@@ -456,6 +456,7 @@ void OccupancyMap::setState(std::int64_t address, VoxelState after) {
   const VoxelState before = state_[address];
   if (before == after) return;
   state_[address] = after;
+  if (before == VoxelState::kOccupied || after == VoxelState::kOccupied) ++occupied_revision_.value;
   --counts_[static_cast<int>(before)];
   ++counts_[static_cast<int>(after)];
   if (before == VoxelState::kUnknown || after == VoxelState::kUnknown) {

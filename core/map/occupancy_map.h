@@ -11,6 +11,8 @@
 //
 // Thread contract: thread-compatible. Readers on other threads use snapshots.
 
+#include <algorithm>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <span>
@@ -143,6 +145,9 @@ class OccupancyMap {
   bool unknownWithin(const Vec3& p, double radius) const;
   const OccupancyMapParams& params() const { return params_; }
   std::int64_t count(VoxelState s) const { return counts_[static_cast<int>(s)]; }
+  /// Changes whenever a voxel becomes or stops being occupied, and when another map is moved
+  /// in: a copy of occupiedCenters() made at one revision is current while it stays.
+  std::uint64_t occupiedRevision() const { return occupied_revision_.value; }
   /// Known (free or occupied) volume in cubic metres.
   double knownVolume() const;
 
@@ -195,6 +200,17 @@ class OccupancyMap {
   std::vector<std::uint32_t> hit_stamp_;
   std::uint32_t frame_ = 0;
   std::int64_t counts_[3] = {0, 0, 0};
+  // Never goes back, not even when a map (with its own count) is moved in.
+  struct MonotonicRevision {
+    std::uint64_t value = 0;
+    MonotonicRevision() = default;
+    MonotonicRevision(MonotonicRevision&& other) noexcept : value(other.value) {}
+    MonotonicRevision& operator=(MonotonicRevision&& other) noexcept {
+      value = std::max(value, other.value) + 1;
+      return *this;
+    }
+  };
+  MonotonicRevision occupied_revision_;
   // Unknown voxels per block of 4 x 4 x 4: the searches test unknownWithin for every node and
   // step midpoint (most of their time, in voxel reads), and most tests lie in known blocks.
   static constexpr int kBlockBits = 2;

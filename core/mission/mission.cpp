@@ -157,7 +157,14 @@ std::shared_ptr<MissionSnapshot> Mission::snapshot(bool with_map) const {
   s->box_min = map_.map().grid().origin();
   s->box_max = map_.map().grid().maxCorner();
   s->voxel_size_m = map_.map().grid().resolution();
-  if (with_map) s->occupied = map_.map().occupiedCenters();
+  if (with_map) {
+    // Copied once per change of the map, not at every publish.
+    if (!occupied_ || occupied_revision_ != map_.map().occupiedRevision()) {
+      occupied_ = std::make_shared<const std::vector<Vec3>>(map_.map().occupiedCenters());
+      occupied_revision_ = map_.map().occupiedRevision();
+    }
+    s->occupied = occupied_;
+  }
   const std::vector<int>* owners = base_ ? &base_->cellOwner() : racer_ ? &racer_->cellOwner() : nullptr;
   for (const int id : map_.hgrid().relevantCells()) {
     const map::HGridCell& c = map_.hgrid().cell(id);

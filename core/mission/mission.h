@@ -109,6 +109,9 @@ class Mission {
   std::vector<std::unique_ptr<ExplorationAgent>> agents_;
   std::unique_ptr<fleet::BaseNode> base_;
   std::unique_ptr<fleet::DistributedFleet> racer_;
+  // The occupied voxels of the last snapshot, and the map's revision they are of.
+  mutable std::shared_ptr<const std::vector<Vec3>> occupied_;
+  mutable std::uint64_t occupied_revision_ = 0;
 };
 
 }  // namespace parallax::mission

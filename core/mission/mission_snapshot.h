@@ -62,7 +62,13 @@ struct MissionSnapshot {
   bool finished = false;
   Vec3 box_min = Vec3::Zero(), box_max = Vec3::Zero();
   double voxel_size_m = 0.1;
-  std::vector<Vec3> occupied;      // occupied voxel centres
+  // Occupied voxel centres, shared by every snapshot taken while they did not change (null:
+  // left out). occupiedVoxels() reads them either way.
+  std::shared_ptr<const std::vector<Vec3>> occupied;
+  const std::vector<Vec3>& occupiedVoxels() const {
+    static const std::vector<Vec3> kNone;
+    return occupied ? *occupied : kNone;
+  }
   std::vector<FrontierSnapshot> frontiers;
   std::vector<HGridCellSnapshot> hgrid_cells;
   std::vector<PairSnapshot> pairs;  // the best pair of every active frontier

@@ -55,7 +55,7 @@ void BM_ReplaySeek(benchmark::State& state) {
   for (auto _ : state) {
     const double t = replay->startTime() + (replay->endTime() - replay->startTime()) * (i++ % kMoments + 1) / kMoments;
     const auto snapshot = replay->snapshotAt(t);
-    voxels = snapshot->occupied.size();
+    voxels = snapshot->occupiedVoxels().size();
     benchmark::DoNotOptimize(snapshot.get());
   }
   state.counters["mission_s"] = replay->endTime();

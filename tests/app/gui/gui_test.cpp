@@ -85,7 +85,7 @@ void GuiTest::aRecordedMissionReplaysAndSeeksBothWays() {
   // The drone where it was (poses at 25 Hz: within one period of flight), the map and the log.
   const double moved = (at_20->drones[0].T_W_B.translation() - live_at_20->drones[0].T_W_B.translation()).norm();
   QVERIFY2(moved < 0.05, qPrintable(QString("the replayed drone is %1 m from where it flew").arg(moved)));
-  QVERIFY2(at_20->occupied.size() > live_at_20->occupied.size() / 2, "the map at 20 s is missing");  // recorded every 10 s
+  QVERIFY2(at_20->occupiedVoxels().size() > live_at_20->occupiedVoxels().size() / 2, "the map at 20 s is missing");  // recorded every 10 s
   QVERIFY(!at_20->frontiers.empty());
   QCOMPARE(at_20->drones[0].phase, live_at_20->drones[0].phase);
   QVERIFY(at_20->log.size() <= live_at_20->log.size() && at_20->log.size() + 3 >= live_at_20->log.size());
@@ -176,8 +176,10 @@ void GuiTest::mapViewDrawsVoxelsInTheirHeightColour() {
   s->box_min = Vec3(0, 0, 0);
   s->box_max = Vec3(4, 4, 3);
   s->voxel_size_m = 0.1;
+  std::vector<Vec3> floor;
   for (double x = 0.05; x < 4; x += 0.1)
-    for (double y = 0.05; y < 4; y += 0.1) s->occupied.emplace_back(x, y, 0.05);
+    for (double y = 0.05; y < 4; y += 0.1) floor.emplace_back(x, y, 0.05);
+  s->occupied = std::make_shared<const std::vector<Vec3>>(std::move(floor));
   widgets::MapView view;
   view.resize(400, 300);
   view.show();

@@ -64,6 +64,22 @@ TEST(OccupancyMapTest, ABodyClearsTheOccupiedVoxelsAroundItOnly) {
   EXPECT_TRUE(f.map.clearOccupied(body, 0.15).changed.empty());  // nothing left to clear
 }
 
+TEST(OccupancyMapTest, TheOccupiedRevisionMovesWithTheOccupiedVoxelsOnly) {
+  WallFixture f;
+  const std::uint64_t walled = f.map.occupiedRevision();
+  EXPECT_GT(walled, 0u) << "the wall's insertion made voxels occupied";
+  const Vec3 body(5.05, 0.05, 1.55);
+  f.map.clearOccupied(body, 0.15);
+  const std::uint64_t cleared = f.map.occupiedRevision();
+  EXPECT_GT(cleared, walled);
+  f.map.clearOccupied(body, 0.15);  // nothing left to clear
+  EXPECT_EQ(f.map.occupiedRevision(), cleared);
+  // A map moved in (a rebuild) is never mistaken for the one a copy was made of.
+  OccupancyMap fresh(Vec3(-2, -3, 0), Vec3(6, 3, 3), OccupancyMapParams{});
+  f.map = std::move(fresh);
+  EXPECT_GT(f.map.occupiedRevision(), cleared);
+}
+
 TEST(OccupancyMapTest, GroundPixelsBeyondTheRangeAreFreeRaysWithoutHits) {
   OccupancyMap map(Vec3(-2, -3, 0), Vec3(12, 3, 3), OccupancyMapParams{});
   sim::Scene scene = test::wallScene(11.0);

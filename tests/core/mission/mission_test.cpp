@@ -87,7 +87,7 @@ TEST_F(MissionTest, TheBaseNodeSharesTheWorkAndTheSnapshotShowsTheEstimates) {
   ASSERT_EQ(s->drones.size(), 2u);
   EXPECT_LT(s->explored_fraction, 0.0) << "a mission does not know the reachable space";
   EXPECT_GT(s->known_volume_m3, 1.0);
-  EXPECT_FALSE(s->occupied.empty());
+  EXPECT_FALSE(s->occupiedVoxels().empty());
   for (const DroneSnapshot& d : s->drones) {
     const Vec3 truth = sim_.world.droneState(d.id).position_W;
     EXPECT_LT((d.T_W_B.translation() - truth).norm(), 0.1) << "drone " << d.id << ": the oracle's estimate";
@@ -103,7 +103,8 @@ TEST_F(MissionTest, TheBaseNodeSharesTheWorkAndTheSnapshotShowsTheEstimates) {
   EXPECT_TRUE(std::is_sorted(log.begin(), log.end(), [](const std::string& a, const std::string& b) {
     return a.compare(0, kLogStampChars, b, 0, kLogStampChars) < 0;
   }));
-  EXPECT_TRUE(mission_.snapshot(false)->occupied.empty()) << "without the map";
+  EXPECT_EQ(mission_.snapshot(false)->occupied, nullptr) << "without the map";
+  EXPECT_EQ(mission_.snapshot()->occupied, s->occupied) << "the map did not change: the same voxels, not a copy";
 }
 
 TEST_F(MissionTest, OperatorCommandsReachTheirDroneOnly) {
