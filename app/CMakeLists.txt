@@ -16,6 +16,7 @@ add_library(parallax_app_commands STATIC
   cmd_run.cpp
   sim_mission.cpp
   mission_log.cpp
+  mission_outputs.cpp
   mission_recorder.cpp
   mission_summary.cpp
   depth_tap.cpp

@@ -11,6 +11,7 @@
 
 #include "app/app_context.h"
 #include "app/log_messages.h"
+#include "app/mission_outputs.h"
 #include "app/mission_summary.h"
 #include "app/output_files.h"
 #include "app/trajectory_io.h"
@@ -53,35 +54,6 @@ nlohmann::json mapQualityJson(const eval::MapQuality& mq) {
   }
   out["tau_m"] = eval::kHeadlineTauM;
   return out;
-}
-
-void writeVioTrace(const std::vector<perception::VioFrameTrace>& trace, const std::filesystem::path& path) {
-  std::ofstream f(path);
-  if (!f) throw FileError(path.string() + ": cannot write file");
-  f << "sequence,stamp_s,predicted_x,predicted_y,predicted_z,refined_x,refined_y,refined_z,x,y,z,yaw_rad,"
-       "tracks,visible,keyframe,rejected,window_shift_m,landmarks,relocated,loop_shift_m\n";
-  f.precision(9);
-  for (const auto& r : trace) {
-    f << r.sequence << ',' << r.stamp_s;
-    for (const Vec3* v : {&r.predicted, &r.refined, &r.estimate}) f << ',' << v->x() << ',' << v->y() << ',' << v->z();
-    f << ',' << r.yaw_rad << ',' << r.tracks << ',' << r.visible << ',' << int(r.keyframe) << ',' << int(r.rejected) << ','
-      << r.window_shift_m << ',' << r.landmarks << ',' << r.relocated << ',' << r.loop_shift_m << '\n';
-  }
-  f.close();
-  if (!f) throw FileError(path.string() + ": write failed (disk full?)");
-}
-
-void writeMapAnchorTrace(const std::vector<perception::MapAnchorRecord>& trace, const std::filesystem::path& path) {
-  std::ofstream f(path);
-  if (!f) throw FileError(path.string() + ": cannot write file");
-  f << "stamp_s,points,matches,applied,fit_x,fit_y,offset_x,offset_y,sigma_m\n";
-  f.precision(9);
-  for (const auto& r : trace) {
-    f << r.stamp_s << ',' << r.points << ',' << r.matches << ',' << int(r.applied) << ',' << r.fit.x() << ',' << r.fit.y()
-      << ',' << r.offset.x() << ',' << r.offset.y() << ',' << r.sigma_m << '\n';
-  }
-  f.close();
-  if (!f) throw FileError(path.string() + ": write failed (disk full?)");
 }
 
 }  // namespace
@@ -512,22 +484,12 @@ const nlohmann::json& SimMission::summary() {
 void SimMission::writeOutputs(const std::filesystem::path& dir) {
   makeOutputDir(dir);
   const nlohmann::json& s = summary();
-  // Drone 0 keeps the single-drone names; the others get their index.
+  std::vector<OdometryTraces> traces;
+  for (const Drone& d : drones_) traces.push_back({d.vio, d.anchor});
+  writeMissionRecords(*mission_, traces, dir);
   for (int k = 0; k < uavs(); ++k) {
-    const std::string suffix = k == 0 ? "" : "_uav" + std::to_string(k);
-    const Drone& drone = drones_[static_cast<std::size_t>(k)];
-    writeAtomically(dir / ("groundtruth" + suffix + ".tum"), [&](const auto& p) { writeGroundTruthTum(world_->groundTruth(k), p); });
-    writeAtomically(dir / ("estimate" + suffix + ".tum"), [&](const auto& p) { writeEstimateTum(mission_->agent(k).record().estimated, p); });
-    writeAtomically(dir / ("planning" + suffix + ".csv"), [&](const auto& p) { writePlanningSteps(mission_->agent(k).record().planning, p); });
-    if (const auto* vio = drone.vio; vio && !vio->trace().empty()) {
-      writeAtomically(dir / ("vio_trace" + suffix + ".csv"), [&](const auto& p) { writeVioTrace(vio->trace(), p); });
-    }
-    if (const auto* anchor = drone.anchor; anchor && !anchor->trace().empty()) {
-      writeAtomically(dir / ("map_anchor" + suffix + ".csv"), [&](const auto& p) { writeMapAnchorTrace(anchor->trace(), p); });
-    }
+    writeAtomically(dir / ("groundtruth" + droneSuffix(k) + ".tum"), [&](const auto& p) { writeGroundTruthTum(world_->groundTruth(k), p); });
   }
-  writeAtomically(dir / "map.bt", [&](const auto& p) { map_->map().saveBinary(p); });
-  writeAtomically(dir / "map.ply", [&](const auto& p) { map_->map().saveOccupiedPly(p); });
   const auto& grid = map_->map().grid();
   writeAtomically(dir / "unexplored.ply", [&](const auto& p) {
     map::writePointCloudPly(p, eval::unexploredCenters(map_->map(), reference_free_), "reachable free voxels the map does not know",
@@ -540,9 +502,6 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
   writeText(dir / "explored.csv", [&](std::ostream& f) {
     f << "sim_time_s,known_volume_m3,explored_fraction\n";
     for (const auto& c : explored_curve_) f << c[0] << ',' << c[1] << ',' << c[2] << '\n';
-  });
-  writeText(dir / "log.txt", [&](std::ostream& f) {
-    for (const auto& line : mission_->mergedLog()) f << line << '\n';
   });
   if (recorder_ && recorder_->log()) {
     // The final map travels with the log, so that an exported log has it (a log cut by a kill
