@@ -27,3 +27,8 @@ add_executable(parallax_replay_bench replay_bench.cpp)
 target_link_libraries(parallax_replay_bench PRIVATE parallax_app_commands benchmark::benchmark parallax::warnings)
 target_include_directories(parallax_replay_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(parallax_replay_bench PRIVATE PARALLAX_BENCH_RESOURCE_DIR="${PARALLAX_SOURCE_RESOURCE_DIR}")
+
+add_executable(parallax_snapshot_bench snapshot_bench.cpp)
+target_link_libraries(parallax_snapshot_bench PRIVATE parallax_app_commands benchmark::benchmark parallax::warnings)
+target_include_directories(parallax_snapshot_bench PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(parallax_snapshot_bench PRIVATE PARALLAX_BENCH_RESOURCE_DIR="${PARALLAX_SOURCE_RESOURCE_DIR}")
