@@ -54,6 +54,12 @@ std::string enumList(EnumNames<E> names) {
   return list.dump();
 }
 
+std::string operatorActionSchema() {
+  return std::string(R"json({"title":"parallax.OperatorAction","description":"A command the operator gave a drone","type":"object","properties":{"sim_time_s":{"type":"number"},"uav":{"type":"integer"},"command":{"type":"string","enum":)json") +
+         enumList<mission::OperatorCommand>(mission::kOperatorCommandNames) +
+         R"json(},"region_min":{"type":"array","items":{"type":"number"},"description":"set_region: the ground region's corner (x, y) [m]"},"region_max":{"type":"array","items":{"type":"number"}}},"required":["sim_time_s","uav","command"]})json";
+}
+
 std::string depthRequestSchema() {
   return std::string(R"json({"title":"parallax.DepthRequest","description":"A viewpoint pair (or a single view) sent to the depth estimator: its views' frames and the odometry's camera poses (optical frame: x right, y down, z forward; pixel (0, 0) is the centre of the top-left pixel)","type":"object","properties":{"request_id":{"type":"integer"},"reference":{"type":"object","properties":{"sequence":{"type":"integer"},"timestamp":)json") +
          std::string(kTimeSchema) + R"(,"T_W_C":)" + std::string(kPoseSchema) +
@@ -189,6 +195,7 @@ MissionLog::MissionLog(const std::filesystem::path& path, const MissionLogParams
   const McapSchemaId cloud = writer_.addSchema("foxglove.PointCloud", "jsonschema", pointCloudSchema());
   const McapSchemaId scene = writer_.addSchema("foxglove.SceneUpdate", "jsonschema", sceneUpdateSchema());
   const McapSchemaId telemetry = writer_.addSchema("parallax.Telemetry", "jsonschema", std::string(kTelemetrySchema));
+  const McapSchemaId operator_action = writer_.addSchema("parallax.OperatorAction", "jsonschema", operatorActionSchema());
   for (int k = 0; k < uavs; ++k) {
     const std::string prefix = "/" + droneName(k);
     drones_.push_back({writer_.addChannel(prefix + "/pose/estimate", "json", pose),
@@ -206,6 +213,7 @@ MissionLog::MissionLog(const std::filesystem::path& path, const MissionLogParams
   scene_ = writer_.addChannel("/mission/scene", "json", scene);
   base_log_ = writer_.addChannel("/base/log", "json", log);
   explored_ = writer_.addChannel("/mission/explored", "json", explored);
+  operator_ = writer_.addChannel("/mission/operator", "json", operator_action);
   writer_.addMetadata("mission", mission_metadata);
   writer_.attach("config.yaml", "application/yaml", 0, config_yaml);
 }
@@ -235,6 +243,17 @@ void MissionLog::planningStep(int uav, const mission::PlanningStep& step) {
 void MissionLog::explored(double t_s, double known_volume_m3, double explored_fraction) {
   const nlohmann::json message = {{"sim_time_s", t_s}, {"known_volume_m3", known_volume_m3}, {"explored_fraction", explored_fraction}};
   writer_.write(explored_, nanoseconds(t_s), message.dump());
+}
+
+void MissionLog::operatorAction(const mission::OperatorAction& a) {
+  nlohmann::json message = {{"sim_time_s", a.t_s},
+                            {"uav", a.uav},
+                            {"command", enumName<mission::OperatorCommand>(a.command, mission::kOperatorCommandNames)}};
+  if (a.region) {
+    message["region_min"] = {a.region->min.x(), a.region->min.y()};
+    message["region_max"] = {a.region->max.x(), a.region->max.y()};
+  }
+  writer_.write(operator_, nanoseconds(a.t_s), message.dump());
 }
 
 void MissionLog::still(const TappedStill& still) {

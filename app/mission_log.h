@@ -16,6 +16,7 @@
 #include "app/depth_tap.h"
 #include "core/common/pose.h"
 #include "core/mission/exploration_agent.h"
+#include "core/mission/mission.h"
 #include "core/mission/mission_snapshot.h"
 #include "core/recording/mcap_writer.h"
 
@@ -45,6 +46,8 @@ class MissionLog {
   void logLine(int uav, double t_s, std::string_view line);
   void planningStep(int uav, const mission::PlanningStep& step);
   void explored(double t_s, double known_volume_m3, double explored_fraction);
+  /// A command the operator gave a drone (parallax.OperatorAction on /mission/operator).
+  void operatorAction(const mission::OperatorAction& action);
   /// A view of a pair as foxglove.CompressedImage on /uavN/pair/still; the MCAP sequence is the
   /// camera frame's number, which the request names.
   void still(const TappedStill& still);
@@ -77,7 +80,7 @@ class MissionLog {
   MissionLogParams params_;
   recording::McapWriter writer_;
   std::vector<DroneChannels> drones_;
-  recording::McapChannelId base_log_{}, explored_{}, occupied_{}, frontiers_{}, scene_{};
+  recording::McapChannelId base_log_{}, explored_{}, occupied_{}, frontiers_{}, scene_{}, operator_{};
   bool closed_ = false;
 };
 

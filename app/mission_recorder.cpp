@@ -79,6 +79,9 @@ void MissionRecorder::write(double t, bool final_record) {
       log_->logLine(-1, lineTime(line, t), line);
     }
   }
+  for (; logged_actions_ < mission_.operatorActions().size(); ++logged_actions_) {
+    log_->operatorAction(mission_.operatorActions()[logged_actions_]);
+  }
   if (t >= next_scene_s_ || final_record) {
     const bool with_map = t >= next_map_s_ || final_record;
     log_->scene(*snapshot_(with_map), with_map);

@@ -68,7 +68,7 @@ class MissionRecorder {
   MissionLogParams params_;
   RecordedTruth truth_;
   std::vector<Cursor> cursors_;
-  std::size_t logged_base_lines_ = 0;
+  std::size_t logged_base_lines_ = 0, logged_actions_ = 0;
   double next_log_s_ = 0.0, next_scene_s_ = 0.0, next_map_s_ = 0.0;
   std::string recording_error_;
 };

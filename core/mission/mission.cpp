@@ -68,20 +68,32 @@ ExplorationAgent& Mission::agentFor(int uav) {
   return *agents_[static_cast<std::size_t>(uav)];
 }
 
+void Mission::took(int uav, OperatorCommand command, const std::optional<planning::GroundRegion>& region) {
+  operator_actions_.push_back({toSeconds(clock_.now()), uav, command, region});
+}
+
 void Mission::setPaused(int uav, bool paused) {
   if (paused) {
     agentFor(uav).pause(clock_.now());
   } else {
     agentFor(uav).resume(clock_.now());
   }
+  took(uav, paused ? OperatorCommand::kPause : OperatorCommand::kResume);
 }
 
-void Mission::returnHome(int uav) { agentFor(uav).returnHome(clock_.now()); }
+void Mission::returnHome(int uav) {
+  agentFor(uav).returnHome(clock_.now());
+  took(uav, OperatorCommand::kReturnHome);
+}
 
-void Mission::landNow(int uav) { agentFor(uav).landNow(clock_.now()); }
+void Mission::landNow(int uav) {
+  agentFor(uav).landNow(clock_.now());
+  took(uav, OperatorCommand::kLand);
+}
 
 void Mission::setRegion(int uav, const std::optional<planning::GroundRegion>& region) {
   agentFor(uav).setRegion(clock_.now(), region);
+  took(uav, region ? OperatorCommand::kSetRegion : OperatorCommand::kClearRegion, region);
 }
 
 int Mission::pairsCompleted() const {

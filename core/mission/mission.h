@@ -14,9 +14,12 @@
 // Thread contract: thread-compatible; the mission's thread owns it. The snapshot is built on
 // that thread and immutable once published.
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/common/clock.h"
@@ -42,6 +45,25 @@ struct MissionDrone {
   perception::Odometry* odometry = nullptr;
   perception::DepthEstimator* depth = nullptr;      // what the agent sends its pairs to
   exploration::ExplorationMap* own_map = nullptr;   // FleetScheme::kRacer: the map this drone alone keeps
+};
+
+/// What the operator asked of a drone, named once for the log.
+enum class OperatorCommand : std::uint8_t { kPause, kResume, kReturnHome, kLand, kSetRegion, kClearRegion };
+inline constexpr std::array<std::pair<std::string_view, OperatorCommand>, 6> kOperatorCommandNames{{
+    {"pause", OperatorCommand::kPause},
+    {"resume", OperatorCommand::kResume},
+    {"return_home", OperatorCommand::kReturnHome},
+    {"land", OperatorCommand::kLand},
+    {"set_region", OperatorCommand::kSetRegion},
+    {"clear_region", OperatorCommand::kClearRegion},
+}};
+
+/// One operator command as the mission took it (for the log: who asked what of which drone, when).
+struct OperatorAction {
+  double t_s = 0.0;
+  int uav = 0;
+  OperatorCommand command = OperatorCommand::kPause;
+  std::optional<planning::GroundRegion> region;  // kSetRegion's
 };
 
 /// How the mission is put together (from the configuration and the command line).
@@ -81,6 +103,8 @@ class Mission {
   void returnHome(int uav);
   void landNow(int uav);
   void setRegion(int uav, const std::optional<planning::GroundRegion>& region);
+  /// Every command taken so far, in order (one to a drone the mission does not have is not).
+  const std::vector<OperatorAction>& operatorActions() const { return operator_actions_; }
 
   const ExplorationAgent& agent(int uav) const { return *agents_.at(static_cast<std::size_t>(uav)); }
   const MissionDrone& drone(int uav) const { return drones_.at(static_cast<std::size_t>(uav)); }
@@ -100,6 +124,7 @@ class Mission {
 
  private:
   ExplorationAgent& agentFor(int uav);
+  void took(int uav, OperatorCommand command, const std::optional<planning::GroundRegion>& region = std::nullopt);
   DroneSnapshot droneSnapshot(int uav) const;
 
   const Clock& clock_;
@@ -109,6 +134,7 @@ class Mission {
   std::vector<std::unique_ptr<ExplorationAgent>> agents_;
   std::unique_ptr<fleet::BaseNode> base_;
   std::unique_ptr<fleet::DistributedFleet> racer_;
+  std::vector<OperatorAction> operator_actions_;
   // The occupied voxels of the last snapshot, and the map's revision they are of.
   mutable std::shared_ptr<const std::vector<Vec3>> occupied_;
   mutable std::uint64_t occupied_revision_ = 0;

@@ -84,6 +84,37 @@ TEST_F(MissionRecorderTest, RecordsAMissionWithoutASimulatorAroundIt) {
   EXPECT_NE(attached["summary.json"].find("{\"completed\": false}"), std::string::npos);
 }
 
+TEST_F(MissionRecorderTest, TheOperatorsCommandsAreMessagesOfTheirOwn) {
+  MissionRecorder r = recorder(dir_ / "mission.mcap");
+  fly(r, 8.0);
+  mission_.setPaused(1, true);
+  fly(r, 1.0);
+  mission_.setPaused(1, false);
+  mission_.setRegion(0, planning::GroundRegion{Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d(3, 4)});
+  mission_.returnHome(1);
+  fly(r, 1.0);
+  r.close({}, "{}", toSeconds(executor_.now()));
+  recording::McapReader reader(dir_ / "mission.mcap");
+  std::vector<std::string> commands;
+  std::vector<double> times;
+  reader.read([&](const recording::McapMessage& m) {
+    if (m.channel->topic != "/mission/operator") return;
+    const std::string text(m.data);
+    EXPECT_NE(text.find("\"uav\""), std::string::npos);
+    const auto at = text.find("\"command\":\"");
+    ASSERT_NE(at, std::string::npos) << text;
+    commands.push_back(text.substr(at + 11, text.find('"', at + 11) - at - 11));
+    if (commands.back() == "set_region") EXPECT_NE(text.find("\"region_max\":[3.0,4.0]"), std::string::npos) << text;
+    times.push_back(double(m.log_time_ns) / 1e9);
+  });
+  EXPECT_EQ(commands, (std::vector<std::string>{"pause", "resume", "set_region", "return_home"}));
+  ASSERT_EQ(times.size(), 4u);
+  EXPECT_NEAR(times[0], 8.0, 0.01) << "stamped when the mission took it";
+  bool described = false;
+  for (const auto& [id, schema] : reader.schemas()) described = described || schema.name == "parallax.OperatorAction";
+  EXPECT_TRUE(described);
+}
+
 TEST_F(MissionRecorderTest, TheSimulatorsTruthAndExtrasGoBesideTheMission) {
   RecordedTruth truth;
   truth.pose_count = [this](int uav) { return sim_.world.groundTruth(uav).size(); };

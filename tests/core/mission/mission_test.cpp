@@ -121,6 +121,17 @@ TEST_F(MissionTest, OperatorCommandsReachTheirDroneOnly) {
   EXPECT_THROW(mission_.setPaused(2, true), InputError);
   EXPECT_THROW(mission_.returnHome(-1), InputError);
   EXPECT_THROW(mission_.landNow(7), InputError);
+  // Each command taken is kept for the log, in order; those refused are not.
+  const std::vector<OperatorAction>& actions = mission_.operatorActions();
+  ASSERT_EQ(actions.size(), 3u);
+  EXPECT_EQ(actions[0].command, OperatorCommand::kPause);
+  EXPECT_EQ(actions[0].uav, 1);
+  EXPECT_EQ(actions[1].command, OperatorCommand::kResume);
+  EXPECT_EQ(actions[2].command, OperatorCommand::kSetRegion);
+  EXPECT_EQ(actions[2].uav, 0);
+  ASSERT_TRUE(actions[2].region.has_value());
+  EXPECT_DOUBLE_EQ(actions[2].region->max.y(), 4.0);
+  EXPECT_GT(actions[0].t_s, 0.0);
 }
 
 TEST_F(MissionTest, TheTimeLimitEndsTheMission) {
