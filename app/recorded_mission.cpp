@@ -215,7 +215,7 @@ std::shared_ptr<const mission::MissionSnapshot> RecordedMission::snapshotAt(doub
     if (const auto* pose = latest(poses, t)) ds.T_W_B = pose->value;
     const auto end = std::upper_bound(poses.begin(), poses.end(), t, [](double v, const Timed<Pose>& e) { return v < e.t_s; });
     const std::size_t n = static_cast<std::size_t>(end - poses.begin());
-    const std::size_t stride = std::max<std::size_t>(1, n / 2000);
+    const std::size_t stride = std::max<std::size_t>(1, n / mission::kMaxTrackSamples);
     for (std::size_t i = 0; i < n; i += stride) ds.track.push_back(poses[i].value.translation());
     if (n >= 2) {
       const double dt = poses[n - 1].t_s - poses[n - 2].t_s;

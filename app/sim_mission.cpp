@@ -28,9 +28,6 @@ namespace parallax::app {
 
 namespace {
 
-// The operator's view keeps at most this many samples of a drone's true track.
-constexpr std::size_t kMaxTrackSamples = 2000;
-
 std::vector<eval::StampedPose> stampedTruth(const std::vector<sim::GroundTruthSample>& samples) {
   std::vector<eval::StampedPose> out;
   out.reserve(samples.size());
@@ -321,10 +318,7 @@ std::shared_ptr<const mission::MissionSnapshot> SimMission::snapshot(bool with_m
     if (truth.empty()) continue;
     d.T_W_B = truth.back().T_W_B;
     d.velocity_W = truth.back().velocity_W;
-    d.track.clear();
-    const std::size_t stride = std::max<std::size_t>(1, truth.size() / kMaxTrackSamples);
-    for (std::size_t i = 0; i < truth.size(); i += stride) d.track.push_back(truth[i].T_W_B.translation());
-    d.track.push_back(truth.back().T_W_B.translation());
+    d.track = mission::decimatedTrack(truth.size(), [&](std::size_t i) { return truth[i].T_W_B.translation(); });
   }
   return s;
 }

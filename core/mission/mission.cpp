@@ -8,8 +8,6 @@
 namespace parallax::mission {
 
 namespace {
-// A snapshot's flown track keeps at most this many samples (the GUI draws it every publish).
-constexpr std::size_t kMaxTrackSamples = 2000;
 // The planned trajectory is drawn from samples this far apart in time.
 constexpr double kPlannedSampleS = 0.1;
 }  // namespace
@@ -133,11 +131,7 @@ DroneSnapshot Mission::droneSnapshot(int k) const {
     d.velocity_W = est->velocity_W;
   }
   const auto& estimated = agent.record().estimated;
-  if (!estimated.empty()) {
-    const std::size_t stride = std::max<std::size_t>(1, estimated.size() / kMaxTrackSamples);
-    for (std::size_t i = 0; i < estimated.size(); i += stride) d.track.push_back(estimated[i].T_W_B.translation());
-    d.track.push_back(estimated.back().T_W_B.translation());
-  }
+  d.track = decimatedTrack(estimated.size(), [&](std::size_t i) { return estimated[i].T_W_B.translation(); });
   d.paused = agent.paused();
   if (const auto& t = agent.telemetry()) {
     d.height_m = t->height_m;

@@ -5,6 +5,8 @@
 //
 // Thread contract: a value type; once published it is never modified.
 
+#include <algorithm>
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,6 +18,20 @@
 #include "core/mission/flown_pair.h"
 
 namespace parallax::mission {
+
+/// A drone's flown track keeps at most about this many samples (the GUI draws it every publish).
+inline constexpr std::size_t kMaxTrackSamples = 2000;
+
+/// Every n/kMaxTrackSamples-th of `n` samples and the last, from `position(i)`.
+template <class PositionOf>
+std::vector<Vec3> decimatedTrack(std::size_t n, PositionOf position) {
+  std::vector<Vec3> track;
+  if (n == 0) return track;
+  const std::size_t stride = std::max<std::size_t>(1, n / kMaxTrackSamples);
+  for (std::size_t i = 0; i < n; i += stride) track.push_back(position(i));
+  track.push_back(position(n - 1));
+  return track;
+}
 
 struct DroneSnapshot {
   int id = 0;
