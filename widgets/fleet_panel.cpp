@@ -8,11 +8,9 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
-namespace parallax::widgets {
+#include "widgets/qt_text.h"
 
-namespace {
-QString qText(std::string_view text) { return QString::fromUtf8(text.data(), static_cast<qsizetype>(text.size())); }
-}  // namespace
+namespace parallax::widgets {
 
 FleetPanel::FleetPanel(QWidget* parent) : QWidget(parent) {
   table_ = new QTableWidget(0, kColumnCount, this);

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "widgets/qt_text.h"
+
 namespace parallax::widgets {
 
 namespace {
@@ -24,7 +26,7 @@ QString pose(const exploration::Viewpoint& v) {
 namespace {
 QString describe(const mission::FlownPair& p) {
   const QString depth = !p.depth_ready ? QObject::tr("depth pending") : p.depth_ok ? QObject::tr("depth ok") : QObject::tr("depth failed");
-  const QString where = p.frontier_id >= 0 ? QObject::tr("frontier %1").arg(p.frontier_id) : QString::fromUtf8(std::string(enumName<perception::PairKind>(p.kind, perception::kPairKindNames)).c_str());
+  const QString where = p.frontier_id >= 0 ? QObject::tr("frontier %1").arg(p.frontier_id) : qText(enumName<perception::PairKind>(p.kind, perception::kPairKindNames));
   return QObject::tr("t = %1 s  uav %2  %3  (%4)").arg(p.time_s, 0, 'f', 1).arg(p.uav).arg(where).arg(depth);
 }
 

@@ -23,6 +23,7 @@
 #include "widgets/fleet_panel.h"
 #include "widgets/pair_inspector.h"
 #include "widgets/map_view.h"
+#include "widgets/qt_text.h"
 
 #include <cmath>
 
@@ -330,7 +331,7 @@ void MainWindow::raiseAlerts(const mission::MissionSnapshot& s, std::size_t firs
       alerted.low_battery = true;
     }
     if (d.link != alerted.link) {  // on each change of the link state
-      alerts_->insertItem(0, tr("[%1 s] drone %2: link %3").arg(s.sim_time_s, 0, 'f', 1).arg(d.id).arg(QString::fromUtf8(linkStatusName(d.link).data(), int(linkStatusName(d.link).size()))));
+      alerts_->insertItem(0, tr("[%1 s] drone %2: link %3").arg(s.sim_time_s, 0, 'f', 1).arg(d.id).arg(widgets::qText(linkStatusName(d.link))));
       alerted.link = d.link;
     }
   }
