@@ -1,5 +1,6 @@
 #include "core/mission/depth_requests.h"
 
+#include <algorithm>
 #include <utility>
 
 namespace parallax::mission {
@@ -22,6 +23,11 @@ perception::PairView DepthRequests::withLatestPose(const perception::PairView& v
   return out;
 }
 
+const CameraFrame* DepthRequests::keptStill(std::uint64_t frame) const {
+  const auto it = std::find_if(stills_.begin(), stills_.end(), [frame](const CameraFrame& s) { return s.sequence == frame; });
+  return it == stills_.end() ? nullptr : &*it;
+}
+
 bool DepthRequests::needsStill(const perception::PairView& view) const {
   if (!depth_.wantsStills()) return false;
   const auto& rgb = view.frame.rgb;
@@ -30,7 +36,7 @@ bool DepthRequests::needsStill(const perception::PairView& view) const {
 
 void DepthRequests::askForStill(const perception::PairView& view) {
   const std::uint64_t frame = view.frame.sequence;
-  if (!needsStill(view) || stills_.contains(frame) || asked_.contains(frame)) return;
+  if (!needsStill(view) || keptStill(frame) || asked_.contains(frame)) return;
   // Asked before the request waits on it, so that a link that answers at once (the
   // simulator) has answered by the time sendReady() looks.
   asked_.insert(frame);
@@ -39,9 +45,9 @@ void DepthRequests::askForStill(const perception::PairView& view) {
 
 bool DepthRequests::attachStill(perception::PairView& view) const {
   if (!needsStill(view)) return true;
-  const auto it = stills_.find(view.frame.sequence);
-  if (it == stills_.end()) return false;
-  view.frame.rgb = it->second;  // null: the still cannot be had, and the estimator says so
+  const CameraFrame* still = keptStill(view.frame.sequence);
+  if (!still) return false;
+  view.frame.rgb = still->rgb;  // null: the still cannot be had, and the estimator says so
   return true;
 }
 
@@ -61,7 +67,7 @@ void DepthRequests::sendReady(TimePoint now) {
   link_.takeStills(arrived);
   for (CameraFrame& still : arrived) {
     if (!asked_.erase(still.sequence)) continue;  // answered twice, or after we gave up on it
-    if (stills_.emplace(still.sequence, std::move(still.rgb)).second) still_order_.push_back(still.sequence);
+    if (!keptStill(still.sequence)) stills_.push_back(std::move(still));
   }
   while (!waiting_.empty()) {
     Waiting& w = waiting_.front();
@@ -85,10 +91,7 @@ void DepthRequests::sendReady(TimePoint now) {
     waiting_.pop_front();
   }
   // Only the latest few stay (a waiting request whose still went is asked for it again).
-  while (still_order_.size() > kKeptStills) {
-    stills_.erase(still_order_.front());
-    still_order_.pop_front();
-  }
+  while (stills_.size() > kKeptStills) stills_.pop_front();
 }
 
 void DepthRequests::send(TimePoint now, const perception::PairView& reference, const perception::PairView& other,

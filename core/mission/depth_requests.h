@@ -65,6 +65,8 @@ class DepthRequests {
   void askForStill(const perception::PairView& view);
   /// Puts the view's still on it; false while it has not come.
   bool attachStill(perception::PairView& view) const;
+  /// The still of `frame` among those kept (nullptr: none).
+  const CameraFrame* keptStill(std::uint64_t frame) const;
   void queue(TimePoint now, const perception::DepthRequest& request);
   void submit(const perception::DepthRequest& request);
 
@@ -76,8 +78,7 @@ class DepthRequests {
   std::uint64_t next_request_ = 1;
   std::map<std::uint64_t, std::size_t> flown_index_;  // requests in flight -> their record in `flown`
   std::deque<Waiting> waiting_;                        // in the order sent
-  std::map<std::uint64_t, std::shared_ptr<const RgbImage>> stills_;  // frame -> its still (null: cannot be had)
-  std::deque<std::uint64_t> still_order_;              // the frames of `stills_`, oldest first
+  std::deque<CameraFrame> stills_;                     // the latest stills come, oldest first (no image: cannot be had)
   std::set<std::uint64_t> asked_;                      // frames asked for, not answered yet
 };
 
