@@ -9,8 +9,7 @@
 #include <unistd.h>
 
 #include "app/recorded_mission.h"
-#include "app/sim_mission.h"
-#include "core/common/yaml_params.h"
+#include "tests/bench/bench_mission.h"
 
 namespace parallax::app {
 namespace {
@@ -21,13 +20,7 @@ std::filesystem::path recordedLog() {
     const auto dir = std::filesystem::temp_directory_path() / ("parallax_replay_bench_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
-    const AppConfig config = readParams<AppConfig>(
-        ParamDocument::fromFile(std::filesystem::path(PARALLAX_BENCH_RESOURCE_DIR) / "config" / "default.yaml"));
-    MissionOptions options;
-    options.scene = "industrial";
-    options.uavs = 3;
-    options.max_sim_time_s = 3600;
-    SimMission mission(config, options);
+    SimMission mission(bench::defaultConfig(), bench::industrialFleet());
     mission.recordTo(dir / "mission.mcap");
     mission.run();
     mission.writeOutputs(dir);

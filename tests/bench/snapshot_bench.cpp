@@ -8,21 +8,14 @@
 #include <filesystem>
 #include <memory>
 
-#include "app/sim_mission.h"
-#include "core/common/yaml_params.h"
+#include "tests/bench/bench_mission.h"
 
 namespace parallax::app {
 namespace {
 
 const SimMission& flownMission() {
   static const std::unique_ptr<SimMission> mission = [] {
-    const AppConfig config = readParams<AppConfig>(
-        ParamDocument::fromFile(std::filesystem::path(PARALLAX_BENCH_RESOURCE_DIR) / "config" / "default.yaml"));
-    MissionOptions options;
-    options.scene = "industrial";
-    options.uavs = 3;
-    options.max_sim_time_s = 3600;
-    auto m = std::make_unique<SimMission>(config, options);
+    auto m = std::make_unique<SimMission>(bench::defaultConfig(), bench::industrialFleet());
     m->run();
     return m;
   }();
