@@ -94,7 +94,6 @@ class Mission {
   /// Every drone done, or the time limit reached.
   bool over() const;
   double maxTime() const { return setup_.max_time_s; }
-  FleetScheme fleetScheme() const { return setup_.fleet; }
 
   /// Operator commands for drone `uav` (InputError for a drone the mission does not have):
   /// hover in place / carry on, return to the take-off point and land, land where it is, take
@@ -107,7 +106,6 @@ class Mission {
   const std::vector<OperatorAction>& operatorActions() const { return operator_actions_; }
 
   const ExplorationAgent& agent(int uav) const { return *agents_.at(static_cast<std::size_t>(uav)); }
-  const MissionDrone& drone(int uav) const { return drones_.at(static_cast<std::size_t>(uav)); }
   const exploration::ExplorationMap& map() const { return map_; }
   /// The base node (nullptr with one drone or the distributed baseline).
   const fleet::BaseNode* baseNode() const { return base_.get(); }
