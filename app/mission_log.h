@@ -69,7 +69,7 @@ class MissionLog {
   /// Attaches `summary.json` and closes the file with its index. Idempotent.
   void close(std::string_view summary_json, double t_s);
 
-  double posePeriod() const { return params_.pose_period_s; }
+  const MissionLogParams& params() const { return params_; }
   const std::filesystem::path& path() const { return writer_.path(); }
 
  private:

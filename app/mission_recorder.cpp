@@ -28,10 +28,12 @@ bool onPeriodGrid(double t, double period, double& next) {
 }  // namespace
 
 MissionRecorder::MissionRecorder(std::unique_ptr<MissionLog> log, const mission::Mission& mission, DepthTap& tap,
-                                 Snapshot snapshot, const MissionLogParams& params, RecordedTruth truth)
-    : log_(std::move(log)), mission_(mission), tap_(tap), snapshot_(std::move(snapshot)), params_(params), truth_(std::move(truth)) {
+                                 Snapshot snapshot, RecordedTruth truth)
+    : log_(std::move(log)), mission_(mission), tap_(tap), snapshot_(std::move(snapshot)),
+      truth_(std::move(truth)) {
   cursors_.assign(static_cast<std::size_t>(mission_.uavs()), Cursor{});
-  tap_.enable(params_.still_jpeg_quality, params_.depth_cloud_stride_px);
+  const MissionLogParams& params = log_->params();
+  tap_.enable(params.still_jpeg_quality, params.depth_cloud_stride_px);
 }
 
 void MissionRecorder::record(double t) { guarded(t, false); }
@@ -54,7 +56,8 @@ void MissionRecorder::write(double t, bool final_record) {
     log_->flushIfDue();
     return;
   }
-  const double period = log_->posePeriod();
+  const MissionLogParams& params = log_->params();
+  const double period = params.pose_period_s;
   next_log_s_ = t + period;
   for (int k = 0; k < mission_.uavs(); ++k) {
     Cursor& c = cursors_[static_cast<std::size_t>(k)];
@@ -85,8 +88,8 @@ void MissionRecorder::write(double t, bool final_record) {
   if (t >= next_scene_s_ || final_record) {
     const bool with_map = t >= next_map_s_ || final_record;
     log_->scene(*snapshot_(with_map), with_map);
-    next_scene_s_ = t + params_.scene_period_s;
-    if (with_map) next_map_s_ = t + params_.map_period_s;
+    next_scene_s_ = t + params.scene_period_s;
+    if (with_map) next_map_s_ = t + params.map_period_s;
   }
   DepthTapBatch pairs = tap_.take();
   for (const TappedStill& still : pairs.stills) log_->still(still);

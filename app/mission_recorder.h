@@ -36,9 +36,10 @@ class MissionRecorder {
  public:
   using Snapshot = std::function<std::shared_ptr<const mission::MissionSnapshot>(bool with_map)>;
   /// `snapshot`: the operator's view as the log keeps it (the mission's, or the simulator's with
-  /// the truth). Everything passed must outlive the recorder.
+  /// the truth). The periods and the stills' quality are the log's parameters. Everything
+  /// passed must outlive the recorder.
   MissionRecorder(std::unique_ptr<MissionLog> log, const mission::Mission& mission, DepthTap& tap, Snapshot snapshot,
-                  const MissionLogParams& params, RecordedTruth truth = {});
+                  RecordedTruth truth = {});
 
   /// Brings the log up to mission time `t` (on the pose period; flushes in between).
   void record(double t);
@@ -65,7 +66,6 @@ class MissionRecorder {
   const mission::Mission& mission_;
   DepthTap& tap_;
   Snapshot snapshot_;
-  MissionLogParams params_;
   RecordedTruth truth_;
   std::vector<Cursor> cursors_;
   std::size_t logged_base_lines_ = 0, logged_actions_ = 0;

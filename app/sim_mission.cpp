@@ -547,8 +547,7 @@ void SimMission::recordTo(const std::filesystem::path& path) {
     }
   };
   recorder_ = std::make_unique<MissionRecorder>(
-      std::move(log), *mission_, depth_tap_, [this](bool with_map) { return snapshot(with_map); }, config_.recording,
-      std::move(truth));
+      std::move(log), *mission_, depth_tap_, [this](bool with_map) { return snapshot(with_map); }, std::move(truth));
 }
 
 }  // namespace parallax::app

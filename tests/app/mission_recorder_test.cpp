@@ -30,7 +30,7 @@ class MissionRecorderTest : public ::testing::Test {
     auto log = std::make_unique<MissionLog>(path, params_, mission_.uavs(), std::map<std::string, std::string>{{"scene", "room"}},
                                             "recording: {}\n");
     return MissionRecorder(std::move(log), mission_, tap_, [this](bool with_map) { return mission_.snapshot(with_map); },
-                           params_, std::move(truth));
+                           std::move(truth));
   }
   /// Flies `seconds`, recording at every step as a mission does.
   void fly(MissionRecorder& r, double seconds) {
