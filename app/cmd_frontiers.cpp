@@ -81,8 +81,8 @@ void addFrontiersCommand(CLI::App& app) {
     executor.runUntil([&] { return pilot.done(); }, timeFromSeconds(600.0));
     if (pilot.collisions > 0) throw InputError("the drone collided with the scene");
 
-    map.map().saveBinary(out / "map.bt");
-    map.map().saveOccupiedPly(out / "map.ply");
+    map.map().tree().saveBinary(out / "map.bt");
+    map::saveOccupiedPly(map.map(), out / "map.ply");
     writeFrontiersJson(map, out / "frontiers.json");
     writeOverviewPng(map, out / "overview.png");
     std::vector<double> insert, esdf, frontier;

@@ -58,8 +58,8 @@ void writeMissionRecords(const mission::Mission& mission, const std::vector<Odom
       writeAtomically(dir / ("map_anchor" + suffix + ".csv"), [&](const auto& p) { writeMapAnchorTrace(anchor->trace(), p); });
     }
   }
-  writeAtomically(dir / "map.bt", [&](const auto& p) { mission.map().map().saveBinary(p); });
-  writeAtomically(dir / "map.ply", [&](const auto& p) { mission.map().map().saveOccupiedPly(p); });
+  writeAtomically(dir / "map.bt", [&](const auto& p) { mission.map().map().tree().saveBinary(p); });
+  writeAtomically(dir / "map.ply", [&](const auto& p) { map::saveOccupiedPly(mission.map().map(), p); });
   writeText(dir / "log.txt", [&](std::ostream& f) {
     for (const auto& line : mission.mergedLog()) f << line << '\n';
   });

@@ -54,9 +54,9 @@ nlohmann::json droneRecordJson(const mission::Mission& mission, int k, bool with
   const eval::Efficiency eff = eval::efficiency(r.commanded);
   // Completed: explored with nothing reachable left, home and landed. A drone still flying at
   // the mission's time limit has not ended.
-  const bool completed = r.end_reason == mission::EndReason::kExplored && r.landed && !r.crashed && agent.done();
+  const bool completed = r.end_reason == mission::EndReason::kExplored && r.landed && !r.crashed && agent.status().done();
   const planning::FrontiersLeft& left = r.frontiers_left;
-  const bool timed_out = !agent.done() && r.end_reason == mission::EndReason::kNone;
+  const bool timed_out = !agent.status().done() && r.end_reason == mission::EndReason::kNone;
   nlohmann::json out = {
       {"id", k},
       {"completed", completed},

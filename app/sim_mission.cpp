@@ -271,7 +271,7 @@ void SimMission::finish() {
 void SimMission::run(const std::function<void(const MissionProgress&)>& progress, const std::function<bool()>& stop) {
   while (!ran_) {
     if (progress) {
-      progress({simTime(), mission::phaseName(mission_->agent(0).phase()), map_->map().knownVolume(), exploredFraction(),
+      progress({simTime(), mission::phaseName(mission_->agent(0).status().phase), map_->map().knownVolume(), exploredFraction(),
                 map_->frontiers().active().size(), mission_->pairsCompleted()});
     }
     if (stop && stop()) {
@@ -490,8 +490,8 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
                             grid.origin().z(), grid.maxCorner().z());
   });
   if (shadow_map_) {
-    writeAtomically(dir / "map_shadow.bt", [&](const auto& p) { shadow_map_->map().saveBinary(p); });
-    writeAtomically(dir / "map_shadow.ply", [&](const auto& p) { shadow_map_->map().saveOccupiedPly(p); });
+    writeAtomically(dir / "map_shadow.bt", [&](const auto& p) { shadow_map_->map().tree().saveBinary(p); });
+    writeAtomically(dir / "map_shadow.ply", [&](const auto& p) { map::saveOccupiedPly(shadow_map_->map(), p); });
   }
   writeText(dir / "explored.csv", [&](std::ostream& f) {
     f << "sim_time_s,known_volume_m3,explored_fraction\n";

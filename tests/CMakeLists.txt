@@ -59,6 +59,9 @@ parallax_add_tests(parallax_mission_tests
           core/mission/tracking_recovery_test.cpp core/mission/exploration_end_test.cpp
           core/mission/look_around_flight_test.cpp core/mission/exploration_agent_test.cpp
           core/mission/depth_requests_test.cpp core/mission/mission_test.cpp
+          core/mission/link_intake_test.cpp core/mission/agent_fleet_member_test.cpp core/mission/agent_mapping_test.cpp
+          core/mission/pair_visit_test.cpp core/mission/recovery_flights_test.cpp core/mission/return_flight_test.cpp
+          core/mission/target_planning_test.cpp
   LIBS parallax::mission parallax::sim)
 parallax_add_tests(parallax_sim_tests
   SOURCES drivers/sim/scene_test.cpp drivers/sim/renderer_test.cpp drivers/sim/texture_test.cpp
@@ -94,7 +97,7 @@ parallax_add_tests(parallax_eval_tests
   SOURCES core/eval/metrics_test.cpp
   LIBS parallax::eval)
 parallax_add_tests(parallax_map_tests
-  SOURCES core/map/map_test.cpp core/map/depth_alignment_test.cpp
+  SOURCES core/map/map_test.cpp core/map/depth_alignment_test.cpp core/map/unknown_blocks_test.cpp
   LIBS parallax::map parallax::sim)
 parallax_add_tests(parallax_exploration_tests
   SOURCES core/exploration/reconstructability_test.cpp core/exploration/frontier_structure_test.cpp

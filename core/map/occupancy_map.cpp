@@ -1,7 +1,5 @@
 #include "core/map/occupancy_map.h"
 
-#include <octomap/OcTree.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -19,6 +17,12 @@ namespace {
 float logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
 constexpr float kUnobserved = std::numeric_limits<float>::quiet_NaN();
 constexpr std::uint8_t kAllOctants = 0xFF;
+
+// The parameters, checked before anything is sized by them.
+const OccupancyMapParams& validated(const OccupancyMapParams& params) {
+  validateParams(params);
+  return params;
+}
 
 // Per pixel, the farthest valid depth within `radius` pixels (0 where none is valid): a voxel
 // counts as hidden only behind a surface that covers the whole window, so that an outlier
@@ -65,6 +69,130 @@ bool clipSegment(const Vec3& lo, const Vec3& hi, Vec3& a, Vec3& b) {
 
 }  // namespace
 
+struct DepthView {
+  const DepthImage& farthest;  // farthestDepth() of the frame's depth image
+  Pose T_C_W;
+  const geometry::CameraIntrinsics& K;
+};
+
+namespace {
+
+// The ray from origin to a measured point: a hit, or shortened to the maximum length and then
+// a miss (FUEL).
+InsertionRay rayTo(const Vec3& origin, const Vec3& end, double max_length_m) {
+  const Vec3 d = end - origin;
+  const double len = d.norm();
+  if (len > max_length_m) return InsertionRay{origin + d * (max_length_m / len), false};
+  return InsertionRay{end, true};
+}
+
+// The voxels from `origin` to the ray's end, each appended to `touched` once per frame; the
+// end's voxel stamped as hit.
+void castRay(const VoxelGrid& grid_, double hit_nudge_m, const Vec3& origin, const Vec3& measured_end, bool hit,
+             FrameStamps& stamps, std::vector<std::int64_t>& touched) {
+  // A hit counts in the voxel hit_nudge_m on along the ray: the surface's voxel when the end
+  // lies on a voxel face. The floor is the box's bottom face: a nudge out of the box is dropped.
+  Vec3 end = measured_end;
+  double nudge = 0.0;
+  if (hit) {
+    const Vec3 ray = measured_end - origin;
+    const Vec3 nudged = measured_end + ray * (hit_nudge_m / std::max(ray.norm(), 1e-12));
+    if (grid_.containsPoint(nudged)) {
+      end = nudged;
+      nudge = hit_nudge_m;
+    }
+  }
+  Vec3 a = origin, b = end;
+  // The upper bound stays strictly inside the last voxel layer.
+  const Vec3 hi = grid_.maxCorner() - Vec3::Constant(1e-6);
+  if (!clipSegment(grid_.origin(), hi, a, b)) return;
+  if ((b - end).squaredNorm() > 1e-12) hit = false;  // the end left the box: a miss (FUEL)
+
+  VoxelIndex cur = grid_.indexOf(a).cwiseMax(VoxelIndex::Zero()).cwiseMin(grid_.dims() - VoxelIndex::Ones());
+  const Vec3 d = b - a;
+  const double res = grid_.resolution();
+  int step[3];
+  double t_max[3], t_delta[3];  // ray parameter (0 at a, 1 at b) of the next face per axis
+  for (int i = 0; i < 3; ++i) {
+    if (d[i] > 0) {
+      step[i] = 1;
+      t_max[i] = (grid_.origin()[i] + (cur[i] + 1) * res - a[i]) / d[i];
+      t_delta[i] = res / d[i];
+    } else if (d[i] < 0) {
+      step[i] = -1;
+      t_max[i] = (grid_.origin()[i] + cur[i] * res - a[i]) / d[i];
+      t_delta[i] = -res / d[i];
+    } else {
+      step[i] = 0;
+      t_max[i] = std::numeric_limits<double>::infinity();
+      t_delta[i] = std::numeric_limits<double>::infinity();
+    }
+  }
+  // Voxels entered within a nudge of the measured end (two nudges before the walk's end) get
+  // no miss: with the end on a face, rounding may step into the surface's voxel there, or the
+  // nudge may cross into it beside the hit voxel.
+  const double length = d.norm();
+  const double t_no_miss = length > 0.0 ? 1.0 - 2.0 * nudge / length : 1.0;
+  double t_entry = 0.0;
+  auto touch = [&](std::int64_t addr) {
+    if (stamps.touched[addr] != stamps.frame) {
+      stamps.touched[addr] = stamps.frame;
+      touched.push_back(addr);
+    }
+  };
+  // The walk ends where the next face lies beyond the segment's end, not at the voxel the end
+  // point rounds into: the two can disagree by rounding, and a walk that missed its end voxel
+  // went on through the surface.
+  const int max_steps = grid_.dims().sum() + 3;
+  for (int n = 0; n < max_steps; ++n) {
+    const int axis = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
+    if (t_max[axis] >= 1.0) break;
+    if (t_entry < t_no_miss) touch(grid_.address(cur));
+    t_entry = t_max[axis];
+    cur[axis] += step[axis];
+    t_max[axis] += t_delta[axis];
+    if (!grid_.contains(cur)) {  // rounding at an end on the box's face (the floor): end inside
+      cur[axis] -= step[axis];
+      break;
+    }
+  }
+  const std::int64_t addr = grid_.address(cur);
+  touch(addr);
+  if (hit) stamps.hit[addr] = stamps.frame;  // any hit in this frame wins
+}
+
+// Whether this frame shows part of the voxel at `centre` and hides no part of it that was never
+// seen free; `seen`: its octants seen free so far, updated.
+bool wholeVoxelSeen(std::uint8_t& seen, const Vec3& centre, double resolution, const DepthView& view,
+                    const OccupancyMapParams& params_) {
+  if (seen == kAllOctants) return true;
+  const double quarter = 0.25 * resolution;
+  const auto& K = view.K;
+  bool in_view = false, hidden = false;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 q_W = centre + quarter * Vec3(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
+    const Vec3 q_C = view.T_C_W * q_W;
+    if (q_C.z() <= 0.0 || q_C.norm() > params_.max_ray_length_m) continue;  // not in view
+    const int u = int(std::lround(K.fx * q_C.x() / q_C.z() + K.cx));
+    const int v = int(std::lround(K.fy * q_C.y() / q_C.z() + K.cy));
+    if (u < 0 || v < 0 || u >= view.farthest.width() || v >= view.farthest.height()) continue;
+    in_view = true;
+    const float d = view.farthest.at(u, v);
+    if (!(d > 0.0f)) continue;  // no depth at the pixel: no evidence either way
+    const std::uint8_t bit = std::uint8_t(1u << k);
+    if (std::isinf(d) || q_C.z() < double(d) * (1.0 + params_.seen_tolerance_relative) + params_.seen_tolerance_m) {
+      seen |= bit;
+    } else if (!(seen & bit)) {
+      hidden = true;  // behind a nearer surface, and never seen free
+    }
+  }
+  // A ray through the corner of a voxel at the image's border, none of whose octant centres
+  // is in the image, is no sight of it: this frame must show part of the voxel.
+  return in_view && !hidden;
+}
+
+}  // namespace
+
 void OccupancyMapParams::visit(ParamVisitor& v) {
   v.value("resolution_m", resolution_m, ParamRange::between(0.01, 1.0));
   v.value("max_ray_length_m", max_ray_length_m, ParamRange::between(0.1, 100.0));
@@ -100,55 +228,23 @@ void MapChanges::clear() {
   touched = VoxelBox{};
 }
 
-struct OccupancyMap::View {
-  const DepthImage& farthest;  // farthestDepth() of the frame's depth image
-  Pose T_C_W;
-  const geometry::CameraIntrinsics& K;
-};
-
-struct OccupancyMap::Tree {
-  explicit Tree(double res) : octree(res) {}
-  octomap::OcTree octree;
-};
-
 OccupancyMap::OccupancyMap(const Vec3& box_min, const Vec3& box_max, const OccupancyMapParams& params)
-    : params_(params), grid_(box_min, box_max, params.resolution_m) {
-  validateParams(params_);
+    : params_(validated(params)), grid_(box_min, box_max, params.resolution_m), unknown_blocks_(grid_.dims()), tree_(params_) {
   const auto n = static_cast<std::size_t>(grid_.size());
   log_odds_.assign(n, kUnobserved);
   state_.assign(n, VoxelState::kUnknown);
-  frame_stamp_.assign(n, 0);
-  hit_stamp_.assign(n, 0);
+  stamps_.touched.assign(n, 0);
+  stamps_.hit.assign(n, 0);
   once_occupied_.assign(n, 0);
   seen_octants_.assign(n, 0);
   counts_[0] = grid_.size();
-  const Eigen::Vector3i block = Eigen::Vector3i::Constant(1 << kBlockBits);
-  block_dims_ = (grid_.dims() + block - Eigen::Vector3i::Ones()).cwiseQuotient(block);
-  unknown_per_block_.resize(std::size_t(block_dims_.prod()));
-  // Everything starts unknown: a block counts its voxels inside the grid.
-  auto extent = [&](int axis, int b) { return std::min(1 << kBlockBits, grid_.dims()[axis] - (b << kBlockBits)); };
-  for (int z = 0; z < block_dims_.z(); ++z)
-    for (int y = 0; y < block_dims_.y(); ++y)
-      for (int x = 0; x < block_dims_.x(); ++x)
-        unknown_per_block_[blockAddress(VoxelIndex(x, y, z))] = std::uint8_t(extent(0, x) * extent(1, y) * extent(2, z));
   l_hit_ = logit(params_.prob_hit);
   l_miss_ = logit(params_.prob_miss);
   l_miss_occupied_ = logit(params_.prob_miss_occupied);
   l_min_ = logit(params_.clamp_min);
   l_max_ = logit(params_.clamp_max);
   l_occ_ = logit(params_.prob_occupied);
-  tree_ = std::make_unique<Tree>(params_.resolution_m);
-  auto& t = tree_->octree;
-  t.setProbHit(params_.prob_hit);
-  t.setProbMiss(params_.prob_miss);
-  t.setClampingThresMin(params_.clamp_min);
-  t.setClampingThresMax(params_.clamp_max);
-  t.setOccupancyThres(params_.prob_occupied);
 }
-
-OccupancyMap::~OccupancyMap() = default;
-OccupancyMap::OccupancyMap(OccupancyMap&&) noexcept = default;
-OccupancyMap& OccupancyMap::operator=(OccupancyMap&&) noexcept = default;
 
 std::vector<MapChanges> splitByRegion(const MapChanges& changes, const VoxelGrid& grid, int block_voxels) {
   if (block_voxels < 1) throw ConfigError("splitByRegion: block_voxels must be at least 1");
@@ -199,29 +295,28 @@ std::vector<MapChanges> splitByRegion(const MapChanges& changes, const VoxelGrid
   return groups;
 }
 
-void OccupancyMap::checkSameBox(const OccupancyMap& other, const char* what) const {
-  if (other.grid_.dims() != grid_.dims() || (other.grid_.origin() - grid_.origin()).norm() > 1e-9 ||
-      other.grid_.resolution() != grid_.resolution()) {
+namespace {
+void checkSameBox(const VoxelGrid& a, const VoxelGrid& b, const char* what) {
+  if (a.dims() != b.dims() || (a.origin() - b.origin()).norm() > 1e-9 || a.resolution() != b.resolution()) {
     throw ConfigError(std::string("OccupancyMap::") + what + ": the maps cover different boxes");
   }
 }
+}  // namespace
 
 void OccupancyMap::keepFreeFrom(const OccupancyMap& old) {
-  checkSameBox(old, "keepFreeFrom");
-  auto& octree = tree_->octree;
+  checkSameBox(grid_, old.grid_, "keepFreeFrom");
   for (std::int64_t a = 0; a < static_cast<std::int64_t>(state_.size()); ++a) {
     if (state_[a] != VoxelState::kUnknown || old.state_[a] != VoxelState::kFree) continue;
     log_odds_[a] = old.log_odds_[a];
     once_occupied_[a] = old.once_occupied_[a];
     seen_octants_[a] = old.seen_octants_[a];
-    const Vec3 c = grid_.center(grid_.fromAddress(a));
-    octree.setNodeValue(octomap::point3d(float(c.x()), float(c.y()), float(c.z())), log_odds_[a], true);
+    tree_.set(grid_.center(grid_.fromAddress(a)), log_odds_[a]);
     setState(a, VoxelState::kFree);
   }
 }
 
 MapChanges OccupancyMap::differenceTo(const OccupancyMap& other) const {
-  checkSameBox(other, "differenceTo");
+  checkSameBox(grid_, other.grid_, "differenceTo");
   MapChanges out;
   for (std::int64_t a = 0; a < static_cast<std::int64_t>(state_.size()); ++a) {
     if (state_[a] == other.state_[a]) continue;
@@ -247,161 +342,55 @@ MapChanges OccupancyMap::insertDepth(const DepthImage& depth, const Pose& T_W_C,
   const int step = params_.pixel_step;
   const Mat3 R = T_W_C.linear();
   const Vec3 origin = T_W_C.translation();
-  std::vector<Ray> rays;
+  std::vector<InsertionRay> rays;
   rays.reserve(static_cast<std::size_t>(depth.width() / step + 1) * (depth.height() / step + 1));
   for (int v = 0; v < depth.height(); v += step) {
     for (int u = 0; u < depth.width(); u += step) {
       const float d = depth.at(u, v);
       if (!(d > 0.0f) || d < params_.min_depth_m) continue;  // no information (0, NaN, too near)
       const Vec3 dir_C((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
-      rays.push_back(rayTo(origin, origin + R * (dir_C * (std::isinf(d) ? 1e6 : double(d)))));
+      rays.push_back(rayTo(origin, origin + R * (dir_C * (std::isinf(d) ? 1e6 : double(d))), params_.max_ray_length_m));
     }
   }
   if (!params_.free_requires_whole_voxel_seen) return integrate(origin, rays, nullptr);
   const DepthImage farthest = farthestDepth(depth, params_.seen_window_px);
-  const View view{farthest, T_W_C.inverse(), K};
+  const DepthView view{farthest, T_W_C.inverse(), K};
   return integrate(origin, rays, &view);
 }
 
 MapChanges OccupancyMap::insertPointCloud(std::span<const Vec3> points_W, const Vec3& origin_W) {
-  std::vector<Ray> rays;
+  std::vector<InsertionRay> rays;
   rays.reserve(points_W.size());
   for (const Vec3& p : points_W) {
     const double len = (p - origin_W).norm();
     if (!std::isfinite(len) || len < params_.min_depth_m) continue;
-    rays.push_back(rayTo(origin_W, p));
+    rays.push_back(rayTo(origin_W, p, params_.max_ray_length_m));
   }
   return integrate(origin_W, rays, nullptr);
 }
 
-OccupancyMap::Ray OccupancyMap::rayTo(const Vec3& origin, const Vec3& end) const {
-  const Vec3 d = end - origin;
-  const double len = d.norm();
-  if (len > params_.max_ray_length_m) return Ray{origin + d * (params_.max_ray_length_m / len), false};
-  return Ray{end, true};
-}
-
-void OccupancyMap::castRay(const Vec3& origin, const Vec3& measured_end, bool hit, std::vector<std::int64_t>& touched) {
-  // A hit counts in the voxel hit_nudge_m on along the ray: the surface's voxel when the end
-  // lies on a voxel face. The floor is the box's bottom face: a nudge out of the box is dropped.
-  Vec3 end = measured_end;
-  double nudge = 0.0;
-  if (hit) {
-    const Vec3 ray = measured_end - origin;
-    const Vec3 nudged = measured_end + ray * (params_.hit_nudge_m / std::max(ray.norm(), 1e-12));
-    if (grid_.containsPoint(nudged)) {
-      end = nudged;
-      nudge = params_.hit_nudge_m;
-    }
-  }
-  Vec3 a = origin, b = end;
-  // The upper bound stays strictly inside the last voxel layer.
-  const Vec3 hi = grid_.maxCorner() - Vec3::Constant(1e-6);
-  if (!clipSegment(grid_.origin(), hi, a, b)) return;
-  if ((b - end).squaredNorm() > 1e-12) hit = false;  // the end left the box: a miss (FUEL)
-
-  VoxelIndex cur = grid_.indexOf(a).cwiseMax(VoxelIndex::Zero()).cwiseMin(grid_.dims() - VoxelIndex::Ones());
-  const Vec3 d = b - a;
-  const double res = grid_.resolution();
-  int step[3];
-  double t_max[3], t_delta[3];  // ray parameter (0 at a, 1 at b) of the next face per axis
-  for (int i = 0; i < 3; ++i) {
-    if (d[i] > 0) {
-      step[i] = 1;
-      t_max[i] = (grid_.origin()[i] + (cur[i] + 1) * res - a[i]) / d[i];
-      t_delta[i] = res / d[i];
-    } else if (d[i] < 0) {
-      step[i] = -1;
-      t_max[i] = (grid_.origin()[i] + cur[i] * res - a[i]) / d[i];
-      t_delta[i] = -res / d[i];
-    } else {
-      step[i] = 0;
-      t_max[i] = std::numeric_limits<double>::infinity();
-      t_delta[i] = std::numeric_limits<double>::infinity();
-    }
-  }
-  // Voxels entered within a nudge of the measured end (two nudges before the walk's end) get
-  // no miss: with the end on a face, rounding may step into the surface's voxel there, or the
-  // nudge may cross into it beside the hit voxel.
-  const double length = d.norm();
-  const double t_no_miss = length > 0.0 ? 1.0 - 2.0 * nudge / length : 1.0;
-  double t_entry = 0.0;
-  auto touch = [&](std::int64_t addr) {
-    if (frame_stamp_[addr] != frame_) {
-      frame_stamp_[addr] = frame_;
-      touched.push_back(addr);
-    }
-  };
-  // The walk ends where the next face lies beyond the segment's end, not at the voxel the end
-  // point rounds into: the two can disagree by rounding, and a walk that missed its end voxel
-  // went on through the surface.
-  const int max_steps = grid_.dims().sum() + 3;
-  for (int n = 0; n < max_steps; ++n) {
-    const int axis = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
-    if (t_max[axis] >= 1.0) break;
-    if (t_entry < t_no_miss) touch(grid_.address(cur));
-    t_entry = t_max[axis];
-    cur[axis] += step[axis];
-    t_max[axis] += t_delta[axis];
-    if (!grid_.contains(cur)) {  // rounding at an end on the box's face (the floor): end inside
-      cur[axis] -= step[axis];
-      break;
-    }
-  }
-  const std::int64_t addr = grid_.address(cur);
-  touch(addr);
-  if (hit) hit_stamp_[addr] = frame_;  // any hit in this frame wins
-}
-
-bool OccupancyMap::wholeVoxelSeen(std::int64_t address, const View& view) {
-  std::uint8_t& seen = seen_octants_[address];
-  if (seen == kAllOctants) return true;
-  const Vec3 centre = grid_.center(grid_.fromAddress(address));
-  const double quarter = 0.25 * grid_.resolution();
-  const auto& K = view.K;
-  bool in_view = false, hidden = false;
-  for (int k = 0; k < 8; ++k) {
-    const Vec3 q_W = centre + quarter * Vec3(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
-    const Vec3 q_C = view.T_C_W * q_W;
-    if (q_C.z() <= 0.0 || q_C.norm() > params_.max_ray_length_m) continue;  // not in view
-    const int u = int(std::lround(K.fx * q_C.x() / q_C.z() + K.cx));
-    const int v = int(std::lround(K.fy * q_C.y() / q_C.z() + K.cy));
-    if (u < 0 || v < 0 || u >= view.farthest.width() || v >= view.farthest.height()) continue;
-    in_view = true;
-    const float d = view.farthest.at(u, v);
-    if (!(d > 0.0f)) continue;  // no depth at the pixel: no evidence either way
-    const std::uint8_t bit = std::uint8_t(1u << k);
-    if (std::isinf(d) || q_C.z() < double(d) * (1.0 + params_.seen_tolerance_relative) + params_.seen_tolerance_m) {
-      seen |= bit;
-    } else if (!(seen & bit)) {
-      hidden = true;  // behind a nearer surface, and never seen free
-    }
-  }
-  // A ray through the corner of a voxel at the image's border, none of whose octant centres
-  // is in the image, is no sight of it: this frame must show part of the voxel.
-  return in_view && !hidden;
-}
-
-MapChanges OccupancyMap::integrate(const Vec3& origin, std::span<const Ray> rays, const View* view) {
-  ++frame_;
-  if (frame_ == 0) {  // stamp wrap-around: clear and restart
-    std::fill(frame_stamp_.begin(), frame_stamp_.end(), 0);
-    std::fill(hit_stamp_.begin(), hit_stamp_.end(), 0);
-    frame_ = 1;
+MapChanges OccupancyMap::integrate(const Vec3& origin, std::span<const InsertionRay> rays, const DepthView* view) {
+  ++stamps_.frame;
+  if (stamps_.frame == 0) {  // stamp wrap-around: clear and restart
+    std::fill(stamps_.touched.begin(), stamps_.touched.end(), 0);
+    std::fill(stamps_.hit.begin(), stamps_.hit.end(), 0);
+    stamps_.frame = 1;
   }
   std::vector<std::int64_t> touched;
   touched.reserve(rays.size() * 8);
-  for (const Ray& r : rays) castRay(origin, r.end, r.hit, touched);
+  for (const InsertionRay& r : rays) castRay(grid_, params_.hit_nudge_m, origin, r.end, r.hit, stamps_, touched);
 
   MapChanges changes;
-  auto& octree = tree_->octree;
   for (const std::int64_t addr : touched) {
-    const bool hit = hit_stamp_[addr] == frame_;
+    const bool hit = stamps_.hit[addr] == stamps_.frame;
     float l = log_odds_[addr];
     // Only a voxel's first observation needs to see it whole: once it is known, misses carve
     // it as usual (a surface mapped at a wrong pose must still be cleared; a voxel once
     // occupied resists with prob_miss_occupied).
-    if (!hit && view && std::isnan(l) && !wholeVoxelSeen(addr, *view)) continue;
+    if (!hit && view && std::isnan(l) &&
+        !wholeVoxelSeen(seen_octants_[addr], grid_.center(grid_.fromAddress(addr)), grid_.resolution(), *view, params_)) {
+      continue;
+    }
     if (std::isnan(l)) l = l_occ_;  // first observation starts from p_occupied (FUEL)
     const float miss = once_occupied_[addr] ? l_miss_occupied_ : l_miss_;
     const float updated = std::clamp(l + (hit ? l_hit_ : miss), l_min_, l_max_);
@@ -409,8 +398,7 @@ MapChanges OccupancyMap::integrate(const Vec3& origin, std::span<const Ray> rays
     changes.touched.extend(v);
     if (updated == log_odds_[addr]) continue;  // saturated: nothing to write
     log_odds_[addr] = updated;
-    const Vec3 c = grid_.center(v);
-    octree.setNodeValue(octomap::point3d(float(c.x()), float(c.y()), float(c.z())), updated, true);
+    tree_.set(grid_.center(v), updated);
     const VoxelState before = state_[addr];
     const VoxelState after = updated > l_occ_ ? VoxelState::kOccupied : VoxelState::kFree;
     if (after == VoxelState::kOccupied) once_occupied_[addr] = 1;
@@ -460,18 +448,8 @@ void OccupancyMap::setState(std::int64_t address, VoxelState after) {
   --counts_[static_cast<int>(before)];
   ++counts_[static_cast<int>(after)];
   if (before == VoxelState::kUnknown || after == VoxelState::kUnknown) {
-    std::uint8_t& n = unknown_per_block_[blockAddress(blockOf(grid_.fromAddress(address)))];
-    n = before == VoxelState::kUnknown ? n - 1 : n + 1;
+    unknown_blocks_.update(grid_.fromAddress(address), before == VoxelState::kUnknown);
   }
-}
-
-bool OccupancyMap::knownByBlocks(const VoxelIndex& a, const VoxelIndex& b) const {
-  const VoxelIndex lo = blockOf(a), hi = blockOf(b);
-  for (int z = lo.z(); z <= hi.z(); ++z)
-    for (int y = lo.y(); y <= hi.y(); ++y)
-      for (int x = lo.x(); x <= hi.x(); ++x)
-        if (unknown_per_block_[blockAddress(VoxelIndex(x, y, z))] != 0) return false;
-  return true;
 }
 
 bool OccupancyMap::unknownWithin(const Vec3& p, double radius) const {
@@ -485,7 +463,7 @@ bool OccupancyMap::unknownWithin(const Vec3& p, double radius) const {
   // Every probe is p + d u with d <= radius and |u_i| <= 1: in the cube of the radius around p.
   // When the blocks holding that cube are all known, so is every probe.
   const VoxelIndex a = grid_.indexOf(p - Vec3::Constant(radius)), b = grid_.indexOf(p + Vec3::Constant(radius));
-  if (grid_.contains(a) && grid_.contains(b) && knownByBlocks(a, b)) return false;
+  if (grid_.contains(a) && grid_.contains(b) && unknown_blocks_.allKnown(a, b)) return false;
   if (state(grid_.indexOf(p)) == VoxelState::kUnknown) return true;
   const double res = grid_.resolution();
   const int steps = std::max(1, static_cast<int>(std::ceil(radius / res - 1e-9)));
@@ -512,7 +490,6 @@ MapChanges OccupancyMap::freeCapsule(const Vec3& bottom, const Vec3& top, double
   const VoxelIndex hi = grid_.indexOf(bottom.cwiseMax(top) + r).cwiseMin(grid_.dims() - VoxelIndex::Ones());
   const Vec3 axis = top - bottom;
   const double len2 = std::max(axis.squaredNorm(), 1e-12);
-  auto& octree = tree_->octree;
   for (int z = lo.z(); z <= hi.z(); ++z)
     for (int y = lo.y(); y <= hi.y(); ++y)
       for (int x = lo.x(); x <= hi.x(); ++x) {
@@ -525,17 +502,12 @@ MapChanges OccupancyMap::freeCapsule(const Vec3& bottom, const Vec3& top, double
         const float l = l_occ_ + l_miss_;  // one free observation from the FUEL prior
         seen_octants_[addr] = kAllOctants;
         log_odds_[addr] = l;
-        octree.setNodeValue(octomap::point3d(float(c.x()), float(c.y()), float(c.z())), l, true);
+        tree_.set(c, l);
         setState(addr, VoxelState::kFree);
         changes.changed.push_back(MapChanges::Change{addr, from, VoxelState::kFree});
         changes.touched.extend(v);
       }
   return changes;
-}
-
-void OccupancyMap::saveBinary(const std::filesystem::path& path) const {
-  tree_->octree.updateInnerOccupancy();
-  if (!tree_->octree.writeBinaryConst(path.string())) throw FileError(path.string() + ": cannot write OctoMap");
 }
 
 std::vector<Vec3> OccupancyMap::occupiedCenters() const {
@@ -547,18 +519,11 @@ std::vector<Vec3> OccupancyMap::occupiedCenters() const {
   return out;
 }
 
-void OccupancyMap::saveOccupiedPly(const std::filesystem::path& path) const {
+void saveOccupiedPly(const OccupancyMap& map, const std::filesystem::path& path) {
+  const VoxelGrid& grid = map.grid();
   char comment[64];
-  std::snprintf(comment, sizeof comment, "occupied voxel centres, resolution %.3f m", grid_.resolution());
-  writePointCloudPly(path, occupiedCenters(), comment, grid_.origin().z(), grid_.maxCorner().z());
-}
-
-std::size_t OccupancyMap::treeLeafCount() const { return tree_->octree.getNumLeafNodes(); }
-
-double OccupancyMap::treeLogOdds(const VoxelIndex& v) const {
-  const Vec3 c = grid_.center(v);
-  const auto* node = tree_->octree.search(octomap::point3d(float(c.x()), float(c.y()), float(c.z())));
-  return node ? node->getLogOdds() : std::numeric_limits<double>::quiet_NaN();
+  std::snprintf(comment, sizeof comment, "occupied voxel centres, resolution %.3f m", grid.resolution());
+  writePointCloudPly(path, map.occupiedCenters(), comment, grid.origin().z(), grid.maxCorner().z());
 }
 
 }  // namespace parallax::map

@@ -22,6 +22,8 @@
 #include "core/common/params.h"
 #include "core/common/pose.h"
 #include "core/geometry/camera_model.h"
+#include "core/map/octree_mirror.h"
+#include "core/map/unknown_blocks.h"
 #include "core/map/voxel_grid.h"
 
 namespace parallax::map {
@@ -91,13 +93,25 @@ struct MapChanges {
 /// the box around its changes. Groups come in the order of their first change.
 std::vector<MapChanges> splitByRegion(const MapChanges& changes, const VoxelGrid& grid, int block_voxels);
 
+/// One ray of an insertion: to a hit, or shortened to the maximum length and then a miss (FUEL).
+struct InsertionRay {
+  Vec3 end;
+  bool hit;
+};
+struct DepthView;  // the depth image an insertion's rays came from (occupancy_map.cpp)
+
+/// Per-frame de-duplication of an insertion's voxels: each is updated once per frame, and any
+/// hit in the frame wins.
+struct FrameStamps {
+  std::vector<std::uint32_t> touched;  // the frame that last touched each voxel
+  std::vector<std::uint32_t> hit;      // the frame that last hit it
+  std::uint32_t frame = 0;
+};
+
 class OccupancyMap {
  public:
   /// The map covers the box [box_min, box_max] (snapped outwards to the resolution).
   OccupancyMap(const Vec3& box_min, const Vec3& box_max, const OccupancyMapParams& params);
-  ~OccupancyMap();
-  OccupancyMap(OccupancyMap&&) noexcept;
-  OccupancyMap& operator=(OccupancyMap&&) noexcept;
 
   /// Inserts a z-depth image seen from the optical frame T_W_C. Depth 0 or NaN means "no
   /// information"; +infinity means "nothing within range" (a free ray of maximum length).
@@ -127,9 +141,6 @@ class OccupancyMap {
   }
   VoxelState stateAt(const Vec3& p) const { return state(grid_.indexOf(p)); }
   VoxelState stateAtAddress(std::int64_t a) const { return state_[a]; }
-  bool isFree(const Vec3& p) const { return stateAt(p) == VoxelState::kFree; }
-  bool isOccupied(const Vec3& p) const { return stateAt(p) == VoxelState::kOccupied; }
-  bool isUnknown(const Vec3& p) const { return stateAt(p) == VoxelState::kUnknown; }
   /// Occupancy probability, 0.5 for unknown voxels.
   double probability(const VoxelIndex& v) const;
 
@@ -151,54 +162,25 @@ class OccupancyMap {
   /// Known (free or occupied) volume in cubic metres.
   double knownVolume() const;
 
-  /// Writes the OctoMap as .bt (maximum-likelihood occupied/free). Throws FileError.
-  void saveBinary(const std::filesystem::path& path) const;
-  /// Writes the centres of occupied voxels as an ASCII PLY coloured by height. Throws FileError.
-  void saveOccupiedPly(const std::filesystem::path& path) const;
   /// Centres of all occupied voxels.
   std::vector<Vec3> occupiedCenters() const;
-  /// The OctoMap tree's number of leaf nodes (for tests and statistics).
-  std::size_t treeLeafCount() const;
-  /// Log-odds stored in the OctoMap tree at v (NaN when absent): tests check the mirror.
-  double treeLogOdds(const VoxelIndex& v) const;
+  /// The OctoMap tree that mirrors the log-odds: what is saved as .bt.
+  const OctreeMirror& tree() const { return tree_; }
 
  private:
-  struct Ray {
-    Vec3 end;
-    bool hit;
-  };
-  /// The ray from origin to a measured point: a hit, or shortened to the maximum length and
-  /// then a miss (FUEL).
-  Ray rayTo(const Vec3& origin, const Vec3& end) const;
-  struct View;  // the depth image a frame's rays came from
-  MapChanges integrate(const Vec3& origin, std::span<const Ray> rays, const View* view);
-  /// Whether this frame shows part of voxel `address` and hides no part of it that was never seen free.
-  bool wholeVoxelSeen(std::int64_t address, const View& view);
-  void castRay(const Vec3& origin, const Vec3& end, bool hit, std::vector<std::int64_t>& touched);
+  MapChanges integrate(const Vec3& origin, std::span<const InsertionRay> rays, const DepthView* view);
   /// Writes a voxel's state and keeps the counts (per state, per block) in step.
   void setState(std::int64_t address, VoxelState after);
   // The voxels in state `from` whose centres lie in the capsule become free, as seen free once.
   MapChanges freeCapsule(const Vec3& bottom, const Vec3& top, double radius, VoxelState from);
-  /// Whether every voxel in [a, b] (inside the grid) is known, from the block counts; false
-  /// when a block touching the box holds an unknown voxel (the box itself may not).
-  bool knownByBlocks(const VoxelIndex& a, const VoxelIndex& b) const;
-  static VoxelIndex blockOf(const VoxelIndex& v) { return v.unaryExpr([](int i) { return i >> kBlockBits; }); }
-  std::size_t blockAddress(const VoxelIndex& block) const {
-    return (std::size_t(block.z()) * block_dims_.y() + std::size_t(block.y())) * block_dims_.x() + std::size_t(block.x());
-  }
 
-  void checkSameBox(const OccupancyMap& other, const char* what) const;  // ConfigError if not
-
-  struct Tree;
   OccupancyMapParams params_;
   VoxelGrid grid_;
   std::vector<float> log_odds_;        // NaN = never observed
   std::vector<std::uint8_t> once_occupied_;  // misses weigh prob_miss_occupied on these
   std::vector<std::uint8_t> seen_octants_;   // octants seen free so far (bit x + 2y + 4z)
   std::vector<VoxelState> state_;
-  std::vector<std::uint32_t> frame_stamp_;  // per-frame de-duplication
-  std::vector<std::uint32_t> hit_stamp_;
-  std::uint32_t frame_ = 0;
+  FrameStamps stamps_;
   std::int64_t counts_[3] = {0, 0, 0};
   // Never goes back, not even when a map (with its own count) is moved in.
   struct MonotonicRevision {
@@ -211,13 +193,12 @@ class OccupancyMap {
     }
   };
   MonotonicRevision occupied_revision_;
-  // Unknown voxels per block of 4 x 4 x 4: the searches test unknownWithin for every node and
-  // step midpoint (most of their time, in voxel reads), and most tests lie in known blocks.
-  static constexpr int kBlockBits = 2;
-  Eigen::Vector3i block_dims_ = Eigen::Vector3i::Zero();
-  std::vector<std::uint8_t> unknown_per_block_;
+  UnknownBlocks unknown_blocks_;
   float l_hit_, l_miss_, l_miss_occupied_, l_min_, l_max_, l_occ_;
-  std::unique_ptr<Tree> tree_;
+  OctreeMirror tree_;
 };
+
+/// Writes the centres of the occupied voxels as an ASCII PLY coloured by height. Throws FileError.
+void saveOccupiedPly(const OccupancyMap& map, const std::filesystem::path& path);
 
 }  // namespace parallax::map

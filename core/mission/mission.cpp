@@ -30,13 +30,13 @@ Mission::Mission(const Clock& clock, exploration::ExplorationMap& map, const geo
   }
   if (distributed) {
     std::vector<fleet::DistributedMember> members;
-    for (std::size_t k = 0; k < agents_.size(); ++k) members.push_back({*agents_[k], *drones_[k].own_map});
+    for (std::size_t k = 0; k < agents_.size(); ++k) members.push_back({agents_[k]->fleetMember(), *drones_[k].own_map});
     racer_ = std::make_unique<fleet::DistributedFleet>(
         std::move(members), camera, setup_.racer,
         [this, camera](const perception::DepthResult& r) { map_.integrateDepth(r.depth, r.T_W_C, camera); });
   } else if (drones_.size() > 1) {
     std::vector<fleet::BaseNode::MemberRef> members;
-    for (auto& a : agents_) members.emplace_back(*a);
+    for (auto& a : agents_) members.emplace_back(a->fleetMember());
     base_ = std::make_unique<fleet::BaseNode>(map_, std::move(members), setup_.base_node);
   }
 }
@@ -56,7 +56,7 @@ void Mission::schedule(ThreadedExecutor& executor) {
 }
 
 bool Mission::allDone() const {
-  return std::all_of(agents_.begin(), agents_.end(), [](const auto& a) { return a->done(); });
+  return std::all_of(agents_.begin(), agents_.end(), [](const auto& a) { return a->status().done(); });
 }
 
 bool Mission::over() const { return allDone() || clock_.now() >= timeFromSeconds(setup_.max_time_s); }
@@ -71,11 +71,7 @@ void Mission::took(int uav, OperatorCommand command, const std::optional<plannin
 }
 
 void Mission::setPaused(int uav, bool paused) {
-  if (paused) {
-    agentFor(uav).pause(clock_.now());
-  } else {
-    agentFor(uav).resume(clock_.now());
-  }
+  agentFor(uav).setPaused(clock_.now(), paused);
   took(uav, paused ? OperatorCommand::kPause : OperatorCommand::kResume);
 }
 
@@ -121,8 +117,8 @@ DroneSnapshot Mission::droneSnapshot(int k) const {
   const ExplorationAgent& agent = *agents_[static_cast<std::size_t>(k)];
   DroneSnapshot d;
   d.id = k;
-  d.phase = agent.phase();
-  d.task = std::string(agent.taskName());
+  d.phase = agent.status().phase;
+  d.task = std::string(describeStatus(agent.status()));
   d.link = drone.link->linkState().status;
   d.odometry = std::string(drone.odometry->name());
   if (const auto est = drone.odometry->latest()) {
@@ -132,14 +128,14 @@ DroneSnapshot Mission::droneSnapshot(int k) const {
   }
   const auto& estimated = agent.record().estimated;
   d.track = decimatedTrack(estimated.size(), [&](std::size_t i) { return estimated[i].T_W_B.translation(); });
-  d.paused = agent.paused();
+  d.paused = agent.status().paused;
   if (const auto& t = agent.telemetry()) {
     d.height_m = t->height_m;
     d.battery_percent = t->battery_percent;
   }
-  d.target_frontier = agent.targetFrontier();
+  d.target_frontier = agent.fleetMember().targetFrontier();
   if (d.target_frontier >= 0) d.target_position = agent.currentPlan().entry().position;
-  if (const auto& r = agent.region()) {
+  if (const auto& r = agent.fleetMember().region()) {
     d.has_region = true;
     d.region_min = r->min;
     d.region_max = r->max;

@@ -630,7 +630,7 @@ TEST(SimMissionTest, ADroneThatLosesItsLinkStopsAndHandsItsCellsOver) {
   mission.setLinkOutage(1, true);
   mission.advance(2.0);
   EXPECT_GT(owned(1), 0) << "a short outage keeps the cells";
-  EXPECT_TRUE(mission.agent(1).linkLost());
+  EXPECT_TRUE(mission.agent(1).status().link_lost);
   // Commands stop arriving: the drone brakes on its command timeout (0.5 s) and hovers.
   EXPECT_LT(mission.snapshot()->drones[1].velocity_W.norm(), 0.1);
   mission.advance(2.5);  // 3 s after the last telemetry
@@ -638,7 +638,7 @@ TEST(SimMissionTest, ADroneThatLosesItsLinkStopsAndHandsItsCellsOver) {
   EXPECT_GT(owned(0) + owned(2), 0);
   mission.setLinkOutage(1, false);
   mission.advance(2.0);
-  EXPECT_FALSE(mission.agent(1).linkLost());
+  EXPECT_FALSE(mission.agent(1).status().link_lost);
   EXPECT_GT(owned(1), 0) << "a drone whose link is back gets work again";
   EXPECT_TRUE(logged(mission, "silent for 3 s: its cells go to the others"));
   EXPECT_TRUE(logged(mission, "link lost"));

@@ -116,10 +116,10 @@ TEST(OccupancyMapTest, OneObservationDecidesAndTheTreeMirrorsTheGrid) {
   const OccupancyMapParams p;
   auto logit = [](double q) { return std::log(q / (1.0 - q)); };
   EXPECT_NEAR(f.map.probability(wall), 1.0 / (1.0 + std::exp(-(1.386 + logit(p.prob_hit)))), 0.01);
-  EXPECT_NEAR(f.map.treeLogOdds(wall), 1.386 + logit(p.prob_hit), 0.01);
-  EXPECT_NEAR(f.map.treeLogOdds(free), 1.386 + logit(p.prob_miss), 0.01);
-  EXPECT_LT(f.map.treeLogOdds(free), 1.386) << "one miss decides: free";
-  EXPECT_TRUE(std::isnan(f.map.treeLogOdds(f.map.grid().indexOf(Vec3(5.25, 0, 1.5)))));
+  EXPECT_NEAR(f.map.tree().logOdds(f.map.grid().center(wall)), 1.386 + logit(p.prob_hit), 0.01);
+  EXPECT_NEAR(f.map.tree().logOdds(f.map.grid().center(free)), 1.386 + logit(p.prob_miss), 0.01);
+  EXPECT_LT(f.map.tree().logOdds(f.map.grid().center(free)), 1.386) << "one miss decides: free";
+  EXPECT_TRUE(std::isnan(f.map.tree().logOdds(f.map.grid().center(f.map.grid().indexOf(Vec3(5.25, 0, 1.5))))));
 }
 
 TEST(OccupancyMapTest, RepeatedMissesSaturateAndFreeAnOccupiedVoxel) {
@@ -273,14 +273,14 @@ TEST(OccupancyMapTest, SavesBtAndPly) {
   WallFixture f;
   const auto dir = std::filesystem::temp_directory_path() / ("parallax_map_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  f.map.saveBinary(dir / "map.bt");
-  f.map.saveOccupiedPly(dir / "map.ply");
+  f.map.tree().saveBinary(dir / "map.bt");
+  saveOccupiedPly(f.map, dir / "map.ply");
   EXPECT_GT(std::filesystem::file_size(dir / "map.bt"), 100u);
   std::ifstream ply(dir / "map.ply");
   std::string first;
   std::getline(ply, first);
   EXPECT_EQ(first, "ply");
-  EXPECT_THROW(f.map.saveBinary("/nonexistent/dir/map.bt"), FileError);
+  EXPECT_THROW(f.map.tree().saveBinary("/nonexistent/dir/map.bt"), FileError);
   std::filesystem::remove_all(dir);
 }
 
@@ -318,10 +318,10 @@ TEST(OccupancyMapTest, UnknownWithinFromTheBlockCountsEqualsTheRays) {
     return d;
   }();
   auto rays = [&](const Vec3& p, double radius) {  // the definition, voxel by voxel
-    if (map.isUnknown(p)) return true;
+    if (map.stateAt(p) == VoxelState::kUnknown) return true;
     for (const Vec3& u : directions)
       for (int n = 1; n <= int(std::ceil(radius / 0.1 - 1e-9)); ++n)
-        if (map.isUnknown(p + std::min(n * 0.1, radius) * u)) return true;
+        if (map.stateAt(p + std::min(n * 0.1, radius) * u) == VoxelState::kUnknown) return true;
     return false;
   };
   std::mt19937 rng(11);
@@ -476,7 +476,7 @@ TEST(EsdfTest, ASpeckleIsNoObstacleWhenNeighboursAreRequiredAndAWallStillIs) {
   for (double y = -1.0; y <= 1.0; y += 0.05)
     for (double z = 0.3; z <= 1.7; z += 0.05) points.push_back(Vec3(3.05, y, z));  // a wall
   map.insertPointCloud(points, Vec3(-1.0, 0.0, 1.0));
-  ASSERT_TRUE(map.isOccupied(Vec3(1.05, 0.05, 1.05)));
+  ASSERT_TRUE(map.stateAt(Vec3(1.05, 0.05, 1.05)) == VoxelState::kOccupied);
   EsdfParams all, speckles;
   speckles.min_occupied_neighbours = 2;
   const Esdf plain(map, all), filtered(map, speckles);

@@ -44,14 +44,14 @@ class ExplorationAgentTest : public ::testing::Test {
 };
 
 TEST_F(ExplorationAgentTest, TakesOffWithItsTakeOffPairAndExploresByPairs) {
-  EXPECT_EQ(agent_.memberPhase(), fleet::MemberPhase::kOnGround);
-  ASSERT_TRUE(runUntil([&] { return agent_.phase() == AgentPhase::kExploring; }, 20.0));
-  EXPECT_EQ(agent_.memberPhase(), fleet::MemberPhase::kExploring);
+  EXPECT_EQ(agent_.fleetMember().memberPhase(), fleet::MemberPhase::kOnGround);
+  ASSERT_TRUE(runUntil([&] { return agent_.status().phase == AgentPhase::kExploring; }, 20.0));
+  EXPECT_EQ(agent_.fleetMember().memberPhase(), fleet::MemberPhase::kExploring);
   const AgentRecord& r = agent_.record();
   ASSERT_FALSE(r.flown_pairs.empty());
   EXPECT_EQ(r.flown_pairs.front()->kind, perception::PairKind::kTakeOff);
   EXPECT_EQ(r.flown_pairs.front()->frontier_id, -1);
-  ASSERT_TRUE(runUntil([&] { return agent_.record().pairs_completed >= 2; }, 120.0)) << agent_.taskName();
+  ASSERT_TRUE(runUntil([&] { return agent_.record().pairs_completed >= 2; }, 120.0)) << describeStatus(agent_.status());
   const auto viewpoint = std::find_if(r.flown_pairs.begin(), r.flown_pairs.end(),
                                       [](const auto& p) { return p->kind == perception::PairKind::kViewpointPair; });
   ASSERT_NE(viewpoint, r.flown_pairs.end());
@@ -63,16 +63,16 @@ TEST_F(ExplorationAgentTest, TakesOffWithItsTakeOffPairAndExploresByPairs) {
 }
 
 TEST_F(ExplorationAgentTest, APausedDroneHoversAndPlansAgainWhenResumed) {
-  ASSERT_TRUE(runUntil([&] { return agent_.phase() == AgentPhase::kExploring && agent_.record().look_arounds > 0; }, 30.0));
-  agent_.pause(executor_.now());
-  EXPECT_TRUE(agent_.paused());
+  ASSERT_TRUE(runUntil([&] { return agent_.status().phase == AgentPhase::kExploring && agent_.record().look_arounds > 0; }, 30.0));
+  agent_.setPaused(executor_.now(), true);
+  EXPECT_TRUE(agent_.status().paused);
   runUntil([] { return false; }, 4.0);
   EXPECT_LT(speed(), 0.1) << "hovering";
-  EXPECT_NE(agent_.taskName().find("paused"), std::string_view::npos);
-  EXPECT_TRUE(agent_.predictedPath().trajectory.empty()) << "the others see it at rest";
+  EXPECT_NE(describeStatus(agent_.status()).find("paused"), std::string_view::npos);
+  EXPECT_TRUE(agent_.fleetMember().predictedPath().trajectory.empty()) << "the others see it at rest";
   const int planned = static_cast<int>(agent_.record().planning.size());
-  agent_.resume(executor_.now());
-  EXPECT_FALSE(agent_.paused());
+  agent_.setPaused(executor_.now(), false);
+  EXPECT_FALSE(agent_.status().paused);
   ASSERT_TRUE(runUntil([&] { return static_cast<int>(agent_.record().planning.size()) > planned; }, 30.0));
 }
 
@@ -80,9 +80,9 @@ TEST_F(ExplorationAgentTest, SentHomeItLandsAtItsTakeOffSpotAndSaysWhy) {
   ASSERT_TRUE(runUntil([&] { return agent_.record().pairs_completed >= 1; }, 120.0));
   const Vec3 start = world_.groundTruth(0).front().T_W_B.translation();
   agent_.returnHome(executor_.now());
-  EXPECT_EQ(agent_.phase(), AgentPhase::kReturning);
-  EXPECT_EQ(agent_.memberPhase(), fleet::MemberPhase::kLeaving);
-  ASSERT_TRUE(runUntil([&] { return agent_.done(); }, 120.0)) << agent_.taskName();
+  EXPECT_EQ(agent_.status().phase, AgentPhase::kReturning);
+  EXPECT_EQ(agent_.fleetMember().memberPhase(), fleet::MemberPhase::kLeaving);
+  ASSERT_TRUE(runUntil([&] { return agent_.status().done(); }, 120.0)) << describeStatus(agent_.status());
   const AgentRecord& r = agent_.record();
   EXPECT_TRUE(r.returned_home);
   EXPECT_TRUE(r.landed);

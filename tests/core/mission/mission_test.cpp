@@ -35,7 +35,7 @@ class MissionTest : public ::testing::Test {
     return executor_.runUntil(done, executor_.now() + fromSeconds(limit_s));
   }
   bool bothExploring() const {
-    return mission_.agent(0).phase() == AgentPhase::kExploring && mission_.agent(1).phase() == AgentPhase::kExploring;
+    return mission_.agent(0).status().phase == AgentPhase::kExploring && mission_.agent(1).status().phase == AgentPhase::kExploring;
   }
 
   TwoDronesInTheRoom sim_;
@@ -110,11 +110,11 @@ TEST_F(MissionTest, TheBaseNodeSharesTheWorkAndTheSnapshotShowsTheEstimates) {
 TEST_F(MissionTest, OperatorCommandsReachTheirDroneOnly) {
   ASSERT_TRUE(runUntil([&] { return bothExploring(); }, 30.0));
   mission_.setPaused(1, true);
-  EXPECT_TRUE(mission_.agent(1).paused());
-  EXPECT_FALSE(mission_.agent(0).paused());
+  EXPECT_TRUE(mission_.agent(1).status().paused);
+  EXPECT_FALSE(mission_.agent(0).status().paused);
   EXPECT_TRUE(mission_.snapshot(false)->drones[1].paused);
   mission_.setPaused(1, false);
-  EXPECT_FALSE(mission_.agent(1).paused());
+  EXPECT_FALSE(mission_.agent(1).status().paused);
   mission_.setRegion(0, planning::GroundRegion{Eigen::Vector2d(0, 0), Eigen::Vector2d(3, 4)});
   EXPECT_TRUE(mission_.snapshot(false)->drones[0].has_region);
   EXPECT_FALSE(mission_.snapshot(false)->drones[1].has_region);
