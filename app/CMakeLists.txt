@@ -15,16 +15,10 @@ add_library(parallax_app_commands STATIC
   cmd_pair.cpp
   cmd_run.cpp
   sim_mission.cpp
-  mission_log.cpp
-  mission_outputs.cpp
-  mission_recorder.cpp
-  mission_summary.cpp
-  depth_tap.cpp
   colmap_export.cpp
   log_messages.cpp
   recorded_mission.cpp
   frontier_report.cpp
-  image_io.cpp
   trajectory_io.cpp
 )
 target_include_directories(parallax_app_commands PUBLIC ${PROJECT_SOURCE_DIR})
@@ -32,7 +26,7 @@ target_include_directories(parallax_app_commands SYSTEM PUBLIC ${OpenCV_INCLUDE_
 target_compile_definitions(parallax_app_commands PRIVATE
   PARALLAX_SOURCE_RESOURCE_DIR="${PARALLAX_SOURCE_RESOURCE_DIR}")
 target_link_libraries(parallax_app_commands
-  PUBLIC CLI11::CLI11 parallax::common parallax::mission parallax::fleet parallax::sim parallax::exploration parallax::perception parallax::recording ${OpenCV_LIBS}
+  PUBLIC CLI11::CLI11 parallax::common parallax::mission parallax::fleet parallax::sim parallax::exploration parallax::perception parallax::recording parallax::record ${OpenCV_LIBS}
          nlohmann_json::nlohmann_json
   PRIVATE parallax::warnings)
 

@@ -13,7 +13,7 @@
 #include "core/mission/exploration_agent.h"
 #include "core/perception/map_anchored_odometry.h"
 #include "core/perception/depth_worker_pool.h"
-#include "app/mission_log.h"
+#include "core/record/mission_log.h"
 #include "core/perception/pair_depth_estimator.h"
 #include "core/perception/visual_inertial_odometry.h"
 #include "drivers/sim/oracle_perception.h"
@@ -131,7 +131,7 @@ struct AppConfig {
   OracleParams oracle;
   PerceptionParams perception;
   EvaluationParams evaluation;
-  MissionLogParams recording;  // mission.mcap
+  record::MissionLogParams recording;  // mission.mcap
 
   void visit(ParamVisitor& v) {
     visitGroup(v, "sim", sim);

@@ -18,8 +18,8 @@
 #include "app/app_context.h"
 #include "app/colmap_export.h"
 #include "app/log_messages.h"
-#include "app/output_files.h"
-#include "app/trajectory_io.h"
+#include "core/record/output_files.h"
+#include "core/record/trajectory_files.h"
 #include "core/common/errors.h"
 #include "core/map/point_cloud_ply.h"
 #include "core/mission/fleet_log_line.h"
@@ -146,7 +146,7 @@ constexpr std::string_view kTelemetryHeader =
     "sim_time_s,phase,task,link,odometry,paused,height_m,battery_percent,speed_mps,target_frontier,pairs_completed,explored_m3";
 
 void writeTelemetryCsv(const std::vector<std::string>& rows, const std::filesystem::path& path) {
-  writeText(path, [&](std::ostream& f) {
+  record::writeText(path, [&](std::ostream& f) {
     f << kTelemetryHeader << '\n';
     for (const std::string& row : rows) f << row << '\n';
   });
@@ -184,13 +184,13 @@ void addExportCommand(CLI::App& app) {
     });
     for (const auto& [name, poses] : exported.trajectories) {
       const std::string_view what = name.rfind("groundtruth", 0) == 0 ? "ground truth body pose" : "estimated body pose";
-      writeAtomically(out / name, [&](const auto& p) { writePoseTum(poses, p, what); });
+      record::writeAtomically(out / name, [&](const auto& p) { record::writePoseTum(poses, p, what); });
     }
     for (const auto& [name, steps] : exported.planning) {
-      writeAtomically(out / name, [&](const auto& p) { writePlanningSteps(steps, p); });
+      record::writeAtomically(out / name, [&](const auto& p) { record::writePlanningSteps(steps, p); });
     }
     if (!exported.explored.empty()) {
-      writeText(out / "explored.csv", [&](std::ostream& f) {  // the header and format of `run`'s explored.csv
+      record::writeText(out / "explored.csv", [&](std::ostream& f) {  // the header and format of `run`'s explored.csv
         f << "sim_time_s,known_volume_m3,explored_fraction\n";
         for (const auto& c : exported.explored) f << c[0] << ',' << c[1] << ',' << c[2] << '\n';
       });
@@ -202,7 +202,7 @@ void addExportCommand(CLI::App& app) {
     for (const auto& [name, entries] : reader.metadata()) {
       if (const auto it = entries.find("uavs"); name == "mission" && it != entries.end()) fleet = it->second != "1";
     }
-    writeText(out / "log.txt", [&](std::ostream& f) {
+    record::writeText(out / "log.txt", [&](std::ostream& f) {
       for (const auto& [t, uav, line] : exported.log_lines) f << (fleet ? mission::fleetLogLine(line, uav) : line) << '\n';
     });
     for (const auto& [name, rows] : exported.telemetry) writeTelemetryCsv(rows, out / name);
@@ -219,7 +219,7 @@ void addExportCommand(CLI::App& app) {
     }
     for (const recording::McapAttachment& a : reader.attachments()) {
       if (a.name.find('/') != std::string::npos || a.name.empty() || a.name[0] == '.') continue;  // never outside --out
-      writeText(out / a.name, [&](std::ostream& f) { f.write(a.data.data(), static_cast<std::streamsize>(a.data.size())); });
+      record::writeText(out / a.name, [&](std::ostream& f) { f.write(a.data.data(), static_cast<std::streamsize>(a.data.size())); });
     }
     std::printf("%s: %llu messages in %llu chunks%s\n", opts->log.c_str(), static_cast<unsigned long long>(report.messages),
                 static_cast<unsigned long long>(report.chunks), report.complete ? ", complete" : "");
@@ -240,7 +240,7 @@ void addExportCommand(CLI::App& app) {
       }
       char comment[96];
       std::snprintf(comment, sizeof comment, "occupied voxel centres at t = %.1f s (the log ends before the final map)", exported.occupied_t_s);
-      writeAtomically(out / "map.ply", [&](const auto& p) { map::writePointCloudPly(p, voxels, comment, z_low, z_high); });
+      record::writeAtomically(out / "map.ply", [&](const auto& p) { map::writePointCloudPly(p, voxels, comment, z_low, z_high); });
       std::printf("map.ply: the %zu occupied voxels recorded at t = %.1f s (the log ends before the final map)\n", voxels.size(),
                   exported.occupied_t_s);
     }

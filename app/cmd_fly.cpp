@@ -12,9 +12,10 @@
 
 #include "app/app_config.h"
 #include "app/app_context.h"
-#include "app/image_io.h"
+#include "core/record/image_io.h"
 #include "app/scripted_flight.h"
 #include "app/trajectory_io.h"
+#include "core/record/trajectory_files.h"
 #include "core/common/errors.h"
 #include "core/mission/lockstep_executor.h"
 #include "core/mission/threaded_executor.h"
@@ -92,13 +93,13 @@ void addFlyCommand(CLI::App& app) {
     if (tty) std::printf("\n");
 
     writeGroundTruthTum(world.groundTruth(0), out / "groundtruth.tum");
-    writeTelemetryCsv(pilot.telemetry, out / "telemetry.csv");
+    record::writeTelemetryCsv(pilot.telemetry, out / "telemetry.csv");
     if (opts->save_frames) {
       makeOutputDir(out / "frames");
       for (const auto& f : pilot.frames) {
         char name[32];
         std::snprintf(name, sizeof name, "%06llu.png", static_cast<unsigned long long>(f.sequence));
-        if (f.rgb) writeRgbPng(*f.rgb, out / "frames" / name);
+        if (f.rgb) record::writeRgbPng(*f.rgb, out / "frames" / name);
       }
     }
     const double sim_s = toSeconds(clock.now());

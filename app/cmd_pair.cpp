@@ -12,7 +12,7 @@
 
 #include "app/app_config.h"
 #include "app/app_context.h"
-#include "app/image_io.h"
+#include "core/record/image_io.h"
 #include "core/common/errors.h"
 #include "drivers/sim/renderer.h"
 
@@ -183,10 +183,10 @@ void addPairCommand(CLI::App& app) {
 
     const std::filesystem::path out(opts->out);
     makeOutputDir(out);
-    writeRgbPng(ref_rgb, out / "reference.png");
-    writeRgbPng(other_rgb, out / "other.png");
-    writeDepthFloat(truth, out / "depth_truth.tiff");
-    writeDepthFloat(pair.depth, out / "depth_pair.tiff");
+    record::writeRgbPng(ref_rgb, out / "reference.png");
+    record::writeRgbPng(other_rgb, out / "other.png");
+    record::writeDepthFloat(truth, out / "depth_truth.tiff");
+    record::writeDepthFloat(pair.depth, out / "depth_pair.tiff");
     if (!cv::imwrite((out / "errors.png").string(), colour)) throw FileError("cannot write " + (out / "errors.png").string());
     nlohmann::json stats = errors.json();
     stats["baseline_m"] = (other_position - ref_position).norm();

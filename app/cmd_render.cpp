@@ -8,7 +8,7 @@
 
 #include "app/app_config.h"
 #include "app/app_context.h"
-#include "app/image_io.h"
+#include "core/record/image_io.h"
 #include "core/common/errors.h"
 #include "drivers/sim/renderer.h"
 
@@ -41,9 +41,9 @@ void addRenderCommand(CLI::App& app) {
     renderer.render(T_W_C, K, &rgb, &depth, config.sim.seed);
     const std::filesystem::path out(opts->out);
     makeOutputDir(out);
-    writeRgbPng(rgb, out / "rgb.png");
-    writeDepthPngMillimetres(depth, out / "depth.png");
-    writeDepthFloat(depth, out / "depth.tiff");
+    record::writeRgbPng(rgb, out / "rgb.png");
+    record::writeDepthPngMillimetres(depth, out / "depth.png");
+    record::writeDepthFloat(depth, out / "depth.tiff");
     std::printf("rendered %s from (%.2f, %.2f, %.2f, yaw %.2f): %dx%d, fx = %.1f px -> %s\n",
                 scene.name.c_str(), position.x(), position.y(), position.z(), yaw, K.width,
                 K.height, K.fx, out.string().c_str());

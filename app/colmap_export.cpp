@@ -6,8 +6,8 @@
 #include <iomanip>
 #include <set>
 
-#include "app/image_io.h"
-#include "app/output_files.h"
+#include "core/record/image_io.h"
+#include "core/record/output_files.h"
 #include "core/common/errors.h"
 
 namespace parallax::app {
@@ -73,7 +73,7 @@ ColmapExportStats writeColmapModel(const LoggedPairs& logged, const std::filesys
     ModelImage* other = p.other_sequence == p.reference_sequence ? nullptr : addView(p, p.other_sequence, p.T_W_C_other);
     if (!reference || !other || !p.answered || p.points_C.empty()) continue;
     const geometry::PinholeCamera camera(p.camera);
-    if (!decoded.contains(reference->id)) decoded[reference->id] = decodeRgb(logged.stills.at({p.uav, p.reference_sequence}).jpeg);
+    if (!decoded.contains(reference->id)) decoded[reference->id] = record::decodeRgb(logged.stills.at({p.uav, p.reference_sequence}).jpeg);
     const RgbImage& pixels = decoded[reference->id];
     const std::size_t step = std::max<std::size_t>(1, p.points_C.size() / static_cast<std::size_t>(std::max(1, points_per_depth)));
     const Pose T_O_W = p.T_W_C_other.inverse();
@@ -101,10 +101,10 @@ ColmapExportStats writeColmapModel(const LoggedPairs& logged, const std::filesys
 
   for (const auto& [key, image] : images) {
     const std::string& jpeg = logged.stills.at(key).jpeg;
-    writeText(dir / "images" / imageName(image.uav, image.sequence),
+    record::writeText(dir / "images" / imageName(image.uav, image.sequence),
               [&](std::ostream& f) { f.write(jpeg.data(), static_cast<std::streamsize>(jpeg.size())); });
   }
-  writeText(dir / "sparse" / "cameras.txt", [&](std::ostream& f) {
+  record::writeText(dir / "sparse" / "cameras.txt", [&](std::ostream& f) {
     f << "# Camera list with one line of data per camera:\n#   CAMERA_ID, MODEL, WIDTH, HEIGHT, PARAMS[]\n"
       << "# Number of cameras: " << cameras.size() << '\n'
       << std::setprecision(17);
@@ -115,7 +115,7 @@ ColmapExportStats writeColmapModel(const LoggedPairs& logged, const std::filesys
   });
   std::vector<const ModelImage*> by_id(images.size());
   for (const auto& [key, image] : images) by_id[static_cast<std::size_t>(image.id - 1)] = &image;
-  writeText(dir / "sparse" / "images.txt", [&](std::ostream& f) {
+  record::writeText(dir / "sparse" / "images.txt", [&](std::ostream& f) {
     f << "# Image list with two lines of data per image:\n#   IMAGE_ID, QW, QX, QY, QZ, TX, TY, TZ, CAMERA_ID, NAME\n"
       << "#   POINTS2D[] as (X, Y, POINT3D_ID)\n# Number of images: " << images.size() << '\n'
       << std::setprecision(17);
@@ -133,7 +133,7 @@ ColmapExportStats writeColmapModel(const LoggedPairs& logged, const std::filesys
       stats.observations += image->points2d.size();
     }
   });
-  writeText(dir / "sparse" / "points3D.txt", [&](std::ostream& f) {
+  record::writeText(dir / "sparse" / "points3D.txt", [&](std::ostream& f) {
     f << "# 3D point list with one line of data per point:\n"
       << "#   POINT3D_ID, X, Y, Z, R, G, B, ERROR, TRACK[] as (IMAGE_ID, POINT2D_IDX)\n"
       << "# Number of points: " << points.size() << '\n'
@@ -152,7 +152,7 @@ ColmapExportStats writeColmapModel(const LoggedPairs& logged, const std::filesys
 }
 
 void writePairsCsv(const LoggedPairs& logged, const std::filesystem::path& path) {
-  writeText(path, [&](std::ostream& f) {
+  record::writeText(path, [&](std::ostream& f) {
     f << "uav,request_id,kind,frontier_id,sim_time_s,reference_image,other_image,baseline_m,status,valid_fraction,cloud_points\n"
       << std::setprecision(9);
     for (const LoggedPair& p : logged.pairs) {

@@ -1,5 +1,5 @@
 #pragma once
-// Reading the messages of a mission's log (app/mission_log.h wrote them): topics, stamps,
+// Reading the messages of a mission's log (core/record/mission_log.h wrote them): topics, stamps,
 // poses and point clouds from their JSON. Each throws on a message that does not hold what its
 // schema says (nlohmann::json's errors or InputError); the caller names the message.
 

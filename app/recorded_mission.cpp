@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <sstream>
 
-#include "app/image_io.h"
+#include "core/record/image_io.h"
 #include "app/log_messages.h"
 #include "core/common/errors.h"
 #include "core/geometry/camera_model.h"
@@ -265,7 +265,7 @@ std::pair<RgbImage, RgbImage> RecordedMission::pairViews(const mission::FlownPai
   if (views == views_of_request_.end()) return {};
   auto decode = [&](std::uint64_t sequence) {
     const auto it = stills_.find({views->second.uav, sequence});
-    return it == stills_.end() ? RgbImage() : decodeRgb(it->second);
+    return it == stills_.end() ? RgbImage() : record::decodeRgb(it->second);
   };
   return {decode(views->second.reference), decode(views->second.other)};
 }

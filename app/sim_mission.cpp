@@ -11,10 +11,11 @@
 
 #include "app/app_context.h"
 #include "app/log_messages.h"
-#include "app/mission_outputs.h"
-#include "app/mission_summary.h"
-#include "app/output_files.h"
+#include "core/record/mission_outputs.h"
+#include "core/record/mission_summary.h"
+#include "core/record/output_files.h"
 #include "app/trajectory_io.h"
+#include "core/record/trajectory_files.h"
 #include "core/common/errors.h"
 #include "core/common/yaml_params.h"
 #include "core/eval/metrics.h"
@@ -130,7 +131,7 @@ SimMission::SimMission(const AppConfig& config, sim::Scene scene, const MissionO
     } else {
       d.estimator = std::make_unique<sim::OracleDepthEstimator>(*world_, config_.oracle.depth);
     }
-    d.tapped = std::make_unique<TappedDepthEstimator>(*d.estimator, depth_tap_, world_->cameraIntrinsics());
+    d.tapped = std::make_unique<record::TappedDepthEstimator>(*d.estimator, depth_tap_, world_->cameraIntrinsics());
     d.depth = depth_pool_->wrap(*d.tapped);
     if (options_.depth == DepthSource::kShadow) {
       // On the mission thread, synchronously: the shadow's cost is the run's wall time only.
@@ -353,7 +354,7 @@ eval::TrajectoryError SimMission::odometryError(int k) const {
 nlohmann::json SimMission::droneSummary(int k, double half_fov) {
   const Drone& drone = drones_[static_cast<std::size_t>(k)];
   const mission::AgentRecord& r = mission_->agent(k).record();
-  nlohmann::json out = droneRecordJson(*mission_, k, config_.exploration.alignment.enabled);
+  nlohmann::json out = record::droneRecordJson(*mission_, k, config_.exploration.alignment.enabled);
   // Against the truth: the flight direction out of view, and the odometry's error.
   std::vector<eval::MotionSample> motion;
   for (const auto& g : world_->groundTruth(k)) motion.push_back({toSeconds(g.stamp), g.velocity_W, yawOf(g.T_W_B.linear())});
@@ -371,8 +372,8 @@ nlohmann::json SimMission::droneSummary(int k, double half_fov) {
     out["odometry"]["shadow_vio"] = {{"ate_m", s.ate_rmse_m}, {"ate_unaligned_m", s.ate_unaligned_rmse_m},
                                      {"rpe_m", s.rpe_rmse_m}, {"rpe_deg", s.rpe_rot_rmse_deg}};
   }
-  if (drone.vio) out["odometry"]["vio"] = vioJson(drone.vio->stats());
-  if (drone.anchor) out["odometry"]["map_anchor"] = mapAnchorJson(*drone.anchor);
+  if (drone.vio) out["odometry"]["vio"] = record::vioJson(drone.vio->stats());
+  if (drone.anchor) out["odometry"]["map_anchor"] = record::mapAnchorJson(*drone.anchor);
   return out;
 }
 
@@ -393,7 +394,7 @@ const nlohmann::json& SimMission::summary() {
   const std::span<const double> taus = eval::kMapQualityTausM;
   const eval::MapQuality mq = eval::mapQuality(reconstruction, reference, taus);
 
-  const nlohmann::json totals = fleetTotalsJson(uavs_json);
+  const nlohmann::json totals = record::fleetTotalsJson(uavs_json);
   nlohmann::json map_json = mapQualityJson(mq);
   // The same map carried into the ground truth's frame by the ATE's alignment: what is left is
   // the map's inconsistency (surfaces mapped at different drifts), not its overall offset.
@@ -434,7 +435,7 @@ const nlohmann::json& SimMission::summary() {
       {"known_volume_m3", map_->map().knownVolume()},
       {"collisions", totals["collisions"]},
       {"fov_violation_s", totals["fov_violation_s"]},
-      {"planning_ms", planningTimingJson(*mission_)},
+      {"planning_ms", record::planningTimingJson(*mission_)},
       {"map", map_json},
       {"odometry", uavs_json[0]["odometry"]},
       {"uavs", uavs_json},
@@ -462,14 +463,14 @@ const nlohmann::json& SimMission::summary() {
       length.push_back(std::abs(e[2]));
     }
     shadow["pair_geometry_error"] = {{"pairs", pair_geometry_errors_.size()},
-                                     {"rotation_deg", medianAndP95(rotation)},
-                                     {"baseline_direction_deg", medianAndP95(direction)},
-                                     {"baseline_length_percent", medianAndP95(length)}};
-    if (config_.evaluation.shadow_depth.align_to_map) shadow["alignment"] = alignmentJson(shadow_integration_);
+                                     {"rotation_deg", record::medianAndP95(rotation)},
+                                     {"baseline_direction_deg", record::medianAndP95(direction)},
+                                     {"baseline_length_percent", record::medianAndP95(length)}};
+    if (config_.evaluation.shadow_depth.align_to_map) shadow["alignment"] = record::alignmentJson(shadow_integration_);
     summary_["map_shadow"] = shadow;
   }
   if (uavs() > 1) summary_["min_separation_m"] = minSeparation();
-  addFleetCoordination(*mission_, summary_);
+  record::addFleetCoordination(*mission_, summary_);
   return summary_;
 }
 
@@ -478,22 +479,22 @@ const nlohmann::json& SimMission::summary() {
 void SimMission::writeOutputs(const std::filesystem::path& dir) {
   makeOutputDir(dir);
   const nlohmann::json& s = summary();
-  std::vector<OdometryTraces> traces;
+  std::vector<record::OdometryTraces> traces;
   for (const Drone& d : drones_) traces.push_back({d.vio, d.anchor});
-  writeMissionRecords(*mission_, traces, dir);
+  record::writeMissionRecords(*mission_, traces, dir);
   for (int k = 0; k < uavs(); ++k) {
-    writeAtomically(dir / ("groundtruth" + droneSuffix(k) + ".tum"), [&](const auto& p) { writeGroundTruthTum(world_->groundTruth(k), p); });
+    record::writeAtomically(dir / ("groundtruth" + record::droneSuffix(k) + ".tum"), [&](const auto& p) { writeGroundTruthTum(world_->groundTruth(k), p); });
   }
   const auto& grid = map_->map().grid();
-  writeAtomically(dir / "unexplored.ply", [&](const auto& p) {
+  record::writeAtomically(dir / "unexplored.ply", [&](const auto& p) {
     map::writePointCloudPly(p, eval::unexploredCenters(map_->map(), reference_free_), "reachable free voxels the map does not know",
                             grid.origin().z(), grid.maxCorner().z());
   });
   if (shadow_map_) {
-    writeAtomically(dir / "map_shadow.bt", [&](const auto& p) { shadow_map_->map().tree().saveBinary(p); });
-    writeAtomically(dir / "map_shadow.ply", [&](const auto& p) { map::saveOccupiedPly(shadow_map_->map(), p); });
+    record::writeAtomically(dir / "map_shadow.bt", [&](const auto& p) { shadow_map_->map().tree().saveBinary(p); });
+    record::writeAtomically(dir / "map_shadow.ply", [&](const auto& p) { map::saveOccupiedPly(shadow_map_->map(), p); });
   }
-  writeText(dir / "explored.csv", [&](std::ostream& f) {
+  record::writeText(dir / "explored.csv", [&](std::ostream& f) {
     f << "sim_time_s,known_volume_m3,explored_fraction\n";
     for (const auto& c : explored_curve_) f << c[0] << ',' << c[1] << ',' << c[2] << '\n';
   });
@@ -509,7 +510,7 @@ void SimMission::writeOutputs(const std::filesystem::path& dir) {
     }
     recorder_->close(files, s.dump(2), simTime());
   }
-  writeText(dir / "summary.json", [&](std::ostream& f) { f << s.dump(2) << '\n'; });
+  record::writeText(dir / "summary.json", [&](std::ostream& f) { f << s.dump(2) << '\n'; });
 }
 
 namespace {
@@ -533,20 +534,20 @@ void SimMission::recordTo(const std::filesystem::path& path) {
       {"box_min", vectorText(world_->scene().box.min)},
       {"box_max", vectorText(world_->scene().box.max)},
       {"voxel_size_m", std::to_string(map_->map().grid().resolution())}};
-  auto log = std::make_unique<MissionLog>(path, config_.recording, uavs(), metadata, writeParams(config_));
-  RecordedTruth truth;
+  auto log = std::make_unique<record::MissionLog>(path, config_.recording, uavs(), metadata, writeParams(config_));
+  record::RecordedTruth truth;
   truth.pose_count = [this](int uav) { return world_->groundTruth(uav).size(); };
   truth.pose = [this](int uav, std::size_t i) {
     const sim::GroundTruthSample& g = world_->groundTruth(uav)[i];
     return std::pair{toSeconds(g.stamp), g.T_W_B};
   };
-  truth.extras = [this](MissionLog& log) {
+  truth.extras = [this](record::MissionLog& log) {
     for (; logged_curve_ < explored_curve_.size(); ++logged_curve_) {
       const auto& c = explored_curve_[logged_curve_];
       log.explored(c[0], c[1], c[2]);
     }
   };
-  recorder_ = std::make_unique<MissionRecorder>(
+  recorder_ = std::make_unique<record::MissionRecorder>(
       std::move(log), *mission_, depth_tap_, [this](bool with_map) { return snapshot(with_map); }, std::move(truth));
 }
 

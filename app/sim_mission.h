@@ -16,8 +16,8 @@
 #include <string>
 
 #include "app/app_config.h"
-#include "app/mission_log.h"
-#include "app/mission_recorder.h"
+#include "core/record/mission_log.h"
+#include "core/record/mission_recorder.h"
 #include "core/common/clock.h"
 #include "core/exploration/exploration_map.h"
 #include "core/fleet/base_node.h"
@@ -99,7 +99,7 @@ class SimMission {
   /// temporary name and renamed, summary.json last: a file there is complete, and a summary
   /// means every other file is. A write that fails throws FileError naming the file.
   void writeOutputs(const std::filesystem::path& dir);
-  /// Writes the mission's log to `path` as it runs (mission.mcap: app/mission_log.h); call
+  /// Writes the mission's log to `path` as it runs (mission.mcap: core/record/mission_log.h); call
   /// before run(). writeOutputs() then closes it with the summary attached. Throws FileError.
   void recordTo(const std::filesystem::path& path);
   /// Why the log stopped (a write failed: the mission flew on unrecorded); empty when it did not.
@@ -157,7 +157,7 @@ class SimMission {
   std::vector<exploration::IntegrationTiming> shadow_integration_;  // one per image it took
   std::vector<std::array<double, 3>> pair_geometry_errors_;  // rotation [deg], direction [deg], length [%]
   SimClock clock_;
-  DepthTap depth_tap_;  // outlives the pool's jobs
+  record::DepthTap depth_tap_;  // outlives the pool's jobs
   std::unique_ptr<perception::DepthWorkerPool> depth_pool_;  // outlives the drones' clients
   std::vector<Drone> drones_;
   std::unique_ptr<mission::Mission> mission_;  // flies `drones_`
@@ -170,7 +170,7 @@ class SimMission {
   bool ran_ = false;
   std::string interrupted_;  // why the mission was interrupted (empty: it was not)
   nlohmann::json summary_;
-  std::unique_ptr<MissionRecorder> recorder_;  // mission.mcap (recordTo)
+  std::unique_ptr<record::MissionRecorder> recorder_;  // mission.mcap (recordTo)
   std::size_t logged_curve_ = 0;               // explored_curve_ entries in the log
   inline static const std::string kNoError;
 };

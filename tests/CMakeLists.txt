@@ -53,6 +53,9 @@ endif()
 parallax_add_tests(parallax_geometry_tests
   SOURCES core/geometry/camera_model_test.cpp
   LIBS parallax::geometry)
+parallax_add_tests(parallax_record_tests
+  SOURCES core/record/mission_recorder_test.cpp
+  LIBS parallax::record parallax::sim)
 parallax_add_tests(parallax_mission_tests
   SOURCES core/mission/executor_test.cpp core/mission/pose_error_margin_test.cpp
           core/mission/look_around_test.cpp core/mission/flown_pair_test.cpp core/mission/flight_test.cpp
@@ -73,7 +76,7 @@ parallax_add_tests(parallax_conformance_tests
           conformance/vehicle_link_conformance_test.cpp
   LIBS parallax_app_commands)
 parallax_add_tests(parallax_app_tests
-  SOURCES app/colmap_export_test.cpp app/config_files_test.cpp app/mission_recorder_test.cpp app/sim_mission_test.cpp
+  SOURCES app/colmap_export_test.cpp app/config_files_test.cpp app/sim_mission_test.cpp
   LIBS parallax_app_commands)
 
 # The command-line contract, through the real executable.
@@ -108,7 +111,7 @@ parallax_add_tests(parallax_exploration_tests
 parallax_add_tests(parallax_perception_tests
   SOURCES core/perception/pair_depth_estimator_test.cpp core/perception/depth_worker_pool_test.cpp
     core/perception/visual_inertial_odometry_test.cpp core/perception/feature_tracker_test.cpp
-    core/perception/map_anchored_odometry_test.cpp
+    core/perception/map_anchored_odometry_test.cpp core/perception/dji_readings_test.cpp
   LIBS parallax::perception parallax::sim)
 
 parallax_add_tests(parallax_planning_tests

@@ -3,9 +3,11 @@ find_package(Ceres REQUIRED)
 
 parallax_add_module(NAME perception SOURCES
   depth_worker_pool.cpp
+  dji_readings.cpp
   feature_tracker.cpp
   map_anchored_odometry.cpp
   pair_depth_estimator.cpp
+  place_recognition.cpp
   sky_mask.cpp
   visual_inertial_odometry.cpp
 )

@@ -12,36 +12,6 @@
 
 namespace parallax::perception {
 
-void RelocalisationParams::visit(ParamVisitor& v) {
-  v.value("enabled", enabled);
-  v.value("search_radius_px", search_radius_px, ParamRange::positive());
-  v.value("max_hamming", max_hamming, ParamRange::between(0, 256));
-  v.value("ratio", ratio, ParamRange::between(0.0, 1.0));
-  v.value("min_matches", min_matches, ParamRange::between(1, 1000));
-  v.value("max_view_angle_deg", max_view_angle_deg, ParamRange::between(0.0, 180.0));
-  v.value("max_distance_ratio", max_distance_ratio, ParamRange::between(1.0, 100.0));
-  v.value("max_dormant", max_dormant, ParamRange::between(0, 1000000));
-  v.value("min_dormant_parallax_deg", min_dormant_parallax_deg, ParamRange::between(0.0, 90.0));
-  v.value("anchor_recovered", anchor_recovered);
-}
-
-void RelocalisationParams::validate() const {}
-
-void LoopClosureParams::visit(ParamVisitor& v) {
-  v.value("enabled", enabled);
-  v.value("min_age_s", min_age_s, ParamRange::nonNegative());
-  v.value("search_radius_px", search_radius_px, ParamRange::positive());
-  v.value("min_inliers", min_inliers, ParamRange::between(3, 10000));
-  v.value("min_inlier_share", min_inlier_share, ParamRange::between(0.0, 1.0));
-  v.value("min_shift_m", min_shift_m, ParamRange::nonNegative());
-  v.value("max_shift_m", max_shift_m);
-  v.value("min_interval_s", min_interval_s, ParamRange::nonNegative());
-}
-
-void LoopClosureParams::validate() const {
-  checkRange("max_shift_m", max_shift_m, min_shift_m, 100.0);
-}
-
 void VioParams::visit(ParamVisitor& v) {
   visitGroup(v, "tracker", tracker);
   visitGroup(v, "relocalisation", relocalisation);
@@ -150,57 +120,14 @@ struct AttitudeHeightPrior {
   double yaw, z, inv_sigma_yaw, inv_sigma_z;
 };
 
-// The camera centre closest to the lines through the landmarks X_i along the observed rays d_i
-// (unit, world frame): Σ (I − d dᵀ) c = Σ (I − d dᵀ) X.
-std::optional<Vec3> centreFromRays(const std::vector<Vec3>& X, const std::vector<Vec3>& d, const std::vector<std::size_t>& use) {
-  Mat3 M = Mat3::Zero();
-  Vec3 r = Vec3::Zero();
-  for (const std::size_t i : use) {
-    const Mat3 P = Mat3::Identity() - d[i] * d[i].transpose();
-    M += P;
-    r += P * X[i];
-  }
-  Eigen::LDLT<Mat3> ldlt(M);
-  if (ldlt.info() != Eigen::Success || std::abs(M.determinant()) < 1e-9) return std::nullopt;
-  return ldlt.solve(r);
+GimbalCamera gimbalCamera(double pitch_down_rad) {
+  return {(Eigen::AngleAxisd(pitch_down_rad, Vec3::UnitY()).matrix() * rotationBodyFromOptical()).transpose()};
 }
 
-// Which 3D–2D matches one camera centre explains when the orientation is known (the yaw is read,
-// the gimbal level): two matches fix the centre, every pair is tried in order (deterministic),
-// the largest set within `max_px` wins and the centre is refitted on it. Hypotheses come from
-// the first `max_seeds` matches (the caller orders them best first).
-struct Consensus {
-  std::vector<std::size_t> inliers;
-  Vec3 centre = Vec3::Zero();
-};
-Consensus consensusByCentre(const std::vector<Vec3>& X, const std::vector<Eigen::Vector2d>& uv, const Mat3& R_W_C,
-                            const geometry::PinholeCamera& cam, double max_px, std::size_t max_seeds) {
-  std::vector<Vec3> d;
-  for (const auto& p : uv) d.push_back((R_W_C * cam.rayThrough(p.x(), p.y())).normalized());
-  const Mat3 R_C_W = R_W_C.transpose();
-  auto inliersOf = [&](const Vec3& c) {
-    std::vector<std::size_t> in;
-    for (std::size_t i = 0; i < X.size(); ++i) {
-      const Vec3 Xc = R_C_W * (X[i] - c);
-      if (Xc.z() <= 1e-3) continue;
-      if ((*cam.project(Xc) - uv[i]).norm() <= max_px) in.push_back(i);
-    }
-    return in;
-  };
-  Consensus best;
-  const std::size_t seeds = std::min(X.size(), max_seeds);
-  for (std::size_t i = 0; i < seeds; ++i) {
-    for (std::size_t j = i + 1; j < seeds; ++j) {
-      const auto c = centreFromRays(X, d, {i, j});
-      if (!c) continue;
-      std::vector<std::size_t> in = inliersOf(*c);
-      if (in.size() > best.inliers.size()) best = {std::move(in), *c};
-    }
-  }
-  if (best.inliers.size() >= 2) {
-    if (const auto c = centreFromRays(X, d, best.inliers)) best = {inliersOf(*c), *c};
-  }
-  return best;
+std::unordered_set<std::uint64_t> idsOf(const std::vector<FeatureTrack>& tracks) {
+  std::unordered_set<std::uint64_t> ids;
+  for (const FeatureTrack& t : tracks) ids.insert(t.id);
+  return ids;
 }
 
 ceres::Solver::Options solverOptions(int iterations) {
@@ -217,112 +144,35 @@ ceres::Solver::Options solverOptions(int iterations) {
 
 VisualInertialOdometry::VisualInertialOdometry(const geometry::CameraIntrinsics& intrinsics, double gimbal_pitch_down_rad,
                                                const VioStart& start, const VioParams& params)
-    : k_(intrinsics), start_(start), params_(params), tracker_(params.tracker) {
+    : k_(intrinsics), camera_(gimbalCamera(gimbal_pitch_down_rad)), start_(start), params_(params), tracker_(params.tracker),
+      readings_({params.velocity_random_walk_m_per_sqrt_s, params.velocity_bias_mps, params.displacement_sigma_floor_m,
+                 params.yaw_sigma_deg * kDeg}),
+      places_(params.relocalisation, params.loop_closure, {params.min_depth_m, params.max_depth_m, params.max_reprojection_px},
+              intrinsics, camera_) {
   validateParams(params_);
-  R_C_Y_ = (Eigen::AngleAxisd(gimbal_pitch_down_rad, Vec3::UnitY()).matrix() * rotationBodyFromOptical()).transpose();
 }
-
-VisualInertialOdometry::~VisualInertialOdometry() = default;
 
 // ---- readings --------------------------------------------------------------------------
 
 void VisualInertialOdometry::addTelemetry(const Telemetry& telemetry) {
-  if (!readings_.empty() && telemetry.stamp <= readings_.back().stamp) return;  // out of order: ignored
-  readings_.push_back(telemetry);
-  // Keep what the window and the latest frame may still integrate over.
+  // Keep what the window and the latest frame may still integrate over; out of order: ignored.
   TimePoint keep_from = telemetry.stamp;
   if (!window_.empty()) keep_from = std::min(keep_from, window_.front().stamp);
   if (last_frame_) keep_from = std::min(keep_from, last_frame_->stamp);
-  while (readings_.size() > 2 && readings_[1].stamp < keep_from - fromSeconds(1.0)) readings_.pop_front();
-}
-
-std::deque<Telemetry>::const_iterator VisualInertialOdometry::firstReadingAfter(TimePoint t) const {
-  return std::upper_bound(readings_.begin(), readings_.end(), t, [](TimePoint a, const Telemetry& r) { return a < r.stamp; });
-}
-
-Vec3 VisualInertialOdometry::displacement(TimePoint from, TimePoint to) const {
-  if (readings_.empty() || to <= from) return Vec3::Zero();
-  // The velocity is piecewise linear through the readings (held before the first and after the
-  // last): the trapezoid rule over the breakpoints integrates it exactly.
-  auto velocityAt = [&](TimePoint t) -> Vec3 {
-    if (t <= readings_.front().stamp) return readings_.front().velocity_W_mps;
-    if (t >= readings_.back().stamp) return readings_.back().velocity_W_mps;
-    const auto it = firstReadingAfter(t);
-    const Telemetry& b = *it;
-    const Telemetry& a = *std::prev(it);
-    const double w = toSeconds(t - a.stamp) / toSeconds(b.stamp - a.stamp);
-    return (1.0 - w) * a.velocity_W_mps + w * b.velocity_W_mps;
-  };
-  Vec3 sum = Vec3::Zero();
-  TimePoint t = from;
-  Vec3 v = velocityAt(from);
-  for (auto it = firstReadingAfter(from); it != readings_.end() && it->stamp < to; ++it) {
-    sum += 0.5 * (v + it->velocity_W_mps) * toSeconds(it->stamp - t);
-    t = it->stamp;
-    v = it->velocity_W_mps;
-  }
-  sum += 0.5 * (v + velocityAt(to)) * toSeconds(to - t);
-  return sum;
-}
-
-std::optional<Telemetry> VisualInertialOdometry::readingAt(TimePoint t) const {
-  if (readings_.empty()) return std::nullopt;
-  const auto it = std::lower_bound(readings_.begin(), readings_.end(), t, [](const Telemetry& r, TimePoint a) { return r.stamp < a; });
-  if (it == readings_.end()) return readings_.back();
-  if (it == readings_.begin()) return *it;
-  const auto prev = std::prev(it);
-  return (t - prev->stamp) < (it->stamp - t) ? *prev : *it;
-}
-
-double VisualInertialOdometry::yawRate() const {
-  if (readings_.size() < 2) return 0.0;
-  const Telemetry& a = readings_[readings_.size() - 2];
-  const Telemetry& b = readings_.back();
-  return angleDiff(b.yaw_rad, a.yaw_rad) / toSeconds(b.stamp - a.stamp);
-}
-
-double VisualInertialOdometry::yawAt(TimePoint t) const {
-  if (readings_.empty()) return 0.0;
-  if (t <= readings_.front().stamp) return readings_.front().yaw_rad;
-  // A frame newer than the last reading (10 Hz readings, 15 Hz frames): at 1 rad/s holding the
-  // last yaw would be 0.1 rad off, and the tight prior would push the error into the position.
-  if (t >= readings_.back().stamp) return wrapAngle(readings_.back().yaw_rad + yawRate() * toSeconds(t - readings_.back().stamp));
-  const auto it = firstReadingAfter(t);
-  const Telemetry& a = *std::prev(it);
-  const double w = toSeconds(t - a.stamp) / toSeconds(it->stamp - a.stamp);
-  return wrapAngle(a.yaw_rad + w * angleDiff(it->yaw_rad, a.yaw_rad));
-}
-
-double VisualInertialOdometry::yawSigmaAt(TimePoint t) const {
-  const double sigma = params_.yaw_sigma_deg * kDeg;
-  if (readings_.empty() || t <= readings_.back().stamp) return sigma;
-  // The rate may change within the gap: half its extrapolated change as the extra σ.
-  return sigma + 0.5 * std::abs(yawRate()) * toSeconds(t - readings_.back().stamp);
-}
-
-double VisualInertialOdometry::heightPriorAt(TimePoint t) const {
-  const auto r = readingAt(t);
-  return start_.position_W.z() + (r ? r->height_m : 0.0);
+  readings_.add(telemetry, keep_from);
 }
 
 VisualInertialOdometry::State VisualInertialOdometry::predict(TimePoint stamp) const {
   State s;
   Vec3 p = start_.position_W;
-  if (last_frame_) p = last_frame_->state.position() + displacement(last_frame_->stamp, stamp);
+  if (last_frame_) p = last_frame_->state.position() + readings_.displacement(last_frame_->stamp, stamp);
   s.x[0] = p.x();
   s.x[1] = p.y();
   s.x[2] = p.z();
   // The reading's yaw, with the correction the last solve found (the readings are absolute).
-  const double correction = last_frame_ ? angleDiff(last_frame_->state.x[3], yawAt(last_frame_->stamp)) : 0.0;
-  s.x[3] = wrapAngle(yawAt(stamp) + correction);
+  const double correction = last_frame_ ? angleDiff(last_frame_->state.x[3], readings_.yawAt(last_frame_->stamp)) : 0.0;
+  s.x[3] = wrapAngle(readings_.yawAt(stamp) + correction);
   return s;
-}
-
-Pose VisualInertialOdometry::cameraPose(const State& s) const {
-  Pose T = Pose::Identity();
-  T.linear() = rotationFromYaw(s.x[3]) * R_C_Y_.transpose();
-  T.translation() = s.position();
-  return T;
 }
 
 // ---- frames ----------------------------------------------------------------------------
@@ -340,7 +190,7 @@ void VisualInertialOdometry::addFrame(const CameraFrame& frame) {
   }
   int visible = 0;
   if (frame.rgb && frame.rgb->width() == k_.width && frame.rgb->height() == k_.height) {
-    std::vector<FeatureTrack> tracks = relabel(tracker_.track(*frame.rgb));
+    std::vector<FeatureTrack> tracks = places_.relabel(tracker_.track(*frame.rgb));
     const auto t1 = SteadyClock::now();
     stats_.tracking_ms += msBetween(t0, t1);
     visible = visibleLandmarks(tracks);
@@ -386,7 +236,10 @@ void VisualInertialOdometry::addFrame(const CameraFrame& frame) {
   ++stats_.frames;
   stats_.visible_landmarks = visible;
   stats_.landmarks = static_cast<int>(landmarks_.size());
-  stats_.dormant = static_cast<int>(dormant_.size());
+  stats_.dormant = places_.dormantCount();
+  stats_.relocated = places_.counts().relocated;
+  stats_.recovered = places_.counts().recovered;
+  stats_.loops_refused = places_.counts().loops_refused;
   stats_.last_frame_ms = msSince(t0);
   stats_.max_frame_ms = std::max(stats_.max_frame_ms, stats_.last_frame_ms);
   stats_.total_ms += stats_.last_frame_ms;
@@ -406,7 +259,7 @@ bool VisualInertialOdometry::refineFrame(State& s, TimePoint stamp, const std::v
   std::vector<Landmark> fixed;  // copies: the window's landmarks stay untouched here
   fixed.reserve(tracks.size());
   ceres::LossFunction* huber = new ceres::HuberLoss(params_.robust_loss_px / params_.reprojection_sigma_px);
-  const Pose T_C_W = cameraPose(x).inverse();
+  const Pose T_C_W = camera_.pose(x).inverse();
   int used = 0;
   for (const FeatureTrack& t : tracks) {
     const auto it = landmarks_.find(t.id);
@@ -415,7 +268,7 @@ bool VisualInertialOdometry::refineFrame(State& s, TimePoint stamp, const std::v
     if ((T_C_W * X).z() < params_.min_depth_m) continue;
     fixed.push_back(it->second);
     auto* cost = new ceres::AutoDiffCostFunction<ReprojectionError, 2, 4, 3>(
-        new ReprojectionError(t.pixel, R_C_Y_, k_, params_.reprojection_sigma_px));
+        new ReprojectionError(t.pixel, camera_.R_C_Y, k_, params_.reprojection_sigma_px));
     problem.AddResidualBlock(cost, huber, x.x, fixed.back().X);
     problem.SetParameterBlockConstant(fixed.back().X);
     ++used;
@@ -430,11 +283,11 @@ bool VisualInertialOdometry::refineFrame(State& s, TimePoint stamp, const std::v
   // pulled it back was refused as too large a move.
   const Keyframe& anchor_keyframe = window_.back();
   const TimePoint anchor = anchor_keyframe.stamp;
-  const Vec3 expected = carriedByReadings(anchor_keyframe, stamp);
-  const double sigma = readingsSigma(toSeconds(stamp - anchor));
+  const Vec3 expected = anchor_keyframe.state.position() + readings_.displacement(anchor_keyframe.stamp, stamp);
+  const double sigma = readings_.displacementSigma(toSeconds(stamp - anchor));
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PositionPrior, 3, 4>(new PositionPrior(expected, sigma)), nullptr, x.x);
   problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AttitudeHeightPrior, 2, 4>(new AttitudeHeightPrior(
-                               yawAt(stamp), heightPriorAt(stamp), yawSigmaAt(stamp), params_.height_sigma_m)),
+                               readings_.yawAt(stamp), start_.position_W.z() + readings_.heightAt(stamp), readings_.yawSigmaAt(stamp), params_.height_sigma_m)),
                            nullptr, x.x);
   ceres::Solver::Options options = solverOptions(params_.frame_max_iterations);
   options.linear_solver_type = ceres::DENSE_QR;
@@ -451,7 +304,7 @@ bool VisualInertialOdometry::wantKeyframe(const State& s, TimePoint stamp, const
   const Keyframe& last = window_.back();
   // Parallax is what a keyframe adds: the image motion a rotation explains is taken out, so a
   // drone turning on the spot does not flush the window's baselines with keyframes.
-  const Mat3 R_cur_last = (cameraPose(s).linear().transpose() * cameraPose(last.state).linear());
+  const Mat3 R_cur_last = (camera_.pose(s).linear().transpose() * camera_.pose(last.state).linear());
   const double dt = toSeconds(stamp - last.stamp);
   if (dt < params_.keyframe_min_interval_s) return false;
   if (dt >= params_.keyframe_max_interval_s) return true;
@@ -478,14 +331,21 @@ VisualInertialOdometry::KeyframeOutcome VisualInertialOdometry::addKeyframe(std:
   ++stats_.keyframes;
   const std::vector<std::optional<Descriptor>> descriptors =
       params_.relocalisation.enabled ? tracker_.describe() : std::vector<std::optional<Descriptor>>(tracks.size());
-  outcome.relocated = relocate(tracks, descriptors);
-  if (outcome.relocated == 0) outcome.loop_shift_m = closeLoop(tracks, descriptors);
+  const VioKeyframe& newest = window_.back();
+  const TimePoint reference = window_.size() >= 2 ? window_[window_.size() - 2].stamp : newest.stamp;
+  const double gate_m = params_.consistency_gate_sigma * predictionSigma(newest.stamp, reference);
+  outcome.relocated = places_.relocate(window_, landmarks_, tracks, tracker_.tracks(), descriptors, gate_m);
+  if (outcome.relocated == 0) {
+    const std::optional<TimePoint> last_loop = loops_.empty() ? std::nullopt : std::optional(loops_.back().to);
+    outcome.loop_shift_m = places_.closeLoop(window_, landmarks_, tracks, tracker_.tracks(), descriptors, last_loop,
+                                             [this](const LoopClosure& loop) { applyLoop(loop); });
+  }
   triangulateNew();
   solveWindow(outcome);
   const std::unordered_set<std::uint64_t> alive = idsOf(tracks);
   pruneOutliers(alive);
   slideWindow(alive);
-  rememberAppearance(tracks, descriptors);
+  places_.rememberAppearance(window_, landmarks_, tracks, descriptors);
   // The solve moved the keyframes: the frames they are keep the new poses.
   for (const Keyframe& w : window_) {
     const auto it = std::lower_bound(frames_.begin(), frames_.end(), w.sequence,
@@ -519,7 +379,7 @@ void VisualInertialOdometry::triangulateNew() {
   fresh_.clear();
   if (window_.size() < 2) return;
   const Keyframe& newest = window_.back();
-  const Pose T_W_Cb = cameraPose(newest.state);
+  const Pose T_W_Cb = camera_.pose(newest.state);
   const double focal = 0.5 * (k_.fx + k_.fy);
   for (const auto& [id, uv_b] : newest.observations) {
     if (landmarks_.contains(id)) continue;
@@ -533,7 +393,7 @@ void VisualInertialOdometry::triangulateNew() {
     }
     if (!first) continue;
     const Eigen::Vector2d& uv_a = first->observations.at(id);
-    const Pose T_W_Ca = cameraPose(first->state);
+    const Pose T_W_Ca = camera_.pose(first->state);
     const Pose T_b_a = T_W_Cb.inverse() * T_W_Ca;
     const Eigen::Vector2d xa((uv_a.x() - k_.cx) / k_.fx, (uv_a.y() - k_.cy) / k_.fy);
     const Eigen::Vector2d xb((uv_b.x() - k_.cx) / k_.fx, (uv_b.y() - k_.cy) / k_.fy);
@@ -562,7 +422,7 @@ void VisualInertialOdometry::solveWindow(KeyframeOutcome& outcome) {
   for (const Keyframe& kf : window_)
     for (const auto& [id, uv] : kf.observations) seen[id] += landmarks_.contains(id) ? 1 : 0;
   for (Keyframe& kf : window_) {
-    const Pose T_C_W = cameraPose(kf.state).inverse();
+    const Pose T_C_W = camera_.pose(kf.state).inverse();
     for (const auto& [id, uv] : kf.observations) {
       const auto found = landmarks_.find(id);
       if (found == landmarks_.end()) continue;
@@ -571,7 +431,7 @@ void VisualInertialOdometry::solveWindow(KeyframeOutcome& outcome) {
       if (seen[id] < 2 && !l.mature) continue;
       if ((T_C_W * Vec3(l.X[0], l.X[1], l.X[2])).z() < params_.min_depth_m) continue;
       auto* cost = new ceres::AutoDiffCostFunction<ReprojectionError, 2, 4, 3>(
-          new ReprojectionError(uv, R_C_Y_, k_, params_.reprojection_sigma_px));
+          new ReprojectionError(uv, camera_.R_C_Y, k_, params_.reprojection_sigma_px));
       problem.AddResidualBlock(cost, huber, kf.state.x, l.X);
       if (seen[id] < 2 || l.anchored) problem.SetParameterBlockConstant(l.X);
       huber_used = true;
@@ -583,13 +443,13 @@ void VisualInertialOdometry::solveWindow(KeyframeOutcome& outcome) {
     if (i > 0) {
       const Keyframe& prev = window_[i - 1];
       const double dt = toSeconds(kf.stamp - prev.stamp);
-      const double sigma = readingsSigma(dt);
+      const double sigma = readings_.displacementSigma(dt);
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<DisplacementError, 3, 4, 4>(
-                                   new DisplacementError(displacement(prev.stamp, kf.stamp), sigma)),
+                                   new DisplacementError(readings_.displacement(prev.stamp, kf.stamp), sigma)),
                                nullptr, window_[i - 1].state.x, kf.state.x);
     }
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<AttitudeHeightPrior, 2, 4>(new AttitudeHeightPrior(
-                                 yawAt(kf.stamp), heightPriorAt(kf.stamp), yawSigmaAt(kf.stamp), params_.height_sigma_m)),
+                                 readings_.yawAt(kf.stamp), start_.position_W.z() + readings_.heightAt(kf.stamp), readings_.yawSigmaAt(kf.stamp), params_.height_sigma_m)),
                              nullptr, kf.state.x);
   }
   ceres::Solver::Summary summary;
@@ -606,7 +466,7 @@ void VisualInertialOdometry::solveWindow(KeyframeOutcome& outcome) {
   // estimate, which may itself be what needs the correction.
   const Keyframe& newest = window_.back();
   const Keyframe& previous = before[before.size() - 2];
-  const Vec3 expected = carriedByReadings(previous, newest.stamp);
+  const Vec3 expected = previous.state.position() + readings_.displacement(previous.stamp, newest.stamp);
   const double sigma = predictionSigma(newest.stamp, previous.stamp);
   if ((newest.state.position() - expected).norm() > params_.consistency_gate_sigma * sigma) {
     window_ = before;
@@ -625,7 +485,7 @@ void VisualInertialOdometry::solveWindow(KeyframeOutcome& outcome) {
 void VisualInertialOdometry::pruneOutliers(const std::unordered_set<std::uint64_t>& alive) {
   std::unordered_map<std::uint64_t, int> remaining;
   for (Keyframe& kf : window_) {
-    const Pose T_C_W = cameraPose(kf.state).inverse();
+    const Pose T_C_W = camera_.pose(kf.state).inverse();
     for (auto it = kf.observations.begin(); it != kf.observations.end();) {
       const auto l = landmarks_.find(it->first);
       if (l == landmarks_.end()) {
@@ -651,27 +511,6 @@ void VisualInertialOdometry::pruneOutliers(const std::unordered_set<std::uint64_
   }
 }
 
-std::unordered_set<std::uint64_t> VisualInertialOdometry::idsOf(const std::vector<FeatureTrack>& tracks) {
-  std::unordered_set<std::uint64_t> ids;
-  for (const FeatureTrack& t : tracks) ids.insert(t.id);
-  return ids;
-}
-
-// ---- relocalisation --------------------------------------------------------------------
-
-std::vector<FeatureTrack> VisualInertialOdometry::relabel(const std::vector<FeatureTrack>& raw) {
-  std::vector<FeatureTrack> tracks = raw;
-  std::unordered_map<std::uint64_t, std::uint64_t> alive;  // aliases of dead tracks go
-  for (FeatureTrack& t : tracks) {
-    const auto it = alias_.find(t.id);
-    if (it == alias_.end()) continue;
-    alive.emplace(it->first, it->second);
-    t.id = it->second;
-  }
-  alias_ = std::move(alive);
-  return tracks;
-}
-
 double VisualInertialOdometry::predictionSigma(TimePoint stamp, TimePoint keyframe) const {
   TimePoint since = keyframe;
   if (anchor_stamp_) {
@@ -679,152 +518,7 @@ double VisualInertialOdometry::predictionSigma(TimePoint stamp, TimePoint keyfra
   } else if (!window_.empty()) {
     since = std::min(since, window_.front().stamp);
   }
-  return readingsSigma(toSeconds(stamp - since));
-}
-
-Vec3 VisualInertialOdometry::carriedByReadings(const Keyframe& kf, TimePoint stamp) const {
-  return kf.state.position() + displacement(kf.stamp, stamp);
-}
-
-double VisualInertialOdometry::readingsSigma(double dt_s) const {
-  const double dt = std::max(0.0, dt_s);
-  const double random_walk = params_.velocity_random_walk_m_per_sqrt_s * std::sqrt(dt);
-  const double bias = params_.velocity_bias_mps * dt;
-  return std::hypot(random_walk, bias) + params_.displacement_sigma_floor_m;
-}
-
-std::vector<VisualInertialOdometry::Match> VisualInertialOdometry::matchLandmarks(
-    const std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors, double radius_px,
-    bool window_too, TimePoint dormant_before) const {
-  const RelocalisationParams& p = params_.relocalisation;
-  const Keyframe& newest = window_.back();
-  const Pose T_C_W = cameraPose(newest.state).inverse();
-  const Vec3 centre = newest.state.position();
-  const geometry::PinholeCamera cam(k_);
-  const std::unordered_set<std::uint64_t> tracked = idsOf(tracks);
-  // Young tracks with no landmark are what a landmark seen before may have become.
-  std::vector<std::size_t> young;
-  for (std::size_t i = 0; i < tracks.size(); ++i) {
-    if (descriptors[i] && !landmarks_.contains(tracks[i].id)) young.push_back(i);
-  }
-  std::vector<Match> matches;
-  if (young.empty()) return matches;
-  const double cos_view = std::cos(p.max_view_angle_deg * kDeg);
-  auto consider = [&](std::uint64_t id, const Landmark& l) {
-    if (!l.descriptor || tracked.contains(id)) return;
-    const Vec3 X(l.X[0], l.X[1], l.X[2]);
-    const Vec3 Xc = T_C_W * X;
-    if (Xc.z() < params_.min_depth_m || Xc.z() > params_.max_depth_m) return;
-    const Eigen::Vector2d uv = *cam.project(Xc);  // in front: the depth range is checked above
-    if (uv.x() < 0 || uv.y() < 0 || uv.x() >= k_.width || uv.y() >= k_.height) return;
-    // The descriptor holds for a similar view only: direction and distance close to then.
-    const Vec3 now = X - centre, then = X - l.seen_from;
-    const double ratio = now.norm() / std::max(then.norm(), 1e-6);
-    if (now.dot(then) < cos_view * now.norm() * then.norm() || ratio > p.max_distance_ratio || ratio < 1.0 / p.max_distance_ratio) return;
-    int best = 257, second = 257;
-    std::size_t best_track = 0;
-    for (const std::size_t i : young) {
-      if ((tracks[i].pixel - uv).norm() > radius_px) continue;
-      const int d = hammingDistance(*l.descriptor, *descriptors[i]);
-      if (d < best) {
-        second = best;
-        best = d;
-        best_track = i;
-      } else if (d < second) {
-        second = d;
-      }
-    }
-    if (best > p.max_hamming || (second <= 256 && best >= p.ratio * second)) return;
-    matches.push_back({id, best_track, best});
-  };
-  if (window_too) {
-    for (const auto& [id, l] : landmarks_) consider(id, l);
-  }
-  for (const auto& [id, l] : dormant_) {
-    if (l.dormant_since < dormant_before) consider(id, l);
-  }
-  // One landmark per track and one track per landmark, the closest descriptors first.
-  std::sort(matches.begin(), matches.end(), [](const Match& a, const Match& b) {
-    return a.distance != b.distance ? a.distance < b.distance : a.landmark < b.landmark;
-  });
-  std::unordered_set<std::size_t> used_tracks;
-  std::vector<Match> accepted;
-  for (const Match& m : matches) {
-    if (used_tracks.insert(m.track).second) accepted.push_back(m);
-  }
-  return accepted;
-}
-
-const VisualInertialOdometry::Landmark& VisualInertialOdometry::landmarkOf(std::uint64_t id) const {
-  const auto it = landmarks_.find(id);
-  return it != landmarks_.end() ? it->second : dormant_.at(id);
-}
-
-std::pair<std::vector<VisualInertialOdometry::Match>, Vec3> VisualInertialOdometry::agreeOnCentre(
-    const std::vector<Match>& matches, const std::vector<FeatureTrack>& tracks) const {
-  std::vector<Vec3> X;
-  std::vector<Eigen::Vector2d> uv;
-  for (const Match& m : matches) {
-    const Landmark& l = landmarkOf(m.landmark);
-    X.emplace_back(l.X[0], l.X[1], l.X[2]);
-    uv.push_back(tracks[m.track].pixel);
-  }
-  const Consensus consensus = consensusByCentre(X, uv, cameraPose(window_.back().state).linear(), geometry::PinholeCamera(k_),
-                                                params_.max_reprojection_px, kConsensusSeeds);
-  std::vector<Match> agreed;
-  for (const std::size_t i : consensus.inliers) agreed.push_back(matches[i]);
-  return {std::move(agreed), consensus.centre};
-}
-
-int VisualInertialOdometry::relocate(std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors) {
-  const RelocalisationParams& p = params_.relocalisation;
-  if (!p.enabled || window_.empty()) return 0;
-  const std::vector<Match> accepted =
-      matchLandmarks(tracks, descriptors, p.search_radius_px, /*window_too=*/true, TimePoint::max());
-  if (static_cast<int>(accepted.size()) < p.min_matches) return 0;
-  // Descriptors alone are not enough: the matches must agree on one camera centre, near the
-  // prediction (a wrong set agrees with the readings no better than chance).
-  const Keyframe& newest = window_.back();
-  const auto [agreed, centre] = agreeOnCentre(accepted, tracks);
-  const TimePoint reference = window_.size() >= 2 ? window_[window_.size() - 2].stamp : newest.stamp;
-  const double gate = params_.consistency_gate_sigma * predictionSigma(newest.stamp, reference);
-  if (static_cast<int>(agreed.size()) < p.min_matches || (centre - newest.state.position()).norm() > gate) return 0;
-  adopt(agreed, tracks);
-  return static_cast<int>(agreed.size());
-}
-
-double VisualInertialOdometry::closeLoop(std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors) {
-  const LoopClosureParams& p = params_.loop_closure;
-  if (!p.enabled || !params_.relocalisation.enabled || window_.empty() || dormant_.empty()) return 0.0;
-  const Keyframe& newest = window_.back();
-  if (!loops_.empty() && toSeconds(newest.stamp - loops_.back().to) < p.min_interval_s) return 0.0;
-  const std::vector<Match> matches =
-      matchLandmarks(tracks, descriptors, p.search_radius_px, /*window_too=*/false, newest.stamp - fromSeconds(p.min_age_s));
-  if (static_cast<int>(matches.size()) < p.min_inliers) return 0.0;
-  const auto [agreed, centre] = agreeOnCentre(matches, tracks);
-  if (static_cast<int>(agreed.size()) < p.min_inliers ||
-      static_cast<double>(agreed.size()) < p.min_inlier_share * static_cast<double>(matches.size())) {
-    return 0.0;
-  }
-  const Vec3 shift = centre - newest.state.position();
-  if (shift.norm() > p.max_shift_m) {
-    ++stats_.loops_refused;
-    return 0.0;
-  }
-  if (shift.norm() >= p.min_shift_m) {
-    // The landmarks carry the frame of when they left the window: the drift grew from there.
-    std::vector<TimePoint> since;
-    for (const Match& m : agreed) since.push_back(landmarkOf(m.landmark).dormant_since);
-    std::nth_element(since.begin(), since.begin() + since.size() / 2, since.end());
-    LoopClosure loop;
-    loop.to = window_.front().stamp;  // the whole window moves with the newest keyframe
-    loop.from = std::min(since[since.size() / 2], loop.to);
-    loop.shift_W = shift;
-    loop.inliers = static_cast<int>(agreed.size());
-    applyLoop(loop);
-  }
-  adopt(agreed, tracks);
-  return shift.norm() >= p.min_shift_m ? shift.norm() : 0.0;
+  return readings_.displacementSigma(toSeconds(stamp - since));
 }
 
 void VisualInertialOdometry::applyLoop(const LoopClosure& loop) {
@@ -833,69 +527,13 @@ void VisualInertialOdometry::applyLoop(const LoopClosure& loop) {
   };
   for (Keyframe& kf : window_) move(kf.state.x, loop.shift_W);
   for (auto& [id, l] : landmarks_) move(l.X, loop.shift_W);
-  for (auto& [id, l] : dormant_) move(l.X, loop.correctionAt(l.dormant_since));
+  places_.shiftDormant(loop);
   for (FrameRecord& f : frames_) move(f.state.x, loop.correctionAt(f.stamp));
   if (last_frame_) move(last_frame_->state.x, loop.correctionAt(last_frame_->stamp));
   structure_.reset();  // in the old frame
   loops_.push_back(loop);
   ++stats_.loop_closures;
   stats_.max_loop_shift_m = std::max(stats_.max_loop_shift_m, loop.shift_W.norm());
-}
-
-void VisualInertialOdometry::adopt(const std::vector<Match>& matches, std::vector<FeatureTrack>& tracks) {
-  const std::vector<FeatureTrack>& raw = tracker_.tracks();  // same order as `tracks`
-  for (const Match& m : matches) {
-    const std::uint64_t young_id = tracks[m.track].id;
-    // The young track's views in the window become views of the landmark.
-    for (Keyframe& kf : window_) {
-      const auto obs = kf.observations.find(young_id);
-      if (obs == kf.observations.end()) continue;
-      if (!kf.observations.contains(m.landmark)) kf.observations.emplace(m.landmark, obs->second);
-      kf.observations.erase(obs);
-    }
-    alias_[raw[m.track].id] = m.landmark;
-    tracks[m.track].id = m.landmark;
-    if (const auto d = dormant_.find(m.landmark); d != dormant_.end()) {
-      Landmark l = d->second;
-      l.mature = true;
-      l.anchored = params_.relocalisation.anchor_recovered;
-      landmarks_[m.landmark] = l;
-      dormant_.erase(d);
-      ++stats_.recovered;
-    }
-    ++stats_.relocated;
-  }
-}
-
-void VisualInertialOdometry::rememberAppearance(const std::vector<FeatureTrack>& tracks,
-                                                const std::vector<std::optional<Descriptor>>& descriptors) {
-  if (window_.empty()) return;
-  const Vec3 centre = window_.back().state.position();
-  for (std::size_t i = 0; i < tracks.size(); ++i) {
-    if (!descriptors[i]) continue;
-    const auto it = landmarks_.find(tracks[i].id);
-    if (it == landmarks_.end()) continue;
-    it->second.descriptor = descriptors[i];
-    it->second.seen_from = centre;
-  }
-}
-
-void VisualInertialOdometry::makeDormant(std::uint64_t id, const Landmark& l) {
-  const RelocalisationParams& p = params_.relocalisation;
-  if (!p.enabled || !l.mature || !l.descriptor || p.max_dormant == 0) return;
-  const Vec3 X(l.X[0], l.X[1], l.X[2]);
-  const Vec3 a = X - l.first_seen_from, b = X - l.seen_from;
-  const double parallax = std::atan2(a.cross(b).norm(), a.dot(b));
-  if (parallax < p.min_dormant_parallax_deg * kDeg) return;
-  Landmark& kept = dormant_[id] = l;
-  kept.dormant_since = window_.empty() ? TimePoint{} : window_.back().stamp;
-  dormant_order_.push_back(id);
-  while (static_cast<int>(dormant_.size()) > p.max_dormant && !dormant_order_.empty()) {
-    dormant_.erase(dormant_order_.front());
-    dormant_order_.pop_front();
-  }
-  // Ids recovered or evicted leave stale entries behind: keep the queue bounded too.
-  while (dormant_order_.size() > 2 * static_cast<std::size_t>(p.max_dormant) + 16) dormant_order_.pop_front();
 }
 
 void VisualInertialOdometry::slideWindow(const std::unordered_set<std::uint64_t>& alive) {
@@ -907,7 +545,7 @@ void VisualInertialOdometry::slideWindow(const std::unordered_set<std::uint64_t>
     for (const auto& [id, uv] : kf.observations) ++seen[id];
   for (auto it = landmarks_.begin(); it != landmarks_.end();) {
     const bool keep = seen.contains(it->first) || (it->second.mature && alive.contains(it->first));
-    if (!keep) makeDormant(it->first, it->second);
+    if (!keep) places_.keepDormant(it->first, it->second, window_);
     it = keep ? std::next(it) : landmarks_.erase(it);
   }
 }
@@ -927,20 +565,20 @@ void VisualInertialOdometry::updateQuality(TimePoint stamp, int visible) {
 
 std::optional<OdometryEstimate> VisualInertialOdometry::latest() const {
   if (readings_.empty()) return std::nullopt;
-  const Telemetry& r = readings_.back();
+  const Telemetry& r = readings_.newest();
   OdometryEstimate e;
   e.velocity_W = r.velocity_W_mps;
   e.quality = quality_;
   if (!last_frame_) {
     e.stamp = r.stamp;
-    e.position_W = start_.position_W + displacement(readings_.front().stamp, r.stamp);
+    e.position_W = start_.position_W + readings_.displacement(readings_.oldest().stamp, r.stamp);
     e.yaw_rad = r.yaw_rad;
     return e;
   }
   const TimePoint t = std::max(r.stamp, last_frame_->stamp);
   e.stamp = t;
-  e.position_W = last_frame_->state.position() + displacement(last_frame_->stamp, t);
-  e.yaw_rad = wrapAngle(yawAt(t) + angleDiff(last_frame_->state.x[3], yawAt(last_frame_->stamp)));
+  e.position_W = last_frame_->state.position() + readings_.displacement(last_frame_->stamp, t);
+  e.yaw_rad = wrapAngle(readings_.yawAt(t) + angleDiff(last_frame_->state.x[3], readings_.yawAt(last_frame_->stamp)));
   return e;
 }
 
@@ -949,7 +587,7 @@ std::optional<OdometryEstimate> VisualInertialOdometry::predicted(TimePoint now)
   if (!e || now <= e->stamp) return e;
   const double dt = toSeconds(now - e->stamp);
   e->position_W += dt * e->velocity_W;
-  e->yaw_rad = wrapAngle(e->yaw_rad + dt * yawRate());
+  e->yaw_rad = wrapAngle(e->yaw_rad + dt * readings_.yawRate());
   e->stamp = now;
   return e;
 }
@@ -958,7 +596,7 @@ std::optional<Pose> VisualInertialOdometry::cameraPoseOfFrame(std::uint64_t sequ
   const auto it = std::lower_bound(frames_.begin(), frames_.end(), sequence,
                                    [](const FrameRecord& f, std::uint64_t q) { return f.sequence < q; });
   if (it == frames_.end() || it->sequence != sequence) return std::nullopt;
-  return cameraPose(it->state);
+  return camera_.pose(it->state);
 }
 
 }  // namespace parallax::perception

@@ -31,56 +31,13 @@
 
 #include "core/common/params.h"
 #include "core/geometry/camera_model.h"
+#include "core/perception/dji_readings.h"
 #include "core/perception/feature_tracker.h"
 #include "core/perception/odometry.h"
+#include "core/perception/place_recognition.h"
+#include "core/perception/vio_window.h"
 
 namespace parallax::perception {
-
-/// Recognising landmarks again when the camera looks back at them (after a turn, or on the way
-/// back past a place): a landmark whose track was lost keeps its ORB descriptor and, when it
-/// projects into a new keyframe near a young track with a matching descriptor, that track
-/// becomes the landmark again. A landmark that had left the window comes back as a fixed point,
-/// so the drift accumulated while it was out of sight is taken out (a local loop closure).
-struct RelocalisationParams {
-  bool enabled = true;
-  double search_radius_px = 12.0;     // around the landmark's projection (pose error at 3 m: ~10 px)
-  int max_hamming = 50;               // of 256 bits
-  double ratio = 0.8;                 // best against the second best candidate track
-  int min_matches = 4;                // fewer in one keyframe: coincidences, not a place seen before
-  double max_view_angle_deg = 30.0;   // between the rays now and when the descriptor was taken
-  double max_distance_ratio = 1.5;    // distance now against then (one pyramid level)
-  int max_dormant = 3000;             // landmarks that left the window, kept for recognition (0: none)
-  // Only a landmark seen under at least this angle (between its first and last keyframe rays)
-  // is kept: a short baseline leaves a depth error that, fixed, would pull the pose.
-  double min_dormant_parallax_deg = 5.0;
-  bool anchor_recovered = true;       // a recovered landmark stays fixed (else the window refines it)
-
-  void visit(ParamVisitor& v);
-  void validate() const;
-};
-
-/// Recognising a place seen long ago, after the drift has grown past what relocalisation's
-/// search radius and innovation gate allow: the landmarks kept outside the window are searched
-/// in a wide radius, the matches must agree on one camera centre (a hypothesis from every two,
-/// the yaw known), and the estimate jumps to that centre. The drift since the landmarks were
-/// mapped is spread over the estimates in between (LoopClosure), so that a map built with
-/// them can be rebuilt in the corrected frame.
-struct LoopClosureParams {
-  // Off by default: on identical flights it made the estimate worse (docs/perception.md).
-  bool enabled = false;
-  // Landmarks out of the window for less than this are relocalisation's (within its gate):
-  // a loop is a return to a place, with the drift of the flight away from it.
-  double min_age_s = 30.0;
-  double search_radius_px = 60.0;  // 0.6 m of drift at 3 m in the 320 x 240 stream
-  int min_inliers = 12;            // agreeing on one centre within max_reprojection_px
-  double min_inlier_share = 0.5;   // of the descriptor matches
-  double min_shift_m = 0.05;       // a smaller correction is left to the window solve
-  double max_shift_m = 2.0;        // more than the drift a flight can have: a wrong place
-  double min_interval_s = 5.0;     // between two closures
-
-  void visit(ParamVisitor& v);
-  void validate() const;
-};
 
 struct VioParams {
   FeatureTrackerParams tracker;
@@ -178,7 +135,6 @@ class VisualInertialOdometry final : public Odometry {
  public:
   VisualInertialOdometry(const geometry::CameraIntrinsics& intrinsics, double gimbal_pitch_down_rad, const VioStart& start,
                          const VioParams& params);
-  ~VisualInertialOdometry() override;
 
   std::string_view name() const override { return "vio"; }
   void addTelemetry(const Telemetry& telemetry) override;
@@ -195,59 +151,16 @@ class VisualInertialOdometry final : public Odometry {
   const std::vector<VioFrameTrace>& trace() const { return trace_; }
 
  private:
-  struct State {  // the camera's 4-DoF pose: p_W and yaw ψ
-    double x[4] = {0, 0, 0, 0};
-    Vec3 position() const { return Vec3(x[0], x[1], x[2]); }
-  };
-  struct Keyframe {
-    std::uint64_t sequence = 0;
-    TimePoint stamp;
-    State state;
-    std::map<std::uint64_t, Eigen::Vector2d> observations;  // track id -> pixel
-  };
-  struct Landmark {
-    double X[3] = {0, 0, 0};
-    // Refined by a window solve with at least `mature_observations` views: when those views
-    // leave the window while the track lives on, the landmark stays as a fixed point (its
-    // position carries what the dropped keyframes knew, which a re-triangulation from the
-    // window's shorter baselines would lose).
-    bool mature = false;
-    // Recognised again after leaving the window: fixed in the solves from then on (it carries
-    // the pose of the time it was mapped, which is what removes the drift since).
-    bool anchored = false;
-    std::optional<Descriptor> descriptor;  // its appearance in the last keyframe that saw it
-    Vec3 seen_from = Vec3::Zero();         // that keyframe's camera centre
-    Vec3 first_seen_from = Vec3::Zero();   // the camera centre of the first keyframe that saw it
-    TimePoint dormant_since{};             // when it left the window (dormant landmarks)
-  };
-  // A landmark whose descriptor matches a young track near its projection.
-  struct Match {
-    std::uint64_t landmark;
-    std::size_t track;
-    int distance;
-  };
+  using State = VioState;
+  using Keyframe = VioKeyframe;
+  using Landmark = VioLandmark;
   struct FrameRecord {
     std::uint64_t sequence = 0;
     TimePoint stamp;
     State state;
   };
 
-  // Readings between the window's oldest keyframe and now.
-  Vec3 displacement(TimePoint from, TimePoint to) const;
-  std::deque<Telemetry>::const_iterator firstReadingAfter(TimePoint t) const;
-  std::optional<Telemetry> readingAt(TimePoint t) const;
-  double yawAt(TimePoint t) const;
-  /// σ of the yaw prior at t: the readings' σ, widened past the last reading (extrapolated).
-  double yawSigmaAt(TimePoint t) const;
-  double yawRate() const;  // from the last two readings
-  double heightPriorAt(TimePoint t) const;
-  /// σ of the readings' displacement integrated over `dt_s` (VioParams, random walk + bias).
-  double readingsSigma(double dt_s) const;
   State predict(TimePoint stamp) const;
-  /// Where the readings put the camera at `stamp`, carried from keyframe `kf`.
-  Vec3 carriedByReadings(const Keyframe& kf, TimePoint stamp) const;
-  Pose cameraPose(const State& s) const;
-
   /// The motion-only solve of a frame between keyframes; false when the consistency gate refused it.
   bool refineFrame(State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const;
   bool wantKeyframe(const State& s, TimePoint stamp, const std::vector<FeatureTrack>& tracks) const;
@@ -260,27 +173,8 @@ class VisualInertialOdometry final : public Odometry {
   };
   // `tracks` gets the ids of the landmarks recognised again.
   KeyframeOutcome addKeyframe(std::uint64_t sequence, TimePoint stamp, const State& s, std::vector<FeatureTrack>& tracks);
-  /// The tracker's tracks under the VIO's ids: a track that was recognised as an older landmark
-  /// carries that landmark's id.
-  std::vector<FeatureTrack> relabel(const std::vector<FeatureTrack>& raw);
-  int relocate(std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors);
-  /// Recognises a place seen more than min_age_s ago; returns the jump applied (0: none).
-  double closeLoop(std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors);
-  /// Matches of young tracks to landmarks by descriptor within `radius_px` of the landmarks'
-  /// projections into the newest keyframe: the window's (when `window_too`) and the dormant
-  /// ones that left before `dormant_before`. One landmark per track, the closest first.
-  std::vector<Match> matchLandmarks(const std::vector<FeatureTrack>& tracks,
-                                    const std::vector<std::optional<Descriptor>>& descriptors, double radius_px,
-                                    bool window_too, TimePoint dormant_before) const;
-  const Landmark& landmarkOf(std::uint64_t id) const;  // in the window or dormant
-  /// The matches that agree on one camera centre (consensusByCentre), and that centre.
-  std::pair<std::vector<Match>, Vec3> agreeOnCentre(const std::vector<Match>& matches, const std::vector<FeatureTrack>& tracks) const;
-  /// The young tracks become the landmarks they matched (a dormant one comes back anchored).
-  void adopt(const std::vector<Match>& matches, std::vector<FeatureTrack>& tracks);
   /// Moves the window, its landmarks and the recent frames by the loop's correction.
   void applyLoop(const LoopClosure& loop);
-  void rememberAppearance(const std::vector<FeatureTrack>& tracks, const std::vector<std::optional<Descriptor>>& descriptors);
-  void makeDormant(std::uint64_t id, const Landmark& l);
   /// σ of the readings' prediction at `stamp` flown from the keyframe at `keyframe`, or from the
   /// last frame that saw enough landmarks when that is older: blind stretches make the drift.
   double predictionSigma(TimePoint stamp, TimePoint keyframe) const;
@@ -291,23 +185,20 @@ class VisualInertialOdometry final : public Odometry {
   // `alive`: the tracks in the current frame (a mature landmark outlives its views while tracked).
   void pruneOutliers(const std::unordered_set<std::uint64_t>& alive);
   void slideWindow(const std::unordered_set<std::uint64_t>& alive);
-  static std::unordered_set<std::uint64_t> idsOf(const std::vector<FeatureTrack>& tracks);
   int visibleLandmarks(const std::vector<FeatureTrack>& tracks) const;
   void updateQuality(TimePoint stamp, int visible);
 
   geometry::CameraIntrinsics k_;
-  Mat3 R_C_Y_;  // camera from the yaw frame: the gimbal pitch and the optical axes
+  GimbalCamera camera_;
   VioStart start_;
   VioParams params_;
   FeatureTracker tracker_;
+  DjiReadings readings_;
+  PlaceRecognition places_;
 
-  std::deque<Telemetry> readings_;
-  std::deque<Keyframe> window_;
-  std::unordered_map<std::uint64_t, Landmark> landmarks_;
+  VioWindow window_;
+  VioLandmarks landmarks_;
   std::vector<std::uint64_t> fresh_;  // landmarks the newest keyframe triangulated
-  std::unordered_map<std::uint64_t, std::uint64_t> alias_;  // tracker id -> landmark id (relocalised)
-  std::unordered_map<std::uint64_t, Landmark> dormant_;     // out of the window, kept for recognition
-  std::deque<std::uint64_t> dormant_order_;                 // oldest first, for eviction
   std::optional<TimePoint> anchor_stamp_;                   // last keyframe with enough landmarks
   std::deque<FrameRecord> frames_;
   std::optional<FrameRecord> last_frame_;

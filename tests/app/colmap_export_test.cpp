@@ -13,7 +13,7 @@
 #include <sstream>
 #include <unistd.h>
 
-#include "app/image_io.h"
+#include "core/record/image_io.h"
 
 namespace parallax::app {
 namespace {
@@ -42,8 +42,8 @@ TEST(ColmapExportTest, PosesPixelsAndPointsFollowColmapsConventions) {
 
   LoggedPairs logged;
   const RgbImage grey(k.width, k.height, 3, 200);
-  logged.stills[{0, 7}] = {1.0, encodeJpeg(grey, 95)};
-  logged.stills[{0, 9}] = {1.2, encodeJpeg(grey, 95)};
+  logged.stills[{0, 7}] = {1.0, record::encodeJpeg(grey, 95)};
+  logged.stills[{0, 9}] = {1.2, record::encodeJpeg(grey, 95)};
   LoggedPair pair;
   pair.reference_sequence = 7;
   pair.other_sequence = 9;

@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "app/sim_mission.h"
-#include "app/trajectory_io.h"
+#include "core/record/trajectory_files.h"
 #include "core/common/errors.h"
 #include "core/common/yaml_params.h"
 #include "tests/support/test_scenes.h"
@@ -73,7 +73,7 @@ TEST(TrajectoryIoTest, AFullDiskIsAnErrorNamingTheFile) {
   if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
   const std::vector<eval::StampedPose> poses(10000, eval::StampedPose{1.0, Pose::Identity()});
   try {
-    writeEstimateTum(poses, "/dev/full");
+    record::writeEstimateTum(poses, "/dev/full");
     FAIL() << "no error";
   } catch (const FileError& e) {
     EXPECT_NE(std::string(e.what()).find("/dev/full"), std::string::npos) << e.what();

@@ -11,7 +11,7 @@
 #include <memory>
 #include <vector>
 
-#include "app/depth_tap.h"
+#include "core/record/depth_tap.h"
 #include "core/common/clock.h"
 #include "core/perception/depth_worker_pool.h"
 #include "core/perception/pair_depth_estimator.h"
@@ -95,8 +95,8 @@ struct ShadowSubject {
 struct TapSubject {
   sim::OracleDepthEstimator inner{room().world(), sim::OracleDepthParams{}};
   TapSubject() { tap.enable(90, 8); }
-  app::DepthTap tap;
-  app::TappedDepthEstimator estimator{inner, tap, room().world().cameraIntrinsics()};
+  record::DepthTap tap;
+  record::TappedDepthEstimator estimator{inner, tap, room().world().cameraIntrinsics()};
   DepthEstimator& get() { return estimator; }
 };
 

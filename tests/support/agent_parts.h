@@ -2,7 +2,7 @@
 // The parts of one drone's mission (core/mission/agent_workspace.h and the parts that share
 // it) on the looked-around room, without a simulator: a link that delivers what a test puts in
 // it and keeps what is sent, an odometry that says where the test puts the drone, and a depth
-// estimator that answers every pair with a wall 2 m ahead (or fails when told).
+// estimator that answers every pair with a wall 2 m ahead (or fails when told: wall_estimator.h).
 
 #include <gtest/gtest.h>
 
@@ -16,6 +16,7 @@
 #include "core/perception/depth_estimator.h"
 #include "core/perception/odometry.h"
 #include "tests/support/room_map.h"
+#include "tests/support/wall_estimator.h"
 
 namespace parallax::test {
 
@@ -63,34 +64,6 @@ class PlacedOdometry final : public perception::Odometry {
   std::vector<perception::LoopClosure> loops;
 };
 
-class WallEstimator final : public perception::DepthEstimator {
- public:
-  std::string_view name() const override { return "wall"; }
-  void submit(const perception::DepthRequest& request) override {
-    requests.push_back(request);
-    perception::DepthResult r;
-    r.request_id = request.id;
-    r.uav = request.uav;
-    r.T_W_C = request.reference.T_W_C_estimate;
-    if (fail) {
-      r.status = perception::DepthStatus::kNoDepth;
-      r.detail = "no texture";
-    } else {
-      const geometry::CameraIntrinsics k = roomCamera();
-      r.status = perception::DepthStatus::kOk;
-      r.depth = DepthImage(k.width, k.height, 1, 2.0f);
-      r.valid_fraction = 1.0;
-    }
-    done_.push_back(r);
-  }
-  std::vector<perception::DepthResult> takeResults() override { return std::exchange(done_, {}); }
-  std::vector<perception::DepthRequest> requests;
-  bool fail = false;
-
- private:
-  std::vector<perception::DepthResult> done_;
-};
-
 inline perception::OdometryEstimate placedAt(double t, const Vec3& p, double yaw = 0.0) {
   return {at(t), p, Vec3::Zero(), yaw, perception::OdometryQuality::kGood};
 }
@@ -118,7 +91,7 @@ class AgentPartsTest : public ::testing::Test {
   exploration::ExplorationMap map_ = lookedAroundRoom({1.2, 2.2}, 0.0);
   ScriptedLink link_;
   PlacedOdometry odometry_;
-  WallEstimator depth_;
+  WallEstimator depth_{roomCamera().width, roomCamera().height};
   mission::AgentWorkspace ws_;
 };
 

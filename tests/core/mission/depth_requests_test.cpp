@@ -6,39 +6,10 @@
 
 #include "core/common/vehicle_link.h"
 #include "core/mission/depth_requests.h"
+#include "tests/support/wall_estimator.h"
 
 namespace parallax::mission {
 namespace {
-
-// Remembers the requests; answers each with a wall 2 m ahead, or fails those asked to fail.
-class FakeEstimator final : public perception::DepthEstimator {
- public:
-  std::string_view name() const override { return "fake"; }
-  bool wantsStills() const override { return wants_stills; }
-  void submit(const perception::DepthRequest& request) override {
-    requests.push_back(request);
-    perception::DepthResult r;
-    r.request_id = request.id;
-    r.uav = request.uav;
-    r.T_W_C = request.reference.T_W_C_estimate;
-    if (fail_next) {
-      r.status = perception::DepthStatus::kNoDepth;
-      r.detail = "no texture";
-    } else {
-      r.status = perception::DepthStatus::kOk;
-      r.depth = DepthImage(80, 60, 1, 2.0f);
-      r.valid_fraction = 1.0;
-    }
-    done_.push_back(r);
-  }
-  std::vector<perception::DepthResult> takeResults() override { return std::exchange(done_, {}); }
-  std::vector<perception::DepthRequest> requests;
-  bool fail_next = false;
-  bool wants_stills = false;
-
- private:
-  std::vector<perception::DepthResult> done_;
-};
 
 // Knows a refined pose for frame 2 only.
 class FakeOdometry final : public perception::Odometry {
@@ -92,7 +63,7 @@ class DepthRequestsTest : public ::testing::Test {
  protected:
   exploration::ExplorationMap map_{Vec3(-0.5, -2.5, -0.3), Vec3(6.5, 2.5, 2.8), camera(), 0.0, {}};
   exploration::MapWriter writer_{map_, camera(), false};
-  FakeEstimator estimator_;
+  test::WallEstimator estimator_{80, 60};
   FakeOdometry odometry_;
   StillLink link_;
   std::vector<std::shared_ptr<const FlownPair>> flown_;
@@ -121,7 +92,7 @@ TEST_F(DepthRequestsTest, APairGoesOutWithItsKindFrontierAndTheLatestPoses) {
 TEST_F(DepthRequestsTest, AnswersGoIntoTheMapAndTheirRecords) {
   DepthRequests requests(link_, odometry_, estimator_, writer_, params());
   requests.send(TimePoint{}, view(1, Vec3(1, 0, 1.2)), view(3, Vec3(1, 0.4, 1.2)), perception::PairKind::kTakeOff, -1, nullptr, flown_);
-  estimator_.fail_next = true;
+  estimator_.fail = true;
   requests.send(TimePoint{}, view(4, Vec3(1, 0, 1.2)), view(5, Vec3(1, 0.4, 1.2)), perception::PairKind::kPeriodic, -1, nullptr, flown_);
   std::vector<std::pair<std::uint64_t, bool>> answers;
   requests.takeAnswers(

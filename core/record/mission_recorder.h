@@ -1,5 +1,5 @@
 #pragma once
-// Keeps a running mission's log (mission.mcap, app/mission_log.h) up with it, whatever flies
+// Keeps a running mission's log (mission.mcap, core/record/mission_log.h) up with it, whatever flies
 // the mission: the simulator or a real drone. At most once per pose period it writes what the
 // drones and the base node did since the last time (estimated poses on the log's period grid,
 // log lines, planning steps), the operator's view every scene period (with the map every map
@@ -18,11 +18,11 @@
 #include <utility>
 #include <vector>
 
-#include "app/depth_tap.h"
-#include "app/mission_log.h"
+#include "core/record/depth_tap.h"
+#include "core/record/mission_log.h"
 #include "core/mission/mission.h"
 
-namespace parallax::app {
+namespace parallax::record {
 
 /// What a simulator adds to the log beside the mission: each drone's true poses, and its
 /// explored curve (written after the rest of each record).
@@ -73,4 +73,4 @@ class MissionRecorder {
   std::string recording_error_;
 };
 
-}  // namespace parallax::app
+}  // namespace parallax::record

@@ -1,12 +1,12 @@
-#include "app/mission_outputs.h"
+#include "core/record/mission_outputs.h"
 
 #include <fstream>
 
-#include "app/output_files.h"
-#include "app/trajectory_io.h"
+#include "core/record/output_files.h"
+#include "core/record/trajectory_files.h"
 #include "core/common/errors.h"
 
-namespace parallax::app {
+namespace parallax::record {
 
 namespace {
 
@@ -65,4 +65,4 @@ void writeMissionRecords(const mission::Mission& mission, const std::vector<Odom
   });
 }
 
-}  // namespace parallax::app
+}  // namespace parallax::record

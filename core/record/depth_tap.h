@@ -22,7 +22,7 @@
 #include "core/geometry/camera_model.h"
 #include "core/perception/depth_estimator.h"
 
-namespace parallax::app {
+namespace parallax::record {
 
 struct TappedStill {
   UavId uav = 0;
@@ -102,4 +102,4 @@ class TappedDepthEstimator final : public perception::DepthEstimator {
   std::map<std::uint64_t, TimePoint> reference_stamps_;  // request -> its reference view's capture
 };
 
-}  // namespace parallax::app
+}  // namespace parallax::record

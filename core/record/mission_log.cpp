@@ -1,4 +1,4 @@
-#include "app/mission_log.h"
+#include "core/record/mission_log.h"
 
 #include <nlohmann/json.hpp>
 
@@ -9,7 +9,7 @@
 
 #include "core/recording/base64.h"
 
-namespace parallax::app {
+namespace parallax::record {
 namespace {
 
 using recording::McapChannelId;
@@ -377,4 +377,4 @@ void MissionLog::close(std::string_view summary_json, double t_s) {
   writer_.close();
 }
 
-}  // namespace parallax::app
+}  // namespace parallax::record

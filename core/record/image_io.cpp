@@ -1,4 +1,4 @@
-#include "app/image_io.h"
+#include "core/record/image_io.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -9,7 +9,7 @@
 
 #include "core/common/errors.h"
 
-namespace parallax::app {
+namespace parallax::record {
 namespace {
 void write(const std::filesystem::path& path, const cv::Mat& m) {
   bool ok = false;
@@ -80,4 +80,4 @@ RgbImage decodeRgb(std::string_view bytes) {
   return rgb;
 }
 
-}  // namespace parallax::app
+}  // namespace parallax::record

@@ -15,7 +15,7 @@
 #include "core/perception/map_anchored_odometry.h"
 #include "core/perception/visual_inertial_odometry.h"
 
-namespace parallax::app {
+namespace parallax::record {
 
 /// {"median", "p95"} of `values` (0 for none).
 nlohmann::json medianAndP95(const std::vector<double>& values);
@@ -44,4 +44,4 @@ nlohmann::json planningTimingJson(const mission::Mission& mission);
 /// "base_node" or "racer" (the coordination of two or more drones) into `summary`.
 void addFleetCoordination(const mission::Mission& mission, nlohmann::json& summary);
 
-}  // namespace parallax::app
+}  // namespace parallax::record

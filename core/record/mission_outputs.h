@@ -12,7 +12,7 @@
 #include "core/perception/map_anchored_odometry.h"
 #include "core/perception/visual_inertial_odometry.h"
 
-namespace parallax::app {
+namespace parallax::record {
 
 /// The traces a drone's odometry keeps, where it has them (the VIO's frames, its hold to the map).
 struct OdometryTraces {
@@ -29,4 +29,4 @@ std::string droneSuffix(int uav);
 void writeMissionRecords(const mission::Mission& mission, const std::vector<OdometryTraces>& traces,
                          const std::filesystem::path& dir);
 
-}  // namespace parallax::app
+}  // namespace parallax::record

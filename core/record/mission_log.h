@@ -13,14 +13,14 @@
 #include <vector>
 
 #include "core/common/params.h"
-#include "app/depth_tap.h"
+#include "core/record/depth_tap.h"
 #include "core/common/pose.h"
 #include "core/mission/exploration_agent.h"
 #include "core/mission/mission.h"
 #include "core/mission/mission_snapshot.h"
 #include "core/recording/mcap_writer.h"
 
-namespace parallax::app {
+namespace parallax::record {
 
 struct MissionLogParams {
   recording::McapWriterParams file;
@@ -84,4 +84,4 @@ class MissionLog {
   bool closed_ = false;
 };
 
-}  // namespace parallax::app
+}  // namespace parallax::record

@@ -7,7 +7,7 @@
 
 #include "core/common/image.h"
 
-namespace parallax::app {
+namespace parallax::record {
 
 void writeRgbPng(const RgbImage& rgb, const std::filesystem::path& path);
 /// 16-bit PNG in millimetres; 0 = no surface (values above 65.535 m saturate).
@@ -22,4 +22,4 @@ std::string encodeJpeg(const RgbImage& rgb, int quality);
 /// An RGB image from JPEG (or PNG) bytes; empty when the bytes are not an image.
 RgbImage decodeRgb(std::string_view bytes);
 
-}  // namespace parallax::app
+}  // namespace parallax::record

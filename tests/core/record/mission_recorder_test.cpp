@@ -1,4 +1,4 @@
-// The mission's log kept up with a Mission that no simulator wraps (app/mission_recorder.h):
+// The mission's log kept up with a Mission that no simulator wraps (core/record/mission_recorder.h):
 // what a relay mission will record. Two drones in the room; the log is read back.
 #include <gtest/gtest.h>
 
@@ -10,12 +10,12 @@
 #include <string>
 
 
-#include "app/mission_recorder.h"
+#include "core/record/mission_recorder.h"
 #include "core/mission/lockstep_executor.h"
 #include "core/recording/mcap_reader.h"
 #include "tests/support/room_fleet.h"
 
-namespace parallax::app {
+namespace parallax::record {
 namespace {
 
 class MissionRecorderTest : public ::testing::Test {
@@ -174,4 +174,4 @@ TEST_F(MissionRecorderTest, AFullDiskStopsTheLogAndTheMissionFliesOn) {
 }
 
 }  // namespace
-}  // namespace parallax::app
+}  // namespace parallax::record

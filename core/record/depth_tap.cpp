@@ -1,11 +1,11 @@
-#include "app/depth_tap.h"
+#include "core/record/depth_tap.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "app/image_io.h"
+#include "core/record/image_io.h"
 
-namespace parallax::app {
+namespace parallax::record {
 namespace {
 // Enough to remember the views of the requests in flight; older frames are not asked again.
 constexpr std::size_t kRecentStills = 64;
@@ -101,4 +101,4 @@ std::vector<perception::DepthResult> TappedDepthEstimator::takeResults() {
   return results;
 }
 
-}  // namespace parallax::app
+}  // namespace parallax::record

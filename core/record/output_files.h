@@ -7,7 +7,7 @@
 
 #include "core/common/errors.h"
 
-namespace parallax::app {
+namespace parallax::record {
 
 // Writes `path` through `write` (given the path to write) under a temporary name, then renames
 // it: a file of the output folder is complete or absent, whatever stops the program.
@@ -38,4 +38,4 @@ void writeText(const std::filesystem::path& path, Fill&& fill) {
   });
 }
 
-}  // namespace parallax::app
+}  // namespace parallax::record

@@ -1,4 +1,4 @@
-#include "app/mission_recorder.h"
+#include "core/record/mission_recorder.h"
 
 #include <cmath>
 #include <cstdio>
@@ -6,7 +6,7 @@
 
 #include "core/common/errors.h"
 
-namespace parallax::app {
+namespace parallax::record {
 
 namespace {
 // The time a log line was written: its "[    t.tt s] " stamp, or `fallback`.
@@ -110,4 +110,4 @@ void MissionRecorder::close(const std::vector<std::pair<std::string, std::string
   }
 }
 
-}  // namespace parallax::app
+}  // namespace parallax::record

@@ -1,4 +1,4 @@
-#include "app/mission_summary.h"
+#include "core/record/mission_summary.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include "core/common/params.h"
 #include "core/eval/metrics.h"
 
-namespace parallax::app {
+namespace parallax::record {
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -187,4 +187,4 @@ void addFleetCoordination(const mission::Mission& mission, nlohmann::json& summa
   }
 }
 
-}  // namespace parallax::app
+}  // namespace parallax::record
