@@ -31,6 +31,7 @@ void AgentParams::visit(ParamVisitor& v) {
   v.value("wait_for_work_s", wait_for_work_s, ParamRange::positive());
   v.value("max_stranded_s", max_stranded_s, ParamRange::nonNegative());
   v.value("approach_back_s", approach_back_s, ParamRange::between(0.0, 60.0));
+  v.value("retrace_step_m", retrace_step_m, ParamRange::between(0.0, 100.0));
   v.value("max_open_dormant_cells", max_open_dormant_cells, ParamRange::between(0, 1000000));
   v.value("blind_turn_after_s", blind_turn_after_s, ParamRange::positive());
   v.value("max_blind_wait_s", max_blind_wait_s);

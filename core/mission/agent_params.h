@@ -63,6 +63,11 @@ struct AgentParams {
   // seen again (a doorway seen from afar): the drone flies the way up to this long before the
   // first point that is too close, to see it there. 0: off.
   double approach_back_s = 2.0;
+  // No way home from here (after the waits and stagings): back along the track the drone flew
+  // in, by the narrow planner (slow, closer: the drone was there), up to this far along the
+  // track per step, then home planned again from there. Measured: outdoor-4 of the sweep
+  // explored 98.5 % and ended hovering in a corner it had reached by a narrow way. 0: off.
+  double retrace_step_m = 6.0;
   // Before exploration ends, a dormant frontier with more cells than this where a drone could
   // be (free, the planner's clearance) is flown to and looked at; one left says the mission
   // is not complete (FrontiersLeft::largest_dormant_open_cells). Measured: oracle missions that

@@ -45,6 +45,7 @@ struct AgentRecord {
   int look_around_pairs = 0;          // pairs they sent for depth
   int approaches = 0;                 // flights to see a narrow way again at close range
   int narrow_passages = 0;            // narrow ways flown slowly (NarrowPassageParams)
+  int retraces = 0;                   // steps back along the flown track when no way home was found
   int blind_stops = 0;                // stops after pose_margin.max_blind_m flown without good tracking
   double blind_hover_s = 0.0;         // time hovering until tracking was good again
   int relaxed_hops = 0;               // trajectories planned without the in-view rule (recovery)

@@ -6,6 +6,11 @@
 
 namespace parallax::mission {
 
+namespace {
+// A step back shorter than this, along the track or to its point, gets the drone nowhere.
+constexpr double kMinRetraceM = 0.5;
+}  // namespace
+
 ReturnFlight::ReturnFlight(VehicleLink& link, AgentWorkspace& workspace, RecoveryFlights& recoveries)
     : link_(link), ws_(workspace), recoveries_(recoveries) {}
 
@@ -83,6 +88,7 @@ void ReturnFlight::start(TimePoint now, const perception::OdometryEstimate& est)
       return;
     }
   }
+  if (retrace(now, est)) return;
   ++attempts_;
   ws_.note(now, "no way home (" + home_detail + "; the points beside it: " + t.detail + ")");
   if (attempts_ < p.max_return_attempts) {
@@ -92,6 +98,47 @@ void ReturnFlight::start(TimePoint now, const perception::OdometryEstimate& est)
   ws_.status.phase = AgentPhase::kDone;
   ws_.note(now, "no way home: hovering; the operator must take over");
   ws_.end(now, EndReason::kNoWayHome, "no way home (" + home_detail + "): hovering; the operator must take over");
+}
+
+bool ReturnFlight::retrace(TimePoint now, const perception::OdometryEstimate& est) {
+  const AgentParams& p = ws_.params;
+  // The drone flew the track, so the narrow planner's closer clearances are enough there; not
+  // with tracking lost, which TrackingRecovery handles first.
+  if (p.retrace_step_m <= 0.0 || !p.narrow_passage.enabled || est.quality == perception::OdometryQuality::kLost) return false;
+  const std::vector<eval::StampedPose>& track = ws_.record.estimated;
+  const std::size_t end = std::min(retraced_to_, track.size());
+  if (end < 2) return false;
+  const trajectory::StartState start = ws_.flight.startState(now, est);
+  const trajectory::PlanOptions options = ws_.options({.free_goal_yaw = true, .relax_heading = true});
+  std::string last_failure = "no point of the track far enough back";
+  // The farthest step first, then halves of it.
+  for (double back = p.retrace_step_m; back >= kMinRetraceM; back /= 2.0) {
+    std::size_t i = end - 1;
+    double along = 0.0;
+    while (i > 0 && along < back) {
+      along += (track[i].T_W_B.translation() - track[i - 1].T_W_B.translation()).norm();
+      --i;
+    }
+    if (along < kMinRetraceM) break;  // at the track's start
+    const Vec3 goal = track[i].T_W_B.translation();
+    if ((goal - est.position_W).norm() < kMinRetraceM) continue;
+    const planning::CheckedTrajectory t = ws_.narrow_planner.planTo(now, start, {goal, est.yaw_rad}, options);
+    if (!t.ok()) {
+      last_failure = t.detail;
+      continue;
+    }
+    ws_.flight.follow(t.plan.trajectory, ws_.narrow_planner.params().check);
+    staged_ = true;  // there, the way home is planned again
+    retraced_to_ = i;
+    ++ws_.record.retraces;
+    char text[200];
+    std::snprintf(text, sizeof text, "no way home from here: back %.1f m along the flown track to (%.2f, %.2f, %.2f), slowly (%s)", along,
+                  goal.x(), goal.y(), goal.z(), describeTrajectory(t.plan.trajectory, t.used_unoptimised).c_str());
+    ws_.note(now, text);
+    return true;
+  }
+  ws_.note(now, "no step back along the flown track: " + last_failure);
+  return false;
 }
 
 }  // namespace parallax::mission

@@ -6,11 +6,15 @@
 // When no way home is found, in order: another drone in the way moves on, so wait for it
 // (max_return_waits); a way closed only by the margins of surfaces seen long ago is flown up to
 // where it is too close, seen again there and planned again (max_return_attempts stagings);
-// then retry retry_delay_s apart (max_return_attempts). After that the drone hovers and the
-// operator must take over: landing blind where it is could put it on an obstacle.
+// then back along the track it flew in, a step of up to retrace_step_m at a time by the narrow
+// planner, planning home again after each; then retry retry_delay_s apart
+// (max_return_attempts). After that the drone hovers and the operator must take over: landing
+// blind where it is could put it on an obstacle.
 //
 // Thread contract: thread-compatible; the agent owns it.
 
+#include <cstddef>
+#include <limits>
 #include <optional>
 
 #include "core/common/vehicle_link.h"
@@ -32,6 +36,10 @@ class ReturnFlight {
   void step(TimePoint now, const perception::OdometryEstimate& est);
 
  private:
+  /// A step back along the flown track (the estimates of AgentRecord::estimated before the
+  /// last step's end); false when none is planned.
+  bool retrace(TimePoint now, const perception::OdometryEstimate& est);
+
   VehicleLink& link_;
   AgentWorkspace& ws_;
   RecoveryFlights& recoveries_;
@@ -40,6 +48,7 @@ class ReturnFlight {
   std::optional<TimePoint> retry_;
   bool staged_ = false;  // flying up to where the way home was too narrow, to see it again
   int stagings_ = 0;
+  std::size_t retraced_to_ = std::numeric_limits<std::size_t>::max();  // track index the last step back reached
 };
 
 }  // namespace parallax::mission

@@ -87,6 +87,7 @@ nlohmann::json droneRecordJson(const mission::Mission& mission, int k, bool with
       {"look_around_pairs", r.look_around_pairs},
       {"approaches", r.approaches},
       {"narrow_passages", r.narrow_passages},
+      {"retraces", r.retraces},
       {"blind_stops", r.blind_stops},
       {"blind_hover_s", r.blind_hover_s},
       {"relaxed_hops", r.relaxed_hops},

@@ -160,6 +160,7 @@ agent:
   still_timeout_s: 5             # a pair's view waits this long for its full-size still from the link (then: no image)
   max_open_dormant_cells: 200    # before ending, a dormant frontier with more cells in the open is looked at; one left: not complete
   approach_back_s: 2             # a way reachable only if seen again (pose_margin): fly to this long before its narrow part
+  retrace_step_m: 6              # no way home: back along the flown track this far per step (narrow planner); 0: off
   blind_turn_after_s: 2          # flown pose_margin.max_blind_m with tracking lost: hover, turn to the surfaces, hop, fly back, ...
   max_blind_wait_s: 12           # ... and after this go on with the margins the blind flight widened
   look_around:                 # vertical pairs on every side of the drone (docs/exploration.md)

@@ -61,5 +61,40 @@ TEST_F(ReturnFlightTest, WithNoWayHomeItRetriesThenHoversAndHandsOverToTheOperat
   EXPECT_EQ(attempts, ws_.params.max_return_attempts + 1) << "each attempt noted, then the end";
 }
 
+TEST_F(ReturnFlightTest, WithNoWayHomeItStepsBackAlongTheTrackItFlewAndPlansHomeAgainAfterEachStep) {
+  ws_.home.position = Vec3(-3.0, -3.0, 0.0);  // no way there: only the track is left
+  // The track flown in, about 0.1 m apart: across the room and back along its far side (8 m).
+  const Vec3 from(1.0, 2.0, 1.2), turn(4.5, 2.0, 1.2), to(4.5 - 3.0, 3.0, 1.2);
+  double stamp = 0.0;
+  for (const auto& [a, b] : {std::pair{from, turn}, std::pair{turn, to}}) {
+    const int n = static_cast<int>((b - a).norm() / 0.1);
+    for (int i = 0; i < n; ++i) ws_.record.estimated.push_back({stamp += 0.5, poseFromXyzYaw(a + (b - a) * (double(i) / n), 0.0)});
+  }
+  ws_.record.estimated.push_back({stamp + 0.5, poseFromXyzYaw(to, 0.0)});
+  double t = 40.0;
+  Vec3 here = to;
+  returning_.start(at(t), test::placedAt(t, here));
+  ASSERT_EQ(ws_.record.retraces, 1) << ws_.record.log.back();
+  EXPECT_TRUE(ws_.flight.following());
+  std::vector<double> ends;  // each step's end: its distance from the track's start
+  for (int i = 0; i < 400 && ws_.status.phase == AgentPhase::kReturning; ++i) {
+    const trajectory::Trajectory& flown = ws_.flight.trajectory();
+    if (ws_.flight.onTrajectory() && toSeconds(flown.end()) > t) {  // fly it: the drone is at its end
+      t = toSeconds(flown.end());
+      here = flown.at(flown.end()).position;
+      ends.push_back((here - from).norm());
+    } else {
+      t += 0.1;  // hovering: a retry is due later
+    }
+    returning_.step(at(t), test::placedAt(t, here));
+  }
+  EXPECT_EQ(ws_.status.phase, AgentPhase::kDone) << "home stays out of reach: handed over at the end";
+  EXPECT_EQ(ws_.record.end_reason, EndReason::kNoWayHome);
+  EXPECT_GE(ws_.record.retraces, 2) << "8 m of track: more than one step of retrace_step_m";
+  ASSERT_FALSE(ends.empty());
+  for (std::size_t i = 1; i < ends.size(); ++i) EXPECT_LT(ends[i], ends[i - 1] + 1e-6) << "each step goes further back";
+  EXPECT_LT(ends.back(), 0.6) << "back to where the track began";
+}
+
 }  // namespace
 }  // namespace parallax::mission
