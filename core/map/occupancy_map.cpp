@@ -88,7 +88,7 @@ InsertionRay rayTo(const Vec3& origin, const Vec3& end, double max_length_m) {
 
 // The voxels from `origin` to the ray's end, each appended to `touched` once per frame; the
 // end's voxel stamped as hit.
-void castRay(const VoxelGrid& grid_, double hit_nudge_m, const Vec3& origin, const Vec3& measured_end, bool hit,
+void castRay(const VoxelGrid& grid, double hit_nudge_m, const Vec3& origin, const Vec3& measured_end, bool hit,
              FrameStamps& stamps, std::vector<std::int64_t>& touched) {
   // A hit counts in the voxel hit_nudge_m on along the ray: the surface's voxel when the end
   // lies on a voxel face. The floor is the box's bottom face: a nudge out of the box is dropped.
@@ -97,30 +97,30 @@ void castRay(const VoxelGrid& grid_, double hit_nudge_m, const Vec3& origin, con
   if (hit) {
     const Vec3 ray = measured_end - origin;
     const Vec3 nudged = measured_end + ray * (hit_nudge_m / std::max(ray.norm(), 1e-12));
-    if (grid_.containsPoint(nudged)) {
+    if (grid.containsPoint(nudged)) {
       end = nudged;
       nudge = hit_nudge_m;
     }
   }
   Vec3 a = origin, b = end;
   // The upper bound stays strictly inside the last voxel layer.
-  const Vec3 hi = grid_.maxCorner() - Vec3::Constant(1e-6);
-  if (!clipSegment(grid_.origin(), hi, a, b)) return;
+  const Vec3 hi = grid.maxCorner() - Vec3::Constant(1e-6);
+  if (!clipSegment(grid.origin(), hi, a, b)) return;
   if ((b - end).squaredNorm() > 1e-12) hit = false;  // the end left the box: a miss (FUEL)
 
-  VoxelIndex cur = grid_.indexOf(a).cwiseMax(VoxelIndex::Zero()).cwiseMin(grid_.dims() - VoxelIndex::Ones());
+  VoxelIndex cur = grid.indexOf(a).cwiseMax(VoxelIndex::Zero()).cwiseMin(grid.dims() - VoxelIndex::Ones());
   const Vec3 d = b - a;
-  const double res = grid_.resolution();
+  const double res = grid.resolution();
   int step[3];
   double t_max[3], t_delta[3];  // ray parameter (0 at a, 1 at b) of the next face per axis
   for (int i = 0; i < 3; ++i) {
     if (d[i] > 0) {
       step[i] = 1;
-      t_max[i] = (grid_.origin()[i] + (cur[i] + 1) * res - a[i]) / d[i];
+      t_max[i] = (grid.origin()[i] + (cur[i] + 1) * res - a[i]) / d[i];
       t_delta[i] = res / d[i];
     } else if (d[i] < 0) {
       step[i] = -1;
-      t_max[i] = (grid_.origin()[i] + cur[i] * res - a[i]) / d[i];
+      t_max[i] = (grid.origin()[i] + cur[i] * res - a[i]) / d[i];
       t_delta[i] = -res / d[i];
     } else {
       step[i] = 0;
@@ -143,20 +143,20 @@ void castRay(const VoxelGrid& grid_, double hit_nudge_m, const Vec3& origin, con
   // The walk ends where the next face lies beyond the segment's end, not at the voxel the end
   // point rounds into: the two can disagree by rounding, and a walk that missed its end voxel
   // went on through the surface.
-  const int max_steps = grid_.dims().sum() + 3;
+  const int max_steps = grid.dims().sum() + 3;
   for (int n = 0; n < max_steps; ++n) {
     const int axis = t_max[0] < t_max[1] ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
     if (t_max[axis] >= 1.0) break;
-    if (t_entry < t_no_miss) touch(grid_.address(cur));
+    if (t_entry < t_no_miss) touch(grid.address(cur));
     t_entry = t_max[axis];
     cur[axis] += step[axis];
     t_max[axis] += t_delta[axis];
-    if (!grid_.contains(cur)) {  // rounding at an end on the box's face (the floor): end inside
+    if (!grid.contains(cur)) {  // rounding at an end on the box's face (the floor): end inside
       cur[axis] -= step[axis];
       break;
     }
   }
-  const std::int64_t addr = grid_.address(cur);
+  const std::int64_t addr = grid.address(cur);
   touch(addr);
   if (hit) stamps.hit[addr] = stamps.frame;  // any hit in this frame wins
 }
@@ -164,7 +164,7 @@ void castRay(const VoxelGrid& grid_, double hit_nudge_m, const Vec3& origin, con
 // Whether this frame shows part of the voxel at `centre` and hides no part of it that was never
 // seen free; `seen`: its octants seen free so far, updated.
 bool wholeVoxelSeen(std::uint8_t& seen, const Vec3& centre, double resolution, const DepthView& view,
-                    const OccupancyMapParams& params_) {
+                    const OccupancyMapParams& params) {
   if (seen == kAllOctants) return true;
   const double quarter = 0.25 * resolution;
   const auto& K = view.K;
@@ -172,7 +172,7 @@ bool wholeVoxelSeen(std::uint8_t& seen, const Vec3& centre, double resolution, c
   for (int k = 0; k < 8; ++k) {
     const Vec3 q_W = centre + quarter * Vec3(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1);
     const Vec3 q_C = view.T_C_W * q_W;
-    if (q_C.z() <= 0.0 || q_C.norm() > params_.max_ray_length_m) continue;  // not in view
+    if (q_C.z() <= 0.0 || q_C.norm() > params.max_ray_length_m) continue;  // not in view
     const int u = int(std::lround(K.fx * q_C.x() / q_C.z() + K.cx));
     const int v = int(std::lround(K.fy * q_C.y() / q_C.z() + K.cy));
     if (u < 0 || v < 0 || u >= view.farthest.width() || v >= view.farthest.height()) continue;
@@ -180,7 +180,7 @@ bool wholeVoxelSeen(std::uint8_t& seen, const Vec3& centre, double resolution, c
     const float d = view.farthest.at(u, v);
     if (!(d > 0.0f)) continue;  // no depth at the pixel: no evidence either way
     const std::uint8_t bit = std::uint8_t(1u << k);
-    if (std::isinf(d) || q_C.z() < double(d) * (1.0 + params_.seen_tolerance_relative) + params_.seen_tolerance_m) {
+    if (std::isinf(d) || q_C.z() < double(d) * (1.0 + params.seen_tolerance_relative) + params.seen_tolerance_m) {
       seen |= bit;
     } else if (!(seen & bit)) {
       hidden = true;  // behind a nearer surface, and never seen free

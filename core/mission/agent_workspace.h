@@ -72,6 +72,15 @@ struct AgentWorkspace {
   trajectory::PlanOptions options(trajectory::PlanOptions base = {}) const;
   /// Visit `plan`'s pair next (`narrow`: planned by the narrow planner).
   void setTarget(const planning::ExplorationPlan& plan, bool narrow);
+  /// What `plan` returns with every surface taken as seen just now (PoseErrorMargin): whether
+  /// a way would open were it seen again.
+  template <class Plan>
+  auto asIfSeenJustNow(Plan&& plan) {
+    margin.assumeFresh(true);
+    auto planned = plan();
+    margin.assumeFresh(false);
+    return planned;
+  }
   /// Between tasks, the next plan due at `at`.
   void taskDone(TimePoint at) {
     status.task = AgentTask::kNone;

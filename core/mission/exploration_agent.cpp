@@ -63,7 +63,7 @@ void ExplorationAgent::tick(TimePoint now) {
   AgentStatus& status = ws_.status;
   if (status.done()) return;
   const bool crashed = intake_.poll(now, [&](const CameraFrame& f) { onFrame(f); });
-  if (crashed && !status.done()) {
+  if (crashed) {
     ws_.record.crashed = true;
     status.phase = AgentPhase::kDone;
     ws_.note(now, "the drone crashed; mission over");

@@ -65,12 +65,8 @@ bool RecoveryFlights::flyUpToMargin(TimePoint now, const perception::OdometryEst
                                     const std::string& why) {
   // The way as it would be flown, checked under the real margin: where it first comes too
   // close, the surfaces are older than the way needs.
-  trajectory::CheckScope check_scope;
-  check_scope.field_of_view = false;
-  check_scope.margin = ws_.planner.margin();
   const AgentParams& p = ws_.params;
-  const trajectory::TrajectoryCheck c =
-      trajectory::checkTrajectory(fresh, ws_.map.map(), ws_.map.esdf(), p.planner.trajectory.limits, p.planner.check, check_scope);
+  const trajectory::TrajectoryCheck c = checkUnderMargin(fresh);
   const double t_stage = c.ok() ? fresh.duration() : std::max(0.0, c.first_failure_s - p.approach_back_s);
   const trajectory::TrajectoryState stage = fresh.at(t_stage);
   if ((stage.position - est.position_W).norm() < kMinStageDistanceM) return false;
@@ -104,19 +100,20 @@ bool RecoveryFlights::approachToSeeAgain(TimePoint now, const perception::Odomet
   if (!approached_.empty() && flyNarrowPassage(now, est, narrow_skip, "a frontier seen again from close by")) return true;
   skip.insert(approached_.begin(), approached_.end());
   planning::TaskScope scope = ws_.scope;
-  ws_.margin.assumeFresh(true);
-  const planning::ExplorationPlan fresh = ws_.planner.planNext(now, ws_.flight.startState(now, est), skip, std::nullopt, scope);
-  ws_.margin.assumeFresh(false);
+  const planning::ExplorationPlan fresh =
+      ws_.asIfSeenJustNow([&] { return ws_.planner.planNext(now, ws_.flight.startState(now, est), skip, std::nullopt, scope); });
   if (fresh.status != planning::ExplorationPlan::Status::kOk) return false;
   approached_.insert(fresh.frontier_id);
-  trajectory::CheckScope check_scope;
-  check_scope.field_of_view = false;
-  check_scope.margin = ws_.planner.margin();
-  if (trajectory::checkTrajectory(fresh.trajectory, ws_.map.map(), ws_.map.esdf(), p.planner.trajectory.limits, p.planner.check,
-                                  check_scope).ok()) {
-    return false;  // not the margin: the plan failed for another reason
-  }
+  if (checkUnderMargin(fresh.trajectory).ok()) return false;  // not the margin: the plan failed for another reason
   return flyUpToMargin(now, est, fresh.trajectory, "frontier " + std::to_string(fresh.frontier_id));
+}
+
+trajectory::TrajectoryCheck RecoveryFlights::checkUnderMargin(const trajectory::Trajectory& t) const {
+  trajectory::CheckScope scope;
+  scope.field_of_view = false;
+  scope.margin = ws_.planner.margin();
+  const AgentParams& p = ws_.params;
+  return trajectory::checkTrajectory(t, ws_.map.map(), ws_.map.esdf(), p.planner.trajectory.limits, p.planner.check, scope);
 }
 
 bool RecoveryFlights::narrowAllowed(const perception::OdometryEstimate& est) const {
@@ -171,11 +168,9 @@ bool RecoveryFlights::visitOpenDormantFrontier(TimePoint now, const perception::
     if (t.ok()) return flyUpToMargin(now, est, t.plan.trajectory, why);
     last_failure = t.detail;
     if (!p.pose_margin.enabled) continue;
-    ws_.margin.assumeFresh(true);
-    const planning::CheckedTrajectory fresh = ws_.planner.planTo(now, ws_.flight.startState(now, est), {goal, yaw}, relaxed);
-    ws_.margin.assumeFresh(false);
+    const planning::CheckedTrajectory fresh =
+        ws_.asIfSeenJustNow([&] { return ws_.planner.planTo(now, ws_.flight.startState(now, est), {goal, yaw}, relaxed); });
     if (fresh.ok() && flyUpToMargin(now, est, fresh.plan.trajectory, why)) return true;
-    last_failure = t.detail;
     if (!narrow_allowed) continue;
     // Seen from as close as the normal clearances allow: slowly and closer, where the way allows it.
     const planning::CheckedTrajectory narrow = ws_.narrow_planner.planTo(now, ws_.flight.startState(now, est), {goal, yaw}, relaxed);

@@ -57,6 +57,9 @@ class RecoveryFlights {
   /// true when the drone is on it.
   bool flyNarrowPassage(TimePoint now, const perception::OdometryEstimate& est, const std::set<int>& skip, const std::string& why);
   bool narrowAllowed(const perception::OdometryEstimate& est) const;
+  /// `t` checked as it would be flown under the real margin (no field-of-view rule): where it
+  /// first comes too close, the surfaces are older than the way needs.
+  trajectory::TrajectoryCheck checkUnderMargin(const trajectory::Trajectory& t) const;
   void followNarrow(const trajectory::Trajectory& t);
 
   AgentWorkspace& ws_;

@@ -77,10 +77,10 @@ void ReturnFlight::start(TimePoint now, const perception::OdometryEstimate& est)
     return;
   }
   if (p.pose_margin.enabled && p.approach_back_s > 0.0 && stagings_ < p.max_return_attempts) {
-    ws_.margin.assumeFresh(true);
-    const planning::CheckedTrajectory fresh = ws_.planner.planTo(now, flight.startState(now, est), {goals.front(), home.yaw_rad},
-                                                                 ws_.options({.free_goal_yaw = true, .relax_heading = true}));
-    ws_.margin.assumeFresh(false);
+    const planning::CheckedTrajectory fresh = ws_.asIfSeenJustNow([&] {
+      return ws_.planner.planTo(now, flight.startState(now, est), {goals.front(), home.yaw_rad},
+                                ws_.options({.free_goal_yaw = true, .relax_heading = true}));
+    });
     if (fresh.ok() && recoveries_.flyUpToMargin(now, est, fresh.plan.trajectory, "the way home")) {
       ws_.status.task = AgentTask::kNone;  // the return phase flies it
       staged_ = true;

@@ -72,9 +72,7 @@ inline perception::OdometryEstimate placedAt(double t, const Vec3& p, double yaw
 /// search tables are solved once per test binary.
 class AgentPartsTest : public ::testing::Test {
  protected:
-  static mission::AgentParams defaultParams() { return {}; }
-  explicit AgentPartsTest(const mission::AgentParams& params = defaultParams())
-      : ws_(link_, map_, params, tables()) {
+  AgentPartsTest() : ws_(link_, map_, mission::AgentParams{}, tables()) {
     ws_.planner.prepare();
     tables() = ws_.planner.costToGo();
   }

@@ -104,7 +104,9 @@ TEST_F(MissionRecorderTest, TheOperatorsCommandsAreMessagesOfTheirOwn) {
     const auto at = text.find("\"command\":\"");
     ASSERT_NE(at, std::string::npos) << text;
     commands.push_back(text.substr(at + 11, text.find('"', at + 11) - at - 11));
-    if (commands.back() == "set_region") EXPECT_NE(text.find("\"region_max\":[3.0,4.0]"), std::string::npos) << text;
+    if (commands.back() == "set_region") {
+      EXPECT_NE(text.find("\"region_max\":[3.0,4.0]"), std::string::npos) << text;
+    }
     times.push_back(double(m.log_time_ns) / 1e9);
   });
   EXPECT_EQ(commands, (std::vector<std::string>{"pause", "resume", "set_region", "return_home"}));
